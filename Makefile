@@ -1,0 +1,26 @@
+# The two commands that do everything on a fresh machine: `make sweep`, `make test`.
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: test derive sweep figures bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $@
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+derive: $(STAMP)
+	$(BIN)/python -m derive
+
+sweep figures bench:
+	@echo "make $@: not yet -- the compiled stepper and the sweeps are issues 3 and 4." >&2
+	@exit 1
+
+clean:
+	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache

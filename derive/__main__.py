@@ -1,0 +1,26 @@
+"""`python -m derive [OUTDIR]`: derive everything and write generated/."""
+import sys
+import time
+from pathlib import Path
+
+from . import codegen, pipeline, record, report
+
+
+def write(outdir):
+    """Derive, then write expressions.json, crw_model.[ch] and DERIVATION.md into outdir."""
+    start = time.perf_counter()
+    entries, verdicts = pipeline.build()
+    header, source = codegen.emit(entries)
+    seconds = time.perf_counter() - start
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    (outdir / "expressions.json").write_text(record.dumps(entries))
+    (outdir / "crw_model.h").write_text(header)
+    (outdir / "crw_model.c").write_text(source)
+    (outdir / "DERIVATION.md").write_text(report.render(verdicts))
+    return seconds
+
+
+if __name__ == "__main__":
+    out = sys.argv[1] if len(sys.argv) > 1 else record.PATH.parent
+    print(f"derive: wrote {out} in {write(out):.1f} s")

@@ -1,0 +1,42 @@
+"""Trajectory tracking control, Section 2.3: Eqs (23)-(26).
+
+Eq (23) writes the output L_c-ddot as A(theta1) u + B(theta1, theta1_d).
+Both come from the reduced L_c-ddot of Eq (10): A is its coefficient of u,
+B what is left at u = 0, since L_c-ddot is affine in u.  Substituting the
+control law of Eqs (24)-(25) then gives L_c-ddot = v exactly: the tracking
+error e = L_d - L_c obeys e'' + K_D e' + K_P e = 0 between impacts.
+"""
+import sympy as sp
+
+from .symbols import A_m, K_D, K_P, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, t, u
+
+
+def affine_form(L_c_dd):
+    """A and B of Eq (23) from the reduced L_c-ddot."""
+    if sp.diff(L_c_dd, u, 2) != 0:
+        raise ValueError("L_c-ddot is not affine in u")
+    A = sp.factor(sp.diff(L_c_dd, u))
+    B = sp.factor(L_c_dd.subs(u, 0))
+    return A, B
+
+
+def outer_loop():
+    """Eq (25): the PD outer loop v."""
+    return L_d_dd + K_D * (L_d_d - L_c_d) + K_P * (L_d - L_c)
+
+
+def desired():
+    """Eq (26) and its first two time derivatives: L_d, L_d-dot, L_d-ddot."""
+    L_d_t = A_m * sp.sin(2 * sp.pi * f_c * t)
+    return [L_d_t, sp.diff(L_d_t, t), sp.diff(L_d_t, t, 2)]
+
+
+def control_law(A, B):
+    """Eq (24) with v of Eq (25): u in terms of the state and L_d, its derivatives."""
+    return sp.factor((outer_loop() - B) / A)
+
+
+def closed_loop(expr, A, B):
+    """An expression of the reduced model with u replaced by the control law (composed)."""
+    return expr.subs(u, control_law(A, B))
+

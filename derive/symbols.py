@@ -1,0 +1,43 @@
+"""The symbols of the paper, one place, named as the paper names them.
+
+Generalised coordinates follow Eq. (1): q = [x1 z1 theta1 x2 z2 theta2 x3 z3
+theta3 L_c]^T.  A trailing ``_d`` is a time derivative (``theta1_d`` is
+theta1-dot), ``_dd`` the second one.  Every module of ``derive`` and every test
+takes its symbols from here, so that an expression read back from
+``generated/expressions.json`` compares equal to one built in a test.
+"""
+import sympy as sp
+
+_POS = dict(positive=True)
+_REAL = dict(real=True)
+
+# Parameters (Table 1 and Section 2.1).  m1 and m2 are kept apart in the full
+# model; the reduction shows that only m_w = m1 + m2 + m3 survives.
+m1, m2, m3, m_c, m_w = sp.symbols("m1 m2 m3 m_c m_w", **_POS)
+L, L3, g = sp.symbols("L L3 g", **_POS)
+I1, I2 = sp.symbols("I1 I2", **_POS)          # wheel inertias, Eqs (29)-(30)
+alpha = sp.Symbol("alpha", **_POS)            # half the inter-leg angle
+phi = sp.Symbol("phi", **_REAL)               # slope angle
+beta = sp.Symbol("beta", **_POS)              # m_c / m_w, Eq (22)
+A_m, f_c, K_D, K_P = sp.symbols("A_m f_c K_D K_P", **_POS)
+u = sp.Symbol("u", **_REAL)                   # actuator force, Eq (1)
+t = sp.Symbol("t", **_REAL)
+
+# Generalised coordinates, velocities and accelerations, Eq (1).
+Q_NAMES = ("x1", "z1", "theta1", "x2", "z2", "theta2", "x3", "z3", "theta3", "L_c")
+q = sp.Matrix(sp.symbols(" ".join(Q_NAMES), **_REAL))
+q_d = sp.Matrix(sp.symbols(" ".join(n + "_d" for n in Q_NAMES), **_REAL))
+q_dd = sp.Matrix(sp.symbols(" ".join(n + "_dd" for n in Q_NAMES), **_REAL))
+x1, z1, theta1, x2, z2, theta2, x3, z3, theta3, L_c = q
+x1_d, z1_d, theta1_d, x2_d, z2_d, theta2_d, x3_d, z3_d, theta3_d, L_c_d = q_d
+
+# Desired trajectory of the wobbling mass and its derivatives, Eqs (25)-(26).
+L_d, L_d_d, L_d_dd = sp.symbols("L_d L_d_d L_d_dd", **_REAL)
+v = sp.Symbol("v", **_REAL)                   # outer-loop input, Eq (25)
+
+# The reduced state of Eq (10), in the order every generated array uses.
+x_reduced = sp.Matrix([theta1, L_c, theta1_d, L_c_d])
+
+BY_NAME = {s.name: s for s in (
+    m1, m2, m3, m_c, m_w, L, L3, g, I1, I2, alpha, phi, beta, A_m, f_c, K_D,
+    K_P, u, t, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}

@@ -1,0 +1,116 @@
+"""The derivation's own claims: two routes agree, the control linearises, energy, t_w."""
+import random
+
+import pytest
+import sympy as sp
+
+from derive import impact, model, reduction
+from derive.algebra import DerivationError, TrigField, equal_on_circle
+from derive.pipeline import _random_points
+from derive.record import load
+from derive.symbols import L_c_d, alpha, m_c, m_w, phi, theta1, u, x_reduced
+
+REC = {k: v for k, (_, v) in load().items()}
+
+
+def test_eq8_is_the_null_space_of_the_stance_jacobian():
+    qd = REC["q_d_constrained"]
+    J = model.J().xreplace(reduction.CONFIGURATION)
+    assert (J * qd).applyfunc(sp.simplify) == sp.zeros(8, 1)
+
+
+@pytest.mark.slow
+def test_paper_route_with_inertia_limit_equals_null_space_route_at_fresh_points():
+    """Eqs (4)-(7) with I1 = eps, I2 = k eps, eps -> 0, against the closed forms."""
+    rng = random.Random(99)
+    for pt in _random_points(rng, [theta1, phi])[:2]:
+        paper = reduction.paper_route_at(pt)
+        assert paper["qdd"][2] == reduction.at_point(REC["theta1_dd"], pt)
+        assert paper["qdd"][9] == reduction.at_point(REC["L_c_dd"], pt)
+        assert paper["lambda"][1] == reduction.at_point(REC["lambda2"], pt)
+    for pt in _random_points(rng, [phi, alpha])[:2]:
+        plus = impact.paper_route_at(pt)
+        assert plus[2] == reduction.at_point(REC["theta1_d_plus"], pt)
+        assert plus[9] == reduction.at_point(REC["L_c_d_plus"], pt)
+
+
+def test_control_law_makes_L_c_ddot_equal_v():
+    """Eqs (23)-(25): feedback linearisation is exact, e'' + K_D e' + K_P e = 0."""
+    assert sp.simplify(REC["L_c_dd_closed_loop"] - REC["v"]) == 0
+    closed = REC["L_c_dd"].subs(u, REC["u_control"])
+    assert equal_on_circle(closed, REC["v"], [theta1, phi])
+
+
+def test_energy_changes_only_by_actuator_power():
+    flow = REC["flow"]
+    rate = sum(sp.diff(REC["E"], a) * b for a, b in zip(x_reduced, flow))
+    assert equal_on_circle(rate, u * L_c_d, [theta1, phi])
+
+
+def test_body_com_is_highest_at_theta1_equal_phi():
+    """Section 4.1's t_w: the CRW body's CoM is farthest from the floor at mid-stance."""
+    assert REC["theta1_w"] == phi
+    d = REC["floor_distance"]
+    assert sp.simplify(sp.diff(d, theta1).subs(theta1, phi)) == 0
+    assert sp.simplify(sp.diff(d, theta1, 2).subs(theta1, phi)).is_negative
+
+
+def test_R_follows_from_the_impact_with_m_c_equal_beta_m_w():
+    from derive.symbols import beta
+    ratio = (REC["theta1_d_plus"] / sp.Symbol("theta1_d", real=True)).subs(m_c, beta * m_w)
+    assert sp.simplify(ratio - REC["R"]) == 0
+
+
+@pytest.mark.parametrize("legs", [2, 0, 8.0, "8", True])
+def test_bad_leg_count_names_the_parameter(legs):
+    with pytest.raises(DerivationError, match=r"legs must be an integer >= 3.*got"):
+        model.alpha_for(legs)
+
+
+def test_eight_legs_give_2_alpha_of_45_degrees():
+    assert 2 * model.alpha_for(8) == sp.pi / 4
+
+
+def test_wheel_index_is_checked():
+    with pytest.raises(DerivationError, match="wheel must be 1 .* got 3"):
+        model.hub(3)
+
+
+def test_non_symbols_are_refused_where_symbols_are_expected():
+    with pytest.raises(DerivationError, match="needs sympy Symbols, got 0.5"):
+        TrigField([0.5], [m_w])
+    F = TrigField([theta1], [m_w])
+    with pytest.raises(DerivationError, match="not rational in"):
+        F.element(m_c * sp.sin(theta1))
+
+
+def test_both_transcriptions_of_the_paper_read_it_alike():
+    """derive/printed.py (behind DERIVATION.md) and tests/paper_printed.py agree."""
+    import paper_printed as pp
+    from derive import printed
+    from derive.symbols import theta2, theta3
+    angles = [theta1, theta2, theta3, phi, alpha]
+    eq10 = printed.eq10()
+    pairs = [(eq10[k], getattr(pp, k)) for k in ("N_theta1", "D_theta1", "N_L_c", "D_L_c")]
+    pairs += [(printed.lambda2(), pp.lambda2), (printed.eq8(), pp.q_d_constrained),
+              (printed.J_I(), pp.J_I)]
+    pairs += [(e, getattr(pp, k)) for k, e in printed.eqs14_20().items()]
+    pairs += [(e, getattr(pp, k)) for k, e in printed.eq22().items()]
+    pairs += [(e, getattr(pp, k)) for k, e in printed.eq23().items()]
+    M, h = printed.appendix_a()
+    pairs += [(M, pp.M), (h, pp.h)]
+    for a, b in pairs:
+        for x, y in zip(sp.Matrix([a]), sp.Matrix([b])):
+            assert equal_on_circle(x, y, angles), (x, y)
+
+
+@pytest.mark.slow
+def test_eq23_middle_line_needs_S_transpose_and_a_minus_sign():
+    """Printed: M^-1 Y (Su - h) + M^-1 J^T X^-1 Jdot qdot.  Eq (6) gives, for L_c-ddot,
+    S^T M^-1 Y (Su - h) - S^T M^-1 J^T X^-1 Jdot qdot; the printed '+' is wrong."""
+    pt = _random_points(random.Random(3), [theta1, phi])[0]
+    parts = reduction.paper_route_at(pt)
+    derived = reduction.at_point(REC["L_c_dd"], pt)
+    assert parts["Lc_J"] != 0
+    assert parts["Lc_Y"] - parts["Lc_J"] == derived
+    assert parts["Lc_Y"] + parts["Lc_J"] != derived

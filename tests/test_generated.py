@@ -1,0 +1,119 @@
+"""generated/ is what derive/ produces, and its C computes what sympy computes."""
+import random
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from derive import codegen
+from derive.record import load
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED = ROOT / "generated"
+FILES = ["expressions.json", "crw_model.h", "crw_model.c", "DERIVATION.md"]
+
+
+@pytest.mark.slow
+def test_make_derive_regenerates_generated_byte_for_byte(tmp_path):
+    subprocess.run([sys.executable, "-m", "derive", str(tmp_path)], cwd=ROOT, check=True,
+                   capture_output=True)
+    for name in FILES:
+        assert (tmp_path / name).read_bytes() == (GENERATED / name).read_bytes(), name
+
+
+def test_generated_c_compiles_without_warnings(tmp_path):
+    subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", "-c",
+                    str(GENERATED / "crw_model.c"), "-o", str(tmp_path / "m.o")],
+                   check=True, capture_output=True, text=True)
+
+
+# The harness reads t, x[4], u, Ld[3], p[11] from stdin and prints every output.
+HARNESS = r"""
+#include <stdio.h>
+#include "crw_model.h"
+int main(void) {
+    double t, x[CRW_NX], u, Ld[3], p[CRW_NP], out[32];
+    if (scanf("%lf", &t) != 1) return 1;
+    for (int i = 0; i < CRW_NX; i++) if (scanf("%lf", &x[i]) != 1) return 1;
+    if (scanf("%lf", &u) != 1) return 1;
+    for (int i = 0; i < 3; i++) if (scanf("%lf", &Ld[i]) != 1) return 1;
+    for (int i = 0; i < CRW_NP; i++) if (scanf("%lf", &p[i]) != 1) return 1;
+#define SHOW(name, n, call) call; printf(name); for (int i = 0; i < n; i++) printf(" %.17g", out[i]); printf("\n");
+    SHOW("crw_flow", 4, crw_flow(x, u, p, out))
+    SHOW("crw_flow_jacobian", 20, crw_flow_jacobian(x, u, p, out))
+    SHOW("crw_desired", 3, crw_desired(t, p, out))
+    SHOW("crw_control", 1, crw_control(x, Ld, p, out))
+    SHOW("crw_closed_loop", 4, crw_closed_loop(x, Ld, p, out))
+    SHOW("crw_closed_loop_jacobian", 16, crw_closed_loop_jacobian(x, Ld, p, out))
+    SHOW("crw_lambda2", 1, crw_lambda2(x, u, p, out))
+    SHOW("crw_affine", 2, crw_affine(x, p, out))
+    SHOW("crw_impact", 4, crw_impact(x, p, out))
+    SHOW("crw_impact_jacobian", 16, crw_impact_jacobian(x, p, out))
+    SHOW("crw_energy", 1, crw_energy(x, p, out))
+    SHOW("crw_floor_distance", 1, crw_floor_distance(x, p, out))
+    return 0;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    d = tmp_path_factory.mktemp("harness")
+    (d / "main.c").write_text(HARNESS)
+    exe = d / "harness"
+    subprocess.run(["gcc", "-std=c99", "-O2", f"-I{GENERATED}", str(d / "main.c"),
+                    str(GENERATED / "crw_model.c"), "-lm", "-o", str(exe)], check=True)
+    return exe
+
+
+def _flat(e):
+    return list(e) if isinstance(e, sp.MatrixBase) else [e]
+
+
+def _expected(rec):
+    """The same outputs, from the record, in the harness's order."""
+    r = {k: v for k, (_, v) in rec.items()}
+    return {
+        "crw_flow": _flat(r["flow"]),
+        "crw_flow_jacobian": _flat(r["flow_jacobian_x"]) + _flat(r["flow_jacobian_u"]),
+        "crw_desired": [r["L_d"], r["L_d_d"], r["L_d_dd"]],
+        "crw_control": [r["u_control"]],
+        "crw_closed_loop": _flat(r["closed_loop"]),
+        "crw_closed_loop_jacobian": _flat(r["closed_loop_jacobian_x"]),
+        "crw_lambda2": [r["lambda2"]],
+        "crw_affine": [r["A"], r["B"]],
+        "crw_impact": _flat(r["impact_map"]),
+        "crw_impact_jacobian": _flat(r["impact_jacobian_x"]),
+        "crw_energy": [r["E"]],
+        "crw_floor_distance": [r["floor_distance"]],
+    }
+
+
+def test_generated_c_agrees_with_sympy_at_random_states(harness):
+    from derive.symbols import L_d, L_d_d, L_d_dd, t, u
+    rec = load()
+    expected = _expected(rec)
+    args = [t, *codegen.STATE, u, L_d, L_d_d, L_d_dd, *codegen.PARAMS]
+    lambdas = {k: sp.lambdify(args, v, modules="mpmath") for k, v in expected.items()}
+    rng = random.Random(7)
+    for _ in range(40):
+        alpha = rng.uniform(0.1, 0.7)
+        phi = rng.uniform(-0.8, 0.8) * alpha
+        values = [rng.uniform(0, 10), rng.uniform(phi - alpha, phi + alpha),
+                  rng.uniform(-0.05, 0.05), rng.uniform(0.5, 6), rng.uniform(-1, 1),
+                  rng.uniform(-50, 50), rng.uniform(-0.03, 0.03), rng.uniform(-0.5, 0.5),
+                  rng.uniform(-20, 20),
+                  rng.uniform(1, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 0.5),
+                  rng.uniform(0.05, 0.5), 9.81, phi, alpha, rng.uniform(0.01, 0.05),
+                  rng.uniform(0, 5), rng.uniform(100, 5000), rng.uniform(10, 200)]
+        out = subprocess.run([str(harness)], input=" ".join(repr(v) for v in values),
+                             capture_output=True, text=True, check=True).stdout
+        for line in out.splitlines():
+            name, *nums = line.split()
+            got = np.array([float(v) for v in nums])
+            want = np.array([float(v) for v in lambdas[name](*values)])
+            np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * (1 + abs(want).max()),
+                                       err_msg=name)
