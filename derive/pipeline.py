@@ -129,7 +129,8 @@ def build():
     verdicts.append(Verdict("2.1", "lambda2", printed.lambda2(), lam[1],
                             F.is_zero(F.element(lam[1]) - F.element(printed.lambda2())),
                             "J^T lambda = M qddot + h - S u with two surplus rows checked; "
-                            + route_proof))
+                            + route_proof + ". Holds for identical wheels (m2 = m1, as the paper "
+                            "assumes); for m1 != m2 the rear reaction also depends on m1 - m2."))
 
     # The impact, Eqs (13)-(21).
     Fi = impact.impact_field()
@@ -174,15 +175,17 @@ def build():
     pt = pts[0]
     mid = reduction.paper_route_at(pt)
     derived_Lc = reduction.at_point(entries["L_c_dd"][1], pt)
+    corrected = mid["Lc_Y"] - mid["Lc_J"] == derived_Lc
     verdicts.append(Verdict(
-        "23", "L_c_dd (middle line)", None, None,
-        mid["Lc_Y"] + mid["Lc_J"] == derived_Lc,
-        "printed: M^-1 Y (S u - h) + M^-1 J^T X^-1 Jdot qdot, a 10-vector with no S^T and '+'; "
-        f"at a rational point S^T M^-1 Y (S u - h) = {float(mid['Lc_Y']):.12g}, "
+        "23", "L_c_dd (middle line)", None, None, mid["Lc_Y"] + mid["Lc_J"] == derived_Lc,
+        "printed: M^-1 Y (S u - h) + M^-1 J^T X^-1 Jdot qdot, a 10-vector (no S^T) with '+'. "
+        "Eq (6) gives S^T M^-1 Y (S u - h) - S^T M^-1 J^T X^-1 Jdot qdot. At an exact rational "
+        f"point (I -> 0): S^T M^-1 Y (S u - h) = {float(mid['Lc_Y']):.12g}, "
         f"S^T M^-1 J^T X^-1 Jdot qdot = {float(mid['Lc_J']):.12g}, derived L_c-ddot = "
-        f"{float(derived_Lc):.12g}: the sum is {float(mid['Lc_Y'] + mid['Lc_J']):.12g}, the "
-        f"difference {float(mid['Lc_Y'] - mid['Lc_J']):.12g} (Eq 6 gives '-', with S^T in front)"
-        + (" -- equal" if mid["Lc_Y"] - mid["Lc_J"] == derived_Lc else " -- NOT equal")))
+        f"{float(derived_Lc):.12g}; the printed sum gives {float(mid['Lc_Y'] + mid['Lc_J']):.12g}, "
+        f"the corrected difference {float(mid['Lc_Y'] - mid['Lc_J']):.12g}"
+        + (" (exactly equal)." if corrected else " (NOT equal).")
+        + " The final A and B of Eq (23) are right."))
     u_law = control.control_law(A, B)
     entries["u_control"] = ("24-25", u_law)
     entries["v"] = ("25", control.outer_loop())
