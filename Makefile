@@ -6,8 +6,10 @@ STAMP := $(VENV)/.installed
 
 .PHONY: test derive sweep figures bench clean
 
-$(STAMP): pyproject.toml
-	$(PYTHON) -m venv $(VENV)
+# Reinstalling rebuilds the cffi kernel whenever its C or build files change.
+$(STAMP): pyproject.toml setup.py build_ext.py generated/crw_model.c generated/crw_model.h \
+		$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $@

@@ -1,0 +1,40 @@
+/* The hybrid walker of Sections 2-3: flow (Eq 10 closed by Eqs 24-26), guard
+ * and reset (impact at theta1 = phi + alpha, Eqs 16, 20, 21), terminal events
+ * (falling backward, lift-off) and the markers t_w and t_c of Section 4.1.
+ * One call integrates a whole run and fills step records. */
+#ifndef CRW_HYBRID_H
+#define CRW_HYBRID_H
+
+#define CRW_MAX_TC 8            /* minima of L_c recorded per step */
+
+enum crw_status {
+    CRW_T_END = 0,              /* reached t_end walking */
+    CRW_FELL_BACKWARD = 1,      /* theta1 back to phi - alpha: the barrier was not passed */
+    CRW_LIFT_OFF = 2,           /* lambda2 <= 0: the unilateral constraint is violated */
+    CRW_STEP_LIMIT = 3,         /* max_steps impacts recorded before t_end */
+    CRW_NONFINITE = 4,          /* a non-finite state appeared */
+    CRW_UNDERFLOW = 5           /* the step size underflowed */
+};
+
+typedef struct {                /* one step: from an impact to the next */
+    double t_start, t_impact;   /* the step's first instant and its ending impact */
+    double theta1_d_minus, theta1_d_plus, L_c_d_minus, L_c_d_plus;   /* at t_impact */
+    double t_w;                 /* theta1 = phi: the body CoM farthest from the floor */
+    double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
+    int n_tc;
+    double lambda2_min;         /* smallest lambda2 seen in the step (at step ends and events) */
+} crw_step_t;
+
+typedef struct {
+    int status;
+    double t_final;             /* t_end, or the time of the failure */
+    double x_final[4];
+    long n_steps, nfev, naccept, nreject;
+} crw_run_t;
+
+/* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h).
+ * Records up to max_steps completed steps into steps[]. */
+void crw_run(const double *p, const double *x0, double t0, double t_end,
+             double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run);
+
+#endif /* CRW_HYBRID_H */
