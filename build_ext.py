@@ -9,30 +9,15 @@ ROOT = Path(__file__).resolve().parent
 C_DIR = ROOT / "src" / "crw_sym" / "_c"
 GENERATED = ROOT / "generated"
 
-CDEF = """
-typedef struct {
-    double t_start, t_impact;
-    double theta1_d_minus, theta1_d_plus, L_c_d_minus, L_c_d_plus;
-    double t_w;
-    double t_c[8];
-    int n_tc;
-    double lambda2_min;
-} crw_step_t;
-typedef struct {
-    int status;
-    double t_final;
-    double x_final[4];
-    long n_steps, nfev, naccept, nreject;
-} crw_run_t;
-void crw_run(const double *p, const double *x0, double t0, double t_end,
-             double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run);
-void crw_closed_loop(const double *x, const double *Ld, const double *p, double *out);
-void crw_desired(double t, const double *p, double *out);
-void crw_control(const double *x, const double *Ld, const double *p, double *out);
-void crw_lambda2(const double *x, double u, const double *p, double *out);
-void crw_impact(const double *x, const double *p, double *out);
-void crw_energy(const double *x, const double *p, double *out);
-"""
+
+def declarations(header):
+    """A header's declarations for cffi's cdef: the include guard dropped, nothing re-typed."""
+    keep = [line for line in header.read_text().splitlines()
+            if not line.startswith(("#ifndef", "#endif")) and not line.endswith("_H")]
+    return "\n".join(keep)
+
+
+CDEF = declarations(GENERATED / "crw_model.h") + "\n" + declarations(C_DIR / "hybrid.h")
 
 ffibuilder = FFI()
 ffibuilder.cdef(CDEF)

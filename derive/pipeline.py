@@ -51,7 +51,7 @@ def _appendix(verdicts):
     for i in range(10):
         for j in range(i, 10):
             ok = equal_on_circle(M[i, j], Mp[i, j], angles)
-            if not ok or (i, j) == (0, 0):
+            if not ok:
                 verdicts.append(Verdict("28-31", f"M[{i + 1},{j + 1}]", Mp[i, j], M[i, j], ok,
                                         "Euler-Lagrange from the positions of derive/model.py"))
     all_M = all(v.matches for v in verdicts if v.name.startswith("M["))

@@ -22,7 +22,7 @@ def test_impact_times_agree_with_the_scipy_reference_in_an_entrained_case():
     params = dict(TABLE1, f_c=3.0)
     ref = simulate_reference(params, 5.0)
     run, steps = run_kernel(params, 5.0)
-    assert run.status == 0                      # CRW_T_END: walked to t_end
+    assert run.status == lib.CRW_T_END
     t_k = np.array([s.t_impact for s in steps])
     assert len(t_k) == len(ref["impact_times"])
     np.testing.assert_allclose(t_k, ref["impact_times"], atol=1e-8, rtol=0)
@@ -46,5 +46,5 @@ def test_a_weak_start_falls_backward():
     run = ffi.new("crw_run_t *")
     lib.crw_run(p, x0, 0.0, 5.0, 1e-10, 1e-10, 10, steps, run)
     ref = simulate_reference(params, 5.0, x0=list(x0))
-    assert run.status == 1 and ref["status"] == "fell_backward"   # CRW_FELL_BACKWARD
+    assert run.status == lib.CRW_FELL_BACKWARD and ref["status"] == "fell_backward"
     assert abs(run.t_final - ref["t_fail"]) < 1e-8

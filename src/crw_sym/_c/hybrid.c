@@ -111,16 +111,14 @@ void crw_run(const double *p, const double *x0, double t0, double t_end,
             flow(t_ev[EV_TC], x, dx, &ctx);
             if (dx[3] > 0.0) cur.t_c[cur.n_tc++] = t_ev[EV_TC];   /* a minimum of L_c */
         }
-        double l2 = first >= 0 ? 0.0 : g_old[EV_LIFT];
-        if (first != EV_LIFT && first >= 0) {
-            double x[4];
-            dop853_dense(&s, t_cut, x);
-            l2 = lambda2_at(t_cut, x, p);
+        if (first < 0) {                 /* no terminal event: lambda2 at the step end */
+            if (g_old[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = g_old[EV_LIFT];
+            continue;
         }
-        if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
-        if (first < 0) continue;
         double x[4];
         dop853_dense(&s, t_cut, x);
+        double l2 = first == EV_LIFT ? 0.0 : lambda2_at(t_cut, x, p);
+        if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
         if (first == EV_FALL || first == EV_LIFT) {
             run->status = first == EV_FALL ? CRW_FELL_BACKWARD : CRW_LIFT_OFF;
             s.t = t_cut;

@@ -5,7 +5,7 @@
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
 
-#define CRW_MAX_TC 8            /* minima of L_c recorded per step */
+enum { CRW_MAX_TC = 8 };        /* minima of L_c recorded per step */
 
 enum crw_status {
     CRW_T_END = 0,              /* reached t_end walking */
