@@ -1,0 +1,84 @@
+"""The walker's parameters: one immutable, validated object, Table 1 as defaults."""
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ._kernel import ffi, lib
+
+
+@dataclass(frozen=True)
+class Params:
+    """Physical and control parameters (Table 1; Sections 2.1 and 2.3).
+
+    m1 = m2 is the mass of each wheel, m3 the body frame, m_c the wobbling mass
+    [kg]; L the leg length and L3 half the frame length [m]; phi the slope
+    [rad]; A_m [m] and f_c [Hz] the amplitude and frequency of L_d (Eq 26);
+    K_P, K_D the PD gains (Eq 25); legs the number of legs of each wheel,
+    which gives 2 alpha = 2 pi / legs.
+    """
+
+    m1: float = 1.0
+    m3: float = 1.0
+    m_c: float = 1.0
+    L: float = 0.15
+    L3: float = 0.20
+    phi: float = 0.07
+    A_m: float = 0.03
+    K_D: float = 100.0
+    K_P: float = 2500.0
+    g: float = 9.81
+    legs: int = 8
+    f_c: float = 0.0
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "legs":
+                if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 3:
+                    raise ValueError(f"legs = {value!r}: must be an integer >= 3, so that "
+                                     "alpha = pi / legs lies in (0, pi/2)")
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
+                                                                  np.integer)):
+                raise ValueError(f"{f.name} = {value!r}: must be a real number")
+            if not math.isfinite(value):
+                raise ValueError(f"{f.name} = {value!r}: must be finite")
+        for name in ("m1", "m3", "m_c", "L", "L3", "g"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be > 0")
+        for name in ("A_m", "K_D", "K_P", "f_c"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: must be >= 0")
+        if not abs(self.phi) < self.alpha:
+            raise ValueError(f"phi = {self.phi!r}: must satisfy |phi| < alpha = {self.alpha!r} "
+                             "(otherwise the landing leg cannot reach the slope first)")
+
+    @property
+    def m_w(self):
+        """Mass of the CRW without the wobbling mass, 2 m1 + m3 (Section 2.1)."""
+        return 2 * self.m1 + self.m3
+
+    @property
+    def alpha(self):
+        """Half the angle between adjacent legs, pi / legs."""
+        return math.pi / self.legs
+
+    @property
+    def beta(self):
+        """m_c / m_w (Eq 22)."""
+        return self.m_c / self.m_w
+
+    def kernel_array(self):
+        """The parameter array p[] in the layout of generated/crw_model.h."""
+        p = ffi.new("double[]", lib.CRW_NP)
+        for name, value in (("M_W", self.m_w), ("M_C", self.m_c), ("L", self.L),
+                            ("L3", self.L3), ("G", self.g), ("PHI", self.phi),
+                            ("ALPHA", self.alpha), ("A_M", self.A_m), ("F_C", self.f_c),
+                            ("K_P", self.K_P), ("K_D", self.K_D)):
+            p[getattr(lib, f"CRW_P_{name}")] = value
+        return p
+
+    def initial_state(self):
+        """Eq (27): the impact posture, theta1_d = 4.0, L_c_d = L_d-dot(0)."""
+        return np.array([self.phi - self.alpha, 0.0, 4.0, 2 * math.pi * self.f_c * self.A_m])

@@ -1,0 +1,72 @@
+"""One run of the hybrid walker through the compiled kernel (crw_sym._kernel)."""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kernel import ffi, lib
+from .params import Params
+
+#: The run's status codes of hybrid.h, by name.
+STATUS = {lib.CRW_T_END: "walking", lib.CRW_FELL_BACKWARD: "fell_backward",
+          lib.CRW_LIFT_OFF: "lift_off", lib.CRW_STEP_LIMIT: "step_limit",
+          lib.CRW_NONFINITE: "non_finite", lib.CRW_UNDERFLOW: "step_underflow"}
+
+
+def _step_dtype():
+    """numpy view of crw_step_t, with the C struct's own offsets."""
+    names = ["t_start", "t_impact", "theta1_d_minus", "theta1_d_plus", "L_c_d_minus",
+             "L_c_d_plus", "t_w", "t_c", "n_tc", "lambda2_min"]
+    formats = [np.float64] * 7 + [(np.float64, lib.CRW_MAX_TC), np.int32, np.float64]
+    offsets = [ffi.offsetof("crw_step_t", n) for n in names]
+    return np.dtype({"names": names, "formats": formats, "offsets": offsets,
+                     "itemsize": ffi.sizeof("crw_step_t")})
+
+
+STEP_DTYPE = _step_dtype()
+
+
+@dataclass(frozen=True)
+class Run:
+    """A run: its status, where it ended, and one record per completed step.
+
+    ``steps`` is a numpy structured array (STEP_DTYPE): each step runs from
+    ``t_start`` (the previous impact, or the start) to its impact ``t_impact``;
+    ``t_w`` is mid-stance (theta1 = phi), ``t_c[:n_tc]`` the minima of L_c,
+    ``lambda2_min`` the smallest ground reaction seen in the step.
+    """
+
+    params: Params
+    status: str
+    t_final: float
+    x_final: np.ndarray
+    steps: np.ndarray
+    nfev: int
+
+    @property
+    def T(self):
+        """Step periods, impact to impact [s] (Section 4.1)."""
+        return np.diff(self.steps["t_impact"])
+
+
+def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000):
+    """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure."""
+    if not isinstance(params, Params):
+        raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
+    if not t_end > t0:
+        raise ValueError(f"t_end = {t_end!r}: must be > t0 = {t0!r}")
+    for name, tol in (("rtol", rtol), ("atol", atol)):
+        if not 0 < tol < 1:
+            raise ValueError(f"{name} = {tol!r}: must lie in (0, 1)")
+    if int(max_steps) < 1:
+        raise ValueError(f"max_steps = {max_steps!r}: must be >= 1")
+    x0 = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
+    if x0.shape != (4,) or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers (theta1, L_c, theta1_d, L_c_d)")
+    steps = ffi.new("crw_step_t[]", int(max_steps))
+    run = ffi.new("crw_run_t *")
+    lib.crw_run(params.kernel_array(), ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
+                int(max_steps), steps, run)
+    n = min(run.n_steps, int(max_steps))
+    records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
+    return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
+               run.nfev)

@@ -1,0 +1,80 @@
+"""Params and simulate(): validation, statuses, and the paper's claims on one run."""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from crw_sym import Params, simulate
+
+
+def test_defaults_are_table_1():
+    p = Params()
+    assert (p.m1, p.m3, p.m_c, p.L, p.L3, p.phi, p.A_m, p.K_D, p.K_P) == \
+        (1.0, 1.0, 1.0, 0.15, 0.20, 0.07, 0.03, 100.0, 2500.0)
+    assert p.m_w == 3.0 and 2 * p.alpha == pytest.approx(math.pi / 4)
+    np.testing.assert_allclose(Params(f_c=3.0).initial_state(),
+                               [0.07 - math.pi / 8, 0.0, 4.0, 2 * math.pi * 3.0 * 0.03])
+
+
+def test_params_are_immutable():
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        Params().m_c = 2.0
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("m_c", 0.0, "m_c = 0.0: must be > 0"),
+    ("m1", -1.0, "m1 = -1.0: must be > 0"),
+    ("L", float("nan"), "L = nan: must be finite"),
+    ("L3", "0.2", "L3 = '0.2': must be a real number"),
+    ("f_c", -0.5, "f_c = -0.5: must be >= 0"),
+    ("K_P", -1.0, "K_P = -1.0: must be >= 0"),
+    ("phi", 0.4, r"phi = 0.4: must satisfy \|phi\| < alpha"),
+    ("legs", 2, "legs = 2: must be an integer >= 3"),
+    ("legs", 8.0, "legs = 8.0: must be an integer >= 3"),
+])
+def test_invalid_parameters_name_themselves_and_the_allowed_range(field, value, message):
+    with pytest.raises(ValueError, match=message):
+        Params(**{field: value})
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(t_end=0.0), "t_end = 0.0: must be > t0"),
+    (dict(t_end=1.0, rtol=0.0), "rtol = 0.0: must lie in"),
+    (dict(t_end=1.0, max_steps=0), "max_steps = 0: must be >= 1"),
+    (dict(t_end=1.0, x0=[0.0, 0.0]), "x0 = .*: must be 4 finite numbers"),
+])
+def test_bad_simulate_arguments_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        simulate(Params(f_c=3.0), **kwargs)
+
+
+def test_entrained_gait_at_3_hz_has_the_forcing_period_and_loses_R_at_each_impact():
+    """Fig 4: at f_c = 3.0 Hz the step period locks to 1/f_c; Eq (22) at every impact."""
+    p = Params(f_c=3.0)
+    run = simulate(p, 30.0)
+    assert run.status == "walking"
+    np.testing.assert_allclose(run.T[-20:], 1 / 3.0, atol=1e-8)
+    c2 = math.cos(p.alpha) ** 2
+    R = (math.cos(2 * p.alpha) + p.beta * c2) / (1 + p.beta * c2)
+    s = run.steps
+    np.testing.assert_allclose(s["theta1_d_plus"] / s["theta1_d_minus"], R, rtol=1e-12)
+    assert np.all(s["L_c_d_plus"] > s["L_c_d_minus"])           # Eq (20), Section 2.2
+    assert np.all((s["t_start"] < s["t_w"]) & (s["t_w"] < s["t_impact"]))
+    assert np.all(s["lambda2_min"] > 0)
+
+
+def test_impact_times_converge_as_the_tolerance_shrinks():
+    p = Params(f_c=3.0)
+    t = {tol: simulate(p, 10.0, rtol=tol, atol=tol).steps["t_impact"] for tol in (1e-6, 1e-8,
+                                                                                  1e-12)}
+    e6, e8 = (np.abs(t[tol] - t[1e-12]).max() for tol in (1e-6, 1e-8))
+    assert e8 < 1e-8 and e8 < e6 / 10
+
+
+def test_step_limit_and_falling_backward_are_reported():
+    p = Params(f_c=3.0)
+    assert simulate(p, 20.0, max_steps=5).status == "step_limit"
+    weak = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1.0, 2 * math.pi * 3.0 * p.A_m])
+    assert weak.status == "fell_backward" and len(weak.steps) == 0
+    assert weak.x_final[0] == pytest.approx(p.phi - p.alpha, abs=1e-9)
