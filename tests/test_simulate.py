@@ -78,3 +78,42 @@ def test_step_limit_and_falling_backward_are_reported():
     weak = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1.0, 2 * math.pi * 3.0 * p.A_m])
     assert weak.status == "fell_backward" and len(weak.steps) == 0
     assert weak.x_final[0] == pytest.approx(p.phi - p.alpha, abs=1e-9)
+
+
+def test_passive_walker_conserves_energy_between_impacts():
+    """u = 0: dE/dt = u L_c-dot = 0 (derive/analysis.py), so E after one impact equals E
+    before the next; each impact loses energy (R < 1)."""
+    from crw_sym._kernel import ffi, lib
+    p = Params(phi=0.1)
+    run = simulate(p, 1.5, control=False, rtol=1e-12, atol=1e-12)
+    s = run.steps
+    assert len(s) >= 3
+
+    def E(theta1, L_c, theta1_d, L_c_d):
+        out = ffi.new("double[1]")
+        lib.crw_energy(ffi.new("double[]", [theta1, L_c, theta1_d, L_c_d]), p.kernel_array(), out)
+        return out[0]
+
+    for a, b in zip(s[:-1], s[1:]):
+        after = E(p.phi - p.alpha, a["L_c_impact"], a["theta1_d_plus"], a["L_c_d_plus"])
+        before = E(p.phi + p.alpha, b["L_c_impact"], b["theta1_d_minus"], b["L_c_d_minus"])
+        assert before == pytest.approx(after, rel=1e-9, abs=1e-9)
+    # E is measured from the stance tip, which drops by 2 L sin(alpha) sin(phi) at the
+    # exchange: with that offset restored, what remains is the kinetic energy lost.
+    offset = (p.m_w + p.m_c) * p.g * p.L * (math.cos(p.phi - p.alpha) - math.cos(p.phi + p.alpha))
+    for k in s:
+        lost = (E(p.phi + p.alpha, k["L_c_impact"], k["theta1_d_minus"], k["L_c_d_minus"])
+                - E(p.phi - p.alpha, k["L_c_impact"], k["theta1_d_plus"], k["L_c_d_plus"])
+                + offset)
+        assert lost > 0
+
+
+@pytest.mark.parametrize("m_c", [1e-5, 1e-7])
+def test_vanishing_wobbling_mass_gives_the_plain_rimless_wheel(m_c):
+    """m_c -> 0: the steady post-impact rate approaches the closed form
+    omega* = cot(2 alpha) sqrt(4 (g/L) sin(alpha) sin(phi)), the error shrinking like m_c."""
+    p = Params(m_c=m_c, f_c=3.0)
+    run = simulate(p, 40.0)
+    omega = math.sqrt(4 * p.g / p.L * math.sin(p.alpha) * math.sin(p.phi)) / math.tan(2 * p.alpha)
+    assert run.status == "walking"
+    assert abs(run.steps["theta1_d_plus"][-1] / omega - 1) < 1e3 * m_c

@@ -15,8 +15,8 @@ STATUS = {lib.CRW_T_END: "walking", lib.CRW_FELL_BACKWARD: "fell_backward",
 def _step_dtype():
     """numpy view of crw_step_t, with the C struct's own offsets."""
     names = ["t_start", "t_impact", "theta1_d_minus", "theta1_d_plus", "L_c_d_minus",
-             "L_c_d_plus", "t_w", "t_c", "n_tc", "lambda2_min"]
-    formats = [np.float64] * 7 + [(np.float64, lib.CRW_MAX_TC), np.int32, np.float64]
+             "L_c_d_plus", "L_c_impact", "t_w", "t_c", "n_tc", "lambda2_min"]
+    formats = [np.float64] * 8 + [(np.float64, lib.CRW_MAX_TC), np.int32, np.float64]
     offsets = [ffi.offsetof("crw_step_t", n) for n in names]
     return np.dtype({"names": names, "formats": formats, "offsets": offsets,
                      "itemsize": ffi.sizeof("crw_step_t")})
@@ -48,8 +48,13 @@ class Run:
         return np.diff(self.steps["t_impact"])
 
 
-def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000):
-    """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure."""
+def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000,
+             control=True):
+    """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure.
+
+    ``control`` False sets u = 0: the passive walker whose wobbling mass slides
+    freely along its rail (for energy checks; the rail has no end stop).
+    """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
     if not t_end > t0:
@@ -64,7 +69,8 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
         raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers (theta1, L_c, theta1_d, L_c_d)")
     steps = ffi.new("crw_step_t[]", int(max_steps))
     run = ffi.new("crw_run_t *")
-    lib.crw_run(params.kernel_array(), ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
+    mode = lib.CRW_CONTROL_TRACKING if control else lib.CRW_CONTROL_NONE
+    lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
                 int(max_steps), steps, run)
     n = min(run.n_steps, int(max_steps))
     records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()

@@ -8,35 +8,42 @@
 
 #define TOL_T 1e-12
 
-typedef struct { const double *p; } ctx_t;
+typedef struct { const double *p; int control; } ctx_t;
 
-/* Flow: Eq (10) with u from Eqs (24)-(26); L_d runs in absolute time. */
-static void flow(double t, const double *x, double *dx, void *c)
+/* u of Eqs (24)-(26), L_d running in absolute time; or none. */
+static double actuator(double t, const double *x, const ctx_t *c)
 {
-    const double *p = ((ctx_t *)c)->p;
-    double Ld[3];
-    crw_desired(t, p, Ld);
-    crw_closed_loop(x, Ld, p, dx);
+    double Ld[3], u = 0.0;
+    if (c->control == CRW_CONTROL_TRACKING) {
+        crw_desired(t, c->p, Ld);
+        crw_control(x, Ld, c->p, &u);
+    }
+    return u;
 }
 
-static double lambda2_at(double t, const double *x, const double *p)
+/* Flow: Eq (10) with u as the controller gives it (the general path). */
+static void flow(double t, const double *x, double *dx, void *c)
 {
-    double Ld[3], u, l2;
-    crw_desired(t, p, Ld);
-    crw_control(x, Ld, p, &u);
-    crw_lambda2(x, u, p, &l2);
+    crw_flow(x, actuator(t, x, (const ctx_t *)c), ((const ctx_t *)c)->p, dx);
+}
+
+static double lambda2_at(double t, const double *x, const ctx_t *c)
+{
+    double l2;
+    crw_lambda2(x, actuator(t, x, c), c->p, &l2);
     return l2;
 }
 
 /* Guard and events, each a scalar function of (t, x). */
 enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, N_EV };
 
-static double event(int k, double t, const double *x, const double *p)
+static double event(int k, double t, const double *x, const ctx_t *c)
 {
+    const double *p = c->p;
     switch (k) {
     case EV_IMPACT: return x[0] - (p[CRW_P_PHI] + p[CRW_P_ALPHA]);   /* landing leg touches */
     case EV_FALL:   return x[0] - (p[CRW_P_PHI] - p[CRW_P_ALPHA]);   /* back at the start */
-    case EV_LIFT:   return lambda2_at(t, x, p);
+    case EV_LIFT:   return lambda2_at(t, x, c);
     case EV_TW:     return x[0] - p[CRW_P_PHI];                       /* mid-stance */
     default:        return x[3];                                      /* L_c_d: extremum */
     }
@@ -46,12 +53,12 @@ static double event(int k, double t, const double *x, const double *p)
 static const int direction[N_EV] = { +1, -1, -1, +1, +1 };
 static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
 
-typedef struct { int k; const double *p; } evctx_t;
+typedef struct { int k; const ctx_t *c; } evctx_t;
 
 static double event_cb(double t, const double *x, void *c)
 {
     const evctx_t *e = (const evctx_t *)c;
-    return event(e->k, t, x, e->p);
+    return event(e->k, t, x, e->c);
 }
 
 static int crossed(int k, double g0, double g1)
@@ -72,17 +79,17 @@ static int finite4(const double *x)
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(x[3]);
 }
 
-void crw_run(const double *p, const double *x0, double t0, double t_end,
+void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
              double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run)
 {
-    ctx_t ctx = { p };
+    ctx_t ctx = { p, control };
     dop853_t s;
     crw_step_t cur;
     double g_old[N_EV];
     memset(run, 0, sizeof *run);
     dop853_init(&s, 4, flow, &ctx, t0, x0, rtol, atol, 0.0);
     begin_step(&cur, t0);
-    for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t0, x0, p);
+    for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t0, x0, &ctx);
     cur.lambda2_min = g_old[EV_LIFT];
     run->status = CRW_T_END;
     while (s.t < t_end) {
@@ -93,10 +100,10 @@ void crw_run(const double *p, const double *x0, double t0, double t_end,
         double t_ev[N_EV];
         int first = -1;
         for (int k = 0; k < N_EV; k++) {
-            double g_new = event(k, s.t, s.y, p);
+            double g_new = event(k, s.t, s.y, &ctx);
             t_ev[k] = INFINITY;
             if (crossed(k, g_old[k], g_new)) {
-                evctx_t ec = { k, p };
+                evctx_t ec = { k, &ctx };
                 t_ev[k] = dop853_root(&s, event_cb, &ec, s.t_old, s.t, TOL_T);
                 if (terminal[k] && (first < 0 || t_ev[k] < t_ev[first])) first = k;
             }
@@ -117,7 +124,7 @@ void crw_run(const double *p, const double *x0, double t0, double t_end,
         }
         double x[4];
         dop853_dense(&s, t_cut, x);
-        double l2 = first == EV_LIFT ? 0.0 : lambda2_at(t_cut, x, p);
+        double l2 = first == EV_LIFT ? 0.0 : lambda2_at(t_cut, x, &ctx);
         if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
         if (first == EV_FALL || first == EV_LIFT) {
             run->status = first == EV_FALL ? CRW_FELL_BACKWARD : CRW_LIFT_OFF;
@@ -134,11 +141,12 @@ void crw_run(const double *p, const double *x0, double t0, double t_end,
         cur.theta1_d_plus = xp[2];
         cur.L_c_d_minus = x[3];
         cur.L_c_d_plus = xp[3];
+        cur.L_c_impact = x[1];
         if (run->n_steps < max_steps) steps[run->n_steps] = cur;
         run->n_steps++;
         dop853_reset(&s, flow, &ctx, t_cut, xp);
         begin_step(&cur, t_cut);
-        for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t_cut, xp, p);
+        for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t_cut, xp, &ctx);
         cur.lambda2_min = g_old[EV_LIFT];
         if (run->n_steps >= max_steps) { run->status = CRW_STEP_LIMIT; break; }
     }

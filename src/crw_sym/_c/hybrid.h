@@ -19,6 +19,7 @@ enum crw_status {
 typedef struct {                /* one step: from an impact to the next */
     double t_start, t_impact;   /* the step's first instant and its ending impact */
     double theta1_d_minus, theta1_d_plus, L_c_d_minus, L_c_d_plus;   /* at t_impact */
+    double L_c_impact;          /* L_c at t_impact (continuous, Eq 21) */
     double t_w;                 /* theta1 = phi: the body CoM farthest from the floor */
     double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
     int n_tc;
@@ -32,9 +33,14 @@ typedef struct {
     long n_steps, nfev, naccept, nreject;
 } crw_run_t;
 
-/* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h).
- * Records up to max_steps completed steps into steps[]. */
-void crw_run(const double *p, const double *x0, double t0, double t_end,
+enum crw_control {
+    CRW_CONTROL_NONE = 0,       /* u = 0: the passive walker with a free wobbling mass */
+    CRW_CONTROL_TRACKING = 1    /* u of Eqs (24)-(26) */
+};
+
+/* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h)
+ * under the given control.  Records up to max_steps completed steps into steps[]. */
+void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
              double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run);
 
 #endif /* CRW_HYBRID_H */
