@@ -20,8 +20,11 @@ test: $(STAMP)
 derive: $(STAMP)
 	$(BIN)/python -m derive
 
-sweep figures bench:
-	@echo "make $@: not yet -- the compiled stepper and the sweeps are issues 3 and 4." >&2
+figures: $(STAMP)
+	$(BIN)/python -m crw_sym.figures out
+
+sweep bench:
+	@echo "make $@: not yet -- the sweeps and benchmarks are issues 3 and 4." >&2
 	@exit 1
 
 clean:

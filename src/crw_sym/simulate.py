@@ -23,6 +23,8 @@ def _step_dtype():
 
 
 STEP_DTYPE = _step_dtype()
+#: Columns of Run.samples (hybrid.h, CRW_NSAMPLE).
+SAMPLE_COLUMNS = ("t", "theta1", "L_c", "theta1_d", "L_c_d", "u", "lambda2", "e")
 
 
 @dataclass(frozen=True)
@@ -41,6 +43,12 @@ class Run:
     x_final: np.ndarray
     steps: np.ndarray
     nfev: int
+    samples: np.ndarray = None
+
+    def sample(self, name):
+        """One column of the dense samples: t, theta1, L_c, theta1_d, L_c_d, u, lambda2,
+        or e = L_d - L_c, the tracking error; NaN past the end of the run."""
+        return self.samples[:, SAMPLE_COLUMNS.index(name)]
 
     @property
     def T(self):
@@ -49,11 +57,13 @@ class Run:
 
 
 def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000,
-             control=True):
+             control=True, t_samples=None):
     """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure.
 
     ``control`` False sets u = 0: the passive walker whose wobbling mass slides
     freely along its rail (for energy checks; the rail has no end stop).
+    ``t_samples`` (increasing, within [t0, t_end]) asks for dense output there,
+    returned as ``Run.samples`` (columns SAMPLE_COLUMNS).
     """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
@@ -67,12 +77,17 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     x0 = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
     if x0.shape != (4,) or not np.all(np.isfinite(x0)):
         raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers (theta1, L_c, theta1_d, L_c_d)")
+    ts = np.zeros(0) if t_samples is None else np.ascontiguousarray(t_samples, dtype=float)
+    if ts.ndim != 1 or np.any(np.diff(ts) < 0) or (ts.size and (ts[0] < t0 or ts[-1] > t_end)):
+        raise ValueError(f"t_samples must be increasing within [t0, t_end] = [{t0}, {t_end}]")
+    samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
     steps = ffi.new("crw_step_t[]", int(max_steps))
     run = ffi.new("crw_run_t *")
     mode = lib.CRW_CONTROL_TRACKING if control else lib.CRW_CONTROL_NONE
     lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
-                int(max_steps), steps, run)
+                int(max_steps), steps, ffi.from_buffer("double[]", ts), ts.size,
+                ffi.from_buffer("double[]", samples), run)
     n = min(run.n_steps, int(max_steps))
     records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
     return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
-               run.nfev)
+               run.nfev, samples if t_samples is not None else None)

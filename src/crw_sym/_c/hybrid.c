@@ -79,9 +79,24 @@ static int finite4(const double *x)
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(x[3]);
 }
 
-void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
-             double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run)
+/* One row of samples[]: the state by dense output, and what the figures show. */
+static void sample(const dop853_t *s, const ctx_t *c, double t, double *row)
 {
+    double Ld[3], l2;
+    row[0] = t;
+    dop853_dense(s, t, row + 1);
+    row[5] = actuator(t, row + 1, c);
+    crw_lambda2(row + 1, row[5], c->p, &l2);
+    row[6] = l2;
+    crw_desired(t, c->p, Ld);
+    row[7] = Ld[0] - row[2];
+}
+
+void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
+             double rtol, double atol, long max_steps, crw_step_t *steps,
+             const double *t_samples, long n_samples, double *samples, crw_run_t *run)
+{
+    long js = 0;
     ctx_t ctx = { p, control };
     dop853_t s;
     crw_step_t cur;
@@ -110,6 +125,8 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
             g_old[k] = g_new;
         }
         double t_cut = first >= 0 ? t_ev[first] : s.t;
+        for (; js < n_samples && t_samples[js] <= t_cut; js++)
+            if (t_samples[js] >= s.t_old) sample(&s, &ctx, t_samples[js], samples + CRW_NSAMPLE * js);
         /* Markers up to the first terminal event, in time order (each kind once per step). */
         if (t_ev[EV_TW] <= t_cut) cur.t_w = t_ev[EV_TW];
         if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC) {

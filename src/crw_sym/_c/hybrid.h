@@ -38,9 +38,15 @@ enum crw_control {
     CRW_CONTROL_TRACKING = 1    /* u of Eqs (24)-(26) */
 };
 
+#define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */
+
 /* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h)
- * under the given control.  Records up to max_steps completed steps into steps[]. */
+ * under the given control.  Records up to max_steps completed steps into
+ * steps[], and the state at the n_samples increasing times t_samples[] into
+ * samples[] (CRW_NSAMPLE columns a row, row-major; rows past the end of the
+ * run are left untouched); at an impact instant the pre-impact state is given. */
 void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
-             double rtol, double atol, long max_steps, crw_step_t *steps, crw_run_t *run);
+             double rtol, double atol, long max_steps, crw_step_t *steps,
+             const double *t_samples, long n_samples, double *samples, crw_run_t *run);
 
 #endif /* CRW_HYBRID_H */

@@ -1,0 +1,102 @@
+"""Time-series figures of Section 3: Figs 3, 4, 5 and 8 (`python -m crw_sym.figures OUTDIR`)."""
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .params import Params  # noqa: E402
+from .simulate import simulate  # noqa: E402
+
+SAMPLE_DT = 1e-3
+
+
+def _run(params, t_end):
+    t = np.arange(0.0, t_end + SAMPLE_DT / 2, SAMPLE_DT)
+    return simulate(params, t_end, t_samples=t)
+
+
+def time_series(f_c, path, t_end=10.0):
+    """Figs 3 and 4: theta1, L_c with its tracking error, L_c-dot, u and lambda2 at f_c."""
+    run = _run(Params(f_c=f_c), t_end)
+    t = run.sample("t")
+    rows = [("theta1", r"$\theta_1$ [rad]"), ("L_c", r"$L_c$ [m]"), ("e", r"$L_d - L_c$ [m]"),
+            ("L_c_d", r"$\dot L_c$ [m/s]"), ("u", r"$u$ [N]"), ("lambda2", r"$\lambda_2$ [N]")]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(7, 11), sharex=True)
+    for ax, (name, label) in zip(axes, rows):
+        ax.plot(t, run.sample(name), lw=0.8)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(f"f_c = {f_c} Hz (Table 1, Eq 27 start): {run.status}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return run
+
+
+def fig5(path, t_end=20.0):
+    """Fig 5: theta1 for f_c = 1.85, 1.90, 1.95 Hz."""
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    runs = []
+    for ax, f_c in zip(axes, (1.85, 1.90, 1.95)):
+        run = _run(Params(f_c=f_c), t_end)
+        ax.plot(run.sample("t"), run.sample("theta1"), lw=0.8)
+        ax.set_ylabel(r"$\theta_1$ [rad]")
+        ax.set_title(f"f_c = {f_c} Hz: {run.status}"
+                     + (f" at t = {run.t_final:.2f} s" if run.status != "walking" else ""))
+        ax.grid(alpha=0.3)
+        runs.append(run)
+    axes[-1].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return runs
+
+
+def fig8(path, m_c=0.1, t_transient=100.0):
+    """Fig 8: one steady step (phi = 0.07, f_c = 3.5 Hz, m_c = 0.1 kg) of theta1 and L_c,
+    with t_w and the minima t_c of L_c marked."""
+    p = Params(m_c=m_c, f_c=3.5)
+    run = simulate(p, t_transient + 2.0)
+    if run.status != "walking" or len(run.steps) < 2:
+        raise RuntimeError(f"Fig 8: the run did not walk ({run.status} at {run.t_final:.2f} s)")
+    step = run.steps[-1]
+    t = np.linspace(step["t_start"], step["t_impact"], 402)[1:-1]   # inside the stance
+    dense = simulate(p, step["t_impact"], t_samples=t)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    t0 = step["t_start"]
+    a1.plot(t - t0, dense.sample("theta1"))
+    a1.set_ylabel(r"$\theta_1$ [rad]")
+    a2.plot(t - t0, dense.sample("L_c"))
+    a2.set_ylabel(r"$L_c$ [m]")
+    for ax in (a1, a2):
+        ax.axvline(step["t_w"] - t0, color="k", ls="--", lw=0.8, label="$t_w$")
+        for i, tc in enumerate(step["t_c"][:step["n_tc"]]):
+            ax.axvline(tc - t0, color="r", ls=":", lw=0.8, label=f"$t_{{c{i + 1}}}$")
+        ax.grid(alpha=0.3)
+    a1.legend(loc="best")
+    a2.set_xlabel("time within the step [s]")
+    fig.suptitle(f"one step at t = {t0:.2f} s, T = {step['t_impact'] - t0:.4f} s "
+                 f"(f_c = 3.5 Hz, m_c = {m_c} kg, phi = 0.07)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return step
+
+
+def main(outdir):
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    time_series(1.0, out / "fig3.png")
+    time_series(3.0, out / "fig4.png")
+    fig5(out / "fig5.png")
+    fig8(out / "fig8.png")
+    print(f"figures: wrote fig3, fig4, fig5, fig8 into {out}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "out")
