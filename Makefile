@@ -23,8 +23,11 @@ derive: $(STAMP)
 figures: $(STAMP)
 	$(BIN)/python -m crw_sym.figures out
 
-sweep bench:
-	@echo "make $@: not yet -- the sweeps and benchmarks are issues 3 and 4." >&2
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_kernel.py
+
+sweep:
+	@echo "make sweep: not yet -- the sweeps are issue 4." >&2
 	@exit 1
 
 clean:

@@ -117,3 +117,14 @@ def test_vanishing_wobbling_mass_gives_the_plain_rimless_wheel(m_c):
     omega = math.sqrt(4 * p.g / p.L * math.sin(p.alpha) * math.sin(p.phi)) / math.tan(2 * p.alpha)
     assert run.status == "walking"
     assert abs(run.steps["theta1_d_plus"][-1] / omega - 1) < 1e3 * m_c
+
+
+def test_simulate_many_gives_the_same_bits_whatever_the_number_of_workers():
+    from crw_sym import simulate_many
+    points = [Params(f_c=f) for f in np.arange(0.5, 4.01, 0.5)]
+    one = simulate_many(points, 20.0, workers=1)
+    two = simulate_many(points, 20.0, workers=2)
+    for a, b in zip(one, two):
+        assert a.status == b.status and a.t_final == b.t_final
+        for name in a.steps.dtype.names:      # every field, bit for bit (padding is not data)
+            assert a.steps[name].tobytes() == b.steps[name].tobytes(), name

@@ -1,4 +1,6 @@
 """One run of the hybrid walker through the compiled kernel (crw_sym._kernel)."""
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,3 +93,18 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
     return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
                run.nfev, samples if t_samples is not None else None)
+
+
+def simulate_many(params_list, t_end, *, workers=None, **options):
+    """simulate() for each parameter point, on ``workers`` threads (default: every core).
+
+    The kernel releases the GIL, so threads run in parallel; each run is
+    independent, so the results are identical whatever the number of workers,
+    and come back in the order of ``params_list``.
+    """
+    params_list = list(params_list)
+    workers = os.cpu_count() if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"workers = {workers!r}: must be >= 1")
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(lambda p: simulate(p, t_end, **options), params_list))
