@@ -128,3 +128,19 @@ def test_simulate_many_gives_the_same_bits_whatever_the_number_of_workers():
         assert a.status == b.status and a.t_final == b.t_final
         for name in a.steps.dtype.names:      # every field, bit for bit (padding is not data)
             assert a.steps[name].tobytes() == b.steps[name].tobytes(), name
+
+
+def test_lift_off_is_located_where_lambda2_reaches_zero():
+    """From Eq (27) at f_c = 5.0 Hz (m_c = 1) the rear tip's reaction lambda2 hits zero."""
+    run = simulate(Params(f_c=5.0), 5.0, rtol=1e-12, atol=1e-12)
+    assert run.status == "lift_off"
+    t = np.array([run.t_final - 1e-6, run.t_final])
+    probe = simulate(Params(f_c=5.0), run.t_final, rtol=1e-12, atol=1e-12, t_samples=t)
+    lam = probe.sample("lambda2")
+    assert lam[0] > 0 and abs(lam[1]) < 1e-6
+
+
+def test_a_non_finite_state_is_reported_not_propagated():
+    p = Params(f_c=3.0)
+    run = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1e200, 0.0])
+    assert run.status == "non_finite" and len(run.steps) == 0
