@@ -64,14 +64,6 @@ def test_entrained_gait_at_3_hz_has_the_forcing_period_and_loses_R_at_each_impac
     assert np.all(s["lambda2_min"] > 0)
 
 
-def test_impact_times_converge_as_the_tolerance_shrinks():
-    p = Params(f_c=3.0)
-    t = {tol: simulate(p, 10.0, rtol=tol, atol=tol).steps["t_impact"] for tol in (1e-6, 1e-8,
-                                                                                  1e-12)}
-    e6, e8 = (np.abs(t[tol] - t[1e-12]).max() for tol in (1e-6, 1e-8))
-    assert e8 < 1e-8 and e8 < e6 / 10
-
-
 def test_step_limit_and_falling_backward_are_reported():
     p = Params(f_c=3.0)
     assert simulate(p, 20.0, max_steps=5).status == "step_limit"

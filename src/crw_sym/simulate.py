@@ -59,11 +59,15 @@ class Run:
 
 
 def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000,
-             control=True, t_samples=None):
+             control=True, exact_tracking=True, t_samples=None):
     """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure.
 
     ``control`` False sets u = 0: the passive walker whose wobbling mass slides
     freely along its rail (for energy checks; the rail has no end stop).
+    With the controller of Eqs (24)-(26), ``exact_tracking`` True (the fast
+    path) takes L_c in closed form, since the tracking error obeys
+    e'' + K_D e' + K_P e = 0 between impacts, and integrates only theta1;
+    False integrates Eq (10) whole (the general path, any u).
     ``t_samples`` (increasing, within [t0, t_end]) asks for dense output there,
     returned as ``Run.samples`` (columns SAMPLE_COLUMNS).
     """
@@ -85,7 +89,8 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
     steps = ffi.new("crw_step_t[]", int(max_steps))
     run = ffi.new("crw_run_t *")
-    mode = lib.CRW_CONTROL_TRACKING if control else lib.CRW_CONTROL_NONE
+    mode = (lib.CRW_CONTROL_NONE if not control else
+            lib.CRW_CONTROL_TRACKING_EXACT if exact_tracking else lib.CRW_CONTROL_TRACKING)
     lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
                 int(max_steps), steps, ffi.from_buffer("double[]", ts), ts.size,
                 ffi.from_buffer("double[]", samples), run)

@@ -8,42 +8,140 @@
 
 #define TOL_T 1e-12
 
-typedef struct { const double *p; int control; } ctx_t;
+/* The run's context. On the exact-tracking path the integrator carries only
+ * y = (theta1, theta1_d); the tracking error e = L_d - L_c is the solution of
+ * e'' + K_D e' + K_P e = 0 (Eqs 24-26 give L_c_dd = v exactly) from its value
+ * (e_a, e_d_a) at the anchor time t_a, the last impact or the start. */
+typedef struct {
+    const double *p;
+    int control;
+    double t_a, e_a, e_d_a;
+} ctx_t;
 
-/* u of Eqs (24)-(26), L_d running in absolute time; or none. */
-static double actuator(double t, const double *x, const ctx_t *c)
+/* e and e_d at time t from the anchor: e = exp(-zeta s) [e_a C + (e_d_a + zeta e_a) S],
+ * e_d = exp(-zeta s) [e_d_a C - (K_P e_a + zeta e_d_a) S], s = t - t_a, zeta = K_D / 2,
+ * where C'' = kappa^2 C, S' = C, C(0) = 1, S(0) = 0 and kappa^2 = zeta^2 - K_P
+ * (cosh/sinh, cos/sin, or 1 and s at critical damping). Exponentials are
+ * combined so that nothing overflows for an overdamped law. */
+static void tracking_error(const ctx_t *c, double t, double *e, double *e_d)
 {
-    double Ld[3], u = 0.0;
-    if (c->control == CRW_CONTROL_TRACKING) {
-        crw_desired(t, c->p, Ld);
-        crw_control(x, Ld, c->p, &u);
+    const double zeta = 0.5 * c->p[CRW_P_K_D], k_p = c->p[CRW_P_K_P], s = t - c->t_a;
+    const double kappa2 = zeta * zeta - k_p;
+    double ec, es;                          /* exp(-zeta s) C(s) and exp(-zeta s) S(s) */
+    if (kappa2 > 0.0) {
+        const double kappa = sqrt(kappa2);
+        if (kappa * s < 1.0) {
+            const double decay = exp(-zeta * s);
+            ec = decay * cosh(kappa * s);
+            es = decay * sinh(kappa * s) / kappa;
+        } else {
+            const double slow = exp((kappa - zeta) * s), fast = exp(-(kappa + zeta) * s);
+            ec = 0.5 * (slow + fast);
+            es = 0.5 * (slow - fast) / kappa;
+        }
+    } else if (kappa2 < 0.0) {
+        const double omega = sqrt(-kappa2), decay = exp(-zeta * s);
+        ec = decay * cos(omega * s);
+        es = decay * sin(omega * s) / omega;
+    } else {
+        ec = exp(-zeta * s);
+        es = s * ec;
     }
+    *e = c->e_a * ec + (c->e_d_a + zeta * c->e_a) * es;
+    *e_d = c->e_d_a * ec - (k_p * c->e_a + zeta * c->e_d_a) * es;
+}
+
+/* The full state x = (theta1, L_c, theta1_d, L_c_d) at time t from the
+ * integrator's own state y (4 numbers, or 2 on the exact-tracking path), and
+ * L_d with its derivatives (Eq 26) when a controller runs. */
+static void expand(const ctx_t *c, double t, const double *y, double *x, double *Ld)
+{
+    if (c->control != CRW_CONTROL_NONE) crw_desired(t, c->p, Ld);
+    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
+        memcpy(x, y, 4 * sizeof *x);
+        return;
+    }
+    double e, e_d;
+    tracking_error(c, t, &e, &e_d);
+    x[0] = y[0];
+    x[1] = Ld[0] - e;
+    x[2] = y[1];
+    x[3] = Ld[1] - e_d;
+}
+
+/* Make (t, x) the anchor of the tracking error, and the integrator's state y. */
+static int anchor(ctx_t *c, double t, const double *x, double *y)
+{
+    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
+        memcpy(y, x, 4 * sizeof *y);
+        return 4;
+    }
+    double Ld[3];
+    crw_desired(t, c->p, Ld);
+    c->t_a = t;
+    c->e_a = Ld[0] - x[1];
+    c->e_d_a = Ld[1] - x[3];
+    y[0] = x[0];
+    y[1] = x[2];
+    return 2;
+}
+
+/* u of Eqs (24)-(26) for L_d of Eq (26), in absolute time; or none. */
+static double actuator(const double *x, const double *Ld, const ctx_t *c)
+{
+    double u = 0.0;
+    if (c->control != CRW_CONTROL_NONE) crw_control(x, Ld, c->p, &u);
     return u;
 }
 
-/* Flow: Eq (10) with u as the controller gives it (the general path). */
-static void flow(double t, const double *x, double *dx, void *c)
+/* d/dt of the full state: Eq (10), closed by the controller when one runs. */
+static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
 {
-    crw_flow(x, actuator(t, x, (const ctx_t *)c), ((const ctx_t *)c)->p, dx);
+    if (c->control == CRW_CONTROL_NONE) crw_flow(x, 0.0, c->p, dx);
+    else crw_closed_loop(x, Ld, c->p, dx);
 }
 
-static double lambda2_at(double t, const double *x, const ctx_t *c)
+/* The integrator's right-hand side: the general path integrates Eq (10)
+ * whole; the exact-tracking path only its theta1 rows, with L_c in closed form. */
+static void flow(double t, const double *y, double *dy, void *vc)
+{
+    const ctx_t *c = (const ctx_t *)vc;
+    double x[4], Ld[3], dx[4];
+    expand(c, t, y, x, Ld);
+    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
+        flow4(x, Ld, c, dy);
+        return;
+    }
+    flow4(x, Ld, c, dx);
+    dy[0] = dx[0];
+    dy[1] = dx[2];
+}
+
+/* The state at tt within the last accepted step, by dense output, and L_d there. */
+static void state_at(const dop853_t *s, const ctx_t *c, double tt, double *x, double *Ld)
+{
+    double y[4];
+    dop853_dense(s, tt, y);
+    expand(c, tt, y, x, Ld);
+}
+
+static double lambda2_at(const double *x, const double *Ld, const ctx_t *c)
 {
     double l2;
-    crw_lambda2(x, actuator(t, x, c), c->p, &l2);
+    crw_lambda2(x, actuator(x, Ld, c), c->p, &l2);
     return l2;
 }
 
-/* Guard and events, each a scalar function of (t, x). */
+/* Guard and events, each a scalar function of the state (and L_d, for lambda2). */
 enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, N_EV };
 
-static double event(int k, double t, const double *x, const ctx_t *c)
+static double event(int k, const double *x, const double *Ld, const ctx_t *c)
 {
     const double *p = c->p;
     switch (k) {
     case EV_IMPACT: return x[0] - (p[CRW_P_PHI] + p[CRW_P_ALPHA]);   /* landing leg touches */
     case EV_FALL:   return x[0] - (p[CRW_P_PHI] - p[CRW_P_ALPHA]);   /* back at the start */
-    case EV_LIFT:   return lambda2_at(t, x, c);
+    case EV_LIFT:   return lambda2_at(x, Ld, c);
     case EV_TW:     return x[0] - p[CRW_P_PHI];                       /* mid-stance */
     default:        return x[3];                                      /* L_c_d: extremum */
     }
@@ -55,10 +153,13 @@ static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
 
 typedef struct { int k; const ctx_t *c; } evctx_t;
 
-static double event_cb(double t, const double *x, void *c)
+/* An event along the dense output, y the integrator's own state. */
+static double event_cb(double t, const double *y, void *c)
 {
     const evctx_t *e = (const evctx_t *)c;
-    return event(e->k, t, x, e->c);
+    double x[4], Ld[3];
+    expand(e->c, t, y, x, Ld);
+    return event(e->k, x, Ld, e->c);
 }
 
 static int crossed(int k, double g0, double g1)
@@ -66,12 +167,15 @@ static int crossed(int k, double g0, double g1)
     return direction[k] > 0 ? (g0 < 0.0 && g1 >= 0.0) : (g0 >= 0.0 && g1 < 0.0);
 }
 
-static void begin_step(crw_step_t *s, double t)
+/* A new step from t, and the events' values there. */
+static void begin_step(crw_step_t *s, double t, const double *x, const double *Ld,
+                       const ctx_t *c, double *g)
 {
     memset(s, 0, sizeof *s);
     s->t_start = t;
     s->t_w = NAN;
-    s->lambda2_min = INFINITY;
+    for (int k = 0; k < N_EV; k++) g[k] = event(k, x, Ld, c);
+    s->lambda2_min = g[EV_LIFT];
 }
 
 static int finite4(const double *x)
@@ -82,13 +186,13 @@ static int finite4(const double *x)
 /* One row of samples[]: the state by dense output, and what the figures show. */
 static void sample(const dop853_t *s, const ctx_t *c, double t, double *row)
 {
-    double Ld[3], l2;
+    double Ld[3] = { 0.0, 0.0, 0.0 }, l2;
     row[0] = t;
-    dop853_dense(s, t, row + 1);
-    row[5] = actuator(t, row + 1, c);
+    state_at(s, c, t, row + 1, Ld);
+    row[5] = actuator(row + 1, Ld, c);
     crw_lambda2(row + 1, row[5], c->p, &l2);
     row[6] = l2;
-    crw_desired(t, c->p, Ld);
+    if (c->control == CRW_CONTROL_NONE) crw_desired(t, c->p, Ld);
     row[7] = Ld[0] - row[2];
 }
 
@@ -97,25 +201,25 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
              const double *t_samples, long n_samples, double *samples, crw_run_t *run)
 {
     long js = 0;
-    ctx_t ctx = { p, control };
+    ctx_t ctx = { p, control, t0, 0.0, 0.0 };
     dop853_t s;
     crw_step_t cur;
-    double g_old[N_EV];
+    double g_old[N_EV], x[4], y[4], Ld[3] = { 0.0, 0.0, 0.0 };
     memset(run, 0, sizeof *run);
-    dop853_init(&s, 4, flow, &ctx, t0, x0, rtol, atol, 0.0);
-    begin_step(&cur, t0);
-    for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t0, x0, &ctx);
-    cur.lambda2_min = g_old[EV_LIFT];
+    dop853_init(&s, anchor(&ctx, t0, x0, y), flow, &ctx, t0, y, rtol, atol, 0.0);
+    expand(&ctx, t0, y, x, Ld);
+    begin_step(&cur, t0, x, Ld, &ctx, g_old);
     run->status = CRW_T_END;
     while (s.t < t_end) {
         int rc = dop853_step(&s, flow, &ctx, t_end);
-        if (rc == 2 || (rc == 0 && !finite4(s.y))) { run->status = CRW_NONFINITE; break; }
+        if (rc == 0) expand(&ctx, s.t, s.y, x, Ld);
+        if (rc == 2 || (rc == 0 && !finite4(x))) { run->status = CRW_NONFINITE; break; }
         if (rc == 1) { run->status = CRW_UNDERFLOW; break; }
         /* Every event that changed sign in this step, located on the dense output. */
         double t_ev[N_EV];
         int first = -1;
         for (int k = 0; k < N_EV; k++) {
-            double g_new = event(k, s.t, s.y, &ctx);
+            double g_new = event(k, x, Ld, &ctx);
             t_ev[k] = INFINITY;
             if (crossed(k, g_old[k], g_new)) {
                 evctx_t ec = { k, &ctx };
@@ -130,23 +234,21 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         /* Markers up to the first terminal event, in time order (each kind once per step). */
         if (t_ev[EV_TW] <= t_cut) cur.t_w = t_ev[EV_TW];
         if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC) {
-            double x[4], dx[4];
-            dop853_dense(&s, t_ev[EV_TC], x);
-            flow(t_ev[EV_TC], x, dx, &ctx);
+            double xc[4], Ldc[3], dx[4];
+            state_at(&s, &ctx, t_ev[EV_TC], xc, Ldc);
+            flow4(xc, Ldc, &ctx, dx);
             if (dx[3] > 0.0) cur.t_c[cur.n_tc++] = t_ev[EV_TC];   /* a minimum of L_c */
         }
         if (first < 0) {                 /* no terminal event: lambda2 at the step end */
             if (g_old[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = g_old[EV_LIFT];
             continue;
         }
-        double x[4];
-        dop853_dense(&s, t_cut, x);
-        double l2 = first == EV_LIFT ? 0.0 : lambda2_at(t_cut, x, &ctx);
+        state_at(&s, &ctx, t_cut, x, Ld);
+        double l2 = first == EV_LIFT ? 0.0 : lambda2_at(x, Ld, &ctx);
         if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
         if (first == EV_FALL || first == EV_LIFT) {
             run->status = first == EV_FALL ? CRW_FELL_BACKWARD : CRW_LIFT_OFF;
             s.t = t_cut;
-            memcpy(s.y, x, sizeof x);
             break;
         }
         /* The impact: reset by Eqs (16), (20), (21), and a new step begins. */
@@ -161,14 +263,14 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         cur.L_c_impact = x[1];
         if (run->n_steps < max_steps) steps[run->n_steps] = cur;
         run->n_steps++;
-        dop853_reset(&s, flow, &ctx, t_cut, xp);
-        begin_step(&cur, t_cut);
-        for (int k = 0; k < N_EV; k++) g_old[k] = event(k, t_cut, xp, &ctx);
-        cur.lambda2_min = g_old[EV_LIFT];
+        memcpy(x, xp, sizeof x);
+        anchor(&ctx, t_cut, xp, y);
+        dop853_reset(&s, flow, &ctx, t_cut, y);
+        begin_step(&cur, t_cut, x, Ld, &ctx, g_old);
         if (run->n_steps >= max_steps) { run->status = CRW_STEP_LIMIT; break; }
     }
     run->t_final = s.t;
-    memcpy(run->x_final, s.y, sizeof run->x_final);
+    memcpy(run->x_final, x, sizeof run->x_final);
     run->nfev = s.nfev;
     run->naccept = s.naccept;
     run->nreject = s.nreject;

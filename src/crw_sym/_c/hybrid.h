@@ -35,7 +35,10 @@ typedef struct {
 
 enum crw_control {
     CRW_CONTROL_NONE = 0,       /* u = 0: the passive walker with a free wobbling mass */
-    CRW_CONTROL_TRACKING = 1    /* u of Eqs (24)-(26) */
+    CRW_CONTROL_TRACKING = 1,   /* u of Eqs (24)-(26); the general path: Eq (10) integrated whole */
+    CRW_CONTROL_TRACKING_EXACT = 2  /* the same u, but with the tracking error e = L_d - L_c
+                                       in closed form (e'' + K_D e' + K_P e = 0 between impacts):
+                                       only theta1 and theta1_d are integrated */
 };
 
 #define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */

@@ -1,0 +1,41 @@
+"""The fast path (tracking error in closed form, only theta1 integrated) against the general path.
+
+Eqs (24)-(26) make L_c_dd = v exactly (test_derivation), so between impacts
+e = L_d - L_c obeys e'' + K_D e' + K_P e = 0; the kernel's fast path uses its
+closed form. Both paths must describe the same walker, for every damping case.
+"""
+import numpy as np
+import pytest
+
+from crw_sym import Params, simulate
+
+T_SAMPLES = np.linspace(0.0, 9.0, 500)
+
+
+@pytest.mark.parametrize("K_D", [40.0, 100.0, 300.0],
+                         ids=["under-damped", "critical (Table 1)", "over-damped"])
+def test_fast_and_general_paths_give_the_same_run(K_D):
+    p = Params(f_c=3.0, K_D=K_D)
+    fast, general = (simulate(p, 10.0, rtol=1e-12, atol=1e-12, exact_tracking=exact,
+                              t_samples=T_SAMPLES) for exact in (True, False))
+    assert fast.status == general.status == "walking" and len(fast.steps) == len(general.steps)
+    np.testing.assert_allclose(fast.steps["t_impact"], general.steps["t_impact"], rtol=0,
+                               atol=1e-10)
+    np.testing.assert_allclose(fast.steps["L_c_d_plus"], general.steps["L_c_d_plus"], rtol=0,
+                               atol=1e-9)
+    for name, atol in (("L_c", 1e-10), ("L_c_d", 1e-8), ("e", 1e-10), ("u", 1e-6),
+                       ("lambda2", 1e-6)):
+        np.testing.assert_allclose(fast.sample(name), general.sample(name), rtol=0, atol=atol,
+                                   err_msg=name)
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_impact_times_converge_as_the_tolerance_shrinks(exact):
+    """DOP853 with error-per-step control: the global error falls with rtol (here at
+    least 10x per 100x), to below 1e-10 s at rtol 1e-11."""
+    p = Params(f_c=3.0)
+    ref = simulate(p, 10.0, rtol=1e-13, atol=1e-13, exact_tracking=exact).steps["t_impact"]
+    err = [np.abs(simulate(p, 10.0, rtol=tol, atol=tol, exact_tracking=exact).steps["t_impact"]
+                  - ref).max() for tol in (1e-5, 1e-7, 1e-9, 1e-11)]
+    assert all(a > 10 * b for a, b in zip(err, err[1:])), err
+    assert err[-1] < 1e-10
