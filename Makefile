@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 .PHONY: test derive sweep figures bench clean
 
 # Reinstalling rebuilds the cffi kernel whenever its C or build files change.
-$(STAMP): pyproject.toml setup.py build_ext.py generated/crw_model.c generated/crw_model.h \
+$(STAMP): pyproject.toml setup.py build_ext.py $(wildcard generated/*) \
 		$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
@@ -20,15 +20,16 @@ test: $(STAMP)
 derive: $(STAMP)
 	$(BIN)/python -m derive
 
+# The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure.
+sweep: $(STAMP)
+	$(BIN)/crw sweep --out out
+
+# Redraw every figure from the stores in out/ without recomputing.
 figures: $(STAMP)
-	$(BIN)/python -m crw_sym.figures out
+	$(BIN)/crw plot --out out
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_kernel.py
-
-sweep:
-	@echo "make sweep: not yet -- the sweeps are issue 4." >&2
-	@exit 1
 
 clean:
 	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache

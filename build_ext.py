@@ -1,6 +1,7 @@
 """cffi (out-of-line API mode): the generated model, DOP853 and the hybrid driver
 compiled into the extension module crw_sym._kernel.  Run by `pip install .`
 through setup.py's cffi_modules."""
+import hashlib
 from pathlib import Path
 
 from cffi import FFI
@@ -17,15 +18,28 @@ def declarations(header):
     return "\n".join(keep)
 
 
-CDEF = declarations(GENERATED / "crw_model.h") + "\n" + declarations(C_DIR / "hybrid.h")
+SOURCES = (GENERATED / "crw_model.c", C_DIR / "dop853.c", C_DIR / "hybrid.c")
+HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
+
+
+def code_version():
+    """sha256 over generated/ and the hand-written C: what the kernel computes."""
+    h = hashlib.sha256()
+    for path in HASHED:
+        h.update(path.relative_to(ROOT).as_posix().encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+CDEF = (declarations(GENERATED / "crw_model.h") + "\n" + declarations(C_DIR / "hybrid.h")
+        + "\nconst char *crw_code_version(void);")
 
 ffibuilder = FFI()
 ffibuilder.cdef(CDEF)
 ffibuilder.set_source(
     "crw_sym._kernel",
-    '#include "crw_model.h"\n#include "hybrid.h"\n',
-    sources=[str(p.relative_to(ROOT)) for p in
-             (GENERATED / "crw_model.c", C_DIR / "dop853.c", C_DIR / "hybrid.c")],
+    '#include "crw_model.h"\n#include "hybrid.h"\n'
+    f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
+    sources=[str(p.relative_to(ROOT)) for p in SOURCES],
     include_dirs=[str(GENERATED.relative_to(ROOT)), str(C_DIR.relative_to(ROOT))],
     extra_compile_args=["-O2", "-std=c99"],
     libraries=["m"],

@@ -35,9 +35,9 @@ typedef struct {
 void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
                  const double *y0, double rtol, double atol, double h0);
 int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
-void dop853_dense(const dop853_t *s, double tt, double *y_out);
+void dop853_dense(dop853_t *s, double tt, double *y_out);
 void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y);
-double dop853_root(const dop853_t *s, dop853_event g, void *ctx,
+double dop853_root(dop853_t *s, dop853_event g, void *ctx,
                    double ta, double tb, double tol_t);
 
 void rhs_harmonic(double t, const double *y, double *dydt, void *ctx);
@@ -221,14 +221,15 @@ def test_same_steps_as_scipy(dop, tol, first_step):
 def test_trajectory_matches_scipy(dop, first_step):
     t_end, y0, tol = 20.0, [2.0, 0.0], 1e-8
     ref = solve_ivp(vdp, (0.0, t_end), y0, method="DOP853", rtol=tol, atol=tol,
-                    first_step=first_step, dense_output=True)
+                    first_step=first_step)
     sol = Solver(dop, "rhs_vdp", 0.0, y0, tol, tol, first_step or 0.0)
     ts, ys = sol.integrate(t_end)
 
     assert len(ts) == len(ref.t)
     assert sol.s.naccept == len(ts) - 1
-    # 1 (+1 to select the first step) + 12 per attempt + 3 per dense output:
-    # equal counts mean the same rejected attempts as well.
+    # 1 (+1 to select the first step) + 12 per attempt (the 3 stages of the dense
+    # output are lazy in both, and unused here): equal counts mean the same
+    # rejected attempts as well.
     assert sol.s.nfev == ref.nfev
     np.testing.assert_allclose(ts, ref.t, rtol=1e-6, atol=0)
     np.testing.assert_allclose(ys, ref.y.T, rtol=0, atol=1e-6)
@@ -272,12 +273,16 @@ def test_dense_output(dop):
         assert sol.step(4 * math.pi) == 0
         t_old, t = sol.s.t_old, sol.s.t
         assert t_old + sol.s.h_done == t
-        # The interpolant passes through both step endpoints.
+        # The interpolant passes through both step endpoints; its 3 extra stages
+        # are evaluated once, at the first use.
+        nfev = sol.s.nfev
         np.testing.assert_array_equal(sol.dense(t_old), y_prev)
+        assert sol.s.nfev == nfev + 3
         np.testing.assert_allclose(sol.dense(t), sol.y, rtol=0, atol=1e-15)
         end_err = max(end_err, np.max(np.abs(sol.y - harmonic_exact(t))))
         for tt in np.linspace(t_old, t, 12)[1:-1]:
             inner_err = max(inner_err, np.max(np.abs(sol.dense(tt) - harmonic_exact(tt))))
+        assert sol.s.nfev == nfev + 3
     # 7th-order interpolant: no worse than the step-end error (plus slack).
     assert inner_err < 3 * end_err + 1e-12
 

@@ -1,6 +1,4 @@
-"""Time-series figures of Section 3: Figs 3, 4, 5 and 8 (`python -m crw_sym.figures OUTDIR`)."""
-import sys
-from pathlib import Path
+"""Model figures: Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8."""
 
 import matplotlib
 
@@ -8,10 +6,48 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ._kernel import ffi, lib  # noqa: E402
 from .params import Params  # noqa: E402
 from .simulate import simulate  # noqa: E402
 
 SAMPLE_DT = 1e-3
+
+
+def R(alpha, beta):
+    """Eq (22), theta1_d+ / theta1_d-, as the compiled impact map (Eq 16) applies it:
+    a unit pre-impact theta1_d with L_c = L_c_d = 0, m_w = 1 and m_c = beta."""
+    p = Params(m1=0.25, m3=0.5, m_c=float(beta)).kernel_array()    # m_w = 1
+    p[lib.CRW_P_ALPHA] = alpha
+    x, xp = ffi.new("double[4]", [0.07 + alpha, 0.0, 1.0, 0.0]), ffi.new("double[4]")
+    lib.crw_impact(x, p, xp)
+    return xp[2]
+
+
+def fig2(path, n=181):
+    """Fig 2: R(alpha, beta) over 0 <= alpha <= pi/4 and 1e-3 <= beta <= 1e3 (log beta)."""
+    alpha = np.linspace(0.0, np.pi / 4, n)
+    log_beta = np.linspace(-3, 3, n)
+    grid = np.array([[R(a, 10.0 ** b) for a in alpha] for b in log_beta])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
+    cs = a1.contourf(alpha, log_beta, grid, levels=np.linspace(0, 1, 21), cmap="viridis")
+    a1.contour(alpha, log_beta, grid, levels=np.linspace(0.1, 0.9, 9), colors="k",
+               linewidths=0.4)
+    a1.axvline(np.pi / 8, color="w", ls="--", lw=0.8)
+    a1.set_xlabel(r"$\alpha$ [rad]")
+    a1.set_ylabel(r"$\log_{10}\beta$")
+    fig.colorbar(cs, ax=a1, label=r"$R(\alpha, \beta)$")
+    for b in (-3, -1, 0, 1, 3):
+        a2.plot(alpha, [R(a, 10.0 ** b) for a in alpha], label=rf"$\beta = 10^{{{b}}}$")
+    a2.plot(alpha, np.cos(2 * alpha), "k:", lw=0.8, label=r"$\cos 2\alpha$ (rimless wheel)")
+    a2.set_xlabel(r"$\alpha$ [rad]")
+    a2.set_ylabel(r"$R$")
+    a2.grid(alpha=0.3)
+    a2.legend(fontsize=7)
+    fig.suptitle("Eq (22): the ratio of angular velocities at impact (white: alpha = pi/8)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return grid
 
 
 def _run(params, t_end):
@@ -88,15 +124,11 @@ def fig8(path, m_c=0.1, t_transient=100.0):
     return step
 
 
-def main(outdir):
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
+def draw_all(out):
+    """Figs 2, 3, 4, 5 and 8 into the folder ``out``; returns the file names."""
+    fig2(out / "fig2_R.png")
     time_series(1.0, out / "fig3.png")
     time_series(3.0, out / "fig4.png")
     fig5(out / "fig5.png")
     fig8(out / "fig8.png")
-    print(f"figures: wrote fig3, fig4, fig5, fig8 into {out}")
-
-
-if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "out")
+    return ["fig2_R.png", "fig3.png", "fig4.png", "fig5.png", "fig8.png"]

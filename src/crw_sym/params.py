@@ -82,3 +82,13 @@ class Params:
     def initial_state(self):
         """Eq (27): the impact posture, theta1_d = 4.0, L_c_d = L_d-dot(0)."""
         return np.array([self.phi - self.alpha, 0.0, 4.0, 2 * math.pi * self.f_c * self.A_m])
+
+
+#: The experimental machine of Section 5 (Table 2), mapped onto the model: each
+#: wheel m1 = 0.8 kg; the wobbling mass is the whole moving weight, m_c = 1.508
+#: kg; the frame carries the rest of the drive unit rigidly, m3 = 1.3 + (3.070 -
+#: 1.508) = 2.862 kg; L = 150 mm; A_m = 35 mm; the treadmill slope 3.9 deg.
+#: Table 2 gives no frame length, so L3 (which only enters lambda2) and the
+#: gains stay at Table 1's values; eight legs as in the model.
+PROTOTYPE = Params(m1=0.8, m3=1.3 + (3.070 - 1.508), m_c=1.508, L=0.15, A_m=0.035,
+                   phi=math.radians(3.9))

@@ -25,13 +25,16 @@ def _step_dtype():
 
 
 STEP_DTYPE = _step_dtype()
+#: Hash of generated/ and the kernel's C sources, fixed when the kernel was built.
+CODE_VERSION = ffi.string(lib.crw_code_version()).decode()
 #: Columns of Run.samples (hybrid.h, CRW_NSAMPLE).
 SAMPLE_COLUMNS = ("t", "theta1", "L_c", "theta1_d", "L_c_d", "u", "lambda2", "e")
 
 
 @dataclass(frozen=True)
 class Run:
-    """A run: its status, where it ended, and one record per completed step.
+    """A run: its status, where it ended, and one record per recorded step
+    (``n_steps`` counts every completed step, recorded or not).
 
     ``steps`` is a numpy structured array (STEP_DTYPE): each step runs from
     ``t_start`` (the previous impact, or the start) to its impact ``t_impact``;
@@ -44,6 +47,7 @@ class Run:
     t_final: float
     x_final: np.ndarray
     steps: np.ndarray
+    n_steps: int
     nfev: int
     samples: np.ndarray = None
 
@@ -59,9 +63,12 @@ class Run:
 
 
 def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000,
-             control=True, exact_tracking=True, t_samples=None):
+             t_record=None, control=True, exact_tracking=True, t_samples=None):
     """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure.
 
+    The steps that start at or after ``t_record`` (default ``t0``) are
+    recorded; once ``max_steps`` are, the run stops with status "step_limit"
+    (procedures A3, B3: 100 s of transient, then 20 steps).
     ``control`` False sets u = 0: the passive walker whose wobbling mass slides
     freely along its rail (for energy checks; the rail has no end stop).
     With the controller of Eqs (24)-(26), ``exact_tracking`` True (the fast
@@ -80,6 +87,9 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
             raise ValueError(f"{name} = {tol!r}: must lie in (0, 1)")
     if int(max_steps) < 1:
         raise ValueError(f"max_steps = {max_steps!r}: must be >= 1")
+    t_record = t0 if t_record is None else float(t_record)
+    if not t0 <= t_record <= t_end:
+        raise ValueError(f"t_record = {t_record!r}: must lie in [t0, t_end] = [{t0}, {t_end}]")
     x0 = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
     if x0.shape != (4,) or not np.all(np.isfinite(x0)):
         raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers (theta1, L_c, theta1_d, L_c_d)")
@@ -91,13 +101,13 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     run = ffi.new("crw_run_t *")
     mode = (lib.CRW_CONTROL_NONE if not control else
             lib.CRW_CONTROL_TRACKING_EXACT if exact_tracking else lib.CRW_CONTROL_TRACKING)
-    lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, rtol, atol,
-                int(max_steps), steps, ffi.from_buffer("double[]", ts), ts.size,
+    lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, t_record,
+                rtol, atol, int(max_steps), steps, ffi.from_buffer("double[]", ts), ts.size,
                 ffi.from_buffer("double[]", samples), run)
-    n = min(run.n_steps, int(max_steps))
+    n = run.n_recorded
     records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
     return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
-               run.nfev, samples if t_samples is not None else None)
+               run.n_steps, run.nfev, samples if t_samples is not None else None)
 
 
 def simulate_many(params_list, t_end, *, workers=None, **options):

@@ -171,6 +171,9 @@ void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
     s->atol = atol;
     s->t = s->t_old = t0;
     s->h_done = 0.0; /* no dense output before the first step; rcont zeroed to be defined */
+    s->dense_ready = 1;
+    s->rhs = f;
+    s->ctx = ctx;
     s->nfev = s->naccept = s->nreject = 0;
     for (int i = 0; i < n; ++i) {
         s->y[i] = y0[i];
@@ -230,28 +233,18 @@ int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max)
         s->nreject++;
     }
 
-    /* The 3 extra stages of the 7th-order interpolant, before committing so
-     * that a failure leaves s at the last accepted point. */
-    for (int st = N_STAGES + 1; st < N_EXTENDED; ++st) {
-        stage(s, f, ctx, st, t, h, s->y, ytmp);
-        if (!all_finite(n, s->k[st]))
-            return 2;
-    }
     for (int i = 0; i < n; ++i) {
         const double dy = s->y_new[i] - s->y[i];
         s->rcont[0][i] = s->y[i];
         s->rcont[1][i] = dy;
         s->rcont[2][i] = h * s->k[0][i] - dy;
         s->rcont[3][i] = 2.0 * dy - h * (s->k[N_STAGES][i] + s->k[0][i]);
-        for (int r = 0; r < 4; ++r) {
-            double sum = 0.0;
-            for (int j = 0; j < N_EXTENDED; ++j)
-                sum += D[r][j] * s->k[j][i];
-            s->rcont[4 + r][i] = h * sum;
-        }
         s->y[i] = s->y_new[i];
         s->f[i] = s->k[N_STAGES][i];
     }
+    s->dense_ready = 0;
+    s->rhs = f;
+    s->ctx = ctx;
     s->t_old = t;
     s->h_done = h;
     s->t = t_new;
@@ -260,10 +253,33 @@ int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max)
     return 0;
 }
 
-void dop853_dense(const dop853_t *s, double tt, double *y_out)
+/* The 3 extra stages of the 7th-order interpolant and rcont[4..7], from the
+ * stages the step left in k[] and its initial state rcont[0]. */
+static void dense_prepare(dop853_t *s)
 {
+    const int n = s->n;
+    double ytmp[DOP853_NMAX];
+    int finite = 1;
+    for (int st = N_STAGES + 1; st < N_EXTENDED && finite; ++st) {
+        stage(s, s->rhs, s->ctx, st, s->t_old, s->h_done, s->rcont[0], ytmp);
+        finite = all_finite(n, s->k[st]);
+    }
+    for (int i = 0; i < n; ++i)
+        for (int r = 0; r < 4; ++r) {
+            double sum = 0.0;
+            for (int j = 0; j < N_EXTENDED; ++j)
+                sum += D[r][j] * s->k[j][i];
+            s->rcont[4 + r][i] = finite ? s->h_done * sum : NAN;
+        }
+    s->dense_ready = 1;
+}
+
+void dop853_dense(dop853_t *s, double tt, double *y_out)
+{
+    if (!s->dense_ready)
+        dense_prepare(s);
     const double x = (tt - s->t_old) / s->h_done, x1 = 1.0 - x;
-    const double (*r)[DOP853_NMAX] = s->rcont;
+    const double (*r)[DOP853_NMAX] = (const double (*)[DOP853_NMAX])s->rcont;
     /* Nested form of scipy's Dop853DenseOutput (Hairer's CONTD8). */
     for (int i = 0; i < s->n; ++i)
         y_out[i] = r[0][i] + x * (r[1][i] + x1 * (r[2][i] + x * (r[3][i] + x1 * (r[4][i]
@@ -281,7 +297,7 @@ void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *
         s->h = initial_step(s, f, ctx);
 }
 
-static double event_at(const dop853_t *s, dop853_event g, void *ctx, double t)
+static double event_at(dop853_t *s, dop853_event g, void *ctx, double t)
 {
     double y[DOP853_NMAX];
     dop853_dense(s, t, y);
@@ -290,7 +306,7 @@ static double event_at(const dop853_t *s, dop853_event g, void *ctx, double t)
 
 /* Brent's method (zeroin): inverse quadratic / secant steps, falling back
  * to bisection whenever they do not shrink the bracket [b, c] fast enough. */
-double dop853_root(const dop853_t *s, dop853_event g, void *ctx,
+double dop853_root(dop853_t *s, dop853_event g, void *ctx,
                    double ta, double tb, double tol_t)
 {
     double a = ta, b = tb, fa = event_at(s, g, ctx, a), fb = event_at(s, g, ctx, b);

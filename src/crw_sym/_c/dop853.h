@@ -22,6 +22,8 @@ typedef struct {
     double y[DOP853_NMAX], f[DOP853_NMAX];   /* state and derivative at t */
     double t_old, h_done;        /* the last accepted step spans [t_old, t_old + h_done] */
     double rcont[8][DOP853_NMAX];/* dense output coefficients of the last accepted step */
+    int dense_ready;             /* rcont[4..7] computed: the 3 extra stages are lazy */
+    dop853_rhs rhs; void *ctx;   /* the right-hand side of the last accepted step */
     long nfev, naccept, nreject;
     /* work arrays: the 12 stages, f at the step end, and the 3 dense-output stages */
     double k[16][DOP853_NMAX];
@@ -42,8 +44,11 @@ void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
  * s->f are the new point and the dense output covers [t_old, t]. */
 int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
 
-/* Dense output of the last accepted step at tt in [t_old, t], into y_out[n]. */
-void dop853_dense(const dop853_t *s, double tt, double *y_out);
+/* Dense output of the last accepted step at tt in [t_old, t], into y_out[n].
+ * The first call after a step evaluates the 3 extra stages of the
+ * interpolant (as scipy does, only for steps whose dense output is used); if
+ * one of them is not finite, the output is NaN. */
+void dop853_dense(dop853_t *s, double tt, double *y_out);
 
 /* Restart after a discontinuous reset of the state: s->t = t, s->y = y,
  * re-evaluate f, keep s->h as the next trial step (re-selected as in
@@ -56,7 +61,7 @@ void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *
  * to within tol_t (absolute, in units of t; plus a few ulp of t), by Brent's
  * method. */
 typedef double (*dop853_event)(double t, const double *y, void *ctx);
-double dop853_root(const dop853_t *s, dop853_event g, void *ctx,
+double dop853_root(dop853_t *s, dop853_event g, void *ctx,
                    double ta, double tb, double tol_t);
 
 #endif /* DOP853_H */

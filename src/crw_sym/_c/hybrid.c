@@ -118,7 +118,7 @@ static void flow(double t, const double *y, double *dy, void *vc)
 }
 
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
-static void state_at(const dop853_t *s, const ctx_t *c, double tt, double *x, double *Ld)
+static void state_at(dop853_t *s, const ctx_t *c, double tt, double *x, double *Ld)
 {
     double y[4];
     dop853_dense(s, tt, y);
@@ -184,7 +184,7 @@ static int finite4(const double *x)
 }
 
 /* One row of samples[]: the state by dense output, and what the figures show. */
-static void sample(const dop853_t *s, const ctx_t *c, double t, double *row)
+static void sample(dop853_t *s, const ctx_t *c, double t, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 }, l2;
     row[0] = t;
@@ -197,7 +197,7 @@ static void sample(const dop853_t *s, const ctx_t *c, double t, double *row)
 }
 
 void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
-             double rtol, double atol, long max_steps, crw_step_t *steps,
+             double t_record, double rtol, double atol, long max_steps, crw_step_t *steps,
              const double *t_samples, long n_samples, double *samples, crw_run_t *run)
 {
     long js = 0;
@@ -261,13 +261,13 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         cur.L_c_d_minus = x[3];
         cur.L_c_d_plus = xp[3];
         cur.L_c_impact = x[1];
-        if (run->n_steps < max_steps) steps[run->n_steps] = cur;
         run->n_steps++;
+        if (cur.t_start >= t_record) steps[run->n_recorded++] = cur;
         memcpy(x, xp, sizeof x);
         anchor(&ctx, t_cut, xp, y);
         dop853_reset(&s, flow, &ctx, t_cut, y);
         begin_step(&cur, t_cut, x, Ld, &ctx, g_old);
-        if (run->n_steps >= max_steps) { run->status = CRW_STEP_LIMIT; break; }
+        if (run->n_recorded >= max_steps) { run->status = CRW_STEP_LIMIT; break; }
     }
     run->t_final = s.t;
     memcpy(run->x_final, x, sizeof run->x_final);

@@ -11,7 +11,7 @@ enum crw_status {
     CRW_T_END = 0,              /* reached t_end walking */
     CRW_FELL_BACKWARD = 1,      /* theta1 back to phi - alpha: the barrier was not passed */
     CRW_LIFT_OFF = 2,           /* lambda2 <= 0: the unilateral constraint is violated */
-    CRW_STEP_LIMIT = 3,         /* max_steps impacts recorded before t_end */
+    CRW_STEP_LIMIT = 3,         /* max_steps steps recorded before t_end */
     CRW_NONFINITE = 4,          /* a non-finite state appeared */
     CRW_UNDERFLOW = 5           /* the step size underflowed */
 };
@@ -30,7 +30,8 @@ typedef struct {
     int status;
     double t_final;             /* t_end, or the time of the failure */
     double x_final[4];
-    long n_steps, nfev, naccept, nreject;
+    long n_steps, n_recorded;   /* steps completed; of them, recorded in steps[] */
+    long nfev, naccept, nreject;
 } crw_run_t;
 
 enum crw_control {
@@ -44,12 +45,13 @@ enum crw_control {
 #define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */
 
 /* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h)
- * under the given control.  Records up to max_steps completed steps into
- * steps[], and the state at the n_samples increasing times t_samples[] into
+ * under the given control.  Records the completed steps that start at or after
+ * t_record into steps[], and stops (CRW_STEP_LIMIT) once max_steps are
+ * recorded; writes the state at the n_samples increasing times t_samples[] into
  * samples[] (CRW_NSAMPLE columns a row, row-major; rows past the end of the
  * run are left untouched); at an impact instant the pre-impact state is given. */
 void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
-             double rtol, double atol, long max_steps, crw_step_t *steps,
+             double t_record, double rtol, double atol, long max_steps, crw_step_t *steps,
              const double *t_samples, long n_samples, double *samples, crw_run_t *run);
 
 #endif /* CRW_HYBRID_H */

@@ -1,0 +1,200 @@
+"""The `crw` command line: sweep, export, plot, simulate."""
+import argparse
+import sys
+import time
+from dataclasses import fields, replace
+from pathlib import Path
+
+from .params import Params
+
+PARAM_NAMES = tuple(f.name for f in fields(Params))
+
+#: Every figure drawn from the stores: (procedure, drawing function name, file, title).
+STORE_FIGURES = (
+    ("A", "frequency", "fig6_fw_vs_fc", "Fig 6: $f_w$ against $f_c$ (procedure A)"),
+    ("A", "phase", "fig7_psi_vs_fc", r"Fig 7: $\psi$ against $f_c$ (procedure A)"),
+    ("A", "failures", "fig9_failures_vs_fc", "Fig 9: cause of unsteady gait (procedure A)"),
+    ("A", "speed", "speed_vs_fc", "walking speed against $f_c$ (procedure A)"),
+    ("B", "frequency", "fig10_fw_vs_phi", r"Fig 10: $f_w$ against $\phi$ (procedure B)"),
+    ("B", "phase", "fig11_psi_vs_phi", r"Fig 11: $\psi$ against $\phi$ (procedure B)"),
+    ("B", "failures", "failures_vs_phi", r"cause of unsteady gait against $\phi$ (procedure B)"),
+    ("P", "speed", "fig13_prototype_speed",
+     "prototype (Table 2, 3.9 deg): simulated walking speed, cf. Fig 13"),
+)
+
+
+def _assignment(text):
+    name, sep, value = text.partition("=")
+    if not sep or name not in PARAM_NAMES:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected NAME=VALUE with NAME one of {', '.join(PARAM_NAMES)}")
+    try:
+        return name, int(value) if name == "legs" else float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a number") from None
+
+
+def _positive_int(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be an integer >= 1")
+    return value
+
+
+def _parser():
+    ap = argparse.ArgumentParser(prog="crw", description=(
+        "Combined rimless wheel with an active wobbling mass: the paper's gait sweeps "
+        "(procedures A, B and the prototype P), their stores, CSV and figures."))
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    sw = sub.add_parser("sweep", help="run procedures into stores, export CSV, draw figures",
+                        description="Run procedures A (f_c), B (phi) and P (the prototype) "
+                        "for every m_c, resuming whatever the stores in --out already hold.")
+    sw.add_argument("--procedures", nargs="+", default=["A", "B", "P"], metavar="NAME",
+                    help="procedures to run: A, B, P (default: all three)")
+    sw.add_argument("--masses", nargs="+", type=float, metavar="M_C",
+                    help="wobbling masses [kg] (default: 0.1 0.5 1.0 2.0 for A and B; "
+                    "1.508 for P)")
+    sw.add_argument("--out", type=Path, default=Path("out"), help="output folder (default out)")
+    sw.add_argument("--start", type=float, help="first value of the varied parameter")
+    sw.add_argument("--stop", type=float, help="last value of the varied parameter")
+    sw.add_argument("--step", type=float, help="grid step of the varied parameter")
+    sw.add_argument("--transient", type=float, help="seconds before recording (default 100)")
+    sw.add_argument("--steps", type=_positive_int, help="recorded steps per run (default 20)")
+    sw.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
+                    help=f"override a parameter ({', '.join(PARAM_NAMES)})")
+    sw.add_argument("--rtol", type=float, default=1e-9, help="integrator tolerance (1e-9)")
+    sw.add_argument("--workers", type=_positive_int, help="threads (default: every core)")
+    sw.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
+    sw.add_argument("--no-figures", action="store_true", help="stores and CSV only")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    ex = sub.add_parser("export", help="write a store as tidy CSV")
+    ex.add_argument("store", type=Path)
+    ex.add_argument("-o", "--output", type=Path, help="CSV path (default: the store's, .csv)")
+
+    pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder")
+    pl.add_argument("--out", type=Path, default=Path("out"))
+    pl.add_argument("--pdf", action="store_true")
+
+    si = sub.add_parser("simulate", help="one run: status, steps and entrainment")
+    si.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    si.add_argument("--t-end", type=float, default=20.0, help="seconds to simulate (20)")
+    si.add_argument("--last", type=_positive_int, default=5, help="steps to print (5)")
+    si.add_argument("--rtol", type=float, default=1e-10)
+    return ap
+
+
+def _procedure_and_base(name, args):
+    from .procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
+    proc = procedure(name)
+    grid = {k: v for k, v in (("start", args.start), ("stop", args.stop), ("step", args.step),
+                              ("t_transient", args.transient), ("n_steps", args.steps))
+            if v is not None}
+    fixed, base = dict(proc.fixed), {}
+    for key, value in args.set:
+        if key in (proc.varied, "m_c"):
+            raise SystemExit(f"crw sweep: --set {key}=...: {key} is swept by procedure {name}"
+                             + (" (use --masses)" if key == "m_c" else
+                                " (use --start/--stop/--step)"))
+        (fixed if key in fixed else base)[key] = value
+    proc = procedure(name, fixed=fixed, **grid)
+    return proc, replace(DEFAULT_BASE[name], **base), args.masses or DEFAULT_MASSES[name]
+
+
+def draw_store_figures(out, pdf, procedures=None):
+    """Every figure of STORE_FIGURES whose store exists in ``out``; returns the files."""
+    from . import gait_figures
+    from .store import Store
+    written = []
+    for name, kind, file, title in STORE_FIGURES:
+        path = out / f"{name}.sqlite"
+        if (procedures and name not in procedures) or not path.is_file():
+            continue
+        with Store(path) as store:
+            getattr(gait_figures, kind)(store, out / f"{file}.png", title=title, pdf=pdf)
+        written.append(f"{file}.png")
+    return written
+
+
+def cmd_sweep(args):
+    from .export import write_csv
+    from .figures import draw_all
+    from .procedures import ProcedureError
+    from .store import StoreError
+    from .summary import format_summary, mass_summary
+    from .sweep import run_sweep
+    grid_given = any(v is not None for v in (args.start, args.stop, args.step))
+    if grid_given and len(args.procedures) != 1:
+        raise SystemExit("crw sweep: --start/--stop/--step need exactly one procedure "
+                         f"(got --procedures {' '.join(args.procedures)})")
+    t0 = time.perf_counter()
+    try:
+        jobs = [(n, *_procedure_and_base(n, args)) for n in args.procedures]
+        for name, proc, base, masses in jobs:
+            path = args.out / f"{name}.sqlite"
+            computed = run_sweep(proc, path, masses=masses, base=base, rtol=args.rtol,
+                                 workers=args.workers, progress=not args.quiet)
+            from .store import Store
+            with Store(path) as store:
+                rows = write_csv(store, args.out / f"{name}.csv")
+                runs, steps = store.runs(), store.steps()
+            print(f"procedure {name}: {computed} runs computed, {len(runs)} in {path}, "
+                  f"{rows} rows in {args.out / f'{name}.csv'}")
+            for m_c in masses:
+                print(format_summary(name, proc.varied, mass_summary(runs, steps, m_c)))
+    except (ProcedureError, StoreError, ValueError) as e:
+        raise SystemExit(f"crw sweep: {e}") from None
+    t_sweep = time.perf_counter() - t0
+    if not args.no_figures:
+        files = draw_store_figures(args.out, args.pdf, args.procedures) + draw_all(args.out)
+        print(f"figures: {', '.join(files)} in {args.out}")
+    print(f"sweep {t_sweep:.1f} s, with figures {time.perf_counter() - t0:.1f} s")
+
+
+def cmd_export(args):
+    from .export import write_csv
+    from .store import Store, StoreError
+    try:
+        with Store(args.store) as store:
+            out = args.output or args.store.with_suffix(".csv")
+            print(f"{write_csv(store, out)} rows written to {out}")
+    except StoreError as e:
+        raise SystemExit(f"crw export: {e}") from None
+
+
+def cmd_plot(args):
+    from .figures import draw_all
+    if not args.out.is_dir():
+        raise SystemExit(f"crw plot: --out {args.out}: no such folder (run `crw sweep` first)")
+    files = draw_store_figures(args.out, args.pdf) + draw_all(args.out)
+    print(f"figures: {', '.join(files)} in {args.out}")
+
+
+def cmd_simulate(args):
+    from .descriptors import classify, describe
+    from .simulate import simulate
+    try:
+        params = Params(**dict(args.set))
+        run = simulate(params, args.t_end, rtol=args.rtol, atol=args.rtol)
+    except ValueError as e:
+        raise SystemExit(f"crw simulate: {e}") from None
+    d = describe(run)
+    print(f"{params}\nstatus: {run.status} at t = {run.t_final:.6f} s after {len(run.steps)} "
+          f"steps; entrainment of the last 20: {classify(d['t_impact'][-20:], params.f_c).kind}")
+    print(f"{'t_impact':>12} {'T':>9} {'f_w':>7} {'psi_1':>8} {'psi_2':>8} {'speed':>7} "
+          f"{'lambda2_min':>11}")
+    for k in range(max(0, len(run.steps) - args.last), len(run.steps)):
+        print(f"{d['t_impact'][k]:12.6f} {d['T'][k]:9.6f} {d['f_w'][k]:7.4f} "
+              f"{d['psi_1'][k]:8.4f} {d['psi_2'][k]:8.4f} {d['speed'][k]:7.4f} "
+              f"{d['lambda2_min'][k]:11.4f}")
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot,
+     "simulate": cmd_simulate}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""Figures of Section 4 from sweep stores: Figs 6, 7, 9 (procedure A), 10, 11 (B), the
+walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13)."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]"}
+PANELS = "abcdefghijklmnopqrstuvwxyz"
+
+
+def _columns(store):
+    """Recorded steps as arrays, and the runs as a list (store order)."""
+    steps = store.steps()
+    cols = {k: np.array([s[k] for s in steps], dtype=float) for k in steps[0]} if steps else {}
+    return cols, store.runs()
+
+
+def _panels(masses, title):
+    n = len(masses)
+    rows = 2 if n > 2 else 1
+    cols = (n + rows - 1) // rows
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.8 * rows), squeeze=False,
+                             sharex=True)
+    axes = axes.ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    fig.suptitle(title)
+    return fig, axes[:n]
+
+
+def _save(fig, path, pdf):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    if pdf:
+        fig.savefig(path.with_suffix(".pdf"))
+    plt.close(fig)
+
+
+def _masses(runs):
+    return sorted({r["m_c"] for r in runs})
+
+
+def _decorate(ax, i, m_c, ylabel, varied, legend="upper left"):
+    ax.set_title(f"({PANELS[i]}) $m_c$ = {m_c:g} kg")
+    ax.set_ylabel(ylabel)
+    ax.set_xlabel(LABEL.get(varied, varied))
+    ax.grid(alpha=0.3)
+    ax.legend(loc=legend, fontsize=7)
+
+
+def frequency(store, path, *, title, pdf=False):
+    """Figs 6 and 10: f_w of every recorded step against the varied parameter,
+    one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies."""
+    cols, runs = _columns(store)
+    varied = store.identity["varied"]
+    masses = _masses(runs)
+    fig, axes = _panels(masses, title)
+    f_c_fixed = store.identity["params"].get("f_c")
+    for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        sel = cols["m_c"] == m_c if cols else np.zeros(0, bool)
+        if cols:
+            ax.plot(cols["value"][sel], cols["f_w"][sel], ".", ms=2.5, color="C0")
+        x = np.array([r["value"] for r in runs if r["m_c"] == m_c])
+        if varied == "f_c":
+            ax.plot(x, x, "k--", lw=0.6, label="$f_w = f_c$")
+            ax.plot(x, x / 2, "k:", lw=0.6, label="$f_w = f_c/2$")
+        elif f_c_fixed is not None:
+            ax.axhline(f_c_fixed, color="k", ls="--", lw=0.6, label="$f_w = f_c$")
+            ax.axhline(f_c_fixed / 2, color="k", ls=":", lw=0.6, label="$f_w = f_c/2$")
+        _decorate(ax, i, m_c, "$f_w$ [Hz]", varied, "upper left")
+    _save(fig, path, pdf)
+
+
+def phase(store, path, *, title, pdf=False):
+    """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
+    minimum of a step as a circle, the second as a cross (Fig 7's two phases)."""
+    cols, runs = _columns(store)
+    varied = store.identity["varied"]
+    masses = _masses(runs)
+    fig, axes = _panels(masses, title)
+    for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        if cols:
+            sel = cols["m_c"] == m_c
+            ax.plot(cols["value"][sel], cols["psi_1"][sel], "o", mfc="none", ms=3, mew=0.6,
+                    color="C0", label=r"$\psi$ of $t_{c1}$")
+            ax.plot(cols["value"][sel], cols["psi_2"][sel], "x", ms=3, mew=0.6, color="C3",
+                    label=r"$\psi$ of $t_{c2}$")
+        ax.axhline(0, color="k", lw=0.5)
+        _decorate(ax, i, m_c, r"$\psi$ [rad]", varied, "lower left")
+    _save(fig, path, pdf)
+
+
+def failures(store, path, *, title, pdf=False):
+    """Fig 9: the cause of every unsteady gait against the varied parameter, at the
+    time it happened: x falling backward, triangle lift-off (lambda2 <= 0)."""
+    _, runs = _columns(store)
+    varied = store.identity["varied"]
+    masses = _masses(runs)
+    fig, axes = _panels(masses, title)
+    for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        mine = [r for r in runs if r["m_c"] == m_c]
+        for status, marker, color, label in (("fell_backward", "x", "C0", "falling backward"),
+                                             ("lift_off", "^", "C3", r"negative $\lambda_2$")):
+            x = [r["value"] for r in mine if r["status"] == status]
+            y = [r["t_final"] for r in mine if r["status"] == status]
+            ax.plot(x, y, marker, color=color, ms=4, mfc="none" if marker == "^" else None,
+                    label=f"{label} ({len(x)})")
+        lo = min(r["value"] for r in mine)
+        hi = max(r["value"] for r in mine)
+        ax.set_xlim(lo - 0.02 * (hi - lo), hi + 0.02 * (hi - lo))
+        _decorate(ax, i, m_c, "time of failure [s]", varied, "upper left")
+    _save(fig, path, pdf)
+
+
+def speed(store, path, *, title, pdf=False):
+    """Walking speed (step length 2 L sin(alpha) over T) of every recorded step, and
+    each run's mean, against the varied parameter; one panel per m_c."""
+    cols, runs = _columns(store)
+    varied = store.identity["varied"]
+    masses = _masses(runs)
+    fig, axes = _panels(masses, title)
+    for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        xs = np.array([r["value"] for r in runs if r["m_c"] == m_c])
+        if cols:
+            sel = cols["m_c"] == m_c
+            x, v = cols["value"][sel], cols["speed"][sel]
+            ax.plot(x, v, ".", ms=2, color="C0", alpha=0.5, label="every step")
+            mean = [v[x == u].mean() if np.any(x == u) else np.nan for u in xs]
+            ax.plot(xs, mean, "-", color="C1", lw=1, label="run mean (gaps: failed runs)")
+        _decorate(ax, i, m_c, "walking speed [m/s]", varied, "upper left")
+    _save(fig, path, pdf)

@@ -1,0 +1,98 @@
+"""The paper's procedures A1-A5 (Section 4.2) and B1-B5 (Section 4.3) as grids of runs.
+
+Each run starts from Eq (27), walks t_transient = 100 s, then records
+n_steps = 20 steps. A sweeps f_c over [0, 5] Hz by 0.05 at phi = 0.07 rad; B
+sweeps phi over [0.06, 0.18] rad by 0.001 at f_c = 3.5 Hz; both for every
+wobbling mass in ``masses``.
+"""
+import math
+from dataclasses import dataclass, field, fields, replace
+
+from .params import PROTOTYPE, Params
+
+#: The four wobbling masses of Figs 6, 7, 9-11, panels (a)-(d) [kg]; see README.
+M_C = (0.1, 0.5, 1.0, 2.0)
+
+#: Params fields a procedure may sweep.
+SWEEPABLE = ("f_c", "phi", "A_m", "m_c", "K_P", "K_D", "L")
+
+
+class ProcedureError(ValueError):
+    """A procedure or grid that cannot be run."""
+
+
+@dataclass(frozen=True)
+class Procedure:
+    """One procedure: ``varied`` runs from ``start`` to ``stop`` (inclusive) by
+    ``step`` with ``fixed`` parameters, each run recording ``n_steps`` steps
+    after ``t_transient`` seconds."""
+
+    name: str
+    varied: str
+    start: float
+    stop: float
+    step: float
+    fixed: dict = field(default_factory=dict)
+    t_transient: float = 100.0
+    n_steps: int = 20
+
+    def __post_init__(self):
+        if self.varied not in SWEEPABLE:
+            raise ProcedureError(f"varied = {self.varied!r}: must be one of {SWEEPABLE}")
+        for name in ("start", "stop", "step", "t_transient"):
+            if not math.isfinite(getattr(self, name)):
+                raise ProcedureError(f"{name} = {getattr(self, name)!r}: must be finite")
+        if not self.step > 0:
+            raise ProcedureError(f"step = {self.step!r}: must be > 0")
+        if not self.stop >= self.start:
+            raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
+        if not self.t_transient >= 0:
+            raise ProcedureError(f"t_transient = {self.t_transient!r}: must be >= 0")
+        if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
+            raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
+
+    def values(self):
+        """The grid of the varied parameter. Each value is rounded to 12 decimals,
+        so that a finer or wider grid reproduces the coarse grid's values exactly."""
+        n = math.floor((self.stop - self.start) / self.step + 1e-9)
+        return [round(self.start + i * self.step, 12) for i in range(n + 1)]
+
+    def points(self, masses=M_C, base=None):
+        """Params of every run, mass by mass, in grid order (A2/B2 start each from Eq 27)."""
+        base = Params() if base is None else base
+        if not masses:
+            raise ProcedureError("masses: must name at least one wobbling mass m_c")
+        try:
+            return [replace(base, **self.fixed, m_c=float(m_c), **{self.varied: v})
+                    for m_c in masses for v in self.values()]
+        except ValueError as e:
+            raise ProcedureError(f"procedure {self.name}: {e}") from None
+
+    def identity(self, base=None):
+        """What every run of this procedure shares, whatever the grid and the masses:
+        two sweeps may share a store only if these agree."""
+        base = Params() if base is None else base
+        shared = {f.name: getattr(replace(base, **self.fixed), f.name) for f in fields(Params)
+                  if f.name not in ("m_c", self.varied)}
+        return {"procedure": self.name, "varied": self.varied, "t_transient": self.t_transient,
+                "n_steps": self.n_steps, "params": shared}
+
+
+#: The paper's procedures, and P: the prototype of Section 5.2 (Table 2 on the
+#: 3.9 deg treadmill, f_c from 0 to 3 Hz), the simulated counterpart of Fig 13.
+PROCEDURES = {
+    "A": Procedure("A", "f_c", 0.0, 5.0, 0.05, {"phi": 0.07}),
+    "B": Procedure("B", "phi", 0.06, 0.18, 0.001, {"f_c": 3.5}),
+    "P": Procedure("P", "f_c", 0.0, 3.0, 0.05, {"phi": PROTOTYPE.phi}),
+}
+
+#: Each procedure's default base parameters and wobbling masses.
+DEFAULT_BASE = {"A": Params(), "B": Params(), "P": PROTOTYPE}
+DEFAULT_MASSES = {"A": M_C, "B": M_C, "P": (PROTOTYPE.m_c,)}
+
+
+def procedure(name, **overrides):
+    """The procedure ``name`` ("A", "B" or "P") with any field overridden."""
+    if name not in PROCEDURES:
+        raise ProcedureError(f"procedure = {name!r}: must be one of {sorted(PROCEDURES)}")
+    return replace(PROCEDURES[name], **overrides)

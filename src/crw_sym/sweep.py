@@ -1,0 +1,104 @@
+"""The sweep engine: every missing point of a procedure, in parallel, into a store.
+
+Work goes through a concurrent.futures-style executor (anything with
+``submit`` returning futures): by default a thread pool over every core (the
+kernel releases the GIL); a process pool or a distributed client's executor
+plugs in unchanged, since the task, ``run_batch``, is a module-level function
+of plain data. Each run depends only on its own parameters, so the stored
+results are identical whatever the executor or the number of workers.
+"""
+import json
+import os
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict
+
+import numpy as np
+
+from . import __version__
+from .descriptors import STEP_FIELDS, classify, describe
+from .params import Params
+from .progress import Progress
+from .simulate import CODE_VERSION, simulate
+from .store import Store
+
+#: What a store's code version is: the kernel's hash and the package version.
+STORE_VERSION = f"{CODE_VERSION}+{__version__}"
+
+#: Kernel status of a run that recorded all its steps, as the store names it.
+_STATUS = {"step_limit": "walking", "walking": "too_slow"}
+
+#: Longest a recorded step may take [s] before the run is called too slow.
+MAX_STEP_TIME = 10.0
+
+
+def run_point(params, t_transient, n_steps, rtol):
+    """One run of procedure A2-A3 / B2-B3: Eq (27), ``t_transient`` seconds, then
+    ``n_steps`` recorded steps; returns plain data for the store."""
+    run = simulate(params, t_transient + MAX_STEP_TIME * n_steps, t_record=t_transient,
+                   max_steps=n_steps, rtol=rtol, atol=rtol)
+    d = describe(run)
+    ent = classify(d["t_impact"], params.f_c)
+    rows = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k]) for f in STEP_FIELDS)
+            for k in range(len(run.steps))]
+    return {"params": json.dumps(asdict(params), sort_keys=True),
+            "status": _STATUS.get(run.status, run.status), "t_final": float(run.t_final),
+            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": int(run.n_steps),
+            "nfev": int(run.nfev), "steps": rows}
+
+
+def run_batch(points, t_transient, n_steps, rtol):
+    """run_point over a batch of (m_c, value, params dict): the unit of work sent
+    to an executor, sized so that scheduling costs little."""
+    return [(m_c, value, run_point(Params(**p), t_transient, n_steps, rtol))
+            for m_c, value, p in points]
+
+
+def open_store(path, procedure, base=None):
+    """The store for ``procedure`` at ``path``: created, or checked to be this sweep's."""
+    return Store(path, procedure.identity(base), STORE_VERSION)
+
+
+def run_sweep(procedure, path, *, masses, base=None, rtol=1e-9, workers=None, executor=None,
+              batch_size=None, progress=True):
+    """Run every point of ``procedure`` (for each m_c in ``masses``) that the store at
+    ``path`` does not hold yet, committing each run as it finishes.
+
+    An interrupted sweep (Ctrl-C, kill) restarted with the same arguments
+    resumes: finished runs are kept and not recomputed. A wider or finer grid,
+    or more masses, computes only the new points. Returns the number of runs
+    computed now.
+    """
+    points = procedure.points(masses, base)
+    with open_store(path, procedure, base) as store:
+        done = store.done()
+        todo = [(p.m_c, getattr(p, procedure.varied), asdict(p)) for p in points
+                if (p.m_c, getattr(p, procedure.varied)) not in done]
+        workers = os.cpu_count() if workers is None else int(workers)
+        if workers < 1:
+            raise ValueError(f"workers = {workers!r}: must be >= 1")
+        size = batch_size or max(1, min(16, len(todo) // (8 * workers)))
+        batches = [todo[i:i + size] for i in range(0, len(todo), size)]
+        bar = Progress(len(todo), f"procedure {procedure.name}") if progress else None
+        own = executor is None
+        pool = ThreadPoolExecutor(max_workers=workers) if own else executor
+        futures = [pool.submit(run_batch, b, procedure.t_transient, procedure.n_steps, rtol)
+                   for b in batches]
+        try:
+            for future in as_completed(futures):
+                for m_c, value, result in future.result():
+                    store.add(m_c, value, result)
+                    if bar:
+                        bar.update()
+        finally:
+            for future in futures:
+                future.cancel()
+            if own:
+                pool.shutdown(wait=True, cancel_futures=True)
+    return len(todo)
+
+
+def step_table(store):
+    """The store's recorded steps as arrays keyed by (m_c, value, k, STEP_FIELDS)."""
+    rows = store.steps()
+    names = ("m_c", "value", "k", *STEP_FIELDS)
+    return {n: np.array([r[n] for r in rows], dtype=float) for n in names}

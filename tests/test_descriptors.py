@@ -1,0 +1,88 @@
+"""Gait descriptors (Section 4.1) and the entrainment classification, on constructed
+step records with known answers and on the model."""
+import math
+
+import numpy as np
+import pytest
+
+from crw_sym import Params
+from crw_sym.descriptors import classify, describe, step_length
+from crw_sym.simulate import STEP_DTYPE, Run
+from crw_sym.sweep import run_point
+
+
+def constructed_run(t_impact, t_w, t_c, params=Params()):
+    """A Run whose steps have the given impact times, t_w and minima t_c."""
+    steps = np.zeros(len(t_impact) - 1, dtype=STEP_DTYPE)
+    steps["t_start"], steps["t_impact"] = t_impact[:-1], t_impact[1:]
+    steps["t_w"] = t_w
+    for k, tcs in enumerate(t_c):
+        steps["n_tc"][k] = len(tcs)
+        steps["t_c"][k, :len(tcs)] = tcs
+    steps["lambda2_min"] = 5.0
+    return Run(params, "step_limit", t_impact[-1], np.zeros(4), steps, len(steps), 0)
+
+
+def test_one_to_one_steps_give_T_f_w_psi_and_speed():
+    f_c = 2.5
+    t = np.arange(6) / f_c                                   # T = 0.4 s
+    run = constructed_run(t, t[:-1] + 0.2, [[tk + 0.1] for tk in t[:-1]])
+    d = describe(run)
+    np.testing.assert_allclose(d["T"], 0.4)
+    np.testing.assert_allclose(d["f_w"], 2.5)
+    np.testing.assert_allclose(d["psi_1"], 2 * math.pi * (0.1 - 0.2) / 0.4)   # -pi/2
+    assert np.all(np.isnan(d["psi_2"])) and np.all(d["n_tc"] == 1)
+    np.testing.assert_allclose(d["speed"], 2 * 0.15 * math.sin(math.pi / 8) / 0.4)
+    assert step_length(Params()) == pytest.approx(2 * 0.15 * math.sin(math.pi / 8))
+    assert classify(d["t_impact"], f_c).kind == "1:1"
+
+
+def test_one_to_two_steps_have_two_phases_either_side_of_t_w():
+    """Fig 8: two minima of L_c per step, before and after t_w."""
+    f_c = 3.5
+    t = np.arange(6) * 2 / f_c
+    T = 2 / f_c
+    run = constructed_run(t, t[:-1] + T / 2, [[tk + 0.2 * T, tk + 0.7 * T] for tk in t[:-1]])
+    d = describe(run)
+    np.testing.assert_allclose(d["psi_1"], 2 * math.pi * (0.2 - 0.5))
+    np.testing.assert_allclose(d["psi_2"], 2 * math.pi * (0.7 - 0.5))
+    ent = classify(d["t_impact"], f_c)
+    assert (ent.kind, ent.n, ent.m) == ("1:2", 1, 2)
+
+
+@pytest.mark.parametrize("pattern, f_c, kind", [
+    ([0.3, 0.3], 1 / 0.3, "1:1"),
+    ([0.2, 0.4], 1 / 0.3, "2:2"),            # period two, locked 1:1 on average
+    ([0.2, 0.4], 1 / 0.6, "2:1"),            # two unequal steps in one forcing period
+    ([0.25, 0.25, 0.25], 4 / 3 / 0.25, "3:4"),
+    ([0.3, 0.3], 0.0, "natural"),
+])
+def test_periodic_step_sequences_are_classified(pattern, f_c, kind):
+    t = np.concatenate([[0.0], np.cumsum(np.tile(pattern, 8))])
+    assert classify(t, f_c).kind == kind
+
+
+def test_a_sequence_locked_to_no_ratio_is_unlocked():
+    golden = (1 + 5 ** 0.5) / 2
+    k = np.arange(20)
+    t = 0.5 * k + 0.05 * np.sin(2 * np.pi * golden * k)      # a quasi-periodic modulation
+    assert classify(t, 2.0).kind == "unlocked"
+    assert classify(t[:1], 2.0).kind == "none"
+
+
+def test_a_drifting_gait_is_not_called_entrained():
+    t = np.arange(21) * 0.4 * (1 + 1e-5)                       # 4e-6 s off per step
+    assert classify(t, 2.5).kind == "unlocked"
+    assert classify(t, 2.5, tol=1e-4).kind == "1:1"
+
+
+@pytest.mark.parametrize("m_c, f_c, kind", [
+    (1.0, 3.0, "1:1"),          # Fig 4
+    (0.1, 3.5, "1:2"),          # Fig 8
+    (1.0, 0.5, "unlocked"),     # f_c well below the natural f_w: modulated, not locked
+    (1.0, 0.0, "natural"),
+])
+def test_model_runs_are_classified_as_the_paper_describes(m_c, f_c, kind):
+    result = run_point(Params(m_c=m_c, f_c=f_c), 100.0, 20, 1e-9)
+    assert result["status"] == "walking" and len(result["steps"]) == 20
+    assert result["entrainment"] == kind

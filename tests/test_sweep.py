@@ -1,0 +1,141 @@
+"""The sweep engine and its store: determinism, resume after SIGKILL, extension, bad input;
+and what procedures A and B show for the smallest wobbling mass, against Section 4."""
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+
+from crw_sym.export import write_csv
+from crw_sym.procedures import ProcedureError, procedure
+from crw_sym.store import Store, StoreError
+from crw_sym.summary import mass_summary, ranges
+from crw_sym.sweep import STORE_VERSION, open_store, run_sweep
+
+SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=10.0, n_steps=5)
+
+
+def contents(path):
+    with Store(path) as store:
+        return store.runs(), store.steps()
+
+
+def test_results_are_identical_whatever_the_number_of_workers(tmp_path):
+    for workers in (1, 2):
+        run_sweep(SMALL, tmp_path / f"w{workers}.sqlite", masses=(0.5, 1.0), workers=workers,
+                  batch_size=1, progress=False)
+        with Store(tmp_path / f"w{workers}.sqlite") as store:
+            write_csv(store, tmp_path / f"w{workers}.csv")
+    assert contents(tmp_path / "w1.sqlite") == contents(tmp_path / "w2.sqlite")
+    assert (tmp_path / "w1.csv").read_bytes() == (tmp_path / "w2.csv").read_bytes()
+    runs, steps = contents(tmp_path / "w1.sqlite")
+    assert len(runs) == 10 and len(steps) == 5 * sum(r["status"] == "walking" for r in runs)
+
+
+def test_extending_a_sweep_computes_only_the_new_points(tmp_path):
+    path = tmp_path / "A.sqlite"
+    assert run_sweep(SMALL, path, masses=(1.0,), progress=False) == 5
+    finer = procedure("A", start=2.7, stop=3.2, step=0.05, t_transient=10.0, n_steps=5)
+    assert run_sweep(finer, path, masses=(1.0,), progress=False) == 11 - 5
+    assert run_sweep(finer, path, masses=(1.0, 0.5), progress=False) == 11
+    assert run_sweep(finer, path, masses=(1.0, 0.5), progress=False) == 0
+    runs, _ = contents(path)
+    assert len(runs) == 22 and len({(r["m_c"], r["value"]) for r in runs}) == 22
+
+
+def test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once(tmp_path):
+    """A real SIGKILL of `crw sweep`, then the same command again."""
+    args = [sys.executable, "-m", "crw_sym.cli", "sweep", "--procedures", "A", "--masses", "1.0",
+            "--step", "0.01", "--start", "0", "--stop", "3", "--workers", "1", "--quiet",
+            "--no-figures"]
+    killed, whole = tmp_path / "killed", tmp_path / "whole"
+    proc = subprocess.Popen(args + ["--out", str(killed)], stdout=subprocess.DEVNULL)
+    store, done_at_kill = killed / "A.sqlite", 0
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect(f"file:{store}?mode=ro", uri=True) as db:
+                done_at_kill = db.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+        except sqlite3.Error:
+            done_at_kill = 0
+        if done_at_kill >= 30:
+            os.kill(proc.pid, signal.SIGKILL)
+            break
+        time.sleep(0.005)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL, "the sweep finished before it could be killed"
+    runs_killed, _ = contents(store)
+    assert 30 <= len(runs_killed) < 301
+    out = subprocess.run(args + ["--out", str(killed)], capture_output=True, text=True, check=True)
+    assert f"procedure A: {301 - len(runs_killed)} runs computed, 301 in" in out.stdout
+    subprocess.run(args + ["--out", str(whole)], capture_output=True, check=True)
+    assert contents(store) == contents(whole / "A.sqlite")
+    assert (killed / "A.csv").read_bytes() == (whole / "A.csv").read_bytes()
+
+
+def test_bad_grids_and_procedures_are_refused_with_their_values():
+    with pytest.raises(ProcedureError, match=r"step = 0.0: must be > 0"):
+        procedure("A", step=0.0)
+    with pytest.raises(ProcedureError, match=r"step = -0.05: must be > 0"):
+        procedure("A", step=-0.05)
+    with pytest.raises(ProcedureError, match=r"stop = 1.0: must be >= start = 2.0"):
+        procedure("A", start=2.0, stop=1.0)
+    with pytest.raises(ProcedureError, match=r"procedure = 'C': must be one of"):
+        procedure("C")
+    with pytest.raises(ProcedureError, match=r"procedure B: phi = 0.393: must satisfy \|phi\| < alpha"):
+        procedure("B", start=0.1, stop=0.5).points((1.0,))
+
+
+def test_an_unwritable_store_path_is_refused(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    with pytest.raises(StoreError, match="cannot be opened"):
+        open_store(blocker / "A.sqlite", SMALL)
+    with pytest.raises(StoreError, match="is a directory"):
+        open_store(tmp_path, SMALL)
+
+
+def test_a_store_of_another_code_version_or_sweep_is_refused_and_left_intact(tmp_path):
+    path = tmp_path / "A.sqlite"
+    run_sweep(SMALL, path, masses=(1.0,), progress=False)
+    before = contents(path)
+    with pytest.raises(StoreError, match="was made by code version"):
+        Store(path, SMALL.identity(), "0000000000000000+0.0.0")
+    other = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=20.0, n_steps=5)
+    with pytest.raises(StoreError, match="holds another sweep"):
+        run_sweep(other, path, masses=(1.0,), progress=False)
+    assert contents(path) == before
+    with Store(path) as store:
+        assert store.code_version == STORE_VERSION
+
+
+def test_ranges_are_maximal_runs_of_one_label():
+    values = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    labels = ["1:1", "1:1", "unlocked", "1:1", "fell_backward", "1:1"]
+    assert ranges(values, labels, "1:1") == [(0.0, 0.1), (0.3, 0.3), (0.5, 0.5)]
+
+
+def test_procedure_B_for_m_c_0_1_reproduces_the_ranges_of_Section_4_3(tmp_path):
+    """Section 4.3 (Fig 10 a): 1:2 entrainment (f_w = 1.75 Hz) up to phi = 0.073 rad,
+    and 1:1 entrainment for 0.097 <= phi <= 0.107 rad."""
+    path = tmp_path / "B.sqlite"
+    run_sweep(procedure("B"), path, masses=(0.1,), progress=False)
+    s = mass_summary(*contents(path), 0.1)
+    assert s["entrainment"]["1:1"] == [(0.097, 0.107)]
+    assert s["entrainment"]["1:2"][-1][1] == 0.073
+
+
+def test_procedure_A_for_m_c_0_1_loses_1_to_1_near_1_8_Hz_and_locks_1_to_2_above_3_Hz(
+        tmp_path):
+    """Section 4.2: for m_c = 0.1 kg the 1:1 entrainment is broken around f_c = 1.8 Hz;
+    for f_c > 3.0 Hz the CRW is entrained to half the wobbling frequency."""
+    path = tmp_path / "A.sqlite"
+    run_sweep(procedure("A"), path, masses=(0.1,), progress=False)
+    s = mass_summary(*contents(path), 0.1)
+    one = s["entrainment"]["1:1"]
+    assert len(one) == 1 and one[0][1] == 1.75
+    assert all(a > 3.0 for a, _ in s["entrainment"]["1:2"])
+    assert set(s["failures"]) == {"fell_backward"}
