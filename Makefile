@@ -28,7 +28,9 @@ sweep: $(STAMP)
 figures: $(STAMP)
 	$(BIN)/crw plot --out out
 
+# heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet 'heyoka>=7' || echo "bench: heyoka not installable, skipped"
 	$(BIN)/python benchmarks/bench_kernel.py
 
 clean:

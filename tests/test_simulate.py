@@ -1,6 +1,7 @@
 """Params and simulate(): validation, statuses, and the paper's claims on one run."""
 import dataclasses
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -136,3 +137,14 @@ def test_a_non_finite_state_is_reported_not_propagated():
     p = Params(f_c=3.0)
     run = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1e200, 0.0])
     assert run.status == "non_finite" and len(run.steps) == 0
+
+
+def test_a_run_with_more_steps_than_first_made_room_for_is_whole(monkeypatch):
+    module = sys.modules["crw_sym.simulate"]        # the name is shadowed by the function
+    p = Params(f_c=3.0)
+    whole = simulate(p, 10.0)
+    monkeypatch.setattr(module, "STEPS_PER_SECOND", 0)          # room for 16 steps at first
+    again = simulate(p, 10.0)
+    assert len(whole.steps) == len(again.steps) == 30 and again.status == "walking"
+    for name in whole.steps.dtype.names:          # field by field: the struct has padding
+        np.testing.assert_array_equal(whole.steps[name], again.steps[name], err_msg=name)

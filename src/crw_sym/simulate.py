@@ -27,6 +27,9 @@ def _step_dtype():
 STEP_DTYPE = _step_dtype()
 #: Hash of generated/ and the kernel's C sources, fixed when the kernel was built.
 CODE_VERSION = ffi.string(lib.crw_code_version()).decode()
+#: Steps per second of simulated time that simulate() makes room for at first.
+STEPS_PER_SECOND = 20
+
 #: Columns of Run.samples (hybrid.h, CRW_NSAMPLE).
 SAMPLE_COLUMNS = ("t", "theta1", "L_c", "theta1_d", "L_c_d", "u", "lambda2", "e")
 
@@ -97,13 +100,20 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     if ts.ndim != 1 or np.any(np.diff(ts) < 0) or (ts.size and (ts[0] < t0 or ts[-1] > t_end)):
         raise ValueError(f"t_samples must be increasing within [t0, t_end] = [{t0}, {t_end}]")
     samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
-    steps = ffi.new("crw_step_t[]", int(max_steps))
-    run = ffi.new("crw_run_t *")
     mode = (lib.CRW_CONTROL_NONE if not control else
             lib.CRW_CONTROL_TRACKING_EXACT if exact_tracking else lib.CRW_CONTROL_TRACKING)
-    lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end, t_record,
-                rtol, atol, int(max_steps), steps, ffi.from_buffer("double[]", ts), ts.size,
-                ffi.from_buffer("double[]", samples), run)
+    # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
+    # with room for all max_steps (the kernel is deterministic: same result).
+    room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
+    while True:
+        steps = ffi.new("crw_step_t[]", room)
+        run = ffi.new("crw_run_t *")
+        lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end,
+                    t_record, rtol, atol, room, steps, ffi.from_buffer("double[]", ts),
+                    ts.size, ffi.from_buffer("double[]", samples), run)
+        if run.status != lib.CRW_STEP_LIMIT or room == int(max_steps):
+            break
+        room = int(max_steps)
     n = run.n_recorded
     records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
     return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
