@@ -148,3 +148,11 @@ def test_a_run_with_more_steps_than_first_made_room_for_is_whole(monkeypatch):
     assert len(whole.steps) == len(again.steps) == 30 and again.status == "walking"
     for name in whole.steps.dtype.names:          # field by field: the struct has padding
         np.testing.assert_array_equal(whole.steps[name], again.steps[name], err_msg=name)
+
+
+def test_a_step_size_that_underflows_is_reported():
+    """At t = 1e20 s no step above 10 ulp of t is accurate enough: the run stops there."""
+    p = Params(f_c=3.0)
+    run = simulate(p, 1e20 + 1e5, t0=1e20)
+    assert run.status == "step_underflow" and run.t_final == 1e20 and len(run.steps) == 0
+    np.testing.assert_array_equal(run.x_final, p.initial_state())

@@ -139,3 +139,33 @@ def test_procedure_A_for_m_c_0_1_loses_1_to_1_near_1_8_Hz_and_locks_1_to_2_above
     assert len(one) == 1 and one[0][1] == 1.75
     assert all(a > 3.0 for a, _ in s["entrainment"]["1:2"])
     assert set(s["failures"]) == {"fell_backward"}
+
+
+def test_a_process_pool_plugs_in_and_gives_the_same_store(tmp_path):
+    """The engine takes any concurrent.futures executor; the task is plain data."""
+    from concurrent.futures import ProcessPoolExecutor
+    run_sweep(SMALL, tmp_path / "threads.sqlite", masses=(1.0,), progress=False)
+    with ProcessPoolExecutor(max_workers=2) as pool:
+        run_sweep(SMALL, tmp_path / "processes.sqlite", masses=(1.0,), executor=pool,
+                  progress=False)
+    assert contents(tmp_path / "threads.sqlite") == contents(tmp_path / "processes.sqlite")
+
+
+def test_the_csv_reads_back_into_numpy_with_the_stored_values(tmp_path):
+    import numpy as np
+    path = tmp_path / "A.sqlite"
+    run_sweep(SMALL, path, masses=(0.1, 1.0), progress=False)
+    with Store(path) as store:
+        write_csv(store, tmp_path / "A.csv")
+        runs, steps = store.runs(), store.steps()
+    table = np.genfromtxt(tmp_path / "A.csv", delimiter=",", names=True, dtype=None,
+                          encoding="utf-8")
+    walking = [r for r in runs if r["status"] == "walking"]
+    failed = [r for r in runs if r["status"] != "walking"]
+    assert len(table) == len(steps) + len(failed) and len(walking) * 5 == len(steps)
+    rows = table[table["status"] == "walking"]
+    np.testing.assert_array_equal(rows["f_w"], [s["f_w"] for s in steps])
+    np.testing.assert_array_equal(rows["f_c"], [s["value"] for s in steps])
+    fails = table[table["status"] != "walking"]
+    np.testing.assert_array_equal(fails["t_final"], [r["t_final"] for r in failed])
+    assert np.all(np.isnan(fails["f_w"]))
