@@ -45,8 +45,9 @@ class Store:
         if identity is None:
             if not self.path.is_file():
                 raise StoreError(f"store = {str(self.path)!r}: no such store")
-            self._db = sqlite3.connect(f"file:{self.path}?mode=ro", uri=True,
-                                       isolation_level=None)
+            # Read-write, though nothing is written: the last connection to close
+            # then folds the WAL back into the file.
+            self._db = sqlite3.connect(self.path, isolation_level=None)
             return
         if self.path.is_dir():
             raise StoreError(f"store = {str(self.path)!r}: is a directory, not a file")

@@ -153,12 +153,14 @@ static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
 
 typedef struct { int k; const ctx_t *c; } evctx_t;
 
-/* An event along the dense output, y the integrator's own state. */
+/* An event along the dense output, y the integrator's own state (theta1 is
+ * y[0] on both paths, so the guards on theta1 need no expansion). */
 static double event_cb(double t, const double *y, void *c)
 {
     const evctx_t *e = (const evctx_t *)c;
     double x[4], Ld[3];
-    expand(e->c, t, y, x, Ld);
+    if (e->k == EV_LIFT || e->k == EV_TC) expand(e->c, t, y, x, Ld);
+    else x[0] = y[0];
     return event(e->k, x, Ld, e->c);
 }
 
