@@ -18,7 +18,7 @@ def declarations(header):
     return "\n".join(keep)
 
 
-SOURCES = (GENERATED / "crw_model.c", C_DIR / "dop853.c", C_DIR / "hybrid.c")
+SOURCES = (GENERATED / "crw_model.c", C_DIR / "dop853.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
 HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
 
 
@@ -30,14 +30,15 @@ def code_version():
     return h.hexdigest()[:16]
 
 
-CDEF = (declarations(GENERATED / "crw_model.h") + "\n" + declarations(C_DIR / "hybrid.h")
-        + "\nconst char *crw_code_version(void);")
+CDEF = "\n".join([*(declarations(h) for h in (GENERATED / "crw_model.h", C_DIR / "hybrid.h",
+                                               C_DIR / "orbit.h")),
+                  "const char *crw_code_version(void);"])
 
 ffibuilder = FFI()
 ffibuilder.cdef(CDEF)
 ffibuilder.set_source(
     "crw_sym._kernel",
-    '#include "crw_model.h"\n#include "hybrid.h"\n'
+    '#include "crw_model.h"\n#include "hybrid.h"\n#include "orbit.h"\n'
     f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
     sources=[str(p.relative_to(ROOT)) for p in SOURCES],
     include_dirs=[str(GENERATED.relative_to(ROOT)), str(C_DIR.relative_to(ROOT))],

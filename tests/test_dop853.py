@@ -20,15 +20,15 @@ cffi = pytest.importorskip("cffi")
 C_DIR = pathlib.Path(__file__).resolve().parents[1] / "src" / "crw_sym" / "_c"
 
 CDEF = """
-#define DOP853_NMAX 8
+#define DOP853_NMAX 20
 typedef void (*dop853_rhs)(double t, const double *y, double *dydt, void *ctx);
 typedef double (*dop853_event)(double t, const double *y, void *ctx);
 typedef struct {
     int n; double rtol, atol;
     double t, h;
-    double y[8], f[8];
+    double y[20], f[20];
     double t_old, h_done;
-    double rcont[8][8];
+    double rcont[8][20];
     long nfev, naccept, nreject;
     ...;
 } dop853_t;

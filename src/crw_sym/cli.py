@@ -77,6 +77,25 @@ def _parser():
     pl.add_argument("--out", type=Path, default=Path("out"))
     pl.add_argument("--pdf", action="store_true")
 
+    ob = sub.add_parser("orbit", help="find an n:m gait by Newton's method; its multipliers",
+                        description="An n:m entrained gait (n steps in m forcing periods) as "
+                        "a fixed point of the return map, seeded by a simulation from Eq (27).")
+    ob.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    ob.add_argument("--n", type=_positive_int, default=1, help="steps per period (1)")
+    ob.add_argument("--m", type=_positive_int, default=1, help="forcing periods (1)")
+
+    co = sub.add_parser("continue", help="continue a gait in one parameter: folds, "
+                        "period doublings, tori", description="Pseudo-arclength "
+                        "continuation of the n:m gait found as by `crw orbit`.")
+    co.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    co.add_argument("--n", type=_positive_int, default=1)
+    co.add_argument("--m", type=_positive_int, default=1)
+    co.add_argument("--parameter", default="f_c", choices=("f_c", "phi", "m_c", "A_m"))
+    co.add_argument("--stop", type=float, required=True, help="value to continue towards")
+    co.add_argument("--max-points", type=_positive_int, default=200)
+    co.add_argument("--out", type=Path, default=Path("out"))
+    co.add_argument("--pdf", action="store_true")
+
     si = sub.add_parser("simulate", help="one run: status, steps and entrainment")
     si.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
     si.add_argument("--t-end", type=float, default=20.0, help="seconds to simulate (20)")
@@ -190,10 +209,58 @@ def cmd_simulate(args):
               f"{d['lambda2_min'][k]:11.4f}")
 
 
+def _gait(args, command):
+    from .orbits import GaitError, find_gait
+    try:
+        return find_gait(Params(**dict(args.set)), args.n, args.m)
+    except (GaitError, ValueError) as e:
+        raise SystemExit(f"crw {command}: {e}") from None
+
+
+def _multipliers(mu):
+    return ", ".join(f"{c.real:+.6f}{c.imag:+.6f}j (|mu| {abs(c):.6f})" for c in mu)
+
+
+def cmd_orbit(args):
+    g = _gait(args, "orbit")
+    print(f"{g.params}\n{g.n}:{g.m} gait, Newton |F| {', '.join(f'{r:.1e}' for r in g.residuals)}")
+    print(f"z = (L_c, theta1_d, L_c_d, t) = ({', '.join(f'{v:.12g}' for v in g.z)})")
+    print(f"period {g.period:.9f} s, f_w {g.f_w:.6f} Hz, speed {g.speed:.6f} m/s, "
+          f"psi {', '.join(f'{v:.6f}' for v in g.psi())} rad")
+    print(f"Floquet multipliers: {_multipliers(g.multipliers)}")
+    print("stable" if g.stable else "unstable")
+
+
+def cmd_continue(args):
+    from .continuation import continue_gait, save_branch
+    from .gait_figures import bifurcation
+    from .progress import Progress
+    from .store import Store
+    g = _gait(args, "continue")
+    bar = Progress(args.max_points, f"continuation in {args.parameter}", unit="points")
+    branch = continue_gait(g, args.parameter, stop=args.stop, max_points=args.max_points,
+                           progress=bar)
+    if bar.done < bar.total:
+        bar.update(bar.total - bar.done)
+    name = f"branch_{args.parameter}_{g.n}to{g.m}_mc{g.params.m_c:g}"
+    save_branch(branch, g.params, args.out / f"{name}.sqlite")
+    sweep_path = args.out / "A.sqlite"
+    sweep = Store(sweep_path) if args.parameter == "f_c" and sweep_path.is_file() else None
+    bifurcation(branch, g.params, args.out / f"{name}.png", sweep=sweep, pdf=args.pdf,
+                title=f"{g.n}:{g.m} gait continued in {args.parameter} "
+                      f"($m_c$ = {g.params.m_c:g} kg, $\\phi$ = {g.params.phi:g})")
+    if sweep:
+        sweep.close()
+    print(f"{len(branch.points)} points, {sum(q.stable for q in branch.points)} stable; "
+          f"written to {args.out / name}.sqlite and .png")
+    for q in branch.bifurcations():
+        print(f"  {q.kind} at {args.parameter} = {q.value:.9f}: {_multipliers(q.multipliers)}")
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
-    {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot,
-     "simulate": cmd_simulate}[args.command](args)
+    {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
+     "continue": cmd_continue, "simulate": cmd_simulate}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -131,3 +131,39 @@ def speed(store, path, *, title, pdf=False):
             ax.plot(xs, mean, "-", color="C1", lw=1, label="run mean (gaps: failed runs)")
         _decorate(ax, i, m_c, "walking speed [m/s]", varied, "upper left")
     _save(fig, path, pdf)
+
+
+def bifurcation(branch, base, path, *, sweep=None, title, pdf=False):
+    """A continued branch against its parameter: theta1_d just after impact and psi,
+    stable points solid, unstable dashed, bifurcations marked; with the brute-force
+    psi of the sweep store ``sweep`` (same m_c) behind, as in Fig 7."""
+    from dataclasses import replace
+    from .orbits import phases
+    value = np.array([q.value for q in branch.points])
+    theta = np.array([q.z[1] for q in branch.points])
+    stable = np.array([q.stable for q in branch.points])
+    psi = np.array([(phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
+                            branch.m) or [np.nan])[0] for q in branch.points])
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    if sweep is not None:
+        cols, _ = _columns(sweep)
+        if cols:
+            sel = cols["m_c"] == base.m_c
+            a2.plot(cols["value"][sel], cols["psi_1"][sel], "o", mfc="none", ms=3, mew=0.5,
+                    color="0.6", label="brute-force sweep")
+    for ax, y in ((a1, theta), (a2, psi)):
+        for mask, style, label in ((stable, "-", "stable"), (~stable, "--", "unstable")):
+            ax.plot(value, np.where(mask, y, np.nan), style, color="C0", lw=1.2, label=label)
+        for q, yv in zip(branch.points, y):
+            if q.kind in ("fold", "period_doubling", "neimark_sacker"):
+                ax.plot(q.value, yv, {"fold": "s", "period_doubling": "D",
+                                      "neimark_sacker": "*"}[q.kind], color="C3", ms=6)
+        ax.grid(alpha=0.3)
+    a1.plot([], [], "s", color="C3", label="fold")
+    a1.set_ylabel(r"$\dot\theta_1^+$ [rad/s]")
+    a2.set_ylabel(r"$\psi$ [rad]")
+    a2.set_xlabel(LABEL.get(branch.parameter, branch.parameter))
+    a1.legend(fontsize=7)
+    a2.legend(fontsize=7)
+    fig.suptitle(title)
+    _save(fig, path, pdf)

@@ -6,8 +6,9 @@ import time
 class Progress:
     """``update(n)`` after each n finished items; redraws at most every ``every`` seconds."""
 
-    def __init__(self, total, label="", stream=None, every=0.2, width=30):
+    def __init__(self, total, label="", stream=None, every=0.2, width=30, unit="runs"):
         self.total, self.label, self.every, self.width = total, label, every, width
+        self.unit = unit
         self.stream = sys.stderr if stream is None else stream
         self.done = 0
         self._start = self._drawn = time.perf_counter()
@@ -27,7 +28,7 @@ class Progress:
         left = (self.total - self.done) / rate if rate > 0 else float("nan")
         filled = self.width * self.done // max(self.total, 1)
         self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] "
-                          f"{self.done}/{self.total}  {rate:7.1f} runs/s  {left:6.1f} s left ")
+                          f"{self.done}/{self.total}  {rate:7.1f} {self.unit}/s  {left:6.1f} s left ")
         if self.done >= self.total:
             self.stream.write("\n")
         self.stream.flush()

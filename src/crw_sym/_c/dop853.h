@@ -12,7 +12,7 @@
 #ifndef DOP853_H
 #define DOP853_H
 
-#define DOP853_NMAX 8          /* largest state dimension supported */
+#define DOP853_NMAX 20         /* largest state dimension supported: the 4 states and their 16 variations */
 
 typedef void (*dop853_rhs)(double t, const double *y, double *dydt, void *ctx);
 

@@ -1,0 +1,214 @@
+"""Pseudo-arclength continuation of a periodic gait in one parameter, with its bifurcations.
+
+The branch is the curve F(z, lam) = P^n(z; lam) - z - (0, 0, 0, m / f_c) = 0 in
+(z, lam). dF/dz comes from the variational equations (orbits.return_map);
+dF/dlam, one column, by central differences. Each step predicts along the unit
+tangent and corrects by Newton on F = 0 with the arclength condition. Along the
+branch the Floquet multipliers (eigenvalues of dP^n/dz) give the stability and
+the bifurcations, located by bisection of the step between two points where a
+test function changes sign:
+
+- fold: a real multiplier through +1 (det(dP^n - I) changes sign);
+- period doubling: a real multiplier through -1 (det(dP^n + I) changes sign);
+- Neimark-Sacker (torus): a complex pair through the unit circle.
+
+A branch also ends where the gait stops existing as a walking gait (the map
+reports falling backward or lift-off, lambda2 <= 0, for every step tried), at
+the ``stop`` value, or when it closes on its first point (an isola).
+"""
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .orbits import GaitError, reduce_time, return_map
+
+#: Parameters a branch may be continued in.
+CONTINUABLE = ("f_c", "phi", "m_c", "A_m")
+
+
+@dataclass
+class BranchPoint:
+    """One corrected point: the parameter value, z, the multipliers, and its type
+    ("regular", "fold", "period_doubling", "neimark_sacker", or "end: <reason>")."""
+
+    value: float
+    z: np.ndarray
+    multipliers: np.ndarray
+    kind: str = "regular"
+
+    @property
+    def stable(self):
+        return bool(np.max(np.abs(self.multipliers)) < 1.0)
+
+
+@dataclass
+class Branch:
+    """The points of one continued n:m gait, in the order they were found."""
+
+    parameter: str
+    n: int
+    m: int
+    points: list = field(default_factory=list)
+
+    def bifurcations(self):
+        """The points that are not regular: bifurcations and the end of the branch."""
+        return [p for p in self.points if p.kind != "regular"]
+
+
+def _tests(mu):
+    """Test functions whose sign changes mark the three bifurcations, and the number
+    of complex pairs (the torus test compares like with like only)."""
+    mu = np.asarray(mu)
+    fold = float(np.real(np.prod(mu - 1.0)))        # det(dP - I)
+    pd = float(np.real(np.prod(mu + 1.0)))          # det(dP + I)
+    pairs = mu[(mu.imag > 1e-9) & (np.abs(mu) > 1e-3)]
+    ns = float(np.prod(np.abs(pairs) - 1.0)) if len(pairs) else 1.0
+    return np.array([fold, pd, ns]), len(pairs)
+
+
+class _System:
+    def __init__(self, params, parameter, n, m, rtol):
+        if parameter not in CONTINUABLE:
+            raise ValueError(f"parameter = {parameter!r}: must be one of {CONTINUABLE}")
+        self.params, self.parameter, self.n, self.m, self.rtol = params, parameter, n, m, rtol
+
+    def at(self, lam):
+        return replace(self.params, **{self.parameter: float(lam)})
+
+    def F(self, u, jacobian=True):
+        """F and, with ``jacobian``, [dF/dz | dF/dlam] (4 x 5) and dP^n/dz at u = (z, lam)."""
+        z, lam = u[:4], u[4]
+        p = self.at(lam)
+        zn, J = return_map(p, z, self.n, rtol=self.rtol, atol=self.rtol)
+        r = zn - z
+        r[3] -= self.m / p.f_c
+        if not jacobian:
+            return r
+        h = 1e-6 * max(1.0, abs(lam))
+        col = (self.F(np.r_[z, lam + h], False) - self.F(np.r_[z, lam - h], False)) / (2 * h)
+        return r, np.c_[J - np.eye(4), col], J
+
+
+def _tangent(DF, previous=None):
+    """Unit null vector of the 4 x 5 Jacobian, oriented along ``previous``."""
+    _, _, vt = np.linalg.svd(DF)
+    v = vt[-1]
+    if previous is not None and np.dot(v, previous) < 0:
+        v = -v
+    return v
+
+
+def _correct(system, u_pred, v, tol, max_iter=8):
+    """Newton on [F(u) = 0, v.(u - u_pred) = 0]; returns (u, dP/dz, iterations)."""
+    u = u_pred.copy()
+    for it in range(1, max_iter + 1):
+        r, DF, J = system.F(u)
+        g = np.r_[r, np.dot(v, u - u_pred)]
+        du = np.linalg.solve(np.r_[DF, v[None, :]], -g)
+        u = u + du
+        if np.linalg.norm(du) < tol:
+            r, DF, J = system.F(u)
+            if np.linalg.norm(r) < 100 * tol:
+                return u, DF, J, it
+    raise GaitError(f"corrector did not converge in {max_iter} iterations")
+
+
+def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_points=200,
+                  tol=1e-10, rtol=1e-12, progress=None):
+    """Follow ``gait`` (an orbits.Gait) in ``parameter`` towards ``stop`` (the branch
+    may turn back at folds; it ends at ``stop``, after ``max_points``, or where the
+    gait ceases to exist). Returns a Branch with every point, bifurcations located."""
+    system = _System(gait.params, parameter, gait.n, gait.m, rtol)
+    lam0 = getattr(gait.params, parameter)
+    direction = np.sign(stop - lam0) or 1.0
+    u = u_start = np.r_[gait.z, lam0]
+    _, DF, J = system.F(u)
+    v = _tangent(DF, np.r_[np.zeros(4), direction])
+    branch = Branch(parameter, gait.n, gait.m)
+    branch.points.append(BranchPoint(lam0, gait.z.copy(), np.linalg.eigvals(J)))
+    while len(branch.points) < max_points:
+        if (u[4] - stop) * direction >= 0:
+            break
+        try:
+            u_new, DF_new, J_new, its = _correct(system, u + h * v, v, tol)
+        except (GaitError, np.linalg.LinAlgError) as e:
+            if h / 2 < h_min:
+                branch.points[-1].kind = f"end: {e}"
+                break
+            h /= 2
+            continue
+        mu_new = np.linalg.eigvals(J_new)
+        (t_old, pairs_old), (t_new, pairs_new) = (_tests(branch.points[-1].multipliers),
+                                                  _tests(mu_new))
+        for kind, i in (("fold", 0), ("period_doubling", 1), ("neimark_sacker", 2)):
+            if i == 2 and pairs_old != pairs_new:
+                continue
+            if np.sign(t_old[i]) != np.sign(t_new[i]) and t_old[i] != 0:
+                branch.points.append(_locate(system, u, v, h, i, kind, tol))
+        v = _tangent(DF_new, v)
+        u_prev = u
+        u = np.r_[reduce_time(system.at(u_new[4]), u_new[:4]), u_new[4]]
+        branch.points.append(BranchPoint(u[4], u[:4].copy(), mu_new))
+        if progress:
+            progress.update()
+        if len(branch.points) > 10 and _near_segment(u_start, u_prev, u, 0.1 * h + 1e-6,
+                                                    1.0 / system.at(u[4]).f_c):
+            branch.points[-1].kind = "end: the branch closed on its first point (an isola)"
+            break
+        h = min(h_max, h * 1.5) if its <= 3 else max(h_min, h / 2)
+    return branch
+
+
+def _near_segment(point, a, b, distance, period):
+    """Whether ``point`` lies within ``distance`` of the segment from a to b, their
+    times (component 3) taken to the copies nearest b's (they are defined modulo the
+    forcing ``period``)."""
+    a, point = a.copy(), point.copy()
+    for q in (a, point):
+        q[3] -= period * round((q[3] - b[3]) / period)
+    ab = b - a
+    s = np.clip(np.dot(point - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0)
+    return np.linalg.norm(a + s * ab - point) < distance
+
+
+def _locate(system, u, v, h, i, kind, tol, iterations=30):
+    """Bisect the predictor length in (0, h) from u along v for a sign change of test
+    function i; the point found carries the bifurcation's ``kind``."""
+    lo, hi = 0.0, h
+    t_lo = _tests(np.linalg.eigvals(system.F(u)[2]))[0][i]
+    best = None
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        u_mid, _, J, _ = _correct(system, u + mid * v, v, tol)
+        t_mid = _tests(np.linalg.eigvals(J))[0][i]
+        best = (u_mid, J)
+        if np.sign(t_mid) == np.sign(t_lo):
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-9:
+            break
+    u_b, J = best
+    return BranchPoint(u_b[4], u_b[:4].copy(), np.linalg.eigvals(J), kind)
+
+
+def save_branch(branch, base, path):
+    """Write ``branch`` (continued from the parameters ``base``) to the SQLite file
+    ``path``: every point with its parameter value, z, type, stability and multipliers."""
+    import json
+    import sqlite3
+    from dataclasses import asdict
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.unlink(missing_ok=True)
+    with sqlite3.connect(path) as db:
+        db.execute("CREATE TABLE meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
+        db.executemany("INSERT INTO meta VALUES (?, ?)", [
+            ("params", json.dumps(asdict(base), sort_keys=True)),
+            ("parameter", branch.parameter), ("n", str(branch.n)), ("m", str(branch.m))])
+        db.execute("CREATE TABLE points (k INTEGER PRIMARY KEY, value REAL, L_c REAL, "
+                   "theta1_d REAL, L_c_d REAL, t REAL, kind TEXT, stable INTEGER, "
+                   "multipliers TEXT)")
+        db.executemany("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", [
+            (k, float(q.value), *map(float, q.z), q.kind, int(q.stable),
+             json.dumps([[float(c.real), float(c.imag)] for c in q.multipliers]))
+            for k, q in enumerate(branch.points)])

@@ -1,0 +1,117 @@
+"""Periodic gaits as fixed points of the return map: Jacobian, Newton, stability, folds."""
+import math
+
+import numpy as np
+import pytest
+
+from crw_sym import Params, simulate
+from crw_sym.continuation import continue_gait
+from crw_sym.orbits import GaitError, find_gait, return_map
+from crw_sym.sweep import run_point
+
+
+@pytest.fixture(scope="module")
+def gait_3hz():
+    return find_gait(Params(f_c=3.0))
+
+
+@pytest.fixture(scope="module")
+def isola():
+    """The 1:1 gaits of m_c = 0.1 kg at phi = 0.07, continued in f_c from 1.6 Hz."""
+    gait = find_gait(Params(f_c=1.6, m_c=0.1))
+    return gait, continue_gait(gait, "f_c", stop=2.2, max_points=150)
+
+
+def finite_differences(params, z, n=1):
+    steps = np.array([1e-7, 1e-6, 1e-6, 1e-7])
+    cols = []
+    for j, h in enumerate(steps):
+        dz = np.zeros(4)
+        dz[j] = h
+        cols.append((return_map(params, z + dz, n, jacobian=False)
+                     - return_map(params, z - dz, n, jacobian=False)) / (2 * h))
+    return np.array(cols).T
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_the_variational_jacobian_agrees_with_finite_differences(gait_3hz, n):
+    z = gait_3hz.z + np.array([1e-3, 0.05, -0.02, 0.01])      # off the fixed point
+    _, J = return_map(gait_3hz.params, z, n)
+    np.testing.assert_allclose(J, finite_differences(gait_3hz.params, z, n), rtol=0,
+                               atol=2e-5 * np.abs(J).max())
+
+
+def test_the_plain_rimless_wheel_has_its_closed_form_fixed_point_and_multiplier():
+    """m_c -> 0: theta1_d+ = cot(2 alpha) sqrt(4 (g/L) sin(alpha) sin(phi)) is a fixed
+    point, with multiplier cos^2(2 alpha) = R^2 (the wheel loses R at each impact); the
+    forcing phase is neutral (multiplier 1) since the mass no longer acts on the wheel."""
+    p = Params(m_c=1e-9, f_c=3.0)
+    a = p.alpha
+    omega = math.sqrt(4 * p.g / p.L * math.sin(a) * math.sin(p.phi)) / math.tan(2 * a)
+    z = np.array([0.0, omega, 0.0, 0.0])
+    zn, J = return_map(p, z)
+    assert zn[1] == pytest.approx(omega, rel=1e-8)
+    assert J[1, 1] == pytest.approx(math.cos(2 * a) ** 2, rel=1e-6)
+    assert J[3, 3] == pytest.approx(1.0, abs=1e-9) and abs(J[1, 3]) < 1e-6
+
+
+def test_newton_converges_quadratically_and_the_gait_repeats(gait_3hz):
+    g = gait_3hz
+    r = g.residuals
+    assert r[-1] < 1e-11 and len(r) <= 5
+    for a, b in zip(r, r[1:]):
+        if a < 1e-3:
+            assert b < 10 * a * a + 1e-12                     # quadratic
+    assert (g.n, g.m, g.f_w) == (1, 1, 3.0) and g.stable
+    p = g.params
+    run = simulate(p, g.z[3] + 10 * g.period + 1e-3, x0=[p.phi - p.alpha, *g.z[:3]], t0=g.z[3],
+                   rtol=1e-13, atol=1e-13, exact_tracking=False)
+    s = run.steps
+    np.testing.assert_allclose(np.diff(s["t_impact"]), 1 / 3.0, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(s["theta1_d_plus"], g.z[1], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(s["L_c_d_plus"], g.z[2], rtol=0, atol=1e-10)
+
+
+def test_newton_reports_failure_where_there_is_no_gait():
+    """m_c = 0.1 kg, f_c = 2.0 Hz lies outside the 1:1 window: no 1:1 gait to find."""
+    with pytest.raises(GaitError, match=r"Newton for the 1:1 gait .* \|F\| history"):
+        find_gait(Params(f_c=2.0, m_c=0.1))
+
+
+def distance_after(gait, z0, periods):
+    p = gait.params
+    run = simulate(p, z0[3] + periods * gait.period + 1e-3, x0=[p.phi - p.alpha, *z0[:3]],
+                   t0=z0[3], rtol=1e-12, atol=1e-12, exact_tracking=False,
+                   max_steps=periods * gait.n)
+    s = run.steps[-1]
+    return abs(s["theta1_d_plus"] - gait.z[1]) + abs(
+        (s["t_impact"] - gait.z[3] + 0.5 * gait.period) % gait.period - 0.5 * gait.period)
+
+
+def test_stable_gaits_attract_and_unstable_ones_repel(isola):
+    gait, branch = isola
+    kick = np.array([0.0, 1e-4, 0.0, 0.0])
+    assert gait.stable and distance_after(gait, gait.z + kick, 60) < 1e-8
+    unstable = [q for q in branch.points if not q.stable and abs(q.value - 1.6) < 0.05]
+    q = unstable[0]
+    assert max(abs(q.multipliers)) > 1.05
+    repelling = find_gait(Params(f_c=q.value, m_c=0.1), seed=q.z)
+    assert not repelling.stable
+    assert distance_after(repelling, repelling.z + 1e-6 * kick / 1e-4, 30) > 1e-3
+
+
+def test_the_folds_of_the_isola_bound_the_entrainment_window_of_a_fine_sweep(isola):
+    """Section 4.2: for m_c = 0.1 kg the 1:1 entrainment is broken around 1.8 Hz. The
+    continuation finds the window's edges as two folds (a multiplier at +1)."""
+    _, branch = isola
+    folds = sorted(q.value for q in branch.points if q.kind == "fold")
+    assert len(folds) == 2 and branch.points[-1].kind.startswith("end: the branch closed")
+    for value in folds:
+        q = next(q for q in branch.points if q.value == value)
+        assert np.min(np.abs(q.multipliers - 1.0)) < 1e-6
+    low, high = folds
+
+    def entrained(f_c):
+        return run_point(Params(m_c=0.1, f_c=f_c), 100.0, 20, 1e-10)["entrainment"] == "1:1"
+    assert entrained(high - 0.002) and not entrained(high + 0.002)
+    assert not entrained(low - 0.002) and entrained(low + 0.01)
