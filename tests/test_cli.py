@@ -62,3 +62,23 @@ def test_bad_arguments_exit_with_a_message(argv, message, capsys, tmp_path):
         main(argv + (["--out", str(tmp_path)] if argv[0] == "sweep" else []))
     text = str(exc.value.code) + capsys.readouterr().err
     assert message in text
+
+
+def test_orbit_continue_and_basin_report_and_write(tmp_path, capsys):
+    main(["orbit", "--set", "f_c=3.0"])
+    out = capsys.readouterr().out
+    assert "1:1 gait" in out and "Floquet multipliers" in out and out.strip().endswith("stable")
+    main(["continue", "--set", "f_c=1.6", "--set", "m_c=0.1", "--stop", "2.2",
+          "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert out.count("fold at f_c = ") == 2 and "closed on its first point" in out
+    assert (tmp_path / "branch_f_c_1to1_mc0.1.png").stat().st_size > 10_000
+    main(["basin", "--set", "f_c=1.9", "--grid", "3", "4", "--transient", "20", "--steps", "5",
+          "--out", str(tmp_path)])
+    assert "written to" in capsys.readouterr().out
+    assert (tmp_path / "basin_fc1.9_mc1_phi0.07.png").exists()
+
+
+def test_orbit_without_a_gait_exits_with_the_newton_history():
+    with pytest.raises(SystemExit, match=r"crw orbit: Newton for the 1:1 gait .* history"):
+        main(["orbit", "--set", "f_c=2.0", "--set", "m_c=0.1"])

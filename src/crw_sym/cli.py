@@ -65,6 +65,8 @@ def _parser():
                     help=f"override a parameter ({', '.join(PARAM_NAMES)})")
     sw.add_argument("--rtol", type=float, default=1e-9, help="integrator tolerance (1e-9)")
     sw.add_argument("--workers", type=_positive_int, help="threads (default: every core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS",
+                    help="a dask.distributed scheduler to run on (pip install 'crw-sym[dask]')")
     sw.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
     sw.add_argument("--no-figures", action="store_true", help="stores and CSV only")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -95,6 +97,22 @@ def _parser():
     co.add_argument("--max-points", type=_positive_int, default=200)
     co.add_argument("--out", type=Path, default=Path("out"))
     co.add_argument("--pdf", action="store_true")
+
+    ba = sub.add_parser("basin", help="basin of attraction over theta1_d(0) and the forcing "
+                        "phase", description="Runs from a grid of starts (the impact posture, "
+                        "the mass on L_d), each labelled by where it ends.")
+    ba.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    ba.add_argument("--theta1-d", type=float, nargs=2, default=[2.0, 6.0], metavar=("LO", "HI"),
+                    help="range of theta1_d(0) [rad/s] (2 6)")
+    ba.add_argument("--grid", type=_positive_int, nargs=2, default=[60, 60],
+                    metavar=("N_THETA", "N_PHASE"), help="grid size (60 60)")
+    ba.add_argument("--transient", type=float, default=100.0)
+    ba.add_argument("--steps", type=_positive_int, default=20)
+    ba.add_argument("--workers", type=_positive_int)
+    ba.add_argument("--scheduler", metavar="ADDRESS",
+                    help="a dask.distributed scheduler to run on (pip install dask distributed)")
+    ba.add_argument("--out", type=Path, default=Path("out"))
+    ba.add_argument("--pdf", action="store_true")
 
     si = sub.add_parser("simulate", help="one run: status, steps and entrainment")
     si.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
@@ -148,12 +166,14 @@ def cmd_sweep(args):
         raise SystemExit("crw sweep: --start/--stop/--step need exactly one procedure "
                          f"(got --procedures {' '.join(args.procedures)})")
     t0 = time.perf_counter()
+    client, executor = _executor(args.scheduler)
     try:
         jobs = [(n, *_procedure_and_base(n, args)) for n in args.procedures]
         for name, proc, base, masses in jobs:
             path = args.out / f"{name}.sqlite"
             computed = run_sweep(proc, path, masses=masses, base=base, rtol=args.rtol,
-                                 workers=args.workers, progress=not args.quiet)
+                                 workers=args.workers, executor=executor,
+                                 progress=not args.quiet)
             from .store import Store
             with Store(path) as store:
                 rows = write_csv(store, args.out / f"{name}.csv")
@@ -164,6 +184,9 @@ def cmd_sweep(args):
                 print(format_summary(name, proc.varied, mass_summary(runs, steps, m_c)))
     except (ProcedureError, StoreError, ValueError) as e:
         raise SystemExit(f"crw sweep: {e}") from None
+    finally:
+        if client:
+            client.close()
     t_sweep = time.perf_counter() - t0
     if not args.no_figures:
         files = draw_store_figures(args.out, args.pdf, args.procedures) + draw_all(args.out)
@@ -257,10 +280,54 @@ def cmd_continue(args):
         print(f"  {q.kind} at {args.parameter} = {q.value:.9f}: {_multipliers(q.multipliers)}")
 
 
+def _executor(address):
+    """A dask.distributed client's executor for ``address``, or None (local threads)."""
+    if not address:
+        return None, None
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise SystemExit("crw: --scheduler needs dask.distributed: "
+                         "pip install 'crw-sym[dask]'") from None
+    client = Client(address)
+    return client, client.get_executor()
+
+
+def cmd_basin(args):
+    import numpy as np
+    from .basins import basin
+    from .gait_figures import basin_map
+    try:
+        params = Params(**dict(args.set))
+    except ValueError as e:
+        raise SystemExit(f"crw basin: {e}") from None
+    lo, hi = args.theta1_d
+    if not 0 < lo <= hi:
+        raise SystemExit(f"crw basin: --theta1-d {lo} {hi}: must satisfy 0 < LO <= HI")
+    client, executor = _executor(args.scheduler)
+    try:
+        b = basin(params, np.linspace(lo, hi, args.grid[0]),
+                  np.linspace(0, 2 * np.pi, args.grid[1], endpoint=False),
+                  t_transient=args.transient, n_steps=args.steps, workers=args.workers,
+                  executor=executor)
+    finally:
+        if client:
+            client.close()
+    name = f"basin_fc{params.f_c:g}_mc{params.m_c:g}_phi{params.phi:g}"
+    args.out.mkdir(parents=True, exist_ok=True)
+    np.savez(args.out / f"{name}.npz", theta1_d=b.theta1_d, phase=b.phase, labels=b.labels,
+             impact_phase=b.impact_phase)
+    basin_map(b, args.out / f"{name}.png", pdf=args.pdf,
+              title=f"basin at $f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg, "
+                    f"$\\phi$ = {params.phi:g}")
+    print(", ".join(f"{k}: {100 * v:.1f}%" for k, v in b.fractions().items())
+          + f"; written to {args.out / name}.npz and .png")
+
+
 def main(argv=None):
     args = _parser().parse_args(argv)
     {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
-     "continue": cmd_continue, "simulate": cmd_simulate}[args.command](args)
+     "continue": cmd_continue, "basin": cmd_basin, "simulate": cmd_simulate}[args.command](args)
 
 
 if __name__ == "__main__":

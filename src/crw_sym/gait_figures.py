@@ -167,3 +167,30 @@ def bifurcation(branch, base, path, *, sweep=None, title, pdf=False):
     a2.legend(fontsize=7)
     fig.suptitle(title)
     _save(fig, path, pdf)
+
+
+def basin_map(basin, path, *, title, pdf=False):
+    """A basin of attraction: every start of the grid (theta1_d(0), forcing phase)
+    coloured by where its run ends."""
+    from matplotlib.colors import ListedColormap
+    kinds = sorted(set(basin.labels.ravel()), key=lambda k: (":" not in k, k))
+    code = np.vectorize(kinds.index)(basin.labels)
+    palette = {"fell_backward": "0.25", "lift_off": "C3", "unlocked": "0.8", "too_slow": "C4"}
+    walking = iter(["C0", "C2", "C1", "C9", "C6", "C8"])
+    colors = [palette.get(k) or next(walking) for k in kinds]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    d_th = np.diff(basin.theta1_d).mean() if basin.theta1_d.size > 1 else 1.0
+    d_ph = np.diff(basin.phase).mean() if basin.phase.size > 1 else 1.0
+    extent = [basin.phase[0] - d_ph / 2, basin.phase[-1] + d_ph / 2,
+              basin.theta1_d[0] - d_th / 2, basin.theta1_d[-1] + d_th / 2]
+    ax.imshow(code, origin="lower", aspect="auto", extent=extent,
+              cmap=ListedColormap(colors), vmin=-0.5, vmax=len(kinds) - 0.5,
+              interpolation="nearest")
+    shares = basin.fractions()
+    for k, c in zip(kinds, colors):
+        ax.plot([], [], "s", color=c, ms=8, label=f"{k.replace('_', ' ')} ({100 * shares[k]:.0f}%)")
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    ax.set_xlabel(r"forcing phase $2\pi f_c t_0$ at the first impact [rad]")
+    ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
+    fig.suptitle(title)
+    _save(fig, path, pdf)

@@ -1,0 +1,92 @@
+"""Basins of attraction: where runs from a grid of starts end (Section 1's bistability).
+
+A start is the impact posture theta1 = phi - alpha with the wobbling mass on its
+desired trajectory, L_c = L_d(t0), L_c_d = L_d-dot(t0) (Eq 27 is the start with
+theta1_d = 4 and phase 0), for a grid of theta1_d(0) and of the forcing phase
+2 pi f_c t0 at that first impact. Each run walks t_transient seconds and records
+n_steps steps (as procedures A and B), and is labelled by its entrainment ("1:1",
+"1:2", ..., "unlocked") or by how it failed ("fell_backward", "lift_off", ...).
+Work goes through any concurrent.futures executor, a dask.distributed client's
+included, in batches large enough for the scheduler's cost to vanish.
+"""
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .params import Params
+from .progress import Progress
+from .sweep import run_point
+
+
+def start(params, theta1_d, phase):
+    """(x0, t0) of the start with ``theta1_d`` and forcing ``phase`` [rad]."""
+    w = 2 * math.pi * params.f_c
+    t0 = phase / w if params.f_c > 0 else 0.0
+    x0 = [params.phi - params.alpha, params.A_m * math.sin(w * t0), theta1_d,
+          params.A_m * w * math.cos(w * t0)]
+    return x0, t0
+
+
+def run_starts(params_dict, starts, t_transient, n_steps, rtol):
+    """The executor's task: the labels and the last impact phase of a batch of starts
+    (index, theta1_d, phase)."""
+    params = Params(**params_dict)
+    out = []
+    for index, theta1_d, phase in starts:
+        x0, t0 = start(params, theta1_d, phase)
+        r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0)
+        label = r["entrainment"] if r["status"] == "walking" else r["status"]
+        last = r["steps"][-1][1] if r["steps"] else math.nan        # t_impact
+        out.append((index, label, (params.f_c * last) % 1.0 if r["steps"] else math.nan))
+    return out
+
+
+@dataclass(frozen=True)
+class Basin:
+    params: Params
+    theta1_d: np.ndarray
+    phase: np.ndarray
+    labels: np.ndarray          # (len(theta1_d), len(phase)) of str
+    impact_phase: np.ndarray    # forcing phase / 2 pi at the last recorded impact
+
+    def fractions(self):
+        """Share of the grid ending in each label."""
+        kinds, counts = np.unique(self.labels, return_counts=True)
+        return dict(zip(kinds.tolist(), (counts / self.labels.size).tolist()))
+
+
+def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, workers=None,
+          executor=None, batch_size=None, progress=True):
+    """Run every start of the grid theta1_d x phase; see the module docstring."""
+    theta1_d, phase = np.asarray(theta1_d, float), np.asarray(phase, float)
+    if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
+        raise ValueError("theta1_d and phase must be non-empty 1-d grids")
+    if np.any(theta1_d <= 0):
+        raise ValueError(f"theta1_d = {float(theta1_d.min())!r}: must be > 0 (walking forward)")
+    starts = [(i * phase.size + j, float(a), float(b))
+              for i, a in enumerate(theta1_d) for j, b in enumerate(phase)]
+    workers = os.cpu_count() if workers is None else int(workers)
+    size = batch_size or max(1, min(256, len(starts) // (8 * workers)))
+    batches = [starts[k:k + size] for k in range(0, len(starts), size)]
+    labels = np.empty(len(starts), dtype=object)
+    impact = np.full(len(starts), np.nan)
+    bar = Progress(len(starts), "basin") if progress else None
+    own = executor is None
+    pool = ThreadPoolExecutor(max_workers=workers) if own else executor
+    try:
+        futures = [pool.submit(run_starts, asdict(params), b, t_transient, n_steps, rtol)
+                   for b in batches]
+        for future in futures:
+            for index, label, ph in future.result():
+                labels[index], impact[index] = label, ph
+            if bar:
+                bar.update(len(future.result()))
+    finally:
+        if own:
+            pool.shutdown(wait=True, cancel_futures=True)
+    shape = (theta1_d.size, phase.size)
+    return Basin(params, theta1_d, phase, labels.astype(str).reshape(shape),
+                 impact.reshape(shape))

@@ -1,0 +1,41 @@
+"""A real dask LocalCluster runs sweeps and basins with results identical to the local run."""
+import numpy as np
+import pytest
+
+from crw_sym import Params
+from crw_sym.basins import basin
+from crw_sym.procedures import procedure
+from crw_sym.store import Store
+from crw_sym.sweep import run_sweep
+
+distributed = pytest.importorskip("dask.distributed")
+
+SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=20.0, n_steps=5)
+
+
+@pytest.fixture(scope="module")
+def executor():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        yield client.get_executor()
+
+
+def test_a_sweep_on_a_dask_cluster_equals_the_local_sweep(tmp_path, executor):
+    run_sweep(SMALL, tmp_path / "local.sqlite", masses=(0.5, 1.0), progress=False)
+    run_sweep(SMALL, tmp_path / "dask.sqlite", masses=(0.5, 1.0), executor=executor,
+              batch_size=2, progress=False)
+    with Store(tmp_path / "local.sqlite") as a, Store(tmp_path / "dask.sqlite") as b:
+        assert a.runs() == b.runs() and a.steps() == b.steps()
+
+
+def test_a_basin_on_a_dask_cluster_equals_the_local_basin(executor):
+    grid = (np.linspace(3.0, 5.0, 4), np.linspace(0, 2 * np.pi, 5, endpoint=False))
+    p = Params(f_c=1.9)
+    local = basin(p, *grid, t_transient=20.0, n_steps=5, progress=False)
+    remote = basin(p, *grid, t_transient=20.0, n_steps=5, executor=executor, batch_size=3,
+                   progress=False)
+    np.testing.assert_array_equal(local.labels, remote.labels)
+    np.testing.assert_array_equal(local.impact_phase, remote.impact_phase)
+    kinds = set(local.labels.ravel())
+    assert "fell_backward" in kinds and any(":" in k for k in kinds)     # both outcomes
