@@ -82,3 +82,11 @@ def test_orbit_continue_and_basin_report_and_write(tmp_path, capsys):
 def test_orbit_without_a_gait_exits_with_the_newton_history():
     with pytest.raises(SystemExit, match=r"crw orbit: Newton for the 1:1 gait .* history"):
         main(["orbit", "--set", "f_c=2.0", "--set", "m_c=0.1"])
+
+
+def test_tongue_writes_fold_curves_over_a_grid(tmp_path, capsys):
+    main(["tongue", "--set", "f_c=1.6", "--set", "m_c=0.1", "--range", "0.0695", "0.0705",
+          "--f-c-range", "1.4", "1.9", "--grid", "3", "2", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert out.count("fold curve") == 2
+    assert (tmp_path / "tongue_1to1_phi_mc0.1.png").stat().st_size > 10_000

@@ -98,6 +98,23 @@ def _parser():
     co.add_argument("--out", type=Path, default=Path("out"))
     co.add_argument("--pdf", action="store_true")
 
+    to = sub.add_parser("tongue", help="edges of n:m entrainment in (f_c, phi) or (f_c, A_m)",
+                        description="Finds the n:m gait, continues it in f_c to its folds, "
+                        "follows each fold in two parameters, and draws the curves over a "
+                        "brute-force grid.")
+    to.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    to.add_argument("--n", type=_positive_int, default=1)
+    to.add_argument("--m", type=_positive_int, default=1)
+    to.add_argument("--second", default="phi", choices=("phi", "A_m"))
+    to.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
+                    help="range of the second parameter")
+    to.add_argument("--f-c-range", type=float, nargs=2, default=[0.5, 3.5], metavar=("LO", "HI"))
+    to.add_argument("--grid", type=_positive_int, nargs=2, default=[31, 21],
+                    metavar=("N_F_C", "N_SECOND"), help="brute-force grid (31 21)")
+    to.add_argument("--max-points", type=_positive_int, default=200)
+    to.add_argument("--out", type=Path, default=Path("out"))
+    to.add_argument("--pdf", action="store_true")
+
     ba = sub.add_parser("basin", help="basin of attraction over theta1_d(0) and the forcing "
                         "phase", description="Runs from a grid of starts (the impact posture, "
                         "the mass on L_d), each labelled by where it ends.")
@@ -293,6 +310,39 @@ def _executor(address):
     return client, client.get_executor()
 
 
+def cmd_tongue(args):
+    import numpy as np
+    from .continuation import continue_gait
+    from .gait_figures import tongue_map
+    from .tongues import brute_force, follow_fold
+    g = _gait(args, "tongue")
+    lo, hi = args.range
+    branch = continue_gait(g, "f_c", stop=args.f_c_range[1], max_points=args.max_points)
+    folds = [q for q in branch.points if q.kind == "fold"]
+    if not folds:
+        raise SystemExit(f"crw tongue: no fold on the {g.n}:{g.m} branch from f_c = "
+                         f"{g.params.f_c}: {branch.points[-1].kind}")
+    try:
+        curves = [follow_fold(q, g.params, args.second, (lo, hi), n=g.n, m=g.m,
+                              max_points=args.max_points) for q in folds]
+    except ValueError as e:
+        raise SystemExit(f"crw tongue: {e}") from None
+    f_c = np.linspace(*args.f_c_range, args.grid[0])
+    q = np.linspace(lo, hi, args.grid[1])
+    labels = brute_force(g.params, args.second, f_c, q)
+    name = f"tongue_{g.n}to{g.m}_{args.second}_mc{g.params.m_c:g}"
+    args.out.mkdir(parents=True, exist_ok=True)
+    np.savez(args.out / f"{name}.npz", f_c=f_c, q=q, labels=labels,
+             **{f"fold{k}_{axis}": np.array(getattr(c, axis)) for k, c in enumerate(curves)
+                for axis in ("f_c", "q")})
+    tongue_map(curves, labels, f_c, q, args.second, args.out / f"{name}.png", pdf=args.pdf,
+               title=f"{g.n}:{g.m} entrainment, $m_c$ = {g.params.m_c:g} kg")
+    for k, c in enumerate(curves):
+        print(f"fold curve {k}: {len(c.f_c)} points, {args.second} in [{min(c.q):.5g}, "
+              f"{max(c.q):.5g}], f_c in [{min(c.f_c):.5g}, {max(c.f_c):.5g}]")
+    print(f"written to {args.out / name}.npz and .png")
+
+
 def cmd_basin(args):
     import numpy as np
     from .basins import basin
@@ -327,7 +377,7 @@ def cmd_basin(args):
 def main(argv=None):
     args = _parser().parse_args(argv)
     {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
-     "continue": cmd_continue, "basin": cmd_basin, "simulate": cmd_simulate}[args.command](args)
+     "continue": cmd_continue, "tongue": cmd_tongue, "basin": cmd_basin, "simulate": cmd_simulate}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -169,28 +169,48 @@ def bifurcation(branch, base, path, *, sweep=None, title, pdf=False):
     _save(fig, path, pdf)
 
 
+def _categorical(ax, labels, x, y):
+    """Draw labels[i, j] at (x[j], y[i]) as coloured cells with a legend of shares."""
+    from matplotlib.colors import ListedColormap
+    kinds = sorted(set(labels.ravel()), key=lambda k: (":" not in k, k))
+    code = np.vectorize(kinds.index)(labels)
+    palette = {"fell_backward": "0.25", "lift_off": "C3", "unlocked": "0.8", "too_slow": "C4"}
+    walking = iter(["C0", "C2", "C1", "C9", "C6", "C8", "C5", "C7"])
+    colors = [palette.get(k) or next(walking, "C7") for k in kinds]
+    dx = np.diff(x).mean() if len(x) > 1 else 1.0
+    dy = np.diff(y).mean() if len(y) > 1 else 1.0
+    ax.imshow(code, origin="lower", aspect="auto", cmap=ListedColormap(colors),
+              extent=[x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2],
+              vmin=-0.5, vmax=len(kinds) - 0.5, interpolation="nearest")
+    for k, c in zip(kinds, colors):
+        share = np.mean(labels == k)
+        ax.plot([], [], "s", color=c, ms=8, label=f"{k.replace('_', ' ')} ({100 * share:.0f}%)")
+
+
 def basin_map(basin, path, *, title, pdf=False):
     """A basin of attraction: every start of the grid (theta1_d(0), forcing phase)
     coloured by where its run ends."""
-    from matplotlib.colors import ListedColormap
-    kinds = sorted(set(basin.labels.ravel()), key=lambda k: (":" not in k, k))
-    code = np.vectorize(kinds.index)(basin.labels)
-    palette = {"fell_backward": "0.25", "lift_off": "C3", "unlocked": "0.8", "too_slow": "C4"}
-    walking = iter(["C0", "C2", "C1", "C9", "C6", "C8"])
-    colors = [palette.get(k) or next(walking) for k in kinds]
     fig, ax = plt.subplots(figsize=(7, 5))
-    d_th = np.diff(basin.theta1_d).mean() if basin.theta1_d.size > 1 else 1.0
-    d_ph = np.diff(basin.phase).mean() if basin.phase.size > 1 else 1.0
-    extent = [basin.phase[0] - d_ph / 2, basin.phase[-1] + d_ph / 2,
-              basin.theta1_d[0] - d_th / 2, basin.theta1_d[-1] + d_th / 2]
-    ax.imshow(code, origin="lower", aspect="auto", extent=extent,
-              cmap=ListedColormap(colors), vmin=-0.5, vmax=len(kinds) - 0.5,
-              interpolation="nearest")
-    shares = basin.fractions()
-    for k, c in zip(kinds, colors):
-        ax.plot([], [], "s", color=c, ms=8, label=f"{k.replace('_', ' ')} ({100 * shares[k]:.0f}%)")
+    _categorical(ax, basin.labels, basin.phase, basin.theta1_d)
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     ax.set_xlabel(r"forcing phase $2\pi f_c t_0$ at the first impact [rad]")
     ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
+    fig.suptitle(title)
+    _save(fig, path, pdf)
+
+
+def tongue_map(curves, labels, f_c, q, second, path, *, title, pdf=False):
+    """Fold curves (the edges of entrainment found by continuation) over the
+    brute-force grid of entrainment labels in the (f_c, second) plane."""
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    _categorical(ax, labels.T, f_c, q)
+    for k, c in enumerate(curves):
+        ax.plot(c.f_c, c.q, "-", color="k", lw=1.5, label="folds (continuation)" if k == 0
+                else None)
+    ax.set_xlim(f_c[0], f_c[-1])
+    ax.set_ylim(q[0], q[-1])
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.set_xlabel(LABEL["f_c"])
+    ax.set_ylabel(LABEL.get(second, second))
     fig.suptitle(title)
     _save(fig, path, pdf)

@@ -1,0 +1,158 @@
+"""Arnold tongues: the edges of n:m entrainment in the (f_c, phi) or (f_c, A_m) plane.
+
+At an edge the entrained gait is lost in a fold: a Floquet multiplier reaches +1.
+A fold found by one-parameter continuation is followed in two parameters as the
+curve G(u) = 0, u = (z, f_c, q), with G = (F, det(dP^n/dz - I)) and F the gait
+condition of orbits.find_gait: 5 equations in 6 unknowns, continued by
+pseudo-arclength. dF/dz comes from the variational equations; dF/df_c, dF/dq
+and the gradient of the determinant by central differences. A brute-force grid
+(the sweep's run_point at every (f_c, q)) checks the curves.
+"""
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+
+from .orbits import GaitError, reduce_time, return_map
+from .params import Params
+from .sweep import run_point
+
+#: Second parameters a tongue may be drawn against (the first is f_c).
+SECOND = ("phi", "A_m")
+
+
+@dataclass
+class FoldCurve:
+    """Points (f_c, q) of one fold curve, with z at each."""
+
+    second: str
+    f_c: list
+    q: list
+    z: list
+
+
+class _Fold:
+    """G on u = (z, f_c, q / scale): the second parameter in units of ``scale`` so that
+    arclength weighs both parameters alike."""
+
+    def __init__(self, params, second, n, m, rtol, scale):
+        if second not in SECOND:
+            raise ValueError(f"second = {second!r}: must be one of {SECOND}")
+        self.params, self.second, self.n, self.m, self.rtol = params, second, n, m, rtol
+        self.scale = scale
+
+    def at(self, f_c, s):
+        return replace(self.params, f_c=float(f_c), **{self.second: float(s) * self.scale})
+
+    def _F(self, u):
+        p = self.at(u[4], u[5])
+        zn, J = return_map(p, u[:4], self.n, rtol=self.rtol, atol=self.rtol)
+        r = zn - u[:4]
+        r[3] -= self.m / p.f_c
+        return r, J
+
+    def G(self, u):
+        """G and its Jacobian (5 x 6) at u."""
+        r, J = self._F(u)
+        g = np.linalg.det(J - np.eye(4))
+        DG = np.zeros((5, 6))
+        DG[:4, :4] = J - np.eye(4)
+        for j in range(6):
+            h = (1e-7 if j < 4 else 1e-6) * max(1.0, abs(u[j]))
+            du = np.zeros(6)
+            du[j] = h
+            (rp, Jp), (rm, Jm) = self._F(u + du), self._F(u - du)
+            if j >= 4:
+                DG[:4, j] = (rp - rm) / (2 * h)
+            DG[4, j] = (np.linalg.det(Jp - np.eye(4)) - np.linalg.det(Jm - np.eye(4))) / (2 * h)
+        return np.r_[r, g], DG
+
+
+def _null(DG, previous):
+    v = np.linalg.svd(DG)[2][-1]
+    return -v if np.dot(v, previous) < 0 else v
+
+
+def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_points=60,
+                tol=1e-9, rtol=1e-12):
+    """Continue the fold ``fold_point`` (a continuation.BranchPoint of kind "fold",
+    continued in f_c from ``params``) in (f_c, ``second``) both ways, until ``second``
+    leaves ``bounds`` (lo, hi) or the curve ends. Returns a FoldCurve in order of q."""
+    if not bounds[0] < getattr(params, second) < bounds[1]:
+        raise ValueError(f"bounds = {bounds!r}: must contain {second} = "
+                         f"{getattr(params, second)!r}")
+    scale = bounds[1] - bounds[0]
+    system = _Fold(params, second, n, m, rtol, scale)
+    q0 = getattr(params, second) / scale
+    bounds = (bounds[0] / scale, bounds[1] / scale)
+    u0 = np.r_[reduce_time(system.at(fold_point.value, q0), fold_point.z), fold_point.value, q0]
+    u0 = _correct(system, u0, None, tol)
+    halves = []
+    for sign in (+1.0, -1.0):
+        u, v = u0, _null(system.G(u0)[1], np.r_[np.zeros(5), sign])
+        pts, step = [], h
+        while len(pts) < max_points and bounds[0] <= u[5] <= bounds[1]:
+            try:
+                u_new = _correct(system, u + step * v, v, tol)
+            except (GaitError, np.linalg.LinAlgError):
+                if step < h / 64:
+                    break
+                step /= 2
+                continue
+            v = _null(system.G(u_new)[1], v)
+            u = np.r_[reduce_time(system.at(u_new[4], u_new[5]), u_new[:4]), u_new[4:]]
+            pts.append(u)
+            step = min(h, step * 1.5)
+        halves.append(pts)
+    ordered = halves[1][::-1] + [u0] + halves[0]
+    ordered = [u for u in ordered if bounds[0] <= u[5] <= bounds[1]]
+    return FoldCurve(second, [float(u[4]) for u in ordered],
+                     [float(u[5]) * scale for u in ordered], [u[:4] for u in ordered])
+
+
+def _correct(system, u_pred, v, tol, max_iter=8):
+    """Newton on G = 0 (with v.(u - u_pred) = 0 when v is given; else the minimum-norm
+    step of the underdetermined system)."""
+    u = u_pred.copy()
+    for _ in range(max_iter):
+        g, DG = system.G(u)
+        if v is None:
+            du = np.linalg.lstsq(DG, -g, rcond=None)[0]
+        else:
+            du = np.linalg.solve(np.r_[DG, v[None, :]], -np.r_[g, np.dot(v, u - u_pred)])
+        u = u + du
+        if np.linalg.norm(du) < tol:
+            return u
+    raise GaitError("fold corrector did not converge")
+
+
+def _grid_task(params_dict, second, points, t_transient, n_steps, rtol):
+    base = Params(**params_dict)
+    out = []
+    for i, j, f, q in points:
+        r = run_point(replace(base, f_c=f, **{second: q}), t_transient, n_steps, rtol)
+        out.append((i, j, r["entrainment"] if r["status"] == "walking" else r["status"]))
+    return out
+
+
+def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1e-9,
+                workers=None, executor=None):
+    """The entrainment label from Eq (27) at every (f_c[i], q[j]) (or the failure, for a
+    run that does not walk); a 2-d array of str."""
+    pts = [(i, j, float(a), float(b)) for i, a in enumerate(f_c) for j, b in enumerate(q)]
+    workers = os.cpu_count() if workers is None else int(workers)
+    size = max(1, len(pts) // (8 * workers))
+    own = executor is None
+    pool = ThreadPoolExecutor(max_workers=workers) if own else executor
+    labels = np.empty((len(f_c), len(q)), dtype=object)
+    try:
+        futures = [pool.submit(_grid_task, asdict(params), second, pts[k:k + size],
+                               t_transient, n_steps, rtol) for k in range(0, len(pts), size)]
+        for fut in futures:
+            for i, j, label in fut.result():
+                labels[i, j] = label
+    finally:
+        if own:
+            pool.shutdown(wait=True)
+    return labels.astype(str)
