@@ -9,6 +9,9 @@ heyoka, the kernel's general path at rtol 1e-13).
 Sweep: the full `make sweep` workload of procedures A and B (four masses, 888 runs)
 on every core, and a slice of it through the scipy reference (--slice runs, spread
 over the workload), in runs per second.
+
+Gaits: a Newton solve, a continuation of 200 points and a 100 x 100 basin, each beside
+the brute-force simulation that would give the same information.
 """
 import argparse
 import statistics
@@ -130,6 +133,39 @@ def workload_sweep(n_slice):
           f"({rate_s:.2f} runs/s); kernel / scipy in runs per second: {rate_k / rate_s:.0f}")
 
 
+def workload_orbits():
+    from crw_sym.basins import basin
+    from crw_sym.continuation import continue_gait
+    from crw_sym.orbits import find_gait
+    print("Gaits (issue 5):")
+    t_n, g = median_time(lambda: find_gait(Params(f_c=3.0)), 3)
+    t_s, run = median_time(lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12), 3)
+    drift = abs(np.diff(run.steps["t_impact"][-3:]) - 1 / 3.0).max()
+    print(f"  Newton for the 1:1 gait at f_c = 3 Hz, m_c = 1 kg (seed simulation included): "
+          f"{1e3 * t_n:.0f} ms, |F| {g.residual:.1e}, multipliers and stability included; "
+          f"brute force, 100 s simulated at rtol 1e-12: {1e3 * t_s:.0f} ms, step periods "
+          f"still {drift:.0e} s from 1/f_c, no multipliers")
+    gait = find_gait(Params(f_c=3.5, m_c=0.1), 1, 2)
+    t0 = time.perf_counter()
+    branch = continue_gait(gait, "f_c", stop=2.0, max_points=200)
+    t_c = time.perf_counter() - t0
+    values = np.linspace(min(q.value for q in branch.points), max(q.value for q in branch.points),
+                         200)
+    t0 = time.perf_counter()
+    simulate_many([Params(m_c=0.1, f_c=float(f)) for f in values], 107.0, rtol=1e-9, atol=1e-9)
+    t_b = time.perf_counter() - t0
+    print(f"  continuation of the 1:2 gait, {len(branch.points)} points with multipliers and "
+          f"{len(branch.bifurcations())} bifurcations/end: {t_c:.1f} s; brute force over the "
+          f"same f_c range, 200 runs of 107 s on every core: {t_b:.1f} s (stable gaits "
+          "reached from Eq 27 only)")
+    grid = (np.linspace(2.0, 6.0, 100), np.linspace(0, 2 * np.pi, 100, endpoint=False))
+    t0 = time.perf_counter()
+    b = basin(Params(f_c=1.9), *grid, progress=False)
+    t_bs = time.perf_counter() - t0
+    print(f"  100 x 100 basin at f_c = 1.9 Hz, m_c = 1 kg: {t_bs:.1f} s on every core "
+          f"({1e4 / t_bs:.0f} runs/s); {b.fractions()}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slice", type=int, default=100,
@@ -137,6 +173,7 @@ def main():
     args = ap.parse_args()
     workload_w()
     workload_sweep(args.slice)
+    workload_orbits()
 
 
 if __name__ == "__main__":

@@ -14,11 +14,26 @@ SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=20.0, n_steps=
 
 
 @pytest.fixture(scope="module")
-def executor():
+def cluster():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
+                                  dashboard_address=None) as cluster:
+        yield cluster
+
+
+@pytest.fixture(scope="module")
+def executor(cluster):
+    with distributed.Client(cluster) as client:
         yield client.get_executor()
+
+
+def test_crw_sweep_runs_on_a_scheduler_address(tmp_path, cluster):
+    from crw_sym.cli import main
+    grid = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
+            "--transient", "20", "--steps", "5", "--masses", "1.0", "--quiet", "--no-figures"]
+    main(["sweep", *grid, "--out", str(tmp_path / "local")])
+    main(["sweep", *grid, "--out", str(tmp_path / "dask"), "--scheduler",
+          cluster.scheduler_address])
+    assert (tmp_path / "local" / "A.csv").read_bytes() == (tmp_path / "dask" / "A.csv").read_bytes()
 
 
 def test_a_sweep_on_a_dask_cluster_equals_the_local_sweep(tmp_path, executor):

@@ -115,3 +115,23 @@ def test_the_folds_of_the_isola_bound_the_entrainment_window_of_a_fine_sweep(iso
         return run_point(Params(m_c=0.1, f_c=f_c), 100.0, 20, 1e-10)["entrainment"] == "1:1"
     assert entrained(high - 0.002) and not entrained(high + 0.002)
     assert not entrained(low - 0.002) and entrained(low + 0.01)
+
+
+def test_the_1_to_2_gait_period_doubles_near_3_Hz_and_the_branch_switches():
+    """Section 4.2: for m_c = 0.1 kg the 1:2 entrainment holds for f_c > 3.0 Hz. Followed
+    down in f_c, the 1:2 gait loses stability at a period doubling (a multiplier at -1)
+    near 3.05 Hz; the 2:4 gait born there is found and continued."""
+    from crw_sym.continuation import switch_at_period_doubling
+    p = Params(f_c=3.5, m_c=0.1)
+    g = find_gait(p, 1, 2)
+    assert g.stable
+    branch = continue_gait(g, "f_c", stop=2.95, max_points=120)
+    pds = [q for q in branch.points if q.kind == "period_doubling"]
+    assert len(pds) == 1 and 3.0 < pds[0].value < 3.1
+    assert np.min(np.abs(pds[0].multipliers + 1.0)) < 1e-6
+    doubled = switch_at_period_doubling(pds[0], p, "f_c", 1, 2)
+    assert (doubled.n, doubled.m) == (2, 4) and doubled.residual < 1e-9
+    assert abs(doubled.params.f_c - pds[0].value) < 1e-3
+    # the two steps of the doubled gait differ: it is not the 1:2 gait counted twice
+    z1 = return_map(doubled.params, doubled.z, 1, jacobian=False)
+    assert np.linalg.norm(z1[:3] - doubled.z[:3]) > 1e-5

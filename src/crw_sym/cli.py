@@ -95,6 +95,9 @@ def _parser():
     co.add_argument("--parameter", default="f_c", choices=("f_c", "phi", "m_c", "A_m"))
     co.add_argument("--stop", type=float, required=True, help="value to continue towards")
     co.add_argument("--max-points", type=_positive_int, default=200)
+    co.add_argument("--switch", type=int, default=0, metavar="DEPTH",
+                    help="at each period doubling, switch to the doubled gait and continue "
+                    "it, DEPTH doublings deep (0)")
     co.add_argument("--out", type=Path, default=Path("out"))
     co.add_argument("--pdf", action="store_true")
 
@@ -272,33 +275,53 @@ def cmd_orbit(args):
 
 
 def cmd_continue(args):
-    from .continuation import continue_gait, save_branch
+    from .continuation import continue_gait, save_branch, switch_at_period_doubling
     from .gait_figures import bifurcation
+    from .orbits import GaitError
     from .progress import Progress
     from .store import Store
     g = _gait(args, "continue")
-    bar = Progress(args.max_points, f"continuation in {args.parameter}", unit="points")
-    branch = continue_gait(g, args.parameter, stop=args.stop, max_points=args.max_points,
-                           progress=bar)
-    if bar.done < bar.total:
-        bar.update(bar.total - bar.done)
+    todo, branches, switched = [(g, 0)], [], set()
+    while todo:
+        gait, depth = todo.pop(0)
+        bar = Progress(args.max_points, f"{gait.n}:{gait.m} gait in {args.parameter}",
+                       unit="points")
+        branch = continue_gait(gait, args.parameter, stop=args.stop,
+                               max_points=args.max_points, progress=bar)
+        if bar.done < bar.total:
+            bar.update(bar.total - bar.done)
+        branches.append(branch)
+        name = (f"branch_{args.parameter}_{gait.n}to{gait.m}_mc{g.params.m_c:g}"
+                f"_from{getattr(gait.params, args.parameter):.6g}")
+        save_branch(branch, g.params, args.out / f"{name}.sqlite")
+        print(f"{gait.n}:{gait.m}: {len(branch.points)} points, "
+              f"{sum(q.stable for q in branch.points)} stable; written to "
+              f"{args.out / name}.sqlite")
+        for q in branch.bifurcations():
+            print(f"  {q.kind} at {args.parameter} = {q.value:.9f}: "
+                  f"{_multipliers(q.multipliers)}")
+            key = (gait.n, round(q.value, 6))
+            if q.kind == "period_doubling" and depth < args.switch and key not in switched:
+                switched.add(key)
+                try:
+                    todo.append((switch_at_period_doubling(q, g.params, args.parameter,
+                                                           gait.n, gait.m), depth + 1))
+                except GaitError as e:
+                    print(f"  no branch switch: {e}")
     name = f"branch_{args.parameter}_{g.n}to{g.m}_mc{g.params.m_c:g}"
-    save_branch(branch, g.params, args.out / f"{name}.sqlite")
     sweep_path = args.out / "A.sqlite"
     sweep = Store(sweep_path) if args.parameter == "f_c" and sweep_path.is_file() else None
-    bifurcation(branch, g.params, args.out / f"{name}.png", sweep=sweep, pdf=args.pdf,
+    bifurcation(branches, g.params, args.out / f"{name}.png", sweep=sweep, pdf=args.pdf,
                 title=f"{g.n}:{g.m} gait continued in {args.parameter} "
                       f"($m_c$ = {g.params.m_c:g} kg, $\\phi$ = {g.params.phi:g})")
     if sweep:
         sweep.close()
-    print(f"{len(branch.points)} points, {sum(q.stable for q in branch.points)} stable; "
-          f"written to {args.out / name}.sqlite and .png")
-    for q in branch.bifurcations():
-        print(f"  {q.kind} at {args.parameter} = {q.value:.9f}: {_multipliers(q.multipliers)}")
+    print(f"figure: {args.out / name}.png")
 
 
 def _executor(address):
-    """A dask.distributed client's executor for ``address``, or None (local threads)."""
+    """A dask.distributed client and its executor for ``address``; (None, None) for
+    the local threads."""
     if not address:
         return None, None
     try:

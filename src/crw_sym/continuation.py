@@ -131,7 +131,8 @@ def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_
             break
         try:
             u_new, DF_new, J_new, its = _correct(system, u + h * v, v, tol)
-        except (GaitError, np.linalg.LinAlgError) as e:
+        except (GaitError, np.linalg.LinAlgError, ValueError) as e:     # ValueError: a
+            # parameter predicted outside its range (Params refuses it)
             if h / 2 < h_min:
                 branch.points[-1].kind = f"end: {e}"
                 break
@@ -144,7 +145,9 @@ def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_
             if i == 2 and pairs_old != pairs_new:
                 continue
             if np.sign(t_old[i]) != np.sign(t_new[i]) and t_old[i] != 0:
-                branch.points.append(_locate(system, u, v, h, i, kind, tol))
+                found = _locate(system, u, v, h, i, kind, tol)
+                branch.points.append(found or BranchPoint(
+                    u_new[4], u_new[:4].copy(), mu_new, kind + " (not refined)"))
         v = _tangent(DF_new, v)
         u_prev = u
         u = np.r_[reduce_time(system.at(u_new[4]), u_new[:4]), u_new[4]]
@@ -173,13 +176,17 @@ def _near_segment(point, a, b, distance, period):
 
 def _locate(system, u, v, h, i, kind, tol, iterations=30):
     """Bisect the predictor length in (0, h) from u along v for a sign change of test
-    function i; the point found carries the bifurcation's ``kind``."""
+    function i; the point found carries the bifurcation's ``kind`` (None if the
+    corrector fails before any bisection step)."""
     lo, hi = 0.0, h
     t_lo = _tests(np.linalg.eigvals(system.F(u)[2]))[0][i]
     best = None
     for _ in range(iterations):
         mid = 0.5 * (lo + hi)
-        u_mid, _, J, _ = _correct(system, u + mid * v, v, tol)
+        try:
+            u_mid, _, J, _ = _correct(system, u + mid * v, v, tol)
+        except (GaitError, np.linalg.LinAlgError, ValueError):
+            break
         t_mid = _tests(np.linalg.eigvals(J))[0][i]
         best = (u_mid, J)
         if np.sign(t_mid) == np.sign(t_lo):
@@ -188,6 +195,8 @@ def _locate(system, u, v, h, i, kind, tol, iterations=30):
             hi = mid
         if hi - lo < 1e-9:
             break
+    if best is None:
+        return None
     u_b, J = best
     return BranchPoint(u_b[4], u_b[:4].copy(), np.linalg.eigvals(J), kind)
 
@@ -212,3 +221,34 @@ def save_branch(branch, base, path):
             (k, float(q.value), *map(float, q.z), q.kind, int(q.stable),
              json.dumps([[float(c.real), float(c.imag)] for c in q.multipliers]))
             for k, q in enumerate(branch.points)])
+
+
+def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol=1e-12,
+                              offsets=(1e-3, 3e-3, 1e-2, 3e-2)):
+    """The 2n:2m gait born at the period doubling ``point`` of an n:m branch in
+    ``parameter`` (continued from ``params``). The doubled branch leaves the point
+    along the eigenvector w of the multiplier -1: Newton on P^{2n} with the
+    condition w.(z - z_pd) = offset picks it, and not the n:m branch (also a
+    fixed point of P^{2n}). Returns an orbits.Gait; raises GaitError if none."""
+    from .orbits import Gait
+    system = _System(params, parameter, 2 * n, 2 * m, rtol)
+    _, J = return_map(system.at(point.value), point.z, n, rtol=rtol, atol=rtol)
+    mu, vecs = np.linalg.eig(J)
+    w = np.real(vecs[:, np.argmin(np.abs(mu + 1.0))])
+    v = np.r_[w / np.linalg.norm(w), 0.0]
+    u_pd = np.r_[point.z, point.value]
+    for offset in offsets:
+        for sign in (1.0, -1.0):
+            try:
+                u, _, J2, _ = _correct(system, u_pd + sign * offset * v, v, tol)
+            except (GaitError, np.linalg.LinAlgError, ValueError):
+                continue
+            p = system.at(u[4])
+            zn = return_map(p, u[:4], n, jacobian=False, rtol=rtol, atol=rtol)
+            if abs(zn[3] - u[3] - m / p.f_c) + np.linalg.norm(zn[:3] - u[:3]) > 1e-6:
+                mu2 = np.linalg.eigvals(J2)
+                residual = float(np.linalg.norm(system.F(u, jacobian=False)))
+                return Gait(p, 2 * n, 2 * m, reduce_time(p, u[:4]), mu2[np.argsort(-np.abs(mu2))],
+                            residual, 0, (residual,))
+    raise GaitError(f"no {2 * n}:{2 * m} gait found near the period doubling at "
+                    f"{parameter} = {point.value}")

@@ -133,38 +133,43 @@ def speed(store, path, *, title, pdf=False):
     _save(fig, path, pdf)
 
 
-def bifurcation(branch, base, path, *, sweep=None, title, pdf=False):
-    """A continued branch against its parameter: theta1_d just after impact and psi,
-    stable points solid, unstable dashed, bifurcations marked; with the brute-force
-    psi of the sweep store ``sweep`` (same m_c) behind, as in Fig 7."""
+def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
+    """Continued branches against their parameter: theta1_d just after impact, the
+    mean f_w and psi; stable points solid, unstable dashed, bifurcations marked;
+    over the brute-force f_w (Fig 6) and psi (Fig 7) of the sweep store ``sweep``
+    for the same m_c."""
     from dataclasses import replace
     from .orbits import phases
-    value = np.array([q.value for q in branch.points])
-    theta = np.array([q.z[1] for q in branch.points])
-    stable = np.array([q.stable for q in branch.points])
-    psi = np.array([(phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
-                            branch.m) or [np.nan])[0] for q in branch.points])
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9.5), sharex=True)
     if sweep is not None:
         cols, _ = _columns(sweep)
         if cols:
             sel = cols["m_c"] == base.m_c
-            a2.plot(cols["value"][sel], cols["psi_1"][sel], "o", mfc="none", ms=3, mew=0.5,
-                    color="0.6", label="brute-force sweep")
-    for ax, y in ((a1, theta), (a2, psi)):
-        for mask, style, label in ((stable, "-", "stable"), (~stable, "--", "unstable")):
-            ax.plot(value, np.where(mask, y, np.nan), style, color="C0", lw=1.2, label=label)
-        for q, yv in zip(branch.points, y):
-            if q.kind in ("fold", "period_doubling", "neimark_sacker"):
-                ax.plot(q.value, yv, {"fold": "s", "period_doubling": "D",
-                                      "neimark_sacker": "*"}[q.kind], color="C3", ms=6)
+            for ax, name in ((axes[1], "f_w"), (axes[2], "psi_1")):
+                ax.plot(cols["value"][sel], cols[name][sel], "o", mfc="none", ms=3, mew=0.5,
+                        color="0.6", label="brute-force sweep")
+    marks = {"fold": "s", "period_doubling": "D", "neimark_sacker": "*"}
+    for k, branch in enumerate(branches):
+        color = f"C{k}"
+        value = np.array([q.value for q in branch.points])
+        stable = np.array([q.stable for q in branch.points])
+        rows = [np.array([q.z[1] for q in branch.points]), value * branch.n / branch.m,
+                np.array([(phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
+                                  branch.m) or [np.nan])[0] for q in branch.points])]
+        for ax, y in zip(axes, rows):
+            for mask, style, word in ((stable, "-", "stable"), (~stable, "--", "unstable")):
+                ax.plot(value, np.where(mask, y, np.nan), style, color=color, lw=1.2,
+                        label=f"{branch.n}:{branch.m} {word}")
+            for q, yv in zip(branch.points, y):
+                if q.kind in marks:
+                    ax.plot(q.value, yv, marks[q.kind], color="C3", ms=6)
+    for kind, marker in marks.items():
+        axes[0].plot([], [], marker, color="C3", label=kind.replace("_", " "))
+    for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", r"$\psi$ [rad]")):
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    a1.plot([], [], "s", color="C3", label="fold")
-    a1.set_ylabel(r"$\dot\theta_1^+$ [rad/s]")
-    a2.set_ylabel(r"$\psi$ [rad]")
-    a2.set_xlabel(LABEL.get(branch.parameter, branch.parameter))
-    a1.legend(fontsize=7)
-    a2.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="best")
+    axes[-1].set_xlabel(LABEL.get(branches[0].parameter, branches[0].parameter))
     fig.suptitle(title)
     _save(fig, path, pdf)
 
