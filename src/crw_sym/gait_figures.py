@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]"}
+LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
 PANELS = "abcdefghijklmnopqrstuvwxyz"
 
 
