@@ -90,3 +90,11 @@ def test_tongue_writes_fold_curves_over_a_grid(tmp_path, capsys):
     out = capsys.readouterr().out
     assert out.count("fold curve") == 2
     assert (tmp_path / "tongue_1to1_phi_mc0.1.png").stat().st_size > 10_000
+
+
+def test_hysteresis_prints_where_the_passes_differ(tmp_path, capsys):
+    main(["hysteresis", "--set", "m_c=0.1", "--range", "4.1", "4.8", "--step", "0.1",
+          "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert "f_c = 4.5: up 1:2, down fell_backward   <- differs" in out
+    assert (tmp_path / "hysteresis_f_c_mc0.1.png").exists()

@@ -118,6 +118,18 @@ def _parser():
     to.add_argument("--out", type=Path, default=Path("out"))
     to.add_argument("--pdf", action="store_true")
 
+    hy = sub.add_parser("hysteresis", help="quasi-static sweep up and down, the state carried "
+                        "from value to value", description="Each value starts from the last "
+                        "impact of the previous one; the two passes differ where attractors "
+                        "coexist.")
+    hy.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    hy.add_argument("--parameter", default="f_c", choices=("f_c", "phi", "A_m", "m_c"))
+    hy.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
+    hy.add_argument("--step", type=float, default=0.05)
+    hy.add_argument("--transient", type=float, default=30.0, help="seconds per value (30)")
+    hy.add_argument("--out", type=Path, default=Path("out"))
+    hy.add_argument("--pdf", action="store_true")
+
     ba = sub.add_parser("basin", help="basin of attraction over theta1_d(0) and the forcing "
                         "phase", description="Runs from a grid of starts (the impact posture, "
                         "the mass on L_d), each labelled by where it ends.")
@@ -366,6 +378,30 @@ def cmd_tongue(args):
     print(f"written to {args.out / name}.npz and .png")
 
 
+def cmd_hysteresis(args):
+    from .gait_figures import hysteresis_map
+    from .hysteresis import hysteresis
+    lo, hi = args.range
+    if not (args.step > 0 and hi > lo):
+        raise SystemExit(f"crw hysteresis: --range {lo} {hi} --step {args.step}: need "
+                         "HI > LO and STEP > 0")
+    try:
+        up, down = hysteresis(Params(**dict(args.set)), args.parameter, lo, hi, args.step,
+                              t_transient=args.transient)
+    except ValueError as e:
+        raise SystemExit(f"crw hysteresis: {e}") from None
+    p = Params(**dict(args.set))
+    name = f"hysteresis_{args.parameter}_mc{p.m_c:g}"
+    args.out.mkdir(parents=True, exist_ok=True)
+    hysteresis_map(up, down, args.parameter, args.out / f"{name}.png", pdf=args.pdf,
+                   title=f"quasi-static sweep in {args.parameter}, $m_c$ = {p.m_c:g} kg")
+    by_value = dict(zip(down.values, down.labels))
+    for v, a in zip(up.values, up.labels):
+        b = by_value[v]
+        print(f"{args.parameter} = {v:g}: up {a}, down {b}" + ("   <- differs" if a != b else ""))
+    print(f"figure: {args.out / name}.png")
+
+
 def cmd_basin(args):
     import numpy as np
     from .basins import basin
@@ -400,7 +436,8 @@ def cmd_basin(args):
 def main(argv=None):
     args = _parser().parse_args(argv)
     {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
-     "continue": cmd_continue, "tongue": cmd_tongue, "basin": cmd_basin, "simulate": cmd_simulate}[args.command](args)
+     "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
+     "basin": cmd_basin, "simulate": cmd_simulate}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -219,3 +219,20 @@ def tongue_map(curves, labels, f_c, q, second, path, *, title, pdf=False):
     ax.set_ylabel(LABEL.get(second, second))
     fig.suptitle(title)
     _save(fig, path, pdf)
+
+
+def hysteresis_map(up, down, parameter, path, *, title, pdf=False):
+    """The two passes of a quasi-static sweep: mean f_w per value (up: triangles up,
+    down: triangles down), failures marked on the axis."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for p, marker, color, word in ((up, "^", "C0", "up"), (down, "v", "C3", "down")):
+        ax.plot(p.values, p.f_w, marker, color=color, ms=5, mfc="none", label=f"{word} pass")
+        fell = np.isnan(p.f_w)
+        ax.plot(p.values[fell], np.zeros(fell.sum()), marker, color=color, ms=4,
+                label=f"{word}: failed, restarted from Eq 27")
+    ax.set_xlabel(LABEL.get(parameter, parameter))
+    ax.set_ylabel("mean $f_w$ [Hz]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle(title)
+    _save(fig, path, pdf)
