@@ -108,6 +108,10 @@ def emit(entries):
         ("crw_closed_loop_jacobian", "d(closed-loop field)/dx, row-major 4x4.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
          mat("closed_loop_jacobian_x", [f"d{n}/dt" for n in names], names)),
+        ("crw_zero_dynamics", "Eqs (10), (24)-(25): theta1-ddot when the tracking imposes "
+         "L_c-ddot = v (the fast path; x[1] and x[3] are not read).",
+         [("x", STATE), ("v", None), ("p", PARAMS)],
+         [("dtheta1_d/dt", e["theta1_dd_zero_dynamics"])]),
         ("crw_lambda2", "Section 2.1: the vertical ground reaction lambda_2 at the rear tip.",
          [("x", STATE), ("u", None), ("p", PARAMS)], [("lambda2", e["lambda2"])]),
         ("crw_affine", "Eq (23): A(theta1) and B(theta1, theta1_d).",

@@ -8,7 +8,8 @@ error e = L_d - L_c obeys e'' + K_D e' + K_P e = 0 between impacts.
 """
 import sympy as sp
 
-from .symbols import A_m, K_D, K_P, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, t, u
+from .symbols import (A_m, K_D, K_P, L, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, g, m_c, m_w, phi,
+                      t, theta1, u, v)
 
 
 def affine_form(L_c_dd):
@@ -40,3 +41,17 @@ def closed_loop(expr, A, B):
     """An expression of the reduced model with u replaced by the control law (composed)."""
     return expr.subs(u, control_law(A, B))
 
+
+
+def zero_dynamics(theta1_dd, A, B):
+    """theta1-ddot once the tracking imposes L_c-ddot = v (Eqs 24-25): the theta1 row of
+    Eq (10) with u = (v - B)/A, as the derivation gives it."""
+    return theta1_dd.subs(u, (v - B) / A)
+
+
+def zero_dynamics_compact():
+    """The same, in the form the pipeline proves equal to zero_dynamics: an inverted
+    pendulum of length L driven by the wobbling mass's acceleration v along the frame,
+    theta1-ddot = (g sin(theta1) - m_c/(m_c + m_w) v sin(theta1 - phi)) / L; it does not
+    depend on theta1-dot."""
+    return (g * sp.sin(theta1) - m_c / (m_c + m_w) * v * sp.sin(theta1 - phi)) / L

@@ -197,6 +197,18 @@ def build():
     entries["L_c_dd_closed_loop"] = ("23-25", Lc_cl)
     th_cl = control.closed_loop(entries["theta1_dd"][1], A, B)
     entries["theta1_dd_closed_loop"] = ("10, 24-25", th_cl)
+    zd, compact = control.zero_dynamics(entries["theta1_dd"][1], A, B), \
+        control.zero_dynamics_compact()
+    proved = equal_on_circle(zd, sp.expand_trig(compact), [theta1, phi])
+    if not proved:
+        raise AssertionError("the zero dynamics are not the compact pendulum form")
+    entries["theta1_dd_zero_dynamics"] = ("10, 24-25", compact)
+    verdicts.append(Verdict(
+        "10, 24-25", "theta1_dd_zero_dynamics", None, compact, True,
+        "not in the paper: the theta1 row of Eq (10) with u eliminated through L_c-ddot = v; "
+        "proved equal to this compact form exactly (zero remainder on the unit circle). "
+        "theta1-ddot does not depend on theta1-dot, so between impacts the flow of "
+        "(theta1, theta1-dot) preserves area"))
     verdicts.append(Verdict("24-25", "u_control", printed.eqs24_26(A, B)["u_control"].subs(
         sp.Symbol("v", real=True), control.outer_loop()), u_law, True,
         "u = (v - B)/A; substituted into the derived L_c-ddot it gives L_c-ddot = v exactly"))

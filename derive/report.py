@@ -37,7 +37,8 @@ def render(verdicts):
               "| Eq. | name | printed | derived | verdict | how |",
               "| --- | --- | --- | --- | --- | --- |"]
     for v in verdicts:
-        verdict = "matches" if v.matches else "**differs**"
+        verdict = ("not printed" if v.printed is None and v.derived is not None
+                   else "matches" if v.matches else "**differs**")
         lines.append(f"| {v.label} | `{v.name}` | {_tex(v.printed)} | {_tex(v.derived)} | "
                      f"{verdict} | {v.proof} |")
     return "\n".join(lines) + "\n"

@@ -419,6 +419,17 @@ void crw_closed_loop_jacobian(const double *x, const double *Ld, const double *p
     out[15] = -K_D;  /* d(dL_c_d/dt)/d(L_c_d) */
 }
 
+void crw_zero_dynamics(const double *x, double v, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    out[0] = (g*sin(theta1) + m_c*v*sin(phi - theta1)/(m_c + m_w))/L;  /* dtheta1_d/dt */
+}
+
 void crw_lambda2(const double *x, double u, const double *p, double *out)
 {
     const double theta1 = x[0];

@@ -112,6 +112,11 @@ void crw_closed_loop(const double *x, const double *Ld, const double *p, double 
  */
 void crw_closed_loop_jacobian(const double *x, const double *Ld, const double *p, double *out);
 
+/* Eqs (10), (24)-(25): theta1-ddot when the tracking imposes L_c-ddot = v (the fast path; x[1] and x[3] are not read).
+ *   out[0]: dtheta1_d/dt
+ */
+void crw_zero_dynamics(const double *x, double v, const double *p, double *out);
+
 /* Section 2.1: the vertical ground reaction lambda_2 at the rear tip.
  *   out[0]: lambda2
  */

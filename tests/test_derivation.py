@@ -114,3 +114,20 @@ def test_eq23_middle_line_needs_S_transpose_and_a_minus_sign():
     assert parts["Lc_J"] != 0
     assert parts["Lc_Y"] - parts["Lc_J"] == derived
     assert parts["Lc_Y"] + parts["Lc_J"] != derived
+
+
+def test_the_zero_dynamics_are_a_driven_inverted_pendulum():
+    """With L_c-ddot = v imposed (Eqs 24-25), theta1-ddot of Eq (10) reduces to
+    (g sin theta1 - m_c/(m_c + m_w) v sin(theta1 - phi)) / L: no theta1-dot, so the
+    flow of (theta1, theta1-dot) between impacts preserves area."""
+    from derive.control import outer_loop
+    from derive.symbols import theta1_d, v
+    zd = REC["theta1_dd_zero_dynamics"]
+    assert sp.diff(zd, theta1_d) == 0
+    closed = REC["theta1_dd_closed_loop"]
+    rng = random.Random(7)
+    for _ in range(5):
+        point = {s: sp.Rational(rng.randint(1, 999), 1000) for s in closed.free_symbols}
+        lhs = closed.subs(point)
+        rhs = zd.subs(v, outer_loop()).subs(point)
+        assert abs(sp.N(lhs - rhs, 30)) < 1e-25

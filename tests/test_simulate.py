@@ -133,10 +133,12 @@ def test_lift_off_is_located_where_lambda2_reaches_zero():
     assert lam[0] > 0 and abs(lam[1]) < 1e-6
 
 
-def test_a_non_finite_state_is_reported_not_propagated():
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_a_non_finite_state_is_reported_not_propagated(exact):
+    """L_c-dot = 1e306 drives the tracking error's acceleration past the largest double."""
     p = Params(f_c=3.0)
-    run = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1e200, 0.0])
-    assert run.status == "non_finite" and len(run.steps) == 0
+    run = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1.0, 1e306], exact_tracking=exact)
+    assert run.status == "non_finite" and len(run.steps) == 0 and run.t_final == 0.0
 
 
 def test_a_run_with_more_steps_than_first_made_room_for_is_whole(monkeypatch):

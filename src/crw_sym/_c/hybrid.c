@@ -102,19 +102,22 @@ static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
 }
 
 /* The integrator's right-hand side: the general path integrates Eq (10)
- * whole; the exact-tracking path only its theta1 rows, with L_c in closed form. */
+ * whole; the exact-tracking path only theta1, with L_c in closed form and
+ * theta1-ddot from the zero dynamics (generated crw_zero_dynamics), since the
+ * tracking imposes L_c-ddot = v of Eq (25). */
 static void flow(double t, const double *y, double *dy, void *vc)
 {
     const ctx_t *c = (const ctx_t *)vc;
-    double x[4], Ld[3], dx[4];
+    const double *p = c->p;
+    double x[4], Ld[3];
     expand(c, t, y, x, Ld);
     if (c->control != CRW_CONTROL_TRACKING_EXACT) {
         flow4(x, Ld, c, dy);
         return;
     }
-    flow4(x, Ld, c, dx);
-    dy[0] = dx[0];
-    dy[1] = dx[2];
+    const double v = Ld[2] + p[CRW_P_K_D] * (Ld[1] - x[3]) + p[CRW_P_K_P] * (Ld[0] - x[1]);
+    dy[0] = y[1];
+    crw_zero_dynamics(x, v, p, dy + 1);
 }
 
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
