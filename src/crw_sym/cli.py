@@ -350,21 +350,30 @@ def cmd_tongue(args):
     from .continuation import continue_gait
     from .gait_figures import tongue_map
     from .tongues import brute_force, follow_fold
+    from .progress import Progress
     g = _gait(args, "tongue")
     lo, hi = args.range
-    branch = continue_gait(g, "f_c", stop=args.f_c_range[1], max_points=args.max_points)
+    bar = Progress(args.max_points, f"{g.n}:{g.m} gait in f_c", unit="points")
+    branch = continue_gait(g, "f_c", stop=args.f_c_range[1], max_points=args.max_points,
+                           progress=bar)
+    bar.update(bar.total - bar.done)
     folds = [q for q in branch.points if q.kind == "fold"]
     if not folds:
         raise SystemExit(f"crw tongue: no fold on the {g.n}:{g.m} branch from f_c = "
                          f"{g.params.f_c}: {branch.points[-1].kind}")
-    try:
-        curves = [follow_fold(q, g.params, args.second, (lo, hi), n=g.n, m=g.m,
-                              max_points=args.max_points) for q in folds]
-    except ValueError as e:
-        raise SystemExit(f"crw tongue: {e}") from None
+    curves = []
+    for k, q in enumerate(folds):
+        bar = Progress(2 * args.max_points, f"fold {k} in (f_c, {args.second})", unit="points")
+        try:
+            curves.append(follow_fold(q, g.params, args.second, (lo, hi), n=g.n, m=g.m,
+                                      max_points=args.max_points, progress=bar))
+        except ValueError as e:
+            raise SystemExit(f"crw tongue: {e}") from None
+        bar.update(bar.total - bar.done)
     f_c = np.linspace(*args.f_c_range, args.grid[0])
     q = np.linspace(lo, hi, args.grid[1])
-    labels = brute_force(g.params, args.second, f_c, q)
+    labels = brute_force(g.params, args.second, f_c, q,
+                         progress=Progress(f_c.size * q.size, "brute-force grid"))
     name = f"tongue_{g.n}to{g.m}_{args.second}_mc{g.params.m_c:g}"
     args.out.mkdir(parents=True, exist_ok=True)
     np.savez(args.out / f"{name}.npz", f_c=f_c, q=q, labels=labels,

@@ -75,7 +75,7 @@ def _null(DG, previous):
 
 
 def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_points=60,
-                tol=1e-9, rtol=1e-12):
+                tol=1e-9, rtol=1e-12, progress=None):
     """Continue the fold ``fold_point`` (a continuation.BranchPoint of kind "fold",
     continued in f_c from ``params``) in (f_c, ``second``) both ways, until ``second``
     leaves ``bounds`` (lo, hi) or the curve ends. Returns a FoldCurve in order of q."""
@@ -103,6 +103,8 @@ def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_poi
             v = _null(system.G(u_new)[1], v)
             u = np.r_[reduce_time(system.at(u_new[4], u_new[5]), u_new[:4]), u_new[4:]]
             pts.append(u)
+            if progress:
+                progress.update()
             step = min(h, step * 1.5)
         halves.append(pts)
     ordered = halves[1][::-1] + [u0] + halves[0]
@@ -137,7 +139,7 @@ def _grid_task(params_dict, second, points, t_transient, n_steps, rtol):
 
 
 def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1e-9,
-                workers=None, executor=None):
+                workers=None, executor=None, progress=None):
     """The entrainment label from Eq (27) at every (f_c[i], q[j]) (or the failure, for a
     run that does not walk); a 2-d array of str."""
     pts = [(i, j, float(a), float(b)) for i, a in enumerate(f_c) for j, b in enumerate(q)]
@@ -152,6 +154,8 @@ def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1
         for fut in futures:
             for i, j, label in fut.result():
                 labels[i, j] = label
+            if progress:
+                progress.update(len(fut.result()))
     finally:
         if own:
             pool.shutdown(wait=True)
