@@ -153,7 +153,8 @@ def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
         color = f"C{k}"
         value = np.array([q.value for q in branch.points])
         stable = np.array([q.stable for q in branch.points])
-        rows = [np.array([q.z[1] for q in branch.points]), value * branch.n / branch.m,
+        f_c = value if branch.parameter == "f_c" else np.full(value.size, base.f_c)
+        rows = [np.array([q.z[1] for q in branch.points]), f_c * branch.n / branch.m,
                 np.array([(phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
                                   branch.m) or [np.nan])[0] for q in branch.points])]
         for ax, y in zip(axes, rows):
