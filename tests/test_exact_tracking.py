@@ -31,11 +31,11 @@ def test_fast_and_general_paths_give_the_same_run(K_D):
 
 @pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
 def test_impact_times_converge_as_the_tolerance_shrinks(exact):
-    """DOP853 with error-per-step control: the global error falls with rtol (here at
-    least 10x per 100x), to below 1e-10 s at rtol 1e-11."""
+    """DOP853 with error-per-step control: the global error falls with rtol at every
+    step of the tolerance, by at least 1e4 over six decades, to below 1e-10 s at 1e-11."""
     p = Params(f_c=3.0)
     ref = simulate(p, 10.0, rtol=1e-13, atol=1e-13, exact_tracking=exact).steps["t_impact"]
     err = [np.abs(simulate(p, 10.0, rtol=tol, atol=tol, exact_tracking=exact).steps["t_impact"]
                   - ref).max() for tol in (1e-5, 1e-7, 1e-9, 1e-11)]
-    assert all(a > 10 * b for a, b in zip(err, err[1:])), err
-    assert err[-1] < 1e-10
+    assert all(a > 2 * b for a, b in zip(err, err[1:])), err
+    assert err[0] > 1e4 * err[-1] and err[-1] < 1e-10, err

@@ -135,6 +135,14 @@ static double lambda2_at(const double *x, const double *Ld, const ctx_t *c)
     return l2;
 }
 
+/* The longest step: L_c_d and lambda2 follow the forcing (period 1/f_c);
+ * capping the step at an eighth of its period keeps two sign changes of their
+ * forced part out of a single step. */
+static double max_step(const double *p)
+{
+    return p[CRW_P_F_C] > 0.0 ? 0.125 / p[CRW_P_F_C] : INFINITY;
+}
+
 /* Guard and events, each a scalar function of the state (and L_d, for lambda2). */
 enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, N_EV };
 
@@ -211,12 +219,13 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
     crw_step_t cur;
     double g_old[N_EV], x[4], y[4], Ld[3] = { 0.0, 0.0, 0.0 };
     memset(run, 0, sizeof *run);
+    const double h_max = max_step(p);
     dop853_init(&s, anchor(&ctx, t0, x0, y), flow, &ctx, t0, y, rtol, atol, 0.0);
     expand(&ctx, t0, y, x, Ld);
     begin_step(&cur, t0, x, Ld, &ctx, g_old);
     run->status = CRW_T_END;
     while (s.t < t_end) {
-        int rc = dop853_step(&s, flow, &ctx, t_end);
+        int rc = dop853_step(&s, flow, &ctx, fmin(t_end, s.t + h_max));
         if (rc == 0) expand(&ctx, s.t, s.y, x, Ld);
         if (rc == 2 || (rc == 0 && !finite4(x))) { run->status = CRW_NONFINITE; break; }
         if (rc == 1) { run->status = CRW_UNDERFLOW; break; }
