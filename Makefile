@@ -21,8 +21,9 @@ derive: $(STAMP)
 	$(BIN)/python -m derive
 
 # The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure.
+# Stores of an older code version are renamed aside, not reused and not deleted.
 sweep: $(STAMP)
-	$(BIN)/crw sweep --out out
+	$(BIN)/crw sweep --out out --set-aside-stale
 
 # Redraw every figure from the stores in out/ without recomputing.
 figures: $(STAMP)

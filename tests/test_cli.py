@@ -98,3 +98,19 @@ def test_hysteresis_prints_where_the_passes_differ(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "f_c = 4.5: up 1:2, down fell_backward   <- differs" in out
     assert (tmp_path / "hysteresis_f_c_mc0.1.png").exists()
+
+
+def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, capsys):
+    from crw_sym.store import Store
+    from crw_sym.procedures import procedure
+    path = tmp_path / "A.sqlite"
+    small = procedure("A", start=2.9, stop=3.1, step=0.1, n_steps=5)
+    Store(path, small.identity(), "0000000000000000+0.0.0").close()
+    before = path.read_bytes()
+    with pytest.raises(SystemExit, match="was made by code version '0000000000000000"):
+        main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures"])
+    assert path.read_bytes() == before
+    main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures", "--set-aside-stale"])
+    assert "set aside as" in capsys.readouterr().out
+    assert (tmp_path / "A.0000000000000000+0.0.0.sqlite").read_bytes() == before
+    assert len(Store(path).runs()) == 6

@@ -70,6 +70,9 @@ def _parser():
     sw.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
     sw.add_argument("--no-figures", action="store_true", help="stores and CSV only")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.add_argument("--set-aside-stale", action="store_true",
+                    help="a store made by another code version is renamed aside "
+                    "(NAME.<version>.sqlite) and the sweep starts afresh, instead of refusing")
 
     ex = sub.add_parser("export", help="write a store as tidy CSV")
     ex.add_argument("store", type=Path)
@@ -186,6 +189,25 @@ def draw_store_figures(out, pdf, procedures=None):
     return written
 
 
+def _set_aside_if_stale(path):
+    """Rename the store at ``path`` (and its WAL files) aside if another code version
+    made it; nothing in it is changed."""
+    from .store import Store
+    from .sweep import STORE_VERSION
+    if not path.is_file():
+        return
+    with Store(path) as store:
+        version = store.code_version
+    if version == STORE_VERSION:
+        return
+    aside = path.with_name(f"{path.stem}.{version}.sqlite")
+    for suffix in ("", "-wal", "-shm"):
+        old = path.with_name(path.name + suffix)
+        if old.exists():
+            old.rename(aside.with_name(aside.name + suffix))
+    print(f"{path} was made by code version {version}: set aside as {aside}")
+
+
 def cmd_sweep(args):
     from .export import write_csv
     from .figures import draw_all
@@ -203,6 +225,8 @@ def cmd_sweep(args):
         jobs = [(n, *_procedure_and_base(n, args)) for n in args.procedures]
         for name, proc, base, masses in jobs:
             path = args.out / f"{name}.sqlite"
+            if args.set_aside_stale:
+                _set_aside_if_stale(path)
             computed = run_sweep(proc, path, masses=masses, base=base, rtol=args.rtol,
                                  workers=args.workers, executor=executor,
                                  progress=not args.quiet)
