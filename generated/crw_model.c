@@ -419,6 +419,18 @@ void crw_closed_loop_jacobian(const double *x, const double *Ld, const double *p
     out[15] = -K_D;  /* d(dL_c_d/dt)/d(L_c_d) */
 }
 
+void crw_outer_loop(const double *x, const double *Ld, const double *p, double *out)
+{
+    const double L_c = x[1];
+    const double L_c_d = x[3];
+    const double L_d = Ld[0];
+    const double L_d_d = Ld[1];
+    const double L_d_dd = Ld[2];
+    const double K_P = p[9];
+    const double K_D = p[10];
+    out[0] = K_D*(-L_c_d + L_d_d) + K_P*(-L_c + L_d) + L_d_dd;  /* v */
+}
+
 void crw_zero_dynamics(const double *x, double v, const double *p, double *out)
 {
     const double theta1 = x[0];

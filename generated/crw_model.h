@@ -112,6 +112,11 @@ void crw_closed_loop(const double *x, const double *Ld, const double *p, double 
  */
 void crw_closed_loop_jacobian(const double *x, const double *Ld, const double *p, double *out);
 
+/* Eq (25): the outer-loop input v, which the control makes L_c-ddot.
+ *   out[0]: v
+ */
+void crw_outer_loop(const double *x, const double *Ld, const double *p, double *out);
+
 /* Eqs (10), (24)-(25): theta1-ddot when the tracking imposes L_c-ddot = v (the fast path; x[1] and x[3] are not read).
  *   out[0]: dtheta1_d/dt
  */

@@ -48,6 +48,7 @@ int main(void) {
     SHOW("crw_control", 1, crw_control(x, Ld, p, out))
     SHOW("crw_closed_loop", 4, crw_closed_loop(x, Ld, p, out))
     SHOW("crw_closed_loop_jacobian", 16, crw_closed_loop_jacobian(x, Ld, p, out))
+    SHOW("crw_outer_loop", 1, crw_outer_loop(x, Ld, p, out))
     SHOW("crw_zero_dynamics", 1, crw_zero_dynamics(x, u, p, out))
     SHOW("crw_lambda2", 1, crw_lambda2(x, u, p, out))
     SHOW("crw_affine", 2, crw_affine(x, p, out))
@@ -85,6 +86,7 @@ def _expected(rec):
         "crw_control": [r["u_control"]],
         "crw_closed_loop": _flat(r["closed_loop"]),
         "crw_closed_loop_jacobian": _flat(r["closed_loop_jacobian_x"]),
+        "crw_outer_loop": [r["v"]],
         "crw_zero_dynamics": [r["theta1_dd_zero_dynamics"].subs(v, u)],   # u's slot carries v
         "crw_lambda2": [r["lambda2"]],
         "crw_affine": [r["A"], r["B"]],

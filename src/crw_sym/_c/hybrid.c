@@ -108,16 +108,15 @@ static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
 static void flow(double t, const double *y, double *dy, void *vc)
 {
     const ctx_t *c = (const ctx_t *)vc;
-    const double *p = c->p;
-    double x[4], Ld[3];
+    double x[4], Ld[3], v;
     expand(c, t, y, x, Ld);
     if (c->control != CRW_CONTROL_TRACKING_EXACT) {
         flow4(x, Ld, c, dy);
         return;
     }
-    const double v = Ld[2] + p[CRW_P_K_D] * (Ld[1] - x[3]) + p[CRW_P_K_P] * (Ld[0] - x[1]);
+    crw_outer_loop(x, Ld, c->p, &v);
     dy[0] = y[1];
-    crw_zero_dynamics(x, v, p, dy + 1);
+    crw_zero_dynamics(x, v, c->p, dy + 1);
 }
 
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
