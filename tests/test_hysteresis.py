@@ -17,3 +17,11 @@ def test_the_up_pass_keeps_1_to_2_to_its_fold_and_the_down_pass_does_not():
     fold = max(q.value for q in continue_gait(find_gait(Params(m_c=0.1, f_c=4.0), 1, 2), "f_c",
                                               stop=5.0, max_points=60).points)
     assert 4.70 < fold < 4.75
+
+
+def test_a_bad_range_is_refused_with_its_values():
+    import pytest
+    with pytest.raises(ValueError, match=r"step = 0.0: must be > 0"):
+        hysteresis(Params(m_c=0.1), "f_c", 3.0, 4.0, 0.0)
+    with pytest.raises(ValueError, match=r"hi = 3.0: must be > lo = 4.0"):
+        hysteresis(Params(m_c=0.1), "f_c", 4.0, 3.0, 0.1)

@@ -135,3 +135,12 @@ def test_the_1_to_2_gait_period_doubles_near_3_Hz_and_the_branch_switches():
     # the two steps of the doubled gait differ: it is not the 1:2 gait counted twice
     z1 = return_map(doubled.params, doubled.z, 1, jacobian=False)
     assert np.linalg.norm(z1[:3] - doubled.z[:3]) > 1e-5
+
+
+def test_bad_continuation_settings_are_refused(gait_3hz):
+    with pytest.raises(ValueError, match=r"h = 0.0: must satisfy 0 < h_min"):
+        continue_gait(gait_3hz, "f_c", stop=4.0, h=0.0)
+    with pytest.raises(ValueError, match=r"parameter = 'L': must be one of"):
+        continue_gait(gait_3hz, "L", stop=0.2)
+    with pytest.raises(ValueError, match=r"n = 0: must be >= 1"):
+        find_gait(Params(f_c=3.0), n=0)

@@ -415,9 +415,6 @@ def cmd_hysteresis(args):
     from .gait_figures import hysteresis_map
     from .hysteresis import hysteresis
     lo, hi = args.range
-    if not (args.step > 0 and hi > lo):
-        raise SystemExit(f"crw hysteresis: --range {lo} {hi} --step {args.step}: need "
-                         "HI > LO and STEP > 0")
     try:
         up, down = hysteresis(Params(**dict(args.set)), args.parameter, lo, hi, args.step,
                               t_transient=args.transient)

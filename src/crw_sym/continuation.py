@@ -118,6 +118,11 @@ def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_
     """Follow ``gait`` (an orbits.Gait) in ``parameter`` towards ``stop`` (the branch
     may turn back at folds; it ends at ``stop``, after ``max_points``, or where the
     gait ceases to exist). Returns a Branch with every point, bifurcations located."""
+    if not 0 < h_min <= h <= h_max:
+        raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
+                         f"h_max = {h_max!r}")
+    if int(max_points) < 2:
+        raise ValueError(f"max_points = {max_points!r}: must be >= 2")
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
     direction = np.sign(stop - lam0) or 1.0

@@ -56,6 +56,10 @@ def quasistatic(params, parameter, values, *, t_transient=30.0, n_steps=20, rtol
 
 def hysteresis(params, parameter, lo, hi, step, **options):
     """The up pass (lo to hi) and the down pass (hi to lo), each carried from its start."""
+    if not step > 0:
+        raise ValueError(f"step = {step!r}: must be > 0")
+    if not hi > lo:
+        raise ValueError(f"hi = {hi!r}: must be > lo = {lo!r}")
     n = int(math.floor((hi - lo) / step + 1e-9))
     values = [round(lo + k * step, 12) for k in range(n + 1)]
     return quasistatic(params, parameter, values, **options), \
