@@ -21,7 +21,8 @@ def test_sweep_writes_store_csv_figures_and_a_summary(tmp_path, capsys):
     main(["sweep", *A_SMALL, "--out", str(tmp_path)])
     out = capsys.readouterr().out
     assert "procedure A: 6 runs computed" in out
-    assert "procedure A, m_c = 1 kg (3 runs)" in out and "1:1 entrainment at f_c in [2.9, 3.1]" in out
+    assert "procedure A, m_c = 1 kg (3 runs)" in out
+    assert "1:1 entrainment at f_c in [2.9, 3.1]" in out
     for name in ("A.sqlite", "A.csv", "fig6_fw_vs_fc.png", "fig7_psi_vs_fc.png",
                  "fig9_failures_vs_fc.png", "speed_vs_fc.png", "fig2_R.png", "fig3.png",
                  "fig4.png", "fig5.png", "fig8.png"):

@@ -85,7 +85,8 @@ def test_bad_grids_and_procedures_are_refused_with_their_values():
         procedure("A", start=2.0, stop=1.0)
     with pytest.raises(ProcedureError, match=r"procedure = 'C': must be one of"):
         procedure("C")
-    with pytest.raises(ProcedureError, match=r"procedure B: phi = 0.393: must satisfy \|phi\| < alpha"):
+    with pytest.raises(ProcedureError,
+                       match=r"procedure B: phi = 0.393: must satisfy \|phi\| < alpha"):
         procedure("B", start=0.1, stop=0.5).points((1.0,))
 
 

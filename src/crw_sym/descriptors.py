@@ -48,10 +48,10 @@ class Entrainment:
 
     ``kind`` is "n:m" (n steps in exactly m forcing periods, f_w = (n/m) f_c on
     average; n > 1 with n, m not coprime, such as "2:2", is a period-n gait whose
-    steps differ but which is locked at the ratio n/m), "unlocked" (forced, but no n:m with n, m <= max_order fits:
-    quasi-periodic or chaotic; 20 steps do not tell the two apart), "natural"
-    (f_c = 0: the walker's own gait; n is then its period in steps, 0 if it has
-    none), or "none" (fewer than two recorded steps).
+    steps differ but which is locked at the ratio n/m), "unlocked" (forced, but no
+    n:m with n, m <= max_order fits: quasi-periodic or chaotic; 20 steps do not tell
+    the two apart), "natural" (f_c = 0: the walker's own gait; n is then its period
+    in steps, 0 if it has none), or "none" (fewer than two recorded steps).
     """
 
     kind: str

@@ -28,7 +28,8 @@ class Progress:
         left = (self.total - self.done) / rate if rate > 0 else float("nan")
         filled = self.width * self.done // max(self.total, 1)
         self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] "
-                          f"{self.done}/{self.total}  {rate:7.1f} {self.unit}/s  {left:6.1f} s left ")
+                          f"{self.done}/{self.total}  {rate:7.1f} {self.unit}/s  "
+                          f"{left:6.1f} s left ")
         if self.done >= self.total:
             self.stream.write("\n")
         self.stream.flush()

@@ -12,7 +12,6 @@ import os
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict
 
-import numpy as np
 
 from . import __version__
 from .descriptors import STEP_FIELDS, classify, describe
@@ -96,9 +95,3 @@ def run_sweep(procedure, path, *, masses, base=None, rtol=1e-9, workers=None, ex
                 pool.shutdown(wait=True, cancel_futures=True)
     return len(todo)
 
-
-def step_table(store):
-    """The store's recorded steps as arrays keyed by (m_c, value, k, STEP_FIELDS)."""
-    rows = store.steps()
-    names = ("m_c", "value", "k", *STEP_FIELDS)
-    return {n: np.array([r[n] for r in rows], dtype=float) for n in names}
