@@ -18,7 +18,8 @@ def declarations(header):
     return "\n".join(keep)
 
 
-SOURCES = (GENERATED / "crw_model.c", C_DIR / "dop853.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
+SOURCES = (GENERATED / "crw_model.c", C_DIR / "root.c", C_DIR / "dop853.c", C_DIR / "taylor.c",
+           C_DIR / "hybrid.c", C_DIR / "orbit.c")
 HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
 
 

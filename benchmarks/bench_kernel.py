@@ -73,14 +73,15 @@ def workload_w():
         ref_name = "the kernel's general path at rtol 1e-13 (heyoka not installed)"
     print(f"Workload W: 120 s, Table 1, f_c = 3.0 Hz; tolerance {TOL:g}; "
           f"reference impact times: {ref_name}")
-    # The kernel at TOL and tighter, until the impact-time error after 100 s meets the
-    # issue's 1e-10 s: the ratios below are taken against that accuracy-matched run.
+    # The fast path (Taylor series) from a loose tolerance down, until the impact-time
+    # error after 100 s meets the 1e-10 s: the ratios below are taken against
+    # that accuracy-matched run.
     t_k = None
-    for tol in (TOL, TOL / 10, TOL / 100):
+    for tol in (1e-7, 1e-8, 1e-9, 1e-10, 1e-11):
         t_run, run = median_time(lambda: simulate(p, 120.0, rtol=tol, atol=tol), 21)
         err = after_100(run.steps["t_impact"], tight)
-        line(f"kernel, fast path, rtol {tol:g} ({len(run.steps)} impacts)", t_run,
-             f"{run.nfev} RHS evaluations", err)
+        line(f"kernel, fast path, tol {tol:g} ({len(run.steps)} impacts)", t_run,
+             f"{run.nfev} Taylor steps", err)
         if err <= 1e-10:
             t_k = t_run
             print("  (ratios below: against this run, the first within 1e-10 s after 100 s)")

@@ -576,3 +576,43 @@ void crw_floor_distance(const double *x, const double *p, double *out)
     const double phi = p[5];
     out[0] = L*cos(phi - theta1);  /* d */
 }
+
+void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y)
+{
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double c0 = 1.0/L;
+    const double c1 = g;
+    const double c2 = m_c;
+    const double c3 = 1.0/(m_c + m_w);
+    const double c4 = sin(phi);
+    const double c5 = cos(phi);
+    double n1[41], n2[41], n3[41], n4[41], n5[41], n7[41], n8[41], n9[41], n10[41];
+    for (int k = 0; k + 2 <= order; k++) {
+        if (k == 0) {
+            n1[0] = sin(Y[0]);
+            n2[0] = cos(Y[0]);
+        } else {
+            n1[k] = 0.0;
+            n2[k] = 0.0;
+            for (int j = 1; j <= k; j++) {
+                n1[k] += j * Y[j] * n2[k - j];
+                n2[k] -= j * Y[j] * n1[k - j];
+            }
+            n1[k] /= k;
+            n2[k] /= k;
+        }
+        n3[k] = c1 * n1[k];
+        n4[k] = -n1[k];
+        n5[k] = c4 * n2[k] + c5 * n4[k];
+        n7[k] = 0.0;
+        for (int j = 0; j <= k; j++) n7[k] += V[j] * n5[k - j];
+        n8[k] = c2 * c3 * n7[k];
+        n9[k] = n3[k] + n8[k];
+        n10[k] = c0 * n9[k];
+        Y[k + 2] = n10[k] / ((k + 1.0) * (k + 2.0));
+    }
+}

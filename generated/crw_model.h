@@ -28,6 +28,7 @@
 #define CRW_MODEL_H
 #define CRW_NX 4
 #define CRW_NP 11
+#define CRW_TAYLOR_MAX 40
 #define CRW_P_M_W 0
 #define CRW_P_M_C 1
 #define CRW_P_L 2
@@ -170,5 +171,11 @@ void crw_energy(const double *x, const double *p, double *out);
  *   out[0]: d
  */
 void crw_floor_distance(const double *x, const double *p, double *out);
+
+/* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics (crw_zero_dynamics), for the Taylor integrator.
+ * Y[0], Y[1]: theta and theta-dot at the expansion point (in); V[0..order-2]: the
+ * Taylor coefficients of v there; Y[2..order] (out): those of theta. order <= 40.
+ */
+void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y);
 
 #endif /* CRW_MODEL_H */

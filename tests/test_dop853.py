@@ -105,7 +105,8 @@ def dop(tmp_path_factory):
     ffi = cffi.FFI()
     ffi.cdef(CDEF)
     ffi.set_source("_dop853_test", TEST_RHS,
-                   sources=[str(C_DIR / "dop853.c")], include_dirs=[str(C_DIR)],
+                   sources=[str(C_DIR / "dop853.c"), str(C_DIR / "root.c")],
+                   include_dirs=[str(C_DIR)],
                    extra_compile_args=["-std=c99", "-O2"], libraries=["m"])
     so_path = ffi.compile(tmpdir=str(tmp))
     spec = importlib.util.spec_from_file_location("_dop853_test", so_path)

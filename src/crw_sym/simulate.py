@@ -76,8 +76,10 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     freely along its rail (for energy checks; the rail has no end stop).
     With the controller of Eqs (24)-(26), ``exact_tracking`` True (the fast
     path) takes L_c in closed form, since the tracking error obeys
-    e'' + K_D e' + K_P e = 0 between impacts, and integrates only theta1;
-    False integrates Eq (10) whole (the general path, any u).
+    e'' + K_D e' + K_P e = 0 between impacts, and integrates only theta1, by
+    Taylor series of the zero dynamics to the tolerance min(rtol, atol) (Run.nfev
+    then counts series expansions); False integrates Eq (10) whole with DOP853
+    (the general path, any u).
     ``t_samples`` (increasing, within [t0, t_end]) asks for dense output there,
     returned as ``Run.samples`` (columns SAMPLE_COLUMNS).
     """

@@ -1,6 +1,7 @@
 /* Dormand-Prince 8(5,3) integrator; see dop853.h.
  * Hairer, Norsett & Wanner, Solving ODEs I, Sec. II.10; scipy.integrate DOP853. */
 #include "dop853.h"
+#include "root.h"
 
 #include <float.h>
 #include <math.h>
@@ -297,64 +298,19 @@ void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *
         s->h = initial_step(s, f, ctx);
 }
 
-static double event_at(dop853_t *s, dop853_event g, void *ctx, double t)
+typedef struct { dop853_t *s; dop853_event g; void *ctx; } along_t;
+
+/* The event along the dense output. */
+static double along(double t, void *c)
 {
+    along_t *a = (along_t *)c;
     double y[DOP853_NMAX];
-    dop853_dense(s, t, y);
-    return g(t, y, ctx);
+    dop853_dense(a->s, t, y);
+    return a->g(t, y, a->ctx);
 }
 
-/* Brent's method (zeroin): inverse quadratic / secant steps, falling back
- * to bisection whenever they do not shrink the bracket [b, c] fast enough. */
-double dop853_root(dop853_t *s, dop853_event g, void *ctx,
-                   double ta, double tb, double tol_t)
+double dop853_root(dop853_t *s, dop853_event g, void *ctx, double ta, double tb, double tol_t)
 {
-    double a = ta, b = tb, fa = event_at(s, g, ctx, a), fb = event_at(s, g, ctx, b);
-    double c = b, fc = fb, d = b - a, e = d;
-
-    if (fa == 0.0)
-        return a;
-    for (;;) {
-        if ((fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0)) {
-            c = a; /* keep the root bracketed between b and c */
-            fc = fa;
-            d = e = b - a;
-        }
-        if (fabs(fc) < fabs(fb)) { /* b is the best estimate so far */
-            a = b; b = c; c = a;
-            fa = fb; fb = fc; fc = fa;
-        }
-        const double tol = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * tol_t;
-        const double m = 0.5 * (c - b);
-        if (fabs(m) <= tol || fb == 0.0)
-            return b;
-        if (fabs(e) >= tol && fabs(fa) > fabs(fb)) {
-            double p, q;
-            const double sr = fb / fa;
-            if (a == c) { /* secant */
-                p = 2.0 * m * sr;
-                q = 1.0 - sr;
-            } else { /* inverse quadratic interpolation */
-                const double qa = fa / fc, rb = fb / fc;
-                p = sr * (2.0 * m * qa * (qa - rb) - (b - a) * (rb - 1.0));
-                q = (qa - 1.0) * (rb - 1.0) * (sr - 1.0);
-            }
-            if (p > 0.0)
-                q = -q;
-            else
-                p = -p;
-            if (2.0 * p < fmin(3.0 * m * q - fabs(tol * q), fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else {
-                d = e = m;
-            }
-        } else {
-            d = e = m;
-        }
-        a = b;
-        fa = fb;
-        b += fabs(d) > tol ? d : (m > 0.0 ? tol : -tol);
-        fb = event_at(s, g, ctx, b);
-    }
+    along_t a = { s, g, ctx };
+    return root_brent(along, &a, ta, tb, tol_t);
 }

@@ -5,8 +5,13 @@
 #include "crw_model.h"
 #include "dop853.h"
 #include "hybrid.h"
+#include "root.h"
+#include "taylor.h"
 
 #define TOL_T 1e-12
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 /* The run's context. On the exact-tracking path the integrator carries only
  * y = (theta1, theta1_d); the tracking error e = L_d - L_c is the solution of
@@ -119,11 +124,78 @@ static void flow(double t, const double *y, double *dy, void *vc)
     crw_zero_dynamics(x, v, c->p, dy + 1);
 }
 
-/* The state at tt within the last accepted step, by dense output, and L_d there. */
-static void state_at(dop853_t *s, const ctx_t *c, double tt, double *x, double *Ld)
+/* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v of
+ * Eq (25), from L_d'' = -(2 pi f_c)^2 L_d (Eq 26) and e'' = -K_D e' - K_P e
+ * (Eqs 24-25) started from their values at t, then the generated recurrence. */
+static void zero_dynamics_series(double t, const double *y, int order, double *Y, void *vc)
+{
+    const ctx_t *c = (const ctx_t *)vc;
+    const double *p = c->p;
+    const double w = 2.0 * M_PI * p[CRW_P_F_C], k_d = p[CRW_P_K_D], k_p = p[CRW_P_K_P];
+    double Ld[3], D[TAYLOR_NMAX + 1], E[TAYLOR_NMAX + 1], V[TAYLOR_NMAX];
+    crw_desired(t, p, Ld);
+    tracking_error(c, t, &E[0], &E[1]);
+    D[0] = Ld[0];
+    D[1] = Ld[1];
+    for (int k = 0; k + 2 <= order; k++) {
+        D[k + 2] = -w * w * D[k] / ((k + 1.0) * (k + 2.0));
+        E[k + 2] = -(k_d * (k + 1.0) * E[k + 1] + k_p * E[k]) / ((k + 1.0) * (k + 2.0));
+    }
+    for (int k = 0; k + 2 <= order; k++)      /* v = L_c'' = L_d'' + K_D e' + K_P e */
+        V[k] = (k + 1.0) * (k + 2.0) * D[k + 2] + k_d * (k + 1.0) * E[k + 1] + k_p * E[k];
+    Y[0] = y[0];
+    Y[1] = y[1];
+    crw_zero_dynamics_taylor(V, order, p, Y);
+}
+
+/* The integrator of the run: DOP853 (general path, passive walker), or the
+ * Taylor series of the zero dynamics (fast path). */
+typedef struct {
+    int taylor;
+    dop853_t d;
+    taylor_t tl;
+} stepper_t;
+
+static void st_init(stepper_t *s, ctx_t *c, double t0, const double *x0, double rtol,
+                    double atol)
 {
     double y[4];
-    dop853_dense(s, tt, y);
+    const int n = anchor(c, t0, x0, y);
+    s->taylor = c->control == CRW_CONTROL_TRACKING_EXACT;
+    if (s->taylor) taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+    else dop853_init(&s->d, n, flow, c, t0, y, rtol, atol, 0.0);
+}
+
+static int st_step(stepper_t *s, ctx_t *c, double t_max)
+{
+    return s->taylor ? taylor_step(&s->tl, zero_dynamics_series, c, t_max)
+                     : dop853_step(&s->d, flow, c, t_max);
+}
+
+static double st_t(const stepper_t *s) { return s->taylor ? s->tl.t : s->d.t; }
+static double st_t_old(const stepper_t *s) { return s->taylor ? s->tl.t_old : s->d.t_old; }
+static const double *st_y(const stepper_t *s) { return s->taylor ? s->tl.y : s->d.y; }
+
+static void st_dense(stepper_t *s, double tt, double *y)
+{
+    if (s->taylor) taylor_dense(&s->tl, tt, y);
+    else dop853_dense(&s->d, tt, y);
+}
+
+/* Restart from (t, x) after an impact: the tracking error re-anchored there. */
+static void st_reset(stepper_t *s, ctx_t *c, double t, const double *x)
+{
+    double y[4];
+    anchor(c, t, x, y);
+    if (s->taylor) taylor_reset(&s->tl, t, y);
+    else dop853_reset(&s->d, flow, c, t, y);
+}
+
+/* The state at tt within the last accepted step, by dense output, and L_d there. */
+static void state_at(stepper_t *s, const ctx_t *c, double tt, double *x, double *Ld)
+{
+    double y[4];
+    st_dense(s, tt, y);
     expand(c, tt, y, x, Ld);
 }
 
@@ -161,14 +233,15 @@ static double event(int k, const double *x, const double *Ld, const ctx_t *c)
 static const int direction[N_EV] = { +1, -1, -1, +1, +1 };
 static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
 
-typedef struct { int k; const ctx_t *c; } evctx_t;
+typedef struct { int k; const ctx_t *c; stepper_t *s; } evctx_t;
 
-/* An event along the dense output, y the integrator's own state (theta1 is
- * y[0] on both paths, so the guards on theta1 need no expansion). */
-static double event_cb(double t, const double *y, void *c)
+/* An event along the dense output (theta1 is the integrator's y[0] on both
+ * paths, so the guards on theta1 need no expansion). */
+static double event_along(double t, void *vc)
 {
-    const evctx_t *e = (const evctx_t *)c;
-    double x[4], Ld[3];
+    const evctx_t *e = (const evctx_t *)vc;
+    double y[4], x[4], Ld[3];
+    st_dense(e->s, t, y);
     if (e->k == EV_LIFT || e->k == EV_TC) expand(e->c, t, y, x, Ld);
     else x[0] = y[0];
     return event(e->k, x, Ld, e->c);
@@ -196,7 +269,7 @@ static int finite4(const double *x)
 }
 
 /* One row of samples[]: the state by dense output, and what the figures show. */
-static void sample(dop853_t *s, const ctx_t *c, double t, double *row)
+static void sample(stepper_t *s, const ctx_t *c, double t, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 }, l2;
     row[0] = t;
@@ -214,18 +287,19 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
 {
     long js = 0;
     ctx_t ctx = { p, control, t0, 0.0, 0.0 };
-    dop853_t s;
+    stepper_t s;
     crw_step_t cur;
-    double g_old[N_EV], x[4], y[4], Ld[3] = { 0.0, 0.0, 0.0 };
+    double g_old[N_EV], x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
     memset(run, 0, sizeof *run);
     const double h_max = max_step(p);
-    dop853_init(&s, anchor(&ctx, t0, x0, y), flow, &ctx, t0, y, rtol, atol, 0.0);
-    expand(&ctx, t0, y, x, Ld);
+    st_init(&s, &ctx, t0, x0, rtol, atol);
+    expand(&ctx, t0, st_y(&s), x, Ld);
     begin_step(&cur, t0, x, Ld, &ctx, g_old);
     run->status = CRW_T_END;
-    while (s.t < t_end) {
-        int rc = dop853_step(&s, flow, &ctx, fmin(t_end, s.t + h_max));
-        if (rc == 0) expand(&ctx, s.t, s.y, x, Ld);
+    while (st_t(&s) < t_end) {
+        int rc = st_step(&s, &ctx, fmin(t_end, st_t(&s) + h_max));
+        const double t = st_t(&s), t_old = st_t_old(&s);
+        if (rc == 0) expand(&ctx, t, st_y(&s), x, Ld);
         if (rc == 2 || (rc == 0 && !finite4(x))) { run->status = CRW_NONFINITE; break; }
         if (rc == 1) { run->status = CRW_UNDERFLOW; break; }
         /* Every event that changed sign in this step, located on the dense output. */
@@ -235,15 +309,15 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
             double g_new = event(k, x, Ld, &ctx);
             t_ev[k] = INFINITY;
             if (crossed(k, g_old[k], g_new)) {
-                evctx_t ec = { k, &ctx };
-                t_ev[k] = dop853_root(&s, event_cb, &ec, s.t_old, s.t, TOL_T);
+                evctx_t ec = { k, &ctx, &s };
+                t_ev[k] = root_brent(event_along, &ec, t_old, t, TOL_T);
                 if (terminal[k] && (first < 0 || t_ev[k] < t_ev[first])) first = k;
             }
             g_old[k] = g_new;
         }
-        double t_cut = first >= 0 ? t_ev[first] : s.t;
+        double t_cut = first >= 0 ? t_ev[first] : t;
         for (; js < n_samples && t_samples[js] <= t_cut; js++)
-            if (t_samples[js] >= s.t_old) sample(&s, &ctx, t_samples[js], samples + CRW_NSAMPLE * js);
+            if (t_samples[js] >= t_old) sample(&s, &ctx, t_samples[js], samples + CRW_NSAMPLE * js);
         /* Markers up to the first terminal event, in time order (each kind once per step). */
         if (t_ev[EV_TW] <= t_cut) cur.t_w = t_ev[EV_TW];
         if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC) {
@@ -261,7 +335,7 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
         if (first == EV_FALL || first == EV_LIFT) {
             run->status = first == EV_FALL ? CRW_FELL_BACKWARD : CRW_LIFT_OFF;
-            s.t = t_cut;
+            t_fail = t_cut;
             break;
         }
         /* The impact: reset by Eqs (16), (20), (21), and a new step begins. */
@@ -277,14 +351,13 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         run->n_steps++;
         if (cur.t_start >= t_record) steps[run->n_recorded++] = cur;
         memcpy(x, xp, sizeof x);
-        anchor(&ctx, t_cut, xp, y);
-        dop853_reset(&s, flow, &ctx, t_cut, y);
+        st_reset(&s, &ctx, t_cut, xp);
         begin_step(&cur, t_cut, x, Ld, &ctx, g_old);
         if (run->n_recorded >= max_steps) { run->status = CRW_STEP_LIMIT; break; }
     }
-    run->t_final = s.t;
+    run->t_final = isnan(t_fail) ? st_t(&s) : t_fail;
     memcpy(run->x_final, x, sizeof run->x_final);
-    run->nfev = s.nfev;
-    run->naccept = s.naccept;
-    run->nreject = s.nreject;
+    run->nfev = s.taylor ? s.tl.nseries : s.d.nfev;
+    run->naccept = s.taylor ? s.tl.nsteps : s.d.naccept;
+    run->nreject = s.taylor ? 0 : s.d.nreject;
 }

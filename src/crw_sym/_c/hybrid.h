@@ -39,7 +39,8 @@ enum crw_control {
     CRW_CONTROL_TRACKING = 1,   /* u of Eqs (24)-(26); the general path: Eq (10) integrated whole */
     CRW_CONTROL_TRACKING_EXACT = 2  /* the same u, but with the tracking error e = L_d - L_c
                                        in closed form (e'' + K_D e' + K_P e = 0 between impacts):
-                                       only theta1 and theta1_d are integrated */
+                                       only theta1 is integrated, by the Taylor series of the
+                                       zero dynamics (taylor.c); nfev counts series */
 };
 
 #define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */

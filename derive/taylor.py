@@ -1,0 +1,152 @@
+"""C for the Taylor coefficients of a second-order ODE theta'' = F(theta, v; p), by
+automatic differentiation in Taylor mode (the recurrences of Moore; Jorba & Zou 2005).
+
+Given the normalised coefficients Y[0], Y[1] of theta at a point and V[0..order-2] of
+the input v, the emitted function fills Y[2..order] from Y[k+2] = [F]_k / ((k+1)(k+2)),
+where [F]_k, the k-th coefficient of F, is built node by node: sums term by term,
+products by Cauchy convolution, sin and cos of a series by their coupled recurrences
+k s_k = sum_j j a_j c_(k-j), k c_k = -sum_j j a_j s_(k-j). Subexpressions free of theta
+and v are computed once, before the recurrence. Nothing here knows the model.
+"""
+import sympy as sp
+
+#: Largest order the emitted functions accept (the local arrays' length).
+MAX_ORDER = 40
+
+
+class _Emitter:
+    def __init__(self, printer, series):
+        self.printer, self.series = printer, series          # series: {symbol: C array}
+        self.pre, self.body, self.memo, self.names = [], [], {}, []
+
+    def _new(self):
+        self.names.append(f"n{len(self.names) + 1}")
+        return self.names[-1]
+
+    def node(self, e):
+        """('series', C array) or ('scalar', C expression) for the sympy node e."""
+        if e in self.memo:
+            return self.memo[e]
+        if e in self.series:
+            out = ("series", self.series[e])
+        elif not e.free_symbols & set(self.series):
+            name = f"c{len(self.pre)}"
+            self.pre.append(f"    const double {name} = {self.printer.doprint(e)};")
+            out = ("scalar", name)
+        elif isinstance(e, sp.Add):
+            out = self._add([self.node(a) for a in e.args])
+        elif isinstance(e, sp.Mul):
+            out = self._mul([self.node(a) for a in e.args])
+        elif isinstance(e, (sp.sin, sp.cos)):
+            out = self._trig(e)
+        else:
+            raise NotImplementedError(f"Taylor mode for {type(e).__name__}: {e}")
+        self.memo[e] = out
+        return out
+
+    def _add(self, parts):
+        name = self._new()
+        terms = [f"{a}[k]" for kind, a in parts if kind == "series"]
+        const = [a for kind, a in parts if kind == "scalar"]
+        rhs = " + ".join(terms) + (f" + (k == 0 ? {' + '.join(const)} : 0.0)" if const else "")
+        self.body.append(f"        {name}[k] = {rhs};")
+        return ("series", name)
+
+    def _mul(self, parts):
+        const = [a for kind, a in parts if kind == "scalar"]
+        series = [a for kind, a in parts if kind == "series"]
+        acc = series[0]
+        for b in series[1:]:
+            name = self._new()
+            self.body += [f"        {name}[k] = 0.0;",
+                          f"        for (int j = 0; j <= k; j++) {name}[k] += "
+                          f"{acc}[j] * {b}[k - j];"]
+            acc = name
+        if not const:
+            return ("series", acc)
+        name = self._new()
+        self.body.append(f"        {name}[k] = {' * '.join(const)} * {acc}[k];")
+        return ("series", name)
+
+    def _trig(self, e):
+        """sin or cos of a series. Of a constant plus a series, by the addition formula;
+        of minus a series, by parity: both reuse the recurrence of the inner series."""
+        arg = e.args[0]
+        s, c = self._pair(arg)
+        return ("series", s if isinstance(e, sp.sin) else c)
+
+    def _pair(self, arg):
+        """(sin, cos) series of the series ``arg``."""
+        key = ("trig", arg)
+        if key in self.memo:
+            return self.memo[key]
+        const = [a for a in sp.Add.make_args(arg) if not a.free_symbols & set(self.series)]
+        if isinstance(arg, sp.Add) and const:
+            c0 = sp.Add(*const)
+            s_in, c_in = self._pair(arg - c0)
+            sc, cc = self.node(sp.sin(c0))[1], self.node(sp.cos(c0))[1]
+            s, c = self._new(), self._new()
+            self.body += [f"        {s}[k] = {sc} * {c_in}[k] + {cc} * {s_in}[k];",
+                          f"        {c}[k] = {cc} * {c_in}[k] - {sc} * {s_in}[k];"]
+        elif isinstance(arg, sp.Mul) and arg.args[0] == -1:
+            s_in, c_in = self._pair(-arg)
+            s = self._new()
+            self.body.append(f"        {s}[k] = -{s_in}[k];")
+            c = c_in
+        else:
+            _, a = self.node(arg)
+            s, c = self._new(), self._new()
+            self.body += [
+                "        if (k == 0) {",
+                f"            {s}[0] = sin({a}[0]);",
+                f"            {c}[0] = cos({a}[0]);",
+                "        } else {",
+                f"            {s}[k] = 0.0;",
+                f"            {c}[k] = 0.0;",
+                "            for (int j = 1; j <= k; j++) {",
+                f"                {s}[k] += j * {a}[j] * {c}[k - j];",
+                f"                {c}[k] -= j * {a}[j] * {s}[k - j];",
+                "            }",
+                f"            {s}[k] /= k;",
+                f"            {c}[k] /= k;",
+                "        }"]
+        self.memo[key] = (s, c)
+        return s, c
+
+
+def _without_dead(body, root):
+    """``body`` without the one-line assignments to arrays nothing reads."""
+    body = list(body)
+    while True:
+        def read(name):
+            return name == root or any(f"{name}[" in line.split("=", 1)[-1] for line in body
+                                       if not line.strip().startswith(f"{name}[k] ="))
+        dead = [line for line in body if line.strip().endswith(";")
+                and line.strip().split("[")[0].startswith("n")
+                and line.strip().split("[")[1].startswith("k] =")
+                and not read(line.strip().split("[")[0])]
+        if not dead:
+            return body
+        body = [line for line in body if line not in dead]
+
+
+def second_order_function(name, doc, F, theta, v, printer, unpack_params):
+    """(prototype with its comment, definition) of
+    ``void name(const double *V, int order, const double *p, double *Y)``."""
+    em = _Emitter(printer, {theta: "Y", v: "V"})
+    kind, root = em.node(sp.sympify(F))
+    if kind != "series":
+        raise ValueError("F does not depend on theta or v")
+    body = _without_dead(em.body, root)
+    arrays = [a for a in em.names if any(f"{a}[" in line for line in body)]
+    used = {s.name for s in F.free_symbols}
+    unpack = [line for line in unpack_params if line.split()[2] in used]
+    proto = f"void {name}(const double *V, int order, const double *p, double *Y)"
+    comment = (f"/* {doc}\n * Y[0], Y[1]: theta and theta-dot at the expansion point (in);"
+               f" V[0..order-2]: the\n * Taylor coefficients of v there; Y[2..order] (out):"
+               f" those of theta. order <= {MAX_ORDER}.\n */")
+    body = unpack + em.pre + [f"    double {', '.join(f'{a}[{MAX_ORDER + 1}]' for a in arrays)};",
+                              "    for (int k = 0; k + 2 <= order; k++) {", *body,
+                              f"        Y[k + 2] = {root}[k] / ((k + 1.0) * (k + 2.0));",
+                              "    }"]
+    return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"

@@ -1,0 +1,35 @@
+/* A Taylor-series integrator for theta'' = F(t, theta), one scalar second-order
+ * equation: the zero dynamics of the fast path. The coefficients come from a
+ * callback (the generated crw_zero_dynamics_taylor with the input's series); the
+ * step size from the last two of them (Jorba & Zou 2005); the dense output is the
+ * Taylor polynomial itself, exact to the tolerance anywhere in the step. */
+#ifndef TAYLOR_H
+#define TAYLOR_H
+
+#define TAYLOR_NMAX 41              /* coefficients 0..order, order <= 40 */
+
+/* Fill Y[0..order] at (t, y = (theta, theta-dot)): Y[0] = y[0], Y[1] = y[1]. */
+typedef void (*taylor_series)(double t, const double *y, int order, double *Y, void *ctx);
+
+typedef struct {
+    int order; double tol;
+    double t, y[2];                 /* current point */
+    double t_old, h_done;           /* the last step spans [t_old, t_old + h_done] */
+    double Y[TAYLOR_NMAX];          /* its coefficients, about t_old */
+    long nseries, nsteps;
+} taylor_t;
+
+/* Order from the tolerance: ceil(-ln(tol) / 2) + 1 (Jorba & Zou), at most 39. */
+void taylor_init(taylor_t *s, double t0, const double *y0, double tol);
+
+/* One step, never past t_max. Returns 0, 1 if the step underflowed (below 10 ulp
+ * of t; also when t_max <= t), 2 if a coefficient is not finite. */
+int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
+
+/* (theta, theta-dot) at tt in the last step. */
+void taylor_dense(const taylor_t *s, double tt, double *y);
+
+/* Continue from (t, y) after a reset of the state. */
+void taylor_reset(taylor_t *s, double t, const double *y);
+
+#endif /* TAYLOR_H */

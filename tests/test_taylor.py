@@ -1,0 +1,33 @@
+"""The generated Taylor recurrence of the zero dynamics against sympy's own series."""
+import random
+
+import sympy as sp
+
+from crw_sym import Params
+from crw_sym._kernel import ffi, lib
+from derive import symbols as S
+from derive.record import load
+
+
+def test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order():
+    """theta'' = F(theta, v): with theta = sum Y_k t^k and v = sum V_k t^k, the
+    coefficient of t^(k-2) of F equals k (k - 1) Y_k, here up to k = 9."""
+    rng = random.Random(3)
+    order = 9
+    p = Params(m_c=0.7, f_c=2.0, phi=0.09)
+    y0, yd0 = 0.21, 2.7
+    V = [rng.uniform(-20, 20) for _ in range(order)]
+    out = ffi.new("double[]", order + 1)
+    out[0], out[1] = y0, yd0
+    lib.crw_zero_dynamics_taylor(ffi.new("double[]", V), order, p.kernel_array(), out)
+    t = sp.Symbol("t")
+    F = load()["theta1_dd_zero_dynamics"][1].subs(
+        {S.m_w: p.m_w, S.m_c: p.m_c, S.L: p.L, S.g: p.g, S.phi: p.phi})
+    Y = [sp.Float(y0, 30), sp.Float(yd0, 30)]
+    v_t = sum(sp.Float(c, 30) * t ** k for k, c in enumerate(V))
+    for k in range(2, order + 1):
+        theta_t = sum(c * t ** j for j, c in enumerate(Y))
+        series = sp.series(F.subs({S.theta1: theta_t, S.v: v_t}), t, 0, k - 1).removeO()
+        Y.append(series.coeff(t, k - 2) / (k * (k - 1)))
+    for k in range(2, order + 1):
+        assert abs(out[k] - float(Y[k])) <= 1e-12 * max(1.0, abs(float(Y[k]))), k
