@@ -6,19 +6,19 @@ theta1_d = 4 and phase 0), for a grid of theta1_d(0) and of the forcing phase
 2 pi f_c t0 at that first impact. Each run walks t_transient seconds and records
 n_steps steps (as procedures A and B), and is labelled by its entrainment ("1:1",
 "1:2", ..., "unlocked") or by how it failed ("fell_backward", "lift_off", ...).
-Work goes through any concurrent.futures executor, a dask.distributed client's
-included, in batches large enough for the scheduler's cost to vanish.
+Work goes through executors.run_batches (a dask.distributed client's executor
+included), in batches large enough for the scheduler's cost to vanish.
 """
 import math
-import os
-from concurrent.futures import ThreadPoolExecutor
+from contextlib import closing
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from .executors import run_batches
 from .params import Params
 from .progress import Progress
-from .sweep import run_point
+from .sweep import outcome, run_point
 
 
 def start(params, theta1_d, phase):
@@ -30,7 +30,7 @@ def start(params, theta1_d, phase):
     return x0, t0
 
 
-def run_starts(params_dict, starts, t_transient, n_steps, rtol):
+def run_starts(starts, params_dict, t_transient, n_steps, rtol):
     """The executor's task: the labels and the last impact phase of a batch of starts
     (index, theta1_d, phase)."""
     params = Params(**params_dict)
@@ -38,9 +38,8 @@ def run_starts(params_dict, starts, t_transient, n_steps, rtol):
     for index, theta1_d, phase in starts:
         x0, t0 = start(params, theta1_d, phase)
         r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0)
-        label = r["entrainment"] if r["status"] == "walking" else r["status"]
         last = r["steps"][-1][1] if r["steps"] else math.nan        # t_impact
-        out.append((index, label, (params.f_c * last) % 1.0 if r["steps"] else math.nan))
+        out.append((index, outcome(r), (params.f_c * last) % 1.0 if r["steps"] else math.nan))
     return out
 
 
@@ -68,25 +67,17 @@ def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, 
         raise ValueError(f"theta1_d = {float(theta1_d.min())!r}: must be > 0 (walking forward)")
     starts = [(i * phase.size + j, float(a), float(b))
               for i, a in enumerate(theta1_d) for j, b in enumerate(phase)]
-    workers = os.cpu_count() if workers is None else int(workers)
-    size = batch_size or max(1, min(256, len(starts) // (8 * workers)))
-    batches = [starts[k:k + size] for k in range(0, len(starts), size)]
     labels = np.empty(len(starts), dtype=object)
     impact = np.full(len(starts), np.nan)
     bar = Progress(len(starts), "basin") if progress else None
-    own = executor is None
-    pool = ThreadPoolExecutor(max_workers=workers) if own else executor
-    try:
-        futures = [pool.submit(run_starts, asdict(params), b, t_transient, n_steps, rtol)
-                   for b in batches]
-        for future in futures:
-            for index, label, ph in future.result():
+    with closing(run_batches(run_starts, starts, (asdict(params), t_transient, n_steps, rtol),
+                             workers=workers, executor=executor, batch_size=batch_size,
+                             max_batch=256)) as finished:
+        for results in finished:
+            for index, label, ph in results:
                 labels[index], impact[index] = label, ph
             if bar:
-                bar.update(len(future.result()))
-    finally:
-        if own:
-            pool.shutdown(wait=True, cancel_futures=True)
+                bar.update(len(results))
     shape = (theta1_d.size, phase.size)
     return Basin(params, theta1_d, phase, labels.astype(str).reshape(shape),
                  impact.reshape(shape))

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .orbits import GaitError, reduce_time, return_map
+from .orbits import GaitError, gait_residual, reduce_time, return_map
 
 #: Parameters a branch may be continued in.
 CONTINUABLE = ("f_c", "phi", "m_c", "A_m")
@@ -78,12 +78,9 @@ class _System:
     def F(self, u, jacobian=True):
         """F and, with ``jacobian``, [dF/dz | dF/dlam] (4 x 5) and dP^n/dz at u = (z, lam)."""
         z, lam = u[:4], u[4]
-        p = self.at(lam)
-        zn, J = return_map(p, z, self.n, rtol=self.rtol, atol=self.rtol)
-        r = zn - z
-        r[3] -= self.m / p.f_c
         if not jacobian:
-            return r
+            return gait_residual(self.at(lam), z, self.n, self.m, jacobian=False, rtol=self.rtol)
+        r, J = gait_residual(self.at(lam), z, self.n, self.m, rtol=self.rtol)
         h = 1e-6 * max(1.0, abs(lam))
         col = (self.F(np.r_[z, lam + h], False) - self.F(np.r_[z, lam - h], False)) / (2 * h)
         return r, np.c_[J - np.eye(4), col], J
@@ -249,8 +246,7 @@ def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol
             except (GaitError, np.linalg.LinAlgError, ValueError):
                 continue
             p = system.at(u[4])
-            zn = return_map(p, u[:4], n, jacobian=False, rtol=rtol, atol=rtol)
-            if abs(zn[3] - u[3] - m / p.f_c) + np.linalg.norm(zn[:3] - u[:3]) > 1e-6:
+            if np.linalg.norm(gait_residual(p, u[:4], n, m, jacobian=False, rtol=rtol)) > 1e-6:
                 mu2 = np.linalg.eigvals(J2)
                 residual = float(np.linalg.norm(system.F(u, jacobian=False)))
                 return Gait(p, 2 * n, 2 * m, reduce_time(p, u[:4]), mu2[np.argsort(-np.abs(mu2))],

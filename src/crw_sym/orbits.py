@@ -8,13 +8,12 @@ at each impact (src/crw_sym/_c/orbit.c). An n:m entrained gait, n steps in m
 forcing periods, is a zero of F(z) = P^n(z) - z - (0, 0, 0, m / f_c); its
 Floquet multipliers are the eigenvalues of dP^n/dz.
 """
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ._kernel import ffi, lib
-from .descriptors import step_length
+from .descriptors import N_PSI, describe, step_length
 from .params import Params
 from .simulate import STATUS, simulate
 
@@ -88,16 +87,24 @@ class Gait:
 
 
 def phases(params, z, n, m):
-    """psi = 2 pi (t_c - t_w) / T for every minimum of L_c in the n steps of the n:m
-    gait through z, by simulating one period m / f_c from z (general path)."""
+    """psi of Section 4.1 for every minimum of L_c in the n steps of the n:m gait
+    through z, step by step, by simulating one period m / f_c from z (general path)."""
     x0 = [params.phi - params.alpha, *z[:3]]
-    period = m / params.f_c
-    run = simulate(params, z[3] + period * (1 + 1e-9), x0=x0, t0=z[3], rtol=1e-12, atol=1e-12,
-                   max_steps=n, exact_tracking=False)
-    s = run.steps
-    T = s["t_impact"] - s["t_start"]
-    return [2 * math.pi * (s["t_c"][k, i] - s["t_w"][k]) / T[k]
-            for k in range(len(s)) for i in range(s["n_tc"][k])]
+    run = simulate(params, z[3] + m / params.f_c * (1 + 1e-9), x0=x0, t0=z[3], rtol=1e-12,
+                   atol=1e-12, max_steps=n, exact_tracking=False)
+    d = describe(run)
+    return [float(d[f"psi_{i + 1}"][k]) for k in range(len(run.steps))
+            for i in range(min(d["n_tc"][k], N_PSI))]
+
+
+def gait_residual(params, z, n, m, *, jacobian=True, rtol=1e-12):
+    """F(z) = P^n(z) - z - (0, 0, 0, m / f_c), zero at an n:m gait; with ``jacobian``,
+    also dP^n/dz (dF/dz = dP^n/dz - I)."""
+    out = return_map(params, z, n, jacobian=jacobian, rtol=rtol, atol=rtol)
+    zn, J = out if jacobian else (out, None)
+    r = zn - np.asarray(z, dtype=float)
+    r[3] -= m / params.f_c
+    return (r, J) if jacobian else r
 
 
 def reduce_time(params, z):
@@ -127,12 +134,10 @@ def find_gait(params, n=1, m=1, seed=None, *, tol=1e-11, max_iter=30):
     for name, v in (("n", n), ("m", m)):
         if int(v) < 1:
             raise ValueError(f"{name} = {v!r}: must be >= 1")
-    shift = np.array([0.0, 0.0, 0.0, m / params.f_c])
     z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
 
     def F(z):
-        zn, J = return_map(params, z, n)
-        return zn - z - shift, J
+        return gait_residual(params, z, n, m)
 
     history = []
     try:

@@ -4,6 +4,8 @@ from collections import Counter
 
 import numpy as np
 
+from .sweep import outcome
+
 FAILURES = ("fell_backward", "lift_off", "too_slow", "non_finite", "step_underflow")
 
 
@@ -29,7 +31,7 @@ def mass_summary(runs, steps, m_c):
     and failure counts by cause."""
     mine = [r for r in runs if r["m_c"] == m_c]
     values = [r["value"] for r in mine]
-    labels = [r["entrainment"] if r["status"] == "walking" else r["status"] for r in mine]
+    labels = [outcome(r) for r in mine]
     natural = None
     if mine and mine[0]["entrainment"] == "natural":
         f_w = [s["f_w"] for s in steps if s["m_c"] == m_c and s["value"] == values[0]]

@@ -1,20 +1,17 @@
 """The sweep engine: every missing point of a procedure, in parallel, into a store.
 
-Work goes through a concurrent.futures-style executor (anything with
-``submit`` returning futures): by default a thread pool over every core (the
-kernel releases the GIL); a process pool or a distributed client's executor
-plugs in unchanged, since the task, ``run_batch``, is a module-level function
-of plain data. Each run depends only on its own parameters, so the stored
-results are identical whatever the executor or the number of workers.
+Work goes through executors.run_batches (any concurrent.futures-style executor;
+threads on every core by default), the task ``run_batch`` being a module-level
+function of plain data; the stored results are identical whatever the executor.
 """
 import json
-import os
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from contextlib import closing
 from dataclasses import asdict
 
 
 from . import __version__
 from .descriptors import STEP_FIELDS, classify, describe
+from .executors import run_batches
 from .params import Params
 from .progress import Progress
 from .simulate import CODE_VERSION, simulate
@@ -45,6 +42,11 @@ def run_point(params, t_transient, n_steps, rtol, x0=None, t0=0.0):
             "nfev": int(run.nfev), "steps": rows}
 
 
+def outcome(result):
+    """A run_point result as one label: its entrainment if it walked, else its status."""
+    return result["entrainment"] if result["status"] == "walking" else result["status"]
+
+
 def run_batch(points, t_transient, n_steps, rtol):
     """run_point over a batch of (m_c, value, params dict): the unit of work sent
     to an executor, sized so that scheduling costs little."""
@@ -72,26 +74,14 @@ def run_sweep(procedure, path, *, masses, base=None, rtol=1e-9, workers=None, ex
         done = store.done()
         todo = [(p.m_c, getattr(p, procedure.varied), asdict(p)) for p in points
                 if (p.m_c, getattr(p, procedure.varied)) not in done]
-        workers = os.cpu_count() if workers is None else int(workers)
-        if workers < 1:
-            raise ValueError(f"workers = {workers!r}: must be >= 1")
-        size = batch_size or max(1, min(16, len(todo) // (8 * workers)))
-        batches = [todo[i:i + size] for i in range(0, len(todo), size)]
         bar = Progress(len(todo), f"procedure {procedure.name}") if progress else None
-        own = executor is None
-        pool = ThreadPoolExecutor(max_workers=workers) if own else executor
-        futures = [pool.submit(run_batch, b, procedure.t_transient, procedure.n_steps, rtol)
-                   for b in batches]
-        try:
-            for future in as_completed(futures):
-                for m_c, value, result in future.result():
+        with closing(run_batches(run_batch, todo, (procedure.t_transient, procedure.n_steps,
+                                                   rtol), workers=workers, executor=executor,
+                                 batch_size=batch_size)) as finished:
+            for results in finished:
+                for m_c, value, result in results:
                     store.add(m_c, value, result)
                     if bar:
                         bar.update()
-        finally:
-            for future in futures:
-                future.cancel()
-            if own:
-                pool.shutdown(wait=True, cancel_futures=True)
     return len(todo)
 

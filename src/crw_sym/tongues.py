@@ -8,15 +8,15 @@ pseudo-arclength. dF/dz comes from the variational equations; dF/df_c, dF/dq
 and the gradient of the determinant by central differences. A brute-force grid
 (the sweep's run_point at every (f_c, q)) checks the curves.
 """
-import os
-from concurrent.futures import ThreadPoolExecutor
+from contextlib import closing
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from .orbits import GaitError, reduce_time, return_map
+from .executors import run_batches
+from .orbits import GaitError, gait_residual, reduce_time
 from .params import Params
-from .sweep import run_point
+from .sweep import outcome, run_point
 
 #: Second parameters a tongue may be drawn against (the first is f_c).
 SECOND = ("phi", "A_m")
@@ -46,11 +46,7 @@ class _Fold:
         return replace(self.params, f_c=float(f_c), **{self.second: float(s) * self.scale})
 
     def _F(self, u):
-        p = self.at(u[4], u[5])
-        zn, J = return_map(p, u[:4], self.n, rtol=self.rtol, atol=self.rtol)
-        r = zn - u[:4]
-        r[3] -= self.m / p.f_c
-        return r, J
+        return gait_residual(self.at(u[4], u[5]), u[:4], self.n, self.m, rtol=self.rtol)
 
     def G(self, u):
         """G and its Jacobian (5 x 6) at u."""
@@ -129,13 +125,10 @@ def _correct(system, u_pred, v, tol, max_iter=8):
     raise GaitError("fold corrector did not converge")
 
 
-def _grid_task(params_dict, second, points, t_transient, n_steps, rtol):
+def _grid_task(points, params_dict, second, t_transient, n_steps, rtol):
     base = Params(**params_dict)
-    out = []
-    for i, j, f, q in points:
-        r = run_point(replace(base, f_c=f, **{second: q}), t_transient, n_steps, rtol)
-        out.append((i, j, r["entrainment"] if r["status"] == "walking" else r["status"]))
-    return out
+    return [(i, j, outcome(run_point(replace(base, f_c=f, **{second: q}), t_transient,
+                                     n_steps, rtol))) for i, j, f, q in points]
 
 
 def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1e-9,
@@ -143,20 +136,13 @@ def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1
     """The entrainment label from Eq (27) at every (f_c[i], q[j]) (or the failure, for a
     run that does not walk); a 2-d array of str."""
     pts = [(i, j, float(a), float(b)) for i, a in enumerate(f_c) for j, b in enumerate(q)]
-    workers = os.cpu_count() if workers is None else int(workers)
-    size = max(1, len(pts) // (8 * workers))
-    own = executor is None
-    pool = ThreadPoolExecutor(max_workers=workers) if own else executor
     labels = np.empty((len(f_c), len(q)), dtype=object)
-    try:
-        futures = [pool.submit(_grid_task, asdict(params), second, pts[k:k + size],
-                               t_transient, n_steps, rtol) for k in range(0, len(pts), size)]
-        for fut in futures:
-            for i, j, label in fut.result():
+    with closing(run_batches(_grid_task, pts, (asdict(params), second, t_transient, n_steps,
+                                               rtol), workers=workers, executor=executor,
+                             max_batch=64)) as finished:
+        for results in finished:
+            for i, j, label in results:
                 labels[i, j] = label
             if progress:
-                progress.update(len(fut.result()))
-    finally:
-        if own:
-            pool.shutdown(wait=True)
+                progress.update(len(results))
     return labels.astype(str)

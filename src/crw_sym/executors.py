@@ -1,0 +1,34 @@
+"""Batches of runs through a concurrent.futures-style executor (anything with ``submit``).
+
+Locally a thread pool over every core (the kernel releases the GIL); a process pool or
+a dask.distributed client's executor plugs in unchanged, since the tasks are
+module-level functions of plain data. Each run depends only on its own inputs, so the
+results are the same whatever the executor or the number of workers.
+"""
+import os
+from concurrent.futures import ThreadPoolExecutor, as_completed
+
+
+def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size=None,
+                max_batch=16):
+    """Yield ``task(batch, *args)`` for batches of ``items`` as they finish.
+
+    Batches hold ``batch_size`` items (default: enough for about eight batches per
+    worker, at most ``max_batch``), so that scheduling costs little. Closing the
+    generator (an interruption) cancels what has not started.
+    """
+    workers = os.cpu_count() if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"workers = {workers!r}: must be >= 1")
+    size = batch_size or max(1, min(max_batch, len(items) // (8 * workers)))
+    own = executor is None
+    pool = ThreadPoolExecutor(max_workers=workers) if own else executor
+    futures = [pool.submit(task, items[i:i + size], *args) for i in range(0, len(items), size)]
+    try:
+        for future in as_completed(futures):
+            yield future.result()
+    finally:
+        for future in futures:
+            future.cancel()
+        if own:
+            pool.shutdown(wait=True, cancel_futures=True)
