@@ -140,6 +140,9 @@ def emit(entries):
         e["theta1_dd_zero_dynamics"], STATE[0], v, _Printer(), _inputs([("p", PARAMS)])[1])
     protos.append(proto)
     defs.append(definition)
+    support_decl, support_def = taylor.support()
+    protos.insert(0, support_decl)
+    defs.insert(0, support_def)
     guard = "CRW_MODEL_H"
     header = "\n".join([header_preamble(), f"#ifndef {guard}", f"#define {guard}",
                         f"#define CRW_NX {len(STATE)}", f"#define CRW_NP {len(PARAMS)}",

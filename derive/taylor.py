@@ -7,7 +7,13 @@ where [F]_k, the k-th coefficient of F, is built node by node: sums term by term
 products by Cauchy convolution, sin and cos of a series by their coupled recurrences
 k s_k = sum_j j a_j c_(k-j), k c_k = -sum_j j a_j s_(k-j). Subexpressions free of theta
 and v are computed once, before the recurrence. Nothing here knows the model.
+
+Speed: every convolution is ``crw_cauchy`` (four partial sums, so the additions do not
+wait on one another), and every division by k a product with the table
+``crw_taylor_recip`` of 1/k (correctly rounded; at most one ulp from the quotient).
 """
+import re
+
 import sympy as sp
 
 #: Largest order the emitted functions accept (the local arrays' length).
@@ -58,9 +64,7 @@ class _Emitter:
         acc = series[0]
         for b in series[1:]:
             name = self._new()
-            self.body += [f"        {name}[k] = 0.0;",
-                          f"        for (int j = 0; j <= k; j++) {name}[k] += "
-                          f"{acc}[j] * {b}[k - j];"]
+            self.body.append(f"        {name}[k] = crw_cauchy({acc}, {b}, 0, k);")
             acc = name
         if not const:
             return ("series", acc)
@@ -95,23 +99,50 @@ class _Emitter:
             c = c_in
         else:
             _, a = self.node(arg)
-            s, c = self._new(), self._new()
+            d, s, c = self._new(), self._new(), self._new()     # d: j a_j, then sin, cos
             self.body += [
+                f"        {d}[k] = k * {a}[k];",
                 "        if (k == 0) {",
                 f"            {s}[0] = sin({a}[0]);",
                 f"            {c}[0] = cos({a}[0]);",
                 "        } else {",
-                f"            {s}[k] = 0.0;",
-                f"            {c}[k] = 0.0;",
-                "            for (int j = 1; j <= k; j++) {",
-                f"                {s}[k] += j * {a}[j] * {c}[k - j];",
-                f"                {c}[k] -= j * {a}[j] * {s}[k - j];",
-                "            }",
-                f"            {s}[k] /= k;",
-                f"            {c}[k] /= k;",
+                f"            {s}[k] = crw_cauchy({d}, {c}, 1, k) * crw_taylor_recip[k];",
+                f"            {c}[k] = -crw_cauchy({d}, {s}, 1, k) * crw_taylor_recip[k];",
                 "        }"]
         self.memo[key] = (s, c)
         return s, c
+
+
+def support():
+    """(declaration, definition) of what the emitted functions use: the table of 1/k
+    (public: the integrator's own recurrences use it) and the convolution."""
+    recip = ", ".join(["0.0"] + [repr(1.0 / k) for k in range(1, MAX_ORDER + 3)])
+    decl = (f"/* 1/k for k = 1..{MAX_ORDER + 2}, correctly rounded ([0] = 0). */\n"
+            f"extern const double crw_taylor_recip[{MAX_ORDER + 3}];")
+    definition = f"""const double crw_taylor_recip[{MAX_ORDER + 3}] = {{{recip}}};
+
+/* The Cauchy product's k-th term, sum over j = lo..k of a[j] b[k - j]: the inner
+ * terms in four partial sums, then the two outer ones, which hold the newest
+ * coefficients (a[k], b[k - lo]), so that little waits on them. */
+static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
+{{
+    if (k == lo) return a[lo] * b[0];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int j = lo + 1;
+    for (; j + 3 < k; j += 4) {{
+        s0 += a[j] * b[k - j];
+        s1 += a[j + 1] * b[k - j - 1];
+        s2 += a[j + 2] * b[k - j - 2];
+        s3 += a[j + 3] * b[k - j - 3];
+    }}
+    for (; j < k; j++) s0 += a[j] * b[k - j];
+    return ((s0 + s1) + (s2 + s3) + a[k] * b[0]) + a[lo] * b[k - lo];
+}}"""
+    return decl, definition
+
+
+def _mentions(text, name):
+    return re.search(rf"\b{name}\b", text) is not None
 
 
 def _without_dead(body, root):
@@ -119,7 +150,7 @@ def _without_dead(body, root):
     body = list(body)
     while True:
         def read(name):
-            return name == root or any(f"{name}[" in line.split("=", 1)[-1] for line in body
+            return name == root or any(_mentions(line.split("=", 1)[-1], name) for line in body
                                        if not line.strip().startswith(f"{name}[k] ="))
         dead = [line for line in body if line.strip().endswith(";")
                 and line.strip().split("[")[0].startswith("n")
@@ -138,7 +169,7 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
     if kind != "series":
         raise ValueError("F does not depend on theta or v")
     body = _without_dead(em.body, root)
-    arrays = [a for a in em.names if any(f"{a}[" in line for line in body)]
+    arrays = [a for a in em.names if any(_mentions(line, a) for line in body)]
     used = {s.name for s in F.free_symbols}
     unpack = [line for line in unpack_params if line.split()[2] in used]
     proto = f"void {name}(const double *V, int order, const double *p, double *Y)"
@@ -147,6 +178,7 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
                f" those of theta. order <= {MAX_ORDER}.\n */")
     body = unpack + em.pre + [f"    double {', '.join(f'{a}[{MAX_ORDER + 1}]' for a in arrays)};",
                               "    for (int k = 0; k + 2 <= order; k++) {", *body,
-                              f"        Y[k + 2] = {root}[k] / ((k + 1.0) * (k + 2.0));",
+                              f"        Y[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
+                              " * crw_taylor_recip[k + 2];",
                               "    }"]
     return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"

@@ -5,6 +5,26 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+const double crw_taylor_recip[43] = {0.0, 1.0, 0.5, 0.3333333333333333, 0.25, 0.2, 0.16666666666666666, 0.14285714285714285, 0.125, 0.1111111111111111, 0.1, 0.09090909090909091, 0.08333333333333333, 0.07692307692307693, 0.07142857142857142, 0.06666666666666667, 0.0625, 0.058823529411764705, 0.05555555555555555, 0.05263157894736842, 0.05, 0.047619047619047616, 0.045454545454545456, 0.043478260869565216, 0.041666666666666664, 0.04, 0.038461538461538464, 0.037037037037037035, 0.03571428571428571, 0.034482758620689655, 0.03333333333333333, 0.03225806451612903, 0.03125, 0.030303030303030304, 0.029411764705882353, 0.02857142857142857, 0.027777777777777776, 0.02702702702702703, 0.02631578947368421, 0.02564102564102564, 0.025, 0.024390243902439025, 0.023809523809523808};
+
+/* The Cauchy product's k-th term, sum over j = lo..k of a[j] b[k - j]: the inner
+ * terms in four partial sums, then the two outer ones, which hold the newest
+ * coefficients (a[k], b[k - lo]), so that little waits on them. */
+static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
+{
+    if (k == lo) return a[lo] * b[0];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    int j = lo + 1;
+    for (; j + 3 < k; j += 4) {
+        s0 += a[j] * b[k - j];
+        s1 += a[j + 1] * b[k - j - 1];
+        s2 += a[j + 2] * b[k - j - 2];
+        s3 += a[j + 3] * b[k - j - 3];
+    }
+    for (; j < k; j++) s0 += a[j] * b[k - j];
+    return ((s0 + s1) + (s2 + s3) + a[k] * b[0]) + a[lo] * b[k - lo];
+}
+
 void crw_flow(const double *x, double u, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -590,29 +610,23 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
     const double c3 = 1.0/(m_c + m_w);
     const double c4 = sin(phi);
     const double c5 = cos(phi);
-    double n1[41], n2[41], n3[41], n4[41], n5[41], n7[41], n8[41], n9[41], n10[41];
+    double n1[41], n2[41], n3[41], n4[41], n5[41], n6[41], n8[41], n9[41], n10[41], n11[41];
     for (int k = 0; k + 2 <= order; k++) {
+        n1[k] = k * Y[k];
         if (k == 0) {
-            n1[0] = sin(Y[0]);
-            n2[0] = cos(Y[0]);
+            n2[0] = sin(Y[0]);
+            n3[0] = cos(Y[0]);
         } else {
-            n1[k] = 0.0;
-            n2[k] = 0.0;
-            for (int j = 1; j <= k; j++) {
-                n1[k] += j * Y[j] * n2[k - j];
-                n2[k] -= j * Y[j] * n1[k - j];
-            }
-            n1[k] /= k;
-            n2[k] /= k;
+            n2[k] = crw_cauchy(n1, n3, 1, k) * crw_taylor_recip[k];
+            n3[k] = -crw_cauchy(n1, n2, 1, k) * crw_taylor_recip[k];
         }
-        n3[k] = c1 * n1[k];
-        n4[k] = -n1[k];
-        n5[k] = c4 * n2[k] + c5 * n4[k];
-        n7[k] = 0.0;
-        for (int j = 0; j <= k; j++) n7[k] += V[j] * n5[k - j];
-        n8[k] = c2 * c3 * n7[k];
-        n9[k] = n3[k] + n8[k];
-        n10[k] = c0 * n9[k];
-        Y[k + 2] = n10[k] / ((k + 1.0) * (k + 2.0));
+        n4[k] = c1 * n2[k];
+        n5[k] = -n2[k];
+        n6[k] = c4 * n3[k] + c5 * n5[k];
+        n8[k] = crw_cauchy(V, n6, 0, k);
+        n9[k] = c2 * c3 * n8[k];
+        n10[k] = n4[k] + n9[k];
+        n11[k] = c0 * n10[k];
+        Y[k + 2] = n11[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
     }
 }

@@ -41,6 +41,9 @@
 #define CRW_P_K_P 9
 #define CRW_P_K_D 10
 
+/* 1/k for k = 1..42, correctly rounded ([0] = 0). */
+extern const double crw_taylor_recip[43];
+
 /* Eq (10): the reduced vector field, with u as an input (general path).
  *   out[0]: dtheta1/dt
  *   out[1]: dL_c/dt

@@ -21,6 +21,8 @@ typedef struct {
     const double *p;
     int control;
     double t_a, e_a, e_d_a;
+    double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
+    double VB[4][TAYLOR_NMAX];          /* the Taylor basis of v; see v_basis */
 } ctx_t;
 
 /* e and e_d at time t from the anchor: e = exp(-zeta s) [e_a C + (e_d_a + zeta e_a) S],
@@ -56,18 +58,31 @@ static void tracking_error(const ctx_t *c, double t, double *e, double *e_d)
     *e_d = c->e_d_a * ec - (k_p * c->e_a + zeta * c->e_d_a) * es;
 }
 
+/* L_d (Eq 26) with its derivatives and, on the exact-tracking path, e and e_d at t;
+ * remembered, since each step starts where the last one ended. */
+static void forcing(ctx_t *c, double t, double *Ld, double *e, double *e_d)
+{
+    if (t != c->t_m) {
+        c->t_m = t;
+        crw_desired(t, c->p, c->Ld_m);
+        if (c->control == CRW_CONTROL_TRACKING_EXACT) tracking_error(c, t, &c->e_m, &c->e_d_m);
+    }
+    memcpy(Ld, c->Ld_m, sizeof c->Ld_m);
+    *e = c->e_m;
+    *e_d = c->e_d_m;
+}
+
 /* The full state x = (theta1, L_c, theta1_d, L_c_d) at time t from the
  * integrator's own state y (4 numbers, or 2 on the exact-tracking path), and
  * L_d with its derivatives (Eq 26) when a controller runs. */
-static void expand(const ctx_t *c, double t, const double *y, double *x, double *Ld)
+static void expand(ctx_t *c, double t, const double *y, double *x, double *Ld)
 {
-    if (c->control != CRW_CONTROL_NONE) crw_desired(t, c->p, Ld);
+    double e, e_d;
+    if (c->control != CRW_CONTROL_NONE) forcing(c, t, Ld, &e, &e_d);
     if (c->control != CRW_CONTROL_TRACKING_EXACT) {
         memcpy(x, y, 4 * sizeof *x);
         return;
     }
-    double e, e_d;
-    tracking_error(c, t, &e, &e_d);
     x[0] = y[0];
     x[1] = Ld[0] - e;
     x[2] = y[1];
@@ -81,11 +96,11 @@ static int anchor(ctx_t *c, double t, const double *x, double *y)
         memcpy(y, x, 4 * sizeof *y);
         return 4;
     }
-    double Ld[3];
-    crw_desired(t, c->p, Ld);
+    double Ld[3], e, e_d;
+    forcing(c, t, Ld, &e, &e_d);
     c->t_a = t;
-    c->e_a = Ld[0] - x[1];
-    c->e_d_a = Ld[1] - x[3];
+    c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
+    c->e_d_m = c->e_d_a = Ld[1] - x[3];
     y[0] = x[0];
     y[1] = x[2];
     return 2;
@@ -112,7 +127,7 @@ static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
  * tracking imposes L_c-ddot = v of Eq (25). */
 static void flow(double t, const double *y, double *dy, void *vc)
 {
-    const ctx_t *c = (const ctx_t *)vc;
+    ctx_t *c = (ctx_t *)vc;
     double x[4], Ld[3], v;
     expand(c, t, y, x, Ld);
     if (c->control != CRW_CONTROL_TRACKING_EXACT) {
@@ -124,28 +139,37 @@ static void flow(double t, const double *y, double *dy, void *vc)
     crw_zero_dynamics(x, v, c->p, dy + 1);
 }
 
-/* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v of
- * Eq (25), from L_d'' = -(2 pi f_c)^2 L_d (Eq 26) and e'' = -K_D e' - K_P e
- * (Eqs 24-25) started from their values at t, then the generated recurrence. */
+/* v of Eq (25) is L_d'' + K_D e' + K_P e, where L_d'' = -(2 pi f_c)^2 L_d (Eq 26) and
+ * e'' = -K_D e' - K_P e (Eqs 24-25): linear in (L_d, L_d', e, e') at the expansion
+ * point, whatever the point. VB[i] holds the Taylor coefficients of v for the i-th of
+ * those four set to one and the others to zero, from the two recurrences; once per run. */
+static void v_basis(const double *p, double VB[4][TAYLOR_NMAX])
+{
+    const double w = 2.0 * M_PI * p[CRW_P_F_C], k_d = p[CRW_P_K_D], k_p = p[CRW_P_K_P];
+    for (int i = 0; i < 4; i++) {
+        double D[TAYLOR_NMAX + 1] = { i == 0, i == 1 }, E[TAYLOR_NMAX + 1] = { i == 2, i == 3 };
+        for (int k = 0; k + 2 <= TAYLOR_NMAX; k++) {
+            const double r = crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+            D[k + 2] = -w * w * D[k] * r;
+            E[k + 2] = -(k_d * (k + 1.0) * E[k + 1] + k_p * E[k]) * r;
+        }
+        for (int k = 0; k + 2 < TAYLOR_NMAX; k++)       /* v needs order - 1 <= NMAX - 2 */
+            VB[i][k] = (k + 1.0) * (k + 2.0) * D[k + 2] + k_d * (k + 1.0) * E[k + 1] + k_p * E[k];
+    }
+}
+
+/* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v from the
+ * basis and (L_d, L_d', e, e') at t, then the generated recurrence. */
 static void zero_dynamics_series(double t, const double *y, int order, double *Y, void *vc)
 {
-    const ctx_t *c = (const ctx_t *)vc;
-    const double *p = c->p;
-    const double w = 2.0 * M_PI * p[CRW_P_F_C], k_d = p[CRW_P_K_D], k_p = p[CRW_P_K_P];
-    double Ld[3], D[TAYLOR_NMAX + 1], E[TAYLOR_NMAX + 1], V[TAYLOR_NMAX];
-    crw_desired(t, p, Ld);
-    tracking_error(c, t, &E[0], &E[1]);
-    D[0] = Ld[0];
-    D[1] = Ld[1];
-    for (int k = 0; k + 2 <= order; k++) {
-        D[k + 2] = -w * w * D[k] / ((k + 1.0) * (k + 2.0));
-        E[k + 2] = -(k_d * (k + 1.0) * E[k + 1] + k_p * E[k]) / ((k + 1.0) * (k + 2.0));
-    }
-    for (int k = 0; k + 2 <= order; k++)      /* v = L_c'' = L_d'' + K_D e' + K_P e */
-        V[k] = (k + 1.0) * (k + 2.0) * D[k + 2] + k_d * (k + 1.0) * E[k + 1] + k_p * E[k];
+    ctx_t *c = (ctx_t *)vc;
+    double Ld[3], e, e_d, V[TAYLOR_NMAX];
+    forcing(c, t, Ld, &e, &e_d);
+    for (int k = 0; k + 2 <= order; k++)
+        V[k] = Ld[0] * c->VB[0][k] + Ld[1] * c->VB[1][k] + e * c->VB[2][k] + e_d * c->VB[3][k];
     Y[0] = y[0];
     Y[1] = y[1];
-    crw_zero_dynamics_taylor(V, order, p, Y);
+    crw_zero_dynamics_taylor(V, order, c->p, Y);
 }
 
 /* The integrator of the run: DOP853 (general path, passive walker), or the
@@ -162,7 +186,10 @@ static void st_init(stepper_t *s, ctx_t *c, double t0, const double *x0, double 
     double y[4];
     const int n = anchor(c, t0, x0, y);
     s->taylor = c->control == CRW_CONTROL_TRACKING_EXACT;
-    if (s->taylor) taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+    if (s->taylor) {
+        v_basis(c->p, c->VB);
+        taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+    }
     else dop853_init(&s->d, n, flow, c, t0, y, rtol, atol, 0.0);
 }
 
@@ -192,7 +219,7 @@ static void st_reset(stepper_t *s, ctx_t *c, double t, const double *x)
 }
 
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
-static void state_at(stepper_t *s, const ctx_t *c, double tt, double *x, double *Ld)
+static void state_at(stepper_t *s, ctx_t *c, double tt, double *x, double *Ld)
 {
     double y[4];
     st_dense(s, tt, y);
@@ -206,12 +233,12 @@ static double lambda2_at(const double *x, const double *Ld, const ctx_t *c)
     return l2;
 }
 
-/* The longest step: L_c_d and lambda2 follow the forcing (period 1/f_c);
- * capping the step at an eighth of its period keeps two sign changes of their
- * forced part out of a single step. */
+/* The longest step: L_c_d and lambda2 follow the forcing (period 1/f_c), whose
+ * zeros are half a period apart; capping the step at a quarter period keeps two sign
+ * changes of their forced part out of a single step, with a factor two to spare. */
 static double max_step(const double *p)
 {
-    return p[CRW_P_F_C] > 0.0 ? 0.125 / p[CRW_P_F_C] : INFINITY;
+    return p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
 }
 
 /* Guard and events, each a scalar function of the state (and L_d, for lambda2). */
@@ -229,11 +256,25 @@ static double event(int k, const double *x, const double *Ld, const ctx_t *c)
     }
 }
 
+/* dg/dt of the events but lift-off: theta1-dot for the guards on theta1, and
+ * L_c-ddot (v of Eq 25 under exact tracking, Eq 10 otherwise) for the extrema of L_c. */
+static double event_rate(int k, const double *x, const double *Ld, const ctx_t *c)
+{
+    if (k != EV_TC) return x[2];
+    double dx[4], v;
+    if (c->control == CRW_CONTROL_TRACKING_EXACT) {
+        crw_outer_loop(x, Ld, c->p, &v);
+        return v;
+    }
+    flow4(x, Ld, c, dx);
+    return dx[3];
+}
+
 /* +1: the event fires when g goes up through zero; -1: down. */
 static const int direction[N_EV] = { +1, -1, -1, +1, +1 };
 static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
 
-typedef struct { int k; const ctx_t *c; stepper_t *s; } evctx_t;
+typedef struct { int k; ctx_t *c; stepper_t *s; } evctx_t;
 
 /* An event along the dense output (theta1 is the integrator's y[0] on both
  * paths, so the guards on theta1 need no expansion). */
@@ -245,6 +286,24 @@ static double event_along(double t, void *vc)
     if (e->k == EV_LIFT || e->k == EV_TC) expand(e->c, t, y, x, Ld);
     else x[0] = y[0];
     return event(e->k, x, Ld, e->c);
+}
+
+/* The event and its rate along the dense output, for Newton's method. */
+static void event_rate_along(double t, void *vc, double *g, double *dg)
+{
+    const evctx_t *e = (const evctx_t *)vc;
+    double y[4], x[4], Ld[3];
+    if (e->k == EV_TC) {
+        if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
+        else st_dense(e->s, t, y);
+        expand(e->c, t, y, x, Ld);
+    } else {                        /* theta1 and theta1-dot are the integrator's own */
+        st_dense(e->s, t, y);
+        x[0] = y[0];
+        x[2] = e->s->taylor ? y[1] : y[2];
+    }
+    *g = event(e->k, x, Ld, e->c);
+    *dg = event_rate(e->k, x, Ld, e->c);
 }
 
 static int crossed(int k, double g0, double g1)
@@ -269,7 +328,7 @@ static int finite4(const double *x)
 }
 
 /* One row of samples[]: the state by dense output, and what the figures show. */
-static void sample(stepper_t *s, const ctx_t *c, double t, double *row)
+static void sample(stepper_t *s, ctx_t *c, double t, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 }, l2;
     row[0] = t;
@@ -286,7 +345,7 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
              const double *t_samples, long n_samples, double *samples, crw_run_t *run)
 {
     long js = 0;
-    ctx_t ctx = { p, control, t0, 0.0, 0.0 };
+    ctx_t ctx = { p, control, t0, 0.0, 0.0, NAN, { 0.0, 0.0, 0.0 }, 0.0, 0.0 };
     stepper_t s;
     crw_step_t cur;
     double g_old[N_EV], x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
@@ -310,7 +369,8 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
             t_ev[k] = INFINITY;
             if (crossed(k, g_old[k], g_new)) {
                 evctx_t ec = { k, &ctx, &s };
-                t_ev[k] = root_brent(event_along, &ec, t_old, t, TOL_T);
+                t_ev[k] = k == EV_LIFT ? root_brent(event_along, &ec, t_old, t, TOL_T)
+                          : root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new, TOL_T);
                 if (terminal[k] && (first < 0 || t_ev[k] < t_ev[first])) first = k;
             }
             g_old[k] = g_new;

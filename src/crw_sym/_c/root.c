@@ -58,3 +58,28 @@ double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double
         fb = f(b, ctx);
     }
 }
+
+/* Newton's method on [ta, tb], started from the secant point; a Newton step that
+ * leaves the bracket is replaced by bisection, and every evaluation narrows the
+ * bracket, so it cannot diverge. Done when the Newton step falls below tol_t / 2
+ * (or the bracket below tol_t). */
+double root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+                   double ta, double tb, double fa, double fb, double tol_t)
+{
+    double a = ta, b = tb;
+    if (fa == 0.0) return a;
+    if (fb == 0.0) return b;
+    double t = a - fa * (b - a) / (fb - fa);
+    for (int it = 0; it < 100; it++) {
+        double f, df;
+        fdf(t, ctx, &f, &df);
+        if (f == 0.0) return t;
+        if ((f < 0.0) == (fa < 0.0)) { a = t; fa = f; } else { b = t; }
+        const double step = f / df;
+        if (fabs(step) <= 0.5 * tol_t) return fmin(fmax(t - step, a), b);
+        t = t - step;
+        if (!(t > a && t < b)) t = 0.5 * (a + b);
+        if (b - a <= tol_t) return t;
+    }
+    return t;
+}

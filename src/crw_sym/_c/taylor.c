@@ -3,15 +3,15 @@
 
 #include <math.h>
 
-#ifndef M_E
-#define M_E 2.7182818284590452354
-#endif
-#define SAFETY_EXP 0.7             /* Jorba & Zou's safety factor exp(-0.7 / (p - 1)) */
+/* The order from the tolerance: p = round(0.87 (-ln tol)), clamped to [4, NMAX - 2].
+ * With the step below, W (Table 1, f_c = 3 Hz) runs fastest near this order at every
+ * tolerance from 1e-8 to 1e-12, measured over orders 12 to 28 (benchmarks/). */
+#define ORDER_SLOPE 0.87
 
 void taylor_init(taylor_t *s, double t0, const double *y0, double tol)
 {
-    int order = (int)ceil(-log(tol) / 2.0) + 1;   /* Jorba & Zou: p = ceil(-ln(tol)/2) + 1 */
-    s->order = order > TAYLOR_NMAX - 2 ? TAYLOR_NMAX - 2 : order;
+    int order = (int)lround(-ORDER_SLOPE * log(tol));
+    s->order = order < 4 ? 4 : order > TAYLOR_NMAX - 2 ? TAYLOR_NMAX - 2 : order;
     s->tol = tol;
     s->nseries = s->nsteps = 0;
     s->t_old = t0;
@@ -40,16 +40,18 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     if (!(t_max > s->t)) return 1;
     f(s->t, s->y, p + 1, s->Y, ctx);
     s->nseries++;
-    /* Jorba & Zou's step: rho from the last two coefficients, with the state's size
-     * as the scale (relative error above 1, absolute below). */
+    /* The step that makes each of the last two terms tol times the state's size
+     * (relative error above 1, absolute below): h = min_k (tol scale / |a_k|)^(1/k),
+     * k = p - 1, p (the first control of Jorba & Zou 2005). For the entire functions
+     * here the terms fall faster than geometrically, so the first omitted ones are
+     * smaller still. */
     const double scale = fmax(1.0, fmax(fabs(s->y[0]), fabs(s->y[1])));
-    double rho = INFINITY;
+    double h = INFINITY;
     for (int k = p - 1; k <= p; k++) {
         const double a = coefficient(s, k);
         if (!isfinite(a)) return 2;
-        if (a > 0.0) rho = fmin(rho, pow(scale / a, 1.0 / k));
+        if (a > 0.0) h = fmin(h, pow(s->tol * scale / a, 1.0 / k));
     }
-    double h = rho / (M_E * M_E) * exp(-SAFETY_EXP / (p - 1));
     if (!(h >= min_step)) return 1;
     if (s->t + h > t_max) h = t_max - s->t;
     s->t_old = s->t;
@@ -63,12 +65,21 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
 
 void taylor_dense(const taylor_t *s, double tt, double *y)
 {
-    const double tau = tt - s->t_old;
-    double v = 0.0, d = 0.0;
-    for (int k = s->order + 1; k >= 1; k--) {     /* Horner for theta and theta-dot */
-        v = v * tau + s->Y[k];
-        d = d * tau + k * s->Y[k];
+    /* theta = sum Y_k tau^k and theta-dot = sum k Y_k tau^(k-1), each split into its
+     * even and odd powers: four short Horner chains in u = tau^2 instead of two long
+     * ones, so that they overlap. */
+    const double tau = tt - s->t_old, u = tau * tau;
+    const int n = s->order + 1;
+    double ev = 0.0, od = 0.0, dev = 0.0, dod = 0.0;
+    for (int i = n / 2; i >= 0; i--) {
+        const int k = 2 * i;
+        if (k + 1 <= n) {
+            od = od * u + s->Y[k + 1];
+            dev = dev * u + (k + 1) * s->Y[k + 1];
+        }
+        if (k >= 2) dod = dod * u + k * s->Y[k];
+        ev = ev * u + s->Y[k];
     }
-    y[0] = v * tau + s->Y[0];
-    y[1] = d;
+    y[0] = ev + tau * od;
+    y[1] = dev + tau * dod;
 }

@@ -1,8 +1,9 @@
 /* A Taylor-series integrator for theta'' = F(t, theta), one scalar second-order
  * equation: the zero dynamics of the fast path. The coefficients come from a
  * callback (the generated crw_zero_dynamics_taylor with the input's series); the
- * step size from the last two of them (Jorba & Zou 2005); the dense output is the
- * Taylor polynomial itself, exact to the tolerance anywhere in the step. */
+ * step size from the last two of them (the tolerance-based control of Jorba & Zou
+ * 2005); the dense output is the Taylor polynomial itself, exact to the tolerance
+ * anywhere in the step. */
 #ifndef TAYLOR_H
 #define TAYLOR_H
 
@@ -19,7 +20,7 @@ typedef struct {
     long nseries, nsteps;
 } taylor_t;
 
-/* Order from the tolerance: ceil(-ln(tol) / 2) + 1 (Jorba & Zou), at most 39. */
+/* Order from the tolerance: round(0.87 (-ln tol)) within [4, 39]; see taylor.c. */
 void taylor_init(taylor_t *s, double t0, const double *y0, double tol);
 
 /* One step, never past t_max. Returns 0, 1 if the step underflowed (below 10 ulp
