@@ -43,7 +43,9 @@ ffibuilder.set_source(
     f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
     sources=[str(p.relative_to(ROOT)) for p in SOURCES],
     include_dirs=[str(GENERATED.relative_to(ROOT)), str(C_DIR.relative_to(ROOT))],
-    extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],   # errno is never read
+    # errno is never read; nothing relies on signed overflow wrapping, and Python's own
+    # -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W).
+    extra_compile_args=["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv"],
     libraries=["m"],
 )
 

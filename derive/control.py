@@ -8,8 +8,8 @@ error e = L_d - L_c obeys e'' + K_D e' + K_P e = 0 between impacts.
 """
 import sympy as sp
 
-from .symbols import (A_m, K_D, K_P, L, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, g, m_c, m_w, phi,
-                      t, theta1, u, v)
+from .symbols import (A_m, K_D, K_P, L, L3, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, g, m_c, m_w,
+                      phi, t, theta1, theta1_d, u, v)
 
 
 def affine_form(L_c_dd):
@@ -43,10 +43,10 @@ def closed_loop(expr, A, B):
 
 
 
-def zero_dynamics(theta1_dd, A, B):
-    """theta1-ddot once the tracking imposes L_c-ddot = v (Eqs 24-25): the theta1 row of
-    Eq (10) with u = (v - B)/A, as the derivation gives it."""
-    return theta1_dd.subs(u, (v - B) / A)
+def zero_dynamics(expr, A, B):
+    """An expression of the reduced model (the theta1 row of Eq 10, lambda2) once the
+    tracking imposes L_c-ddot = v (Eqs 24-25): u = (v - B)/A, as the derivation gives it."""
+    return expr.subs(u, (v - B) / A)
 
 
 def zero_dynamics_compact():
@@ -55,3 +55,13 @@ def zero_dynamics_compact():
     theta1-ddot = (g sin(theta1) - m_c/(m_c + m_w) v sin(theta1 - phi)) / L; it does not
     depend on theta1-dot."""
     return (g * sp.sin(theta1) - m_c / (m_c + m_w) * v * sp.sin(theta1 - phi)) / L
+
+
+def lambda2_zero_dynamics_compact():
+    """lambda2 of Section 2.1 under the same tracking, in the form the pipeline proves
+    equal to zero_dynamics(lambda2): u cancels into the hub's radial balance,
+    lambda2 = cos(theta1) (g cos(theta1) - L theta1_d^2 - m_c/(m_c + m_w) v cos(theta1 - phi))
+              ((m_w + m_c) L3 - m_c L_c tan(theta1 - phi)) / (2 L3)."""
+    radial = g * sp.cos(theta1) - L * theta1_d ** 2 - m_c / (m_c + m_w) * v * sp.cos(theta1 - phi)
+    arm = (m_w + m_c) * L3 - m_c * L_c * sp.tan(theta1 - phi)
+    return sp.cos(theta1) * radial * arm / (2 * L3)

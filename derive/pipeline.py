@@ -209,6 +209,17 @@ def build():
         "proved equal to this compact form exactly (zero remainder on the unit circle). "
         "theta1-ddot does not depend on theta1-dot, so between impacts the flow of "
         "(theta1, theta1-dot) preserves area"))
+    lam_zd = control.lambda2_zero_dynamics_compact()
+    if not equal_on_circle(control.zero_dynamics(entries["lambda2"][1], A, B),
+                           sp.expand_trig(lam_zd.rewrite(sp.cos)), [theta1, phi]):
+        raise AssertionError("lambda2 under tracking is not the compact form")
+    entries["lambda2_zero_dynamics"] = ("2.1, 24-25", lam_zd)
+    verdicts.append(Verdict(
+        "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
+        "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "
+        "proved equal to this compact form exactly (zero remainder on the unit circle). "
+        "The rear tip lifts off when the hub's radial balance g cos(theta1) - L theta1_d^2 "
+        "- m_c/(m_c + m_w) v cos(theta1 - phi) changes sign (or the moment arm does)"))
     verdicts.append(Verdict("24-25", "u_control", printed.eqs24_26(A, B)["u_control"].subs(
         sp.Symbol("v", real=True), control.outer_loop()), u_law, True,
         "u = (v - B)/A; substituted into the derived L_c-ddot it gives L_c-ddot = v exactly"))

@@ -500,6 +500,23 @@ void crw_lambda2(const double *x, double u, const double *p, double *out)
     out[0] = w0*w1*w20*(g*m_c*m_w*w2 + g*w15*w2 - m_w*w2*w4 - w1*w16 - w11*w13 - w13*w14 - w3*w4 - w7*w8) + w20*w22*(g*m_c*m_w*w1*w12 + g*w1*w12*w15 + m_c*u*w2*w9 - m_c*w12*w7 - m_c*w23 + m_w*u*w2*w9 - m_w*w23 - w11 - w12*w16 - w14) + L_c*w20*w8*(L*m_w*w0*w12*w5 - g*m_w*w0*w13 + g*m_w*w2*w9 + u*w0*w9 + 2*u*w1*w12*w17 - w0*w10*w19 - w21 - w22*w7)/L3;  /* lambda2 */
 }
 
+void crw_lambda2_zero_dynamics(const double *x, double v, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double L3 = p[3];
+    const double g = p[4];
+    const double phi = p[5];
+    const double w0 = cos(theta1);
+    const double w1 = m_c + m_w;
+    const double w2 = phi - theta1;
+    out[0] = (1.0/2.0)*w0*(L3*w1 + L_c*m_c*tan(w2))*(-L*pow(theta1_d, 2) + g*w0 - m_c*v*cos(w2)/w1)/L3;  /* lambda2 */
+}
+
 void crw_affine(const double *x, const double *p, double *out)
 {
     const double theta1 = x[0];

@@ -131,3 +131,17 @@ def test_the_zero_dynamics_are_a_driven_inverted_pendulum():
         lhs = closed.subs(point)
         rhs = zd.subs(v, outer_loop()).subs(point)
         assert abs(sp.N(lhs - rhs, 30)) < 1e-25
+
+
+def test_lambda2_under_tracking_is_the_hubs_radial_balance_times_a_moment_arm():
+    """With u of Eqs (24)-(25), lambda2 of Section 2.1 equals cos(theta1) (g cos(theta1)
+    - L theta1_d^2 - m_c/(m_c + m_w) v cos(theta1 - phi)) ((m_w + m_c) L3 - m_c L_c
+    tan(theta1 - phi)) / (2 L3), the form the fast path evaluates."""
+    from derive.control import control_law, outer_loop
+    from derive.symbols import u, v
+    general = REC["lambda2"].subs(u, control_law(REC["A"], REC["B"]))
+    compact = REC["lambda2_zero_dynamics"].subs(v, outer_loop())
+    rng = random.Random(11)
+    for _ in range(5):
+        point = {s: sp.Rational(rng.randint(1, 999), 1000) for s in general.free_symbols}
+        assert abs(sp.N(general.subs(point) - compact.subs(point), 30)) < 1e-25

@@ -23,6 +23,7 @@ def test_fast_and_general_paths_give_the_same_run(K_D):
                                atol=1e-10)
     np.testing.assert_allclose(fast.steps["L_c_d_plus"], general.steps["L_c_d_plus"], rtol=0,
                                atol=1e-9)
+    # lambda2 on the fast path is the compact form under tracking (crw_lambda2_zero_dynamics)
     for name, atol in (("L_c", 1e-10), ("L_c_d", 1e-8), ("e", 1e-10), ("u", 1e-6),
                        ("lambda2", 1e-6)):
         np.testing.assert_allclose(fast.sample(name), general.sample(name), rtol=0, atol=atol,

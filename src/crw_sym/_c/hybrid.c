@@ -226,10 +226,17 @@ static void state_at(stepper_t *s, ctx_t *c, double tt, double *x, double *Ld)
     expand(c, tt, y, x, Ld);
 }
 
+/* lambda2 (Section 2.1); under exact tracking in the generated compact form, with
+ * u eliminated through L_c-ddot = v. */
 static double lambda2_at(const double *x, const double *Ld, const ctx_t *c)
 {
-    double l2;
-    crw_lambda2(x, actuator(x, Ld, c), c->p, &l2);
+    double l2, v;
+    if (c->control == CRW_CONTROL_TRACKING_EXACT) {
+        crw_outer_loop(x, Ld, c->p, &v);
+        crw_lambda2_zero_dynamics(x, v, c->p, &l2);
+    } else {
+        crw_lambda2(x, actuator(x, Ld, c), c->p, &l2);
+    }
     return l2;
 }
 
@@ -330,12 +337,11 @@ static int finite4(const double *x)
 /* One row of samples[]: the state by dense output, and what the figures show. */
 static void sample(stepper_t *s, ctx_t *c, double t, double *row)
 {
-    double Ld[3] = { 0.0, 0.0, 0.0 }, l2;
+    double Ld[3] = { 0.0, 0.0, 0.0 };
     row[0] = t;
     state_at(s, c, t, row + 1, Ld);
     row[5] = actuator(row + 1, Ld, c);
-    crw_lambda2(row + 1, row[5], c->p, &l2);
-    row[6] = l2;
+    row[6] = lambda2_at(row + 1, Ld, c);
     if (c->control == CRW_CONTROL_NONE) crw_desired(t, c->p, Ld);
     row[7] = Ld[0] - row[2];
 }
