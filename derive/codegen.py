@@ -117,9 +117,11 @@ def emit(entries):
          [("dtheta1_d/dt", e["theta1_dd_zero_dynamics"])]),
         ("crw_lambda2", "Section 2.1: the vertical ground reaction lambda_2 at the rear tip.",
          [("x", STATE), ("u", None), ("p", PARAMS)], [("lambda2", e["lambda2"])]),
-        ("crw_lambda2_zero_dynamics", "Section 2.1, Eqs (24)-(25): lambda_2 when the tracking "
-         "imposes L_c-ddot = v (the fast path; x[3] is not read).",
-         [("x", STATE), ("v", None), ("p", PARAMS)], [("lambda2", e["lambda2_zero_dynamics"])]),
+        ("crw_lambda2_zero_dynamics", "Section 2.1, Eqs (24)-(26): lambda_2 and its rate when "
+         "the tracking imposes L_c-ddot = v (the fast path), v from Eq (25).",
+         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
+         [("lambda2", e["lambda2_zero_dynamics"].subs(v, e["v"])),
+          ("dlambda2/dt", e["lambda2_zero_dynamics_rate"])]),
         ("crw_affine", "Eq (23): A(theta1) and B(theta1, theta1_d).",
          [("x", STATE), ("p", PARAMS)], [("A", e["A"]), ("B", e["B"])]),
         ("crw_impact", "Eqs (16), (20), (21): the state just after impact from the state just"

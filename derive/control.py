@@ -63,5 +63,16 @@ def lambda2_zero_dynamics_compact():
     lambda2 = cos(theta1) (g cos(theta1) - L theta1_d^2 - m_c/(m_c + m_w) v cos(theta1 - phi))
               ((m_w + m_c) L3 - m_c L_c tan(theta1 - phi)) / (2 L3)."""
     radial = g * sp.cos(theta1) - L * theta1_d ** 2 - m_c / (m_c + m_w) * v * sp.cos(theta1 - phi)
-    arm = (m_w + m_c) * L3 - m_c * L_c * sp.tan(theta1 - phi)
+    arm = (m_w + m_c) * L3 - m_c * L_c * sp.sin(theta1 - phi) / sp.cos(theta1 - phi)   # tan
     return sp.cos(theta1) * radial * arm / (2 * L3)
+
+
+def rate_under_tracking(expr, theta1_dd):
+    """d/dt of an expression of (theta1, L_c, theta1_d, v) along the zero dynamics: theta1
+    by ``theta1_dd``, L_c by L_c_d, and v by Eq (25) differentiated with L_c-ddot = v
+    and L_d-dddot = -(2 pi f_c)^2 L_d_d (Eq 26). Then v itself by Eq (25): the result
+    is a function of the state and L_d."""
+    v_d = K_D * (L_d_dd - v) + K_P * (L_d_d - L_c_d) - (2 * sp.pi * f_c) ** 2 * L_d_d
+    rate = (sp.diff(expr, theta1) * theta1_d + sp.diff(expr, theta1_d) * theta1_dd
+            + sp.diff(expr, L_c) * L_c_d + sp.diff(expr, v) * v_d)
+    return rate.subs(v, outer_loop())

@@ -214,6 +214,8 @@ def build():
                            sp.expand_trig(lam_zd.rewrite(sp.cos)), [theta1, phi]):
         raise AssertionError("lambda2 under tracking is not the compact form")
     entries["lambda2_zero_dynamics"] = ("2.1, 24-25", lam_zd)
+    entries["lambda2_zero_dynamics_rate"] = ("2.1, 24-26", control.rate_under_tracking(
+        lam_zd, compact))
     verdicts.append(Verdict(
         "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
         "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "

@@ -500,21 +500,46 @@ void crw_lambda2(const double *x, double u, const double *p, double *out)
     out[0] = w0*w1*w20*(g*m_c*m_w*w2 + g*w15*w2 - m_w*w2*w4 - w1*w16 - w11*w13 - w13*w14 - w3*w4 - w7*w8) + w20*w22*(g*m_c*m_w*w1*w12 + g*w1*w12*w15 + m_c*u*w2*w9 - m_c*w12*w7 - m_c*w23 + m_w*u*w2*w9 - m_w*w23 - w11 - w12*w16 - w14) + L_c*w20*w8*(L*m_w*w0*w12*w5 - g*m_w*w0*w13 + g*m_w*w2*w9 + u*w0*w9 + 2*u*w1*w12*w17 - w0*w10*w19 - w21 - w22*w7)/L3;  /* lambda2 */
 }
 
-void crw_lambda2_zero_dynamics(const double *x, double v, const double *p, double *out)
+void crw_lambda2_zero_dynamics(const double *x, const double *Ld, const double *p, double *out)
 {
     const double theta1 = x[0];
     const double L_c = x[1];
     const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double L_d = Ld[0];
+    const double L_d_d = Ld[1];
+    const double L_d_dd = Ld[2];
     const double m_w = p[0];
     const double m_c = p[1];
     const double L = p[2];
     const double L3 = p[3];
     const double g = p[4];
     const double phi = p[5];
+    const double f_c = p[8];
+    const double K_P = p[9];
+    const double K_D = p[10];
     const double w0 = cos(theta1);
-    const double w1 = m_c + m_w;
-    const double w2 = phi - theta1;
-    out[0] = (1.0/2.0)*w0*(L3*w1 + L_c*m_c*tan(w2))*(-L*pow(theta1_d, 2) + g*w0 - m_c*v*cos(w2)/w1)/L3;  /* lambda2 */
+    const double w1 = phi - theta1;
+    const double w2 = cos(w1);
+    const double w3 = m_c + m_w;
+    const double w4 = 1.0/w3;
+    const double w5 = -L_c_d + L_d_d;
+    const double w6 = K_D*w5 + K_P*(-L_c + L_d);
+    const double w7 = m_c*w4*(L_d_dd + w6);
+    const double w8 = -L*pow(theta1_d, 2) + g*w0 - w2*w7;
+    const double w9 = 1.0/L3;
+    const double w10 = L_c*m_c;
+    const double w11 = sin(w1);
+    const double w12 = w11/w2;
+    const double w13 = L3*w3 + w10*w12;
+    const double w14 = w0*w13*w9;
+    const double w15 = (1.0/2.0)*w14;
+    const double w16 = (1.0/2.0)*w8*w9;
+    const double w17 = w0*w16;
+    const double w18 = sin(theta1);
+    const double w19 = g*w18 + w11*w7;
+    out[0] = w15*w8;  /* lambda2 */
+    out[1] = L_c_d*m_c*w12*w17 - m_c*w15*w2*w4*(-K_D*w6 + K_P*w5 - 4*pow(M_PI, 2)*L_d_d*pow(f_c, 2)) - theta1_d*w14*w19 + theta1_d*(-w13*w16*w18 - w15*w19 + w17*(-w10*pow(w11, 2)/pow(w2, 2) - w10));  /* dlambda2/dt */
 }
 
 void crw_affine(const double *x, const double *p, double *out)

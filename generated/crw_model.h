@@ -131,10 +131,11 @@ void crw_zero_dynamics(const double *x, double v, const double *p, double *out);
  */
 void crw_lambda2(const double *x, double u, const double *p, double *out);
 
-/* Section 2.1, Eqs (24)-(25): lambda_2 when the tracking imposes L_c-ddot = v (the fast path; x[3] is not read).
+/* Section 2.1, Eqs (24)-(26): lambda_2 and its rate when the tracking imposes L_c-ddot = v (the fast path), v from Eq (25).
  *   out[0]: lambda2
+ *   out[1]: dlambda2/dt
  */
-void crw_lambda2_zero_dynamics(const double *x, double v, const double *p, double *out);
+void crw_lambda2_zero_dynamics(const double *x, const double *Ld, const double *p, double *out);
 
 /* Eq (23): A(theta1) and B(theta1, theta1_d).
  *   out[0]: A

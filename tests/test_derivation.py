@@ -145,3 +145,24 @@ def test_lambda2_under_tracking_is_the_hubs_radial_balance_times_a_moment_arm():
     for _ in range(5):
         point = {s: sp.Rational(rng.randint(1, 999), 1000) for s in general.free_symbols}
         assert abs(sp.N(general.subs(point) - compact.subs(point), 30)) < 1e-25
+
+
+def test_the_rate_of_lambda2_under_tracking_is_its_derivative_along_the_closed_loop():
+    """Second route to the fast path's dlambda2/dt: lambda2 with u of Eqs (24)-(25),
+    differentiated along the closed-loop Eq (10) (the general path's flow) and along
+    L_d of Eq (26); the same at random points."""
+    from derive.control import control_law
+    from derive.symbols import L_d, L_d_d, L_d_dd, f_c, u
+    from derive.codegen import STATE
+    general = REC["lambda2"].subs(u, control_law(REC["A"], REC["B"]))
+    flow = REC["closed_loop"]
+    L_d_ddd = -(2 * sp.pi * f_c) ** 2 * L_d_d
+    rate = (sum(sp.diff(general, s) * flow[i] for i, s in enumerate(STATE))
+            + sp.diff(general, L_d) * L_d_d + sp.diff(general, L_d_d) * L_d_dd
+            + sp.diff(general, L_d_dd) * L_d_ddd)
+    derived = REC["lambda2_zero_dynamics_rate"]
+    rng = random.Random(13)
+    for _ in range(3):
+        point = {s: sp.Rational(rng.randint(1, 999), 1000)
+                 for s in rate.free_symbols | derived.free_symbols}
+        assert abs(sp.N(rate.subs(point) - derived.subs(point), 30)) < 1e-20

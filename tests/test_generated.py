@@ -51,7 +51,7 @@ int main(void) {
     SHOW("crw_outer_loop", 1, crw_outer_loop(x, Ld, p, out))
     SHOW("crw_zero_dynamics", 1, crw_zero_dynamics(x, u, p, out))
     SHOW("crw_lambda2", 1, crw_lambda2(x, u, p, out))
-    SHOW("crw_lambda2_zero_dynamics", 1, crw_lambda2_zero_dynamics(x, u, p, out))
+    SHOW("crw_lambda2_zero_dynamics", 2, crw_lambda2_zero_dynamics(x, Ld, p, out))
     SHOW("crw_affine", 2, crw_affine(x, p, out))
     SHOW("crw_impact", 4, crw_impact(x, p, out))
     SHOW("crw_impact_jacobian", 16, crw_impact_jacobian(x, p, out))
@@ -90,7 +90,8 @@ def _expected(rec):
         "crw_outer_loop": [r["v"]],
         "crw_zero_dynamics": [r["theta1_dd_zero_dynamics"].subs(v, u)],   # u's slot carries v
         "crw_lambda2": [r["lambda2"]],
-        "crw_lambda2_zero_dynamics": [r["lambda2_zero_dynamics"].subs(v, u)],
+        "crw_lambda2_zero_dynamics": [r["lambda2_zero_dynamics"].subs(v, r["v"]),
+                                      r["lambda2_zero_dynamics_rate"]],
         "crw_affine": [r["A"], r["B"]],
         "crw_impact": _flat(r["impact_map"]),
         "crw_impact_jacobian": _flat(r["impact_jacobian_x"]),

@@ -158,3 +158,30 @@ def test_a_step_size_that_underflows_is_reported():
     run = simulate(p, 1e20 + 1e5, t0=1e20)
     assert run.status == "step_underflow" and run.t_final == 1e20 and len(run.steps) == 0
     np.testing.assert_array_equal(run.x_final, p.initial_state())
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_lambda2_min_is_the_minimum_over_the_whole_step(exact):
+    """lambda2_min is located (a minimum of lambda2 is an event), not the smallest value
+    at the integrator's step ends: a grid of 1e-4 s never finds less, and comes within
+    the grid's own error (lambda2'' dt^2 / 8) of it. The grid holds the impact times
+    too (the pre-impact value), from a first run: the kernel is deterministic."""
+    impacts = simulate(Params(f_c=3.0), 10.0, exact_tracking=exact).steps["t_impact"]
+    t = np.union1d(np.linspace(0.0, 10.0, 100_001), impacts)
+    run = simulate(Params(f_c=3.0), 10.0, exact_tracking=exact, t_samples=t)
+    np.testing.assert_array_equal(run.steps["t_impact"], impacts)
+    lam = run.sample("lambda2")
+    for step in run.steps:
+        inside = (t > step["t_start"]) & (t <= step["t_impact"])
+        assert lam[inside].min() >= step["lambda2_min"] - 1e-9
+        assert lam[inside].min() <= step["lambda2_min"] + 1e-3
+
+
+def test_lift_off_is_the_first_zero_of_lambda2():
+    """Every sample before the reported lift-off has lambda2 > 0, so no dip of lambda2
+    below zero inside an integrator step was passed over."""
+    run = simulate(Params(f_c=5.0), 5.0)
+    assert run.status == "lift_off"
+    t = np.linspace(0.0, run.t_final, 200_001)[:-1]
+    probe = simulate(Params(f_c=5.0), run.t_final, t_samples=t)
+    assert np.all(probe.sample("lambda2") > 0)

@@ -312,5 +312,5 @@ static double along(double t, void *c)
 double dop853_root(dop853_t *s, dop853_event g, void *ctx, double ta, double tb, double tol_t)
 {
     along_t a = { s, g, ctx };
-    return root_brent(along, &a, ta, tb, tol_t);
+    return root_brent(along, &a, ta, tb, along(ta, &a), along(tb, &a), tol_t);
 }

@@ -9,6 +9,9 @@
 #include "taylor.h"
 
 #define TOL_T 1e-12
+/* A minimum of lambda2 is wanted for its value, which an error dt in its time moves
+ * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. */
+#define TOL_T_MIN 1e-9
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -226,17 +229,40 @@ static void state_at(stepper_t *s, ctx_t *c, double tt, double *x, double *Ld)
     expand(c, tt, y, x, Ld);
 }
 
-/* lambda2 (Section 2.1); under exact tracking in the generated compact form, with
- * u eliminated through L_c-ddot = v. */
-static double lambda2_at(const double *x, const double *Ld, const ctx_t *c)
+/* lambda2 (Section 2.1) and its rate along the flow. Under exact tracking both come
+ * from the generated compact form (u eliminated through L_c-ddot = v); otherwise the
+ * rate is a central difference along the flow's tangent (x-dot, and L_d's rates of
+ * Eq 26): dlambda2/dt = grad lambda2 . tangent exactly, to O(delta^2). */
+#define RATE_DELTA 1e-6             /* [s]; lambda2 varies on 2/K_D, 1/f_c >~ 1e-2 s */
+static void lambda2_and_rate(const double *x, const double *Ld, ctx_t *c, double *l2,
+                             double *rate)
 {
-    double l2, v;
+    double out[2];
     if (c->control == CRW_CONTROL_TRACKING_EXACT) {
-        crw_outer_loop(x, Ld, c->p, &v);
-        crw_lambda2_zero_dynamics(x, v, c->p, &l2);
-    } else {
-        crw_lambda2(x, actuator(x, Ld, c), c->p, &l2);
+        crw_lambda2_zero_dynamics(x, Ld, c->p, out);
+        *l2 = out[0];
+        if (rate) *rate = out[1];
+        return;
     }
+    crw_lambda2(x, actuator(x, Ld, c), c->p, l2);
+    if (!rate) return;
+    const double w = 2.0 * M_PI * c->p[CRW_P_F_C];
+    const double Ld_rate[3] = { Ld[1], Ld[2], -w * w * Ld[1] };
+    double dx[4], xs[4], Lds[3];
+    flow4(x, Ld, c, dx);
+    for (int side = 0; side < 2; side++) {
+        const double h = side ? -RATE_DELTA : RATE_DELTA;
+        for (int i = 0; i < 4; i++) xs[i] = x[i] + h * dx[i];
+        for (int i = 0; i < 3; i++) Lds[i] = Ld[i] + h * Ld_rate[i];
+        crw_lambda2(xs, actuator(xs, Lds, c), c->p, &out[side]);
+    }
+    *rate = (out[0] - out[1]) / (2.0 * RATE_DELTA);
+}
+
+static double lambda2_at(const double *x, const double *Ld, ctx_t *c)
+{
+    double l2;
+    lambda2_and_rate(x, Ld, c, &l2, NULL);
     return l2;
 }
 
@@ -248,23 +274,33 @@ static double max_step(const double *p)
     return p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
 }
 
-/* Guard and events, each a scalar function of the state (and L_d, for lambda2). */
-enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, N_EV };
+/* Guard and events, each a scalar function of the state (and L_d, for lambda2).
+ * EV_L2MIN, the rate of lambda2 going up through zero, marks a minimum of lambda2:
+ * there lambda2_min is taken, and lift-off is caught even when lambda2 dips below
+ * zero and back within one step. */
+enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, EV_L2MIN, N_EV };
 
-static double event(int k, const double *x, const double *Ld, const ctx_t *c)
+/* The events on theta1 and L_c_d. */
+static double guard(int k, const double *x, const double *p)
 {
-    const double *p = c->p;
     switch (k) {
     case EV_IMPACT: return x[0] - (p[CRW_P_PHI] + p[CRW_P_ALPHA]);   /* landing leg touches */
     case EV_FALL:   return x[0] - (p[CRW_P_PHI] - p[CRW_P_ALPHA]);   /* back at the start */
-    case EV_LIFT:   return lambda2_at(x, Ld, c);
     case EV_TW:     return x[0] - p[CRW_P_PHI];                       /* mid-stance */
     default:        return x[3];                                      /* L_c_d: extremum */
     }
 }
 
-/* dg/dt of the events but lift-off: theta1-dot for the guards on theta1, and
- * L_c-ddot (v of Eq 25 under exact tracking, Eq 10 otherwise) for the extrema of L_c. */
+/* Every event at (x, Ld). */
+static void events(const double *x, const double *Ld, ctx_t *c, double *g)
+{
+    for (int k = 0; k < N_EV; k++)
+        if (k != EV_LIFT && k != EV_L2MIN) g[k] = guard(k, x, c->p);
+    lambda2_and_rate(x, Ld, c, &g[EV_LIFT], &g[EV_L2MIN]);
+}
+
+/* dg/dt of the guards: theta1-dot for those on theta1, and L_c-ddot (v of Eq 25
+ * under exact tracking, Eq 10 otherwise) for the extrema of L_c. */
 static double event_rate(int k, const double *x, const double *Ld, const ctx_t *c)
 {
     if (k != EV_TC) return x[2];
@@ -278,21 +314,20 @@ static double event_rate(int k, const double *x, const double *Ld, const ctx_t *
 }
 
 /* +1: the event fires when g goes up through zero; -1: down. */
-static const int direction[N_EV] = { +1, -1, -1, +1, +1 };
-static const int terminal[N_EV] = { 1, 1, 1, 0, 0 };
+static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1 };
+static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0 };
 
 typedef struct { int k; ctx_t *c; stepper_t *s; } evctx_t;
 
-/* An event along the dense output (theta1 is the integrator's y[0] on both
- * paths, so the guards on theta1 need no expansion). */
+/* lambda2 or its rate along the dense output (for Brent's method). */
 static double event_along(double t, void *vc)
 {
     const evctx_t *e = (const evctx_t *)vc;
-    double y[4], x[4], Ld[3];
+    double y[4], x[4], Ld[3], g[N_EV];
     st_dense(e->s, t, y);
-    if (e->k == EV_LIFT || e->k == EV_TC) expand(e->c, t, y, x, Ld);
-    else x[0] = y[0];
-    return event(e->k, x, Ld, e->c);
+    expand(e->c, t, y, x, Ld);
+    lambda2_and_rate(x, Ld, e->c, &g[EV_LIFT], e->k == EV_L2MIN ? &g[EV_L2MIN] : NULL);
+    return g[e->k];
 }
 
 /* The event and its rate along the dense output, for Newton's method. */
@@ -309,7 +344,7 @@ static void event_rate_along(double t, void *vc, double *g, double *dg)
         x[0] = y[0];
         x[2] = e->s->taylor ? y[1] : y[2];
     }
-    *g = event(e->k, x, Ld, e->c);
+    *g = guard(e->k, x, e->c->p);
     *dg = event_rate(e->k, x, Ld, e->c);
 }
 
@@ -320,12 +355,12 @@ static int crossed(int k, double g0, double g1)
 
 /* A new step from t, and the events' values there. */
 static void begin_step(crw_step_t *s, double t, const double *x, const double *Ld,
-                       const ctx_t *c, double *g)
+                       ctx_t *c, double *g)
 {
     memset(s, 0, sizeof *s);
     s->t_start = t;
     s->t_w = NAN;
-    for (int k = 0; k < N_EV; k++) g[k] = event(k, x, Ld, c);
+    events(x, Ld, c, g);
     s->lambda2_min = g[EV_LIFT];
 }
 
@@ -368,30 +403,44 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         if (rc == 2 || (rc == 0 && !finite4(x))) { run->status = CRW_NONFINITE; break; }
         if (rc == 1) { run->status = CRW_UNDERFLOW; break; }
         /* Every event that changed sign in this step, located on the dense output. */
-        double t_ev[N_EV];
-        int first = -1;
+        double g_new[N_EV], t_ev[N_EV], l2_in = INFINITY;
+        events(x, Ld, &ctx, g_new);
         for (int k = 0; k < N_EV; k++) {
-            double g_new = event(k, x, Ld, &ctx);
             t_ev[k] = INFINITY;
-            if (crossed(k, g_old[k], g_new)) {
-                evctx_t ec = { k, &ctx, &s };
-                t_ev[k] = k == EV_LIFT ? root_brent(event_along, &ec, t_old, t, TOL_T)
-                          : root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new, TOL_T);
-                if (terminal[k] && (first < 0 || t_ev[k] < t_ev[first])) first = k;
-            }
-            g_old[k] = g_new;
+            if (!crossed(k, g_old[k], g_new[k])) continue;
+            evctx_t ec = { k, &ctx, &s };
+            t_ev[k] = k == EV_LIFT || k == EV_L2MIN
+                    ? root_brent(event_along, &ec, t_old, t, g_old[k], g_new[k],
+                                 k == EV_L2MIN ? TOL_T_MIN : TOL_T)
+                    : root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new[k], TOL_T);
         }
+        if (t_ev[EV_L2MIN] < INFINITY) {      /* lambda2 at its minimum inside the step */
+            double xm[4], Ldm[3];
+            state_at(&s, &ctx, t_ev[EV_L2MIN], xm, Ldm);
+            l2_in = lambda2_at(xm, Ldm, &ctx);
+            if (l2_in < 0.0) {               /* lift-off before it, dipped through or not */
+                evctx_t ec = { EV_LIFT, &ctx, &s };
+                t_ev[EV_LIFT] = root_brent(event_along, &ec, t_old, t_ev[EV_L2MIN],
+                                           g_old[EV_LIFT], l2_in, TOL_T);
+            }
+        }
+        memcpy(g_old, g_new, sizeof g_old);
+        int first = -1;
+        for (int k = 0; k < N_EV; k++)
+            if (terminal[k] && t_ev[k] < INFINITY && (first < 0 || t_ev[k] < t_ev[first]))
+                first = k;
         double t_cut = first >= 0 ? t_ev[first] : t;
         for (; js < n_samples && t_samples[js] <= t_cut; js++)
             if (t_samples[js] >= t_old) sample(&s, &ctx, t_samples[js], samples + CRW_NSAMPLE * js);
         /* Markers up to the first terminal event, in time order (each kind once per step). */
         if (t_ev[EV_TW] <= t_cut) cur.t_w = t_ev[EV_TW];
         if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC) {
-            double xc[4], Ldc[3], dx[4];
+            double xc[4], Ldc[3];
             state_at(&s, &ctx, t_ev[EV_TC], xc, Ldc);
-            flow4(xc, Ldc, &ctx, dx);
-            if (dx[3] > 0.0) cur.t_c[cur.n_tc++] = t_ev[EV_TC];   /* a minimum of L_c */
+            if (event_rate(EV_TC, xc, Ldc, &ctx) > 0.0)           /* a minimum of L_c */
+                cur.t_c[cur.n_tc++] = t_ev[EV_TC];
         }
+        if (t_ev[EV_L2MIN] <= t_cut && l2_in < cur.lambda2_min) cur.lambda2_min = l2_in;
         if (first < 0) {                 /* no terminal event: lambda2 at the step end */
             if (g_old[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = g_old[EV_LIFT];
             continue;

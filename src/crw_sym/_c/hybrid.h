@@ -23,7 +23,7 @@ typedef struct {                /* one step: from an impact to the next */
     double t_w;                 /* theta1 = phi: the body CoM farthest from the floor */
     double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
     int n_tc;
-    double lambda2_min;         /* smallest lambda2 seen in the step (at step ends and events) */
+    double lambda2_min;         /* smallest lambda2 in the step (its minima are located) */
 } crw_step_t;
 
 typedef struct {

@@ -7,9 +7,9 @@
 /* Brent's method (zeroin): inverse quadratic / secant steps, falling back
  * to bisection whenever they do not shrink the bracket [b, c] fast enough. */
 double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double tb,
-                  double tol_t)
+                  double fa, double fb, double tol_t)
 {
-    double a = ta, b = tb, fa = f(a, ctx), fb = f(b, ctx);
+    double a = ta, b = tb;
     double c = b, fc = fb, d = b - a, e = d;
 
     if (fa == 0.0)
