@@ -87,7 +87,8 @@ def emit(entries):
 
     def mat(name, rows, cols):
         M = e[name]
-        return [(f"d({rows[i]})/d({cols[j]})", M[i, j]) for i in range(M.rows) for j in range(M.cols)]
+        return [(f"d({rows[i]})/d({cols[j]})", M[i, j])
+                for i in range(M.rows) for j in range(M.cols)]
 
     names = [s.name for s in STATE]
     plus = [n + "+" for n in names]
@@ -99,8 +100,8 @@ def emit(entries):
          mat("flow_jacobian_x", [f"d{n}/dt" for n in names], names)
          + mat("flow_jacobian_u", [f"d{n}/dt" for n in names], ["u"])),
         ("crw_desired", "Eq (26): L_d(t) and its first two derivatives.",
-         [("t", None), ("p", PARAMS)], [(n, v) for n, v in zip(["L_d", "L_d_d", "L_d_dd"],
-                                                               [e["L_d"], e["L_d_d"], e["L_d_dd"]])]),
+         [("t", None), ("p", PARAMS)],
+         list(zip(["L_d", "L_d_d", "L_d_dd"], [e["L_d"], e["L_d_d"], e["L_d_dd"]]))),
         ("crw_control", "Eqs (24)-(25): the actuator force u.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("u", e["u_control"])]),
         ("crw_closed_loop", "Eqs (10), (24)-(26): the closed-loop vector field.",

@@ -114,7 +114,8 @@ def build():
                 raise AssertionError(f"Eqs (4)-(7) and the null-space route differ in qddot[{i}]")
         for i in range(8):
             if paper["lambda"][i] != reduction.at_point(lam[i], pt):
-                raise AssertionError(f"Eqs (4)-(7) and the null-space route differ in lambda{i + 1}")
+                raise AssertionError("Eqs (4)-(7) and the null-space route differ in "
+                                     f"lambda{i + 1}")
     route_proof = (f"null-space route (symbolic, I = 0) equals Eqs (4)-(7) with I1 = eps, "
                    f"I2 = k eps, eps -> 0, exactly at {N_POINTS} random rational points")
 
@@ -145,7 +146,8 @@ def build():
     for i, name in enumerate(impact.PLUS_NAMES):
         e = Fi.expr(plus[i])
         entries[name] = ("14-20", e)
-        verdicts.append(Verdict("14-20", name, pr[name], e, Fi.is_zero(plus[i] - Fi.element(pr[name])),
+        verdicts.append(Verdict("14-20", name, pr[name], e,
+                                Fi.is_zero(plus[i] - Fi.element(pr[name])),
                                 f"momentum projection on null(J_I) at I = 0 equals Eq (13) with "
                                 f"I -> 0 exactly at {N_POINTS} random rational points"))
     reset = impact.reset(phi + alpha)

@@ -41,7 +41,8 @@ int main(void) {
     if (scanf("%lf", &u) != 1) return 1;
     for (int i = 0; i < 3; i++) if (scanf("%lf", &Ld[i]) != 1) return 1;
     for (int i = 0; i < CRW_NP; i++) if (scanf("%lf", &p[i]) != 1) return 1;
-#define SHOW(name, n, call) call; printf(name); for (int i = 0; i < n; i++) printf(" %.17g", out[i]); printf("\n");
+#define SHOW(name, n, call) call; printf(name); \
+    for (int i = 0; i < n; i++) printf(" %.17g", out[i]); printf("\n");
     SHOW("crw_flow", 4, crw_flow(x, u, p, out))
     SHOW("crw_flow_jacobian", 20, crw_flow_jacobian(x, u, p, out))
     SHOW("crw_desired", 3, crw_desired(t, p, out))
