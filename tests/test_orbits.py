@@ -144,3 +144,21 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
         continue_gait(gait_3hz, "L", stop=0.2)
     with pytest.raises(ValueError, match=r"n = 0: must be >= 1"):
         find_gait(Params(f_c=3.0), n=0)
+
+
+def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, monkeypatch):
+    """P runs on the simulation's own engine (crw_integrate): P^3 of a point off the gait
+    lands where simulate() does; and a step longer than MAX_STEP_TIME is its own status."""
+    import crw_sym.orbits as orbits
+    g = gait_3hz
+    p = g.params
+    z0 = g.z + np.array([1e-3, 0.05, 0.01, 0.0])
+    z3 = return_map(p, z0, 3, jacobian=False)
+    run = simulate(p, z0[3] + 2.0, x0=[p.phi - p.alpha, *z0[:3]], t0=z0[3], rtol=1e-12,
+                   atol=1e-12, exact_tracking=False, max_steps=3)
+    s = run.steps[-1]
+    np.testing.assert_allclose(z3, [s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"],
+                                    s["t_impact"]], rtol=0, atol=1e-9)
+    monkeypatch.setattr(orbits, "MAX_STEP_TIME", 0.01)
+    with pytest.raises(GaitError, match=r"a step longer than 0.01 s after 0 of 1 impacts"):
+        return_map(p, g.z, 1)

@@ -39,8 +39,8 @@ def return_map(params, z, n=1, *, jacobian=True, rtol=1e-12, atol=1e-12):
     lib.crw_return_map(params.kernel_array(), ffi.new("double[4]", list(z)), int(n), rtol, atol,
                        MAX_STEP_TIME, int(bool(jacobian)), out)
     if out.status != lib.CRW_T_END:
-        reason = STATUS.get(out.status, str(out.status))
-        if out.status == lib.CRW_STEP_LIMIT:
+        reason = STATUS[out.status]
+        if out.status == lib.CRW_STEP_TIME:
             reason = f"a step longer than {MAX_STEP_TIME} s"
         raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
                         "impacts")

@@ -11,7 +11,8 @@ from .params import Params
 #: The run's status codes of hybrid.h, by name.
 STATUS = {lib.CRW_T_END: "walking", lib.CRW_FELL_BACKWARD: "fell_backward",
           lib.CRW_LIFT_OFF: "lift_off", lib.CRW_STEP_LIMIT: "step_limit",
-          lib.CRW_NONFINITE: "non_finite", lib.CRW_UNDERFLOW: "step_underflow"}
+          lib.CRW_NONFINITE: "non_finite", lib.CRW_UNDERFLOW: "step_underflow",
+          lib.CRW_STEP_TIME: "step_too_long"}
 
 
 def _step_dtype():

@@ -6,6 +6,7 @@
 #include "dop853.h"
 #include "hybrid.h"
 #include "root.h"
+#include "saltation.h"
 #include "taylor.h"
 
 #define TOL_T 1e-12
@@ -26,6 +27,8 @@ typedef struct {
     double t_a, e_a, e_d_a;
     double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
     double VB[4][TAYLOR_NMAX];          /* the Taylor basis of v; see v_basis */
+    int variational;                    /* the general path carries Phi = dx/dx0 too */
+    double f0[4];                       /* x-dot at the step's start, for the saltation */
 } ctx_t;
 
 /* e and e_d at time t from the anchor: e = exp(-zeta s) [e_a C + (e_d_a + zeta e_a) S],
@@ -92,23 +95,6 @@ static void expand(ctx_t *c, double t, const double *y, double *x, double *Ld)
     x[3] = Ld[1] - e_d;
 }
 
-/* Make (t, x) the anchor of the tracking error, and the integrator's state y. */
-static int anchor(ctx_t *c, double t, const double *x, double *y)
-{
-    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
-        memcpy(y, x, 4 * sizeof *y);
-        return 4;
-    }
-    double Ld[3], e, e_d;
-    forcing(c, t, Ld, &e, &e_d);
-    c->t_a = t;
-    c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
-    c->e_d_m = c->e_d_a = Ld[1] - x[3];
-    y[0] = x[0];
-    y[1] = x[2];
-    return 2;
-}
-
 /* u of Eqs (24)-(26) for L_d of Eq (26), in absolute time; or none. */
 static double actuator(const double *x, const double *Ld, const ctx_t *c)
 {
@@ -124,6 +110,43 @@ static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
     else crw_closed_loop(x, Ld, c->p, dx);
 }
 
+/* Phi' = A Phi, A = d(x-dot)/dx of the closed loop (generated): the variational
+ * equations of the return map. */
+static void variations(const double *x, const double *Ld, const ctx_t *c, const double *Phi,
+                       double *dPhi)
+{
+    double A[16];
+    crw_closed_loop_jacobian(x, Ld, c->p, A);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double s = 0.0;
+            for (int k = 0; k < 4; k++) s += A[4 * i + k] * Phi[4 * k + j];
+            dPhi[4 * i + j] = s;
+        }
+}
+
+/* Make (t, x) the anchor of the tracking error, and the integrator's state y. */
+static int anchor(ctx_t *c, double t, const double *x, double *y)
+{
+    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
+        memcpy(y, x, 4 * sizeof *y);
+        if (!c->variational) return 4;
+        double Ld[3] = { 0.0, 0.0, 0.0 };
+        crw_desired(t, c->p, Ld);
+        flow4(x, Ld, c, c->f0);
+        for (int i = 0; i < 16; i++) y[4 + i] = i % 5 == 0;     /* Phi = I */
+        return 20;
+    }
+    double Ld[3], e, e_d;
+    forcing(c, t, Ld, &e, &e_d);
+    c->t_a = t;
+    c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
+    c->e_d_m = c->e_d_a = Ld[1] - x[3];
+    y[0] = x[0];
+    y[1] = x[2];
+    return 2;
+}
+
 /* The integrator's right-hand side: the general path integrates Eq (10)
  * whole; the exact-tracking path only theta1, with L_c in closed form and
  * theta1-ddot from the zero dynamics (generated crw_zero_dynamics), since the
@@ -135,6 +158,7 @@ static void flow(double t, const double *y, double *dy, void *vc)
     expand(c, t, y, x, Ld);
     if (c->control != CRW_CONTROL_TRACKING_EXACT) {
         flow4(x, Ld, c, dy);
+        if (c->variational) variations(x, Ld, c, y + 4, dy + 4);
         return;
     }
     crw_outer_loop(x, Ld, c->p, &v);
@@ -186,7 +210,7 @@ typedef struct {
 static void st_init(stepper_t *s, ctx_t *c, double t0, const double *x0, double rtol,
                     double atol)
 {
-    double y[4];
+    double y[DOP853_NMAX];
     const int n = anchor(c, t0, x0, y);
     s->taylor = c->control == CRW_CONTROL_TRACKING_EXACT;
     if (s->taylor) {
@@ -215,7 +239,7 @@ static void st_dense(stepper_t *s, double tt, double *y)
 /* Restart from (t, x) after an impact: the tracking error re-anchored there. */
 static void st_reset(stepper_t *s, ctx_t *c, double t, const double *x)
 {
-    double y[4];
+    double y[DOP853_NMAX];
     anchor(c, t, x, y);
     if (s->taylor) taylor_reset(&s->tl, t, y);
     else dop853_reset(&s->d, flow, c, t, y);
@@ -224,7 +248,7 @@ static void st_reset(stepper_t *s, ctx_t *c, double t, const double *x)
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
 static void state_at(stepper_t *s, ctx_t *c, double tt, double *x, double *Ld)
 {
-    double y[4];
+    double y[DOP853_NMAX];
     st_dense(s, tt, y);
     expand(c, tt, y, x, Ld);
 }
@@ -323,7 +347,7 @@ typedef struct { int k; ctx_t *c; stepper_t *s; } evctx_t;
 static double event_along(double t, void *vc)
 {
     const evctx_t *e = (const evctx_t *)vc;
-    double y[4], x[4], Ld[3], g[N_EV];
+    double y[DOP853_NMAX], x[4], Ld[3], g[N_EV];
     st_dense(e->s, t, y);
     expand(e->c, t, y, x, Ld);
     lambda2_and_rate(x, Ld, e->c, &g[EV_LIFT], e->k == EV_L2MIN ? &g[EV_L2MIN] : NULL);
@@ -334,7 +358,7 @@ static double event_along(double t, void *vc)
 static void event_rate_along(double t, void *vc, double *g, double *dg)
 {
     const evctx_t *e = (const evctx_t *)vc;
-    double y[4], x[4], Ld[3];
+    double y[DOP853_NMAX], x[4], Ld[3];
     if (e->k == EV_TC) {
         if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
         else st_dense(e->s, t, y);
@@ -385,8 +409,30 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
              double t_record, double rtol, double atol, long max_steps, crw_step_t *steps,
              const double *t_samples, long n_samples, double *samples, crw_run_t *run)
 {
+    crw_integrate(p, control, x0, t0, t_end, t_record, rtol, atol, max_steps, INFINITY, NULL,
+                  steps, t_samples, n_samples, samples, run);
+}
+
+/* The step's Jacobian at the impact (t_i, x- on the guard, Ld there), into jac. */
+static void compose_step_jacobian(stepper_t *s, ctx_t *c, double t_i, const double *x,
+                                  const double *Ld, double *jac)
+{
+    double y[DOP853_NMAX], fm[4], D[16], J[16];
+    st_dense(s, t_i, y);
+    flow4(x, Ld, c, fm);
+    crw_impact_jacobian(x, c->p, D);
+    saltation_step(y + 4, c->f0, fm, D, J);
+    saltation_compose(J, jac);
+}
+
+void crw_integrate(const double *p, int control, const double *x0, double t0, double t_end,
+                   double t_record, double rtol, double atol, long max_steps,
+                   double t_max_step, double *jac, crw_step_t *steps,
+                   const double *t_samples, long n_samples, double *samples, crw_run_t *run)
+{
     long js = 0;
     ctx_t ctx = { p, control, t0, 0.0, 0.0, NAN, { 0.0, 0.0, 0.0 }, 0.0, 0.0 };
+    ctx.variational = jac != NULL && control != CRW_CONTROL_TRACKING_EXACT;
     stepper_t s;
     crw_step_t cur;
     double g_old[N_EV], x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
@@ -443,6 +489,7 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         if (t_ev[EV_L2MIN] <= t_cut && l2_in < cur.lambda2_min) cur.lambda2_min = l2_in;
         if (first < 0) {                 /* no terminal event: lambda2 at the step end */
             if (g_old[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = g_old[EV_LIFT];
+            if (t - cur.t_start > t_max_step) { run->status = CRW_STEP_TIME; break; }
             continue;
         }
         state_at(&s, &ctx, t_cut, x, Ld);
@@ -457,6 +504,7 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         double xp[4];
         x[0] = p[CRW_P_PHI] + p[CRW_P_ALPHA];       /* on the guard exactly */
         crw_impact(x, p, xp);
+        if (ctx.variational) compose_step_jacobian(&s, &ctx, t_cut, x, Ld, jac);
         cur.t_impact = t_cut;
         cur.theta1_d_minus = x[2];
         cur.theta1_d_plus = xp[2];
@@ -464,7 +512,11 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
         cur.L_c_d_plus = xp[3];
         cur.L_c_impact = x[1];
         run->n_steps++;
-        if (cur.t_start >= t_record) steps[run->n_recorded++] = cur;
+        run->last = cur;
+        if (cur.t_start >= t_record) {
+            if (steps) steps[run->n_recorded] = cur;
+            run->n_recorded++;
+        }
         memcpy(x, xp, sizeof x);
         st_reset(&s, &ctx, t_cut, xp);
         begin_step(&cur, t_cut, x, Ld, &ctx, g_old);

@@ -13,7 +13,8 @@ enum crw_status {
     CRW_LIFT_OFF = 2,           /* lambda2 <= 0: the unilateral constraint is violated */
     CRW_STEP_LIMIT = 3,         /* max_steps steps recorded before t_end */
     CRW_NONFINITE = 4,          /* a non-finite state appeared */
-    CRW_UNDERFLOW = 5           /* the step size underflowed */
+    CRW_UNDERFLOW = 5,          /* the step size underflowed */
+    CRW_STEP_TIME = 6           /* a step lasted longer than t_max_step (crw_integrate) */
 };
 
 typedef struct {                /* one step: from an impact to the next */
@@ -31,6 +32,7 @@ typedef struct {
     double t_final;             /* t_end, or the time of the failure */
     double x_final[4];
     long n_steps, n_recorded;   /* steps completed; of them, recorded in steps[] */
+    crw_step_t last;            /* the last step completed (if n_steps > 0) */
     long nfev, naccept, nreject;
 } crw_run_t;
 
@@ -54,5 +56,16 @@ enum crw_control {
 void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
              double t_record, double rtol, double atol, long max_steps, crw_step_t *steps,
              const double *t_samples, long n_samples, double *samples, crw_run_t *run);
+
+/* crw_run with two more options, for the return map (orbit.c): a step may last at
+ * most t_max_step seconds (else CRW_STEP_TIME); and when jac is not NULL (general
+ * path only), the variational equations are integrated alongside and, at every
+ * impact, the step's Jacobian in z = (L_c, theta1_d, L_c_d, t) just after an impact
+ * (saltation.h) is multiplied into jac (row-major 4x4). steps may be NULL: the
+ * steps are then counted, not stored. */
+void crw_integrate(const double *p, int control, const double *x0, double t0, double t_end,
+                   double t_record, double rtol, double atol, long max_steps,
+                   double t_max_step, double *jac, crw_step_t *steps,
+                   const double *t_samples, long n_samples, double *samples, crw_run_t *run);
 
 #endif /* CRW_HYBRID_H */

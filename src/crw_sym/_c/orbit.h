@@ -17,7 +17,7 @@ typedef struct {
 /* P^n(z0) for parameters p (layout of crw_model.h), the general path (u of
  * Eqs 24-26, Eq 10 integrated whole) at tolerances rtol, atol; the Jacobian
  * is integrated alongside when with_jacobian is nonzero. A step may last at
- * most t_max_step seconds (else CRW_T_END is not reached: status CRW_STEP_LIMIT). */
+ * most t_max_step seconds (else status CRW_STEP_TIME). */
 void crw_return_map(const double *p, const double *z0, int n, double rtol, double atol,
                     double t_max_step, int with_jacobian, crw_map_t *out);
 
