@@ -13,8 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .descriptors import classify, describe
-from .simulate import simulate
-from .sweep import MAX_STEP_TIME
+from .sweep import recorded_run
 
 
 @dataclass(frozen=True)
@@ -40,8 +39,7 @@ def quasistatic(params, parameter, values, *, t_transient=30.0, n_steps=20, rtol
     for v in values:
         p = replace(params, **{parameter: float(v)})
         x0, t0 = (None, 0.0) if run is None else _carry(prev, p, run)
-        r = simulate(p, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
-                     t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+        r = recorded_run(p, t_transient, n_steps, rtol, x0, t0)
         if r.status == "step_limit":
             d = describe(r)
             labels.append(classify(d["t_impact"], p.f_c).kind)

@@ -27,11 +27,17 @@ _STATUS = {"step_limit": "walking", "walking": "too_slow"}
 MAX_STEP_TIME = 10.0
 
 
+def recorded_run(params, t_transient, n_steps, rtol, x0=None, t0=0.0):
+    """The simulation of procedure A2-A3 / B2-B3: from Eq (27) (or ``x0`` at ``t0``),
+    ``t_transient`` seconds, then ``n_steps`` recorded steps, each within MAX_STEP_TIME
+    (status "step_limit" when all were recorded)."""
+    return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
+                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+
+
 def run_point(params, t_transient, n_steps, rtol, x0=None, t0=0.0):
-    """One run of procedure A2-A3 / B2-B3: from Eq (27) (or ``x0`` at ``t0``),
-    ``t_transient`` seconds, then ``n_steps`` recorded steps; returns plain data."""
-    run = simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
-                   t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+    """recorded_run as plain data: its status, entrainment and step descriptors."""
+    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
     d = describe(run)
     ent = classify(d["t_impact"], params.f_c)
     rows = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k]) for f in STEP_FIELDS)
