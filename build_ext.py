@@ -19,7 +19,7 @@ def declarations(header):
 
 
 SOURCES = (GENERATED / "crw_model.c", C_DIR / "root.c", C_DIR / "dop853.c", C_DIR / "taylor.c",
-           C_DIR / "saltation.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
+           C_DIR / "saltation.c", C_DIR / "paths.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
 HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
 
 

@@ -1,13 +1,15 @@
-/* The hybrid integrator: DOP853 over the flow, events located on its dense
- * output to 1e-12 s, never stepped over; see hybrid.h. */
+/* The hybrid integrator: DOP853 over Eq (10) whole (the general path) or the
+ * Taylor series of the zero dynamics (the fast path), events located on the dense
+ * output to 1e-12 s (Newton where the event's rate is known, else Brent), never
+ * stepped over; optionally the variational equations for the return map. See
+ * hybrid.h. */
 #include <math.h>
 #include <string.h>
 #include "crw_model.h"
-#include "dop853.h"
 #include "hybrid.h"
+#include "paths.h"
 #include "root.h"
 #include "saltation.h"
-#include "taylor.h"
 
 #define TOL_T 1e-12
 /* A minimum of lambda2 is wanted for its value, which an error dt in its time moves
@@ -17,248 +19,12 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* The run's context. On the exact-tracking path the integrator carries only
- * y = (theta1, theta1_d); the tracking error e = L_d - L_c is the solution of
- * e'' + K_D e' + K_P e = 0 (Eqs 24-26 give L_c_dd = v exactly) from its value
- * (e_a, e_d_a) at the anchor time t_a, the last impact or the start. */
-typedef struct {
-    const double *p;
-    int control;
-    double t_a, e_a, e_d_a;
-    double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
-    double VB[4][TAYLOR_NMAX];          /* the Taylor basis of v; see v_basis */
-    int variational;                    /* the general path carries Phi = dx/dx0 too */
-    double f0[4];                       /* x-dot at the step's start, for the saltation */
-} ctx_t;
-
-/* e and e_d at time t from the anchor: e = exp(-zeta s) [e_a C + (e_d_a + zeta e_a) S],
- * e_d = exp(-zeta s) [e_d_a C - (K_P e_a + zeta e_d_a) S], s = t - t_a, zeta = K_D / 2,
- * where C'' = kappa^2 C, S' = C, C(0) = 1, S(0) = 0 and kappa^2 = zeta^2 - K_P
- * (cosh/sinh, cos/sin, or 1 and s at critical damping). Exponentials are
- * combined so that nothing overflows for an overdamped law. */
-static void tracking_error(const ctx_t *c, double t, double *e, double *e_d)
-{
-    const double zeta = 0.5 * c->p[CRW_P_K_D], k_p = c->p[CRW_P_K_P], s = t - c->t_a;
-    const double kappa2 = zeta * zeta - k_p;
-    double ec, es;                          /* exp(-zeta s) C(s) and exp(-zeta s) S(s) */
-    if (kappa2 > 0.0) {
-        const double kappa = sqrt(kappa2);
-        if (kappa * s < 1.0) {
-            const double decay = exp(-zeta * s);
-            ec = decay * cosh(kappa * s);
-            es = decay * sinh(kappa * s) / kappa;
-        } else {
-            const double slow = exp((kappa - zeta) * s), fast = exp(-(kappa + zeta) * s);
-            ec = 0.5 * (slow + fast);
-            es = 0.5 * (slow - fast) / kappa;
-        }
-    } else if (kappa2 < 0.0) {
-        const double omega = sqrt(-kappa2), decay = exp(-zeta * s);
-        ec = decay * cos(omega * s);
-        es = decay * sin(omega * s) / omega;
-    } else {
-        ec = exp(-zeta * s);
-        es = s * ec;
-    }
-    *e = c->e_a * ec + (c->e_d_a + zeta * c->e_a) * es;
-    *e_d = c->e_d_a * ec - (k_p * c->e_a + zeta * c->e_d_a) * es;
-}
-
-/* L_d (Eq 26) with its derivatives and, on the exact-tracking path, e and e_d at t;
- * remembered, since each step starts where the last one ended. */
-static void forcing(ctx_t *c, double t, double *Ld, double *e, double *e_d)
-{
-    if (t != c->t_m) {
-        c->t_m = t;
-        crw_desired(t, c->p, c->Ld_m);
-        if (c->control == CRW_CONTROL_TRACKING_EXACT) tracking_error(c, t, &c->e_m, &c->e_d_m);
-    }
-    memcpy(Ld, c->Ld_m, sizeof c->Ld_m);
-    *e = c->e_m;
-    *e_d = c->e_d_m;
-}
-
-/* The full state x = (theta1, L_c, theta1_d, L_c_d) at time t from the
- * integrator's own state y (4 numbers, or 2 on the exact-tracking path), and
- * L_d with its derivatives (Eq 26) when a controller runs. */
-static void expand(ctx_t *c, double t, const double *y, double *x, double *Ld)
-{
-    double e, e_d;
-    if (c->control != CRW_CONTROL_NONE) forcing(c, t, Ld, &e, &e_d);
-    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
-        memcpy(x, y, 4 * sizeof *x);
-        return;
-    }
-    x[0] = y[0];
-    x[1] = Ld[0] - e;
-    x[2] = y[1];
-    x[3] = Ld[1] - e_d;
-}
-
-/* u of Eqs (24)-(26) for L_d of Eq (26), in absolute time; or none. */
-static double actuator(const double *x, const double *Ld, const ctx_t *c)
-{
-    double u = 0.0;
-    if (c->control != CRW_CONTROL_NONE) crw_control(x, Ld, c->p, &u);
-    return u;
-}
-
-/* d/dt of the full state: Eq (10), closed by the controller when one runs. */
-static void flow4(const double *x, const double *Ld, const ctx_t *c, double *dx)
-{
-    if (c->control == CRW_CONTROL_NONE) crw_flow(x, 0.0, c->p, dx);
-    else crw_closed_loop(x, Ld, c->p, dx);
-}
-
-/* Phi' = A Phi, A = d(x-dot)/dx of the closed loop (generated): the variational
- * equations of the return map. */
-static void variations(const double *x, const double *Ld, const ctx_t *c, const double *Phi,
-                       double *dPhi)
-{
-    double A[16];
-    crw_closed_loop_jacobian(x, Ld, c->p, A);
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) {
-            double s = 0.0;
-            for (int k = 0; k < 4; k++) s += A[4 * i + k] * Phi[4 * k + j];
-            dPhi[4 * i + j] = s;
-        }
-}
-
-/* Make (t, x) the anchor of the tracking error, and the integrator's state y. */
-static int anchor(ctx_t *c, double t, const double *x, double *y)
-{
-    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
-        memcpy(y, x, 4 * sizeof *y);
-        if (!c->variational) return 4;
-        double Ld[3] = { 0.0, 0.0, 0.0 };
-        crw_desired(t, c->p, Ld);
-        flow4(x, Ld, c, c->f0);
-        for (int i = 0; i < 16; i++) y[4 + i] = i % 5 == 0;     /* Phi = I */
-        return 20;
-    }
-    double Ld[3], e, e_d;
-    forcing(c, t, Ld, &e, &e_d);
-    c->t_a = t;
-    c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
-    c->e_d_m = c->e_d_a = Ld[1] - x[3];
-    y[0] = x[0];
-    y[1] = x[2];
-    return 2;
-}
-
-/* The integrator's right-hand side: the general path integrates Eq (10)
- * whole; the exact-tracking path only theta1, with L_c in closed form and
- * theta1-ddot from the zero dynamics (generated crw_zero_dynamics), since the
- * tracking imposes L_c-ddot = v of Eq (25). */
-static void flow(double t, const double *y, double *dy, void *vc)
-{
-    ctx_t *c = (ctx_t *)vc;
-    double x[4], Ld[3], v;
-    expand(c, t, y, x, Ld);
-    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
-        flow4(x, Ld, c, dy);
-        if (c->variational) variations(x, Ld, c, y + 4, dy + 4);
-        return;
-    }
-    crw_outer_loop(x, Ld, c->p, &v);
-    dy[0] = y[1];
-    crw_zero_dynamics(x, v, c->p, dy + 1);
-}
-
-/* v of Eq (25) is L_d'' + K_D e' + K_P e, where L_d'' = -(2 pi f_c)^2 L_d (Eq 26) and
- * e'' = -K_D e' - K_P e (Eqs 24-25): linear in (L_d, L_d', e, e') at the expansion
- * point, whatever the point. VB[i] holds the Taylor coefficients of v for the i-th of
- * those four set to one and the others to zero, from the two recurrences; once per run. */
-static void v_basis(const double *p, double VB[4][TAYLOR_NMAX])
-{
-    const double w = 2.0 * M_PI * p[CRW_P_F_C], k_d = p[CRW_P_K_D], k_p = p[CRW_P_K_P];
-    for (int i = 0; i < 4; i++) {
-        double D[TAYLOR_NMAX + 1] = { i == 0, i == 1 }, E[TAYLOR_NMAX + 1] = { i == 2, i == 3 };
-        for (int k = 0; k + 2 <= TAYLOR_NMAX; k++) {
-            const double r = crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
-            D[k + 2] = -w * w * D[k] * r;
-            E[k + 2] = -(k_d * (k + 1.0) * E[k + 1] + k_p * E[k]) * r;
-        }
-        for (int k = 0; k + 2 < TAYLOR_NMAX; k++)       /* v needs order - 1 <= NMAX - 2 */
-            VB[i][k] = (k + 1.0) * (k + 2.0) * D[k + 2] + k_d * (k + 1.0) * E[k + 1] + k_p * E[k];
-    }
-}
-
-/* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v from the
- * basis and (L_d, L_d', e, e') at t, then the generated recurrence. */
-static void zero_dynamics_series(double t, const double *y, int order, double *Y, void *vc)
-{
-    ctx_t *c = (ctx_t *)vc;
-    double Ld[3], e, e_d, V[TAYLOR_NMAX];
-    forcing(c, t, Ld, &e, &e_d);
-    for (int k = 0; k + 2 <= order; k++)
-        V[k] = Ld[0] * c->VB[0][k] + Ld[1] * c->VB[1][k] + e * c->VB[2][k] + e_d * c->VB[3][k];
-    Y[0] = y[0];
-    Y[1] = y[1];
-    crw_zero_dynamics_taylor(V, order, c->p, Y);
-}
-
-/* The integrator of the run: DOP853 (general path, passive walker), or the
- * Taylor series of the zero dynamics (fast path). */
-typedef struct {
-    int taylor;
-    dop853_t d;
-    taylor_t tl;
-} stepper_t;
-
-static void st_init(stepper_t *s, ctx_t *c, double t0, const double *x0, double rtol,
-                    double atol)
-{
-    double y[DOP853_NMAX];
-    const int n = anchor(c, t0, x0, y);
-    s->taylor = c->control == CRW_CONTROL_TRACKING_EXACT;
-    if (s->taylor) {
-        v_basis(c->p, c->VB);
-        taylor_init(&s->tl, t0, y, fmin(rtol, atol));
-    }
-    else dop853_init(&s->d, n, flow, c, t0, y, rtol, atol, 0.0);
-}
-
-static int st_step(stepper_t *s, ctx_t *c, double t_max)
-{
-    return s->taylor ? taylor_step(&s->tl, zero_dynamics_series, c, t_max)
-                     : dop853_step(&s->d, flow, c, t_max);
-}
-
-static double st_t(const stepper_t *s) { return s->taylor ? s->tl.t : s->d.t; }
-static double st_t_old(const stepper_t *s) { return s->taylor ? s->tl.t_old : s->d.t_old; }
-static const double *st_y(const stepper_t *s) { return s->taylor ? s->tl.y : s->d.y; }
-
-static void st_dense(stepper_t *s, double tt, double *y)
-{
-    if (s->taylor) taylor_dense(&s->tl, tt, y);
-    else dop853_dense(&s->d, tt, y);
-}
-
-/* Restart from (t, x) after an impact: the tracking error re-anchored there. */
-static void st_reset(stepper_t *s, ctx_t *c, double t, const double *x)
-{
-    double y[DOP853_NMAX];
-    anchor(c, t, x, y);
-    if (s->taylor) taylor_reset(&s->tl, t, y);
-    else dop853_reset(&s->d, flow, c, t, y);
-}
-
-/* The state at tt within the last accepted step, by dense output, and L_d there. */
-static void state_at(stepper_t *s, ctx_t *c, double tt, double *x, double *Ld)
-{
-    double y[DOP853_NMAX];
-    st_dense(s, tt, y);
-    expand(c, tt, y, x, Ld);
-}
-
 /* lambda2 (Section 2.1) and its rate along the flow. Under exact tracking both come
  * from the generated compact form (u eliminated through L_c-ddot = v); otherwise the
  * rate is a central difference along the flow's tangent (x-dot, and L_d's rates of
  * Eq 26): dlambda2/dt = grad lambda2 . tangent exactly, to O(delta^2). */
 #define RATE_DELTA 1e-6             /* [s]; lambda2 varies on 2/K_D, 1/f_c >~ 1e-2 s */
-static void lambda2_and_rate(const double *x, const double *Ld, ctx_t *c, double *l2,
+static void lambda2_and_rate(const double *x, const double *Ld, path_t *c, double *l2,
                              double *rate)
 {
     double out[2];
@@ -283,7 +49,7 @@ static void lambda2_and_rate(const double *x, const double *Ld, ctx_t *c, double
     *rate = (out[0] - out[1]) / (2.0 * RATE_DELTA);
 }
 
-static double lambda2_at(const double *x, const double *Ld, ctx_t *c)
+static double lambda2_at(const double *x, const double *Ld, path_t *c)
 {
     double l2;
     lambda2_and_rate(x, Ld, c, &l2, NULL);
@@ -316,7 +82,7 @@ static double guard(int k, const double *x, const double *p)
 }
 
 /* Every event at (x, Ld). */
-static void events(const double *x, const double *Ld, ctx_t *c, double *g)
+static void events(const double *x, const double *Ld, path_t *c, double *g)
 {
     for (int k = 0; k < N_EV; k++)
         if (k != EV_LIFT && k != EV_L2MIN) g[k] = guard(k, x, c->p);
@@ -325,7 +91,7 @@ static void events(const double *x, const double *Ld, ctx_t *c, double *g)
 
 /* dg/dt of the guards: theta1-dot for those on theta1, and L_c-ddot (v of Eq 25
  * under exact tracking, Eq 10 otherwise) for the extrema of L_c. */
-static double event_rate(int k, const double *x, const double *Ld, const ctx_t *c)
+static double event_rate(int k, const double *x, const double *Ld, const path_t *c)
 {
     if (k != EV_TC) return x[2];
     double dx[4], v;
@@ -341,12 +107,12 @@ static double event_rate(int k, const double *x, const double *Ld, const ctx_t *
 static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1 };
 static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0 };
 
-typedef struct { int k; ctx_t *c; stepper_t *s; } evctx_t;
+typedef struct { int k; path_t *c; stepper_t *s; } evpath_t;
 
 /* lambda2 or its rate along the dense output (for Brent's method). */
 static double event_along(double t, void *vc)
 {
-    const evctx_t *e = (const evctx_t *)vc;
+    const evpath_t *e = (const evpath_t *)vc;
     double y[DOP853_NMAX], x[4], Ld[3], g[N_EV];
     st_dense(e->s, t, y);
     expand(e->c, t, y, x, Ld);
@@ -357,7 +123,7 @@ static double event_along(double t, void *vc)
 /* The event and its rate along the dense output, for Newton's method. */
 static void event_rate_along(double t, void *vc, double *g, double *dg)
 {
-    const evctx_t *e = (const evctx_t *)vc;
+    const evpath_t *e = (const evpath_t *)vc;
     double y[DOP853_NMAX], x[4], Ld[3];
     if (e->k == EV_TC) {
         if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
@@ -379,7 +145,7 @@ static int crossed(int k, double g0, double g1)
 
 /* A new step from t, and the events' values there. */
 static void begin_step(crw_step_t *s, double t, const double *x, const double *Ld,
-                       ctx_t *c, double *g)
+                       path_t *c, double *g)
 {
     memset(s, 0, sizeof *s);
     s->t_start = t;
@@ -394,7 +160,7 @@ static int finite4(const double *x)
 }
 
 /* One row of samples[]: the state by dense output, and what the figures show. */
-static void sample(stepper_t *s, ctx_t *c, double t, double *row)
+static void sample(stepper_t *s, path_t *c, double t, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 };
     row[0] = t;
@@ -414,7 +180,7 @@ void crw_run(const double *p, int control, const double *x0, double t0, double t
 }
 
 /* The step's Jacobian at the impact (t_i, x- on the guard, Ld there), into jac. */
-static void compose_step_jacobian(stepper_t *s, ctx_t *c, double t_i, const double *x,
+static void compose_step_jacobian(stepper_t *s, path_t *c, double t_i, const double *x,
                                   const double *Ld, double *jac)
 {
     double y[DOP853_NMAX], fm[4], D[16], J[16];
@@ -431,8 +197,8 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
                    const double *t_samples, long n_samples, double *samples, crw_run_t *run)
 {
     long js = 0;
-    ctx_t ctx = { p, control, t0, 0.0, 0.0, NAN, { 0.0, 0.0, 0.0 }, 0.0, 0.0 };
-    ctx.variational = jac != NULL && control != CRW_CONTROL_TRACKING_EXACT;
+    path_t ctx;
+    path_init(&ctx, p, control, t0, jac != NULL && control != CRW_CONTROL_TRACKING_EXACT);
     stepper_t s;
     crw_step_t cur;
     double g_old[N_EV], x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
@@ -454,7 +220,7 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
         for (int k = 0; k < N_EV; k++) {
             t_ev[k] = INFINITY;
             if (!crossed(k, g_old[k], g_new[k])) continue;
-            evctx_t ec = { k, &ctx, &s };
+            evpath_t ec = { k, &ctx, &s };
             t_ev[k] = k == EV_LIFT || k == EV_L2MIN
                     ? root_brent(event_along, &ec, t_old, t, g_old[k], g_new[k],
                                  k == EV_L2MIN ? TOL_T_MIN : TOL_T)
@@ -465,7 +231,7 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
             state_at(&s, &ctx, t_ev[EV_L2MIN], xm, Ldm);
             l2_in = lambda2_at(xm, Ldm, &ctx);
             if (l2_in < 0.0) {               /* lift-off before it, dipped through or not */
-                evctx_t ec = { EV_LIFT, &ctx, &s };
+                evpath_t ec = { EV_LIFT, &ctx, &s };
                 t_ev[EV_LIFT] = root_brent(event_along, &ec, t_old, t_ev[EV_L2MIN],
                                            g_old[EV_LIFT], l2_in, TOL_T);
             }
