@@ -40,3 +40,22 @@ def test_impact_times_converge_as_the_tolerance_shrinks(exact):
                   - ref).max() for tol in (1e-5, 1e-7, 1e-9, 1e-11)]
     assert all(a > 2 * b for a, b in zip(err, err[1:])), err
     assert err[0] > 1e4 * err[-1] and err[-1] < 1e-10, err
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_every_minimum_of_L_c_is_found_even_inside_the_post_impact_transient(exact):
+    """At m_c = 1 kg, f_c = 3.5 Hz, phi = 0.134 the jump of L_c-dot at impact (Eq 20)
+    makes L_c-dot cross zero twice within ~20 ms, inside one ~50-ms Taylor step; the
+    extrema of L_c-dot are events, so the pair is split and its minimum of L_c kept.
+    Every upward zero of L_c-dot on a 1e-5-s grid is a recorded t_c, and no other."""
+    p = Params(m_c=1.0, f_c=3.5, phi=0.134)
+    run = simulate(p, 12.0, exact_tracking=exact)
+    t = np.linspace(0.0, 12.0, 1_200_001)
+    ld = simulate(p, 12.0, exact_tracking=exact, t_samples=t).sample("L_c_d")
+    up = t[1:][(ld[:-1] < 0) & (ld[1:] >= 0)]
+    s = run.steps
+    t_c = np.concatenate([row["t_c"][:row["n_tc"]] for row in s])
+    # upward zeros at impact instants are jumps of L_c-dot, not minima of L_c
+    up = up[np.min(np.abs(up[:, None] - s["t_impact"][None, :]), axis=1) > 2e-5]
+    assert len(t_c) == len(up) and np.abs(t_c - up).max() < 2e-5
+    assert any(row["n_tc"] and row["t_c"][0] - row["t_start"] < 0.02 for row in s)  # the case

@@ -13,7 +13,8 @@
 
 #define TOL_T 1e-12
 /* A minimum of lambda2 is wanted for its value, which an error dt in its time moves
- * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. */
+ * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. An extremum of
+ * L_c-dot only splits a step, at a point where L_c-dot has the extremum's sign. */
 #define TOL_T_MIN 1e-9
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -67,8 +68,10 @@ static double max_step(const double *p)
 /* Guard and events, each a scalar function of the state (and L_d, for lambda2).
  * EV_L2MIN, the rate of lambda2 going up through zero, marks a minimum of lambda2:
  * there lambda2_min is taken, and lift-off is caught even when lambda2 dips below
- * zero and back within one step. */
-enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, EV_L2MIN, N_EV };
+ * zero and back within one step. EV_LCD_EXT, L_c-ddot through zero, marks an
+ * extremum of L_c-dot: there the step is split, so that a pair of zeros of L_c-dot
+ * inside one step (the post-impact transient makes them) is not passed over. */
+enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, EV_L2MIN, EV_LCD_EXT, N_EV };
 
 /* The events on theta1 and L_c_d. */
 static double guard(int k, const double *x, const double *p)
@@ -79,14 +82,6 @@ static double guard(int k, const double *x, const double *p)
     case EV_TW:     return x[0] - p[CRW_P_PHI];                       /* mid-stance */
     default:        return x[3];                                      /* L_c_d: extremum */
     }
-}
-
-/* Every event at (x, Ld). */
-static void events(const double *x, const double *Ld, path_t *c, double *g)
-{
-    for (int k = 0; k < N_EV; k++)
-        if (k != EV_LIFT && k != EV_L2MIN) g[k] = guard(k, x, c->p);
-    lambda2_and_rate(x, Ld, c, &g[EV_LIFT], &g[EV_L2MIN]);
 }
 
 /* dg/dt of the guards: theta1-dot for those on theta1, and L_c-ddot (v of Eq 25
@@ -103,19 +98,29 @@ static double event_rate(int k, const double *x, const double *Ld, const path_t 
     return dx[3];
 }
 
-/* +1: the event fires when g goes up through zero; -1: down. */
-static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1 };
-static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0 };
+/* Every event at (x, Ld). */
+static void events(const double *x, const double *Ld, path_t *c, double *g)
+{
+    for (int k = 0; k <= EV_TC; k++)
+        if (k != EV_LIFT) g[k] = guard(k, x, c->p);
+    lambda2_and_rate(x, Ld, c, &g[EV_LIFT], &g[EV_L2MIN]);
+    g[EV_LCD_EXT] = event_rate(EV_TC, x, Ld, c);
+}
 
-typedef struct { int k; path_t *c; stepper_t *s; } evpath_t;
+/* +1: the event fires when g goes up through zero; -1: down; 0: either. */
+static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1, 0 };
+static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0, 0 };
 
-/* lambda2 or its rate along the dense output (for Brent's method). */
+typedef struct { int k; path_t *c; stepper_t *s; } evctx_t;
+
+/* lambda2, its rate or L_c-ddot along the dense output (for Brent's method). */
 static double event_along(double t, void *vc)
 {
-    const evpath_t *e = (const evpath_t *)vc;
+    const evctx_t *e = (const evctx_t *)vc;
     double y[DOP853_NMAX], x[4], Ld[3], g[N_EV];
     st_dense(e->s, t, y);
     expand(e->c, t, y, x, Ld);
+    if (e->k == EV_LCD_EXT) return event_rate(EV_TC, x, Ld, e->c);
     lambda2_and_rate(x, Ld, e->c, &g[EV_LIFT], e->k == EV_L2MIN ? &g[EV_L2MIN] : NULL);
     return g[e->k];
 }
@@ -123,9 +128,9 @@ static double event_along(double t, void *vc)
 /* The event and its rate along the dense output, for Newton's method. */
 static void event_rate_along(double t, void *vc, double *g, double *dg)
 {
-    const evpath_t *e = (const evpath_t *)vc;
+    const evctx_t *e = (const evctx_t *)vc;
     double y[DOP853_NMAX], x[4], Ld[3];
-    if (e->k == EV_TC) {
+    if (e->k == EV_TC || e->k == EV_LCD_EXT) {
         if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
         else st_dense(e->s, t, y);
         expand(e->c, t, y, x, Ld);
@@ -134,12 +139,19 @@ static void event_rate_along(double t, void *vc, double *g, double *dg)
         x[0] = y[0];
         x[2] = e->s->taylor ? y[1] : y[2];
     }
+    if (e->k == EV_LCD_EXT) {       /* v and its rate: Eq (25) differentiated, L_c'' = v */
+        const double *p = e->c->p, w = 2.0 * M_PI * p[CRW_P_F_C];
+        crw_outer_loop(x, Ld, p, g);
+        *dg = p[CRW_P_K_D] * (Ld[2] - *g) + p[CRW_P_K_P] * (Ld[1] - x[3]) - w * w * Ld[1];
+        return;
+    }
     *g = guard(e->k, x, e->c->p);
     *dg = event_rate(e->k, x, Ld, e->c);
 }
 
 static int crossed(int k, double g0, double g1)
 {
+    if (direction[k] == 0) return (g0 < 0.0) != (g1 < 0.0);
     return direction[k] > 0 ? (g0 < 0.0 && g1 >= 0.0) : (g0 >= 0.0 && g1 < 0.0);
 }
 
@@ -220,18 +232,34 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
         for (int k = 0; k < N_EV; k++) {
             t_ev[k] = INFINITY;
             if (!crossed(k, g_old[k], g_new[k])) continue;
-            evpath_t ec = { k, &ctx, &s };
-            t_ev[k] = k == EV_LIFT || k == EV_L2MIN
-                    ? root_brent(event_along, &ec, t_old, t, g_old[k], g_new[k],
-                                 k == EV_L2MIN ? TOL_T_MIN : TOL_T)
-                    : root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new[k], TOL_T);
+            /* L_c-dot can have a pair of zeros only if it keeps its sign at the ends and
+             * turns towards zero: a minimum while positive, a maximum while negative */
+            if (k == EV_LCD_EXT && ((g_old[EV_TC] < 0.0) != (g_new[EV_TC] < 0.0)
+                                    || (g_old[EV_TC] < 0.0) == (g_old[EV_LCD_EXT] < 0.0)))
+                continue;
+            evctx_t ec = { k, &ctx, &s };
+            const int rated = k != EV_LIFT && k != EV_L2MIN && (k != EV_LCD_EXT || s.taylor);
+            const double tol = k == EV_L2MIN || k == EV_LCD_EXT ? TOL_T_MIN : TOL_T;
+            t_ev[k] = rated ? root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new[k], tol)
+                            : root_brent(event_along, &ec, t_old, t, g_old[k], g_new[k], tol);
+        }
+        if (t_ev[EV_LCD_EXT] < INFINITY) {   /* L_c-dot at its extremum: a pair of zeros? */
+            const double t_x = t_ev[EV_LCD_EXT];
+            double xe[4], Lde[3];
+            state_at(&s, &ctx, t_x, xe, Lde);
+            if ((xe[3] < 0.0) != (g_old[EV_TC] < 0.0)) {   /* yes: the upward one is t_c */
+                evctx_t ec = { EV_TC, &ctx, &s };
+                t_ev[EV_TC] = xe[3] >= 0.0
+                    ? root_newton(event_rate_along, &ec, t_old, t_x, g_old[EV_TC], xe[3], TOL_T)
+                    : root_newton(event_rate_along, &ec, t_x, t, xe[3], g_new[EV_TC], TOL_T);
+            }
         }
         if (t_ev[EV_L2MIN] < INFINITY) {      /* lambda2 at its minimum inside the step */
             double xm[4], Ldm[3];
             state_at(&s, &ctx, t_ev[EV_L2MIN], xm, Ldm);
             l2_in = lambda2_at(xm, Ldm, &ctx);
             if (l2_in < 0.0) {               /* lift-off before it, dipped through or not */
-                evpath_t ec = { EV_LIFT, &ctx, &s };
+                evctx_t ec = { EV_LIFT, &ctx, &s };
                 t_ev[EV_LIFT] = root_brent(event_along, &ec, t_old, t_ev[EV_L2MIN],
                                            g_old[EV_LIFT], l2_in, TOL_T);
             }
