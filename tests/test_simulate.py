@@ -185,3 +185,16 @@ def test_lift_off_is_the_first_zero_of_lambda2():
     t = np.linspace(0.0, run.t_final, 200_001)[:-1]
     probe = simulate(Params(f_c=5.0), run.t_final, t_samples=t)
     assert np.all(probe.sample("lambda2") > 0)
+
+
+def test_a_grazing_touch_of_the_impact_guard_inside_one_step_is_an_impact():
+    """m_c = 5 kg, f_c = 5 Hz, from just below phi + alpha at t0 = 0.15 s, where v of
+    Eq (25) is at its peak and pulls theta1 back (theta1-ddot of the zero dynamics about
+    -18 rad/s^2): theta1 passes the guard by 8e-6 rad for 0.7 ms, inside one step of
+    either integrator. The extremum of theta1 is an event, so the touch is found: the
+    first impact is in that window, at the same instant on both paths."""
+    p = Params(m_c=5.0, f_c=5.0)
+    x0 = [p.phi + p.alpha - 1e-5, -p.A_m, 0.02, 0.0]
+    fast, general = (simulate(p, 0.4, x0=x0, t0=0.15, exact_tracking=e).steps["t_impact"][0]
+                     for e in (True, False))
+    assert 0.1507 < fast < 0.1515 and abs(fast - general) < 1e-9

@@ -69,47 +69,53 @@ static double max_step(const double *p)
  * EV_L2MIN, the rate of lambda2 going up through zero, marks a minimum of lambda2:
  * there lambda2_min is taken, and lift-off is caught even when lambda2 dips below
  * zero and back within one step. EV_LCD_EXT, L_c-ddot through zero, marks an
- * extremum of L_c-dot: there the step is split, so that a pair of zeros of L_c-dot
- * inside one step (the post-impact transient makes them) is not passed over. */
-enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, EV_L2MIN, EV_LCD_EXT, N_EV };
+ * extremum of L_c-dot, and EV_TH_EXT, theta1-dot through zero, one of theta1: there
+ * the step is split, so that a pair of zeros of L_c-dot (the post-impact transient
+ * makes them) or of a guard on theta1 (a grazing touch) inside one step is not
+ * passed over. */
+enum { EV_IMPACT, EV_FALL, EV_LIFT, EV_TW, EV_TC, EV_L2MIN, EV_LCD_EXT, EV_TH_EXT, N_EV };
 
-/* The events on theta1 and L_c_d. */
+/* The events on theta1, theta1_d and L_c_d. */
 static double guard(int k, const double *x, const double *p)
 {
     switch (k) {
     case EV_IMPACT: return x[0] - (p[CRW_P_PHI] + p[CRW_P_ALPHA]);   /* landing leg touches */
     case EV_FALL:   return x[0] - (p[CRW_P_PHI] - p[CRW_P_ALPHA]);   /* back at the start */
     case EV_TW:     return x[0] - p[CRW_P_PHI];                       /* mid-stance */
+    case EV_TH_EXT: return x[2];                                      /* theta1: extremum */
     default:        return x[3];                                      /* L_c_d: extremum */
     }
 }
 
-/* dg/dt of the guards: theta1-dot for those on theta1, and L_c-ddot (v of Eq 25
- * under exact tracking, Eq 10 otherwise) for the extrema of L_c. */
+/* dg/dt of the guards: theta1-dot for those on theta1, theta1-ddot for the extrema of
+ * theta1 and L_c-ddot for those of L_c (under exact tracking from the zero dynamics
+ * and v of Eq 25, otherwise from Eq 10). */
 static double event_rate(int k, const double *x, const double *Ld, const path_t *c)
 {
-    if (k != EV_TC) return x[2];
+    if (k != EV_TC && k != EV_TH_EXT) return x[2];
     double dx[4], v;
     if (c->control == CRW_CONTROL_TRACKING_EXACT) {
         crw_outer_loop(x, Ld, c->p, &v);
-        return v;
+        if (k == EV_TC) return v;
+        crw_zero_dynamics(x, v, c->p, dx);
+        return dx[0];
     }
     flow4(x, Ld, c, dx);
-    return dx[3];
+    return k == EV_TC ? dx[3] : dx[2];
 }
 
 /* Every event at (x, Ld). */
 static void events(const double *x, const double *Ld, path_t *c, double *g)
 {
-    for (int k = 0; k <= EV_TC; k++)
-        if (k != EV_LIFT) g[k] = guard(k, x, c->p);
+    for (int k = 0; k < N_EV; k++)
+        if (k != EV_LIFT && k != EV_L2MIN && k != EV_LCD_EXT) g[k] = guard(k, x, c->p);
     lambda2_and_rate(x, Ld, c, &g[EV_LIFT], &g[EV_L2MIN]);
     g[EV_LCD_EXT] = event_rate(EV_TC, x, Ld, c);
 }
 
 /* +1: the event fires when g goes up through zero; -1: down; 0: either. */
-static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1, 0 };
-static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0, 0 };
+static const int direction[N_EV] = { +1, -1, -1, +1, +1, +1, 0, 0 };
+static const int terminal[N_EV] = { 1, 1, 1, 0, 0, 0, 0, 0 };
 
 typedef struct { int k; path_t *c; stepper_t *s; } evctx_t;
 
@@ -134,6 +140,9 @@ static void event_rate_along(double t, void *vc, double *g, double *dg)
         if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
         else st_dense(e->s, t, y);
         expand(e->c, t, y, x, Ld);
+    } else if (e->k == EV_TH_EXT) {
+        st_dense(e->s, t, y);
+        expand(e->c, t, y, x, Ld);
     } else {                        /* theta1 and theta1-dot are the integrator's own */
         st_dense(e->s, t, y);
         x[0] = y[0];
@@ -153,6 +162,31 @@ static int crossed(int k, double g0, double g1)
 {
     if (direction[k] == 0) return (g0 < 0.0) != (g1 < 0.0);
     return direction[k] > 0 ? (g0 < 0.0 && g1 >= 0.0) : (g0 >= 0.0 && g1 < 0.0);
+}
+
+/* The zero of event k in [ta, tb] (ga, gb its values there, of opposite signs):
+ * Newton where its rate is known, Brent otherwise. */
+static double locate(int k, path_t *c, stepper_t *s, double ta, double tb, double ga,
+                     double gb)
+{
+    evctx_t ec = { k, c, s };
+    const int rated = k != EV_LIFT && k != EV_L2MIN && (k != EV_LCD_EXT || s->taylor);
+    const double tol = k == EV_L2MIN || k == EV_LCD_EXT ? TOL_T_MIN : TOL_T;
+    return rated ? root_newton(event_rate_along, &ec, ta, tb, ga, gb, tol)
+                 : root_brent(event_along, &ec, ta, tb, ga, gb, tol);
+}
+
+/* Event k again, once an extremum at t_x inside [t_old, t] is known (g_x, its value
+ * there): the first zero is in [t_old, t_x] if it crosses there (through and back,
+ * unseen at the ends), else in [t_x, t] if not found already. */
+static double split(int k, path_t *c, stepper_t *s, double t_x, double g_x, const double *g_old,
+                    const double *g_new, double t_found)
+{
+    const double t_old = st_t_old(s), t = st_t(s);
+    if (crossed(k, g_old[k], g_x)) return locate(k, c, s, t_old, t_x, g_old[k], g_x);
+    if (t_found == INFINITY && crossed(k, g_x, g_new[k]))
+        return locate(k, c, s, t_x, t, g_x, g_new[k]);
+    return t_found;
 }
 
 /* A new step from t, and the events' values there. */
@@ -237,32 +271,28 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
             if (k == EV_LCD_EXT && ((g_old[EV_TC] < 0.0) != (g_new[EV_TC] < 0.0)
                                     || (g_old[EV_TC] < 0.0) == (g_old[EV_LCD_EXT] < 0.0)))
                 continue;
-            evctx_t ec = { k, &ctx, &s };
-            const int rated = k != EV_LIFT && k != EV_L2MIN && (k != EV_LCD_EXT || s.taylor);
-            const double tol = k == EV_L2MIN || k == EV_LCD_EXT ? TOL_T_MIN : TOL_T;
-            t_ev[k] = rated ? root_newton(event_rate_along, &ec, t_old, t, g_old[k], g_new[k], tol)
-                            : root_brent(event_along, &ec, t_old, t, g_old[k], g_new[k], tol);
+            t_ev[k] = locate(k, &ctx, &s, t_old, t, g_old[k], g_new[k]);
         }
         if (t_ev[EV_LCD_EXT] < INFINITY) {   /* L_c-dot at its extremum: a pair of zeros? */
-            const double t_x = t_ev[EV_LCD_EXT];
             double xe[4], Lde[3];
-            state_at(&s, &ctx, t_x, xe, Lde);
-            if ((xe[3] < 0.0) != (g_old[EV_TC] < 0.0)) {   /* yes: the upward one is t_c */
-                evctx_t ec = { EV_TC, &ctx, &s };
-                t_ev[EV_TC] = xe[3] >= 0.0
-                    ? root_newton(event_rate_along, &ec, t_old, t_x, g_old[EV_TC], xe[3], TOL_T)
-                    : root_newton(event_rate_along, &ec, t_x, t, xe[3], g_new[EV_TC], TOL_T);
-            }
+            state_at(&s, &ctx, t_ev[EV_LCD_EXT], xe, Lde);
+            t_ev[EV_TC] = split(EV_TC, &ctx, &s, t_ev[EV_LCD_EXT], guard(EV_TC, xe, p), g_old,
+                                g_new, t_ev[EV_TC]);
+        }
+        if (t_ev[EV_TH_EXT] < INFINITY) {    /* theta1 at its extremum: a guard grazed? */
+            double xe[4], Lde[3];
+            state_at(&s, &ctx, t_ev[EV_TH_EXT], xe, Lde);
+            for (int k = EV_IMPACT; k <= EV_TW; k++)
+                if (k != EV_LIFT)
+                    t_ev[k] = split(k, &ctx, &s, t_ev[EV_TH_EXT], guard(k, xe, p), g_old, g_new,
+                                    t_ev[k]);
         }
         if (t_ev[EV_L2MIN] < INFINITY) {      /* lambda2 at its minimum inside the step */
             double xm[4], Ldm[3];
             state_at(&s, &ctx, t_ev[EV_L2MIN], xm, Ldm);
             l2_in = lambda2_at(xm, Ldm, &ctx);
-            if (l2_in < 0.0) {               /* lift-off before it, dipped through or not */
-                evctx_t ec = { EV_LIFT, &ctx, &s };
-                t_ev[EV_LIFT] = root_brent(event_along, &ec, t_old, t_ev[EV_L2MIN],
-                                           g_old[EV_LIFT], l2_in, TOL_T);
-            }
+            t_ev[EV_LIFT] = split(EV_LIFT, &ctx, &s, t_ev[EV_L2MIN], l2_in, g_old, g_new,
+                                  t_ev[EV_LIFT]);
         }
         memcpy(g_old, g_new, sizeof g_old);
         int first = -1;
