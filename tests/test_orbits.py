@@ -148,7 +148,7 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
 
 def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, monkeypatch):
     """P runs on the simulation's own engine (crw_integrate): P^3 of a point off the gait
-    lands where simulate() does; and a step longer than MAX_STEP_TIME is its own status."""
+    lands where simulate() does; and a step longer than LONGEST_STEP is its own status."""
     import crw_sym.orbits as orbits
     g = gait_3hz
     p = g.params
@@ -159,6 +159,6 @@ def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, 
     s = run.steps[-1]
     np.testing.assert_allclose(z3, [s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"],
                                     s["t_impact"]], rtol=0, atol=1e-9)
-    monkeypatch.setattr(orbits, "MAX_STEP_TIME", 0.01)
+    monkeypatch.setattr(orbits, "LONGEST_STEP", 0.01)
     with pytest.raises(GaitError, match=r"a step longer than 0.01 s after 0 of 1 impacts"):
         return_map(p, g.z, 1)

@@ -17,8 +17,9 @@ from .descriptors import N_PSI, describe, step_length
 from .params import Params
 from .simulate import STATUS, simulate
 
-#: Longest step the map integrates before it gives up [s].
-MAX_STEP_TIME = 10.0
+#: Longest step, impact to impact, that the return map integrates before it gives up [s]
+#: (not sweep.MAX_STEP_TIME, the time budget per recorded step of a sweep run).
+LONGEST_STEP = 10.0
 
 
 class GaitError(RuntimeError):
@@ -37,11 +38,11 @@ def return_map(params, z, n=1, *, jacobian=True, rtol=1e-12, atol=1e-12):
         raise ValueError(f"n = {n!r}: must be >= 1")
     out = ffi.new("crw_map_t *")
     lib.crw_return_map(params.kernel_array(), ffi.new("double[4]", list(z)), int(n), rtol, atol,
-                       MAX_STEP_TIME, int(bool(jacobian)), out)
+                       LONGEST_STEP, int(bool(jacobian)), out)
     if out.status != lib.CRW_T_END:
         reason = STATUS[out.status]
         if out.status == lib.CRW_STEP_TIME:
-            reason = f"a step longer than {MAX_STEP_TIME} s"
+            reason = f"a step longer than {LONGEST_STEP} s"
         raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
                         "impacts")
     z_n = np.array(list(out.z))
