@@ -23,7 +23,7 @@
 /* lambda2 (Section 2.1) and its rate along the flow. Under exact tracking both come
  * from the generated compact form (u eliminated through L_c-ddot = v); otherwise the
  * rate is a central difference along the flow's tangent (x-dot, and L_d's rates of
- * Eq 26): dlambda2/dt = grad lambda2 . tangent exactly, to O(delta^2). */
+ * Eq 26), since dlambda2/dt = grad lambda2 . tangent; its error is O(delta^2). */
 #define RATE_DELTA 1e-6             /* [s]; lambda2 varies on 2/K_D, 1/f_c >~ 1e-2 s */
 static void lambda2_and_rate(const double *x, const double *Ld, path_t *c, double *l2,
                              double *rate)
