@@ -1,6 +1,8 @@
 /* The hybrid walker of Sections 2-3: flow (Eq 10 closed by Eqs 24-26), guard
  * and reset (impact at theta1 = phi + alpha, Eqs 16, 20, 21), terminal events
- * (falling backward, lift-off) and the markers t_w and t_c of Section 4.1.
+ * (falling backward, lift-off) and the markers t_w and t_c of Section 4.1, all
+ * located to 1e-12 s; the extrema of theta1, L_c-dot and lambda2 are located too,
+ * so that no pair of zeros inside one integrator step is passed over.
  * One call integrates a whole run and fills step records. */
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
