@@ -112,6 +112,8 @@ def emit(entries):
          mat("closed_loop_jacobian_x", [f"d{n}/dt" for n in names], names)),
         ("crw_outer_loop", "Eq (25): the outer-loop input v, which the control makes L_c-ddot.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("v", e["v"])]),
+        ("crw_outer_loop_rate", "Eqs (25)-(26): dv/dt under the tracking (L_c-ddot = v).",
+         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("dv/dt", e["v_d"])]),
         ("crw_zero_dynamics", "Eqs (10), (24)-(25): theta1-ddot when the tracking imposes "
          "L_c-ddot = v (the fast path; x[1] and x[3] are not read).",
          [("x", STATE), ("v", None), ("p", PARAMS)],

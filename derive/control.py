@@ -67,12 +67,17 @@ def lambda2_zero_dynamics_compact():
     return sp.cos(theta1) * radial * arm / (2 * L3)
 
 
+def outer_loop_rate():
+    """dv/dt: Eq (25) differentiated under the tracking (L_c-ddot = v, v again by
+    Eq 25), with L_d-dddot = -(2 pi f_c)^2 L_d_d (Eq 26): a function of the state and L_d."""
+    return (K_D * (L_d_dd - outer_loop()) + K_P * (L_d_d - L_c_d)
+            - (2 * sp.pi * f_c) ** 2 * L_d_d)
+
+
 def rate_under_tracking(expr, theta1_dd):
     """d/dt of an expression of (theta1, L_c, theta1_d, v) along the zero dynamics: theta1
-    by ``theta1_dd``, L_c by L_c_d, and v by Eq (25) differentiated with L_c-ddot = v
-    and L_d-dddot = -(2 pi f_c)^2 L_d_d (Eq 26). Then v itself by Eq (25): the result
-    is a function of the state and L_d."""
-    v_d = K_D * (L_d_dd - v) + K_P * (L_d_d - L_c_d) - (2 * sp.pi * f_c) ** 2 * L_d_d
+    by ``theta1_dd``, L_c by L_c_d, and v by outer_loop_rate. Then v itself by Eq (25):
+    the result is a function of the state and L_d."""
     rate = (sp.diff(expr, theta1) * theta1_d + sp.diff(expr, theta1_d) * theta1_dd
-            + sp.diff(expr, L_c) * L_c_d + sp.diff(expr, v) * v_d)
+            + sp.diff(expr, L_c) * L_c_d + sp.diff(expr, v) * outer_loop_rate())
     return rate.subs(v, outer_loop())

@@ -218,6 +218,7 @@ def build():
     entries["lambda2_zero_dynamics"] = ("2.1, 24-25", lam_zd)
     entries["lambda2_zero_dynamics_rate"] = ("2.1, 24-26", control.rate_under_tracking(
         lam_zd, compact))
+    entries["v_d"] = ("25-26", control.outer_loop_rate())
     verdicts.append(Verdict(
         "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
         "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "

@@ -451,6 +451,19 @@ void crw_outer_loop(const double *x, const double *Ld, const double *p, double *
     out[0] = K_D*(-L_c_d + L_d_d) + K_P*(-L_c + L_d) + L_d_dd;  /* v */
 }
 
+void crw_outer_loop_rate(const double *x, const double *Ld, const double *p, double *out)
+{
+    const double L_c = x[1];
+    const double L_c_d = x[3];
+    const double L_d = Ld[0];
+    const double L_d_d = Ld[1];
+    const double f_c = p[8];
+    const double K_P = p[9];
+    const double K_D = p[10];
+    const double w0 = -L_c_d + L_d_d;
+    out[0] = K_D*(-K_D*w0 - K_P*(-L_c + L_d)) + K_P*w0 - 4*pow(M_PI, 2)*L_d_d*pow(f_c, 2);  /* dv/dt */
+}
+
 void crw_zero_dynamics(const double *x, double v, const double *p, double *out)
 {
     const double theta1 = x[0];

@@ -121,6 +121,11 @@ void crw_closed_loop_jacobian(const double *x, const double *Ld, const double *p
  */
 void crw_outer_loop(const double *x, const double *Ld, const double *p, double *out);
 
+/* Eqs (25)-(26): dv/dt under the tracking (L_c-ddot = v).
+ *   out[0]: dv/dt
+ */
+void crw_outer_loop_rate(const double *x, const double *Ld, const double *p, double *out);
+
 /* Eqs (10), (24)-(25): theta1-ddot when the tracking imposes L_c-ddot = v (the fast path; x[1] and x[3] are not read).
  *   out[0]: dtheta1_d/dt
  */

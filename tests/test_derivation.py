@@ -166,3 +166,19 @@ def test_the_rate_of_lambda2_under_tracking_is_its_derivative_along_the_closed_l
         point = {s: sp.Rational(rng.randint(1, 999), 1000)
                  for s in rate.free_symbols | derived.free_symbols}
         assert abs(sp.N(rate.subs(point) - derived.subs(point), 30)) < 1e-20
+
+
+def test_the_rate_of_v_is_its_derivative_along_the_closed_loop():
+    """dv/dt of Eq (25), as the fast path's events use it, against v differentiated along
+    the closed-loop Eq (10) and along L_d of Eq (26) (L_d-dddot = -(2 pi f_c)^2 L_d-dot)."""
+    from derive.codegen import STATE
+    from derive.symbols import L_d, L_d_d, L_d_dd, f_c
+    v, flow = REC["v"], REC["closed_loop"]
+    rate = (sum(sp.diff(v, s) * flow[i] for i, s in enumerate(STATE))
+            + sp.diff(v, L_d) * L_d_d + sp.diff(v, L_d_d) * L_d_dd
+            + sp.diff(v, L_d_dd) * (-(2 * sp.pi * f_c) ** 2 * L_d_d))
+    rng = random.Random(17)
+    for _ in range(3):
+        point = {s: sp.Rational(rng.randint(1, 999), 1000)
+                 for s in rate.free_symbols | REC["v_d"].free_symbols}
+        assert abs(sp.N(rate.subs(point) - REC["v_d"].subs(point), 30)) < 1e-20

@@ -50,6 +50,7 @@ int main(void) {
     SHOW("crw_closed_loop", 4, crw_closed_loop(x, Ld, p, out))
     SHOW("crw_closed_loop_jacobian", 16, crw_closed_loop_jacobian(x, Ld, p, out))
     SHOW("crw_outer_loop", 1, crw_outer_loop(x, Ld, p, out))
+    SHOW("crw_outer_loop_rate", 1, crw_outer_loop_rate(x, Ld, p, out))
     SHOW("crw_zero_dynamics", 1, crw_zero_dynamics(x, u, p, out))
     SHOW("crw_lambda2", 1, crw_lambda2(x, u, p, out))
     SHOW("crw_lambda2_zero_dynamics", 2, crw_lambda2_zero_dynamics(x, Ld, p, out))
@@ -89,6 +90,7 @@ def _expected(rec):
         "crw_closed_loop": _flat(r["closed_loop"]),
         "crw_closed_loop_jacobian": _flat(r["closed_loop_jacobian_x"]),
         "crw_outer_loop": [r["v"]],
+        "crw_outer_loop_rate": [r["v_d"]],
         "crw_zero_dynamics": [r["theta1_dd_zero_dynamics"].subs(v, u)],   # u's slot carries v
         "crw_lambda2": [r["lambda2"]],
         "crw_lambda2_zero_dynamics": [r["lambda2_zero_dynamics"].subs(v, r["v"]),

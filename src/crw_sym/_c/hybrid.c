@@ -136,22 +136,18 @@ static void event_rate_along(double t, void *vc, double *g, double *dg)
 {
     const evctx_t *e = (const evctx_t *)vc;
     double y[DOP853_NMAX], x[4], Ld[3];
-    if (e->k == EV_TC || e->k == EV_LCD_EXT) {
-        if (e->s->taylor) y[0] = y[1] = 0.0;    /* L_c in closed form: theta1 unread */
-        else st_dense(e->s, t, y);
-        expand(e->c, t, y, x, Ld);
-    } else if (e->k == EV_TH_EXT) {
-        st_dense(e->s, t, y);
+    const int on_L_c = e->k == EV_TC || e->k == EV_LCD_EXT;
+    if (on_L_c && e->s->taylor) y[0] = y[1] = 0.0;     /* L_c in closed form: theta1 unread */
+    else st_dense(e->s, t, y);
+    if (on_L_c || e->k == EV_TH_EXT) {
         expand(e->c, t, y, x, Ld);
     } else {                        /* theta1 and theta1-dot are the integrator's own */
-        st_dense(e->s, t, y);
         x[0] = y[0];
         x[2] = e->s->taylor ? y[1] : y[2];
     }
-    if (e->k == EV_LCD_EXT) {       /* v and its rate: Eq (25) differentiated, L_c'' = v */
-        const double *p = e->c->p, w = 2.0 * M_PI * p[CRW_P_F_C];
-        crw_outer_loop(x, Ld, p, g);
-        *dg = p[CRW_P_K_D] * (Ld[2] - *g) + p[CRW_P_K_P] * (Ld[1] - x[3]) - w * w * Ld[1];
+    if (e->k == EV_LCD_EXT) {       /* L_c-ddot = v and its rate (fast path only) */
+        crw_outer_loop(x, Ld, e->c->p, g);
+        crw_outer_loop_rate(x, Ld, e->c->p, dg);
         return;
     }
     *g = guard(e->k, x, e->c->p);
@@ -234,7 +230,7 @@ static void compose_step_jacobian(stepper_t *s, path_t *c, double t_i, const dou
     flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
     saltation_step(y + 4, c->f0, fm, D, J);
-    saltation_compose(J, jac);
+    mat4_left_multiply(J, jac);
 }
 
 void crw_integrate(const double *p, int control, const double *x0, double t0, double t_end,
@@ -304,12 +300,8 @@ void crw_integrate(const double *p, int control, const double *x0, double t0, do
             if (t_samples[js] >= t_old) sample(&s, &ctx, t_samples[js], samples + CRW_NSAMPLE * js);
         /* Markers up to the first terminal event, in time order (each kind once per step). */
         if (t_ev[EV_TW] <= t_cut) cur.t_w = t_ev[EV_TW];
-        if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC) {
-            double xc[4], Ldc[3];
-            state_at(&s, &ctx, t_ev[EV_TC], xc, Ldc);
-            if (event_rate(EV_TC, xc, Ldc, &ctx) > 0.0)           /* a minimum of L_c */
-                cur.t_c[cur.n_tc++] = t_ev[EV_TC];
-        }
+        if (t_ev[EV_TC] <= t_cut && cur.n_tc < CRW_MAX_TC)   /* L_c-dot up through 0 */
+            cur.t_c[cur.n_tc++] = t_ev[EV_TC];
         if (t_ev[EV_L2MIN] <= t_cut && l2_in < cur.lambda2_min) cur.lambda2_min = l2_in;
         if (first < 0) {                 /* no terminal event: lambda2 at the step end */
             if (g_old[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = g_old[EV_LIFT];

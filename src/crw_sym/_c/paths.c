@@ -4,6 +4,7 @@
 #include "crw_model.h"
 #include "hybrid.h"
 #include "paths.h"
+#include "saltation.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -105,12 +106,8 @@ static void variations(const double *x, const double *Ld, const path_t *c, const
 {
     double A[16];
     crw_closed_loop_jacobian(x, Ld, c->p, A);
-    for (int i = 0; i < 4; i++)
-        for (int j = 0; j < 4; j++) {
-            double s = 0.0;
-            for (int k = 0; k < 4; k++) s += A[4 * i + k] * Phi[4 * k + j];
-            dPhi[4 * i + j] = s;
-        }
+    memcpy(dPhi, Phi, 16 * sizeof *dPhi);
+    mat4_left_multiply(A, dPhi);
 }
 
 /* Make (t, x) the anchor of the tracking error, and the integrator's state y. */
@@ -135,23 +132,16 @@ static int anchor(path_t *c, double t, const double *x, double *y)
     return 2;
 }
 
-/* The integrator's right-hand side: the general path integrates Eq (10)
- * whole; the exact-tracking path only theta1, with L_c in closed form and
- * theta1-ddot from the zero dynamics (generated crw_zero_dynamics), since the
- * tracking imposes L_c-ddot = v of Eq (25). */
+/* DOP853's right-hand side, on the general path: Eq (10) whole, and the variations
+ * when the return map asks for them. (The fast path's integrator takes the Taylor
+ * series of zero_dynamics_series instead.) */
 static void flow(double t, const double *y, double *dy, void *vc)
 {
     path_t *c = (path_t *)vc;
-    double x[4], Ld[3], v;
+    double x[4], Ld[3];
     expand(c, t, y, x, Ld);
-    if (c->control != CRW_CONTROL_TRACKING_EXACT) {
-        flow4(x, Ld, c, dy);
-        if (c->variational) variations(x, Ld, c, y + 4, dy + 4);
-        return;
-    }
-    crw_outer_loop(x, Ld, c->p, &v);
-    dy[0] = y[1];
-    crw_zero_dynamics(x, v, c->p, dy + 1);
+    flow4(x, Ld, c, dy);
+    if (c->variational) variations(x, Ld, c, y + 4, dy + 4);
 }
 
 /* v of Eq (25) is L_d'' + K_D e' + K_P e, where L_d'' = -(2 pi f_c)^2 L_d (Eq 26) and
@@ -187,9 +177,7 @@ static void zero_dynamics_series(double t, const double *y, int order, double *Y
     crw_zero_dynamics_taylor(V, order, c->p, Y);
 }
 
-
-void st_init(stepper_t *s, path_t *c, double t0, const double *x0, double rtol,
-                    double atol)
+void st_init(stepper_t *s, path_t *c, double t0, const double *x0, double rtol, double atol)
 {
     double y[DOP853_NMAX];
     const int n = anchor(c, t0, x0, y);
@@ -206,7 +194,6 @@ int st_step(stepper_t *s, path_t *c, double t_max)
     return s->taylor ? taylor_step(&s->tl, zero_dynamics_series, c, t_max)
                      : dop853_step(&s->d, flow, c, t_max);
 }
-
 
 void st_dense(stepper_t *s, double tt, double *y)
 {

@@ -37,7 +37,7 @@ void saltation_step(const double *Phi, const double *f0, const double *fm, const
     memcpy(J, G, sizeof G);
 }
 
-void saltation_compose(const double *A, double *B)
+void mat4_left_multiply(const double *A, double *B)
 {
     double C[16];
     for (int i = 0; i < 4; i++)

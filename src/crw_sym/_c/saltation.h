@@ -15,7 +15,7 @@
 void saltation_step(const double *Phi, const double *f0, const double *fm, const double *D,
                     double *J);
 
-/* B = A B for row-major 4x4 matrices. */
-void saltation_compose(const double *A, double *B);
+/* B = A B for row-major 4x4 matrices (steps composed; also the variations, Phi' = A Phi). */
+void mat4_left_multiply(const double *A, double *B);
 
 #endif /* SALTATION_H */
