@@ -41,6 +41,23 @@ def _positive_int(text):
     return value
 
 
+def _add_set(parser):
+    parser.add_argument("--set", type=_assignment, action="append", default=[],
+                        metavar="NAME=VALUE",
+                        help=f"override a parameter ({', '.join(PARAM_NAMES)})")
+
+
+def _add_gait(parser):
+    parser.add_argument("--n", type=_positive_int, default=1, help="steps per period (1)")
+    parser.add_argument("--m", type=_positive_int, default=1, help="forcing periods (1)")
+
+
+def _add_out(parser):
+    parser.add_argument("--out", type=Path, default=Path("out"),
+                        help="output folder (default out)")
+    parser.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
+
+
 def _parser():
     ap = argparse.ArgumentParser(prog="crw", description=(
         "Combined rimless wheel with an active wobbling mass: the paper's gait sweeps "
@@ -55,19 +72,17 @@ def _parser():
     sw.add_argument("--masses", nargs="+", type=float, metavar="M_C",
                     help="wobbling masses [kg] (default: 0.1 0.5 1.0 2.0 for A and B; "
                     "1.508 for P)")
-    sw.add_argument("--out", type=Path, default=Path("out"), help="output folder (default out)")
+    _add_out(sw)
     sw.add_argument("--start", type=float, help="first value of the varied parameter")
     sw.add_argument("--stop", type=float, help="last value of the varied parameter")
     sw.add_argument("--step", type=float, help="grid step of the varied parameter")
     sw.add_argument("--transient", type=float, help="seconds before recording (default 100)")
     sw.add_argument("--steps", type=_positive_int, help="recorded steps per run (default 20)")
-    sw.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE",
-                    help=f"override a parameter ({', '.join(PARAM_NAMES)})")
+    _add_set(sw)
     sw.add_argument("--rtol", type=float, default=1e-9, help="integrator tolerance (1e-9)")
     sw.add_argument("--workers", type=_positive_int, help="threads (default: every core)")
     sw.add_argument("--scheduler", metavar="ADDRESS",
                     help="a dask.distributed scheduler to run on (pip install 'crw-sym[dask]')")
-    sw.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
     sw.add_argument("--no-figures", action="store_true", help="stores and CSV only")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.add_argument("--set-aside-stale", action="store_true",
@@ -79,38 +94,33 @@ def _parser():
     ex.add_argument("-o", "--output", type=Path, help="CSV path (default: the store's, .csv)")
 
     pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder")
-    pl.add_argument("--out", type=Path, default=Path("out"))
-    pl.add_argument("--pdf", action="store_true")
+    _add_out(pl)
 
     ob = sub.add_parser("orbit", help="find an n:m gait by Newton's method; its multipliers",
                         description="An n:m entrained gait (n steps in m forcing periods) as "
                         "a fixed point of the return map, seeded by a simulation from Eq (27).")
-    ob.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
-    ob.add_argument("--n", type=_positive_int, default=1, help="steps per period (1)")
-    ob.add_argument("--m", type=_positive_int, default=1, help="forcing periods (1)")
+    _add_set(ob)
+    _add_gait(ob)
 
     co = sub.add_parser("continue", help="continue a gait in one parameter: folds, "
                         "period doublings, tori", description="Pseudo-arclength "
                         "continuation of the n:m gait found as by `crw orbit`.")
-    co.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
-    co.add_argument("--n", type=_positive_int, default=1)
-    co.add_argument("--m", type=_positive_int, default=1)
+    _add_set(co)
+    _add_gait(co)
     co.add_argument("--parameter", default="f_c", choices=("f_c", "phi", "m_c", "A_m"))
     co.add_argument("--stop", type=float, required=True, help="value to continue towards")
     co.add_argument("--max-points", type=_positive_int, default=200)
     co.add_argument("--switch", type=int, default=0, metavar="DEPTH",
                     help="at each period doubling, switch to the doubled gait and continue "
                     "it, DEPTH doublings deep (0)")
-    co.add_argument("--out", type=Path, default=Path("out"))
-    co.add_argument("--pdf", action="store_true")
+    _add_out(co)
 
     to = sub.add_parser("tongue", help="edges of n:m entrainment in (f_c, phi) or (f_c, A_m)",
                         description="Finds the n:m gait, continues it in f_c to its folds, "
                         "follows each fold in two parameters, and draws the curves over a "
                         "brute-force grid.")
-    to.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
-    to.add_argument("--n", type=_positive_int, default=1)
-    to.add_argument("--m", type=_positive_int, default=1)
+    _add_set(to)
+    _add_gait(to)
     to.add_argument("--second", default="phi", choices=("phi", "A_m"))
     to.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
                     help="range of the second parameter")
@@ -118,25 +128,23 @@ def _parser():
     to.add_argument("--grid", type=_positive_int, nargs=2, default=[31, 21],
                     metavar=("N_F_C", "N_SECOND"), help="brute-force grid (31 21)")
     to.add_argument("--max-points", type=_positive_int, default=200)
-    to.add_argument("--out", type=Path, default=Path("out"))
-    to.add_argument("--pdf", action="store_true")
+    _add_out(to)
 
     hy = sub.add_parser("hysteresis", help="quasi-static sweep up and down, the state carried "
                         "from value to value", description="Each value starts from the last "
                         "impact of the previous one; the two passes differ where attractors "
                         "coexist.")
-    hy.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    _add_set(hy)
     hy.add_argument("--parameter", default="f_c", choices=("f_c", "phi", "A_m", "m_c"))
     hy.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
     hy.add_argument("--step", type=float, default=0.05)
     hy.add_argument("--transient", type=float, default=30.0, help="seconds per value (30)")
-    hy.add_argument("--out", type=Path, default=Path("out"))
-    hy.add_argument("--pdf", action="store_true")
+    _add_out(hy)
 
     ba = sub.add_parser("basin", help="basin of attraction over theta1_d(0) and the forcing "
                         "phase", description="Runs from a grid of starts (the impact posture, "
                         "the mass on L_d), each labelled by where it ends.")
-    ba.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    _add_set(ba)
     ba.add_argument("--theta1-d", type=float, nargs=2, default=[2.0, 6.0], metavar=("LO", "HI"),
                     help="range of theta1_d(0) [rad/s] (2 6)")
     ba.add_argument("--grid", type=_positive_int, nargs=2, default=[60, 60],
@@ -146,11 +154,10 @@ def _parser():
     ba.add_argument("--workers", type=_positive_int)
     ba.add_argument("--scheduler", metavar="ADDRESS",
                     help="a dask.distributed scheduler to run on (pip install dask distributed)")
-    ba.add_argument("--out", type=Path, default=Path("out"))
-    ba.add_argument("--pdf", action="store_true")
+    _add_out(ba)
 
     si = sub.add_parser("simulate", help="one run: status, steps and entrainment")
-    si.add_argument("--set", type=_assignment, action="append", default=[], metavar="NAME=VALUE")
+    _add_set(si)
     si.add_argument("--t-end", type=float, default=20.0, help="seconds to simulate (20)")
     si.add_argument("--last", type=_positive_int, default=5, help="steps to print (5)")
     si.add_argument("--rtol", type=float, default=1e-10)
