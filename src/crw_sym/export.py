@@ -4,23 +4,53 @@ Columns: the run's m_c, f_c, phi and every other parameter that varies in the
 store, its status, time of the end (t_final: the failure time for a failed
 run), entrainment (kind, n, m), then the step's index k and the descriptors of
 STEP_FIELDS. A run without recorded steps (it failed during the transient)
-keeps one row with empty descriptor fields. Floats are written with repr, so the
-file is byte-identical for identical stores and reads back to the same doubles.
+keeps one row with empty descriptor fields; a missing value is an empty cell.
+Floats are written with repr, so the file is byte-identical for identical stores
+and reads back to the same doubles. A text cell that a spreadsheet would read as
+a formula (it begins with =, +, -, @, a tab or a carriage return) is prefixed
+with a quote; numbers are never altered. The file is written atomically and
+never over the store it reads (files.atomic_output).
 """
 import csv
 import json
 
 from .descriptors import STEP_FIELDS
+from .files import atomic_output
 
 RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m")
+FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
 def _cell(value):
-    return repr(value) if isinstance(value, float) else str(value)
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str) and value.startswith(FORMULA_START):
+        return "'" + value
+    return str(value)
 
 
 def write_csv(store, path):
-    """Write ``store`` to ``path``; returns the number of rows."""
+    """Write ``store`` to ``path`` as CSV.
+
+    Parameters
+    ----------
+    store : crw_sym.store.Store
+        An open store.
+    path : path-like
+        The CSV file; written under a temporary name and renamed into place.
+
+    Returns
+    -------
+    int
+        The number of rows written (header excluded).
+
+    Raises
+    ------
+    crw_sym.files.OutputError
+        ``path`` is the store itself, another SQLite store, or a folder.
+    """
     runs = store.runs()
     params = [json.loads(r["params"]) for r in runs]
     names = list(params[0]) if params else []
@@ -30,7 +60,8 @@ def write_csv(store, path):
     for s in store.steps():
         steps.setdefault((s["m_c"], s["value"]), []).append(s)
     n_rows = 0
-    with open(path, "w", newline="") as f:
+    with atomic_output(path, [store.path], name="csv") as tmp, \
+            open(tmp, "w", newline="") as f:
         out = csv.writer(f, lineterminator="\n")
         out.writerow([*shown, *RUN_COLUMNS, "k", *STEP_FIELDS])
         for run, p in zip(runs, params):

@@ -1,35 +1,77 @@
-"""A progress bar on stderr: count, rate and time left (no dependency)."""
+"""Progress of a long run on stderr: a live bar on a terminal, a few plain lines in a log.
+
+On a terminal the bar is tqdm's, fitted to the terminal's width. Written to a file
+or a pipe, there are no carriage returns: one line at the start, one at each tenth
+done (at most every ``every_log`` seconds) and one at the end.
+"""
 import sys
 import time
 
+from tqdm import tqdm
+
 
 class Progress:
-    """``update(n)`` after each n finished items; redraws at most every ``every`` seconds."""
+    """``update(n)`` after each n finished items; ``close()`` (or the end) finishes it.
 
-    def __init__(self, total, label="", stream=None, every=0.2, width=30, unit="runs"):
-        self.total, self.label, self.every, self.width = total, label, every, width
-        self.unit = unit
+    Parameters
+    ----------
+    total : int
+        Items to do (0 is allowed: a resumed run with nothing left says so once).
+    label : str
+        What is being done, shown before the count.
+    stream : file, optional
+        Where to write (default ``sys.stderr``).
+    unit : str
+        The items' name, for the rate.
+    every_log : float
+        Least time between two plain lines when ``stream`` is not a terminal [s].
+    """
+
+    def __init__(self, total, label="", stream=None, unit="runs", every_log=10.0):
+        self.total, self.label, self.unit, self.every_log = int(total), label, unit, every_log
         self.stream = sys.stderr if stream is None else stream
         self.done = 0
-        self._start = self._drawn = time.perf_counter()
-        self._draw(force=True)
+        self._start = time.perf_counter()
+        self._closed = False
+        isatty = getattr(self.stream, "isatty", None)
+        if isatty is not None and isatty():
+            self._bar = tqdm(total=self.total, desc=label, unit=unit, file=self.stream,
+                             dynamic_ncols=True, leave=True)
+        else:
+            self._bar = None
+            self._logged_tenth, self._logged_at = 0, self._start
+            self._line(f"{self.total} {unit} to do")
+        if self.total == 0:
+            self.close()
 
     def update(self, n=1):
         self.done += n
-        self._draw(force=self.done >= self.total)
-
-    def _draw(self, force=False):
-        now = time.perf_counter()
-        if not force and now - self._drawn < self.every:
-            return
-        self._drawn = now
-        elapsed = now - self._start
-        rate = self.done / elapsed if elapsed > 0 else 0.0
-        left = (self.total - self.done) / rate if rate > 0 else float("nan")
-        filled = self.width * self.done // max(self.total, 1)
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] "
-                          f"{self.done}/{self.total}  {rate:7.1f} {self.unit}/s  "
-                          f"{left:6.1f} s left ")
+        if self._bar is not None:
+            self._bar.update(n)
+        else:
+            tenth = 10 * self.done // max(self.total, 1)
+            now = time.perf_counter()
+            if tenth > self._logged_tenth and now - self._logged_at >= self.every_log:
+                self._logged_tenth, self._logged_at = tenth, now
+                self._line(f"{self.done}/{self.total} {self.unit}, {self._rate()}")
         if self.done >= self.total:
-            self.stream.write("\n")
+            self.close()
+
+    def close(self):
+        """Finish the bar (or write the closing line); later calls do nothing."""
+        if self._closed:
+            return
+        self._closed = True
+        if self._bar is not None:
+            self._bar.close()
+        else:
+            self._line(f"done: {self.done}/{self.total} {self.unit} in "
+                       f"{time.perf_counter() - self._start:.1f} s")
+
+    def _rate(self):
+        elapsed = time.perf_counter() - self._start
+        return f"{self.done / elapsed:.1f} {self.unit}/s" if elapsed > 0 else "-"
+
+    def _line(self, text):
+        self.stream.write(f"{self.label}: {text}\n" if self.label else f"{text}\n")
         self.stream.flush()

@@ -1,0 +1,84 @@
+"""No output is ever half-written, and none is written over an input or a store."""
+import csv
+import shutil
+
+import pytest
+
+from crw_sym import export
+from crw_sym.export import write_csv
+from crw_sym.files import OutputError, atomic_output, check_output, is_sqlite
+from crw_sym.procedures import procedure
+from crw_sym.store import Store
+from crw_sym.sweep import run_sweep
+
+SMALL = procedure("A", start=2.9, stop=3.0, step=0.1, t_transient=5.0, n_steps=3)
+
+
+@pytest.fixture(scope="module")
+def store_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("store") / "A.sqlite"
+    run_sweep(SMALL, path, masses=(0.5,), progress=False)
+    return path
+
+
+def test_the_csv_is_never_written_over_its_own_store(store_path, tmp_path):
+    """`crw export o/B.sqlite -o o/B.sqlite` used to replace the store with CSV."""
+    before = store_path.read_bytes()
+    with Store(store_path) as store, pytest.raises(OutputError, match="is the input"):
+        write_csv(store, store_path)
+    assert store_path.read_bytes() == before
+
+
+def test_no_sqlite_store_is_written_over_whatever_its_name(store_path, tmp_path):
+    disguised = tmp_path / "x.csv"
+    shutil.copy(store_path, disguised)
+    assert is_sqlite(disguised)
+    with Store(store_path) as store, pytest.raises(OutputError, match="SQLite store"):
+        write_csv(store, disguised)
+    assert disguised.read_bytes() == store_path.read_bytes()
+
+
+def test_a_failure_while_writing_leaves_the_old_file_whole(store_path, tmp_path, monkeypatch):
+    out = tmp_path / "A.csv"
+    out.write_text("the old file\n")
+
+    def broken(*_):
+        raise KeyboardInterrupt          # as a kill half way through would leave it
+    with Store(store_path) as store:
+        monkeypatch.setattr(export, "_cell", broken)
+        with pytest.raises(KeyboardInterrupt):
+            write_csv(store, out)
+    assert out.read_text() == "the old file\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["A.csv"]      # no temporary left
+
+
+def test_missing_values_are_empty_cells_and_numbers_read_back(store_path, tmp_path):
+    out = tmp_path / "A.csv"
+    with Store(store_path) as store:
+        rows = write_csv(store, out)
+    table = list(csv.DictReader(out.open()))
+    assert len(table) == rows and rows > 0
+    assert all(cell != "None" for row in table for cell in row.values())
+    for row in table:
+        float(row["m_c"]), float(row["f_c"])
+
+
+@pytest.mark.parametrize("text", ["=HYPERLINK(\"x\")", "+1+1", "-2+3", "@SUM(A1)", "\tx"])
+def test_text_that_a_spreadsheet_would_run_is_quoted(text):
+    assert export._cell(text) == "'" + text
+    assert export._cell(-2.5) == "-2.5" and export._cell("1:1") == "1:1"
+
+
+def test_outputs_into_a_folder_or_a_missing_folder_are_refused(tmp_path):
+    with pytest.raises(OutputError, match="is a folder"):
+        check_output(tmp_path)
+    with pytest.raises(OutputError, match="does not exist"):
+        check_output(tmp_path / "no" / "such.csv")
+
+
+def test_atomic_output_keeps_the_suffix_and_renames_into_place(tmp_path):
+    out = tmp_path / "fig.png"
+    with atomic_output(out) as tmp:
+        assert tmp.suffix == ".png" and tmp.parent == tmp_path and not out.exists()
+        tmp.write_bytes(b"new")
+    assert out.read_bytes() == b"new" and len(list(tmp_path.iterdir())) == 1
