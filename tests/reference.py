@@ -1,27 +1,32 @@
 """Independent reference simulator for the CRW with an active wobbling mass.
 
 This module is deliberately plain: it shares no code with the compiled hybrid
-stepper (``src/crw_sym/_c``).  The only thing it takes from the project is the
-record of derived expressions (``generated/expressions.json``, read through
-``derive.record.load``); everything numerical is done here with
-``sympy.lambdify`` (numpy back end) and ``scipy.integrate.solve_ivp``
-(``method='DOP853'``).
+stepper (``src/crw_sym/_c``) and none with the derivation (``derive/``). Its
+equations are the paper's as printed, typed by hand in ``paper_printed.py``
+(Eqs. 10, 16, 20-26 and lambda2 of Sec. 2.1; only ``derive.symbols`` is shared,
+for the names of the symbols). So a wrong derived expression, a wrong code
+generator and a wrong kernel would each be seen against it. Where the print
+is wrong (generated/DERIVATION.md: Eq. 35's h[7] and the middle line of Eq. 23)
+the reference does not use the printed form: Eq. (10) and the controller of
+Eqs. (23)-(25) are printed correctly, and those are what it integrates.
+Everything numerical is done here with ``sympy.lambdify`` (numpy back end) and
+``scipy.integrate.solve_ivp`` (``method='DOP853'``).
 
 The hybrid system is that of Sections 2-3 of the paper:
 
 * Flow: the reduced 2-DOF dynamics of Eq. (10) in closed loop with the
-  input-output linearising controller of Eqs. (23)-(25), i.e. the record's
-  ``closed_loop`` field d/dt [theta1, L_c, theta1_d, L_c_d], driven by the
-  desired trajectory of Eq. (26), L_d(t) = A_m sin(2 pi f_c t), evaluated in
-  absolute time t (it is *not* reset at impacts).
+  input-output linearising controller of Eqs. (23)-(25), u = (v - B) / A,
+  v = L_d_dd + K_D (L_d_d - L_c_d) + K_P (L_d - L_c), driven by the desired
+  trajectory of Eq. (26), L_d(t) = A_m sin(2 pi f_c t), evaluated in absolute
+  time t (it is *not* reset at impacts).
 * Impact (stance-leg exchange): when theta1 reaches phi + alpha moving
-  forward, the record's ``impact_map`` is applied: Eq. (21)
-  theta1+ = phi - alpha, L_c+ = L_c-, Eq. (16)/(22) theta1_d+ = R theta1_d-,
-  Eq. (20) for L_c_d+.  Integration restarts at the event time.
+  forward, Eq. (21) theta1+ = phi - alpha, L_c+ = L_c-, Eq. (16)
+  theta1_d+ = R theta1_d-, Eq. (20) for L_c_d+. Integration restarts at the
+  event time.
 * Failure modes: falling backward (theta1 returns to phi - alpha moving
   backward) and lift-off (the vertical ground reaction lambda2 of Sec. 2.1,
-  with u = u_control of Eqs. (24)-(25), becomes negative: the unilateral
-  constraint is violated).
+  with u of Eqs. (24)-(25), becomes negative: the unilateral constraint is
+  violated).
 
 The initial condition defaults to Eq. (27):
 theta1(0) = phi - alpha, L_c(0) = 0, theta1_d(0) = 4.0, L_c_d(0) = 2 pi f_c A_m.
@@ -29,16 +34,16 @@ theta1(0) = phi - alpha, L_c(0) = 0, theta1_d(0) = 4.0, L_c_d(0) = 2 pi f_c A_m.
 from functools import lru_cache
 
 import numpy as np
+import paper_printed as P
 import sympy as sp
 from scipy.integrate import solve_ivp
 
 from derive import symbols as S
-from derive.record import load
 
 #: Parameter names accepted in ``params`` (Table 1 plus the control settings).
 PARAM_NAMES = ("m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D")
 
-#: Reduced state of Eq. (10), in the order of the record's ``closed_loop``.
+#: Reduced state of Eq. (10).
 STATE = (S.theta1, S.L_c, S.theta1_d, S.L_c_d)
 
 
@@ -48,34 +53,34 @@ class StepLimitExceeded(RuntimeError):
 
 @lru_cache(maxsize=1)
 def _compiled():
-    """Lambdify the record's expressions once.
+    """Lambdify the printed equations once.
 
     Every function takes ``(t, theta1, L_c, theta1_d, L_c_d, *params)`` with
     ``params`` in :data:`PARAM_NAMES` order (unused arguments are ignored), so
     the desired trajectory of Eq. (26) is substituted symbolically and L_d
     runs in absolute time.
     """
-    rec = {name: expr for name, (_, expr) in load().items()}
     par = tuple(S.BY_NAME[n] for n in PARAM_NAMES)
     args = (S.t, *STATE, *par)
 
-    # Eq. (26) and its derivatives, substituted into the controller.
-    desired = {S.L_d: rec["L_d"], S.L_d_d: rec["L_d_d"], S.L_d_dd: rec["L_d_dd"]}
-
-    field = rec["closed_loop"].subs(desired)            # Eqs. (10), (23)-(26)
-    u_ctrl = rec["u_control"].subs(desired)             # Eqs. (24)-(25)
-    lam2 = rec["lambda2"].subs(S.u, u_ctrl)             # Sec. 2.1, lambda2
-    jump = rec["impact_map"]                            # Eqs. (16), (20), (21)
+    # Eq. (26) and its derivatives, substituted into the controller of Eqs. (24)-(25).
+    L_d = P.L_d_of_t
+    desired = {S.L_d: L_d, S.L_d_d: sp.diff(L_d, S.t), S.L_d_dd: sp.diff(L_d, S.t, 2)}
+    u_ctrl = P.u_control.subs(desired)
+    closed = {S.u: u_ctrl}
+    field = [S.theta1_d, S.L_c_d, P.theta1_dd.subs(closed), P.L_c_dd.subs(closed)]  # Eq. (10)
+    lam2 = P.lambda2.subs(closed)                                                    # Sec. 2.1
+    jump = [P.theta1_plus_at_impact, P.L_c_plus, P.theta1_d_plus, P.L_c_d_plus]     # (16)-(21)
 
     def lam(expr):
         return sp.lambdify(args, expr, modules="numpy", cse=True)
 
     return {
-        "field": lam(list(field)),
+        "field": lam(field),
         "u": lam(u_ctrl),
         "lambda2": lam(lam2),
-        "impact": lam(list(jump)),
-        "R": sp.lambdify((S.alpha, S.beta), rec["R"], modules="numpy"),
+        "impact": lam(jump),
+        "R": sp.lambdify((S.alpha, S.beta), P.R, modules="numpy"),
     }
 
 

@@ -51,3 +51,19 @@ def test_slow_start_falls_backward():
     assert r["impact_times"].size == 0
     assert 0.0 < r["t_fail"] < 1.0
     np.testing.assert_allclose(r["x_final"][0], P3["phi"] - P3["alpha"], atol=1e-9)
+
+
+def test_the_reference_is_built_from_the_print_not_from_the_derivation():
+    """Its equations come from the hand transcription (paper_printed.py), so a wrong
+    derived expression and a kernel built from it would both disagree with it; of the
+    project it imports only derive.symbols, the names of the symbols."""
+    import ast
+    from pathlib import Path
+
+    tree = ast.parse(Path(__file__).with_name("reference.py").read_text())
+    imported = {alias.name if isinstance(node, ast.Import) else f"{node.module}.{alias.name}"
+                for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))
+                for alias in node.names}
+    assert {m for m in imported if m.startswith(("derive", "crw_sym"))} == {"derive.symbols"}
+    assert "paper_printed" in imported and "expressions.json" not in Path(
+        __file__).with_name("reference.py").read_text()
