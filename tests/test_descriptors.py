@@ -7,11 +7,14 @@ import pytest
 
 from crw_sym import Params
 from crw_sym.descriptors import classify, describe, step_length
-from crw_sym.simulate import STEP_DTYPE, Run
+from crw_sym.kernel import STEP_DTYPE
+from crw_sym.simulate import Run
 from crw_sym.sweep import run_point
 
+TABLE_1 = Params()
 
-def constructed_run(t_impact, t_w, t_c, params=Params()):
+
+def constructed_run(t_impact, t_w, t_c, params=TABLE_1):
     """A Run whose steps have the given impact times, t_w and minima t_c."""
     steps = np.zeros(len(t_impact) - 1, dtype=STEP_DTYPE)
     steps["t_start"], steps["t_impact"] = t_impact[:-1], t_impact[1:]
@@ -20,7 +23,7 @@ def constructed_run(t_impact, t_w, t_c, params=Params()):
         steps["n_tc"][k] = len(tcs)
         steps["t_c"][k, :len(tcs)] = tcs
     steps["lambda2_min"] = 5.0
-    return Run(params, "step_limit", t_impact[-1], np.zeros(4), steps, len(steps), 0)
+    return Run("step_limit", t_impact[-1], np.zeros(4), steps, len(steps), 0, None, params)
 
 
 def test_one_to_one_steps_give_T_f_w_psi_and_speed():

@@ -1,4 +1,5 @@
 """Periodic gaits as fixed points of the return map: Jacobian, Newton, stability, folds."""
+import itertools
 import math
 
 import numpy as np
@@ -59,13 +60,14 @@ def test_newton_converges_quadratically_and_the_gait_repeats(gait_3hz):
     g = gait_3hz
     r = g.residuals
     assert r[-1] < 1e-11 and len(r) <= 5
-    for a, b in zip(r, r[1:]):
+    for a, b in itertools.pairwise(r):
         if a < 1e-3:
             assert b < 10 * a * a + 1e-12                     # quadratic
     assert (g.n, g.m, g.f_w) == (1, 1, 3.0) and g.stable
     p = g.params
-    run = simulate(p, g.z[3] + 10 * g.period + 1e-3, x0=[p.phi - p.alpha, *g.z[:3]], t0=g.z[3],
-                   rtol=1e-13, atol=1e-13, exact_tracking=False)
+    x0, t0 = p.state_after_impact(g.z)
+    run = simulate(p, t0 + 10 * g.period + 1e-3, x0=x0, t0=t0, rtol=1e-13, atol=1e-13,
+                   exact_tracking=False)
     s = run.steps
     np.testing.assert_allclose(np.diff(s["t_impact"]), 1 / 3.0, rtol=0, atol=1e-10)
     np.testing.assert_allclose(s["theta1_d_plus"], g.z[1], rtol=0, atol=1e-10)
@@ -80,9 +82,9 @@ def test_newton_reports_failure_where_there_is_no_gait():
 
 def distance_after(gait, z0, periods):
     p = gait.params
-    run = simulate(p, z0[3] + periods * gait.period + 1e-3, x0=[p.phi - p.alpha, *z0[:3]],
-                   t0=z0[3], rtol=1e-12, atol=1e-12, exact_tracking=False,
-                   max_steps=periods * gait.n)
+    x0, t0 = p.state_after_impact(z0)
+    run = simulate(p, t0 + periods * gait.period + 1e-3, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
+                   exact_tracking=False, max_steps=periods * gait.n)
     s = run.steps[-1]
     return abs(s["theta1_d_plus"] - gait.z[1]) + abs(
         (s["t_impact"] - gait.z[3] + 0.5 * gait.period) % gait.period - 0.5 * gait.period)
@@ -149,16 +151,15 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
 def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, monkeypatch):
     """P runs on the simulation's own engine (crw_integrate): P^3 of a point off the gait
     lands where simulate() does; and a step longer than LONGEST_STEP is its own status."""
-    import crw_sym.orbits as orbits
+    from crw_sym import orbits
     g = gait_3hz
     p = g.params
     z0 = g.z + np.array([1e-3, 0.05, 0.01, 0.0])
     z3 = return_map(p, z0, 3, jacobian=False)
-    run = simulate(p, z0[3] + 2.0, x0=[p.phi - p.alpha, *z0[:3]], t0=z0[3], rtol=1e-12,
-                   atol=1e-12, exact_tracking=False, max_steps=3)
-    s = run.steps[-1]
-    np.testing.assert_allclose(z3, [s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"],
-                                    s["t_impact"]], rtol=0, atol=1e-9)
+    x0, t0 = p.state_after_impact(z0)
+    run = simulate(p, t0 + 2.0, x0=x0, t0=t0, rtol=1e-12, atol=1e-12, exact_tracking=False,
+                   max_steps=3)
+    np.testing.assert_allclose(z3, run.z_after_impact(), rtol=0, atol=1e-9)
     monkeypatch.setattr(orbits, "LONGEST_STEP", 0.01)
     with pytest.raises(GaitError, match=r"a step longer than 0.01 s after 0 of 1 impacts"):
         return_map(p, g.z, 1)

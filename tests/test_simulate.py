@@ -1,6 +1,8 @@
 """Params and simulate(): validation, statuses, and the paper's claims on one run."""
 import dataclasses
+import itertools
 import math
+import re
 import sys
 
 import numpy as np
@@ -40,10 +42,10 @@ def test_invalid_parameters_name_themselves_and_the_allowed_range(field, value, 
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(t_end=0.0), "t_end = 0.0: must be > t0"),
-    (dict(t_end=1.0, rtol=0.0), "rtol = 0.0: must lie in"),
-    (dict(t_end=1.0, max_steps=0), "max_steps = 0: must be >= 1"),
-    (dict(t_end=1.0, x0=[0.0, 0.0]), "x0 = .*: must be 4 finite numbers"),
+    ({"t_end": 0.0}, "t_end = 0.0: must be > t0"),
+    ({"t_end": 1.0, "rtol": 0.0}, "rtol = 0.0: must lie in"),
+    ({"t_end": 1.0, "max_steps": 0}, "max_steps = 0: must be >= 1"),
+    ({"t_end": 1.0, "x0": [0.0, 0.0]}, "x0 = .*: must be 4 finite numbers"),
 ])
 def test_bad_simulate_arguments_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
@@ -76,18 +78,16 @@ def test_step_limit_and_falling_backward_are_reported():
 def test_passive_walker_conserves_energy_between_impacts():
     """u = 0: dE/dt = u L_c-dot = 0 (derive/analysis.py), so E after one impact equals E
     before the next; each impact loses energy (R < 1)."""
-    from crw_sym._kernel import ffi, lib
+    from crw_sym.kernel import energy
     p = Params(phi=0.1)
     run = simulate(p, 1.5, control=False, rtol=1e-12, atol=1e-12)
     s = run.steps
     assert len(s) >= 3
 
     def E(theta1, L_c, theta1_d, L_c_d):
-        out = ffi.new("double[1]")
-        lib.crw_energy(ffi.new("double[]", [theta1, L_c, theta1_d, L_c_d]), p.kernel_array(), out)
-        return out[0]
+        return energy(p.kernel_array(), np.array([theta1, L_c, theta1_d, L_c_d]))
 
-    for a, b in zip(s[:-1], s[1:]):
+    for a, b in itertools.pairwise(s):
         after = E(p.phi - p.alpha, a["L_c_impact"], a["theta1_d_plus"], a["L_c_d_plus"])
         before = E(p.phi + p.alpha, b["L_c_impact"], b["theta1_d_minus"], b["L_c_d_minus"])
         assert before == pytest.approx(after, rel=1e-9, abs=1e-9)
@@ -198,3 +198,50 @@ def test_a_grazing_touch_of_the_impact_guard_inside_one_step_is_an_impact():
     fast, general = (simulate(p, 0.4, x0=x0, t0=0.15, exact_tracking=e).steps["t_impact"][0]
                      for e in (True, False))
     assert 0.1507 < fast < 0.1515 and abs(fast - general) < 1e-9
+
+
+def test_a_run_reads_like_solve_ivps_result():
+    """A short repr, success and message; entrainment and descriptors as attributes."""
+    walked = simulate(Params(f_c=3.0), 130.0, t_record=100.0, max_steps=20)
+    assert repr(walked) == (f"Run(status='step_limit', steps=20, t_final={walked.t_final!r}, "
+                            "entrainment='1:1')")
+    assert walked.success and walked.message == "recorded max_steps steps before t_end"
+    assert (walked.entrainment.n, walked.entrainment.m) == (1, 1)
+    np.testing.assert_allclose(walked.describe()["f_w"], 3.0, rtol=1e-7)
+    p = Params(f_c=3.0)
+    fell = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1.0, 2 * math.pi * 3.0 * p.A_m])
+    assert fell.status == "fell_backward" and not fell.success
+    assert fell.message.startswith("fell backward") and len(repr(fell)) < 120
+
+
+def test_the_desired_trajectory_is_eq_26_and_starts_eq_27():
+    p = Params(f_c=2.5, A_m=0.02)
+    t = 0.13
+    w = 2 * math.pi * 2.5
+    np.testing.assert_allclose(p.desired(t), [0.02 * math.sin(w * t), 0.02 * w * math.cos(w * t),
+                                              -0.02 * w * w * math.sin(w * t)], rtol=1e-14)
+    x, t0 = p.state_after_impact(p.on_desired(4.0, t))
+    assert t0 == t and x[0] == p.phi - p.alpha and x[2] == 4.0
+    np.testing.assert_array_equal(x[[1, 3]], p.desired(t)[:2])
+
+
+def test_the_samples_have_one_column_per_name():
+    t = np.linspace(0.0, 1.0, 11)
+    run = simulate(Params(f_c=3.0), 1.0, t_samples=t)
+    np.testing.assert_array_equal(run.sample("t"), t)
+    assert run.samples.shape == (11, 8)
+    with pytest.raises(ValueError, match="name = 'x': must be one of"):
+        run.sample("x")
+    with pytest.raises(ValueError, match="the run has no samples"):
+        simulate(Params(f_c=3.0), 1.0).sample("t")
+
+
+def test_help_documents_every_argument_of_simulate_with_its_unit():
+    import inspect
+    doc = inspect.getdoc(simulate)
+    entries = dict(re.findall(r"^(\w[\w, ]*) : (.*)$", doc, flags=re.MULTILINE))
+    documented = {name for names in entries for name in names.split(", ")}
+    assert documented >= set(inspect.signature(simulate).parameters)
+    for name in ("t_end", "t0", "t_record", "t_samples", "x0"):
+        block = doc.split(f"\n{name} ", 1)[1].split("\n", 3)
+        assert "[s]" in " ".join(block[:3]) or "[rad]" in " ".join(block[:3]), name

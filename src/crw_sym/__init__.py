@@ -1,10 +1,14 @@
 """crw-sym: the combined rimless wheel with an active wobbling mass.
 
 The equations are derived in derive/ and emitted as C into generated/; the
-compiled hybrid stepper (crw_sym._kernel) integrates whole runs of them.
+compiled hybrid stepper integrates whole runs of them, reached through
+crw_sym.kernel. simulate() makes one run; find_gait() finds a periodic gait
+as a fixed point of the return map.
 """
+from .orbits import Gait, GaitError, find_gait, return_map
 from .params import Params
 from .simulate import Run, simulate, simulate_many
 
 __version__ = "0.1.0"
-__all__ = ["Params", "Run", "simulate", "simulate_many"]
+__all__ = ["Gait", "GaitError", "Params", "Run", "find_gait", "return_map", "simulate",
+           "simulate_many"]

@@ -22,12 +22,10 @@ from .sweep import outcome, run_point
 
 
 def start(params, theta1_d, phase):
-    """(x0, t0) of the start with ``theta1_d`` and forcing ``phase`` [rad]."""
-    w = 2 * math.pi * params.f_c
-    t0 = phase / w if params.f_c > 0 else 0.0
-    x0 = [params.phi - params.alpha, params.A_m * math.sin(w * t0), theta1_d,
-          params.A_m * w * math.cos(w * t0)]
-    return x0, t0
+    """(x0, t0) of the start with ``theta1_d`` [rad/s] and forcing ``phase`` [rad]: the
+    impact posture (Eq 21) at t0 = phase / (2 pi f_c) with the mass on L_d (Eq 26)."""
+    t0 = phase / (2 * math.pi * params.f_c) if params.f_c > 0 else 0.0
+    return params.state_after_impact(params.on_desired(theta1_d, t0))
 
 
 def run_starts(starts, params_dict, t_transient, n_steps, rtol):

@@ -1,14 +1,11 @@
 """Model figures: Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8."""
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ._kernel import ffi, lib  # noqa: E402
-from .params import Params  # noqa: E402
-from .simulate import simulate  # noqa: E402
+from . import kernel
+from .params import Params
+from .simulate import simulate
 
 SAMPLE_DT = 1e-3
 
@@ -16,11 +13,8 @@ SAMPLE_DT = 1e-3
 def R(alpha, beta):
     """Eq (22), theta1_d+ / theta1_d-, as the compiled impact map (Eq 16) applies it:
     a unit pre-impact theta1_d with L_c = L_c_d = 0, m_w = 1 and m_c = beta."""
-    p = Params(m1=0.25, m3=0.5, m_c=float(beta)).kernel_array()    # m_w = 1
-    p[lib.CRW_P_ALPHA] = alpha
-    x, xp = ffi.new("double[4]", [0.07 + alpha, 0.0, 1.0, 0.0]), ffi.new("double[4]")
-    lib.crw_impact(x, p, xp)
-    return xp[2]
+    p = Params(m1=0.25, m3=0.5, m_c=float(beta)).kernel_array(alpha=alpha)    # m_w = 1
+    return kernel.impact(p, np.array([0.07 + alpha, 0.0, 1.0, 0.0]))[2]
 
 
 def fig2(path, n=181):

@@ -1,10 +1,7 @@
 """Figures of Section 4 from sweep stores: Figs 6, 7, 9 (procedure A), 10, 11 (B), the
 walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13)."""
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
 PANELS = "abcdefghijklmnopqrstuvwxyz"

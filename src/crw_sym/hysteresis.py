@@ -27,9 +27,8 @@ class Pass:
 
 def _carry(params, new, run):
     """(x0, t0) for ``new`` from the last impact of ``run`` (forcing phase continuous)."""
-    s = run.steps[-1]
-    x0 = [new.phi - new.alpha, s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"]]
-    phase = (params.f_c * s["t_impact"]) % 1.0
+    x0, t_impact = new.state_after_impact(run.z_after_impact())
+    phase = (params.f_c * t_impact) % 1.0
     return x0, (phase / new.f_c if new.f_c > 0 else 0.0)
 
 

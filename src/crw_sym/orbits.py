@@ -9,13 +9,15 @@ forcing periods, is a zero of F(z) = P^n(z) - z - (0, 0, 0, m / f_c); its
 Floquet multipliers are the eigenvalues of dP^n/dz.
 """
 from dataclasses import dataclass
+from typing import Literal, overload
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._kernel import ffi, lib
-from .descriptors import N_PSI, describe, step_length
+from . import kernel
+from .descriptors import N_PSI, step_length
 from .params import Params
-from .simulate import STATUS, simulate
+from .simulate import simulate
 
 #: Longest step, impact to impact, that the return map integrates before it gives up [s]
 #: (not sweep.MAX_STEP_TIME, the time budget per recorded step of a sweep run).
@@ -26,9 +28,46 @@ class GaitError(RuntimeError):
     """The return map could not be evaluated, or Newton's method did not converge."""
 
 
-def return_map(params, z, n=1, *, jacobian=True, rtol=1e-12, atol=1e-12):
-    """P^n(z) and, with ``jacobian``, dP^n/dz (4 x 4). Raises GaitError if the walker
-    falls backward, lifts off or fails before the n-th impact."""
+@overload
+def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: Literal[True] = True,
+               rtol: float = 1e-12, atol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]: ...
+@overload
+def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: Literal[False],
+               rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray: ...
+def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = True,
+               rtol: float = 1e-12,
+               atol: float = 1e-12) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """P^n(z), the state n impacts later, and its Jacobian.
+
+    Parameters
+    ----------
+    params : Params
+        The walker and its control.
+    z : array_like of 4 floats
+        (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after an impact.
+    n : int, optional
+        Impacts, >= 1; default 1.
+    jacobian : bool, optional
+        Also return dP^n/dz (4 x 4), from the variational equations and the saltation
+        at each impact; default True.
+    rtol, atol : float, optional
+        Tolerances of the general path; default 1e-12.
+
+    Returns
+    -------
+    ndarray (4,), or (ndarray (4,), ndarray (4, 4)) with ``jacobian``
+        P^n(z), and dP^n/dz.
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a Params.
+    ValueError
+        If z is not 4 finite numbers or n < 1.
+    GaitError
+        If the walker falls backward, lifts off or fails before the n-th impact, or a
+        step lasts longer than LONGEST_STEP.
+    """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
     z = np.asarray(z, dtype=float)
@@ -36,22 +75,37 @@ def return_map(params, z, n=1, *, jacobian=True, rtol=1e-12, atol=1e-12):
         raise ValueError(f"z = {z!r}: must be 4 finite numbers (L_c, theta1_d, L_c_d, t)")
     if int(n) < 1:
         raise ValueError(f"n = {n!r}: must be >= 1")
-    out = ffi.new("crw_map_t *")
-    lib.crw_return_map(params.kernel_array(), ffi.new("double[4]", list(z)), int(n), rtol, atol,
-                       LONGEST_STEP, int(bool(jacobian)), out)
-    if out.status != lib.CRW_T_END:
-        reason = STATUS[out.status]
-        if out.status == lib.CRW_STEP_TIME:
-            reason = f"a step longer than {LONGEST_STEP} s"
+    out = kernel.return_map(params.kernel_array(), z, int(n), rtol, atol, LONGEST_STEP,
+                            bool(jacobian))
+    if out.status != "walking":
+        reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
+                  else out.status)
         raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
                         "impacts")
-    z_n = np.array(list(out.z))
-    return (z_n, np.array(list(out.jac)).reshape(4, 4)) if jacobian else z_n
+    return (out.z, out.jacobian) if jacobian else out.z
 
 
 @dataclass(frozen=True)
 class Gait:
-    """An n:m periodic gait: ``z`` the state just after one of its impacts."""
+    """An n:m periodic gait, as find_gait() returns it.
+
+    Attributes
+    ----------
+    params : Params
+        The walker and its control.
+    n, m : int
+        n steps in m forcing periods.
+    z : ndarray (4,)
+        (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after one of its impacts.
+    multipliers : ndarray (4,) of complex
+        Floquet multipliers, the eigenvalues of dP^n/dz, largest modulus first.
+    residual : float
+        |F(z)| at the end of Newton's method.
+    iterations : int
+        Newton iterations made.
+    residuals : tuple of float
+        |F| at every iteration.
+    """
 
     params: Params
     n: int
@@ -60,76 +114,112 @@ class Gait:
     multipliers: np.ndarray
     residual: float
     iterations: int
-    residuals: tuple
+    residuals: tuple[float, ...]
 
     @property
-    def period(self):
+    def period(self) -> float:
         """Duration of the n steps, m / f_c [s]."""
         return self.m / self.params.f_c
 
     @property
-    def f_w(self):
+    def f_w(self) -> float:
         """Mean step frequency, (n/m) f_c [Hz]."""
         return self.n / self.period
 
     @property
-    def speed(self):
+    def speed(self) -> float:
         """Mean walking speed, n step lengths per period [m/s]."""
         return self.n * step_length(self.params) / self.period
 
     @property
-    def stable(self):
+    def stable(self) -> bool:
         """Every Floquet multiplier inside the unit circle."""
         return bool(np.max(np.abs(self.multipliers)) < 1.0)
 
-    def psi(self):
-        """The phase differences of Section 4.1 over the gait's n steps."""
+    def psi(self) -> list[float]:
+        """The phase differences of Section 4.1 over the gait's n steps [rad] (phases())."""
         return phases(self.params, self.z, self.n, self.m)
 
 
-def phases(params, z, n, m):
-    """psi of Section 4.1 for every minimum of L_c in the n steps of the n:m gait
+def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
+    """psi of Section 4.1 [rad] for every minimum of L_c in the n steps of the n:m gait
     through z, step by step, by simulating one period m / f_c from z (general path)."""
-    x0 = [params.phi - params.alpha, *z[:3]]
-    run = simulate(params, z[3] + m / params.f_c * (1 + 1e-9), x0=x0, t0=z[3], rtol=1e-12,
+    x0, t0 = params.state_after_impact(np.asarray(z, dtype=float))
+    run = simulate(params, t0 + m / params.f_c * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
                    atol=1e-12, max_steps=n, exact_tracking=False)
-    d = describe(run)
+    d = run.describe()
     return [float(d[f"psi_{i + 1}"][k]) for k in range(len(run.steps))
             for i in range(min(d["n_tc"][k], N_PSI))]
 
 
-def gait_residual(params, z, n, m, *, jacobian=True, rtol=1e-12):
-    """F(z) = P^n(z) - z - (0, 0, 0, m / f_c), zero at an n:m gait; with ``jacobian``,
-    also dP^n/dz (dF/dz = dP^n/dz - I)."""
-    out = return_map(params, z, n, jacobian=jacobian, rtol=rtol, atol=rtol)
-    zn, J = out if jacobian else (out, None)
+@overload
+def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *,
+                  jacobian: Literal[True] = True,
+                  rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]: ...
+@overload
+def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *, jacobian: Literal[False],
+                  rtol: float = 1e-12) -> np.ndarray: ...
+def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *, jacobian: bool = True,
+                  rtol: float = 1e-12) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """F(z) = P^n(z) - z - (0, 0, 0, m / f_c) [m, rad/s, m/s, s], zero at an n:m gait;
+    with ``jacobian``, also dP^n/dz (dF/dz = dP^n/dz - I). Raises as return_map()."""
+    if jacobian:
+        zn, J = return_map(params, z, n, rtol=rtol, atol=rtol)
+    else:
+        zn = return_map(params, z, n, jacobian=False, rtol=rtol, atol=rtol)
     r = zn - np.asarray(z, dtype=float)
     r[3] -= m / params.f_c
     return (r, J) if jacobian else r
 
 
-def reduce_time(params, z):
-    """z with its time taken modulo the forcing period 1/f_c (Eq 26 depends on t only
+def reduce_time(params: Params, z: ArrayLike) -> np.ndarray:
+    """z with its time taken modulo the forcing period 1/f_c [s] (Eq 26 depends on t only
     through sin(2 pi f_c t)), so that continuation does not drag a large t along."""
     z = np.array(z, dtype=float)
     z[3] = z[3] % (1.0 / params.f_c) if params.f_c > 0 else 0.0
     return z
 
 
-def seed_from_simulation(params, t_transient=100.0):
-    """A seed z for Newton: the state just after the last impact of a simulation
-    from Eq (27) over ``t_transient`` seconds."""
+def seed_from_simulation(params: Params, t_transient: float = 100.0) -> np.ndarray:
+    """A seed z for Newton: z just after the last impact of a simulation from Eq (27)
+    over ``t_transient`` seconds. Raises GaitError if it makes no impact."""
     run = simulate(params, t_transient)
     if len(run.steps) == 0:
         raise GaitError(f"no impact within {t_transient} s from Eq (27): {run.status}")
-    s = run.steps[-1]
-    return np.array([s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"], s["t_impact"]])
+    return run.z_after_impact()
 
 
-def find_gait(params, n=1, m=1, seed=None, *, tol=1e-11, max_iter=30):
-    """The n:m gait near ``seed`` (default: seed_from_simulation) by Newton's method
-    on F(z) = P^n(z) - z - (0, 0, 0, m / f_c), with step halving when a full step
-    does not reduce |F|. Raises GaitError with the residual history if it fails."""
+def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = None, *,
+              tol: float = 1e-11, max_iter: int = 30) -> Gait:
+    """The n:m gait, n steps in m forcing periods, by Newton's method on
+    F(z) = P^n(z) - z - (0, 0, 0, m / f_c), with step halving when a full step does not
+    reduce |F|.
+
+    Parameters
+    ----------
+    params : Params
+        The walker and its control, with f_c > 0 [Hz].
+    n, m : int, optional
+        Steps and forcing periods, >= 1; default 1:1.
+    seed : array_like of 4 floats, optional
+        z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) to start Newton from;
+        default seed_from_simulation(params).
+    tol : float, optional
+        |F| at which Newton stops; default 1e-11.
+    max_iter : int, optional
+        Newton iterations allowed; default 30.
+
+    Returns
+    -------
+    Gait
+
+    Raises
+    ------
+    ValueError
+        If f_c <= 0, or n or m < 1.
+    GaitError
+        If the return map fails or Newton does not converge, with the |F| history.
+    """
     if not params.f_c > 0:
         raise ValueError(f"f_c = {params.f_c!r}: must be > 0 for an entrained gait")
     for name, v in (("n", n), ("m", m)):
@@ -137,10 +227,10 @@ def find_gait(params, n=1, m=1, seed=None, *, tol=1e-11, max_iter=30):
             raise ValueError(f"{name} = {v!r}: must be >= 1")
     z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
 
-    def F(z):
+    def F(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return gait_residual(params, z, n, m)
 
-    history = []
+    history: list[float] = []
     try:
         r, J = F(z)
         for it in range(max_iter + 1):

@@ -1,21 +1,49 @@
 """The walker's parameters: one immutable, validated object, Table 1 as defaults."""
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
-from ._kernel import ffi, lib
+from . import kernel
 
 
 @dataclass(frozen=True)
 class Params:
-    """Physical and control parameters (Table 1; Sections 2.1 and 2.3).
+    """Physical and control parameters (Table 1; Sections 2.1 and 2.3), Table 1 as defaults.
 
-    m1 = m2 is the mass of each wheel, m3 the body frame, m_c the wobbling mass
-    [kg]; L the leg length and L3 half the frame length [m]; phi the slope
-    [rad]; A_m [m] and f_c [Hz] the amplitude and frequency of L_d (Eq 26);
-    K_P, K_D the PD gains (Eq 25); legs the number of legs of each wheel,
-    which gives 2 alpha = 2 pi / legs.
+    Parameters
+    ----------
+    m1 : float
+        Mass of each wheel, m1 = m2 [kg].
+    m3 : float
+        Mass of the body frame [kg].
+    m_c : float
+        The wobbling mass [kg].
+    L : float
+        Leg length [m].
+    L3 : float
+        Half the frame length [m] (it enters only lambda2).
+    phi : float
+        Slope [rad], with |phi| < alpha.
+    A_m : float
+        Amplitude of L_d, Eq (26) [m].
+    K_D : float
+        Derivative gain of Eq (25) [1/s].
+    K_P : float
+        Proportional gain of Eq (25) [1/s^2].
+    g : float
+        Gravitational acceleration [m/s^2].
+    legs : int
+        Legs of each wheel, >= 3; 2 alpha = 2 pi / legs.
+    f_c : float
+        Frequency of L_d, Eq (26) [Hz]; 0 leaves the mass at rest.
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter that is not a finite real number (an integer >= 3 for
+        ``legs``), is out of its range, or a slope |phi| >= alpha.
     """
 
     m1: float = 1.0
@@ -31,7 +59,7 @@ class Params:
     legs: int = 8
     f_c: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "legs":
@@ -55,33 +83,57 @@ class Params:
                              "(otherwise the landing leg cannot reach the slope first)")
 
     @property
-    def m_w(self):
-        """Mass of the CRW without the wobbling mass, 2 m1 + m3 (Section 2.1)."""
+    def m_w(self) -> float:
+        """Mass of the CRW without the wobbling mass, 2 m1 + m3 [kg] (Section 2.1)."""
         return 2 * self.m1 + self.m3
 
     @property
-    def alpha(self):
-        """Half the angle between adjacent legs, pi / legs."""
+    def alpha(self) -> float:
+        """Half the angle between adjacent legs, pi / legs [rad]."""
         return math.pi / self.legs
 
     @property
-    def beta(self):
+    def beta(self) -> float:
         """m_c / m_w (Eq 22)."""
         return self.m_c / self.m_w
 
-    def kernel_array(self):
-        """The parameter array p[] in the layout of generated/crw_model.h."""
-        p = ffi.new("double[]", lib.CRW_NP)
-        for name, value in (("M_W", self.m_w), ("M_C", self.m_c), ("L", self.L),
-                            ("L3", self.L3), ("G", self.g), ("PHI", self.phi),
-                            ("ALPHA", self.alpha), ("A_M", self.A_m), ("F_C", self.f_c),
-                            ("K_P", self.K_P), ("K_D", self.K_D)):
-            p[getattr(lib, f"CRW_P_{name}")] = value
-        return p
+    @property
+    def theta1_plus(self) -> float:
+        """Eq (21): theta1 just after every impact, theta1- - 2 alpha = phi - alpha [rad]."""
+        return self.phi - self.alpha
 
-    def initial_state(self):
-        """Eq (27): the impact posture, theta1_d = 4.0, L_c_d = L_d-dot(0)."""
-        return np.array([self.phi - self.alpha, 0.0, 4.0, 2 * math.pi * self.f_c * self.A_m])
+    def kernel_array(self, **override: float) -> Any:
+        """The kernel's parameter array p[] (kernel.parameter_array): each of its
+        parameters is the attribute of that name, or ``override[name]`` (lower case,
+        e.g. ``alpha=0.3``, a value no number of legs gives)."""
+        return kernel.parameter_array(lambda name: override.get(name,
+                                                                getattr(self, _ATTRIBUTE[name])))
+
+    def desired(self, t: float) -> np.ndarray:
+        """Eq (26) at time ``t`` [s]: L_d [m], L_d-dot [m/s], L_d-ddot [m/s^2]."""
+        return kernel.desired(self.kernel_array(), t)
+
+    def on_desired(self, theta1_d: float, t: float) -> np.ndarray:
+        """z = (L_c, theta1_d, L_c_d, t) of an impact at time ``t`` [s] with the wobbling
+        mass on its desired trajectory, (L_c, L_c_d) = (L_d, L_d-dot) of Eq (26), and the
+        angular velocity ``theta1_d`` [rad/s] after it."""
+        L_d, L_d_d, _ = self.desired(t)
+        return np.array([L_d, theta1_d, L_d_d, t])
+
+    def state_after_impact(self, z: np.ndarray) -> tuple[np.ndarray, float]:
+        """Eq (21): the state x = (theta1, L_c, theta1_d, L_c_d) just after an impact and
+        its time t [s], from z = (L_c, theta1_d, L_c_d, t), the return map's coordinates
+        (theta1 = theta1_plus always)."""
+        return np.array([self.theta1_plus, z[0], z[1], z[2]], dtype=float), float(z[3])
+
+    def initial_state(self) -> np.ndarray:
+        """Eq (27): the impact posture at t = 0 with theta1_d = 4.0 rad/s and the
+        wobbling mass on L_d (L_c = 0, L_c_d = L_d-dot(0))."""
+        return self.state_after_impact(self.on_desired(4.0, 0.0))[0]
+
+
+#: Params' attribute for each kernel parameter name (kernel.PARAMETER_INDEX, lower case).
+_ATTRIBUTE = {name.lower(): name for name in ("m_w", "alpha", *(f.name for f in fields(Params)))}
 
 
 #: The experimental machine of Section 5 (Table 2), mapped onto the model: each

@@ -1,88 +1,169 @@
-"""One run of the hybrid walker through the compiled kernel (crw_sym._kernel)."""
+"""One run of the hybrid walker: simulate() and its result, Run (through crw_sym.kernel)."""
 import os
+from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._kernel import ffi, lib
+from . import kernel
+from .descriptors import Entrainment, classify, describe
 from .params import Params
 
-#: The run's status codes of hybrid.h, by name.
-STATUS = {lib.CRW_T_END: "walking", lib.CRW_FELL_BACKWARD: "fell_backward",
-          lib.CRW_LIFT_OFF: "lift_off", lib.CRW_STEP_LIMIT: "step_limit",
-          lib.CRW_NONFINITE: "non_finite", lib.CRW_UNDERFLOW: "step_underflow",
-          lib.CRW_STEP_TIME: "step_too_long"}
-
-
-def _step_dtype():
-    """numpy view of crw_step_t, with the C struct's own offsets."""
-    names = ["t_start", "t_impact", "theta1_d_minus", "theta1_d_plus", "L_c_d_minus",
-             "L_c_d_plus", "L_c_impact", "t_w", "t_c", "n_tc", "lambda2_min"]
-    formats = [np.float64] * 8 + [(np.float64, lib.CRW_MAX_TC), np.int32, np.float64]
-    offsets = [ffi.offsetof("crw_step_t", n) for n in names]
-    return np.dtype({"names": names, "formats": formats, "offsets": offsets,
-                     "itemsize": ffi.sizeof("crw_step_t")})
-
-
-STEP_DTYPE = _step_dtype()
-#: Hash of generated/ and the kernel's C sources, fixed when the kernel was built.
-CODE_VERSION = ffi.string(lib.crw_code_version()).decode()
 #: Steps per second of simulated time that simulate() makes room for at first.
 STEPS_PER_SECOND = 20
 
-#: Columns of Run.samples (hybrid.h, CRW_NSAMPLE).
-SAMPLE_COLUMNS = ("t", "theta1", "L_c", "theta1_d", "L_c_d", "u", "lambda2", "e")
+#: What each status of kernel.STATUS means, as Run.message says it.
+MESSAGES = {
+    "walking": "reached t_end walking",
+    "step_limit": "recorded max_steps steps before t_end",
+    "fell_backward": "fell backward: theta1 returned to phi - alpha before the next impact",
+    "lift_off": "lifted off: the rear tip's ground reaction lambda2 reached zero",
+    "non_finite": "a non-finite state appeared",
+    "step_underflow": "the integrator's step size underflowed",
+    "step_too_long": "a step lasted longer than the longest allowed",
+}
 
 
-@dataclass(frozen=True)
-class Run:
-    """A run: its status, where it ended, and one record per recorded step
-    (``n_steps`` counts every completed step, recorded or not).
+@dataclass(frozen=True, repr=False, eq=False)
+class Run(kernel.KernelRun):
+    """The result of simulate(): how the run ended and one record per recorded step.
 
-    ``steps`` is a numpy structured array (STEP_DTYPE): each step runs from
-    ``t_start`` (the previous impact, or the start) to its impact ``t_impact``;
-    ``t_w`` is mid-stance (theta1 = phi), ``t_c[:n_tc]`` the minima of L_c,
-    ``lambda2_min`` the smallest ground reaction seen in the step.
+    Attributes
+    ----------
+    status : str
+        How it ended: "walking" (reached t_end), "step_limit" (max_steps recorded),
+        or a failure, "fell_backward", "lift_off", "non_finite", "step_underflow".
+    t_final : float
+        t_end, or the time of the failure [s].
+    x_final : ndarray (4,)
+        The state (theta1 [rad], L_c [m], theta1_d [rad/s], L_c_d [m/s]) at t_final.
+    steps : structured ndarray (kernel.STEP_DTYPE)
+        One record per recorded step: it runs from ``t_start`` (the previous impact, or
+        the start) to its impact ``t_impact`` [s]; ``theta1_d_minus``, ``theta1_d_plus``
+        [rad/s], ``L_c_d_minus``, ``L_c_d_plus`` [m/s] and ``L_c_impact`` [m] at the
+        impact; ``t_w`` mid-stance (theta1 = phi) [s]; ``t_c[:n_tc]`` the minima of L_c
+        [s]; ``lambda2_min`` the smallest ground reaction in the step [N].
+    n_steps : int
+        Steps completed, recorded or not.
+    nfev : int
+        Right-hand side evaluations (series expansions on the fast path).
+    samples : ndarray (len(t_samples), len(kernel.SAMPLE_COLUMNS)) or None
+        The dense output at ``t_samples``, NaN past the end of the run; see sample().
+    params : Params
+        The parameters of the run.
     """
 
     params: Params
-    status: str
-    t_final: float
-    x_final: np.ndarray
-    steps: np.ndarray
-    n_steps: int
-    nfev: int
-    samples: np.ndarray = None
 
-    def sample(self, name):
-        """One column of the dense samples: t, theta1, L_c, theta1_d, L_c_d, u, lambda2,
-        or e = L_d - L_c, the tracking error; NaN past the end of the run."""
-        return self.samples[:, SAMPLE_COLUMNS.index(name)]
+    def __repr__(self) -> str:
+        return (f"Run(status={self.status!r}, steps={len(self.steps)}, "
+                f"t_final={self.t_final!r}, entrainment={self.entrainment.kind!r})")
 
     @property
-    def T(self):
+    def success(self) -> bool:
+        """True if the run ended at t_end or with max_steps recorded, not by a failure."""
+        return self.status in ("walking", "step_limit")
+
+    @property
+    def message(self) -> str:
+        """How the run ended, in words."""
+        return MESSAGES[self.status]
+
+    @property
+    def entrainment(self) -> Entrainment:
+        """descriptors.classify of the recorded impacts (Section 4.2)."""
+        return classify(self.steps["t_impact"], self.params.f_c)
+
+    def describe(self) -> dict[str, np.ndarray]:
+        """descriptors.describe: T, f_w, t_w, psi_1..psi_4, speed, ... of every recorded
+        step (Section 4.1)."""
+        return describe(self)
+
+    @property
+    def T(self) -> np.ndarray:
         """Step periods, impact to impact [s] (Section 4.1)."""
         return np.diff(self.steps["t_impact"])
 
+    def sample(self, name: str) -> np.ndarray:
+        """One column of the dense samples: t [s], theta1 [rad], L_c [m], theta1_d
+        [rad/s], L_c_d [m/s], u [N], lambda2 [N], or e = L_d - L_c [m], the tracking
+        error; NaN past the end of the run.
 
-def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_steps=100_000,
-             t_record=None, control=True, exact_tracking=True, t_samples=None):
-    """Integrate from Eq (27) (or ``x0``) at time ``t0`` until ``t_end`` or a failure.
+        Raises
+        ------
+        ValueError
+            If the run was made without ``t_samples``, or ``name`` is not a column.
+        """
+        if self.samples is None:
+            raise ValueError("the run has no samples: pass t_samples to simulate()")
+        if name not in kernel.SAMPLE_COLUMNS:
+            raise ValueError(f"name = {name!r}: must be one of {kernel.SAMPLE_COLUMNS}")
+        return self.samples[:, kernel.SAMPLE_COLUMNS.index(name)]
 
-    The steps that start at or after ``t_record`` (default ``t0``) are
-    recorded; once ``max_steps`` are, the run stops with status "step_limit"
-    (procedures A3, B3: 100 s of transient, then 20 steps).
-    ``control`` False sets u = 0: the passive walker whose wobbling mass slides
-    freely along its rail (for energy checks; the rail has no end stop).
-    With the controller of Eqs (24)-(26), ``exact_tracking`` True (the fast
-    path) takes L_c in closed form, since the tracking error obeys
-    e'' + K_D e' + K_P e = 0 between impacts, and integrates only theta1, by
-    Taylor series of the zero dynamics to the tolerance min(rtol, atol) (Run.nfev
-    then counts series expansions); False integrates Eq (10) whole with DOP853
-    (the general path, any u).
-    ``t_samples`` (increasing, within [t0, t_end]) asks for dense output there,
-    returned as ``Run.samples`` (columns SAMPLE_COLUMNS).
+    def z_after_impact(self, k: int = -1) -> np.ndarray:
+        """z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after the impact of
+        recorded step ``k``, the return map's coordinates (orbits; Eq 21)."""
+        s = self.steps[k]
+        return np.array([s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"], s["t_impact"]])
+
+
+def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
+             rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+             t_record: float | None = None, control: bool = True,
+             exact_tracking: bool = True, t_samples: ArrayLike | None = None) -> Run:
+    """Integrate the hybrid walker from Eq (27) (or ``x0``) at ``t0`` until ``t_end`` or
+    a failure.
+
+    Parameters
+    ----------
+    params : Params
+        The walker and its control.
+    t_end : float
+        End of the run [s], > t0.
+    x0 : array_like of 4 floats, optional
+        Start (theta1 [rad], L_c [m], theta1_d [rad/s], L_c_d [m/s]); default Eq (27),
+        Params.initial_state().
+    t0 : float, optional
+        Time of the start [s] (the forcing of Eq (26) is sin(2 pi f_c t)); default 0.
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the integrator, in (0, 1); default 1e-10.
+        The fast path uses min(rtol, atol).
+    max_steps : int, optional
+        The run stops with status "step_limit" once this many steps are recorded
+        (procedures A3, B3: 100 s of transient, then 20 steps); default 100000.
+    t_record : float, optional
+        Steps that start at or after ``t_record`` [s], in [t0, t_end], are recorded;
+        default ``t0``.
+    control : bool, optional
+        False sets u = 0 [N]: the passive walker whose wobbling mass slides freely
+        along its rail (for energy checks; the rail has no end stop). Default True,
+        the controller of Eqs (24)-(26).
+    exact_tracking : bool, optional
+        With the controller: True (the fast path, default) takes L_c in closed form,
+        since the tracking error obeys e'' + K_D e' + K_P e = 0 between impacts, and
+        integrates only theta1 by Taylor series of the zero dynamics; False integrates
+        Eq (10) whole with DOP853 (the general path).
+    t_samples : array_like of float, optional
+        Increasing times within [t0, t_end] [s] at which to sample the state densely
+        (Run.samples, Run.sample()).
+
+    Returns
+    -------
+    Run
+        Its ``status``, ``success`` and ``message``, the recorded ``steps``, and the
+        ``entrainment`` and ``describe()`` descriptors of Section 4.
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a Params.
+    ValueError
+        Naming the argument out of its range: t_end <= t0, a tolerance outside (0, 1),
+        max_steps < 1, t_record outside [t0, t_end], x0 not 4 finite numbers, or
+        t_samples not increasing within [t0, t_end].
     """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
@@ -96,43 +177,58 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     t_record = t0 if t_record is None else float(t_record)
     if not t0 <= t_record <= t_end:
         raise ValueError(f"t_record = {t_record!r}: must lie in [t0, t_end] = [{t0}, {t_end}]")
-    x0 = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
-    if x0.shape != (4,) or not np.all(np.isfinite(x0)):
-        raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers (theta1, L_c, theta1_d, L_c_d)")
-    ts = np.zeros(0) if t_samples is None else np.ascontiguousarray(t_samples, dtype=float)
-    if ts.ndim != 1 or np.any(np.diff(ts) < 0) or (ts.size and (ts[0] < t0 or ts[-1] > t_end)):
+    start = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
+    if start.shape != (4,) or not np.all(np.isfinite(start)):
+        raise ValueError(f"x0 = {start!r}: must be 4 finite numbers "
+                         "(theta1, L_c, theta1_d, L_c_d)")
+    ts = None if t_samples is None else np.ascontiguousarray(t_samples, dtype=float)
+    if ts is not None and (ts.ndim != 1 or np.any(np.diff(ts) < 0)
+                           or (ts.size and (ts[0] < t0 or ts[-1] > t_end))):
         raise ValueError(f"t_samples must be increasing within [t0, t_end] = [{t0}, {t_end}]")
-    samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
-    mode = (lib.CRW_CONTROL_NONE if not control else
-            lib.CRW_CONTROL_TRACKING_EXACT if exact_tracking else lib.CRW_CONTROL_TRACKING)
+    mode = ("none" if not control else "tracking_exact" if exact_tracking else "tracking")
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).
     room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
     while True:
-        steps = ffi.new("crw_step_t[]", room)
-        run = ffi.new("crw_run_t *")
-        lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end,
-                    t_record, rtol, atol, room, steps, ffi.from_buffer("double[]", ts),
-                    ts.size, ffi.from_buffer("double[]", samples), run)
-        if run.status != lib.CRW_STEP_LIMIT or room == int(max_steps):
+        run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
+                         room, ts)
+        if run.status != "step_limit" or room == int(max_steps):
             break
         room = int(max_steps)
-    n = run.n_recorded
-    records = np.frombuffer(ffi.buffer(steps, n * STEP_DTYPE.itemsize), dtype=STEP_DTYPE).copy()
-    return Run(params, STATUS[run.status], run.t_final, np.array(list(run.x_final)), records,
-               run.n_steps, run.nfev, samples if t_samples is not None else None)
+    return Run(params=params, **{f.name: getattr(run, f.name) for f in fields(run)})
 
 
-def simulate_many(params_list, t_end, *, workers=None, **options):
-    """simulate() for each parameter point, on ``workers`` threads (default: every core).
+def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int | None = None,
+                  **options: Any) -> list[Run]:
+    """simulate() for each parameter point, on threads.
 
-    The kernel releases the GIL, so threads run in parallel; each run is
-    independent, so the results are identical whatever the number of workers,
-    and come back in the order of ``params_list``.
+    The kernel releases the GIL, so the threads run in parallel; each run is
+    independent, so the results are identical whatever the number of workers.
+
+    Parameters
+    ----------
+    params_list : iterable of Params
+        The parameter points.
+    t_end : float
+        End of every run [s].
+    workers : int, optional
+        Threads, >= 1; default every core.
+    **options
+        Keyword arguments of simulate(), the same for every run.
+
+    Returns
+    -------
+    list of Run
+        In the order of ``params_list``.
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` < 1, or as simulate() does.
     """
-    params_list = list(params_list)
-    workers = os.cpu_count() if workers is None else int(workers)
-    if workers < 1:
+    points = list(params_list)
+    n_workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if n_workers < 1:
         raise ValueError(f"workers = {workers!r}: must be >= 1")
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(lambda p: simulate(p, t_end, **options), params_list))
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        return list(pool.map(lambda p: simulate(p, t_end, **options), points))

@@ -12,9 +12,10 @@ from dataclasses import asdict
 from . import __version__
 from .descriptors import STEP_FIELDS, classify, describe
 from .executors import run_batches
+from .kernel import CODE_VERSION
 from .params import Params
 from .progress import Progress
-from .simulate import CODE_VERSION, simulate
+from .simulate import simulate
 from .store import Store
 
 #: What a store's code version is: the kernel's hash and the package version.
