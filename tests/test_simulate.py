@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from crw_sym import Params, simulate
+from crw_sym import Params, kernel, simulate
 
 
 def test_defaults_are_table_1():
@@ -226,14 +226,18 @@ def test_the_desired_trajectory_is_eq_26_and_starts_eq_27():
 
 
 def test_the_samples_have_one_column_per_name():
+    """Each column by its name; e is the tracking error L_d - L_c of Eq (26)."""
+    p = Params(f_c=3.0)
     t = np.linspace(0.0, 1.0, 11)
-    run = simulate(Params(f_c=3.0), 1.0, t_samples=t)
+    run = simulate(p, 1.0, t_samples=t)
+    assert run.samples.shape == (11, len(kernel.SAMPLE_COLUMNS))
     np.testing.assert_array_equal(run.sample("t"), t)
-    assert run.samples.shape == (11, 8)
+    L_d = np.array([p.desired(tk)[0] for tk in t])
+    np.testing.assert_allclose(run.sample("e"), L_d - run.sample("L_c"), rtol=0, atol=1e-15)
     with pytest.raises(ValueError, match="name = 'x': must be one of"):
         run.sample("x")
     with pytest.raises(ValueError, match="the run has no samples"):
-        simulate(Params(f_c=3.0), 1.0).sample("t")
+        simulate(p, 1.0).sample("t")
 
 
 def test_help_documents_every_argument_of_simulate_with_its_unit():

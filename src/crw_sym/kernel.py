@@ -54,10 +54,11 @@ def _numpy_type(ctype: Any) -> Any:
     return np.dtype(f"{'f' if ctype.cname in ('double', 'float') else 'i'}{ffi.sizeof(ctype)}")
 
 
+_STEP_FIELDS = ffi.typeof("crw_step_t").fields
 #: numpy view of crw_step_t: its fields, types and offsets as the C struct has them.
-STEP_DTYPE = np.dtype({"names": [name for name, _ in ffi.typeof("crw_step_t").fields],
-                       "formats": [_numpy_type(f.type) for _, f in ffi.typeof("crw_step_t").fields],
-                       "offsets": [f.offset for _, f in ffi.typeof("crw_step_t").fields],
+STEP_DTYPE = np.dtype({"names": [name for name, _ in _STEP_FIELDS],
+                       "formats": [_numpy_type(field.type) for _, field in _STEP_FIELDS],
+                       "offsets": [field.offset for _, field in _STEP_FIELDS],
                        "itemsize": ffi.sizeof("crw_step_t")})
 
 
