@@ -26,25 +26,29 @@ def test_params_are_immutable():
 
 
 @pytest.mark.parametrize("field, value, message", [
-    ("m_c", 0.0, "m_c = 0.0: must be > 0"),
-    ("m1", -1.0, "m1 = -1.0: must be > 0"),
+    ("m_c", 0.0, r"m_c = 0.0: must lie in \(0, 1000\] kg"),
+    ("m1", -1.0, r"m1 = -1.0: must lie in \(0, 1000\] kg"),
     ("L", float("nan"), "L = nan: must be finite"),
     ("L3", "0.2", "L3 = '0.2': must be a real number"),
-    ("f_c", -0.5, "f_c = -0.5: must be >= 0"),
-    ("K_P", -1.0, "K_P = -1.0: must be >= 0"),
+    ("m_c", True, "m_c = True: must be a real number"),
+    ("f_c", -0.5, r"f_c = -0.5: must lie in \[0, 100\] Hz"),
+    ("f_c", 1e6, r"f_c = 1000000.0: must lie in \[0, 100\] Hz"),
+    ("A_m", 1e6, r"A_m = 1000000.0: must lie in \[0, 1\] m"),
+    ("K_P", -1.0, r"K_P = -1.0: must lie in \[0, 1e\+06\] 1/s\^2"),
     ("phi", 0.4, r"phi = 0.4: must satisfy \|phi\| < alpha"),
-    ("legs", 2, "legs = 2: must be an integer >= 3"),
-    ("legs", 8.0, "legs = 8.0: must be an integer >= 3"),
+    ("legs", 2, r"legs = 2: must be an integer in \[3, 360\]"),
+    ("legs", 10**30, r"legs = 10+: must be an integer in \[3, 360\]"),
+    ("legs", 8.0, "legs = 8.0: must be an integer"),
 ])
 def test_invalid_parameters_name_themselves_and_the_allowed_range(field, value, message):
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises((ValueError, TypeError), match=message):
         Params(**{field: value})
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"t_end": 0.0}, "t_end = 0.0: must be > t0"),
-    ({"t_end": 1.0, "rtol": 0.0}, "rtol = 0.0: must lie in"),
-    ({"t_end": 1.0, "max_steps": 0}, "max_steps = 0: must be >= 1"),
+    ({"t_end": 0.0}, r"t_end = 0.0: must lie in \(0, inf\) s"),
+    ({"t_end": 1.0, "rtol": 0.0}, r"rtol = 0.0: must lie in \[1e-14, 1\)"),
+    ({"t_end": 1.0, "max_steps": 0}, r"max_steps = 0: must be an integer in \[1, inf\)"),
     ({"t_end": 1.0, "x0": [0.0, 0.0]}, "x0 = .*: must be 4 finite numbers"),
 ])
 def test_bad_simulate_arguments_are_refused(kwargs, message):
@@ -135,9 +139,15 @@ def test_lift_off_is_located_where_lambda2_reaches_zero():
 
 @pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
 def test_a_non_finite_state_is_reported_not_propagated(exact):
-    """L_c-dot = 1e306 drives the tracking error's acceleration past the largest double."""
+    """L_c-dot = 1e306 drives the tracking error's acceleration past the largest double.
+    simulate() refuses such a start (lambda2 is not a number there), so the kernel is
+    given it directly."""
     p = Params(f_c=3.0)
-    run = simulate(p, 5.0, x0=[p.phi - p.alpha, 0.0, 1.0, 1e306], exact_tracking=exact)
+    x0 = np.array([p.phi - p.alpha, 0.0, 1.0, 1e306])
+    with pytest.raises(ValueError, match="lambda2 = nan"):
+        simulate(p, 5.0, x0=x0, exact_tracking=exact)
+    run = kernel.run(p.kernel_array(), "tracking_exact" if exact else "tracking", x0, 0.0, 5.0,
+                     0.0, 1e-10, 1e-10, 100, None)
     assert run.status == "non_finite" and len(run.steps) == 0 and run.t_final == 0.0
 
 
@@ -188,16 +198,19 @@ def test_lift_off_is_the_first_zero_of_lambda2():
 
 
 def test_a_grazing_touch_of_the_impact_guard_inside_one_step_is_an_impact():
-    """m_c = 5 kg, f_c = 5 Hz, from just below phi + alpha at t0 = 0.15 s, where v of
-    Eq (25) is at its peak and pulls theta1 back (theta1-ddot of the zero dynamics about
-    -18 rad/s^2): theta1 passes the guard by 8e-6 rad for 0.7 ms, inside one step of
-    either integrator. The extremum of theta1 is an event, so the touch is found: the
-    first impact is in that window, at the same instant on both paths."""
-    p = Params(m_c=5.0, f_c=5.0)
-    x0 = [p.phi + p.alpha - 1e-5, -p.A_m, 0.02, 0.0]
+    """m_c = 5 kg, f_c = 5 Hz, A_m = 15.2 mm on the slope phi = -0.05 (the only kind of
+    slope where v can pull theta1 back at the guard with the rear tip still on the
+    ground, lambda2 >= 0: that needs tan(alpha) > tan(phi + alpha)), from just below
+    phi + alpha at t0 = 0.15 s, where v of Eq (25) is at its peak (theta1-ddot of the
+    zero dynamics about -2 rad/s^2): theta1 passes the guard by about 1e-6 rad for
+    about 2 ms, inside one step of either integrator. The extremum of theta1 is an
+    event, so the touch is found: the first impact is in that window, at the same
+    instant on both paths."""
+    p = Params(m_c=5.0, f_c=5.0, A_m=0.0152, phi=-0.05)
+    x0 = [p.phi + p.alpha - 1e-5, -p.A_m, 0.0066, 0.0]
     fast, general = (simulate(p, 0.4, x0=x0, t0=0.15, exact_tracking=e).steps["t_impact"][0]
                      for e in (True, False))
-    assert 0.1507 < fast < 0.1515 and abs(fast - general) < 1e-9
+    assert 0.1507 < fast < 0.1530 and abs(fast - general) < 1e-9
 
 
 def test_a_run_reads_like_solve_ivps_result():

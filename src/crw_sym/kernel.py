@@ -187,3 +187,14 @@ def desired(p: Any, t: float) -> np.ndarray:
     out = ffi.new("double[3]")
     lib.crw_desired(t, p, out)
     return np.array(list(out))
+
+
+def lambda2(p: Any, x: np.ndarray, t: float, control: bool) -> float:
+    """crw_lambda2: the rear tip's vertical ground reaction lambda2 [N] (Section 2.1) at
+    state x and time t [s], with u of Eqs (24)-(26) (crw_control) or, without the
+    controller, u = 0."""
+    xs, u, out = _doubles(x), ffi.new("double *"), ffi.new("double *")
+    if control:
+        lib.crw_control(xs, ffi.new("double[3]", list(desired(p, t))), p, u)
+    lib.crw_lambda2(xs, u[0], p, out)
+    return float(out[0])

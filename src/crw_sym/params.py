@@ -5,7 +5,7 @@ from typing import Any
 
 import numpy as np
 
-from . import kernel
+from . import checks, kernel
 
 
 @dataclass(frozen=True)
@@ -41,9 +41,12 @@ class Params:
 
     Raises
     ------
+    TypeError
+        Naming the parameter that is not a real number (an integer for ``legs``; a
+        bool is neither).
     ValueError
-        Naming the parameter that is not a finite real number (an integer >= 3 for
-        ``legs``), is out of its range, or a slope |phi| >= alpha.
+        Naming the parameter, its value and its range (RANGES, LEGS) when it lies
+        outside, or a slope |phi| >= alpha.
     """
 
     m1: float = 1.0
@@ -63,21 +66,11 @@ class Params:
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "legs":
-                if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 3:
-                    raise ValueError(f"legs = {value!r}: must be an integer >= 3, so that "
-                                     "alpha = pi / legs lies in (0, pi/2)")
+                object.__setattr__(self, "legs", checks.integer("legs", value, *LEGS))
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
-                                                                  np.integer)):
-                raise ValueError(f"{f.name} = {value!r}: must be a real number")
-            if not math.isfinite(value):
-                raise ValueError(f"{f.name} = {value!r}: must be finite")
-        for name in ("m1", "m3", "m_c", "L", "L3", "g"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r}: must be > 0")
-        for name in ("A_m", "K_D", "K_P", "f_c"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"{name} = {getattr(self, name)!r}: must be >= 0")
+            low, high, unit, low_open = RANGES[f.name]
+            object.__setattr__(self, f.name, checks.real(f.name, value, low, high, unit=unit,
+                                                         low_open=low_open))
         if not abs(self.phi) < self.alpha:
             raise ValueError(f"phi = {self.phi!r}: must satisfy |phi| < alpha = {self.alpha!r} "
                              "(otherwise the landing leg cannot reach the slope first)")
@@ -131,6 +124,24 @@ class Params:
         wobbling mass on L_d (L_c = 0, L_c_d = L_d-dot(0))."""
         return self.state_after_impact(self.on_desired(4.0, 0.0))[0]
 
+
+#: The physical range of every real parameter: (low, high, unit, low end excluded).
+#: Wide enough for any walker of this kind (a toy or a human-sized machine), narrow
+#: enough that the integrators' time and length scales stay meaningful; the
+#: upper ends of f_c, K_P and K_D keep 1/f_c and the tracking transient 2/K_D
+#: above a millisecond.
+RANGES = {
+    "m1": (0.0, 1000.0, "kg", True), "m3": (0.0, 1000.0, "kg", True),
+    "m_c": (0.0, 1000.0, "kg", True),
+    "L": (0.0, 10.0, "m", True), "L3": (0.0, 10.0, "m", True),
+    "phi": (-math.pi / 2, math.pi / 2, "rad", True),
+    "A_m": (0.0, 1.0, "m", False),
+    "K_D": (0.0, 2000.0, "1/s", False), "K_P": (0.0, 1e6, "1/s^2", False),
+    "g": (0.0, 100.0, "m/s^2", True),
+    "f_c": (0.0, 100.0, "Hz", False),
+}
+#: The number of legs of each wheel: 2 alpha = 2 pi / legs in [1 deg, 120 deg].
+LEGS = (3, 360)
 
 #: Params' attribute for each kernel parameter name (kernel.PARAMETER_INDEX, lower case).
 _ATTRIBUTE = {name.lower(): name for name in ("m_w", "alpha", *(f.name for f in fields(Params)))}

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import kernel
+from . import checks, kernel
 from .descriptors import Entrainment, classify, describe
 from .params import Params
 
@@ -110,6 +110,45 @@ class Run(kernel.KernelRun):
         return np.array([s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"], s["t_impact"]])
 
 
+def _start(params: Params, x0: ArrayLike, t0: float, control: bool) -> np.ndarray:
+    """x0 as a state the walker can be in: four finite numbers, theta1 within the stance
+    range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), and the
+    rear tip on the ground, lambda2 >= 0 (Section 2.1)."""
+    start = np.asarray(x0, dtype=float)
+    if start.shape != (4,) or not np.all(np.isfinite(start)):
+        raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers "
+                         "(theta1, L_c, theta1_d, L_c_d)")
+    checks.real("x0[0] (theta1)", start[0], params.phi - params.alpha,
+                params.phi + params.alpha, unit="rad", high_open=True)
+    lambda2 = kernel.lambda2(params.kernel_array(), start, t0, control)
+    if not lambda2 >= 0:
+        raise ValueError(f"x0 = {x0!r}: lambda2 = {lambda2:.6g} N at the start, must be >= 0 "
+                         "(the rear tip would lift off the ground at once)")
+    return start
+
+
+def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
+    """t_samples as finite, non-decreasing times within [t0, t_end], sized before the
+    samples' array is made."""
+    ts = np.asarray(t_samples)
+    if ts.ndim != 1 or not np.issubdtype(ts.dtype, np.number) or np.iscomplexobj(ts):
+        raise ValueError("t_samples: must be a 1-D array of times [s]")
+    checks.within_limit("t_samples", ts.size * 8 * len(kernel.SAMPLE_COLUMNS), "bytes",
+                        f"{ts.size} samples of {len(kernel.SAMPLE_COLUMNS)} columns")
+    ts = np.ascontiguousarray(ts, dtype=float)
+    if not np.all(np.isfinite(ts)):
+        k = int(np.flatnonzero(~np.isfinite(ts))[0])
+        raise ValueError(f"t_samples[{k}] = {ts[k]!r}: every sample time must be finite")
+    if np.any(np.diff(ts) < 0):
+        k = int(np.flatnonzero(np.diff(ts) < 0)[0]) + 1
+        raise ValueError(f"t_samples[{k}] = {ts[k]!r} < t_samples[{k - 1}] = {ts[k - 1]!r}: "
+                         "sample times must be non-decreasing")
+    if ts.size and (ts[0] < t0 or ts[-1] > t_end):
+        raise ValueError(f"t_samples: must lie within [t0, t_end] = [{t0}, {t_end}] s, "
+                         f"got [{ts[0]}, {ts[-1]}]")
+    return ts
+
+
 def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
              rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
              t_record: float | None = None, control: bool = True,
@@ -129,7 +168,8 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     t0 : float, optional
         Time of the start [s] (the forcing of Eq (26) is sin(2 pi f_c t)); default 0.
     rtol, atol : float, optional
-        Relative and absolute tolerances of the integrator, in (0, 1); default 1e-10.
+        Relative and absolute tolerances of the integrator, in [1e-14, 1)
+        (checks.MIN_TOL: below it double precision cannot honour them); default 1e-10.
         The fast path uses min(rtol, atol).
     max_steps : int, optional
         The run stops with status "step_limit" once this many steps are recorded
@@ -160,31 +200,30 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     ------
     TypeError
         If ``params`` is not a Params.
+    TypeError
+        If ``params`` is not a Params, a number is not a real number, max_steps is not
+        an integer, or control or exact_tracking is not a bool.
     ValueError
-        Naming the argument out of its range: t_end <= t0, a tolerance outside (0, 1),
-        max_steps < 1, t_record outside [t0, t_end], x0 not 4 finite numbers, or
-        t_samples not increasing within [t0, t_end].
+        Naming the argument, its value and its range: t_end not finite or <= t0, a
+        tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
+        limit (checks.LIMITS) allows, t_record outside [t0, t_end], x0 not 4 finite
+        numbers, with theta1 outside [phi - alpha, phi + alpha) or lambda2 < 0, or
+        t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
     """
     if not isinstance(params, Params):
         raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
-    if not t_end > t0:
-        raise ValueError(f"t_end = {t_end!r}: must be > t0 = {t0!r}")
-    for name, tol in (("rtol", rtol), ("atol", atol)):
-        if not 0 < tol < 1:
-            raise ValueError(f"{name} = {tol!r}: must lie in (0, 1)")
-    if int(max_steps) < 1:
-        raise ValueError(f"max_steps = {max_steps!r}: must be >= 1")
-    t_record = t0 if t_record is None else float(t_record)
-    if not t0 <= t_record <= t_end:
-        raise ValueError(f"t_record = {t_record!r}: must lie in [t0, t_end] = [{t0}, {t_end}]")
-    start = params.initial_state() if x0 is None else np.asarray(x0, dtype=float)
-    if start.shape != (4,) or not np.all(np.isfinite(start)):
-        raise ValueError(f"x0 = {start!r}: must be 4 finite numbers "
-                         "(theta1, L_c, theta1_d, L_c_d)")
-    ts = None if t_samples is None else np.ascontiguousarray(t_samples, dtype=float)
-    if ts is not None and (ts.ndim != 1 or np.any(np.diff(ts) < 0)
-                           or (ts.size and (ts[0] < t0 or ts[-1] > t_end))):
-        raise ValueError(f"t_samples must be increasing within [t0, t_end] = [{t0}, {t_end}]")
+    t0 = checks.real("t0", t0, unit="s")
+    t_end = checks.real("t_end", t_end, t0, unit="s", low_open=True)
+    rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
+    control = checks.flag("control", control)
+    exact_tracking = checks.flag("exact_tracking", exact_tracking)
+    max_steps = checks.integer("max_steps", max_steps, 1)
+    checks.within_limit("max_steps", max_steps * kernel.STEP_DTYPE.itemsize, "bytes",
+                        f"room for {max_steps} step records")
+    t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
+                                                       unit="s")
+    start = params.initial_state() if x0 is None else _start(params, x0, t0, control)
+    ts = None if t_samples is None else _samples(t_samples, t0, t_end)
     mode = ("none" if not control else "tracking_exact" if exact_tracking else "tracking")
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).

@@ -1,0 +1,80 @@
+"""Argument checks shared by every entry point: one message shape for every refusal.
+
+Each check raises ValueError (TypeError for a value of the wrong kind) naming the
+argument, its value and what is allowed, e.g. ``A_m = 1000000.0: must lie in
+[0, 1] m``. Requests whose size is known before anything is allocated (grids,
+records, dense output) are refused above a limit that the message states with
+the way to lift it.
+"""
+import math
+import numbers
+import os
+
+import numpy as np
+
+#: The least tolerance a double can honour: about 45 machine epsilons. Below it an
+#: error estimate is rounding noise, and an adaptive step shrinks without end.
+MIN_TOL = 1e-14
+
+#: Limits on what one request may allocate, and the environment variables that lift them.
+LIMITS = {"bytes": ("CRW_MAX_BYTES", 2**31), "points": ("CRW_MAX_POINTS", 10**6)}
+
+
+def limit(kind):
+    """The limit on ``kind`` ("bytes" of one allocation, "points" of one grid)."""
+    variable, default = LIMITS[kind]
+    return int(os.environ.get(variable, default))
+
+
+def within_limit(name, size, kind, what):
+    """Refuse a request of ``size`` (bytes or points) above ``limit(kind)``."""
+    variable, _ = LIMITS[kind]
+    if size > limit(kind):
+        raise ValueError(f"{name}: {what} would need {size:.4g} {kind}, above the limit of "
+                         f"{limit(kind):.4g} {kind} (set {variable} to lift it)")
+
+
+def _range_text(low, high, low_open=False, high_open=False, unit=""):
+    left = "(" if low_open or low == -math.inf else "["
+    right = ")" if high_open or high == math.inf else "]"
+    return f"{left}{low:g}, {high:g}{right}" + (f" {unit}" if unit else "")
+
+
+def real(name, value, low=-math.inf, high=math.inf, *, unit="", low_open=False,
+         high_open=False):
+    """``value`` as a float: a real number (a numpy scalar is one, a bool is not), finite,
+    within [low, high] (an end excluded where ``low_open`` / ``high_open``)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} = {value!r}: must be a real number")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {value!r}: must be finite")
+    below = v <= low if low_open else v < low
+    above = v >= high if high_open else v > high
+    if below or above:
+        raise ValueError(f"{name} = {value!r}: must lie in "
+                         f"{_range_text(low, high, low_open, high_open, unit)}")
+    return v
+
+
+def integer(name, value, low, high=math.inf):
+    """``value`` as an int (a numpy integer is one; a bool or a float is not) in [low, high]."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} = {value!r}: must be an integer")
+    v = int(value)
+    if not low <= v <= high:
+        raise ValueError(f"{name} = {value!r}: must be an integer in "
+                         f"{_range_text(low, high)}")
+    return v
+
+
+def flag(name, value):
+    """``value`` as a bool: True or False (numpy's bool too), nothing else."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} = {value!r}: must be True or False")
+    return bool(value)
+
+
+def tolerance(name, value):
+    """A relative or absolute tolerance: a real number in [MIN_TOL, 1)."""
+    return real(name, value, MIN_TOL, 1.0, high_open=True)
