@@ -12,14 +12,19 @@ GENERATED = ROOT / "generated"
 
 
 def declarations(header):
-    """A header's declarations for cffi's cdef: the include guard dropped, nothing re-typed."""
+    """A header's declarations for cffi's cdef: the include guard and includes dropped,
+    nothing re-typed."""
     keep = [line for line in header.read_text().splitlines()
-            if not line.startswith(("#ifndef", "#endif")) and not line.endswith("_H")]
+            if not line.startswith(("#ifndef", "#endif", "#include")) and not line.endswith("_H")]
     return "\n".join(keep)
 
 
 SOURCES = (GENERATED / "crw_model.c", C_DIR / "root.c", C_DIR / "dop853.c", C_DIR / "taylor.c",
-           C_DIR / "saltation.c", C_DIR / "paths.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
+           C_DIR / "saltation.c", C_DIR / "plant.c", C_DIR / "stepper.c", C_DIR / "events.c",
+           C_DIR / "hybrid.c", C_DIR / "orbit.c")
+#: The headers between the kernel and Python, in cffi's cdef.
+PUBLIC = (GENERATED / "crw_model.h", C_DIR / "mode.h", C_DIR / "status.h", C_DIR / "hybrid.h",
+          C_DIR / "orbit.h")
 HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
 
 
@@ -31,16 +36,14 @@ def code_version():
     return h.hexdigest()[:16]
 
 
-CDEF = "\n".join([*(declarations(h) for h in (GENERATED / "crw_model.h", C_DIR / "hybrid.h",
-                                               C_DIR / "orbit.h")),
-                  "const char *crw_code_version(void);"])
+CDEF = "\n".join([*(declarations(h) for h in PUBLIC), "const char *crw_code_version(void);"])
 
 ffibuilder = FFI()
 ffibuilder.cdef(CDEF)
 ffibuilder.set_source(
     "crw_sym._kernel",
-    '#include "crw_model.h"\n#include "hybrid.h"\n#include "orbit.h"\n'
-    f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
+    "".join(f'#include "{h.name}"\n' for h in PUBLIC)
+    + f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
     sources=[str(p.relative_to(ROOT)) for p in SOURCES],
     include_dirs=[str(GENERATED.relative_to(ROOT)), str(C_DIR.relative_to(ROOT))],
     # errno is never read; nothing relies on signed overflow wrapping, and Python's own

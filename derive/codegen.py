@@ -9,12 +9,12 @@ derivation hands it.
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-from . import taylor
-from .symbols import (A_m, K_D, K_P, L, L3, L_d, L_d_d, L_d_dd, alpha, f_c, g, m_c, m_w, phi, v,
-                      x_reduced)
+from . import control, events, taylor
+from .symbols import (A_m, K_D, K_P, L, L3, L_d, L_d_d, L_d_dd, L_rail, alpha, f_c, g, m_c, m_w,
+                      phi, u_max, v, x_reduced)
 
 #: Layout of the parameter array p[] shared by every generated function.
-PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D)
+PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max)
 #: Layout of the state array x[] (the reduced state of Eq 10).
 STATE = tuple(x_reduced)
 #: Layout of the desired-trajectory array Ld[] (Eq 26 and derivatives).
@@ -136,6 +136,23 @@ def emit(entries):
          [("x", STATE), ("p", PARAMS)], [("E", e["E"])]),
         ("crw_floor_distance", "Section 4.1: distance of the CRW body's CoM from the floor.",
          [("x", STATE), ("p", PARAMS)], [("d", e["floor_distance"])]),
+        ("crw_lambda2_rate", ("Section 2.1, Eq (10): dlambda2/dt along Eq (10) with u held "
+                              "constant (the passive walker, u = 0)."),
+         [("x", STATE), ("u", None), ("p", PARAMS)], [("dlambda2/dt", e["lambda2_rate"])]),
+        ("crw_guards", ("Eq (21), Section 4.1: the guards on theta1, zero at the impact "
+                        "(theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at "
+                        "mid-stance (theta1_w)."),
+         [("x", STATE), ("p", PARAMS)],
+         [(name, events.guard(e[level])) for name, level in
+          (("impact", "theta1_impact"), ("fall", "theta1_fall"), ("mid-stance", "theta1_w"))]),
+        ("crw_impact_posture", ("Eq (21): theta1 just before the impact, where the landing "
+                                "leg touches the slope, and just after it."), [("p", PARAMS)],
+         [("theta1-", e["theta1_impact"]), ("theta1+", e["theta1_fall"])]),
+        ("crw_limits", ("The machine's limits, each a margin that falls through zero: the "
+                        "rail of the wobbling mass (L_rail/2 - |L_c|) and the actuator "
+                        "(u_max - |u|)."),
+         [("x", STATE), ("u", None), ("p", PARAMS)],
+         [("rail", e["rail_margin"]), ("force", e["force_margin"])]),
     ]
     protos, defs = [], []
     for name, doc, signature, outputs in groups:
@@ -148,6 +165,20 @@ def emit(entries):
         e["theta1_dd_zero_dynamics"], STATE[0], v, _Printer(), _inputs([("p", PARAMS)])[1])
     protos.append(proto)
     defs.append(definition)
+    (L_d_a1, L_d_a0), (e_a1, e_a0) = e["L_d_ode"], e["e_ode"]
+    proto, definition = taylor.linear_basis_function(
+        "crw_outer_loop_basis", "Eqs (24)-(26): v of Eq (25) is linear in (L_d, L_d_d, e, "
+        "e_d) at any instant, e = L_d - L_c (L_d'' = -omega^2 L_d, e'' = -K_D e' - K_P e): "
+        "its Taylor basis.",
+        [("D", L_d_a1, L_d_a0), ("E", e_a1, e_a0)],
+        dict(zip(control.ERROR_TERMS, e["v_in_errors"])), [(control.omega, e["omega"])],
+        _Printer(), _inputs([("p", PARAMS)])[1])
+    protos.append(proto)
+    defs.append(definition)
+    names = ", ".join(f'"{s.name}"' for s in PARAMS)
+    protos.append(f"/* The names of p[]'s entries, in its order. */\n"
+                  f"extern const char *const crw_param_names[{len(PARAMS)}];")
+    defs.append(f"const char *const crw_param_names[{len(PARAMS)}] = {{{names}}};")
     support_decl, support_def = taylor.support()
     protos.insert(0, support_decl)
     defs.insert(0, support_def)

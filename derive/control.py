@@ -81,3 +81,48 @@ def rate_under_tracking(expr, theta1_dd):
     rate = (sp.diff(expr, theta1) * theta1_d + sp.diff(expr, theta1_d) * theta1_dd
             + sp.diff(expr, L_c) * L_c_d + sp.diff(expr, v) * outer_loop_rate())
     return rate.subs(v, outer_loop())
+
+
+#: The tracking error e = L_d - L_c and its rates, and the forcing's angular frequency.
+e, e_d, e_dd = sp.symbols("e e_d e_dd", real=True)
+omega = sp.Symbol("omega", positive=True)
+
+
+def desired_ode():
+    """Eq (26) as an ODE: L_d'' = a1 L_d' + a0 L_d, with a1 = 0 and a0 = -omega^2,
+    omega = 2 pi f_c; returns (a1, a0, omega's definition), checked against desired()."""
+    L_d_t, _, L_d_dd_t = desired()
+    definition = 2 * sp.pi * f_c
+    a1, a0 = sp.S.Zero, -omega ** 2
+    if sp.simplify(L_d_dd_t - a0.subs(omega, definition) * L_d_t) != 0:
+        raise AssertionError("Eq (26) is not L_d'' = -(2 pi f_c)^2 L_d")
+    return a1, a0, definition
+
+
+def _in_errors(expr):
+    """An expression of L_c, L_c_d rewritten in e = L_d - L_c and e_d = L_d_d - L_c_d."""
+    return sp.expand(expr.subs({L_c: L_d - e, L_c_d: L_d_d - e_d}))
+
+
+def tracking_error_ode():
+    """Eqs (24)-(25): with L_c'' = v, e'' = L_d'' - v = a1 e' + a0 e; returns (a1, a0)."""
+    rhs = _in_errors(L_d_dd - outer_loop())
+    a1, a0 = rhs.coeff(e_d), rhs.coeff(e)
+    if sp.simplify(rhs - a1 * e_d - a0 * e) != 0:
+        raise AssertionError(f"the tracking error's law is not linear homogeneous: {rhs}")
+    return a1, a0
+
+
+#: The terms of outer_loop_in_errors: (0 for L_d or 1 for e, derivative order).
+ERROR_TERMS = ((0, 2), (0, 1), (0, 0), (1, 2), (1, 1), (1, 0))
+
+
+def outer_loop_in_errors():
+    """Eq (25) in the desired trajectory and the tracking error: v = L_d'' + K_D e' + K_P e,
+    as {term of ERROR_TERMS: coefficient}, every term present."""
+    v_e = _in_errors(outer_loop())
+    names = dict(zip(ERROR_TERMS, (L_d_dd, L_d_d, L_d, e_dd, e_d, e)))
+    out = {key: v_e.coeff(s) for key, s in names.items()}
+    if sp.simplify(v_e - sum(c * names[key] for key, c in out.items())) != 0:
+        raise AssertionError(f"v is not linear in L_d and e: {v_e}")
+    return out

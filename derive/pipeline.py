@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import analysis, control, impact, model, printed, reduction
+from . import analysis, control, events, impact, model, printed, reduction
 from .algebra import equal_on_circle
 from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
-                      theta2, theta3, u)
+                      theta2, theta3, u, x_reduced)
 
 #: Exact random points for the paper's routes (Eqs 4-7 and 13).  Seeded: the
 #: record must be byte-for-byte reproducible.
@@ -250,5 +250,24 @@ def build():
     d = analysis.floor_distance()
     entries["floor_distance"] = ("4.1", d)
     entries["theta1_w"] = ("4.1", analysis.theta1_at_top(d))
+    lam_rate = sum(sp.diff(entries["lambda2"][1], a) * b for a, b in zip(x_reduced, flow))
+    entries["lambda2_rate"] = ("2.1, 10", lam_rate)
+
+    # The events: where the impact and the fall happen, the machine's limits.
+    touchdown = events.theta1_at_impact()
+    if touchdown != impact.IMPACT[theta1]:
+        raise AssertionError(f"the landing leg touches at {touchdown}, not where Eqs (13)-(21)"
+                             " take the impact")
+    entries["theta1_impact"] = ("21", touchdown)
+    entries["theta1_fall"] = ("21", impact.reset(touchdown)["theta1_plus"])
+    entries["rail_margin"] = ("rail", events.rail_margin())
+    entries["force_margin"] = ("1", events.force_margin())
+
+    # v's Taylor basis: the ODEs of L_d (Eq 26) and of the tracking error (Eqs 24-25).
+    a1, a0, definition = control.desired_ode()
+    entries["omega"] = ("26", definition)
+    entries["L_d_ode"] = ("26", sp.Matrix([a1, a0]))
+    entries["e_ode"] = ("24-25", sp.Matrix(control.tracking_error_ode()))
+    entries["v_in_errors"] = ("25", sp.Matrix(list(control.outer_loop_in_errors().values())))
     return entries, verdicts
 

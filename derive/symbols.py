@@ -21,6 +21,8 @@ phi = sp.Symbol("phi", **_REAL)               # slope angle
 beta = sp.Symbol("beta", **_POS)              # m_c / m_w, Eq (22)
 A_m, f_c, K_D, K_P = sp.symbols("A_m f_c K_D K_P", **_POS)
 u = sp.Symbol("u", **_REAL)                   # actuator force, Eq (1)
+# Beyond the paper: the rail's length (centred on the frame) and the actuator's force limit.
+L_rail, u_max = sp.symbols("L_rail u_max", **_POS)
 t = sp.Symbol("t", **_REAL)
 
 # Generalised coordinates, velocities and accelerations, Eq (1).
@@ -40,4 +42,4 @@ x_reduced = sp.Matrix([theta1, L_c, theta1_d, L_c_d])
 
 BY_NAME = {s.name: s for s in (
     m1, m2, m3, m_c, m_w, L, L3, g, I1, I2, alpha, phi, beta, A_m, f_c, K_D,
-    K_P, u, t, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}
+    K_P, L_rail, u_max, u, t, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}

@@ -182,3 +182,73 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
                               " * crw_taylor_recip[k + 2];",
                               "    }"]
     return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"
+
+
+class _SquarePrinter:
+    """Prints a symbol squared as a product (``w * w``, one rounding), else as ``printer``."""
+
+    def __init__(self, printer):
+        self.printer = printer
+
+    def doprint(self, e):
+        squares = {p: sp.Symbol(f"{p.base.name} * {p.base.name}")
+                   for p in e.atoms(sp.Pow) if p.exp == 2 and isinstance(p.base, sp.Symbol)}
+        return self.printer.doprint(e.xreplace(squares))
+
+
+def linear_basis_function(name, doc, series, output, definitions, printer, unpack_params):
+    """(prototype with its comment, definition) of ``void name(const double *p, double *VB)``:
+    the Taylor coefficients of a linear combination of the solutions of second-order
+    linear ODEs with constant coefficients, one basis vector per initial value.
+
+    ``series`` lists (C array, a1, a0) for y'' = a1 y' + a0 y; their initial values
+    (y, y') in that order are the basis inputs, two per series. ``output`` maps
+    (series index, derivative order 0..2) to its coefficient in the combination.
+    ``definitions`` are (symbol, expression) locals the coefficients use. VB[i * (MAX_ORDER
+    + 1) + k], k <= MAX_ORDER - 2, is the k-th coefficient for the i-th input one and the
+    others zero."""
+    pr = _SquarePrinter(printer)
+    n_in = 2 * len(series)
+    stride = MAX_ORDER + 1
+
+    def coefficient(a):
+        return "" if a == 1 else f"{pr.doprint(a)} * "
+
+    def term(a, y, order):
+        return {0: f"{coefficient(a)}{y}[k]", 1: f"{coefficient(a)}(k + 1.0) * {y}[k + 1]",
+                2: f"{coefficient(a)}(k + 1.0) * (k + 2.0) * {y}[k + 2]"}[order]
+
+    def joined(terms):
+        """Terms summed, a negative one subtracted (a - b is a + (-b) exactly)."""
+        out = terms[0]
+        for t in terms[1:]:
+            out += f" - {t[1:]}" if t.startswith("-") else f" + {t}"
+        return out
+
+    inits = [f"{y}[{MAX_ORDER + 2}] = {{ i == {2 * j}, i == {2 * j + 1} }}"
+             for j, (y, _, _) in enumerate(series)]
+    steps = []
+    for y, a1, a0 in series:
+        rhs = joined([term(a, y, o) for a, o in ((a1, 1), (a0, 0)) if a != 0])
+        steps.append(f"            {y}[k + 2] = ({rhs}) * r;")
+    combination = joined([term(a, series[j][0], o) for (j, o), a in output.items() if a != 0])
+    used = set().union(*(sp.sympify(e).free_symbols for e in
+                         [*(a for _, a1, a0 in series for a in (a1, a0)), *output.values(),
+                          *(d for _, d in definitions)]))
+    unpack = [line for line in unpack_params if line.split()[2] in {s.name for s in used}]
+    proto = f"void {name}(const double *p, double *VB)"
+    comment = (f"/* {doc}\n * VB[i * {stride} + k], k = 0..{MAX_ORDER - 2}: the k-th Taylor "
+               f"coefficient for the i-th\n * of the {n_in} initial values set to one and the "
+               "others to zero.\n */")
+    body = [*unpack, *(f"    const double {s.name} = {printer.doprint(d)};"
+                       for s, d in definitions),
+            f"    for (int i = 0; i < {n_in}; i++) {{",
+            f"        double {', '.join(inits)};",
+            f"        for (int k = 0; k + 2 <= {MAX_ORDER + 1}; k++) {{",
+            "            const double r = crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];",
+            *steps,
+            "        }",
+            f"        for (int k = 0; k + 2 <= {MAX_ORDER}; k++)",
+            f"            VB[{stride} * i + k] = {combination};",
+            "    }"]
+    return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"

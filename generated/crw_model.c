@@ -652,6 +652,126 @@ void crw_floor_distance(const double *x, const double *p, double *out)
     out[0] = L*cos(phi - theta1);  /* d */
 }
 
+void crw_lambda2_rate(const double *x, double u, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double L3 = p[3];
+    const double g = p[4];
+    const double phi = p[5];
+    const double w0 = cos(phi);
+    const double w1 = pow(w0, 2);
+    const double w2 = m_c*w1;
+    const double w3 = cos(theta1);
+    const double w4 = pow(w3, 2);
+    const double w5 = m_c*w4;
+    const double w6 = 2*w2;
+    const double w7 = sin(theta1);
+    const double w8 = w3*w7;
+    const double w9 = 2*m_c;
+    const double w10 = w8*w9;
+    const double w11 = sin(phi);
+    const double w12 = w0*w11;
+    const double w13 = m_c + m_w + w10*w12 - w2 + w4*w6 - w5;
+    const double w14 = 1.0/w13;
+    const double w15 = phi - theta1;
+    const double w16 = cos(w15);
+    const double w17 = (1.0/2.0)/w16;
+    const double w18 = w14*w17;
+    const double w19 = m_c*w3;
+    const double w20 = 1.0/L3;
+    const double w21 = u*w7;
+    const double w22 = w21*w3;
+    const double w23 = g*w7;
+    const double w24 = m_w*w23;
+    const double w25 = w0*w3;
+    const double w26 = pow(theta1_d, 2);
+    const double w27 = L*w26;
+    const double w28 = m_w*w27;
+    const double w29 = w28*w3;
+    const double w30 = u*w4;
+    const double w31 = 2*w11;
+    const double w32 = L*m_w*w0*w26*w7 + g*m_w*w11*w4 + u*w0*w11 + 2*u*w1*w3*w7 - w0*w30*w31 - w11*w29 - w22 - w24*w25;
+    const double w33 = w20*w32;
+    const double w34 = m_c*w23;
+    const double w35 = u*w11;
+    const double w36 = m_c*w12;
+    const double w37 = w27*w8;
+    const double w38 = w0*w5;
+    const double w39 = w31*w38;
+    const double w40 = L*theta1_d;
+    const double w41 = w40*w9;
+    const double w42 = pow(m_w, 2);
+    const double w43 = 2*w40*w42;
+    const double w44 = w11*w18;
+    const double w45 = w3*w44;
+    const double w46 = m_w*w3;
+    const double w47 = w18*w25;
+    const double w48 = L_c*w18*w20;
+    const double w49 = w19*w48;
+    const double w50 = m_c*w35;
+    const double w51 = w50*w8;
+    const double w52 = m_w*w35;
+    const double w53 = w52*w8;
+    const double w54 = m_w*w30;
+    const double w55 = w27*w42;
+    const double w56 = -g*m_c*m_w*w4 - g*w4*w42 + m_c*w29 + u*w38 + w0*w54 + w3*w55;
+    const double w57 = -w51 - w53 - w56;
+    const double w58 = m_c*w7;
+    const double w59 = w25*w57;
+    const double w60 = (1.0/2.0)*w14*sin(w15)/pow(w16, 2);
+    const double w61 = w3*w60;
+    const double w62 = L_c*m_c*w33;
+    const double w63 = w0*w22;
+    const double w64 = m_w*w63;
+    const double w65 = -w11*w54 + w28*w58 - w35*w5 + w55*w7;
+    const double w66 = g*m_c*m_w*w3*w7 + g*w3*w42*w7 - m_c*w63 - w50 - w52 - w64 - w65;
+    const double w67 = w11*w66;
+    const double w68 = pow(w7, 2);
+    const double w69 = u*w68;
+    const double w70 = w11*w69;
+    const double w71 = g*w42;
+    const double w72 = g*m_w;
+    const double w73 = w68*w72;
+    const double w74 = 2*w1;
+    const double w75 = 4*w8;
+    const double w76 = w17*(-w10 + w12*w68*w9 + w2*w75 - w39)/pow(w13, 2);
+    const double w77 = w3*w76;
+    out[0] = L_c_d*w18*w19*w33 + theta1_d*(-w0*w18*w57*w7 - w32*w48*w58 - w44*w66*w7 + w45*(m_c*u*w0*w68 - m_c*w73 + m_w*u*w0*w68 - 2*w51 - 2*w53 - w56 - w68*w71) + w47*(m_c*w70 + m_w*w70 - 2*w34*w46 + w63*w9 + 2*w64 + w65 - 2*w71*w8) + w49*(w0*w29 + w0*w35*w75 - w0*w4*w72 + w0*w73 + w11*w28*w7 - w24*w3*w31 + w30*w74 - w30 - w69*w74 + w69) - w59*w60 + w59*w76 - w61*w62 - w61*w67 + w62*w77 + w67*w77) + w14*(w45*(-m_w*w41*w7 - w43*w7) + w47*(-w3*w43 - w41*w46) + w49*(2*L*m_w*theta1_d*w0*w7 - w31*w40*w46))*(g*w3*w36 - m_c*w37 - w0*w21 - w2*w23 + w24 + w27*w36 - w27*w39 + w3*w35 + w34 + w37*w6)/L;  /* dlambda2/dt */
+}
+
+void crw_guards(const double *x, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double phi = p[5];
+    const double alpha = p[6];
+    out[0] = theta1 - (alpha + phi);  /* impact */
+    out[1] = theta1 - (-alpha + phi);  /* fall */
+    out[2] = theta1 - phi;  /* mid-stance */
+}
+
+void crw_impact_posture(const double *p, double *out)
+{
+    const double phi = p[5];
+    const double alpha = p[6];
+    out[0] = alpha + phi;  /* theta1- */
+    out[1] = -alpha + phi;  /* theta1+ */
+}
+
+void crw_limits(const double *x, double u, const double *p, double *out)
+{
+    const double L_c = x[1];
+    const double L_rail = p[11];
+    const double u_max = p[12];
+    out[0] = (1.0/2.0)*L_rail - fabs(L_c);  /* rail */
+    out[1] = u_max - fabs(u);  /* force */
+}
+
 void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y)
 {
     const double m_w = p[0];
@@ -685,3 +805,23 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
         Y[k + 2] = n11[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
     }
 }
+
+void crw_outer_loop_basis(const double *p, double *VB)
+{
+    const double f_c = p[8];
+    const double K_P = p[9];
+    const double K_D = p[10];
+    const double omega = 2*M_PI*f_c;
+    for (int i = 0; i < 4; i++) {
+        double D[42] = { i == 0, i == 1 }, E[42] = { i == 2, i == 3 };
+        for (int k = 0; k + 2 <= 41; k++) {
+            const double r = crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+            D[k + 2] = (-omega * omega * D[k]) * r;
+            E[k + 2] = (-K_D * (k + 1.0) * E[k + 1] - K_P * E[k]) * r;
+        }
+        for (int k = 0; k + 2 <= 40; k++)
+            VB[41 * i + k] = (k + 1.0) * (k + 2.0) * D[k + 2] + K_D * (k + 1.0) * E[k + 1] + K_P * E[k];
+    }
+}
+
+const char *const crw_param_names[13] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max"};

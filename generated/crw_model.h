@@ -18,6 +18,8 @@
  *   [8] f_c
  *   [9] K_P
  *   [10] K_D
+ *   [11] L_rail
+ *   [12] u_max
  * Ld[] the desired trajectory of L_c and its derivatives, Eq (26):
  *   [0] L_d
  *   [1] L_d_d
@@ -27,7 +29,7 @@
 #ifndef CRW_MODEL_H
 #define CRW_MODEL_H
 #define CRW_NX 4
-#define CRW_NP 11
+#define CRW_NP 13
 #define CRW_TAYLOR_MAX 40
 #define CRW_P_M_W 0
 #define CRW_P_M_C 1
@@ -40,6 +42,8 @@
 #define CRW_P_F_C 8
 #define CRW_P_K_P 9
 #define CRW_P_K_D 10
+#define CRW_P_L_RAIL 11
+#define CRW_P_U_MAX 12
 
 /* 1/k for k = 1..42, correctly rounded ([0] = 0). */
 extern const double crw_taylor_recip[43];
@@ -186,10 +190,43 @@ void crw_energy(const double *x, const double *p, double *out);
  */
 void crw_floor_distance(const double *x, const double *p, double *out);
 
+/* Section 2.1, Eq (10): dlambda2/dt along Eq (10) with u held constant (the passive walker, u = 0).
+ *   out[0]: dlambda2/dt
+ */
+void crw_lambda2_rate(const double *x, double u, const double *p, double *out);
+
+/* Eq (21), Section 4.1: the guards on theta1, zero at the impact (theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at mid-stance (theta1_w).
+ *   out[0]: impact
+ *   out[1]: fall
+ *   out[2]: mid-stance
+ */
+void crw_guards(const double *x, const double *p, double *out);
+
+/* Eq (21): theta1 just before the impact, where the landing leg touches the slope, and just after it.
+ *   out[0]: theta1-
+ *   out[1]: theta1+
+ */
+void crw_impact_posture(const double *p, double *out);
+
+/* The machine's limits, each a margin that falls through zero: the rail of the wobbling mass (L_rail/2 - |L_c|) and the actuator (u_max - |u|).
+ *   out[0]: rail
+ *   out[1]: force
+ */
+void crw_limits(const double *x, double u, const double *p, double *out);
+
 /* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics (crw_zero_dynamics), for the Taylor integrator.
  * Y[0], Y[1]: theta and theta-dot at the expansion point (in); V[0..order-2]: the
  * Taylor coefficients of v there; Y[2..order] (out): those of theta. order <= 40.
  */
 void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y);
+
+/* Eqs (24)-(26): v of Eq (25) is linear in (L_d, L_d_d, e, e_d) at any instant, e = L_d - L_c (L_d'' = -omega^2 L_d, e'' = -K_D e' - K_P e): its Taylor basis.
+ * VB[i * 41 + k], k = 0..38: the k-th Taylor coefficient for the i-th
+ * of the 4 initial values set to one and the others to zero.
+ */
+void crw_outer_loop_basis(const double *p, double *VB);
+
+/* The names of p[]'s entries, in its order. */
+extern const char *const crw_param_names[13];
 
 #endif /* CRW_MODEL_H */

@@ -30,7 +30,7 @@ def test_generated_c_compiles_without_warnings(tmp_path):
                    check=True, capture_output=True, text=True)
 
 
-# The harness reads t, x[4], u, Ld[3], p[11] from stdin and prints every output.
+# The harness reads t, x[4], u, Ld[3], p[CRW_NP] from stdin and prints every output.
 HARNESS = r"""
 #include <stdio.h>
 #include "crw_model.h"
@@ -59,6 +59,10 @@ int main(void) {
     SHOW("crw_impact_jacobian", 16, crw_impact_jacobian(x, p, out))
     SHOW("crw_energy", 1, crw_energy(x, p, out))
     SHOW("crw_floor_distance", 1, crw_floor_distance(x, p, out))
+    SHOW("crw_lambda2_rate", 1, crw_lambda2_rate(x, u, p, out))
+    SHOW("crw_guards", 3, crw_guards(x, p, out))
+    SHOW("crw_impact_posture", 2, crw_impact_posture(p, out))
+    SHOW("crw_limits", 2, crw_limits(x, u, p, out))
     return 0;
 }
 """
@@ -80,7 +84,7 @@ def _flat(e):
 
 def _expected(rec):
     """The same outputs, from the record, in the harness's order."""
-    from derive.symbols import u, v
+    from derive.symbols import theta1, u, v
     r = {k: v for k, (_, v) in rec.items()}
     return {
         "crw_flow": _flat(r["flow"]),
@@ -100,6 +104,10 @@ def _expected(rec):
         "crw_impact_jacobian": _flat(r["impact_jacobian_x"]),
         "crw_energy": [r["E"]],
         "crw_floor_distance": [r["floor_distance"]],
+        "crw_lambda2_rate": [r["lambda2_rate"]],
+        "crw_guards": [theta1 - r[level] for level in ("theta1_impact", "theta1_fall", "theta1_w")],
+        "crw_impact_posture": [r["theta1_impact"], r["theta1_fall"]],
+        "crw_limits": [r["rail_margin"], r["force_margin"]],
     }
 
 
@@ -119,7 +127,8 @@ def test_generated_c_agrees_with_sympy_at_random_states(harness):
                   rng.uniform(-20, 20),
                   rng.uniform(1, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 0.5),
                   rng.uniform(0.05, 0.5), 9.81, phi, alpha, rng.uniform(0.01, 0.05),
-                  rng.uniform(0, 5), rng.uniform(100, 5000), rng.uniform(10, 200)]
+                  rng.uniform(0, 5), rng.uniform(100, 5000), rng.uniform(10, 200),
+                  rng.uniform(0.02, 0.2), rng.uniform(10, 500)]
         out = subprocess.run([str(harness)], input=" ".join(repr(v) for v in values),
                              capture_output=True, text=True, check=True).stdout
         for line in out.splitlines():

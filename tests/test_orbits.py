@@ -147,7 +147,7 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
 
 
 def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, monkeypatch):
-    """P runs on the simulation's own engine (crw_integrate): P^3 of a point off the gait
+    """P runs on the simulation's own engine (crw_run): P^3 of a point off the gait
     lands where simulate() does; and a step longer than LONGEST_STEP is its own status."""
     import crw_sym.orbits as orbits
     g = gait_3hz

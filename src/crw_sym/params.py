@@ -6,6 +6,9 @@ import numpy as np
 
 from ._kernel import ffi, lib
 
+#: The machine's limits: positive, infinite (no limit) by default.
+LIMITS = ("L_rail", "u_max")
+
 
 @dataclass(frozen=True)
 class Params:
@@ -16,6 +19,12 @@ class Params:
     [rad]; A_m [m] and f_c [Hz] the amplitude and frequency of L_d (Eq 26);
     K_P, K_D the PD gains (Eq 25); legs the number of legs of each wheel,
     which gives 2 alpha = 2 pi / legs.
+
+    Beyond the paper, two limits of the machine, off (infinite) by default:
+    L_rail [m] the length of the wobbling mass's rail, centred on the frame, so
+    that a run ends with status "rail_limit" when |L_c| reaches L_rail / 2;
+    u_max [N] the largest force the actuator delivers, so that a run ends with
+    status "force_limit" when the control of Eqs (24)-(25) asks for |u| = u_max.
     """
 
     m1: float = 1.0
@@ -30,6 +39,8 @@ class Params:
     g: float = 9.81
     legs: int = 8
     f_c: float = 0.0
+    L_rail: float = math.inf
+    u_max: float = math.inf
 
     def __post_init__(self):
         for f in fields(self):
@@ -42,6 +53,10 @@ class Params:
             if isinstance(value, bool) or not isinstance(value, (int, float, np.floating,
                                                                   np.integer)):
                 raise ValueError(f"{f.name} = {value!r}: must be a real number")
+            if f.name in LIMITS:
+                if not value > 0:
+                    raise ValueError(f"{f.name} = {value!r}: must be > 0 (inf: no limit)")
+                continue
             if not math.isfinite(value):
                 raise ValueError(f"{f.name} = {value!r}: must be finite")
         for name in ("m1", "m3", "m_c", "L", "L3", "g"):
@@ -70,14 +85,10 @@ class Params:
         return self.m_c / self.m_w
 
     def kernel_array(self):
-        """The parameter array p[] in the layout of generated/crw_model.h."""
-        p = ffi.new("double[]", lib.CRW_NP)
-        for name, value in (("M_W", self.m_w), ("M_C", self.m_c), ("L", self.L),
-                            ("L3", self.L3), ("G", self.g), ("PHI", self.phi),
-                            ("ALPHA", self.alpha), ("A_M", self.A_m), ("F_C", self.f_c),
-                            ("K_P", self.K_P), ("K_D", self.K_D)):
-            p[getattr(lib, f"CRW_P_{name}")] = value
-        return p
+        """The parameter array p[] in the layout of generated/crw_model.h, by the
+        kernel's own names of its entries (crw_param_names)."""
+        return ffi.new("double[]", [getattr(self, ffi.string(lib.crw_param_names[i]).decode())
+                                    for i in range(lib.CRW_NP)])
 
     def initial_state(self):
         """Eq (27): the impact posture, theta1_d = 4.0, L_c_d = L_d-dot(0)."""

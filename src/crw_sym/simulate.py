@@ -1,4 +1,5 @@
 """One run of the hybrid walker through the compiled kernel (crw_sym._kernel)."""
+import math
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -8,20 +9,23 @@ import numpy as np
 from ._kernel import ffi, lib
 from .params import Params
 
-#: The run's status codes of hybrid.h, by name.
-STATUS = {lib.CRW_T_END: "walking", lib.CRW_FELL_BACKWARD: "fell_backward",
-          lib.CRW_LIFT_OFF: "lift_off", lib.CRW_STEP_LIMIT: "step_limit",
-          lib.CRW_NONFINITE: "non_finite", lib.CRW_UNDERFLOW: "step_underflow",
-          lib.CRW_STEP_TIME: "step_too_long"}
+#: The run's status codes of status.h, by name.
+STATUS = {i: ffi.string(lib.crw_status_name(i)).decode() for i in range(lib.CRW_N_STATUS)}
 
 
 def _step_dtype():
-    """numpy view of crw_step_t, with the C struct's own offsets."""
-    names = ["t_start", "t_impact", "theta1_d_minus", "theta1_d_plus", "L_c_d_minus",
-             "L_c_d_plus", "L_c_impact", "t_w", "t_c", "n_tc", "lambda2_min"]
-    formats = [np.float64] * 8 + [(np.float64, lib.CRW_MAX_TC), np.int32, np.float64]
-    offsets = [ffi.offsetof("crw_step_t", n) for n in names]
-    return np.dtype({"names": names, "formats": formats, "offsets": offsets,
+    """numpy view of crw_step_t, with the C struct's own fields and offsets."""
+    fields = ffi.typeof("crw_step_t").fields
+    formats = {"double": np.float64, "int": np.int32}
+
+    def dtype_of(ctype):
+        if ctype.kind == "array":
+            return (formats[ctype.item.cname], ctype.length)
+        return formats[ctype.cname]
+
+    return np.dtype({"names": [name for name, _ in fields],
+                     "formats": [dtype_of(f.type) for _, f in fields],
+                     "offsets": [f.offset for _, f in fields],
                      "itemsize": ffi.sizeof("crw_step_t")})
 
 
@@ -103,17 +107,21 @@ def simulate(params, t_end, *, x0=None, t0=0.0, rtol=1e-10, atol=1e-10, max_step
     if ts.ndim != 1 or np.any(np.diff(ts) < 0) or (ts.size and (ts[0] < t0 or ts[-1] > t_end)):
         raise ValueError(f"t_samples must be increasing within [t0, t_end] = [{t0}, {t_end}]")
     samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
-    mode = (lib.CRW_CONTROL_NONE if not control else
-            lib.CRW_CONTROL_TRACKING_EXACT if exact_tracking else lib.CRW_CONTROL_TRACKING)
+    mode = (lib.CRW_MODE_PASSIVE if not control else
+            lib.CRW_MODE_TRACKING_EXACT if exact_tracking else lib.CRW_MODE_TRACKING)
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).
     room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
+    options = ffi.new("crw_options_t *", {
+        "mode": mode, "t0": t0, "t_end": t_end, "t_record": t_record, "rtol": rtol,
+        "atol": atol, "t_max_step": math.inf, "t_samples": ffi.from_buffer("double[]", ts),
+        "n_samples": ts.size})
     while True:
         steps = ffi.new("crw_step_t[]", room)
         run = ffi.new("crw_run_t *")
-        lib.crw_run(params.kernel_array(), mode, ffi.new("double[]", list(x0)), t0, t_end,
-                    t_record, rtol, atol, room, steps, ffi.from_buffer("double[]", ts),
-                    ts.size, ffi.from_buffer("double[]", samples), run)
+        options.max_steps = room
+        lib.crw_run(params.kernel_array(), ffi.new("double[]", list(x0)), options, steps,
+                    ffi.from_buffer("double[]", samples), ffi.NULL, run)
         if run.status != lib.CRW_STEP_LIMIT or room == int(max_steps):
             break
         room = int(max_steps)

@@ -1,23 +1,13 @@
-/* The hybrid walker of Sections 2-3: flow (Eq 10 closed by Eqs 24-26), guard
- * and reset (impact at theta1 = phi + alpha, Eqs 16, 20, 21), terminal events
- * (falling backward, lift-off) and the markers t_w and t_c of Section 4.1, all
- * located to 1e-12 s; the extrema of theta1, L_c-dot and lambda2 are located too,
- * so that no pair of zeros inside one integrator step is passed over.
- * One call integrates a whole run and fills step records. */
+/* The hybrid walker of Sections 2-3: one call integrates a whole run, flow (Eq 10
+ * closed by Eqs 24-26) and events (events.h: the impact and its reset, Eqs 16, 20,
+ * 21; falling backward, lift-off, the rail's ends, the force limit; the markers t_w
+ * and t_c of Section 4.1), and fills step records. */
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
 
 enum { CRW_MAX_TC = 8 };        /* minima of L_c recorded per step */
 
-enum crw_status {
-    CRW_T_END = 0,              /* reached t_end walking */
-    CRW_FELL_BACKWARD = 1,      /* theta1 back to phi - alpha: the barrier was not passed */
-    CRW_LIFT_OFF = 2,           /* lambda2 <= 0: the unilateral constraint is violated */
-    CRW_STEP_LIMIT = 3,         /* max_steps steps recorded before t_end */
-    CRW_NONFINITE = 4,          /* a non-finite state appeared */
-    CRW_UNDERFLOW = 5,          /* the step size underflowed */
-    CRW_STEP_TIME = 6           /* a step lasted longer than t_max_step (crw_integrate) */
-};
+#define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */
 
 typedef struct {                /* one step: from an impact to the next */
     double t_start, t_impact;   /* the step's first instant and its ending impact */
@@ -30,7 +20,7 @@ typedef struct {                /* one step: from an impact to the next */
 } crw_step_t;
 
 typedef struct {
-    int status;
+    int status;                 /* a crw_status (status.h) */
     double t_final;             /* t_end, or the time of the failure */
     double x_final[4];
     long n_steps, n_recorded;   /* steps completed; of them, recorded in steps[] */
@@ -38,36 +28,27 @@ typedef struct {
     long nfev, naccept, nreject;
 } crw_run_t;
 
-enum crw_control {
-    CRW_CONTROL_NONE = 0,       /* u = 0: the passive walker with a free wobbling mass */
-    CRW_CONTROL_TRACKING = 1,   /* u of Eqs (24)-(26); the general path: Eq (10) integrated whole */
-    CRW_CONTROL_TRACKING_EXACT = 2  /* the same u, but with the tracking error e = L_d - L_c
-                                       in closed form (e'' + K_D e' + K_P e = 0 between impacts):
-                                       only theta1 is integrated, by the Taylor series of the
-                                       zero dynamics (taylor.c); nfev counts series */
-};
+typedef struct {
+    int mode;                   /* a crw_mode (mode.h) */
+    double t0, t_end;           /* [s] the run's start and end */
+    double t_record;            /* the steps that start at or after it are recorded */
+    double rtol, atol;
+    long max_steps;             /* CRW_STEP_LIMIT once so many steps are recorded */
+    double t_max_step;          /* [s] CRW_STEP_TIME for a step longer; INFINITY: none */
+    const double *t_samples;    /* n_samples increasing times for samples[] */
+    long n_samples;
+} crw_options_t;
 
-#define CRW_NSAMPLE 8            /* t, theta1, L_c, theta1_d, L_c_d, u, lambda2, L_d - L_c */
-
-/* Integrate from (t0, x0) to t_end with parameters p (layout of crw_model.h)
- * under the given control.  Records the completed steps that start at or after
- * t_record into steps[], and stops (CRW_STEP_LIMIT) once max_steps are
- * recorded; writes the state at the n_samples increasing times t_samples[] into
- * samples[] (CRW_NSAMPLE columns a row, row-major; rows past the end of the
- * run are left untouched); at an impact instant the pre-impact state is given. */
-void crw_run(const double *p, int control, const double *x0, double t0, double t_end,
-             double t_record, double rtol, double atol, long max_steps, crw_step_t *steps,
-             const double *t_samples, long n_samples, double *samples, crw_run_t *run);
-
-/* crw_run with two more options, for the return map (orbit.c): a step may last at
- * most t_max_step seconds (else CRW_STEP_TIME); and when jac is not NULL (general
- * path only), the variational equations are integrated alongside and, at every
- * impact, the step's Jacobian in z = (L_c, theta1_d, L_c_d, t) just after an impact
- * (saltation.h) is multiplied into jac (row-major 4x4). steps may be NULL: the
- * steps are then counted, not stored. */
-void crw_integrate(const double *p, int control, const double *x0, double t0, double t_end,
-                   double t_record, double rtol, double atol, long max_steps,
-                   double t_max_step, double *jac, crw_step_t *steps,
-                   const double *t_samples, long n_samples, double *samples, crw_run_t *run);
+/* Integrate from (o->t0, x0) with parameters p (layout of crw_model.h). Records the
+ * completed steps that start at or after o->t_record into steps[] (which may be NULL:
+ * the steps are then counted, not stored); writes the state at the times
+ * o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
+ * end of the run are left untouched; at an impact instant the pre-impact state is
+ * given). When jac is not NULL (general path only), the variational equations are
+ * integrated alongside and, at every impact, the step's Jacobian in z = (L_c,
+ * theta1_d, L_c_d, t) just after an impact (saltation.h) is multiplied into jac
+ * (row-major 4x4). */
+void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step_t *steps,
+             double *samples, double *jac, crw_run_t *run);
 
 #endif /* CRW_HYBRID_H */

@@ -1,22 +1,28 @@
-/* The return map and its Jacobian; see orbit.h. The run itself is crw_integrate's
+/* The return map and its Jacobian; see orbit.h. The run itself is crw_run's
  * (hybrid.c), on the general path, with the variational equations and the saltation
  * of saltation.h at every impact. */
 #include <math.h>
 #include <string.h>
 #include "crw_model.h"
 #include "hybrid.h"
+#include "mode.h"
 #include "orbit.h"
+#include "status.h"
 
 void crw_return_map(const double *p, const double *z0, int n, double rtol, double atol,
                     double t_max_step, int with_jacobian, crw_map_t *out)
 {
-    const double x0[4] = { p[CRW_P_PHI] - p[CRW_P_ALPHA], z0[0], z0[1], z0[2] };
+    double theta1[2];
+    crw_impact_posture(p, theta1);
+    const double x0[4] = { theta1[1], z0[0], z0[1], z0[2] };   /* just after an impact */
     crw_run_t run;
     memset(out, 0, sizeof *out);
     for (int i = 0; i < 4; i++) out->jac[5 * i] = 1.0;
     memcpy(out->z, z0, sizeof out->z);
-    crw_integrate(p, CRW_CONTROL_TRACKING, x0, z0[3], INFINITY, z0[3], rtol, atol, n,
-                  t_max_step, with_jacobian ? out->jac : NULL, NULL, NULL, 0, NULL, &run);
+    const crw_options_t o = { .mode = CRW_MODE_TRACKING, .t0 = z0[3], .t_end = INFINITY,
+                              .t_record = z0[3], .rtol = rtol, .atol = atol, .max_steps = n,
+                              .t_max_step = t_max_step };
+    crw_run(p, x0, &o, NULL, NULL, with_jacobian ? out->jac : NULL, &run);
     out->status = run.status == CRW_STEP_LIMIT ? CRW_T_END : run.status;   /* all n made */
     out->n_done = (int)run.n_steps;
     if (out->n_done > 0) {

@@ -7,7 +7,7 @@
 #define CRW_ORBIT_H
 
 typedef struct {
-    int status;                 /* a crw_status of hybrid.h: CRW_T_END when all n steps were made */
+    int status;                 /* a crw_status (status.h): CRW_T_END when all n steps were made */
     int n_done;                 /* impacts reached */
     double z[4];                /* after the last impact reached */
     double jac[16];             /* dz/dz0, row-major, over the impacts reached */

@@ -1,0 +1,349 @@
+/* The event table and its generic crossing, location and splitting; see events.h. */
+#include <math.h>
+#include <string.h>
+#include "crw_model.h"
+#include "events.h"
+#include "mode.h"
+#include "root.h"
+#include "saltation.h"
+#include "status.h"
+
+#define TOL_T 1e-12
+/* A minimum of lambda2 is wanted for its value, which an error dt in its time moves
+ * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. An extremum of
+ * L_c-dot only splits a step, at a point where L_c-dot has the extremum's sign. */
+#define TOL_T_MIN 1e-9
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define BIT(k) (1u << (k))
+
+static int exact(const plant_t *c) { return c->mode == CRW_MODE_TRACKING_EXACT; }
+
+/* The guards on theta1 (generated: Eq 21 and Section 4.1) and their rate. */
+static double guard(const double *x, const plant_t *c, int i)
+{
+    double g[3];
+    crw_guards(x, c->p, g);
+    return g[i];
+}
+
+static double impact_guard(const double *x, const double *Ld, const plant_t *c)
+{
+    (void)Ld;
+    return guard(x, c, 0);
+}
+
+static double fall_guard(const double *x, const double *Ld, const plant_t *c)
+{
+    (void)Ld;
+    return guard(x, c, 1);
+}
+
+static double mid_stance_guard(const double *x, const double *Ld, const plant_t *c)
+{
+    (void)Ld;
+    return guard(x, c, 2);
+}
+
+static double theta1_d(const double *x, const double *Ld, const plant_t *c)
+{
+    (void)Ld, (void)c;
+    return x[2];
+}
+
+static double L_c_d(const double *x, const double *Ld, const plant_t *c)
+{
+    (void)Ld, (void)c;
+    return x[3];
+}
+
+/* theta1-ddot and L_c-ddot: under exact tracking from the zero dynamics and v of
+ * Eq (25), otherwise from Eq (10). */
+static double theta1_dd(const double *x, const double *Ld, const plant_t *c)
+{
+    double dx[4], v;
+    if (exact(c)) {
+        crw_outer_loop(x, Ld, c->p, &v);
+        crw_zero_dynamics(x, v, c->p, dx);
+        return dx[0];
+    }
+    flow4(x, Ld, c, dx);
+    return dx[2];
+}
+
+static double L_c_dd(const double *x, const double *Ld, const plant_t *c)
+{
+    double dx[4], v;
+    if (exact(c)) {
+        crw_outer_loop(x, Ld, c->p, &v);
+        return v;
+    }
+    flow4(x, Ld, c, dx);
+    return dx[3];
+}
+
+/* L_c-dddot = dv/dt under exact tracking (generated). */
+static double L_c_ddd(const double *x, const double *Ld, const plant_t *c)
+{
+    double v_d;
+    crw_outer_loop_rate(x, Ld, c->p, &v_d);
+    return v_d;
+}
+
+/* lambda2 and its rate along the flow. Under exact tracking both come from the
+ * generated compact form (u eliminated through L_c-ddot = v); otherwise the rate is
+ * a central difference along the flow's tangent (x-dot, and L_d's rates of Eq 26),
+ * since dlambda2/dt = grad lambda2 . tangent; its error is O(delta^2). */
+#define RATE_DELTA 1e-6             /* [s]; lambda2 varies on 2/K_D, 1/f_c >~ 1e-2 s */
+double lambda2_at(const double *x, const double *Ld, const plant_t *c)
+{
+    double out[2];
+    if (exact(c)) {
+        crw_lambda2_zero_dynamics(x, Ld, c->p, out);
+        return out[0];
+    }
+    crw_lambda2(x, actuator(x, Ld, c), c->p, out);
+    return out[0];
+}
+
+static double lambda2_value(const double *x, const double *Ld, const plant_t *c)
+{
+    return lambda2_at(x, Ld, c);
+}
+
+static double lambda2_rate(const double *x, const double *Ld, const plant_t *c)
+{
+    double out[2];
+    if (exact(c)) {
+        crw_lambda2_zero_dynamics(x, Ld, c->p, out);
+        return out[1];
+    }
+    const double w = 2.0 * M_PI * c->p[CRW_P_F_C];
+    const double Ld_rate[3] = { Ld[1], Ld[2], -w * w * Ld[1] };
+    double dx[4], xs[4], Lds[3];
+    flow4(x, Ld, c, dx);
+    for (int side = 0; side < 2; side++) {
+        const double h = side ? -RATE_DELTA : RATE_DELTA;
+        for (int i = 0; i < 4; i++) xs[i] = x[i] + h * dx[i];
+        for (int i = 0; i < 3; i++) Lds[i] = Ld[i] + h * Ld_rate[i];
+        crw_lambda2(xs, actuator(xs, Lds, c), c->p, &out[side]);
+    }
+    return (out[0] - out[1]) / (2.0 * RATE_DELTA);
+}
+
+/* The machine's limits (generated margins). */
+static double rail_margin(const double *x, const double *Ld, const plant_t *c)
+{
+    double m[2];
+    (void)Ld;
+    crw_limits(x, 0.0, c->p, m);
+    return m[0];
+}
+
+static double force_margin(const double *x, const double *Ld, const plant_t *c)
+{
+    double m[2];
+    crw_limits(x, actuator(x, Ld, c), c->p, m);
+    return m[1];
+}
+
+/* The step record's markers (Section 4.1): t_w, the minima of L_c, lambda2's minimum. */
+static void mark_t_w(crw_step_t *step, double t, double g_split)
+{
+    (void)g_split;
+    step->t_w = t;
+}
+
+static void mark_t_c(crw_step_t *step, double t, double g_split)
+{
+    (void)g_split;
+    if (step->n_tc < CRW_MAX_TC) step->t_c[step->n_tc++] = t;
+}
+
+static void mark_lambda2_min(crw_step_t *step, double t, double lambda2)
+{
+    (void)t;
+    if (lambda2 < step->lambda2_min) step->lambda2_min = lambda2;
+}
+
+/* The extrema of lambda2, theta1, L_c and L_c-dot are events so that a dip of
+ * lambda2 below zero, a grazing touch of a guard on theta1, the pair of zeros of
+ * L_c-dot that the post-impact transient makes, or a touch of a rail's end, inside
+ * one integrator step, is split out and not passed over. */
+const event_t crw_events[N_EV] = {
+    [EV_IMPACT] = { impact_guard, { theta1_d, theta1_d }, READS_THETA1, +1, EV_RESETS, 0,
+                    TOL_T, NULL, 0, 0 },
+    [EV_FALL] = { fall_guard, { theta1_d, theta1_d }, READS_THETA1, -1, CRW_FELL_BACKWARD, 0,
+                  TOL_T, NULL, 0, 0 },
+    [EV_LIFT] = { lambda2_value, { NULL, NULL }, READS_ALL, -1, CRW_LIFT_OFF, 0, TOL_T, NULL,
+                  0, 0 },
+    [EV_RAIL] = { rail_margin, { NULL, NULL }, READS_ALL, -1, CRW_RAIL_LIMIT, 1, TOL_T, NULL,
+                  0, 0 },
+    [EV_FORCE] = { force_margin, { NULL, NULL }, READS_ALL, -1, CRW_FORCE_LIMIT, 1, TOL_T, NULL,
+                   0, 0 },
+    [EV_TW] = { mid_stance_guard, { theta1_d, theta1_d }, READS_THETA1, +1, 0, 0, TOL_T,
+                mark_t_w, 0, 0 },
+    [EV_TC] = { L_c_d, { L_c_dd, L_c_dd }, READS_L_C, +1, 0, 0, TOL_T, mark_t_c, 0, 0 },
+    [EV_L2MIN] = { lambda2_rate, { NULL, NULL }, READS_ALL, +1, 0, 0, TOL_T_MIN,
+                   mark_lambda2_min, BIT(EV_LIFT), 0 },
+    [EV_LCD_EXT] = { L_c_dd, { NULL, L_c_ddd }, READS_L_C, 0, 0, 0, TOL_T_MIN, NULL,
+                     BIT(EV_TC) | BIT(EV_LC_EXT), 1 },
+    [EV_LC_EXT] = { L_c_d, { L_c_dd, L_c_dd }, READS_L_C, 0, 0, 0, TOL_T_MIN, NULL, BIT(EV_RAIL),
+                    0 },
+    [EV_TH_EXT] = { theta1_d, { theta1_dd, theta1_dd }, READS_ALL, 0, 0, 0, TOL_T, NULL,
+                    BIT(EV_IMPACT) | BIT(EV_FALL) | BIT(EV_TW), 0 },
+};
+
+static int is_live(const events_t *ev, int k) { return (ev->live >> k) & 1u; }
+
+static void values(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+{
+    for (int k = 0; k < N_EV; k++)
+        if (is_live(ev, k)) ev->g[k] = crw_events[k].value(x, Ld, c);
+}
+
+void events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+{
+    ev->live = ~0u;
+    values(ev, x, Ld, c);
+    ev->live = 0;
+    for (int k = 0; k < N_EV; k++)      /* an event of its own counts if it can fire */
+        if ((crw_events[k].ends || crw_events[k].mark) && isfinite(ev->g[k])) ev->live |= BIT(k);
+    for (int pass = 0; pass < N_EV; pass++)     /* a splitter if it splits one that counts */
+        for (int k = 0; k < N_EV; k++)
+            if (crw_events[k].splits & ev->live) ev->live |= BIT(k);
+}
+
+/* Past zero: on the side the event crosses to. */
+static int beyond(int k, double g) { return crw_events[k].direction > 0 ? g >= 0.0 : g < 0.0; }
+
+int events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+{
+    values(ev, x, Ld, c);
+    for (int k = 0; k < N_EV; k++)
+        if (is_live(ev, k) && crw_events[k].at_start && beyond(k, ev->g[k])) return k;
+    return -1;
+}
+
+typedef struct { const event_t *e; plant_t *c; stepper_t *s; } along_t;
+
+/* The event along the dense output (Brent's method). */
+static double value_along(double t, void *va)
+{
+    const along_t *a = (const along_t *)va;
+    double y[DOP853_NMAX], x[4], Ld[3];
+    st_dense(a->s, t, y);
+    expand(a->c, t, y, x, Ld);
+    return a->e->value(x, Ld, a->c);
+}
+
+/* The event and its rate along the dense output (Newton's method), reading only what
+ * they need: theta1 and theta1-dot are the integrator's own, and on the fast path L_c
+ * is in closed form. */
+static void value_rate_along(double t, void *va, double *g, double *dg)
+{
+    const along_t *a = (const along_t *)va;
+    double y[DOP853_NMAX], x[4], Ld[3];
+    if (a->e->reads == READS_L_C && a->s->taylor) y[0] = y[1] = 0.0;    /* theta1 unread */
+    else st_dense(a->s, t, y);
+    if (a->e->reads != READS_THETA1) {
+        expand(a->c, t, y, x, Ld);
+    } else {
+        x[0] = y[0];
+        x[2] = a->s->taylor ? y[1] : y[2];
+    }
+    *g = a->e->value(x, Ld, a->c);
+    *dg = a->e->rate[a->s->taylor](x, Ld, a->c);
+}
+
+static int crossed(int k, double g0, double g1)
+{
+    const int direction = crw_events[k].direction;
+    if (direction == 0) return (g0 < 0.0) != (g1 < 0.0);
+    return direction > 0 ? (g0 < 0.0 && g1 >= 0.0) : (g0 >= 0.0 && g1 < 0.0);
+}
+
+/* The zero of event k in [ta, tb] (ga, gb its values there, of opposite signs):
+ * Newton where its rate is known, Brent otherwise. */
+static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga, double gb)
+{
+    const event_t *e = &crw_events[k];
+    along_t a = { e, c, s };
+    return e->rate[s->taylor] ? root_newton(value_rate_along, &a, ta, tb, ga, gb, e->tol)
+                              : root_brent(value_along, &a, ta, tb, ga, gb, e->tol);
+}
+
+/* Event j again, once an extremum of its g at t_x inside [t_old, t] is known (g_x,
+ * its value there): the first zero is in [t_old, t_x] if it crosses there (through
+ * and back, unseen at the ends), else in [t_x, t] if not found already. */
+static double split(int j, plant_t *c, stepper_t *s, double t_x, double g_x, double g_old,
+                    double g_new, double t_found)
+{
+    if (crossed(j, g_old, g_x)) return locate(j, c, s, st_t_old(s), t_x, g_old, g_x);
+    if (t_found == INFINITY && crossed(j, g_x, g_new)) return locate(j, c, s, t_x, st_t(s), g_x,
+                                                                     g_new);
+    return t_found;
+}
+
+/* Event k is the rate of the events it splits: their pair of zeros can hide in the step
+ * only if one keeps its sign at the ends and turns towards zero. */
+static int pair_possible(const events_t *ev, int k, const double *g_new)
+{
+    for (int j = 0; j < N_EV; j++)
+        if ((crw_events[k].splits & ev->live & BIT(j)) && (ev->g[j] < 0.0) == (g_new[j] < 0.0)
+            && (ev->g[j] < 0.0) != (ev->g[k] < 0.0))
+            return 1;
+    return 0;
+}
+
+int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld)
+{
+    const double t_old = st_t_old(s), t = st_t(s);
+    double g_new[N_EV];
+    memcpy(g_new, ev->g, sizeof g_new);
+    for (int k = 0; k < N_EV; k++)
+        if (is_live(ev, k)) g_new[k] = crw_events[k].value(x, Ld, c);
+    for (int k = 0; k < N_EV; k++) {
+        ev->t[k] = INFINITY;
+        ev->g_split[k] = INFINITY;
+        if (!is_live(ev, k) || !crossed(k, ev->g[k], g_new[k])) continue;
+        if (crw_events[k].pairs_only && !pair_possible(ev, k, g_new)) continue;
+        ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k]);
+    }
+    for (int k = 0; k < N_EV; k++) {    /* in row order: a split event may split in turn */
+        const unsigned targets = crw_events[k].splits & ev->live;
+        if (ev->t[k] == INFINITY || !targets) continue;
+        double xe[4], Lde[3];
+        state_at(s, c, ev->t[k], xe, Lde);
+        for (int j = N_EV - 1; j >= 0; j--) {
+            if (!(targets & BIT(j))) continue;
+            const double g_x = crw_events[j].value(xe, Lde, c);
+            ev->g_split[k] = g_x;
+            ev->t[j] = split(j, c, s, ev->t[k], g_x, ev->g[j], g_new[j], ev->t[j]);
+        }
+    }
+    memcpy(ev->g, g_new, sizeof g_new);
+    int first = -1;
+    for (int k = 0; k < N_EV; k++)
+        if (crw_events[k].ends && ev->t[k] < INFINITY && (first < 0 || ev->t[k] < ev->t[first]))
+            first = k;
+    return first;
+}
+
+void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double *Ld,
+                  double *jac, double *xp)
+{
+    double theta1[2];
+    crw_impact_posture(c->p, theta1);
+    x[0] = theta1[0];                       /* on the guard exactly */
+    crw_impact(x, c->p, xp);
+    if (!c->variational) return;
+    double y[DOP853_NMAX], fm[4], D[16], J[16];
+    st_dense(s, t_i, y);
+    flow4(x, Ld, c, fm);
+    crw_impact_jacobian(x, c->p, D);
+    saltation_step(y + 4, c->f0, fm, D, J);
+    mat4_left_multiply(J, jac);
+}

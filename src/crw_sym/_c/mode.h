@@ -1,0 +1,14 @@
+/* What drives the wobbling mass, and so what each integration path integrates. */
+#ifndef CRW_MODE_H
+#define CRW_MODE_H
+
+enum crw_mode {
+    CRW_MODE_PASSIVE = 0,       /* u = 0: the passive walker with a free wobbling mass */
+    CRW_MODE_TRACKING = 1,      /* u of Eqs (24)-(26); the general path: Eq (10) integrated whole */
+    CRW_MODE_TRACKING_EXACT = 2 /* the same u, but with the tracking error e = L_d - L_c in
+                                   closed form (e'' + K_D e' + K_P e = 0 between impacts): only
+                                   theta1 is integrated, by the Taylor series of the zero
+                                   dynamics (taylor.c); nfev counts series */
+};
+
+#endif /* CRW_MODE_H */

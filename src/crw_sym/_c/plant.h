@@ -1,0 +1,50 @@
+/* The plant on each integration path: what the general path integrates (Eq 10
+ * whole, closed by the controller when one runs, with the variational equations
+ * for the return map), and what the fast path integrates (theta1 only, by the
+ * Taylor series of the zero dynamics, the tracking error e = L_d - L_c in closed
+ * form); and the full state on either, from the integrator's own. */
+#ifndef PLANT_H
+#define PLANT_H
+
+#include "taylor.h"
+
+/* The run's plant. On the exact-tracking path the integrator carries only
+ * y = (theta1, theta1_d); the tracking error e = L_d - L_c is the solution of
+ * e'' + K_D e' + K_P e = 0 (Eqs 24-26 give L_c_dd = v exactly) from its value
+ * (e_a, e_d_a) at the anchor time t_a, the last impact or the start. */
+typedef struct {
+    const double *p;
+    int mode;                           /* a crw_mode (mode.h) */
+    double t_a, e_a, e_d_a;
+    double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
+    double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
+    int variational;                    /* the general path carries Phi = dx/dx0 too */
+    double f0[4];                       /* x-dot at the step's start, for the saltation */
+} plant_t;
+
+/* The plant of a run from t0: parameters p, a crw_mode, the variational equations
+ * alongside on the general path when variational is nonzero. */
+void plant_init(plant_t *c, const double *p, int mode, double t0, int variational);
+
+/* The full state x = (theta1, L_c, theta1_d, L_c_d) at t from the integrator's own y,
+ * and L_d with its derivatives (Eq 26) when a controller runs. */
+void expand(plant_t *c, double t, const double *y, double *x, double *Ld);
+
+/* u of Eqs (24)-(26), or 0 for the passive walker. */
+double actuator(const double *x, const double *Ld, const plant_t *c);
+
+/* d/dt of the full state: Eq (10), closed by the controller when one runs. */
+void flow4(const double *x, const double *Ld, const plant_t *c, double *dx);
+
+/* Make (t, x) the start of a flow (the run's start, or just after an impact): the
+ * anchor of the tracking error, and the integrator's state y; returns its length. */
+int plant_anchor(plant_t *c, double t, const double *x, double *y);
+
+/* The general path's right-hand side (dop853_rhs): Eq (10) whole, and the
+ * variations when the return map asks for them. */
+void plant_flow(double t, const double *y, double *dy, void *c);
+
+/* The fast path's series (taylor_series): the Taylor coefficients of theta1. */
+void plant_series(double t, const double *y, int order, double *Y, void *c);
+
+#endif /* PLANT_H */

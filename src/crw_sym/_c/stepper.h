@@ -1,0 +1,33 @@
+/* The stepper over the two integration paths (plant.h): DOP853 on the general
+ * path and for the passive walker, the Taylor series of the zero dynamics on the
+ * fast path; one step at a time, with dense output over the last step. */
+#ifndef STEPPER_H
+#define STEPPER_H
+
+#include "dop853.h"
+#include "plant.h"
+#include "taylor.h"
+
+typedef struct {
+    int taylor;
+    dop853_t d;
+    taylor_t tl;
+} stepper_t;
+
+/* Start at (t0, x0); one step, never past t_max (0, or 1 for an underflow, 2 for a
+ * non-finite state); y at tt within the last step; restart after an impact at
+ * (t, x); the full state and L_d at tt within the last step. */
+void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol);
+int st_step(stepper_t *s, plant_t *c, double t_max);
+void st_dense(stepper_t *s, double tt, double *y);
+void st_reset(stepper_t *s, plant_t *c, double t, const double *x);
+void state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld);
+
+static inline double st_t(const stepper_t *s) { return s->taylor ? s->tl.t : s->d.t; }
+static inline double st_t_old(const stepper_t *s)
+{
+    return s->taylor ? s->tl.t_old : s->d.t_old;
+}
+static inline const double *st_y(const stepper_t *s) { return s->taylor ? s->tl.y : s->d.y; }
+
+#endif /* STEPPER_H */
