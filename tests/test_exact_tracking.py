@@ -59,3 +59,22 @@ def test_every_minimum_of_L_c_is_found_even_inside_the_post_impact_transient(exa
     up = up[np.min(np.abs(up[:, None] - s["t_impact"][None, :]), axis=1) > 2e-5]
     assert len(t_c) == len(up) and np.abs(t_c - up).max() < 2e-5
     assert any(row["n_tc"] and row["t_c"][0] - row["t_start"] < 0.02 for row in s)  # the case
+
+
+@pytest.mark.parametrize("K_D", [40, 100, 300], ids=["under-damped", "critical", "over-damped"])
+def test_the_closed_form_tracking_error_is_sympys_solution_of_the_error_law(K_D):
+    """Before the first impact the fast path's e = L_d - L_c is the solution that
+    sympy's dsolve gives of e'' + K_D e' + K_P e = 0 (Eqs 24-25) from e(0), e'(0)."""
+    import sympy as sp
+    p = Params(f_c=3.0, K_D=float(K_D))
+    x0 = [p.phi - p.alpha, 0.01, 4.0, -0.2]
+    t_first = simulate(p, 1.0, x0=x0).steps["t_impact"][0]
+    ts = np.linspace(0.0, t_first, 400, endpoint=False)
+    run = simulate(p, 1.0, x0=x0, t_samples=ts)
+    t, e = sp.Symbol("t"), sp.Function("e")
+    e0, e_d0 = -sp.Rational(1, 100), 2 * sp.pi * 3 * sp.Rational(3, 100) + sp.Rational(1, 5)
+    law = sp.Eq(e(t).diff(t, 2) + K_D * e(t).diff(t) + 2500 * e(t), 0)
+    solution = sp.dsolve(law, e(t), ics={e(0): e0, e(t).diff(t).subs(t, 0): e_d0}).rhs
+    want = sp.lambdify(t, solution, "mpmath")
+    np.testing.assert_allclose(run.sample("e"), [float(want(v)) for v in ts], rtol=0,
+                               atol=1e-15)

@@ -33,6 +33,8 @@ def test_params_are_immutable():
     ("phi", 0.4, r"phi = 0.4: must satisfy \|phi\| < alpha"),
     ("legs", 2, "legs = 2: must be an integer >= 3"),
     ("legs", 8.0, "legs = 8.0: must be an integer >= 3"),
+    ("L_rail", 0.0, r"L_rail = 0.0: must be > 0 \(inf: no limit\)"),
+    ("u_max", float("nan"), r"u_max = nan: must be > 0 \(inf: no limit\)"),
 ])
 def test_invalid_parameters_name_themselves_and_the_allowed_range(field, value, message):
     with pytest.raises(ValueError, match=message):
