@@ -38,6 +38,14 @@ class Params:
         Legs of each wheel, >= 3; 2 alpha = 2 pi / legs.
     f_c : float
         Frequency of L_d, Eq (26) [Hz]; 0 leaves the mass at rest.
+    L_rail : float
+        Beyond the paper: the length of the wobbling mass's rail, centred on the frame
+        [m]; a run ends with status "rail_limit" when |L_c| reaches L_rail / 2. Default
+        inf: no end stops.
+    u_max : float
+        Beyond the paper: the largest force the actuator delivers [N]; a run ends with
+        status "force_limit" when the control of Eqs (24)-(25) asks for |u| = u_max.
+        Default inf: no limit.
 
     Raises
     ------
@@ -61,12 +69,17 @@ class Params:
     g: float = 9.81
     legs: int = 8
     f_c: float = 0.0
+    L_rail: float = math.inf
+    u_max: float = math.inf
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name == "legs":
                 object.__setattr__(self, "legs", checks.integer("legs", value, *LEGS))
+                continue
+            if f.name in LIMITS:
+                object.__setattr__(self, f.name, _limit(f.name, value))
                 continue
             low, high, unit, low_open = RANGES[f.name]
             object.__setattr__(self, f.name, checks.real(f.name, value, low, high, unit=unit,
@@ -97,10 +110,9 @@ class Params:
 
     def kernel_array(self, **override: float) -> Any:
         """The kernel's parameter array p[] (kernel.parameter_array): each of its
-        parameters is the attribute of that name, or ``override[name]`` (lower case,
-        e.g. ``alpha=0.3``, a value no number of legs gives)."""
-        return kernel.parameter_array(lambda name: override.get(name,
-                                                                getattr(self, _ATTRIBUTE[name])))
+        parameters is the attribute of that name (kernel.PARAMETER_INDEX), or
+        ``override[name]`` (e.g. ``alpha=0.3``, a value no number of legs gives)."""
+        return kernel.parameter_array(lambda name: override.get(name, getattr(self, name)))
 
     def desired(self, t: float) -> np.ndarray:
         """Eq (26) at time ``t`` [s]: L_d [m], L_d-dot [m/s], L_d-ddot [m/s^2]."""
@@ -140,11 +152,21 @@ RANGES = {
     "g": (0.0, 100.0, "m/s^2", True),
     "f_c": (0.0, 100.0, "Hz", False),
 }
+#: The machine's limits (beyond the paper): (0, inf], inf meaning no limit, in [m], [N].
+LIMITS = {"L_rail": "m", "u_max": "N"}
+
+
+def _limit(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} = {value!r}: must be a real number")
+    if not value > 0:
+        raise ValueError(f"{name} = {value!r}: must lie in (0, inf] {LIMITS[name]} "
+                         "(inf: no limit)")
+    return float(value)
+
+
 #: The number of legs of each wheel: 2 alpha = 2 pi / legs in [1 deg, 120 deg].
 LEGS = (3, 360)
-
-#: Params' attribute for each kernel parameter name (kernel.PARAMETER_INDEX, lower case).
-_ATTRIBUTE = {name.lower(): name for name in ("m_w", "alpha", *(f.name for f in fields(Params)))}
 
 
 #: The experimental machine of Section 5 (Table 2), mapped onto the model: each

@@ -24,6 +24,8 @@ MESSAGES = {
     "non_finite": "a non-finite state appeared",
     "step_underflow": "the integrator's step size underflowed",
     "step_too_long": "a step lasted longer than the longest allowed",
+    "rail_limit": "the wobbling mass reached an end of its rail, |L_c| = L_rail / 2",
+    "force_limit": "the control asked for more force than the actuator's u_max",
 }
 
 
@@ -112,14 +114,18 @@ class Run(kernel.KernelRun):
 
 def _start(params: Params, x0: ArrayLike, t0: float, control: bool) -> np.ndarray:
     """x0 as a state the walker can be in: four finite numbers, theta1 within the stance
-    range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), and the
-    rear tip on the ground, lambda2 >= 0 (Section 2.1)."""
+    range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), the
+    wobbling mass inside its rail (|L_c| < L_rail / 2), and the rear tip on the ground,
+    lambda2 >= 0 (Section 2.1)."""
     start = np.asarray(x0, dtype=float)
     if start.shape != (4,) or not np.all(np.isfinite(start)):
         raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers "
                          "(theta1, L_c, theta1_d, L_c_d)")
     checks.real("x0[0] (theta1)", start[0], params.phi - params.alpha,
                 params.phi + params.alpha, unit="rad", high_open=True)
+    if params.L_rail < np.inf:
+        checks.real("x0[1] (L_c)", start[1], -params.L_rail / 2, params.L_rail / 2, unit="m",
+                    low_open=True, high_open=True)
     lambda2 = kernel.lambda2(params.kernel_array(), start, t0, control)
     if not lambda2 >= 0:
         raise ValueError(f"x0 = {x0!r}: lambda2 = {lambda2:.6g} N at the start, must be >= 0 "
@@ -199,15 +205,14 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     Raises
     ------
     TypeError
-        If ``params`` is not a Params.
-    TypeError
         If ``params`` is not a Params, a number is not a real number, max_steps is not
         an integer, or control or exact_tracking is not a bool.
     ValueError
         Naming the argument, its value and its range: t_end not finite or <= t0, a
         tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
         limit (checks.LIMITS) allows, t_record outside [t0, t_end], x0 not 4 finite
-        numbers, with theta1 outside [phi - alpha, phi + alpha) or lambda2 < 0, or
+        numbers, with theta1 outside [phi - alpha, phi + alpha), |L_c| >= L_rail / 2
+        or lambda2 < 0, or
         t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
     """
     if not isinstance(params, Params):
@@ -224,7 +229,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
                                                        unit="s")
     start = params.initial_state() if x0 is None else _start(params, x0, t0, control)
     ts = None if t_samples is None else _samples(t_samples, t0, t_end)
-    mode = ("none" if not control else "tracking_exact" if exact_tracking else "tracking")
+    mode = ("passive" if not control else "tracking_exact" if exact_tracking else "tracking")
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).
     room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
