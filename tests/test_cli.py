@@ -1,4 +1,6 @@
-"""The `crw` command line, end to end on small grids."""
+"""The `crw` command line: argv smoke tests, and its one mapping of failures to messages
+and exit statuses (the workflows themselves are tested where they live)."""
+import os
 import subprocess
 import sys
 
@@ -10,15 +12,31 @@ A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
 
 
+def status_and_output(argv, capsys):
+    """main(argv)'s exit status (argparse's included) and what it printed."""
+    try:
+        status = main(argv)
+    except SystemExit as e:
+        status = e.code
+    out = capsys.readouterr()
+    return status, out.out, out.err
+
+
+def crw(*argv, **options):
+    """`crw ARGV` in a fresh process."""
+    return subprocess.run([sys.executable, "-m", "crw_sym.cli", *argv], capture_output=True,
+                          text=True, check=False, **options)
+
+
 def test_help_names_every_subcommand():
-    out = subprocess.run([sys.executable, "-m", "crw_sym.cli", "--help"], capture_output=True,
-                         text=True, check=True).stdout
-    for command in ("sweep", "export", "plot", "simulate"):
+    out = crw("--help", check=True).stdout
+    for command in ("sweep", "export", "plot", "orbit", "continue", "tongue", "hysteresis",
+                    "basin", "simulate"):
         assert command in out
 
 
 def test_sweep_writes_store_csv_figures_and_a_summary(tmp_path, capsys):
-    main(["sweep", *A_SMALL, "--out", str(tmp_path)])
+    assert main(["sweep", *A_SMALL, "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "procedure A: 6 runs computed" in out
     assert "procedure A, m_c = 1 kg (3 runs)" in out
@@ -29,7 +47,7 @@ def test_sweep_writes_store_csv_figures_and_a_summary(tmp_path, capsys):
         assert (tmp_path / name).stat().st_size > 0, name
     header = (tmp_path / "A.csv").read_text().splitlines()[0].split(",")
     assert header[:8] == ["m_c", "f_c", "phi", "status", "t_final", "entrainment", "n", "m"]
-    main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures"])
+    assert main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures"]) == 0
     assert "procedure A: 0 runs computed, 6 in" in capsys.readouterr().out
 
 
@@ -38,34 +56,75 @@ def test_export_and_plot_read_existing_stores(tmp_path, capsys):
     main(["export", str(tmp_path / "A.sqlite"), "-o", str(tmp_path / "again.csv")])
     assert (tmp_path / "again.csv").read_bytes() == (tmp_path / "A.csv").read_bytes()
     (tmp_path / "fig6_fw_vs_fc.png").unlink(missing_ok=True)
-    main(["plot", "--out", str(tmp_path), "--pdf"])
+    assert main(["plot", "--out", str(tmp_path), "--pdf"]) == 0
     assert (tmp_path / "fig6_fw_vs_fc.png").exists() and (tmp_path / "fig6_fw_vs_fc.pdf").exists()
 
 
 def test_simulate_reports_the_entrainment(capsys):
-    main(["simulate", "--set", "f_c=3.0", "--t-end", "30"])
+    assert main(["simulate", "--set", "f_c=3.0", "--t-end", "30"]) == 0
     out = capsys.readouterr().out
     assert "status: walking" in out and "entrainment of the last 20: 1:1" in out
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["sweep", "--set", "mass=2"], "expected NAME=VALUE with NAME one of"),
-    (["sweep", "--set", "A_m=big"], "is not a number"),
-    (["sweep", "--procedures", "A", "B", "--step", "0.1"], "need exactly one procedure"),
-    (["sweep", "--procedures", "A", "--step", "-1"], "step = -1.0: must be > 0"),
-    (["sweep", "--procedures", "Q"], "procedure = 'Q': must be one of"),
-    (["sweep", "--procedures", "A", "--set", "f_c=1"], "f_c is swept by procedure A"),
-    (["simulate", "--set", "m_c=-1"], "m_c = -1.0: must be > 0"),
-    (["export", "/nonexistent/A.sqlite"], "no such store"),
+@pytest.mark.parametrize("argv, status, message", [
+    (["sweep", "--set", "mass=2"], 2, "expected NAME=VALUE with NAME one of"),
+    (["sweep", "--set", "A_m=big"], 2, "is not a number"),
+    (["sweep", "--procedures", "A", "B", "--step", "0.1"], 2, "need exactly one procedure"),
+    (["sweep", "--procedures", "Q"], 2, "invalid choice: 'Q'"),
+    (["sweep", "--procedures", "A", "--step", "-1"], 1, "step = -1.0: must be > 0"),
+    (["sweep", "--procedures", "A", "--step", "1e-13"], 1, "step = 1e-13: must be >= 1e-12"),
+    (["sweep", "--procedures", "A", "--set", "f_c=1"], 1, "f_c is swept by procedure A"),
+    (["sweep", "--procedures", "A", "--set", "m1=-1"], 1, "m1 = -1.0: must be > 0"),
+    (["simulate", "--set", "m_c=-1"], 1, "crw simulate: m_c = -1.0: must be > 0"),
+    (["export", "/nonexistent/A.sqlite"], 1,
+     "crw export: store = '/nonexistent/A.sqlite': no such store"),
+    (["orbit", "--set", "f_c=2.0", "--set", "m_c=0.1"], 1, "crw orbit: Newton for the 1:1 gait"),
+    (["basin", "--theta1-d", "-1", "2", "--grid", "2", "1"], 1,
+     "crw basin: theta1_d = -1.0: must be > 0"),
+    (["hysteresis", "--range", "4", "3"], 1, "crw hysteresis: hi = 3.0: must be > lo = 4.0"),
+    (["plot"], 1, "no such folder"),
 ])
-def test_bad_arguments_exit_with_a_message(argv, message, capsys, tmp_path):
-    with pytest.raises(SystemExit) as exc:
-        main(argv + (["--out", str(tmp_path)] if argv[0] == "sweep" else []))
-    text = str(exc.value.code) + capsys.readouterr().err
-    assert message in text
+def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, capsys,
+                                                         tmp_path):
+    """Issue 10's rule: 1 for bad values and failed runs, 2 for usage; no traceback."""
+    got, _, err = status_and_output(argv + ["--out", str(tmp_path / "none")]
+                                      if argv[0] in ("sweep", "plot", "basin", "hysteresis")
+                                      else argv, capsys)
+    assert got == status and message in err, err
+    assert "Traceback" not in err and "report" not in err
 
 
-def test_orbit_continue_and_basin_report_and_write(tmp_path, capsys):
+def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):
+    from crw_sym import cli
+
+    def broken(args):
+        raise IndexError("a bug")
+
+    monkeypatch.setitem(cli.COMMANDS, "simulate", broken)
+    status, _, err = status_and_output(["simulate"], capsys)
+    assert status == 1 and "IndexError" in err and "Traceback" in err
+    assert "this is a bug in crw-sym; please report it" in err
+
+
+def test_a_reader_leaving_the_pipe_ends_the_sweep_without_a_traceback(tmp_path):
+    """`crw sweep | head -1`: the summary outlives its reader, quietly."""
+    r = subprocess.run(f"{sys.executable} -m crw_sym.cli sweep {' '.join(A_SMALL)} "
+                       f"--no-figures --out {tmp_path} | head -1", shell=True,
+                       capture_output=True, text=True, check=False)
+    assert r.stdout.startswith("procedure A: 6 runs computed")
+    assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr
+
+
+def test_figures_are_drawn_without_a_display(tmp_path):
+    """The CLI picks matplotlib's file backend itself, whatever MPLBACKEND says."""
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"} | {"MPLBACKEND": "TkAgg"}
+    r = crw("hysteresis", "--set", "m_c=0.1", "--range", "3.5", "3.6", "--step", "0.1",
+            "--transient", "5", "--out", str(tmp_path), env=env)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "hysteresis_f_c_mc0.1.png").stat().st_size > 10_000
+
+
+def test_gait_commands_report_and_write_data_and_figures(tmp_path, capsys):
     main(["orbit", "--set", "f_c=3.0"])
     out = capsys.readouterr().out
     assert "1:1 gait" in out and "Floquet multipliers" in out and out.strip().endswith("stable")
@@ -74,15 +133,17 @@ def test_orbit_continue_and_basin_report_and_write(tmp_path, capsys):
     out = capsys.readouterr().out
     assert out.count("fold at f_c = ") == 2 and "closed on its first point" in out
     assert (tmp_path / "branch_f_c_1to1_mc0.1.png").stat().st_size > 10_000
+    assert (tmp_path / "branch_f_c_1to1_mc0.1_from1.6.sqlite").exists()
     main(["basin", "--set", "f_c=1.9", "--grid", "3", "4", "--transient", "20", "--steps", "5",
           "--out", str(tmp_path)])
     assert "written to" in capsys.readouterr().out
-    assert (tmp_path / "basin_fc1.9_mc1_phi0.07.png").exists()
-
-
-def test_orbit_without_a_gait_exits_with_the_newton_history():
-    with pytest.raises(SystemExit, match=r"crw orbit: Newton for the 1:1 gait .* history"):
-        main(["orbit", "--set", "f_c=2.0", "--set", "m_c=0.1"])
+    for suffix in (".png", ".sqlite"):
+        assert (tmp_path / f"basin_fc1.9_mc1_phi0.07{suffix}").exists()
+    main(["hysteresis", "--set", "m_c=0.1", "--range", "4.1", "4.8", "--step", "0.1",
+          "--out", str(tmp_path)])
+    assert "f_c = 4.5: up 1:2, down fell_backward   <- differs" in capsys.readouterr().out
+    for suffix in (".png", ".sqlite"):
+        assert (tmp_path / f"hysteresis_f_c_mc0.1{suffix}").exists()
 
 
 def test_tongue_writes_fold_curves_over_a_grid(tmp_path, capsys):
@@ -90,26 +151,20 @@ def test_tongue_writes_fold_curves_over_a_grid(tmp_path, capsys):
           "--f-c-range", "1.4", "1.9", "--grid", "3", "2", "--out", str(tmp_path)])
     out = capsys.readouterr().out
     assert out.count("fold curve") == 2
-    assert (tmp_path / "tongue_1to1_phi_mc0.1.png").stat().st_size > 10_000
-
-
-def test_hysteresis_prints_where_the_passes_differ(tmp_path, capsys):
-    main(["hysteresis", "--set", "m_c=0.1", "--range", "4.1", "4.8", "--step", "0.1",
-          "--out", str(tmp_path)])
-    out = capsys.readouterr().out
-    assert "f_c = 4.5: up 1:2, down fell_backward   <- differs" in out
-    assert (tmp_path / "hysteresis_f_c_mc0.1.png").exists()
+    for suffix in (".png", ".sqlite"):
+        assert (tmp_path / f"tongue_1to1_phi_mc0.1{suffix}").stat().st_size > 1000
 
 
 def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, capsys):
-    from crw_sym.store import Store
     from crw_sym.procedures import procedure
+    from crw_sym.store import Store
     path = tmp_path / "A.sqlite"
     small = procedure("A", start=2.9, stop=3.1, step=0.1, n_steps=5)
     Store(path, small.identity(), "0000000000000000+0.0.0").close()
     before = path.read_bytes()
-    with pytest.raises(SystemExit, match="was made by code version '0000000000000000"):
-        main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures"])
+    status, _, err = status_and_output(["sweep", *A_SMALL, "--out", str(tmp_path),
+                                        "--no-figures"], capsys)
+    assert status == 1 and "was made by code version '0000000000000000" in err
     assert path.read_bytes() == before
     main(["sweep", *A_SMALL, "--out", str(tmp_path), "--no-figures", "--set-aside-stale"])
     assert "set aside as" in capsys.readouterr().out

@@ -11,9 +11,9 @@ import pytest
 
 from crw_sym.export import write_csv
 from crw_sym.procedures import ProcedureError, procedure
-from crw_sym.store import Store, StoreError
+from crw_sym.store import STORE_VERSION, Store, StoreError
 from crw_sym.summary import mass_summary, ranges
-from crw_sym.sweep import STORE_VERSION, open_store, run_sweep
+from crw_sym.sweep import open_store, run_sweep
 
 SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=10.0, n_steps=5)
 

@@ -17,7 +17,7 @@ def edges():
 
 
 def test_the_fold_curves_stay_folds(edges):
-    p, curves = edges
+    _, curves = edges
     assert len(curves) == 2 and all(len(c.q) > 5 for c in curves)
     from crw_sym.orbits import return_map
     for c in curves:

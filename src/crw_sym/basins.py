@@ -18,7 +18,12 @@ import numpy as np
 from .executors import run_batches
 from .params import Params
 from .progress import Progress
-from .sweep import outcome, run_point
+from .recorded import outcome, run_point
+from .results import save
+
+#: The default grid of starts: theta1_d(0) [rad/s] and the number of points per axis.
+THETA1_D_RANGE = (2.0, 6.0)
+GRID = (60, 60)
 
 
 def start(params, theta1_d, phase):
@@ -81,3 +86,27 @@ def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, 
     shape = (theta1_d.size, phase.size)
     return Basin(params, theta1_d, phase, labels.astype(str).reshape(shape),
                  impact.reshape(shape))
+
+
+def save_basin(b: Basin, path):
+    """Write the basin ``b`` as a saved result (results.save, kind "basin"): table
+    ``grid``, one row per start: theta1_d(0) [rad/s], forcing phase [rad], label and the
+    forcing phase / 2 pi at the last recorded impact.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    theta1_d, phase = np.meshgrid(b.theta1_d, b.phase, indexing="ij")
+    return save(path, "basin", b.params, {"grid": {
+        "theta1_d": theta1_d.ravel(), "phase": phase.ravel(), "label": b.labels.ravel(),
+        "impact_phase": b.impact_phase.ravel()}})
+
+
+def basin_over(params: Params, theta1_d=THETA1_D_RANGE, grid=GRID, **options) -> Basin:
+    """``basin`` over the regular grid of ``grid[0]`` values of theta1_d(0) from
+    ``theta1_d[0]`` to ``theta1_d[1]`` [rad/s] and ``grid[1]`` forcing phases over
+    [0, 2 pi); ``options`` go to ``basin``."""
+    return basin(params, np.linspace(*theta1_d, grid[0]),
+                 np.linspace(0, 2 * np.pi, grid[1], endpoint=False), **options)

@@ -16,11 +16,22 @@ A branch also ends where the gait stops existing as a walking gait (the map
 reports falling backward or lift-off, lambda2 <= 0, for every step tried), at
 the ``stop`` value, or when it closes on its first point (an isola).
 """
+from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 
-from .orbits import GaitError, gait_residual, reduce_time, return_map
+from .orbits import Gait, GaitError, gait_residual, reduce_time, return_map
+from .params import Params
+from .progress import Progress
+from .results import save
+
+#: Points of a branch at most, by default.
+MAX_POINTS = 200
+
+#: The coordinates of z, the state just after an impact.
+Z_NAMES = ("L_c", "theta1_d", "L_c_d", "t")
 
 #: Parameters a branch may be continued in.
 CONTINUABLE = ("f_c", "phi", "m_c", "A_m")
@@ -86,32 +97,60 @@ class _System:
         return r, np.c_[J - np.eye(4), col], J
 
 
-def _tangent(DF, previous=None):
-    """Unit null vector of the 4 x 5 Jacobian, oriented along ``previous``."""
-    _, _, vt = np.linalg.svd(DF)
-    v = vt[-1]
+def tangent(DF, previous=None):
+    """Unit null vector of the k x (k + 1) Jacobian ``DF``, oriented along ``previous``:
+    the predictor direction of pseudo-arclength continuation."""
+    v = np.linalg.svd(DF)[2][-1]
     if previous is not None and np.dot(v, previous) < 0:
         v = -v
     return v
 
 
-def _correct(system, u_pred, v, tol, max_iter=8):
-    """Newton on [F(u) = 0, v.(u - u_pred) = 0]; returns (u, dP/dz, iterations)."""
+def correct(residual, u_pred, v, tol, max_iter=8):
+    """The pseudo-arclength corrector: Newton on [g(u) = 0, v.(u - u_pred) = 0] (without
+    ``v``, the minimum-norm Newton step of the underdetermined g(u) = 0).
+
+    Parameters
+    ----------
+    residual : callable
+        u -> (g, Dg, *extra): k residuals and their k x (k + 1) Jacobian.
+    u_pred : ndarray
+        The predicted point.
+    v : ndarray or None
+        The unit tangent the correction is orthogonal to.
+    tol : float
+        Converged when the Newton step and the residual are below ``tol`` and
+        100 ``tol``.
+    max_iter : int
+        Newton iterations at most.
+
+    Returns
+    -------
+    (ndarray, int, tuple)
+        The point, the iterations taken and ``residual`` at it.
+
+    Raises
+    ------
+    GaitError
+        No convergence in ``max_iter`` iterations.
+    """
     u = u_pred.copy()
+    at = residual(u)
     for it in range(1, max_iter + 1):
-        r, DF, J = system.F(u)
-        g = np.r_[r, np.dot(v, u - u_pred)]
-        du = np.linalg.solve(np.r_[DF, v[None, :]], -g)
+        g, Dg = at[0], at[1]
+        if v is None:
+            du = np.linalg.lstsq(Dg, -g, rcond=None)[0]
+        else:
+            du = np.linalg.solve(np.r_[Dg, v[None, :]], -np.r_[g, np.dot(v, u - u_pred)])
         u = u + du
-        if np.linalg.norm(du) < tol:
-            r, DF, J = system.F(u)
-            if np.linalg.norm(r) < 100 * tol:
-                return u, DF, J, it
+        at = residual(u)
+        if np.linalg.norm(du) < tol and np.linalg.norm(at[0]) < 100 * tol:
+            return u, it, at
     raise GaitError(f"corrector did not converge in {max_iter} iterations")
 
 
-def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_points=200,
-                  tol=1e-10, rtol=1e-12, progress=None):
+def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05,
+                  max_points=MAX_POINTS, tol=1e-10, rtol=1e-12, progress=None):
     """Follow ``gait`` (an orbits.Gait) in ``parameter`` towards ``stop`` (the branch
     may turn back at folds; it ends at ``stop``, after ``max_points``, or where the
     gait ceases to exist). Returns a Branch with every point, bifurcations located."""
@@ -125,14 +164,14 @@ def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_
     direction = np.sign(stop - lam0) or 1.0
     u = u_start = np.r_[gait.z, lam0]
     _, DF, J = system.F(u)
-    v = _tangent(DF, np.r_[np.zeros(4), direction])
+    v = tangent(DF, np.r_[np.zeros(4), direction])
     branch = Branch(parameter, gait.n, gait.m)
     branch.points.append(BranchPoint(lam0, gait.z.copy(), np.linalg.eigvals(J)))
     while len(branch.points) < max_points:
         if (u[4] - stop) * direction >= 0:
             break
         try:
-            u_new, DF_new, J_new, its = _correct(system, u + h * v, v, tol)
+            u_new, its, (_, DF_new, J_new) = correct(system.F, u + h * v, v, tol)
         except (GaitError, np.linalg.LinAlgError, ValueError) as e:     # ValueError: a
             # parameter predicted outside its range (Params refuses it)
             if h / 2 < h_min:
@@ -150,7 +189,7 @@ def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05, max_
                 found = _locate(system, u, v, h, i, kind, tol)
                 branch.points.append(found or BranchPoint(
                     u_new[4], u_new[:4].copy(), mu_new, kind + " (not refined)"))
-        v = _tangent(DF_new, v)
+        v = tangent(DF_new, v)
         u_prev = u
         u = np.r_[reduce_time(system.at(u_new[4]), u_new[:4]), u_new[4]]
         branch.points.append(BranchPoint(u[4], u[:4].copy(), mu_new))
@@ -186,7 +225,7 @@ def _locate(system, u, v, h, i, kind, tol, iterations=30):
     for _ in range(iterations):
         mid = 0.5 * (lo + hi)
         try:
-            u_mid, _, J, _ = _correct(system, u + mid * v, v, tol)
+            u_mid, _, (_, _, J) = correct(system.F, u + mid * v, v, tol)
         except (GaitError, np.linalg.LinAlgError, ValueError):
             break
         t_mid = _tests(np.linalg.eigvals(J))[0][i]
@@ -203,26 +242,102 @@ def _locate(system, u, v, h, i, kind, tol, iterations=30):
     return BranchPoint(u_b[4], u_b[:4].copy(), np.linalg.eigvals(J), kind)
 
 
-def save_branch(branch, base, path):
-    """Write ``branch`` (continued from the parameters ``base``) to the SQLite file
-    ``path``: every point with its parameter value, z, type, stability and multipliers."""
-    import json
-    import sqlite3
-    from dataclasses import asdict
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.unlink(missing_ok=True)
-    with sqlite3.connect(path) as db:
-        db.execute("CREATE TABLE meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
-        db.executemany("INSERT INTO meta VALUES (?, ?)", [
-            ("params", json.dumps(asdict(base), sort_keys=True)),
-            ("parameter", branch.parameter), ("n", str(branch.n)), ("m", str(branch.m))])
-        db.execute("CREATE TABLE points (k INTEGER PRIMARY KEY, value REAL, L_c REAL, "
-                   "theta1_d REAL, L_c_d REAL, t REAL, kind TEXT, stable INTEGER, "
-                   "multipliers TEXT)")
-        db.executemany("INSERT INTO points VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", [
-            (k, float(q.value), *map(float, q.z), q.kind, int(q.stable),
-             json.dumps([[float(c.real), float(c.imag)] for c in q.multipliers]))
-            for k, q in enumerate(branch.points)])
+def save_branch(branch: Branch, base: Params, path) -> Path:
+    """Write ``branch`` (continued from the parameters ``base``) as a saved result
+    (results.save, kind "branch"): table ``points``, one row per point with its parameter
+    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability and the
+    Floquet multipliers (mu<k>_re, mu<k>_im).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    points = branch.points
+    columns = {"value": [q.value for q in points],
+               **{name: [q.z[k] for q in points] for k, name in enumerate(Z_NAMES)},
+               "kind": [q.kind for q in points], "stable": [q.stable for q in points]}
+    for k in range(len(points[0].multipliers) if points else 0):
+        columns[f"mu{k}_re"] = [q.multipliers[k].real for q in points]
+        columns[f"mu{k}_im"] = [q.multipliers[k].imag for q in points]
+    return save(path, "branch", base, {"points": columns}, parameter=branch.parameter,
+                n=branch.n, m=branch.m)
+
+
+@dataclass
+class Continued:
+    """One branch of ``continue_with_doublings``: the gait it starts from, how many
+    doublings deep it is, the branch, and why a switch at one of its period doublings
+    found no doubled gait."""
+
+    start: Gait
+    depth: int
+    branch: Branch
+    no_switch: list = field(default_factory=list)
+
+
+@contextmanager
+def progress_bar(total: int, label: str, enabled: bool = True):
+    """A Progress of ``total`` points (None if not ``enabled``), closed on leaving, as a
+    continuation may end before its last point."""
+    bar = Progress(total, label, unit="points") if enabled else None
+    try:
+        yield bar
+    finally:
+        if bar:
+            bar.close()
+
+
+def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
+                            max_points: int = MAX_POINTS, depth: int = 0,
+                            progress: bool = True) -> list[Continued]:
+    """Continue ``gait`` in ``parameter`` towards ``stop`` and, at each period doubling,
+    the doubled gait born there, ``depth`` doublings deep (each doubling once).
+
+    Parameters
+    ----------
+    gait : orbits.Gait
+        The n:m gait to start from.
+    parameter : str
+        One of CONTINUABLE.
+    stop : float
+        The value every branch is continued towards.
+    max_points : int
+        Points per branch at most.
+    depth : int
+        Doublings to follow (0: the first branch only).
+    progress : bool
+        A progress bar per branch on stderr.
+
+    Returns
+    -------
+    list of Continued
+        The first branch, then the doubled ones in the order they were found.
+
+    Raises
+    ------
+    ValueError
+        A parameter not in CONTINUABLE or bad continuation settings.
+    """
+    todo, done, switched = [(gait, 0)], [], set()
+    while todo:
+        start, level = todo.pop(0)
+        with progress_bar(max_points, f"{start.n}:{start.m} gait in {parameter}",
+                          progress) as bar:
+            branch = continue_gait(start, parameter, stop=stop, max_points=max_points,
+                                   progress=bar)
+        item = Continued(start, level, branch)
+        done.append(item)
+        for q in branch.bifurcations():
+            key = (start.n, round(q.value, 6))
+            if q.kind == "period_doubling" and level < depth and key not in switched:
+                switched.add(key)
+                try:
+                    todo.append((switch_at_period_doubling(q, gait.params, parameter,
+                                                           start.n, start.m), level + 1))
+                except GaitError as e:
+                    item.no_switch.append(str(e))
+    return done
 
 
 def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol=1e-12,
@@ -232,7 +347,6 @@ def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol
     along the eigenvector w of the multiplier -1: Newton on P^{2n} with the
     condition w.(z - z_pd) = offset picks it, and not the n:m branch (also a
     fixed point of P^{2n}). Returns an orbits.Gait; raises GaitError if none."""
-    from .orbits import Gait
     system = _System(params, parameter, 2 * n, 2 * m, rtol)
     _, J = return_map(system.at(point.value), point.z, n, rtol=rtol, atol=rtol)
     mu, vecs = np.linalg.eig(J)
@@ -242,7 +356,7 @@ def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol
     for offset in offsets:
         for sign in (1.0, -1.0):
             try:
-                u, _, J2, _ = _correct(system, u_pd + sign * offset * v, v, tol)
+                u, _, (_, _, J2) = correct(system.F, u_pd + sign * offset * v, v, tol)
             except (GaitError, np.linalg.LinAlgError, ValueError):
                 continue
             p = system.at(u[4])

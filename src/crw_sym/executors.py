@@ -7,6 +7,7 @@ results are the same whatever the executor or the number of workers.
 """
 import os
 from concurrent.futures import ThreadPoolExecutor, as_completed
+from contextlib import contextmanager
 
 
 def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size=None,
@@ -32,3 +33,35 @@ def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size
             future.cancel()
         if own:
             pool.shutdown(wait=True, cancel_futures=True)
+
+
+class SchedulerError(RuntimeError):
+    """A dask.distributed scheduler that cannot be used."""
+
+
+@contextmanager
+def scheduler(address: str | None):
+    """The executor of a dask.distributed client of the scheduler at ``address``, closed
+    on leaving; None (the local threads) without an address.
+
+    Raises
+    ------
+    SchedulerError
+        dask.distributed is not installed, or no scheduler answers at ``address``.
+    """
+    if not address:
+        yield None
+        return
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise SchedulerError("--scheduler needs dask.distributed: "
+                             "pip install 'crw-sym[dask]'") from None
+    try:
+        client = Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as e:
+        raise SchedulerError(f"scheduler = {address!r}: cannot be reached ({e})") from None
+    try:
+        yield client.get_executor()
+    finally:
+        client.close()

@@ -132,3 +132,115 @@ def draw_all(out):
     fig5(out / "fig5.png")
     fig8(out / "fig8.png")
     return ["fig2_R.png", "fig3.png", "fig4.png", "fig5.png", "fig8.png"]
+
+
+#: Every figure drawn from the stores: (procedure, drawing function of gait_figures,
+#: file stem, title).
+STORE_FIGURES = (
+    ("A", "frequency", "fig6_fw_vs_fc", "Fig 6: $f_w$ against $f_c$ (procedure A)"),
+    ("A", "phase", "fig7_psi_vs_fc", r"Fig 7: $\psi$ against $f_c$ (procedure A)"),
+    ("A", "failures", "fig9_failures_vs_fc", "Fig 9: cause of unsteady gait (procedure A)"),
+    ("A", "speed", "speed_vs_fc", "walking speed against $f_c$ (procedure A)"),
+    ("B", "frequency", "fig10_fw_vs_phi", r"Fig 10: $f_w$ against $\phi$ (procedure B)"),
+    ("B", "phase", "fig11_psi_vs_phi", r"Fig 11: $\psi$ against $\phi$ (procedure B)"),
+    ("B", "failures", "failures_vs_phi", r"cause of unsteady gait against $\phi$ (procedure B)"),
+    ("P", "speed", "fig13_prototype_speed",
+     "prototype (Table 2, 3.9 deg): simulated walking speed, cf. Fig 13"),
+)
+
+
+def draw_store_figures(out, pdf=False, procedures=None):
+    """Every figure of STORE_FIGURES whose store ``out/NAME.sqlite`` exists (of
+    ``procedures`` only, if given) into ``out``; returns the file names."""
+    from . import gait_figures
+    from .store import Store
+    written = []
+    for name, kind, file, title in STORE_FIGURES:
+        path = out / f"{name}.sqlite"
+        if (procedures and name not in procedures) or not path.is_file():
+            continue
+        with Store(path) as store:
+            getattr(gait_figures, kind)(store, out / f"{file}.png", title=title, pdf=pdf)
+        written.append(f"{file}.png")
+    return written
+
+
+def draw_everything(out, pdf=False, procedures=None):
+    """The store figures (draw_store_figures), then Figs 2, 3, 4, 5 and 8 (draw_all) into
+    the folder ``out``; returns the file names. Raises FileNotFoundError if there is no
+    folder ``out``."""
+    if not out.is_dir():
+        raise FileNotFoundError(f"out = {str(out)!r}: no such folder (run `crw sweep` first)")
+    return draw_store_figures(out, pdf, procedures) + draw_all(out)
+
+
+# File names of the other commands' outputs: each writes STEM.sqlite (results.save) and
+# STEM.png.
+
+def branch_stem(parameter, params, n, m, start=None):
+    """An n:m branch in ``parameter`` continued from ``params``; with ``start``, the one
+    branch started at that value (the figure holds them all)."""
+    stem = f"branch_{parameter}_{n}to{m}_mc{params.m_c:g}"
+    return stem if start is None else f"{stem}_from{start:.6g}"
+
+
+def tongue_stem(gait, second):
+    """The n:m tongue of ``gait`` in (f_c, ``second``)."""
+    return f"tongue_{gait.n}to{gait.m}_{second}_mc{gait.params.m_c:g}"
+
+
+def hysteresis_stem(params, parameter):
+    """A quasi-static sweep in ``parameter``."""
+    return f"hysteresis_{parameter}_mc{params.m_c:g}"
+
+
+def basin_stem(params):
+    """A basin of attraction."""
+    return f"basin_fc{params.f_c:g}_mc{params.m_c:g}_phi{params.phi:g}"
+
+
+def branch_figure(branches, gait, parameter, out, pdf=False):
+    """The branches continued from ``gait`` over procedure A's f_w and psi (out/A.sqlite,
+    where ``parameter`` is f_c and the store exists); returns the file written."""
+    from .gait_figures import bifurcation
+    from .store import Store
+    path = out / f"{branch_stem(parameter, gait.params, gait.n, gait.m)}.png"
+    sweep_path = out / "A.sqlite"
+    sweep = Store(sweep_path) if parameter == "f_c" and sweep_path.is_file() else None
+    try:
+        bifurcation(branches, gait.params, path, sweep=sweep, pdf=pdf,
+                    title=f"{gait.n}:{gait.m} gait continued in {parameter} "
+                          f"($m_c$ = {gait.params.m_c:g} kg, $\\phi$ = {gait.params.phi:g})")
+    finally:
+        if sweep:
+            sweep.close()
+    return path
+
+
+def tongue_figure(result, out, pdf=False):
+    """A tongues.Tongue: its fold curves over its grid; returns the file written."""
+    from .gait_figures import tongue_map
+    g = result.gait
+    path = out / f"{tongue_stem(g, result.second)}.png"
+    tongue_map(result.curves, result.labels, result.f_c, result.q, result.second, path,
+               pdf=pdf, title=f"{g.n}:{g.m} entrainment, $m_c$ = {g.params.m_c:g} kg")
+    return path
+
+
+def hysteresis_figure(up, down, params, parameter, out, pdf=False):
+    """The two passes of a quasi-static sweep; returns the file written."""
+    from .gait_figures import hysteresis_map
+    path = out / f"{hysteresis_stem(params, parameter)}.png"
+    hysteresis_map(up, down, parameter, path, pdf=pdf,
+                   title=f"quasi-static sweep in {parameter}, $m_c$ = {params.m_c:g} kg")
+    return path
+
+
+def basin_figure(b, out, pdf=False):
+    """A basins.Basin; returns the file written."""
+    from .gait_figures import basin_map
+    p = b.params
+    path = out / f"{basin_stem(p)}.png"
+    basin_map(b, path, pdf=pdf, title=f"basin at $f_c$ = {p.f_c:g} Hz, $m_c$ = {p.m_c:g} kg, "
+                                      f"$\\phi$ = {p.phi:g}")
+    return path

@@ -139,6 +139,7 @@ def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
     over the brute-force f_w (Fig 6) and psi (Fig 7) of the sweep store ``sweep``
     for the same m_c."""
     from dataclasses import replace
+
     from .orbits import phases
     fig, axes = plt.subplots(3, 1, figsize=(7, 9.5), sharex=True)
     if sweep is not None:

@@ -13,7 +13,16 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .descriptors import classify, describe
-from .sweep import recorded_run
+from .params import Params
+from .recorded import recorded_run
+from .results import save
+
+#: Parameters a quasi-static sweep may vary.
+SWEPT = ("f_c", "phi", "A_m", "m_c")
+
+#: Default grid step of the swept parameter, and seconds walked at each value [s].
+STEP = 0.05
+T_TRANSIENT = 30.0
 
 
 @dataclass(frozen=True)
@@ -33,8 +42,36 @@ def _carry(params, new, run):
     return x0, (phase / new.f_c if new.f_c > 0 else 0.0)
 
 
-def quasistatic(params, parameter, values, *, t_transient=30.0, n_steps=20, rtol=1e-9):
-    """One pass over ``values`` (in the order given); see the module docstring."""
+def quasistatic(params: Params, parameter: str, values, *, t_transient: float = T_TRANSIENT,
+                n_steps: int = 20, rtol: float = 1e-9) -> Pass:
+    """One pass over ``values`` (in the order given); see the module docstring.
+
+    Parameters
+    ----------
+    params : Params
+        Parameters of every run but ``parameter``.
+    parameter : str
+        One of SWEPT.
+    values : sequence of float
+        The values of ``parameter``, in the order walked.
+    t_transient : float
+        Seconds walked at each value before recording [s].
+    n_steps : int
+        Steps recorded at each value.
+    rtol : float
+        Integrator tolerance.
+
+    Returns
+    -------
+    Pass
+
+    Raises
+    ------
+    ValueError
+        A parameter not in SWEPT, or a value the parameters refuse.
+    """
+    if parameter not in SWEPT:
+        raise ValueError(f"parameter = {parameter!r}: must be one of {SWEPT}")
     labels, f_w, run, prev = [], [], None, None
     for v in values:
         p = replace(params, **{parameter: float(v)})
@@ -52,13 +89,60 @@ def quasistatic(params, parameter, values, *, t_transient=30.0, n_steps=20, rtol
     return Pass(np.asarray(values, float), tuple(labels), np.array(f_w))
 
 
-def hysteresis(params, parameter, lo, hi, step, **options):
-    """The up pass (lo to hi) and the down pass (hi to lo), each carried from its start."""
+def hysteresis(params: Params, parameter: str, lo: float, hi: float, step: float = STEP,
+               **options) -> tuple[Pass, Pass]:
+    """The up pass (lo to hi) and the down pass (hi to lo), each carried from its start.
+
+    Parameters
+    ----------
+    params, parameter
+        As for ``quasistatic``.
+    lo, hi : float
+        The ends of the range of ``parameter``.
+    step : float
+        Its grid step.
+    **options
+        t_transient, n_steps, rtol: as for ``quasistatic``.
+
+    Returns
+    -------
+    (Pass, Pass)
+        The up pass and the down pass.
+
+    Raises
+    ------
+    ValueError
+        A step that is not positive, hi <= lo, or as ``quasistatic``.
+    """
     if not step > 0:
         raise ValueError(f"step = {step!r}: must be > 0")
     if not hi > lo:
         raise ValueError(f"hi = {hi!r}: must be > lo = {lo!r}")
-    n = int(math.floor((hi - lo) / step + 1e-9))
+    n = math.floor((hi - lo) / step + 1e-9)
     values = [round(lo + k * step, 12) for k in range(n + 1)]
     return quasistatic(params, parameter, values, **options), \
         quasistatic(params, parameter, values[::-1], **options)
+
+
+def differences(up: Pass, down: Pass) -> list[tuple[float, str, str]]:
+    """(value, label up, label down) at every value of the up pass."""
+    by_value = dict(zip(down.values, down.labels))
+    return [(v, a, by_value[v]) for v, a in zip(up.values, up.labels)]
+
+
+def save_hysteresis(up: Pass, down: Pass, params: Params, parameter: str, path):
+    """Write both passes as a saved result (results.save, kind "hysteresis"): table
+    ``passes``, one row per value walked: direction ("up", "down"), the value, the label
+    and the mean f_w [Hz] (NaN for a failed run).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    passes = (("up", up), ("down", down))
+    return save(path, "hysteresis", params, {"passes": {
+        "direction": [d for d, p in passes for _ in p.values],
+        "value": np.concatenate([p.values for _, p in passes]),
+        "label": [lab for _, p in passes for lab in p.labels],
+        "f_w": np.concatenate([p.f_w for _, p in passes])}}, parameter=parameter)

@@ -13,6 +13,9 @@ from .params import PROTOTYPE, Params
 #: The four wobbling masses of Figs 6, 7, 9-11, panels (a)-(d) [kg]; see README.
 M_C = (0.1, 0.5, 1.0, 2.0)
 
+#: Decimals a grid value is rounded to.
+DECIMALS = 12
+
 #: Params fields a procedure may sweep.
 SWEEPABLE = ("f_c", "phi", "A_m", "m_c", "K_P", "K_D", "L")
 
@@ -44,6 +47,9 @@ class Procedure:
                 raise ProcedureError(f"{name} = {getattr(self, name)!r}: must be finite")
         if not self.step > 0:
             raise ProcedureError(f"step = {self.step!r}: must be > 0")
+        if self.step < 10.0 ** -DECIMALS:
+            raise ProcedureError(f"step = {self.step!r}: must be >= 1e-{DECIMALS} (grid "
+                                 f"values are rounded to {DECIMALS} decimals)")
         if not self.stop >= self.start:
             raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
         if not self.t_transient >= 0:
@@ -51,20 +57,28 @@ class Procedure:
         if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
             raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
 
-    def values(self):
-        """The grid of the varied parameter. Each value is rounded to 12 decimals,
+    def values(self) -> list[float]:
+        """The grid of the varied parameter. Each value is rounded to DECIMALS decimals,
         so that a finer or wider grid reproduces the coarse grid's values exactly."""
         n = math.floor((self.stop - self.start) / self.step + 1e-9)
-        return [round(self.start + i * self.step, 12) for i in range(n + 1)]
+        return list(dict.fromkeys(round(self.start + i * self.step, DECIMALS)
+                                  for i in range(n + 1)))
 
-    def points(self, masses=M_C, base=None):
-        """Params of every run, mass by mass, in grid order (A2/B2 start each from Eq 27)."""
+    def points(self, masses=M_C, base: Params | None = None) -> list[Params]:
+        """Params of every run, mass by mass (each mass once), in grid order (A2/B2 start
+        each from Eq 27).
+
+        Raises
+        ------
+        ProcedureError
+            No mass, or a grid value the parameters refuse.
+        """
         base = Params() if base is None else base
         if not masses:
             raise ProcedureError("masses: must name at least one wobbling mass m_c")
         try:
-            return [replace(base, **self.fixed, m_c=float(m_c), **{self.varied: v})
-                    for m_c in masses for v in self.values()]
+            return [replace(base, **self.fixed, m_c=m_c, **{self.varied: v})
+                    for m_c in distinct(masses) for v in self.values()]
         except ValueError as e:
             raise ProcedureError(f"procedure {self.name}: {e}") from None
 
@@ -91,8 +105,61 @@ DEFAULT_BASE = {"A": Params(), "B": Params(), "P": PROTOTYPE}
 DEFAULT_MASSES = {"A": M_C, "B": M_C, "P": (PROTOTYPE.m_c,)}
 
 
-def procedure(name, **overrides):
-    """The procedure ``name`` ("A", "B" or "P") with any field overridden."""
+def distinct(masses) -> tuple[float, ...]:
+    """The wobbling masses [kg] as floats, each once, in their order."""
+    return tuple(dict.fromkeys(float(m_c) for m_c in masses))
+
+
+def procedure(name: str, **overrides) -> Procedure:
+    """The procedure ``name`` ("A", "B" or "P") with any field overridden.
+
+    Raises
+    ------
+    ProcedureError
+        An unknown name or a field that cannot be run.
+    """
     if name not in PROCEDURES:
         raise ProcedureError(f"procedure = {name!r}: must be one of {sorted(PROCEDURES)}")
     return replace(PROCEDURES[name], **overrides)
+
+
+def configure(name: str, settings=(), masses=None, **grid) -> tuple[Procedure, Params, tuple]:
+    """A procedure as the command line asks for it.
+
+    Parameters
+    ----------
+    name : str
+        "A", "B" or "P".
+    settings : iterable of (str, value)
+        Parameter overrides: those the procedure fixes (phi in A, f_c in B) change its
+        fixed values, the others its base parameters.
+    masses : sequence of float, optional
+        Wobbling masses m_c [kg] (default DEFAULT_MASSES[name]).
+    **grid
+        Procedure fields to override (start, stop, step, t_transient, n_steps); None
+        values are ignored.
+
+    Returns
+    -------
+    (Procedure, Params, tuple of float)
+        The procedure, its base parameters and its masses (each once).
+
+    Raises
+    ------
+    ProcedureError
+        An unknown name, a setting of the swept parameter or of m_c, or a bad grid.
+    """
+    proc = procedure(name)
+    fixed, base = dict(proc.fixed), {}
+    for key, value in settings:
+        if key in (proc.varied, "m_c"):
+            raise ProcedureError(f"{key} is swept by procedure {name}"
+                                 + (" (use --masses)" if key == "m_c" else
+                                    " (use --start/--stop/--step)"))
+        (fixed if key in fixed else base)[key] = value
+    proc = procedure(name, fixed=fixed, **{k: v for k, v in grid.items() if v is not None})
+    try:
+        base_params = replace(DEFAULT_BASE[name], **base)
+    except ValueError as e:
+        raise ProcedureError(f"procedure {name}: {e}") from None
+    return proc, base_params, distinct(masses or DEFAULT_MASSES[name])

@@ -4,7 +4,7 @@ from collections import Counter
 
 import numpy as np
 
-from .sweep import outcome
+from .recorded import outcome
 
 FAILURES = ("fell_backward", "lift_off", "too_slow", "non_finite", "step_underflow")
 

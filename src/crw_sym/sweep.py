@@ -1,56 +1,27 @@
-"""The sweep engine: every missing point of a procedure, in parallel, into a store.
+"""The sweep engine: every missing point of a procedure, in parallel, into a store; and
+the order of `crw sweep`: run, export, summarise, draw.
 
 Work goes through executors.run_batches (any concurrent.futures-style executor;
 threads on every core by default), the task ``run_batch`` being a module-level
 function of plain data; the stored results are identical whatever the executor.
+What one run is, is recorded.run_point's business.
 """
-import json
+import sys
+import time
+from collections.abc import Iterator, Sequence
 from contextlib import closing
 from dataclasses import asdict
+from pathlib import Path
 
-
-from . import __version__
-from .descriptors import STEP_FIELDS, classify, describe
 from .executors import run_batches
 from .params import Params
+from .procedures import Procedure
 from .progress import Progress
-from .simulate import CODE_VERSION, simulate
-from .store import Store
+from .recorded import run_point
+from .store import STORE_VERSION, Store, set_aside_if_stale
 
-#: What a store's code version is: the kernel's hash and the package version.
-STORE_VERSION = f"{CODE_VERSION}+{__version__}"
-
-#: Kernel status of a run that recorded all its steps, as the store names it.
-_STATUS = {"step_limit": "walking", "walking": "too_slow"}
-
-#: Longest a recorded step may take [s] before the run is called too slow.
-MAX_STEP_TIME = 10.0
-
-
-def recorded_run(params, t_transient, n_steps, rtol, x0=None, t0=0.0):
-    """The simulation of procedure A2-A3 / B2-B3: from Eq (27) (or ``x0`` at ``t0``),
-    ``t_transient`` seconds, then ``n_steps`` recorded steps, each within MAX_STEP_TIME
-    (status "step_limit" when all were recorded)."""
-    return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
-                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
-
-
-def run_point(params, t_transient, n_steps, rtol, x0=None, t0=0.0):
-    """recorded_run as plain data: its status, entrainment and step descriptors."""
-    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
-    d = describe(run)
-    ent = classify(d["t_impact"], params.f_c)
-    rows = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k]) for f in STEP_FIELDS)
-            for k in range(len(run.steps))]
-    return {"params": json.dumps(asdict(params), sort_keys=True),
-            "status": _STATUS.get(run.status, run.status), "t_final": float(run.t_final),
-            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": int(run.n_steps),
-            "nfev": int(run.nfev), "steps": rows}
-
-
-def outcome(result):
-    """A run_point result as one label: its entrainment if it walked, else its status."""
-    return result["entrainment"] if result["status"] == "walking" else result["status"]
+#: The integrator tolerance of a sweep's runs.
+RTOL = 1e-9
 
 
 def run_batch(points, t_transient, n_steps, rtol):
@@ -60,23 +31,62 @@ def run_batch(points, t_transient, n_steps, rtol):
             for m_c, value, p in points]
 
 
-def open_store(path, procedure, base=None):
-    """The store for ``procedure`` at ``path``: created, or checked to be this sweep's."""
-    return Store(path, procedure.identity(base), STORE_VERSION)
+def open_store(path, procedure: Procedure, base: Params | None = None, **options) -> Store:
+    """The store for ``procedure`` at ``path``: created, or checked to be this sweep's
+    (``options`` go to Store)."""
+    return Store(path, procedure.identity(base), STORE_VERSION, **options)
 
 
-def run_sweep(procedure, path, *, masses, base=None, rtol=1e-9, workers=None, executor=None,
-              batch_size=None, progress=True):
-    """Run every point of ``procedure`` (for each m_c in ``masses``) that the store at
-    ``path`` does not hold yet, committing each run as it finishes.
+def _waiting(path):
+    print(f"{path}: another sweep is writing it; waiting for it to finish", file=sys.stderr)
 
-    An interrupted sweep (Ctrl-C, kill) restarted with the same arguments
-    resumes: finished runs are kept and not recomputed. A wider or finer grid,
-    or more masses, computes only the new points. Returns the number of runs
-    computed now.
+
+def run_sweep(procedure: Procedure, path, *, masses: Sequence[float],
+              base: Params | None = None, rtol: float = RTOL, workers: int | None = None,
+              executor=None, batch_size: int | None = None, progress: bool = True) -> int:
+    """Run every point of ``procedure`` that the store at ``path`` does not hold yet,
+    committing each run as it finishes.
+
+    An interrupted sweep (Ctrl-C, kill) restarted with the same arguments resumes:
+    finished runs are kept and not recomputed. A wider or finer grid, or more masses,
+    computes only the new points. A second sweep on the same store waits for the first
+    to finish, then computes what is still missing.
+
+    Parameters
+    ----------
+    procedure : Procedure
+        The grid and the shared settings.
+    path : path-like
+        The store (created if absent).
+    masses : sequence of float
+        The wobbling masses m_c [kg].
+    base : Params, optional
+        Parameters of every run before the procedure's (default Table 1).
+    rtol : float
+        Integrator tolerance.
+    workers : int, optional
+        Threads (default: every core); ignored with ``executor``.
+    executor : concurrent.futures.Executor, optional
+        Where to run (a dask.distributed client's executor, a process pool).
+    batch_size : int, optional
+        Runs per task (default: see executors.run_batches).
+    progress : bool
+        Draw a progress bar on stderr.
+
+    Returns
+    -------
+    int
+        The number of runs computed now.
+
+    Raises
+    ------
+    ProcedureError
+        A grid that cannot be run.
+    StoreError
+        The store belongs to another sweep or code version, or cannot be written.
     """
     points = procedure.points(masses, base)
-    with open_store(path, procedure, base) as store:
+    with open_store(path, procedure, base, on_wait=lambda: _waiting(path)) as store:
         done = store.done()
         todo = [(p.m_c, getattr(p, procedure.varied), asdict(p)) for p in points
                 if (p.m_c, getattr(p, procedure.varied)) not in done]
@@ -91,3 +101,55 @@ def run_sweep(procedure, path, *, masses, base=None, rtol=1e-9, workers=None, ex
                         bar.update()
     return len(todo)
 
+
+def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], out: Path, *,
+                     rtol: float = RTOL, workers: int | None = None, executor=None,
+                     progress: bool = True, set_aside_stale: bool = False,
+                     figures: bool = True, pdf: bool = False) -> Iterator[str]:
+    """`crw sweep`: each job run into ``out/NAME.sqlite`` and exported to ``out/NAME.csv``,
+    its summary per m_c, then every figure; yields the report, line by line.
+
+    Parameters
+    ----------
+    jobs : sequence of (Procedure, Params, masses)
+        As procedures.configure returns them.
+    out : Path
+        The output folder.
+    rtol, workers, executor, progress
+        As for run_sweep.
+    set_aside_stale : bool
+        Rename a store of another code version aside (store.set_aside_if_stale) instead
+        of refusing it.
+    figures : bool
+        Draw the figures of figures.STORE_FIGURES and the model figures.
+    pdf : bool
+        Also write every figure as PDF.
+
+    Raises
+    ------
+    ProcedureError, StoreError
+        As run_sweep.
+    """
+    from .export import write_csv
+    from .summary import format_summary, mass_summary
+    t0 = time.perf_counter()
+    for proc, base, masses in jobs:
+        path = out / f"{proc.name}.sqlite"
+        aside = set_aside_stale and set_aside_if_stale(path)
+        if aside:
+            yield f"{path} was made by another code version: set aside as {aside}"
+        computed = run_sweep(proc, path, masses=masses, base=base, rtol=rtol, workers=workers,
+                             executor=executor, progress=progress)
+        with Store(path) as store:
+            rows = write_csv(store, out / f"{proc.name}.csv")
+            runs, steps = store.runs(), store.steps()
+        yield (f"procedure {proc.name}: {computed} runs computed, {len(runs)} in {path}, "
+               f"{rows} rows in {out / f'{proc.name}.csv'}")
+        for m_c in dict.fromkeys(masses):
+            yield format_summary(proc.name, proc.varied, mass_summary(runs, steps, m_c))
+    t_sweep = time.perf_counter() - t0
+    if figures:
+        from .figures import draw_everything
+        files = draw_everything(out, pdf, [proc.name for proc, _, _ in jobs])
+        yield f"figures: {', '.join(files)} in {out}"
+    yield f"sweep {t_sweep:.1f} s, with figures {time.perf_counter() - t0:.1f} s"

@@ -6,20 +6,29 @@ curve G(u) = 0, u = (z, f_c, q), with G = (F, det(dP^n/dz - I)) and F the gait
 condition of orbits.find_gait: 5 equations in 6 unknowns, continued by
 pseudo-arclength. dF/dz comes from the variational equations; dF/df_c, dF/dq
 and the gradient of the determinant by central differences. A brute-force grid
-(the sweep's run_point at every (f_c, q)) checks the curves.
+(the sweep's run_point at every (f_c, q)) checks the curves. ``tongue`` is the whole
+pipeline: the gait continued in f_c to its folds, each fold followed, the grid run.
 """
 from contextlib import closing
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
+from .continuation import MAX_POINTS, Z_NAMES, continue_gait, correct, progress_bar, tangent
 from .executors import run_batches
-from .orbits import GaitError, gait_residual, reduce_time
+from .orbits import Gait, GaitError, gait_residual, reduce_time
 from .params import Params
-from .sweep import outcome, run_point
+from .progress import Progress
+from .recorded import outcome, run_point
+from .results import save
 
 #: Second parameters a tongue may be drawn against (the first is f_c).
 SECOND = ("phi", "A_m")
+
+#: The default brute-force grid: its range of f_c [Hz], and its points in f_c and in the
+#: second parameter.
+F_C_RANGE = (0.5, 3.5)
+GRID = (31, 21)
 
 
 @dataclass
@@ -65,11 +74,6 @@ class _Fold:
         return np.r_[r, g], DG
 
 
-def _null(DG, previous):
-    v = np.linalg.svd(DG)[2][-1]
-    return -v if np.dot(v, previous) < 0 else v
-
-
 def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_points=60,
                 tol=1e-9, rtol=1e-12, progress=None):
     """Continue the fold ``fold_point`` (a continuation.BranchPoint of kind "fold",
@@ -83,20 +87,20 @@ def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_poi
     q0 = getattr(params, second) / scale
     bounds = (bounds[0] / scale, bounds[1] / scale)
     u0 = np.r_[reduce_time(system.at(fold_point.value, q0), fold_point.z), fold_point.value, q0]
-    u0 = _correct(system, u0, None, tol)
+    u0, _, (_, DG0) = correct(system.G, u0, None, tol)
     halves = []
     for sign in (+1.0, -1.0):
-        u, v = u0, _null(system.G(u0)[1], np.r_[np.zeros(5), sign])
+        u, v = u0, tangent(DG0, np.r_[np.zeros(5), sign])
         pts, step = [], h
         while len(pts) < max_points and bounds[0] <= u[5] <= bounds[1]:
             try:
-                u_new = _correct(system, u + step * v, v, tol)
+                u_new, _, (_, DG) = correct(system.G, u + step * v, v, tol)
             except (GaitError, np.linalg.LinAlgError):
                 if step < h / 64:
                     break
                 step /= 2
                 continue
-            v = _null(system.G(u_new)[1], v)
+            v = tangent(DG, v)
             u = np.r_[reduce_time(system.at(u_new[4], u_new[5]), u_new[:4]), u_new[4:]]
             pts.append(u)
             if progress:
@@ -107,22 +111,6 @@ def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_poi
     ordered = [u for u in ordered if bounds[0] <= u[5] <= bounds[1]]
     return FoldCurve(second, [float(u[4]) for u in ordered],
                      [float(u[5]) * scale for u in ordered], [u[:4] for u in ordered])
-
-
-def _correct(system, u_pred, v, tol, max_iter=8):
-    """Newton on G = 0 (with v.(u - u_pred) = 0 when v is given; else the minimum-norm
-    step of the underdetermined system)."""
-    u = u_pred.copy()
-    for _ in range(max_iter):
-        g, DG = system.G(u)
-        if v is None:
-            du = np.linalg.lstsq(DG, -g, rcond=None)[0]
-        else:
-            du = np.linalg.solve(np.r_[DG, v[None, :]], -np.r_[g, np.dot(v, u - u_pred)])
-        u = u + du
-        if np.linalg.norm(du) < tol:
-            return u
-    raise GaitError("fold corrector did not converge")
 
 
 def _grid_task(points, params_dict, second, t_transient, n_steps, rtol):
@@ -146,3 +134,88 @@ def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1
             if progress:
                 progress.update(len(results))
     return labels.astype(str)
+
+
+@dataclass
+class Tongue:
+    """The edges of n:m entrainment in (f_c, ``second``): the gait they were found from,
+    the fold curves, and the brute-force labels[i, j] at (f_c[i], q[j])."""
+
+    gait: Gait
+    second: str
+    curves: list
+    f_c: np.ndarray
+    q: np.ndarray
+    labels: np.ndarray
+
+
+def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
+           max_points: int = MAX_POINTS, progress: bool = True) -> Tongue:
+    """`crw tongue`: continue ``gait`` in f_c to ``f_c_range[1]``, follow each of its folds
+    in (f_c, ``second``) within ``bounds``, and run the brute-force grid.
+
+    Parameters
+    ----------
+    gait : orbits.Gait
+        An n:m gait inside the tongue.
+    second : str
+        The parameter beside f_c, one of SECOND.
+    bounds : (float, float)
+        Range of ``second`` (containing the gait's value).
+    f_c_range : (float, float)
+        Range of f_c [Hz] of the grid; the branch is continued to its upper end.
+    grid : (int, int)
+        Grid points in f_c and in ``second``.
+    max_points : int
+        Points of the branch, and of each half of a fold curve, at most.
+    progress : bool
+        Progress bars on stderr.
+
+    Returns
+    -------
+    Tongue
+
+    Raises
+    ------
+    GaitError
+        The branch has no fold.
+    ValueError
+        ``bounds`` do not contain the gait's ``second``, or a bad setting.
+    """
+    with progress_bar(max_points, f"{gait.n}:{gait.m} gait in f_c", progress) as bar:
+        branch = continue_gait(gait, "f_c", stop=f_c_range[1], max_points=max_points,
+                               progress=bar)
+    folds = [q for q in branch.points if q.kind == "fold"]
+    if not folds:
+        raise GaitError(f"no fold on the {gait.n}:{gait.m} branch from f_c = "
+                        f"{gait.params.f_c}: {branch.points[-1].kind}")
+    curves = []
+    for k, point in enumerate(folds):
+        with progress_bar(2 * max_points, f"fold {k} in (f_c, {second})", progress) as bar:
+            curves.append(follow_fold(point, gait.params, second, tuple(bounds), n=gait.n,
+                                      m=gait.m, max_points=max_points, progress=bar))
+    f_c = np.linspace(*f_c_range, grid[0])
+    q = np.linspace(*bounds, grid[1])
+    bar = Progress(f_c.size * q.size, "brute-force grid") if progress else None
+    labels = brute_force(gait.params, second, f_c, q, progress=bar)
+    return Tongue(gait, second, curves, f_c, q, labels)
+
+
+def save_tongue(result: Tongue, path):
+    """Write ``result`` as a saved result (results.save, kind "tongue"): table ``grid``
+    (f_c [Hz], q, label per cell) and table ``folds`` (curve index, f_c, q and z per
+    point).
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    cells = [(f, q, label) for f, row in zip(result.f_c, result.labels)
+             for q, label in zip(result.q, row)]
+    points = [(k, f, q, *z) for k, c in enumerate(result.curves)
+              for f, q, z in zip(c.f_c, c.q, c.z)]
+    return save(path, "tongue", result.gait.params, {
+        "grid": dict(zip(("f_c", "q", "label"), map(list, zip(*cells)))),
+        "folds": dict(zip(("curve", "f_c", "q", *Z_NAMES), map(list, zip(*points))))},
+        second=result.second, n=result.gait.n, m=result.gait.m)

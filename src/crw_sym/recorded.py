@@ -1,0 +1,88 @@
+"""One run of a procedure (A2-A3, B2-B3): a transient, then recorded steps, as plain data.
+
+The definition every workflow shares: the sweep engine stores these records, basins,
+tongues and hysteresis label their runs with ``outcome``, the summary reads them back.
+RUN_FIELDS is the record's layout, field by field with its type: the store's schema,
+``Store.add`` and ``run_point`` all read it.
+"""
+import json
+from dataclasses import asdict
+
+from .descriptors import STEP_FIELDS, classify, describe
+from .params import Params
+from .simulate import Run, simulate
+
+#: The record of one run, in the store's column order, with each field's type. The first
+#: two are its point (m_c [kg] and the varied parameter's value); ``params`` is the run's
+#: Params as JSON; ``t_final`` [s] the end (the failure time of a failed run); ``n``, ``m``
+#: the entrainment ratio; ``steps_total`` the impacts of the whole run; ``nfev`` the
+#: kernel's right-hand-side evaluations.
+RUN_FIELDS = {"m_c": float, "value": float, "params": str, "status": str, "t_final": float,
+              "entrainment": str, "n": int, "m": int, "steps_total": int, "nfev": int}
+
+#: The fields that key a run in a store: its point.
+POINT_FIELDS = ("m_c", "value")
+
+#: Kernel status of a run that recorded all its steps, as the store names it.
+STATUS = {"step_limit": "walking", "walking": "too_slow"}
+
+#: Longest a recorded step may take [s] before the run is called too slow.
+MAX_STEP_TIME = 10.0
+
+
+def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
+                 x0=None, t0: float = 0.0) -> Run:
+    """The simulation of procedure A2-A3 / B2-B3.
+
+    Parameters
+    ----------
+    params : Params
+        The run's parameters.
+    t_transient : float
+        Seconds walked before recording [s].
+    n_steps : int
+        Steps recorded after the transient, each within MAX_STEP_TIME.
+    rtol : float
+        Integrator tolerance (relative and absolute).
+    x0 : sequence of 4 floats, optional
+        Start (theta1, L_c, theta1_d, L_c_d) [rad, m, rad/s, m/s]; default Eq (27).
+    t0 : float
+        Time of the start [s] (the forcing phase is 2 pi f_c t0).
+
+    Returns
+    -------
+    Run
+        Status "step_limit" when all ``n_steps`` were recorded.
+    """
+    return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
+                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+
+
+def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
+              x0=None, t0: float = 0.0) -> dict:
+    """recorded_run as plain data.
+
+    Parameters are those of ``recorded_run``.
+
+    Returns
+    -------
+    dict
+        The fields of RUN_FIELDS but the point, each of its type, and ``steps``: one tuple
+        of STEP_FIELDS per recorded step.
+    """
+    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
+    d = describe(run)
+    ent = classify(d["t_impact"], params.f_c)
+    raw = {"params": json.dumps(asdict(params), sort_keys=True),
+           "status": STATUS.get(run.status, run.status), "t_final": run.t_final,
+           "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
+           "nfev": run.nfev}
+    record = {f: kind(raw[f]) for f, kind in RUN_FIELDS.items() if f not in POINT_FIELDS}
+    record["steps"] = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k])
+                             for f in STEP_FIELDS) for k in range(len(run.steps))]
+    return record
+
+
+def outcome(record: dict) -> str:
+    """A run's record as one label: its entrainment if it walked, else its status."""
+    return record["entrainment"] if record["status"] == "walking" else record["status"]
