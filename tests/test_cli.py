@@ -107,12 +107,14 @@ def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):
 
 
 def test_a_reader_leaving_the_pipe_ends_the_sweep_without_a_traceback(tmp_path):
-    """`crw sweep | head -1`: the summary outlives its reader, quietly."""
+    """`crw sweep | head`: the summary outlives its reader (here one that leaves at once),
+    quietly."""
     r = subprocess.run(f"{sys.executable} -m crw_sym.cli sweep {' '.join(A_SMALL)} "
-                       f"--no-figures --out {tmp_path} | head -1", shell=True,
-                       capture_output=True, text=True, check=False)
-    assert r.stdout.startswith("procedure A: 6 runs computed")
+                       f"--no-figures --out {tmp_path} | true; echo $PIPESTATUS", shell=True,
+                       executable="/bin/bash", capture_output=True, text=True, check=False)
+    assert r.stdout.strip() == "1"
     assert "Traceback" not in r.stderr and "BrokenPipe" not in r.stderr, r.stderr
+    assert (tmp_path / "A.sqlite").exists()
 
 
 def test_figures_are_drawn_without_a_display(tmp_path):

@@ -170,3 +170,102 @@ def test_the_csv_reads_back_into_numpy_with_the_stored_values(tmp_path):
     fails = table[table["status"] != "walking"]
     np.testing.assert_array_equal(fails["t_final"], [r["t_final"] for r in failed])
     assert np.all(np.isnan(fails["f_w"]))
+
+
+def test_repeated_masses_are_run_once(tmp_path):
+    """`--masses 0.1 0.1` once crashed on the store's key; each point is run once."""
+    assert run_sweep(SMALL, tmp_path / "A.sqlite", masses=(1.0, 1.0), progress=False) == 5
+    assert len(contents(tmp_path / "A.sqlite")[0]) == 5
+
+
+def test_a_foreign_database_at_the_store_path_is_refused_untouched(tmp_path):
+    path = tmp_path / "A.sqlite"
+    with sqlite3.connect(path) as db:
+        db.execute("CREATE TABLE meta (name TEXT, value TEXT)")
+        db.execute("INSERT INTO meta VALUES ('owner', 'someone else')")
+    db.close()
+    before = path.read_bytes()
+    with pytest.raises(StoreError, match="is not a crw store"):
+        run_sweep(SMALL, path, masses=(1.0,), progress=False)
+    with pytest.raises(StoreError, match="is not a crw store"):
+        Store(path)
+    assert path.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == [
+        "A.sqlite"]
+
+
+def test_a_reader_opens_the_store_read_only(tmp_path):
+    path = tmp_path / "A.sqlite"
+    run_sweep(SMALL, path, masses=(1.0,), progress=False)
+    with Store(path) as store:
+        with pytest.raises(sqlite3.OperationalError, match="readonly"):
+            store._db.execute("DELETE FROM runs")
+        assert len(store.runs()) == 5
+
+
+def test_a_store_in_a_read_only_folder_is_exported(tmp_path):
+    """The store's folder may not be written (a read-only mount: root too is refused);
+    `crw export` reads the store and writes its CSV elsewhere."""
+    import shutil
+    store_dir, out_dir = tmp_path / "stores", tmp_path / "out"
+    out_dir.mkdir()
+    run_sweep(SMALL, store_dir / "A.sqlite", masses=(1.0,), progress=False)
+    export = (f"{sys.executable} -m crw_sym.cli export {store_dir / 'A.sqlite'} "
+              f"-o {out_dir / 'A.csv'}")
+    if os.geteuid() == 0:
+        if not shutil.which("unshare"):
+            pytest.skip("no unshare(1) to make a read-only mount")
+        read_only = (f"mount --bind -o ro {store_dir} {store_dir} && touch {store_dir}/probe "
+                     f"2>/dev/null; test ! -e {store_dir}/probe && {export}")
+        command = ["unshare", "-m", "sh", "-c", read_only]
+    else:
+        store_dir.chmod(0o555)
+        command = ["sh", "-c", export]
+    try:
+        r = subprocess.run(command, capture_output=True, text=True, check=False)
+    finally:
+        store_dir.chmod(0o755)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in store_dir.iterdir()) == ["A.sqlite"]
+    with Store(store_dir / "A.sqlite") as store:
+        rows = len(store.steps()) + sum(r["status"] != "walking" for r in store.runs())
+    assert len((out_dir / "A.csv").read_text().splitlines()) == 1 + rows
+
+
+def test_setting_aside_never_overwrites_an_earlier_set_aside_store(tmp_path):
+    from crw_sym.store import set_aside_if_stale
+    path, stale = tmp_path / "A.sqlite", "0000000000000000+0.0.0"
+    kept = []
+    for k in range(3):
+        Store(path, SMALL.identity(), stale).close()
+        with sqlite3.connect(path) as db:
+            db.execute("INSERT INTO meta VALUES ('note', ?)", (f"store {k}",))
+        db.close()
+        kept.append(set_aside_if_stale(path))
+    assert [p.name for p in kept] == [f"A.{stale}.sqlite", f"A.{stale}.1.sqlite",
+                                      f"A.{stale}.2.sqlite"]
+    for k, p in enumerate(kept):
+        with sqlite3.connect(p) as db:
+            assert db.execute("SELECT value FROM meta WHERE name = 'note'").fetchone() == (
+                f"store {k}",)
+        db.close()
+    assert not path.exists() and set_aside_if_stale(path) is None
+
+
+def test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly(tmp_path):
+    """Two real `crw sweep` processes on the same --out: the second waits for the first's
+    lock, then finds nothing left (or the reverse); no traceback, no lost or repeated run."""
+    args = [sys.executable, "-m", "crw_sym.cli", "sweep", "--procedures", "A", "--masses",
+            "1.0", "--step", "0.01", "--start", "0", "--stop", "3", "--steps", "5",
+            "--workers", "1", "--quiet", "--no-figures", "--out",
+            str(tmp_path)]
+    procs = [subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]
+    outputs = [p.communicate(timeout=300) for p in procs]
+    for p, (out, err) in zip(procs, outputs):
+        assert p.returncode == 0 and "Traceback" not in err, err
+    computed = sorted(int(out.split(" runs computed")[0].rsplit(" ", 1)[1])
+                      for out, _ in outputs)
+    assert computed == [0, 301]
+    runs, steps = contents(tmp_path / "A.sqlite")
+    assert len(runs) == 301 and len({(r["m_c"], r["value"]) for r in runs}) == 301
+    assert len(steps) == len({(s["m_c"], s["value"], s["k"]) for s in steps})
