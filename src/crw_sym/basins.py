@@ -62,9 +62,35 @@ class Basin:
         return dict(zip(kinds.tolist(), (counts / self.labels.size).tolist()))
 
 
-def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, workers=None,
-          executor=None, batch_size=None, progress=True):
-    """Run every start of the grid theta1_d x phase; see the module docstring."""
+def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_steps: int = 20,
+          rtol: float = 1e-9, workers: int | None = None, executor=None,
+          batch_size: int | None = None, progress: bool = True) -> Basin:
+    """Run every start of the grid theta1_d x phase; see the module docstring.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters of every run.
+    theta1_d : sequence of float
+        theta1_d(0) of the starts [rad/s], each > 0.
+    phase : sequence of float
+        The forcing phase 2 pi f_c t0 at the first impact [rad].
+    t_transient, n_steps, rtol
+        As for recorded.run_point.
+    workers, executor, batch_size
+        As for executors.run_batches.
+    progress : bool
+        A progress bar on stderr.
+
+    Returns
+    -------
+    Basin
+
+    Raises
+    ------
+    ValueError
+        An empty or not 1-d grid, or theta1_d <= 0.
+    """
     theta1_d, phase = np.asarray(theta1_d, float), np.asarray(phase, float)
     if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
         raise ValueError("theta1_d and phase must be non-empty 1-d grids")

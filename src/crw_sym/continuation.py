@@ -149,11 +149,44 @@ def correct(residual, u_pred, v, tol, max_iter=8):
     raise GaitError(f"corrector did not converge in {max_iter} iterations")
 
 
-def continue_gait(gait, parameter, *, stop, h=0.01, h_min=1e-6, h_max=0.05,
-                  max_points=MAX_POINTS, tol=1e-10, rtol=1e-12, progress=None):
-    """Follow ``gait`` (an orbits.Gait) in ``parameter`` towards ``stop`` (the branch
-    may turn back at folds; it ends at ``stop``, after ``max_points``, or where the
-    gait ceases to exist). Returns a Branch with every point, bifurcations located."""
+def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
+                  h_min: float = 1e-6, h_max: float = 0.05, max_points: int = MAX_POINTS,
+                  tol: float = 1e-10, rtol: float = 1e-12, progress=None) -> Branch:
+    """Follow ``gait`` in ``parameter`` towards ``stop`` by pseudo-arclength continuation.
+
+    The branch may turn back at folds; it ends at ``stop``, after ``max_points``, where
+    the gait ceases to exist, or where it closes on its first point.
+
+    Parameters
+    ----------
+    gait : orbits.Gait
+        The n:m gait to start from.
+    parameter : str
+        One of CONTINUABLE (f_c [Hz], phi [rad], m_c [kg], A_m [m]).
+    stop : float
+        The value to continue towards, in the parameter's unit.
+    h, h_min, h_max : float
+        First, smallest and largest arclength step (in (z, parameter) units).
+    max_points : int
+        Points at most (>= 2).
+    tol : float
+        Newton tolerance of the corrector.
+    rtol : float
+        Integrator tolerance of the return map.
+    progress : Progress, optional
+        Updated once per point.
+
+    Returns
+    -------
+    Branch
+        Every point in order, the bifurcations located and marked, the last point's
+        kind saying why the branch ended when it ended early.
+
+    Raises
+    ------
+    ValueError
+        A parameter not in CONTINUABLE, or bad step settings.
+    """
     if not 0 < h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
@@ -340,8 +373,9 @@ def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
     return done
 
 
-def switch_at_period_doubling(point, params, parameter, n, m, *, tol=1e-10, rtol=1e-12,
-                              offsets=(1e-3, 3e-3, 1e-2, 3e-2)):
+def switch_at_period_doubling(point: BranchPoint, params: Params, parameter: str, n: int,
+                              m: int, *, tol: float = 1e-10, rtol: float = 1e-12,
+                              offsets=(1e-3, 3e-3, 1e-2, 3e-2)) -> Gait:
     """The 2n:2m gait born at the period doubling ``point`` of an n:m branch in
     ``parameter`` (continued from ``params``). The doubled branch leaves the point
     along the eigenvector w of the multiplier -1: Newton on P^{2n} with the

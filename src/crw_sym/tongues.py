@@ -74,11 +74,45 @@ class _Fold:
         return np.r_[r, g], DG
 
 
-def follow_fold(fold_point, params, second, bounds, *, n=1, m=1, h=0.02, max_points=60,
-                tol=1e-9, rtol=1e-12, progress=None):
-    """Continue the fold ``fold_point`` (a continuation.BranchPoint of kind "fold",
-    continued in f_c from ``params``) in (f_c, ``second``) both ways, until ``second``
-    leaves ``bounds`` (lo, hi) or the curve ends. Returns a FoldCurve in order of q."""
+def follow_fold(fold_point, params: Params, second: str, bounds, *, n: int = 1, m: int = 1,
+                h: float = 0.02, max_points: int = 60, tol: float = 1e-9, rtol: float = 1e-12,
+                progress=None) -> FoldCurve:
+    """Continue a fold of an n:m branch in (f_c, ``second``), both ways.
+
+    Parameters
+    ----------
+    fold_point : continuation.BranchPoint
+        A point of kind "fold" of a branch continued in f_c from ``params``.
+    params : Params
+        The branch's parameters.
+    second : str
+        One of SECOND (phi [rad], A_m [m]).
+    bounds : (float, float)
+        The range of ``second`` (containing its value in ``params``); each half of the
+        curve ends where it leaves it.
+    n, m : int
+        The gait's steps and forcing periods.
+    h : float
+        Largest arclength step (``second`` scaled by the width of ``bounds``).
+    max_points : int
+        Points of each half at most.
+    tol, rtol : float
+        Newton and integrator tolerances.
+    progress : Progress, optional
+        Updated once per point.
+
+    Returns
+    -------
+    FoldCurve
+        The points in order of ``second``.
+
+    Raises
+    ------
+    ValueError
+        ``bounds`` do not contain the value of ``second``.
+    GaitError
+        The first point does not converge onto the fold.
+    """
     if not bounds[0] < getattr(params, second) < bounds[1]:
         raise ValueError(f"bounds = {bounds!r}: must contain {second} = "
                          f"{getattr(params, second)!r}")
@@ -119,10 +153,31 @@ def _grid_task(points, params_dict, second, t_transient, n_steps, rtol):
                                      n_steps, rtol))) for i, j, f, q in points]
 
 
-def brute_force(params, second, f_c, q, *, t_transient=100.0, n_steps=20, rtol=1e-9,
-                workers=None, executor=None, progress=None):
-    """The entrainment label from Eq (27) at every (f_c[i], q[j]) (or the failure, for a
-    run that does not walk); a 2-d array of str."""
+def brute_force(params: Params, second: str, f_c, q, *, t_transient: float = 100.0,
+                n_steps: int = 20, rtol: float = 1e-9, workers: int | None = None,
+                executor=None, progress=None) -> np.ndarray:
+    """The outcome of a run from Eq (27) at every (f_c[i], q[j]).
+
+    Parameters
+    ----------
+    params : Params
+        Parameters of every run but f_c and ``second``.
+    second : str
+        The second parameter, one of SECOND.
+    f_c, q : sequence of float
+        The grid: f_c [Hz] and values of ``second``.
+    t_transient, n_steps, rtol
+        As for recorded.run_point.
+    workers, executor
+        As for executors.run_batches.
+    progress : Progress, optional
+        Updated as runs finish.
+
+    Returns
+    -------
+    ndarray of str, shape (len(f_c), len(q))
+        The entrainment ("1:1", "unlocked", ...) of a run that walked, else its status.
+    """
     pts = [(i, j, float(a), float(b)) for i, a in enumerate(f_c) for j, b in enumerate(q)]
     labels = np.empty((len(f_c), len(q)), dtype=object)
     with closing(run_batches(_grid_task, pts, (asdict(params), second, t_transient, n_steps,
