@@ -29,7 +29,8 @@ from reference import TABLE1, simulate_reference  # noqa: E402
 
 from crw_sym import Params, simulate, simulate_many  # noqa: E402
 from crw_sym.procedures import M_C, procedure  # noqa: E402
-from crw_sym.sweep import MAX_STEP_TIME, run_batch  # noqa: E402
+from crw_sym.recorded import MAX_STEP_TIME  # noqa: E402
+from crw_sym.sweep import run_batch  # noqa: E402
 
 try:
     import heyoka_w
