@@ -18,7 +18,12 @@ import numpy as np
 from .executors import run_batches
 from .params import Params
 from .progress import Progress
-from .sweep import outcome, run_point
+from .recorded import outcome, run_point
+from .results import save
+
+#: The default grid of starts: theta1_d(0) [rad/s] and the number of points per axis.
+THETA1_D_RANGE = (2.0, 6.0)
+GRID = (60, 60)
 
 
 def start(params, theta1_d, phase):
@@ -55,9 +60,35 @@ class Basin:
         return dict(zip(kinds.tolist(), (counts / self.labels.size).tolist()))
 
 
-def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, workers=None,
-          executor=None, batch_size=None, progress=True):
-    """Run every start of the grid theta1_d x phase; see the module docstring."""
+def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_steps: int = 20,
+          rtol: float = 1e-9, workers: int | None = None, executor=None,
+          batch_size: int | None = None, progress: bool = True) -> Basin:
+    """Run every start of the grid theta1_d x phase; see the module docstring.
+
+    Parameters
+    ----------
+    params : Params
+        The parameters of every run.
+    theta1_d : sequence of float
+        theta1_d(0) of the starts [rad/s], each > 0.
+    phase : sequence of float
+        The forcing phase 2 pi f_c t0 at the first impact [rad].
+    t_transient, n_steps, rtol
+        As for recorded.run_point.
+    workers, executor, batch_size
+        As for executors.run_batches.
+    progress : bool
+        A progress bar on stderr.
+
+    Returns
+    -------
+    Basin
+
+    Raises
+    ------
+    ValueError
+        An empty or not 1-d grid, or theta1_d <= 0.
+    """
     theta1_d, phase = np.asarray(theta1_d, float), np.asarray(phase, float)
     if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
         raise ValueError("theta1_d and phase must be non-empty 1-d grids")
@@ -79,3 +110,27 @@ def basin(params, theta1_d, phase, *, t_transient=100.0, n_steps=20, rtol=1e-9, 
     shape = (theta1_d.size, phase.size)
     return Basin(params, theta1_d, phase, labels.astype(str).reshape(shape),
                  impact.reshape(shape))
+
+
+def save_basin(b: Basin, path):
+    """Write the basin ``b`` as a saved result (results.save, kind "basin"): table
+    ``grid``, one row per start: theta1_d(0) [rad/s], forcing phase [rad], label and the
+    forcing phase / 2 pi at the last recorded impact.
+
+    Returns
+    -------
+    Path
+        ``path``.
+    """
+    theta1_d, phase = np.meshgrid(b.theta1_d, b.phase, indexing="ij")
+    return save(path, "basin", b.params, {"grid": {
+        "theta1_d": theta1_d.ravel(), "phase": phase.ravel(), "label": b.labels.ravel(),
+        "impact_phase": b.impact_phase.ravel()}})
+
+
+def basin_over(params: Params, theta1_d=THETA1_D_RANGE, grid=GRID, **options) -> Basin:
+    """``basin`` over the regular grid of ``grid[0]`` values of theta1_d(0) from
+    ``theta1_d[0]`` to ``theta1_d[1]`` [rad/s] and ``grid[1]`` forcing phases over
+    [0, 2 pi); ``options`` go to ``basin``."""
+    return basin(params, np.linspace(*theta1_d, grid[0]),
+                 np.linspace(0, 2 * np.pi, grid[1], endpoint=False), **options)
