@@ -264,3 +264,13 @@ def test_help_documents_every_argument_of_simulate_with_its_unit():
     for name in ("t_end", "t0", "t_record", "t_samples", "x0"):
         block = doc.split(f"\n{name} ", 1)[1].split("\n", 3)
         assert "[s]" in " ".join(block[:3]) or "[rad]" in " ".join(block[:3]), name
+
+
+def test_a_record_of_the_parameters_is_json_and_gives_them_back():
+    """Limits that are off (inf) are left out: no non-standard 'Infinity' in a store, and a
+    store made before the limits existed reads the same."""
+    import json
+    for p in (Params(f_c=3.0), Params(f_c=3.0, L_rail=0.3, u_max=80.0)):
+        text = json.dumps(p.record(), allow_nan=False)
+        assert Params(**json.loads(text)) == p
+    assert "L_rail" not in Params().record() and Params(u_max=5.0).record()["u_max"] == 5.0

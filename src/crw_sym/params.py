@@ -88,6 +88,14 @@ class Params:
             raise ValueError(f"phi = {self.phi!r}: must satisfy |phi| < alpha = {self.alpha!r} "
                              "(otherwise the landing leg cannot reach the slope first)")
 
+    def record(self) -> dict[str, Any]:
+        """The parameters as a JSON-safe dict for stores and files: every field, except
+        a machine limit while it is off (inf), so that no non-standard JSON 'Infinity' is
+        written and a record made before the limits existed reads the same;
+        ``Params(**record)`` gives the parameters back."""
+        return {f.name: getattr(self, f.name) for f in fields(self)
+                if not (f.name in LIMITS and getattr(self, f.name) == math.inf)}
+
     @property
     def m_w(self) -> float:
         """Mass of the CRW without the wobbling mass, 2 m1 + m3 [kg] (Section 2.1)."""

@@ -6,7 +6,7 @@ sweeps phi over [0.06, 0.18] rad by 0.001 at f_c = 3.5 Hz; both for every
 wobbling mass in ``masses``.
 """
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 
 from .params import PROTOTYPE, Params
 
@@ -86,8 +86,8 @@ class Procedure:
         """What every run of this procedure shares, whatever the grid and the masses:
         two sweeps may share a store only if these agree."""
         base = Params() if base is None else base
-        shared = {f.name: getattr(replace(base, **self.fixed), f.name) for f in fields(Params)
-                  if f.name not in ("m_c", self.varied)}
+        shared = {name: value for name, value in replace(base, **self.fixed).record().items()
+                  if name not in ("m_c", self.varied)}
         return {"procedure": self.name, "varied": self.varied, "t_transient": self.t_transient,
                 "n_steps": self.n_steps, "params": shared}
 

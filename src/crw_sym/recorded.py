@@ -6,7 +6,6 @@ RUN_FIELDS is the record's layout, field by field with its type: the store's sch
 ``Store.add`` and ``run_point`` all read it.
 """
 import json
-from dataclasses import asdict
 
 from .descriptors import STEP_FIELDS, classify, describe
 from .params import Params
@@ -73,7 +72,7 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
     run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
     d = describe(run)
     ent = classify(d["t_impact"], params.f_c)
-    raw = {"params": json.dumps(asdict(params), sort_keys=True),
+    raw = {"params": json.dumps(params.record(), sort_keys=True),
            "status": STATUS.get(run.status, run.status), "t_final": run.t_final,
            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
            "nfev": run.nfev}

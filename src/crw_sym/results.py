@@ -11,7 +11,7 @@ result, never a sweep's store or any other file.
 """
 import json
 import sqlite3
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -83,7 +83,7 @@ def _write(db, kind, params, tables, settings):
         db.execute("CREATE TABLE meta (name TEXT PRIMARY KEY, value TEXT NOT NULL)")
         db.executemany("INSERT INTO meta VALUES (?, ?)", [
             ("kind", kind), ("code_version", STORE_VERSION),
-            ("params", json.dumps(asdict(params), sort_keys=True)),
+            ("params", json.dumps(params.record(), sort_keys=True)),
             ("settings", json.dumps(settings, sort_keys=True))])
         for table, columns in tables.items():
             arrays = {name: np.asarray(column) for name, column in columns.items()}
