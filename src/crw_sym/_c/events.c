@@ -13,9 +13,6 @@
  * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. An extremum of
  * L_c-dot only splits a step, at a point where L_c-dot has the extremum's sign. */
 #define TOL_T_MIN 1e-9
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 #define BIT(k) (1u << (k))
 
@@ -92,11 +89,10 @@ static double L_c_ddd(const double *x, const double *Ld, const plant_t *c)
     return v_d;
 }
 
-/* lambda2 and its rate along the flow. Under exact tracking both come from the
- * generated compact form (u eliminated through L_c-ddot = v); otherwise the rate is
- * a central difference along the flow's tangent (x-dot, and L_d's rates of Eq 26),
- * since dlambda2/dt = grad lambda2 . tangent; its error is O(delta^2). */
-#define RATE_DELTA 1e-6             /* [s]; lambda2 varies on 2/K_D, 1/f_c >~ 1e-2 s */
+/* lambda2 (Section 2.1) and its rate along the flow, both generated. Under tracking
+ * (either path: the control makes L_c-ddot = v) from the compact form, u eliminated
+ * through L_c-ddot = v, whose rate derive/ takes along the closed loop and L_d of
+ * Eq (26); for the passive walker along Eq (10) at u = 0. */
 double lambda2_at(const double *x, const double *Ld, const plant_t *c)
 {
     double out[2];
@@ -116,21 +112,12 @@ static double lambda2_value(const double *x, const double *Ld, const plant_t *c)
 static double lambda2_rate(const double *x, const double *Ld, const plant_t *c)
 {
     double out[2];
-    if (exact(c)) {
-        crw_lambda2_zero_dynamics(x, Ld, c->p, out);
-        return out[1];
+    if (c->mode == CRW_MODE_PASSIVE) {
+        crw_lambda2_rate(x, 0.0, c->p, out);
+        return out[0];
     }
-    const double w = 2.0 * M_PI * c->p[CRW_P_F_C];
-    const double Ld_rate[3] = { Ld[1], Ld[2], -w * w * Ld[1] };
-    double dx[4], xs[4], Lds[3];
-    flow4(x, Ld, c, dx);
-    for (int side = 0; side < 2; side++) {
-        const double h = side ? -RATE_DELTA : RATE_DELTA;
-        for (int i = 0; i < 4; i++) xs[i] = x[i] + h * dx[i];
-        for (int i = 0; i < 3; i++) Lds[i] = Ld[i] + h * Ld_rate[i];
-        crw_lambda2(xs, actuator(xs, Lds, c), c->p, &out[side]);
-    }
-    return (out[0] - out[1]) / (2.0 * RATE_DELTA);
+    crw_lambda2_zero_dynamics(x, Ld, c->p, out);
+    return out[1];
 }
 
 /* The machine's limits (generated margins). */
