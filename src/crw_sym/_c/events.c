@@ -18,121 +18,96 @@
 
 static int exact(const plant_t *c) { return c->mode == CRW_MODE_TRACKING_EXACT; }
 
-/* The guards on theta1 (generated: Eq 21 and Section 4.1) and their rate. */
-static double guard(const double *x, const plant_t *c, int i)
+/* The guards on theta1 (generated: Eq 21 and Section 4.1), once per point. */
+static double guard(event_point_t *pt, int i)
 {
-    double g[3];
-    crw_guards(x, c->p, g);
-    return g[i];
+    if (!pt->have_guards) {
+        crw_guards(pt->x, pt->c->p, pt->guards);
+        pt->have_guards = 1;
+    }
+    return pt->guards[i];
 }
 
-static double impact_guard(const double *x, const double *Ld, const plant_t *c)
-{
-    (void)Ld;
-    return guard(x, c, 0);
-}
-
-static double fall_guard(const double *x, const double *Ld, const plant_t *c)
-{
-    (void)Ld;
-    return guard(x, c, 1);
-}
-
-static double mid_stance_guard(const double *x, const double *Ld, const plant_t *c)
-{
-    (void)Ld;
-    return guard(x, c, 2);
-}
-
-static double theta1_d(const double *x, const double *Ld, const plant_t *c)
-{
-    (void)Ld, (void)c;
-    return x[2];
-}
-
-static double L_c_d(const double *x, const double *Ld, const plant_t *c)
-{
-    (void)Ld, (void)c;
-    return x[3];
-}
+static double impact_guard(event_point_t *pt) { return guard(pt, 0); }
+static double fall_guard(event_point_t *pt) { return guard(pt, 1); }
+static double mid_stance_guard(event_point_t *pt) { return guard(pt, 2); }
+static double theta1_d(event_point_t *pt) { return pt->x[2]; }
+static double L_c_d(event_point_t *pt) { return pt->x[3]; }
 
 /* theta1-ddot and L_c-ddot: under exact tracking from the zero dynamics and v of
  * Eq (25), otherwise from Eq (10). */
-static double theta1_dd(const double *x, const double *Ld, const plant_t *c)
+static double theta1_dd(event_point_t *pt)
 {
     double dx[4], v;
-    if (exact(c)) {
-        crw_outer_loop(x, Ld, c->p, &v);
-        crw_zero_dynamics(x, v, c->p, dx);
+    if (exact(pt->c)) {
+        crw_outer_loop(pt->x, pt->Ld, pt->c->p, &v);
+        crw_zero_dynamics(pt->x, v, pt->c->p, dx);
         return dx[0];
     }
-    flow4(x, Ld, c, dx);
+    flow4(pt->x, pt->Ld, pt->c, dx);
     return dx[2];
 }
 
-static double L_c_dd(const double *x, const double *Ld, const plant_t *c)
+static double L_c_dd(event_point_t *pt)
 {
     double dx[4], v;
-    if (exact(c)) {
-        crw_outer_loop(x, Ld, c->p, &v);
+    if (exact(pt->c)) {
+        crw_outer_loop(pt->x, pt->Ld, pt->c->p, &v);
         return v;
     }
-    flow4(x, Ld, c, dx);
+    flow4(pt->x, pt->Ld, pt->c, dx);
     return dx[3];
 }
 
 /* L_c-dddot = dv/dt under exact tracking (generated). */
-static double L_c_ddd(const double *x, const double *Ld, const plant_t *c)
+static double L_c_ddd(event_point_t *pt)
 {
     double v_d;
-    crw_outer_loop_rate(x, Ld, c->p, &v_d);
+    crw_outer_loop_rate(pt->x, pt->Ld, pt->c->p, &v_d);
     return v_d;
 }
 
 /* lambda2 (Section 2.1) and its rate along the flow, both generated. Under tracking
  * (either path: the control makes L_c-ddot = v) from the compact form, u eliminated
  * through L_c-ddot = v, whose rate derive/ takes along the closed loop and L_d of
- * Eq (26); for the passive walker along Eq (10) at u = 0. */
-double lambda2_at(const double *x, const double *Ld, const plant_t *c)
+ * Eq (26), once per point; for the passive walker along Eq (10) at u = 0. */
+static const double *compact_lambda2(event_point_t *pt)
 {
-    double out[2];
-    if (exact(c)) {
-        crw_lambda2_zero_dynamics(x, Ld, c->p, out);
-        return out[0];
+    if (!pt->have_lambda2) {
+        crw_lambda2_zero_dynamics(pt->x, pt->Ld, pt->c->p, pt->lambda2);
+        pt->have_lambda2 = 1;
     }
-    crw_lambda2(x, actuator(x, Ld, c), c->p, out);
-    return out[0];
+    return pt->lambda2;
 }
 
-static double lambda2_value(const double *x, const double *Ld, const plant_t *c)
+static double lambda2_value(event_point_t *pt)
 {
-    return lambda2_at(x, Ld, c);
+    double l2;
+    if (exact(pt->c)) return compact_lambda2(pt)[0];
+    crw_lambda2(pt->x, actuator(pt->x, pt->Ld, pt->c), pt->c->p, &l2);
+    return l2;
 }
 
-static double lambda2_rate(const double *x, const double *Ld, const plant_t *c)
+static double lambda2_rate(event_point_t *pt)
 {
-    double out[2];
-    if (c->mode == CRW_MODE_PASSIVE) {
-        crw_lambda2_rate(x, 0.0, c->p, out);
-        return out[0];
-    }
-    crw_lambda2_zero_dynamics(x, Ld, c->p, out);
-    return out[1];
+    double rate;
+    if (pt->c->mode != CRW_MODE_PASSIVE) return compact_lambda2(pt)[1];
+    crw_lambda2_rate(pt->x, 0.0, pt->c->p, &rate);
+    return rate;
 }
 
 /* The machine's limits (generated margins). */
-static double rail_margin(const double *x, const double *Ld, const plant_t *c)
+static double rail_margin(event_point_t *pt)
 {
     double m[2];
-    (void)Ld;
-    crw_limits(x, 0.0, c->p, m);
+    crw_limits(pt->x, 0.0, pt->c->p, m);
     return m[0];
 }
 
-static double force_margin(const double *x, const double *Ld, const plant_t *c)
+static double force_margin(event_point_t *pt)
 {
     double m[2];
-    crw_limits(x, actuator(x, Ld, c), c->p, m);
+    crw_limits(pt->x, actuator(pt->x, pt->Ld, pt->c), pt->c->p, m);
     return m[1];
 }
 
@@ -188,22 +163,44 @@ const event_t crw_events[N_EV] = {
 
 static int is_live(const events_t *ev, int k) { return (ev->live >> k) & 1u; }
 
-static void values(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+static event_point_t point(const double *x, const double *Ld, const plant_t *c)
 {
-    for (int k = 0; k < N_EV; k++)
-        if (is_live(ev, k)) ev->g[k] = crw_events[k].value(x, Ld, c);
+    event_point_t pt;
+    pt.x = x;
+    pt.Ld = Ld;
+    pt.c = c;
+    pt.have_guards = pt.have_lambda2 = 0;
+    return pt;
+}
+
+static void values(const events_t *ev, const double *x, const double *Ld, const plant_t *c,
+                   double *g)
+{
+    event_point_t pt = point(x, Ld, c);
+    for (int i = 0; i < ev->n_live; i++) g[ev->rows[i]] = crw_events[ev->rows[i]].value(&pt);
 }
 
 void events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c)
 {
-    ev->live = ~0u;
-    values(ev, x, Ld, c);
+    event_point_t pt = point(x, Ld, c);
     ev->live = 0;
-    for (int k = 0; k < N_EV; k++)      /* an event of its own counts if it can fire */
+    for (int k = 0; k < N_EV; k++) {    /* an event of its own counts if it can fire */
+        ev->g[k] = crw_events[k].value(&pt);
+        ev->t[k] = ev->g_split[k] = INFINITY;
         if ((crw_events[k].ends || crw_events[k].mark) && isfinite(ev->g[k])) ev->live |= BIT(k);
+    }
     for (int pass = 0; pass < N_EV; pass++)     /* a splitter if it splits one that counts */
         for (int k = 0; k < N_EV; k++)
             if (crw_events[k].splits & ev->live) ev->live |= BIT(k);
+    ev->n_live = 0;
+    for (int k = 0; k < N_EV; k++)
+        if (is_live(ev, k)) ev->rows[ev->n_live++] = k;
+}
+
+double lambda2_at(const double *x, const double *Ld, const plant_t *c)
+{
+    event_point_t pt = point(x, Ld, c);
+    return lambda2_value(&pt);
 }
 
 /* Past zero: on the side the event crosses to. */
@@ -211,9 +208,10 @@ static int beyond(int k, double g) { return crw_events[k].direction > 0 ? g >= 0
 
 int events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c)
 {
-    values(ev, x, Ld, c);
-    for (int k = 0; k < N_EV; k++)
-        if (is_live(ev, k) && crw_events[k].at_start && beyond(k, ev->g[k])) return k;
+    values(ev, x, Ld, c, ev->g);
+    for (int i = 0; i < ev->n_live; i++)
+        if (crw_events[ev->rows[i]].at_start && beyond(ev->rows[i], ev->g[ev->rows[i]]))
+            return ev->rows[i];
     return -1;
 }
 
@@ -226,7 +224,8 @@ static double value_along(double t, void *va)
     double y[DOP853_NMAX], x[4], Ld[3];
     st_dense(a->s, t, y);
     expand(a->c, t, y, x, Ld);
-    return a->e->value(x, Ld, a->c);
+    event_point_t pt = point(x, Ld, a->c);
+    return a->e->value(&pt);
 }
 
 /* The event and its rate along the dense output (Newton's method), reading only what
@@ -244,8 +243,9 @@ static void value_rate_along(double t, void *va, double *g, double *dg)
         x[0] = y[0];
         x[2] = a->s->taylor ? y[1] : y[2];
     }
-    *g = a->e->value(x, Ld, a->c);
-    *dg = a->e->rate[a->s->taylor](x, Ld, a->c);
+    event_point_t pt = point(x, Ld, a->c);
+    *g = a->e->value(&pt);
+    *dg = a->e->rate[a->s->taylor](&pt);
 }
 
 static int crossed(int k, double g0, double g1)
@@ -293,32 +293,36 @@ int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const d
     const double t_old = st_t_old(s), t = st_t(s);
     double g_new[N_EV];
     memcpy(g_new, ev->g, sizeof g_new);
-    for (int k = 0; k < N_EV; k++)
-        if (is_live(ev, k)) g_new[k] = crw_events[k].value(x, Ld, c);
-    for (int k = 0; k < N_EV; k++) {
-        ev->t[k] = INFINITY;
-        ev->g_split[k] = INFINITY;
-        if (!is_live(ev, k) || !crossed(k, ev->g[k], g_new[k])) continue;
+    values(ev, x, Ld, c, g_new);
+    for (int i = 0; i < ev->n_live; i++) {
+        const int k = ev->rows[i];
+        ev->t[k] = ev->g_split[k] = INFINITY;
+        if (!crossed(k, ev->g[k], g_new[k])) continue;
         if (crw_events[k].pairs_only && !pair_possible(ev, k, g_new)) continue;
         ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k]);
     }
-    for (int k = 0; k < N_EV; k++) {    /* in row order: a split event may split in turn */
+    for (int i = 0; i < ev->n_live; i++) {  /* in row order: a split event may split in turn */
+        const int k = ev->rows[i];
+        if (ev->t[k] == INFINITY) continue;
         const unsigned targets = crw_events[k].splits & ev->live;
-        if (ev->t[k] == INFINITY || !targets) continue;
+        if (!targets) continue;
         double xe[4], Lde[3];
         state_at(s, c, ev->t[k], xe, Lde);
+        event_point_t pt = point(xe, Lde, c);
         for (int j = N_EV - 1; j >= 0; j--) {
             if (!(targets & BIT(j))) continue;
-            const double g_x = crw_events[j].value(xe, Lde, c);
+            const double g_x = crw_events[j].value(&pt);
             ev->g_split[k] = g_x;
             ev->t[j] = split(j, c, s, ev->t[k], g_x, ev->g[j], g_new[j], ev->t[j]);
         }
     }
     memcpy(ev->g, g_new, sizeof g_new);
     int first = -1;
-    for (int k = 0; k < N_EV; k++)
-        if (crw_events[k].ends && ev->t[k] < INFINITY && (first < 0 || ev->t[k] < ev->t[first]))
+    for (int i = 0; i < ev->n_live; i++) {
+        const int k = ev->rows[i];
+        if (ev->t[k] < INFINITY && crw_events[k].ends && (first < 0 || ev->t[k] < ev->t[first]))
             first = k;
+    }
     return first;
 }
 

@@ -33,7 +33,16 @@ enum { EV_RESETS = -1 };        /* event_t.ends of the impact */
  * integrator's own; L_c and L_c-dot only, in closed form on the fast path; or all. */
 enum { READS_THETA1, READS_L_C, READS_ALL };
 
-typedef double (*event_fn)(const double *x, const double *Ld, const plant_t *c);
+/* Where an event is evaluated: the state x and L_d, with what several events share,
+ * computed once (the guards on theta1; lambda2 and its rate in compact form). */
+typedef struct {
+    const double *x, *Ld;
+    const plant_t *c;
+    int have_guards, have_lambda2;
+    double guards[3], lambda2[2];
+} event_point_t;
+
+typedef double (*event_fn)(event_point_t *pt);
 
 typedef struct {
     event_fn value;         /* g(x, L_d): the event is a zero of g */
@@ -59,6 +68,7 @@ extern const event_t crw_events[N_EV];
  * the value there of the event k splits. */
 typedef struct {
     unsigned live;
+    int n_live, rows[N_EV];     /* the live events, in row order */
     double g[N_EV], t[N_EV], g_split[N_EV];
 } events_t;
 
