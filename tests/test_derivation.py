@@ -4,6 +4,7 @@ import random
 import pytest
 import sympy as sp
 
+from crw_sym import Params
 from derive import impact, model, reduction
 from derive.algebra import DerivationError, TrigField, equal_on_circle
 from derive.pipeline import _random_points
@@ -182,3 +183,35 @@ def test_the_rate_of_v_is_its_derivative_along_the_closed_loop():
         point = {s: sp.Rational(rng.randint(1, 999), 1000)
                  for s in rate.free_symbols | REC["v_d"].free_symbols}
         assert abs(sp.N(rate.subs(point) - REC["v_d"].subs(point), 30)) < 1e-20
+
+
+def test_the_landing_leg_touches_the_slope_at_theta1_equal_phi_plus_alpha():
+    """Section 2.2: the landing leg's tip, 2 alpha behind the stance leg, is above the
+    slope during the stance and on it at theta1 = phi + alpha, where the step ends and
+    the next one starts from Eq (21)'s theta1+ = phi - alpha."""
+    from derive import events
+    height = events.landing_height()
+    assert REC["theta1_impact"] == phi + alpha and REC["theta1_fall"] == phi - alpha
+    assert sp.simplify(height.subs(theta1, REC["theta1_impact"])) == 0
+    stance = {phi: sp.Rational(7, 100), alpha: sp.pi / 8}
+    for theta in (-0.3, 0.0, 0.3, 0.46):
+        assert height.subs(stance).subs(theta1, theta).evalf() > 0, theta
+
+
+def test_the_passive_rate_of_lambda2_is_its_derivative_along_eq_10():
+    """crw_lambda2_rate against a central difference of the generated lambda2 along the
+    generated flow at u = 0."""
+    from crw_sym._kernel import ffi, lib
+    p = Params(m_c=0.8).kernel_array()
+    rng = random.Random(5)
+    for _ in range(10):
+        x = [rng.uniform(-0.3, 0.4), rng.uniform(-0.03, 0.03), rng.uniform(0.5, 5),
+             rng.uniform(-1, 1)]
+        dx, out = ffi.new("double[4]"), ffi.new("double[1]")
+        lib.crw_flow(x, 0.0, p, dx)
+        sides = []
+        for h in (1e-6, -1e-6):
+            lib.crw_lambda2([a + h * b for a, b in zip(x, dx)], 0.0, p, out)
+            sides.append(out[0])
+        lib.crw_lambda2_rate(x, 0.0, p, out)
+        assert abs(out[0] - (sides[0] - sides[1]) / 2e-6) <= 1e-5 * (1 + abs(out[0]))

@@ -200,3 +200,15 @@ def test_a_grazing_touch_of_the_impact_guard_inside_one_step_is_an_impact():
     fast, general = (simulate(p, 0.4, x0=x0, t0=0.15, exact_tracking=e).steps["t_impact"][0]
                      for e in (True, False))
     assert 0.1507 < fast < 0.1515 and abs(fast - general) < 1e-9
+
+
+def test_the_kernel_array_follows_the_generated_layout_and_names():
+    """p[] by the kernel's own names (crw_param_names) lands where every generated function
+    reads it (the CRW_P_* indices of crw_model.h)."""
+    from crw_sym._kernel import ffi, lib
+    p = Params(m_c=0.7, f_c=2.5, phi=0.05, L_rail=0.2, u_max=80.0)
+    array = p.kernel_array()
+    names = [ffi.string(lib.crw_param_names[i]).decode() for i in range(lib.CRW_NP)]
+    assert len(set(names)) == lib.CRW_NP
+    for name in names:
+        assert array[getattr(lib, f"CRW_P_{name.upper()}")] == getattr(p, name), name
