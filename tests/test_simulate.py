@@ -274,3 +274,16 @@ def test_a_record_of_the_parameters_is_json_and_gives_them_back():
         text = json.dumps(p.record(), allow_nan=False)
         assert Params(**json.loads(text)) == p
     assert "L_rail" not in Params().record() and Params(u_max=5.0).record()["u_max"] == 5.0
+
+
+
+def test_the_kernel_array_follows_the_generated_layout_and_names():
+    """p[] by the kernel's own names (crw_param_names) lands where every generated function
+    reads it (the CRW_P_* indices of crw_model.h)."""
+    from crw_sym._kernel import ffi, lib
+    p = Params(m_c=0.7, f_c=2.5, phi=0.05, L_rail=0.2, u_max=80.0)
+    array = p.kernel_array()
+    names = [ffi.string(lib.crw_param_names[i]).decode() for i in range(lib.CRW_NP)]
+    assert len(set(names)) == lib.CRW_NP
+    for name in names:
+        assert array[getattr(lib, f"CRW_P_{name.upper()}")] == getattr(p, name), name
