@@ -29,7 +29,9 @@ def crw(*argv, **options):
 
 
 def test_help_names_every_subcommand():
-    out = crw("--help", check=True).stdout
+    r = crw("--help")
+    assert r.returncode == 0, r.stderr
+    out = r.stdout
     for command in ("sweep", "export", "plot", "orbit", "continue", "tongue", "hysteresis",
                     "basin", "simulate"):
         assert command in out
