@@ -380,7 +380,33 @@ def switch_at_period_doubling(point: BranchPoint, params: Params, parameter: str
     ``parameter`` (continued from ``params``). The doubled branch leaves the point
     along the eigenvector w of the multiplier -1: Newton on P^{2n} with the
     condition w.(z - z_pd) = offset picks it, and not the n:m branch (also a
-    fixed point of P^{2n}). Returns an orbits.Gait; raises GaitError if none."""
+    fixed point of P^{2n}).
+
+    Parameters
+    ----------
+    point : BranchPoint
+        A point of kind "period_doubling".
+    params : Params
+        The parameters the branch was continued from.
+    parameter : str
+        The branch's parameter, one of CONTINUABLE.
+    n, m : int
+        The branch's steps and forcing periods.
+    tol, rtol : float
+        Newton and integrator tolerances.
+    offsets : sequence of float
+        Distances along w tried in turn, each on both sides.
+
+    Returns
+    -------
+    orbits.Gait
+        The 2n:2m gait.
+
+    Raises
+    ------
+    GaitError
+        No 2n:2m gait at any offset.
+    """
     system = _System(params, parameter, 2 * n, 2 * m, rtol)
     _, J = return_map(system.at(point.value), point.z, n, rtol=rtol, atol=rtol)
     mu, vecs = np.linalg.eig(J)

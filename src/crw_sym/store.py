@@ -123,19 +123,19 @@ class Store:
     def _tables(self):
         return {r[0] for r in self._db.execute("SELECT name FROM sqlite_master")}
 
-    def _check_is_store(self):
+    def _check_is_store(self, advice=""):
         """Refuse, untouched, a database that is not a crw store."""
         tables = self._tables()
         meta = dict(self._db.execute("SELECT name, value FROM meta")) if "meta" in tables else {}
         if not {"meta", "runs", "steps"} <= tables or not {"identity", "code_version"} <= set(meta):
             raise StoreError(f"store = {str(self.path)!r}: is not a crw store (tables "
-                             f"{sorted(tables)}); use another output path")
+                             f"{sorted(tables)}){advice}")
 
     def _check_or_create(self, identity, code_version):
         wanted = {"identity": json.dumps(identity, sort_keys=True),
                   "code_version": code_version}
         if self._tables():
-            self._check_is_store()
+            self._check_is_store("; use another output path")
             have = dict(self._db.execute("SELECT name, value FROM meta"))
             if have["code_version"] != code_version:
                 raise StoreError(

@@ -25,10 +25,23 @@ def ranges(values, labels, label):
     return out
 
 
-def mass_summary(runs, steps, m_c):
-    """For one m_c: natural f_w (mean over the recorded steps of the run at the
-    smallest grid value, when that run is unforced), entrainment ranges by kind,
-    and failure counts by cause."""
+def mass_summary(runs: list[dict], steps: list[dict], m_c: float) -> dict:
+    """What a sweep shows for one wobbling mass.
+
+    Parameters
+    ----------
+    runs, steps : list of dict
+        Store.runs() and Store.steps() of one store.
+    m_c : float
+        The wobbling mass [kg].
+
+    Returns
+    -------
+    dict
+        ``m_c``; ``natural_f_w`` [Hz], the mean over the recorded steps of the run at the
+        smallest grid value when that run is unforced (else None); ``entrainment``, kind ->
+        list of (first, last) grid values; ``failures``, cause -> count; ``n_runs``.
+    """
     mine = [r for r in runs if r["m_c"] == m_c]
     values = [r["value"] for r in mine]
     labels = [outcome(r) for r in mine]
@@ -44,8 +57,9 @@ def mass_summary(runs, steps, m_c):
             "n_runs": len(mine)}
 
 
-def format_summary(name, varied, summary):
-    """One paragraph of text for one m_c of one procedure."""
+def format_summary(name: str, varied: str, summary: dict) -> str:
+    """One paragraph of text for one m_c of procedure ``name`` varying ``varied``, from
+    ``mass_summary``."""
     unit = {"f_c": "Hz", "phi": "rad"}.get(varied, "")
     lines = [f"procedure {name}, m_c = {summary['m_c']:g} kg ({summary['n_runs']} runs)"]
     if summary["natural_f_w"] is not None:
