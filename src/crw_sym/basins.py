@@ -132,5 +132,5 @@ def basin_over(params: Params, theta1_d=THETA1_D_RANGE, grid=GRID, **options) ->
     """``basin`` over the regular grid of ``grid[0]`` values of theta1_d(0) from
     ``theta1_d[0]`` to ``theta1_d[1]`` [rad/s] and ``grid[1]`` forcing phases over
     [0, 2 pi); ``options`` go to ``basin``."""
-    return basin(params, np.linspace(*theta1_d, grid[0]),
+    return basin(params, np.linspace(theta1_d[0], theta1_d[1], grid[0]),
                  np.linspace(0, 2 * np.pi, grid[1], endpoint=False), **options)

@@ -9,6 +9,7 @@ loses it, up to its fold. A run that fails restarts the next value from Eq (27).
 """
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -73,9 +74,10 @@ def quasistatic(params: Params, parameter: str, values, *, t_transient: float = 
         raise ValueError(f"parameter = {parameter!r}: must be one of {SWEPT}")
     labels, f_w, run, prev = [], [], None, None
     for v in values:
-        p = replace(params, **{parameter: float(v)})
-        x0, t0 = (None, 0.0) if run is None else _carry(prev, p, run)
-        r = recorded_run(p, t_transient, n_steps, rtol, x0, t0)
+        value: dict[str, Any] = {parameter: float(v)}
+        p = replace(params, **value)
+        start = (None, 0.0) if run is None else _carry(prev, p, run)
+        r = recorded_run(p, t_transient, n_steps, rtol, *start)
         if r.status == "step_limit":
             d = describe(r)
             labels.append(classify(d["t_impact"], p.f_c).kind)

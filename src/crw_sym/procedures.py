@@ -7,6 +7,7 @@ wobbling mass in ``masses``.
 """
 import math
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from .params import PROTOTYPE, Params
 
@@ -77,7 +78,7 @@ class Procedure:
         if not masses:
             raise ProcedureError("masses: must name at least one wobbling mass m_c")
         try:
-            return [replace(base, **self.fixed, m_c=m_c, **{self.varied: v})
+            return [replace(base, **{**self.fixed, "m_c": m_c, self.varied: v})
                     for m_c in distinct(masses) for v in self.values()]
         except ValueError as e:
             raise ProcedureError(f"procedure {self.name}: {e}") from None
@@ -150,7 +151,8 @@ def configure(name: str, settings=(), masses=None, **grid) -> tuple[Procedure, P
         An unknown name, a setting of the swept parameter or of m_c, or a bad grid.
     """
     proc = procedure(name)
-    fixed, base = dict(proc.fixed), {}
+    fixed: dict[str, Any] = dict(proc.fixed)
+    base: dict[str, Any] = {}
     for key, value in settings:
         if key in (proc.varied, "m_c"):
             raise ProcedureError(f"{key} is swept by procedure {name}"

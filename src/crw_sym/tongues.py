@@ -125,7 +125,8 @@ def follow_fold(fold_point, params: Params, second: str, bounds, *, n: int = 1, 
     halves = []
     for sign in (+1.0, -1.0):
         u, v = u0, tangent(DG0, np.r_[np.zeros(5), sign])
-        pts, step = [], h
+        pts: list[np.ndarray] = []
+        step = h
         while len(pts) < max_points and bounds[0] <= u[5] <= bounds[1]:
             try:
                 u_new, _, (_, DG) = correct(system.G, u + step * v, v, tol)
@@ -249,8 +250,8 @@ def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
         with progress_bar(2 * max_points, f"fold {k} in (f_c, {second})", progress) as bar:
             curves.append(follow_fold(point, gait.params, second, tuple(bounds), n=gait.n,
                                       m=gait.m, max_points=max_points, progress=bar))
-    f_c = np.linspace(*f_c_range, grid[0])
-    q = np.linspace(*bounds, grid[1])
+    f_c = np.linspace(f_c_range[0], f_c_range[1], grid[0])
+    q = np.linspace(bounds[0], bounds[1], grid[1])
     bar = Progress(f_c.size * q.size, "brute-force grid") if progress else None
     labels = brute_force(gait.params, second, f_c, q, progress=bar)
     return Tongue(gait, second, curves, f_c, q, labels)
