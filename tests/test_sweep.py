@@ -10,7 +10,9 @@ import time
 import pytest
 
 from crw_sym.export import write_csv
+from crw_sym.params import Params
 from crw_sym.procedures import ProcedureError, procedure
+from crw_sym.recorded import run_point
 from crw_sym.store import STORE_VERSION, Store, StoreError
 from crw_sym.summary import mass_summary, ranges
 from crw_sym.sweep import open_store, run_sweep
@@ -202,33 +204,58 @@ def test_a_reader_opens_the_store_read_only(tmp_path):
         assert len(store.runs()) == 5
 
 
-def test_a_store_in_a_read_only_folder_is_exported(tmp_path):
-    """The store's folder may not be written (a read-only mount: root too is refused);
-    `crw export` reads the store and writes its CSV elsewhere."""
+def export_from_read_only_folder(store, csv):
+    """`crw export store -o csv` with the store's folder not writable (a read-only mount
+    when run as root, who may write anywhere; else its permissions)."""
     import shutil
-    store_dir, out_dir = tmp_path / "stores", tmp_path / "out"
-    out_dir.mkdir()
-    run_sweep(SMALL, store_dir / "A.sqlite", masses=(1.0,), progress=False)
-    export = (f"{sys.executable} -m crw_sym.cli export {store_dir / 'A.sqlite'} "
-              f"-o {out_dir / 'A.csv'}")
+    folder = store.parent
+    export = f"{sys.executable} -m crw_sym.cli export {store} -o {csv}"
     if os.geteuid() == 0:
         if not shutil.which("unshare"):
             pytest.skip("no unshare(1) to make a read-only mount")
-        read_only = (f"mount --bind -o ro {store_dir} {store_dir} && touch {store_dir}/probe "
-                     f"2>/dev/null; test ! -e {store_dir}/probe && {export}")
+        read_only = (f"mount --bind -o ro {folder} {folder} && touch {folder}/probe "
+                     f"2>/dev/null; test ! -e {folder}/probe && {export}")
         command = ["unshare", "-m", "sh", "-c", read_only]
     else:
-        store_dir.chmod(0o555)
+        folder.chmod(0o555)
         command = ["sh", "-c", export]
     try:
-        r = subprocess.run(command, capture_output=True, text=True, check=False)
+        return subprocess.run(command, capture_output=True, text=True, check=False)
     finally:
-        store_dir.chmod(0o755)
+        folder.chmod(0o755)
+
+
+def csv_rows(store):
+    with Store(store) as s:
+        return 1 + len(s.steps()) + sum(r["status"] != "walking" for r in s.runs())
+
+
+def test_a_store_in_a_read_only_folder_is_exported(tmp_path):
+    """The store's folder may not be written; `crw export` reads the store and writes its
+    CSV elsewhere, and leaves the folder as it was."""
+    store = tmp_path / "stores" / "A.sqlite"
+    run_sweep(SMALL, store, masses=(1.0,), progress=False)
+    r = export_from_read_only_folder(store, tmp_path / "A.csv")
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in store_dir.iterdir()) == ["A.sqlite"]
-    with Store(store_dir / "A.sqlite") as store:
-        rows = len(store.steps()) + sum(r["status"] != "walking" for r in store.runs())
-    assert len((out_dir / "A.csv").read_text().splitlines()) == 1 + rows
+    assert sorted(p.name for p in store.parent.iterdir()) == ["A.sqlite"]
+    assert len((tmp_path / "A.csv").read_text().splitlines()) == csv_rows(store)
+
+
+def test_runs_still_in_the_write_ahead_log_are_read_from_a_read_only_folder(tmp_path):
+    """A store copied while its sweep was writing (or left by kill -9) holds its last runs
+    in A.sqlite-wal only; a reader of a read-only folder reads them too."""
+    import shutil
+    live, copy = tmp_path / "live" / "A.sqlite", tmp_path / "copy" / "A.sqlite"
+    copy.parent.mkdir()
+    with open_store(live, SMALL) as store:
+        for value in (2.8, 2.9):
+            store.add(1.0, value, run_point(Params(f_c=value), 10.0, 5, 1e-9))
+        for suffix in ("", "-wal", "-shm"):
+            shutil.copy(live.with_name(live.name + suffix), copy.with_name(copy.name + suffix))
+    assert copy.with_name("A.sqlite-wal").stat().st_size > 0
+    r = export_from_read_only_folder(copy, tmp_path / "A.csv")
+    assert r.returncode == 0, r.stderr
+    assert len((tmp_path / "A.csv").read_text().splitlines()) == csv_rows(live) == 11
 
 
 def test_setting_aside_never_overwrites_an_earlier_set_aside_store(tmp_path):

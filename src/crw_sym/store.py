@@ -47,8 +47,11 @@ class StoreError(RuntimeError):
 
 def connect_read_only(path):
     """A read-only connection; ``immutable`` where the folder is not writable (no
-    WAL index can be made there, and no writer can be at work)."""
-    immutable = "&immutable=1" if not os.access(path.parent, os.W_OK) else ""
+    WAL index can be made there, and no writer can be at work) and no committed run
+    waits in a write-ahead log (which ``immutable`` would not read)."""
+    wal = path.with_name(path.name + "-wal")
+    settled = not wal.exists() or wal.stat().st_size == 0
+    immutable = "&immutable=1" if settled and not os.access(path.parent, os.W_OK) else ""
     uri = f"file:{quote(str(path.resolve()))}?mode=ro{immutable}"
     return sqlite3.connect(uri, uri=True, isolation_level=None)
 
