@@ -25,7 +25,7 @@ def status_and_output(argv, capsys):
 def crw(*argv, **options):
     """`crw ARGV` in a fresh process."""
     return subprocess.run([sys.executable, "-m", "crw_sym.cli", *argv], capture_output=True,
-                          text=True, **{"check": False, **options})
+                          text=True, check=False, **options)
 
 
 def test_help_names_every_subcommand():
