@@ -25,11 +25,13 @@ def status_and_output(argv, capsys):
 def crw(*argv, **options):
     """`crw ARGV` in a fresh process."""
     return subprocess.run([sys.executable, "-m", "crw_sym.cli", *argv], capture_output=True,
-                          text=True, **{"check": False, **options})
+                          text=True, check=False, **options)
 
 
 def test_help_names_every_subcommand():
-    out = crw("--help", check=True).stdout
+    r = crw("--help")
+    assert r.returncode == 0, r.stderr
+    out = r.stdout
     for command in ("sweep", "export", "plot", "orbit", "continue", "tongue", "hysteresis",
                     "basin", "simulate"):
         assert command in out
