@@ -2,36 +2,62 @@
 PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
-STAMP := $(VENV)/.installed
-
-.PHONY: test derive sweep figures bench clean
-
 # Reinstalling rebuilds the cffi kernel whenever its C or build files change.
-$(STAMP): pyproject.toml setup.py build_ext.py $(wildcard generated/*) \
-		$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
+SOURCES := pyproject.toml setup.py build_ext.py $(wildcard generated/*) \
+	$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
+RUNTIME := $(VENV)/.installed-runtime
+TESTING := $(VENV)/.installed-test
+C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c
+
+.PHONY: test check lint derive sweep figures bench clean
+
+$(VENV)/.created:
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	touch $@
+
+# The package and its runtime dependencies only: what `make sweep` needs.
+$(RUNTIME): $(VENV)/.created $(SOURCES)
+	$(BIN)/python -m pip install --quiet -e .
+	touch $@
+
+# And the test extra (sympy, pytest, hypothesis, dask, mypy, ruff).
+$(TESTING): $(RUNTIME)
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $@
 
-test: $(STAMP)
+# Everything: the derivation, the kernel, the workflows (under 10 minutes on 2 cores).
+test: $(TESTING)
 	$(BIN)/python -m pytest -q
 
-derive: $(STAMP)
+# The fast tier: everything but the regeneration of generated/, the long derivation
+# checks and the command-line workflows (under a minute).
+check: $(TESTING)
+	$(BIN)/python -m pytest -q -m "not slow and not workflow"
+
+# ruff over the Python, the C compiler's warnings as errors over every C file.
+lint: $(TESTING)
+	$(BIN)/ruff check .
+	for f in $(C_FILES); do \
+		cc -std=c99 -O2 -Wall -Wextra -Werror -Igenerated -Isrc/crw_sym/_c -c $$f -o /dev/null \
+			|| exit 1; \
+	done
+
+derive: $(TESTING)
 	$(BIN)/python -m derive
 
 # The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure.
 # Stores of an older code version are renamed aside, not reused and not deleted.
-sweep: $(STAMP)
+sweep: $(RUNTIME)
 	$(BIN)/crw sweep --out out --set-aside-stale
 
 # Redraw every figure from the stores in out/ without recomputing.
-figures: $(STAMP)
+figures: $(RUNTIME)
 	$(BIN)/crw plot --out out
 
 # heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
-bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet 'heyoka>=7' || echo "bench: heyoka not installable, skipped"
+bench: $(TESTING)
+	$(BIN)/python -m pip install --quiet '.[bench]' || echo "bench: heyoka not installable, skipped"
 	$(BIN)/python benchmarks/bench_kernel.py
 
 clean:

@@ -47,6 +47,10 @@ PARAM_NAMES = ("m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P"
 STATE = (S.theta1, S.L_c, S.theta1_d, S.L_c_d)
 
 
+#: How a run ends at each terminal event but the impact (events[1], events[2]).
+ENDINGS = {1: "fell_backward", 2: "lift_off"}
+
+
 class StepLimitExceeded(RuntimeError):
     """The integration needed more accepted steps than ``max_steps``."""
 
@@ -192,18 +196,15 @@ def simulate_reference(params, t_end, rtol=1e-12, atol=1e-12, max_steps=10**6, x
         fired = [k for k in range(3) if sol.t_events[k].size]
         k = min(fired, key=lambda j: sol.t_events[j][0])
         t, x = float(sol.t_events[k][0]), sol.y_events[k][0].copy()
-        if k == 1:
-            status, t_fail = "fell_backward", t
-            break
-        if k == 2:
-            status, t_fail = "lift_off", t
+        if k != 0:
+            status, t_fail = ENDINGS[k], t
             break
 
         # k == 0: impact, Eqs. (16), (20), (21).
         x_plus = np.array(fn["impact"](t, *x, *p), dtype=float)
         impacts.append(t)
-        th_m.append(x[2]); th_p.append(x_plus[2])
-        lc_m.append(x[3]); lc_p.append(x_plus[3])
+        for record, value in zip((th_m, th_p, lc_m, lc_p), (x[2], x_plus[2], x[3], x_plus[3])):
+            record.append(value)
         x = x_plus
 
     return {

@@ -88,6 +88,7 @@ def test_non_symbols_are_refused_where_symbols_are_expected():
 def test_both_transcriptions_of_the_paper_read_it_alike():
     """derive/printed.py (behind DERIVATION.md) and tests/paper_printed.py agree."""
     import paper_printed as pp
+
     from derive import printed
     from derive.symbols import theta2, theta3
     angles = [theta1, theta2, theta3, phi, alpha]
@@ -152,9 +153,9 @@ def test_the_rate_of_lambda2_under_tracking_is_its_derivative_along_the_closed_l
     """Second route to the fast path's dlambda2/dt: lambda2 with u of Eqs (24)-(25),
     differentiated along the closed-loop Eq (10) (the general path's flow) and along
     L_d of Eq (26); the same at random points."""
+    from derive.codegen import STATE
     from derive.control import control_law
     from derive.symbols import L_d, L_d_d, L_d_dd, f_c, u
-    from derive.codegen import STATE
     general = REC["lambda2"].subs(u, control_law(REC["A"], REC["B"]))
     flow = REC["closed_loop"]
     L_d_ddd = -(2 * sp.pi * f_c) ** 2 * L_d_d

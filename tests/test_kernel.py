@@ -2,9 +2,9 @@
 import math
 
 import numpy as np
+from reference import TABLE1, simulate_reference
 
 from crw_sym import Params, simulate
-from reference import TABLE1, simulate_reference
 
 
 def test_table1_of_the_reference_is_the_default_params():

@@ -8,16 +8,47 @@ explicitly and proves a stated corrected form instead.
 """
 import mpmath
 import numpy as np
+import paper_printed as P
 import pytest
 import sympy as sp
 from sympy.functions.elementary.trigonometric import TrigonometricFunction
 
-import paper_printed as P
 from derive.record import PATH, load
 from derive.symbols import (
-    A_m, I1, I2, K_D, K_P, L, L3, L_c, L_c_d, L_d, L_d_d, L_d_dd, alpha, beta,
-    f_c, g, m1, m2, m3, m_c, m_w, phi, q, q_d, t, theta1, theta1_d, theta2,
-    theta3, theta3_d, u, v, x_reduced)
+    I1,
+    I2,
+    K_D,
+    K_P,
+    L3,
+    A_m,
+    L,
+    L_c,
+    L_c_d,
+    L_d,
+    L_d_d,
+    L_d_dd,
+    alpha,
+    beta,
+    f_c,
+    g,
+    m1,
+    m2,
+    m3,
+    m_c,
+    m_w,
+    phi,
+    q,
+    q_d,
+    t,
+    theta1,
+    theta1_d,
+    theta2,
+    theta3,
+    theta3_d,
+    u,
+    v,
+    x_reduced,
+)
 
 # --- an exact zero test for trigonometric rational expressions -------------
 

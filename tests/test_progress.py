@@ -17,7 +17,8 @@ def test_a_log_gets_plain_lines_only():
     text = log.getvalue()
     assert "\r" not in text and "nan" not in text
     lines = text.splitlines()
-    assert lines[0] == "procedure A: 100 runs to do" and lines[-1].startswith("procedure A: done: 100/100")
+    assert lines[0] == "procedure A: 100 runs to do"
+    assert lines[-1].startswith("procedure A: done: 100/100")
     assert 3 <= len(lines) <= 12
 
 

@@ -5,7 +5,6 @@ Table 1 parameters with f_c = 3.0 Hz, initial condition Eq. (27): Section 3
 """
 import numpy as np
 import pytest
-
 from reference import TABLE1, initial_state, restitution, simulate_reference
 
 P3 = dict(TABLE1, f_c=3.0)

@@ -288,7 +288,7 @@ def test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly(tmp_pa
     procs = [subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
              for _ in range(2)]
     outputs = [p.communicate(timeout=300) for p in procs]
-    for p, (out, err) in zip(procs, outputs):
+    for p, (_, err) in zip(procs, outputs):
         assert p.returncode == 0 and "Traceback" not in err, err
     computed = sorted(int(out.split(" runs computed")[0].rsplit(" ", 1)[1])
                       for out, _ in outputs)
