@@ -107,6 +107,23 @@ def restitution(params):
     return float(_compiled()["R"](params["alpha"], params["m_c"] / params["m_w"]))
 
 
+def _events(fn, p, phi, alpha):
+    """The terminal events: impact, falling backward, lift-off; solve_ivp locates their
+    zeros on the dense output."""
+    def ev_impact(t, x):          # fore leg touches down: theta1 = phi + alpha
+        return x[0] - (phi + alpha)
+    ev_impact.terminal, ev_impact.direction = True, 1.0
+
+    def ev_fall(t, x):            # rolled back to the previous impact posture
+        return x[0] - (phi - alpha)
+    ev_fall.terminal, ev_fall.direction = True, -1.0
+
+    def ev_liftoff(t, x):         # unilateral constraint lambda2 >= 0 violated
+        return float(fn["lambda2"](t, *x, *p))
+    ev_liftoff.terminal, ev_liftoff.direction = True, -1.0
+    return [ev_impact, ev_fall, ev_liftoff]
+
+
 def simulate_reference(params, t_end, rtol=1e-12, atol=1e-12, max_steps=10**6, x0=None):
     """Simulate the hybrid closed-loop walker from t = 0 to ``t_end``.
 
@@ -140,26 +157,12 @@ def simulate_reference(params, t_end, rtol=1e-12, atol=1e-12, max_steps=10**6, x
     """
     fn = _compiled()
     p = _param_tuple(params)
-    phi, alpha = params["phi"], params["alpha"]
 
     def rhs(t, x):
         return np.array(fn["field"](t, *x, *p), dtype=float)
 
-    # Event functions (all terminal); solve_ivp locates their zeros on the
-    # dense output.
-    def ev_impact(t, x):          # fore leg touches down: theta1 = phi + alpha
-        return x[0] - (phi + alpha)
-    ev_impact.terminal, ev_impact.direction = True, 1.0
-
-    def ev_fall(t, x):            # rolled back to the previous impact posture
-        return x[0] - (phi - alpha)
-    ev_fall.terminal, ev_fall.direction = True, -1.0
-
-    def ev_liftoff(t, x):         # unilateral constraint lambda2 >= 0 violated
-        return float(fn["lambda2"](t, *x, *p))
-    ev_liftoff.terminal, ev_liftoff.direction = True, -1.0
-
-    events = [ev_impact, ev_fall, ev_liftoff]
+    events = _events(fn, p, params["phi"], params["alpha"])
+    ev_liftoff = events[2]
 
     t = 0.0
     x = initial_state(params) if x0 is None else np.asarray(x0, dtype=float).copy()
