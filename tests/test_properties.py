@@ -1,0 +1,141 @@
+"""Property-based tests (hypothesis) of the entry points a user reaches first: Params,
+simulate, the store and the command line's argument layer. Random valid inputs run and
+give finite results; random invalid inputs give the documented error, naming the
+argument, and never a crash, a hang or a traceback."""
+import json
+import math
+from dataclasses import fields
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from crw_sym import Params, simulate
+from crw_sym.cli import main
+from crw_sym.params import LEGS, LIMITS, RANGES
+from crw_sym.recorded import run_point
+from crw_sym.store import Store
+
+REAL_FIELDS = [f.name for f in fields(Params) if f.name in RANGES]
+SETTINGS = settings(max_examples=60, deadline=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+
+def inside(name):
+    low, high, _, low_open = RANGES[name]
+    return st.floats(low, high, exclude_min=low_open, allow_nan=False)
+
+
+@st.composite
+def valid_params(draw):
+    values = {name: draw(inside(name)) for name in REAL_FIELDS if name != "phi"}
+    legs = draw(st.integers(*LEGS))
+    alpha = math.pi / legs
+    values["phi"] = draw(st.floats(-alpha, alpha, exclude_min=True, exclude_max=True))
+    for name in LIMITS:
+        values[name] = draw(st.one_of(st.just(math.inf), st.floats(1e-6, 1e6)))
+    return Params(legs=legs, **values)
+
+
+@SETTINGS
+@given(valid_params())
+def test_any_parameters_in_their_ranges_are_accepted_and_recorded_losslessly(p):
+    assert Params(**json.loads(json.dumps(p.record(), allow_nan=False))) == p
+    assert 0 < p.alpha < math.pi / 2 and p.m_w > 0
+
+
+def outside(name):
+    low, high, _, low_open = RANGES[name]
+    below = st.floats(max_value=low, exclude_max=not low_open, allow_nan=False,
+                      allow_infinity=False, min_value=-1e300)
+    above = st.floats(min_value=high, exclude_min=True, allow_nan=False, max_value=1e300)
+    return st.one_of(below, above, st.just(math.nan), st.just(math.inf), st.just(True),
+                     st.text(max_size=3), st.none())
+
+
+@SETTINGS
+@given(st.sampled_from([n for n in REAL_FIELDS if n != "phi"]).flatmap(
+    lambda name: st.tuples(st.just(name), outside(name))))
+def test_any_value_outside_its_range_is_refused_by_name(case):
+    name, value = case
+    with pytest.raises((ValueError, TypeError)) as e:
+        Params(**{name: value})
+    assert str(e.value).startswith(f"{name} = ")
+
+
+@st.composite
+def walkers(draw):
+    """The neighbourhood of Table 1 over which the paper's sweeps and beyond run."""
+    return Params(m_c=draw(st.floats(0.05, 5.0)), f_c=draw(st.floats(0.0, 6.0)),
+                  phi=draw(st.floats(0.0, 0.2)), A_m=draw(st.floats(0.0, 0.05)),
+                  K_P=draw(st.floats(100.0, 1e4)), K_D=draw(st.floats(5.0, 300.0)))
+
+
+@settings(max_examples=40, deadline=None)
+@given(walkers(), st.booleans(), st.floats(0.05, 3.0))
+def test_any_walker_runs_to_a_status_with_finite_numbers(p, exact, t_end):
+    run = simulate(p, t_end, exact_tracking=exact, rtol=1e-8, atol=1e-8)
+    assert run.status in {"walking", "fell_backward", "lift_off", "step_limit"}
+    assert np.all(np.isfinite(run.x_final)) and 0 < run.t_final <= t_end
+    steps = run.steps
+    assert np.all(np.diff(steps["t_impact"]) > 0) and np.all(steps["t_impact"] <= run.t_final)
+
+
+@SETTINGS
+@given(st.sampled_from(["t_end", "rtol", "atol", "max_steps", "t0", "control"]),
+       st.one_of(st.floats(allow_nan=True), st.integers(-10**20, 10**20), st.booleans(),
+                 st.text(max_size=4), st.none()))
+def test_any_bad_run_argument_is_refused_by_name(name, value):
+    args = {"t_end": 1.0}
+    args[name] = value
+    try:
+        run = simulate(Params(f_c=3.0), **args)
+    except (ValueError, TypeError) as e:
+        head = str(e).split(":")[0]     # t0 past t_end is told as t_end's range
+        assert name in head or (name == "t0" and head.startswith("t_end")), str(e)
+    else:                       # then the value was a valid one: the run is sound
+        assert np.all(np.isfinite(run.x_final))
+
+
+@settings(max_examples=25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.floats(0.05, 3.0), st.floats(0.0, 5.0)), min_size=1, max_size=4,
+                unique_by=lambda point: (round(point[0], 12), round(point[1], 12))))
+def test_a_store_gives_back_exactly_what_was_added(tmp_path_factory, points):
+    path = tmp_path_factory.mktemp("store") / "S.sqlite"
+    results = {}
+    with Store(path, identity={"test": True}, code_version="v") as store:
+        for m_c, f_c in points:
+            key = (round(m_c, 12), round(f_c, 12))
+            results[key] = run_point(Params(m_c=key[0], f_c=key[1]), 0.5, 2, 1e-8)
+            store.add(*key, results[key])
+    with Store(path) as store:
+        runs = store.runs()
+        assert {(r["m_c"], r["value"]) for r in runs} == set(results)
+        for r in runs:
+            assert r["status"] == results[(r["m_c"], r["value"])]["status"]
+        assert len(store.steps()) == sum(len(r["steps"]) for r in results.values())
+
+
+def set_values():
+    names = st.sampled_from([f.name for f in fields(Params)] + ["bogus", "", "M_C"])
+    values = st.one_of(st.floats(allow_nan=True).map(repr), st.integers().map(str),
+                       st.text(alphabet="0123456789.e-+naif", max_size=6))
+    return st.tuples(names, values, st.sampled_from(["=", ":", "=="]))
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(set_values())
+def test_any_set_option_is_one_line_and_a_documented_status(capsys, case):
+    name, value, sep = case
+    try:
+        status = main(["simulate", "--set", f"{name}{sep}{value}", "--t-end", "0.2"])
+    except SystemExit as e:          # argparse: usage errors exit 2
+        status = e.code
+    err = capsys.readouterr().err
+    assert status in (0, 1, 2), err
+    assert "Traceback" not in err
+    if status:
+        assert len([line for line in err.splitlines() if line.startswith("crw")]) == 1, err
