@@ -19,6 +19,7 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -148,8 +149,14 @@ def workload_sweep(n_slice):
 def workload_orbits():
     from crw_sym.basins import basin
     from crw_sym.continuation import continue_gait
-    from crw_sym.orbits import find_gait
+    from crw_sym.orbits import find_gait, seed_from_simulation
     print("Gaits (issue 5):")
+    seed = seed_from_simulation(Params(f_c=3.0))
+    for exact, path in ((True, "fast path"), (False, "general path, the oracle")):
+        t_n, g = median_time(partial(find_gait, Params(f_c=3.0), seed=seed,
+                                     exact_tracking=exact), 11)
+        print(f"  Newton alone for the 1:1 gait at f_c = 3 Hz from the seed, {path}: "
+              f"{1e3 * t_n:.2f} ms ({g.iterations} iterations, |F| {g.residual:.1e})")
     t_n, g = median_time(lambda: find_gait(Params(f_c=3.0)), 3)
     t_s, run = median_time(lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12), 3)
     drift = abs(np.diff(run.steps["t_impact"][-3:]) - 1 / 3.0).max()

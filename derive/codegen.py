@@ -9,7 +9,7 @@ derivation hands it.
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-from . import control, events, taylor
+from . import control, events, taylor, variational
 from .symbols import (A_m, K_D, K_P, L, L3, L_d, L_d_d, L_d_dd, L_rail, alpha, f_c, g, m_c, m_w,
                       phi, u_max, v, x_reduced)
 
@@ -163,6 +163,11 @@ def emit(entries):
         "crw_zero_dynamics_taylor", "Eqs (10), (24)-(25): the Taylor coefficients of theta1 "
         "under the zero dynamics (crw_zero_dynamics), for the Taylor integrator.",
         e["theta1_dd_zero_dynamics"], STATE[0], v, _Printer(), _inputs([("p", PARAMS)])[1])
+    protos.append(proto)
+    defs.append(definition)
+    proto, definition = variational.taylor_function(
+        e["theta1_dd_zero_dynamics"], e["theta1_dd_variational"], _Printer(),
+        _inputs([("p", PARAMS)])[1])
     protos.append(proto)
     defs.append(definition)
     (L_d_a1, L_d_a0), (e_a1, e_a0) = e["L_d_ode"], e["e_ode"]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import analysis, control, events, impact, model, printed, reduction
+from . import analysis, control, events, impact, model, printed, reduction, variational
 from .algebra import equal_on_circle
 from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
                       theta2, theta3, u, x_reduced)
@@ -205,12 +205,15 @@ def build():
     if not proved:
         raise AssertionError("the zero dynamics are not the compact pendulum form")
     entries["theta1_dd_zero_dynamics"] = ("10, 24-25", compact)
+    W_dd, proof = variational.derive(compact)
+    entries["theta1_dd_variational"] = ("10, 24-25", W_dd)
     verdicts.append(Verdict(
         "10, 24-25", "theta1_dd_zero_dynamics", None, compact, True,
         "not in the paper: the theta1 row of Eq (10) with u eliminated through L_c-ddot = v; "
         "proved equal to this compact form exactly (zero remainder on the unit circle). "
         "theta1-ddot does not depend on theta1-dot, so between impacts the flow of "
         "(theta1, theta1-dot) preserves area"))
+    verdicts.append(Verdict("10, 24-25", "theta1_dd_variational", None, W_dd, True, proof))
     lam_zd = control.lambda2_zero_dynamics_compact()
     if not equal_on_circle(control.zero_dynamics(entries["lambda2"][1], A, B),
                            sp.expand_trig(lam_zd.rewrite(sp.cos)), [theta1, phi]):

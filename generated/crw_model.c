@@ -806,6 +806,70 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
     }
 }
 
+void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *p, double *Y, double *W)
+{
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double c0 = 1.0/L;
+    const double c1 = g;
+    const double c2 = m_c;
+    const double c3 = 1.0/(m_c + m_w);
+    const double c4 = sin(phi);
+    const double c5 = cos(phi);
+    const double c6 = -1;
+    double *W_theta1 = W + 0;
+    double *W_L_c = W + 41;
+    double *W_theta1_d = W + 82;
+    double *W_L_c_d = W + 123;
+    const double *DV_L_c = DV + 41;
+    const double *DV_L_c_d = DV + 123;
+    double n1[41], n2[41], n3[41], n4[41], n5[41], n6[41], n7[41], n8[41], n9[41], n10[41], n11[41], n12[41], n13[41], n14[41], n15[41], n16[41], n17[41], n18[41], n19[41], n20[41], n21[41], n22[41], n23[41], n24[41], n25[41], n26[41], n27[41], n28[41], n29[41];
+    for (int k = 0; k + 2 <= order; k++) {
+        n1[k] = k * Y[k];
+        if (k == 0) {
+            n2[0] = sin(Y[0]);
+            n3[0] = cos(Y[0]);
+        } else {
+            n2[k] = crw_cauchy(n1, n3, 1, k) * crw_taylor_recip[k];
+            n3[k] = -crw_cauchy(n1, n2, 1, k) * crw_taylor_recip[k];
+        }
+        n4[k] = c1 * n2[k];
+        n5[k] = -n2[k];
+        n6[k] = c4 * n3[k] + c5 * n5[k];
+        n7[k] = c5 * n3[k] - c4 * n5[k];
+        n8[k] = crw_cauchy(V, n6, 0, k);
+        n9[k] = c2 * c3 * n8[k];
+        n10[k] = n4[k] + n9[k];
+        n11[k] = c0 * n10[k];
+        n12[k] = c1 * n3[k];
+        n13[k] = crw_cauchy(V, n7, 0, k);
+        n14[k] = c6 * c2 * c3 * n13[k];
+        n15[k] = n12[k] + n14[k];
+        n16[k] = crw_cauchy(W_theta1, n15, 0, k);
+        n17[k] = c0 * n16[k];
+        n18[k] = crw_cauchy(W_L_c, n15, 0, k);
+        n19[k] = c0 * n18[k];
+        n20[k] = crw_cauchy(DV_L_c, n6, 0, k);
+        n21[k] = c2 * c0 * c3 * n20[k];
+        n22[k] = n19[k] + n21[k];
+        n23[k] = crw_cauchy(W_theta1_d, n15, 0, k);
+        n24[k] = c0 * n23[k];
+        n25[k] = crw_cauchy(W_L_c_d, n15, 0, k);
+        n26[k] = c0 * n25[k];
+        n27[k] = crw_cauchy(DV_L_c_d, n6, 0, k);
+        n28[k] = c2 * c0 * c3 * n27[k];
+        n29[k] = n26[k] + n28[k];
+        Y[k + 2] = n11[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_theta1[k + 2] = n17[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_L_c[k + 2] = n22[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_theta1_d[k + 2] = n24[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_L_c_d[k + 2] = n29[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+    }
+}
+
 void crw_outer_loop_basis(const double *p, double *VB)
 {
     const double f_c = p[8];

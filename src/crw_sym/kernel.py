@@ -144,13 +144,15 @@ class KernelMap:
     jacobian: np.ndarray
 
 
-def return_map(p: Any, z: np.ndarray, n: int, rtol: float, atol: float, t_max_step: float,
-               jacobian: bool) -> KernelMap:
+def return_map(p: Any, mode: str, z: np.ndarray, n: int, rtol: float, atol: float,
+               t_max_step: float, jacobian: bool) -> KernelMap:
     """crw_return_map (orbit.h): from z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s])
-    just after an impact to z just after the n-th next, on the general path, each step at
-    most ``t_max_step`` seconds, with dz/dz0 when ``jacobian``."""
+    just after an impact to z just after the n-th next, on the path of ``mode`` (a name
+    of MODE: "tracking", the general path, or "tracking_exact", the fast one), each step
+    at most ``t_max_step`` seconds, with dz/dz0 when ``jacobian``."""
     out = ffi.new("crw_map_t *")
-    lib.crw_return_map(p, _doubles(z), n, rtol, atol, t_max_step, int(jacobian), out)
+    lib.crw_return_map(p, MODE[mode], _doubles(z), n, rtol, atol, t_max_step, int(jacobian),
+                       out)
     return KernelMap(STATUS[out.status], out.n_done, np.array(list(out.z)),
                      np.array(list(out.jac)).reshape(4, 4))
 

@@ -2,9 +2,11 @@
 
 The return map P takes z = (L_c, theta1_d, L_c_d, t) just after an impact
 (theta1 = phi - alpha, Eq 21) to the same quantities just after the next
-impact; the compiled kernel integrates it on the general path (Eq 10 closed by
-Eqs 24-26) with its Jacobian from the variational equations and the saltation
-at each impact (src/crw_sym/_c/orbit.c). An n:m entrained gait, n steps in m
+impact; the compiled kernel integrates it with its Jacobian from the variational
+equations and the saltation at each impact (src/crw_sym/_c/orbit.c): on the fast
+path by default (theta1 and its sensitivities by the Taylor series of the zero
+dynamics, the tracking error in closed form), or on the general path (Eq 10 closed
+by Eqs 24-26, integrated whole), kept as the oracle. An n:m entrained gait, n steps in m
 forcing periods, is a zero of F(z) = P^n(z) - z - (0, 0, 0, m / f_c); its
 Floquet multipliers are the eigenvalues of dP^n/dz.
 """
@@ -14,7 +16,7 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
-from . import kernel
+from . import checks, kernel
 from .descriptors import N_PSI, step_length
 from .params import Params
 from .simulate import simulate
@@ -30,13 +32,15 @@ class GaitError(RuntimeError):
 
 @overload
 def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: Literal[True] = True,
-               rtol: float = 1e-12, atol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]: ...
+               rtol: float = 1e-12, atol: float = 1e-12,
+               exact_tracking: bool = True) -> tuple[np.ndarray, np.ndarray]: ...
 @overload
 def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: Literal[False],
-               rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray: ...
+               rtol: float = 1e-12, atol: float = 1e-12,
+               exact_tracking: bool = True) -> np.ndarray: ...
 def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = True,
-               rtol: float = 1e-12,
-               atol: float = 1e-12) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+               rtol: float = 1e-12, atol: float = 1e-12,
+               exact_tracking: bool = True) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """P^n(z), the state n impacts later, and its Jacobian.
 
     Parameters
@@ -51,7 +55,11 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         Also return dP^n/dz (4 x 4), from the variational equations and the saltation
         at each impact; default True.
     rtol, atol : float, optional
-        Tolerances of the general path; default 1e-12.
+        Tolerances of the integrator; default 1e-12.
+    exact_tracking : bool, optional
+        The fast path (as in simulate: theta1 and its sensitivities by the Taylor series
+        of the zero dynamics, the tracking error in closed form); False: the general
+        path, Eq (10) whole with its 4 x 4 variational system, the oracle. Default True.
 
     Returns
     -------
@@ -61,7 +69,7 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     Raises
     ------
     TypeError
-        If ``params`` is not a Params.
+        If ``params`` is not a Params, or exact_tracking is not a bool.
     ValueError
         If z is not 4 finite numbers or n < 1.
     GaitError
@@ -75,7 +83,8 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         raise ValueError(f"z = {z!r}: must be 4 finite numbers (L_c, theta1_d, L_c_d, t)")
     if int(n) < 1:
         raise ValueError(f"n = {n!r}: must be >= 1")
-    out = kernel.return_map(params.kernel_array(), z, int(n), rtol, atol, LONGEST_STEP,
+    mode = "tracking_exact" if checks.flag("exact_tracking", exact_tracking) else "tracking"
+    out = kernel.return_map(params.kernel_array(), mode, z, int(n), rtol, atol, LONGEST_STEP,
                             bool(jacobian))
     if out.status != "walking":
         reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
@@ -154,19 +163,22 @@ def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
 
 @overload
 def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *,
-                  jacobian: Literal[True] = True,
-                  rtol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]: ...
+                  jacobian: Literal[True] = True, rtol: float = 1e-12,
+                  exact_tracking: bool = True) -> tuple[np.ndarray, np.ndarray]: ...
 @overload
 def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *, jacobian: Literal[False],
-                  rtol: float = 1e-12) -> np.ndarray: ...
+                  rtol: float = 1e-12, exact_tracking: bool = True) -> np.ndarray: ...
 def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *, jacobian: bool = True,
-                  rtol: float = 1e-12) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+                  rtol: float = 1e-12,
+                  exact_tracking: bool = True) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """F(z) = P^n(z) - z - (0, 0, 0, m / f_c) [m, rad/s, m/s, s], zero at an n:m gait;
-    with ``jacobian``, also dP^n/dz (dF/dz = dP^n/dz - I). Raises as return_map()."""
+    with ``jacobian``, also dP^n/dz (dF/dz = dP^n/dz - I); on the path exact_tracking
+    chooses. Raises as return_map()."""
     if jacobian:
-        zn, J = return_map(params, z, n, rtol=rtol, atol=rtol)
+        zn, J = return_map(params, z, n, rtol=rtol, atol=rtol, exact_tracking=exact_tracking)
     else:
-        zn = return_map(params, z, n, jacobian=False, rtol=rtol, atol=rtol)
+        zn = return_map(params, z, n, jacobian=False, rtol=rtol, atol=rtol,
+                        exact_tracking=exact_tracking)
     r = zn - np.asarray(z, dtype=float)
     r[3] -= m / params.f_c
     return (r, J) if jacobian else r
@@ -190,7 +202,7 @@ def seed_from_simulation(params: Params, t_transient: float = 100.0) -> np.ndarr
 
 
 def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = None, *,
-              tol: float = 1e-11, max_iter: int = 30) -> Gait:
+              tol: float = 1e-11, max_iter: int = 30, exact_tracking: bool = True) -> Gait:
     """The n:m gait, n steps in m forcing periods, by Newton's method on
     F(z) = P^n(z) - z - (0, 0, 0, m / f_c), with step halving when a full step does not
     reduce |F|.
@@ -208,6 +220,8 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
         |F| at which Newton stops; default 1e-11.
     max_iter : int, optional
         Newton iterations allowed; default 30.
+    exact_tracking : bool, optional
+        The return map on the fast path; False: on the general path. Default True.
 
     Returns
     -------
@@ -228,7 +242,7 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
     z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
 
     def F(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return gait_residual(params, z, n, m)
+        return gait_residual(params, z, n, m, exact_tracking=exact_tracking)
 
     history: list[float] = []
     try:

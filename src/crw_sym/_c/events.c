@@ -334,10 +334,10 @@ void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double 
     x[0] = theta1[0];                       /* on the guard exactly */
     crw_impact(x, c->p, xp);
     if (!c->variational) return;
-    double y[DOP853_NMAX], fm[4], D[16], J[16];
-    st_dense(s, t_i, y);
+    double Phi[16], fm[4], D[16], J[16];
+    st_fundamental(s, c, t_i, Phi);
     flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
-    saltation_step(y + 4, c->f0, fm, D, J);
+    saltation_step(Phi, c->f0, fm, D, J);
     mat4_left_multiply(J, jac);
 }

@@ -86,7 +86,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
 {
     long js = 0;
     plant_t ctx;
-    plant_init(&ctx, p, o->mode, o->t0, jac != NULL && o->mode != CRW_MODE_TRACKING_EXACT);
+    plant_init(&ctx, p, o->mode, o->t0, jac != NULL);
     stepper_t s;
     events_t ev;
     crw_step_t cur;

@@ -44,7 +44,8 @@ typedef struct {
  * the steps are then counted, not stored); writes the state at the times
  * o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
  * end of the run are left untouched; at an impact instant the pre-impact state is
- * given). When jac is not NULL (general path only), the variational equations are
+ * given). When jac is not NULL (either path: Eq 10's on the general one, the zero
+ * dynamics' on the fast one, taylor_var.h), the variational equations are
  * integrated alongside and, at every impact, the step's Jacobian in z = (L_c,
  * theta1_d, L_c_d, t) just after an impact (saltation.h) is multiplied into jac
  * (row-major 4x4). */

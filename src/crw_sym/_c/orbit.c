@@ -1,6 +1,6 @@
 /* The return map and its Jacobian; see orbit.h. The run itself is crw_run's
- * (hybrid.c), on the general path, with the variational equations and the saltation
- * of saltation.h at every impact. */
+ * (hybrid.c), on either path, with the variational equations and the saltation of
+ * saltation.h at every impact. */
 #include <math.h>
 #include <string.h>
 #include "crw_model.h"
@@ -9,8 +9,8 @@
 #include "orbit.h"
 #include "status.h"
 
-void crw_return_map(const double *p, const double *z0, int n, double rtol, double atol,
-                    double t_max_step, int with_jacobian, crw_map_t *out)
+void crw_return_map(const double *p, int mode, const double *z0, int n, double rtol,
+                    double atol, double t_max_step, int with_jacobian, crw_map_t *out)
 {
     double theta1[2];
     crw_impact_posture(p, theta1);
@@ -19,7 +19,7 @@ void crw_return_map(const double *p, const double *z0, int n, double rtol, doubl
     memset(out, 0, sizeof *out);
     for (int i = 0; i < 4; i++) out->jac[5 * i] = 1.0;
     memcpy(out->z, z0, sizeof out->z);
-    const crw_options_t o = { .mode = CRW_MODE_TRACKING, .t0 = z0[3], .t_end = INFINITY,
+    const crw_options_t o = { .mode = mode, .t0 = z0[3], .t_end = INFINITY,
                               .t_record = z0[3], .rtol = rtol, .atol = atol, .max_steps = n,
                               .t_max_step = t_max_step };
     crw_run(p, x0, &o, NULL, NULL, with_jacobian ? out->jac : NULL, &run);

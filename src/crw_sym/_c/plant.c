@@ -22,9 +22,10 @@ void plant_init(plant_t *c, const double *p, int mode, double t0, int variationa
  * where C'' = kappa^2 C, S' = C, C(0) = 1, S(0) = 0 and kappa^2 = zeta^2 - K_P
  * (cosh/sinh, cos/sin, or 1 and s at critical damping). Exponentials are
  * combined so that nothing overflows for an overdamped law. */
-static void tracking_error(const plant_t *c, double t, double *e, double *e_d)
+static void tracking_error_from(const double *p, double s, double e_a, double e_d_a,
+                                double *e, double *e_d)
 {
-    const double zeta = 0.5 * c->p[CRW_P_K_D], k_p = c->p[CRW_P_K_P], s = t - c->t_a;
+    const double zeta = 0.5 * p[CRW_P_K_D], k_p = p[CRW_P_K_P];
     const double kappa2 = zeta * zeta - k_p;
     double ec, es;                          /* exp(-zeta s) C(s) and exp(-zeta s) S(s) */
     if (kappa2 > 0.0) {
@@ -46,8 +47,21 @@ static void tracking_error(const plant_t *c, double t, double *e, double *e_d)
         ec = exp(-zeta * s);
         es = s * ec;
     }
-    *e = c->e_a * ec + (c->e_d_a + zeta * c->e_a) * es;
-    *e_d = c->e_d_a * ec - (k_p * c->e_a + zeta * c->e_d_a) * es;
+    *e = e_a * ec + (e_d_a + zeta * e_a) * es;
+    *e_d = e_d_a * ec - (k_p * e_a + zeta * e_d_a) * es;
+}
+
+static void tracking_error(const plant_t *c, double t, double *e, double *e_d)
+{
+    tracking_error_from(c->p, t - c->t_a, c->e_a, c->e_d_a, e, e_d);
+}
+
+/* d(e, e_d)(t)/d(e_a, e_d_a), row-major 2x2: e is linear in its anchor, so the
+ * columns are the solutions from the unit anchors. */
+static void tracking_error_fundamental(const plant_t *c, double t, double *E)
+{
+    tracking_error_from(c->p, t - c->t_a, 1.0, 0.0, &E[0], &E[2]);
+    tracking_error_from(c->p, t - c->t_a, 0.0, 1.0, &E[1], &E[3]);
 }
 
 /* L_d (Eq 26) with its derivatives and, on the exact-tracking path, e and e_d at t;
@@ -123,6 +137,10 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
     c->t_a = t;
     c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
     c->e_d_m = c->e_d_a = Ld[1] - x[3];
+    if (c->variational) {               /* Phi = I from here, and x-dot for the saltation */
+        flow4(x, Ld, c, c->f0);
+        taylor_var_reset(&c->tv);
+    }
     y[0] = x[0];
     y[1] = x[2];
     return 2;
@@ -141,7 +159,7 @@ void plant_flow(double t, const double *y, double *dy, void *vc)
 
 /* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v from the
  * basis and (L_d, L_d', e, e') at t, then the generated recurrence. */
-void plant_series(double t, const double *y, int order, double *Y, void *vc)
+double plant_series(double t, const double *y, int order, double *Y, void *vc)
 {
     plant_t *c = (plant_t *)vc;
     double Ld[3], e, e_d, V[TAYLOR_NMAX];
@@ -150,5 +168,18 @@ void plant_series(double t, const double *y, int order, double *Y, void *vc)
         V[k] = Ld[0] * c->VB[0][k] + Ld[1] * c->VB[1][k] + e * c->VB[2][k] + e_d * c->VB[3][k];
     Y[0] = y[0];
     Y[1] = y[1];
+    if (c->variational) {               /* with the sensitivities, for the return map */
+        double E[4];
+        tracking_error_fundamental(c, t, E);
+        return taylor_var_series(&c->tv, t, V, c->VB[2], c->VB[3], E, order, c->p, Y);
+    }
     crw_zero_dynamics_taylor(V, order, c->p, Y);
+    return INFINITY;
+}
+
+void plant_fundamental(const plant_t *c, double t, double *Phi)
+{
+    double E[4];
+    tracking_error_fundamental(c, t, E);
+    taylor_var_phi(&c->tv, t, E, Phi);
 }

@@ -7,6 +7,7 @@
 #define PLANT_H
 
 #include "taylor.h"
+#include "taylor_var.h"
 
 /* The run's plant. On the exact-tracking path the integrator carries only
  * y = (theta1, theta1_d); the tracking error e = L_d - L_c is the solution of
@@ -18,12 +19,13 @@ typedef struct {
     double t_a, e_a, e_d_a;
     double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
     double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
-    int variational;                    /* the general path carries Phi = dx/dx0 too */
+    int variational;                    /* Phi = dx/dx0 too: in y (general path), or tv */
     double f0[4];                       /* x-dot at the step's start, for the saltation */
+    taylor_var_t tv;                    /* the fast path's variations (taylor_var.h) */
 } plant_t;
 
 /* The plant of a run from t0: parameters p, a crw_mode, the variational equations
- * alongside on the general path when variational is nonzero. */
+ * alongside when variational is nonzero. */
 void plant_init(plant_t *c, const double *p, int mode, double t0, int variational);
 
 /* The full state x = (theta1, L_c, theta1_d, L_c_d) at t from the integrator's own y,
@@ -44,7 +46,12 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y);
  * variations when the return map asks for them. */
 void plant_flow(double t, const double *y, double *dy, void *c);
 
-/* The fast path's series (taylor_series): the Taylor coefficients of theta1. */
-void plant_series(double t, const double *y, int order, double *Y, void *c);
+/* The fast path's series (taylor_series): the Taylor coefficients of theta1, and of
+ * its sensitivities when the variations run (their bound on the step returned). */
+double plant_series(double t, const double *y, int order, double *Y, void *c);
+
+/* The fast path's Phi = dx(t)/dx(t_a) within the last series, from the last anchor
+ * t_a (variational runs only). */
+void plant_fundamental(const plant_t *c, double t, double *Phi);
 
 #endif /* PLANT_H */

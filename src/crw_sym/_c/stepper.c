@@ -1,5 +1,6 @@
 /* The stepper over the two integration paths; see stepper.h. */
 #include <math.h>
+#include <string.h>
 #include "mode.h"
 #include "stepper.h"
 
@@ -8,7 +9,10 @@ void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol,
     double y[DOP853_NMAX];
     const int n = plant_anchor(c, t0, x0, y);
     s->taylor = c->mode == CRW_MODE_TRACKING_EXACT;
-    if (s->taylor) taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+    if (s->taylor) {
+        taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+        c->tv.tol = s->tl.tol;
+    }
     else dop853_init(&s->d, n, plant_flow, c, t0, y, rtol, atol, 0.0);
 }
 
@@ -39,4 +43,15 @@ void state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld)
     double y[DOP853_NMAX];
     st_dense(s, tt, y);
     expand(c, tt, y, x, Ld);
+}
+
+void st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi)
+{
+    if (s->taylor) {
+        plant_fundamental(c, tt, Phi);
+        return;
+    }
+    double y[DOP853_NMAX];
+    dop853_dense(&s->d, tt, y);
+    memcpy(Phi, y + 4, 16 * sizeof *Phi);
 }

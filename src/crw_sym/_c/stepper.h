@@ -23,6 +23,10 @@ void st_dense(stepper_t *s, double tt, double *y);
 void st_reset(stepper_t *s, plant_t *c, double t, const double *x);
 void state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld);
 
+/* Phi = dx(tt)/dx(t_a) at tt within the last step, from the last anchor t_a (the
+ * start or the last impact), when the variational equations run. */
+void st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi);
+
 static inline double st_t(const stepper_t *s) { return s->taylor ? s->tl.t : s->d.t; }
 static inline double st_t_old(const stepper_t *s)
 {

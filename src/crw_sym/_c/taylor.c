@@ -28,9 +28,26 @@ void taylor_reset(taylor_t *s, double t, const double *y)
 }
 
 /* The state's k-th coefficient: theta's Y[k] and theta-dot's (k+1) Y[k+1]. */
-static double coefficient(const taylor_t *s, int k)
+static double coefficient(const double *Y, int k)
 {
-    return fmax(fabs(s->Y[k]), (k + 1) * fabs(s->Y[k + 1]));
+    return fmax(fabs(Y[k]), (k + 1) * fabs(Y[k + 1]));
+}
+
+double taylor_step_size(const double *Y, int p, double tol, const double *y)
+{
+    /* The step that makes each of the last two terms tol times the state's size
+     * (relative error above 1, absolute below): h = min_k (tol scale / |a_k|)^(1/k),
+     * k = p - 1, p (the first control of Jorba & Zou 2005). For the entire functions
+     * here the terms fall faster than geometrically, so the first omitted ones are
+     * smaller still. */
+    const double scale = fmax(1.0, fmax(fabs(y[0]), fabs(y[1])));
+    double h = INFINITY;
+    for (int k = p - 1; k <= p; k++) {
+        const double a = coefficient(Y, k);
+        if (!isfinite(a)) return NAN;
+        if (a > 0.0) h = fmin(h, pow(tol * scale / a, 1.0 / k));
+    }
+    return h;
 }
 
 int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
@@ -38,20 +55,11 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     const int p = s->order;
     const double min_step = 10.0 * (nextafter(s->t, INFINITY) - s->t);
     if (!(t_max > s->t)) return 1;
-    f(s->t, s->y, p + 1, s->Y, ctx);
+    const double bound = f(s->t, s->y, p + 1, s->Y, ctx);
     s->nseries++;
-    /* The step that makes each of the last two terms tol times the state's size
-     * (relative error above 1, absolute below): h = min_k (tol scale / |a_k|)^(1/k),
-     * k = p - 1, p (the first control of Jorba & Zou 2005). For the entire functions
-     * here the terms fall faster than geometrically, so the first omitted ones are
-     * smaller still. */
-    const double scale = fmax(1.0, fmax(fabs(s->y[0]), fabs(s->y[1])));
-    double h = INFINITY;
-    for (int k = p - 1; k <= p; k++) {
-        const double a = coefficient(s, k);
-        if (!isfinite(a)) return 2;
-        if (a > 0.0) h = fmin(h, pow(s->tol * scale / a, 1.0 / k));
-    }
+    double h = taylor_step_size(s->Y, p, s->tol, s->y);
+    if (isnan(h) || isnan(bound)) return 2;
+    h = fmin(h, bound);
     if (!(h >= min_step)) return 1;
     if (s->t + h > t_max) h = t_max - s->t;
     s->t_old = s->t;
@@ -65,20 +73,24 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
 
 void taylor_dense(const taylor_t *s, double tt, double *y)
 {
+    taylor_polynomial(s->Y, s->order + 1, tt - s->t_old, y);
+}
+
+void taylor_polynomial(const double *Y, int n, double tau, double *y)
+{
     /* theta = sum Y_k tau^k and theta-dot = sum k Y_k tau^(k-1), each split into its
      * even and odd powers: four short Horner chains in u = tau^2 instead of two long
      * ones, so that they overlap. */
-    const double tau = tt - s->t_old, u = tau * tau;
-    const int n = s->order + 1;
+    const double u = tau * tau;
     double ev = 0.0, od = 0.0, dev = 0.0, dod = 0.0;
     for (int i = n / 2; i >= 0; i--) {
         const int k = 2 * i;
         if (k + 1 <= n) {
-            od = od * u + s->Y[k + 1];
-            dev = dev * u + (k + 1) * s->Y[k + 1];
+            od = od * u + Y[k + 1];
+            dev = dev * u + (k + 1) * Y[k + 1];
         }
-        if (k >= 2) dod = dod * u + k * s->Y[k];
-        ev = ev * u + s->Y[k];
+        if (k >= 2) dod = dod * u + k * Y[k];
+        ev = ev * u + Y[k];
     }
     y[0] = ev + tau * od;
     y[1] = dev + tau * dod;

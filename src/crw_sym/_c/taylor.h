@@ -9,8 +9,9 @@
 
 #define TAYLOR_NMAX 41              /* coefficients 0..order, order <= 40 */
 
-/* Fill Y[0..order] at (t, y = (theta, theta-dot)): Y[0] = y[0], Y[1] = y[1]. */
-typedef void (*taylor_series)(double t, const double *y, int order, double *Y, void *ctx);
+/* Fill Y[0..order] at (t, y = (theta, theta-dot)): Y[0] = y[0], Y[1] = y[1]. Returns a
+ * bound on the step from what else the callback expands alongside (INFINITY: none). */
+typedef double (*taylor_series)(double t, const double *y, int order, double *Y, void *ctx);
 
 typedef struct {
     int order; double tol;
@@ -29,6 +30,13 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
 
 /* (theta, theta-dot) at tt in the last step. */
 void taylor_dense(const taylor_t *s, double tt, double *y);
+
+/* The step that the coefficients Y[0..p+1] of theta about y = (theta, theta-dot) allow
+ * at tolerance tol (see taylor.c); NAN if a coefficient is not finite. */
+double taylor_step_size(const double *Y, int p, double tol, const double *y);
+
+/* (theta, theta-dot) at tau from the expansion point of the coefficients Y[0..n]. */
+void taylor_polynomial(const double *Y, int n, double tau, double *y);
 
 /* Continue from (t, y) after a reset of the state. */
 void taylor_reset(taylor_t *s, double t, const double *y);
