@@ -195,13 +195,14 @@ def test_a_foreign_database_at_the_store_path_is_refused_untouched(tmp_path):
         "A.sqlite"]
 
 
-def test_a_reader_opens_the_store_read_only(tmp_path):
+def test_a_reader_opens_the_store_read_only_and_leaves_it_one_file(tmp_path):
     path = tmp_path / "A.sqlite"
     run_sweep(SMALL, path, masses=(1.0,), progress=False)
     with Store(path) as store:
         with pytest.raises(sqlite3.OperationalError, match="readonly"):
             store._db.execute("DELETE FROM runs")
         assert len(store.runs()) == 5
+    assert [p.name for p in tmp_path.iterdir()] == ["A.sqlite"]
 
 
 def export_from_read_only_folder(store, csv):

@@ -1,4 +1,4 @@
-"""A sweep's store: one SQLite file (WAL mode), one committed transaction per finished run.
+"""A sweep's store: one SQLite file, one committed transaction per finished run.
 
 The store holds the sweep's identity (the procedure's shared parameters, see
 Procedure.identity) and the code version (STORE_VERSION: CODE_VERSION, a hash of
@@ -9,7 +9,9 @@ value), so a resumed or extended sweep computes only the points the store lacks.
 
 One writer at a time: a writer holds an exclusive lock on the file (flock, released
 by the system when the process ends, however it ends); a second writer waits for it.
-Readers open the file read-only, so a store in a read-only folder can be read.
+While written the store is in WAL mode (readers go on reading); the writer leaves it in
+rollback-journal mode, one file with nothing beside it. Readers open the file read-only,
+so a store in a read-only folder can be read.
 """
 import fcntl
 import json
@@ -82,7 +84,7 @@ class Store:
             of another sweep or code version, or a path that cannot be written.
         """
         self.path = Path(path)
-        self._lock = None
+        self._lock, self._writing = None, False
         if self.path.is_dir():
             raise StoreError(f"store = {str(self.path)!r}: is a directory, not a file")
         if identity is None:
@@ -104,6 +106,7 @@ class Store:
                                    "cannot be opened for writing")
             self._guard(lambda: self._check_or_create(identity, code_version),
                         "cannot be written")
+            self._writing = True
         except BaseException:
             self.close()
             raise
@@ -137,7 +140,8 @@ class Store:
     def _check_or_create(self, identity, code_version):
         wanted = {"identity": json.dumps(identity, sort_keys=True),
                   "code_version": code_version}
-        if self._tables():
+        existing = bool(self._tables())
+        if existing:
             self._check_is_store("; use another output path")
             have = dict(self._db.execute("SELECT name, value FROM meta"))
             if have["code_version"] != code_version:
@@ -149,8 +153,8 @@ class Store:
                 raise StoreError(
                     f"store = {str(self.path)!r} holds another sweep: {have['identity']} "
                     f"(this sweep: {wanted['identity']}); use another output path")
-        else:
-            self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA journal_mode=WAL")     # while written: readers go on reading
+        if not existing:
             with self._transaction():
                 for statement in SCHEMA.split(";"):
                     if statement.strip():
@@ -219,8 +223,16 @@ class Store:
         return [dict(zip(names, row)) for row in cur]
 
     def close(self) -> None:
-        """Close the database, then release the writer's lock."""
+        """Close the database, then release the writer's lock. A writer leaves the store
+        in rollback-journal mode, one file that readers open without a WAL index beside
+        it (unless a reader still has it open: then it stays in WAL mode)."""
         if self._db is not None:
+            if self._writing:
+                try:
+                    self._db.execute("PRAGMA busy_timeout=100")
+                    self._db.execute("PRAGMA journal_mode=DELETE")
+                except sqlite3.OperationalError:
+                    pass            # a reader has it open; the next writer settles it
             self._db.close()
         if self._lock is not None:
             self._lock.close()
