@@ -2,7 +2,7 @@
 
 This is the one place in derive/ where the paper's print is typed; nothing
 downstream uses it.  The report sets each entry beside the derived expression
-and records the verdict; tests/paper_printed.py is a second, independent
+and records the verdict; tests/support/paper_printed.py is a second, independent
 transcription, and the tests check that both read the paper alike.
 """
 import sympy as sp

@@ -86,7 +86,7 @@ def test_non_symbols_are_refused_where_symbols_are_expected():
 
 
 def test_both_transcriptions_of_the_paper_read_it_alike():
-    """derive/printed.py (behind DERIVATION.md) and tests/paper_printed.py agree."""
+    """derive/printed.py (behind DERIVATION.md) and tests/support/paper_printed.py agree."""
     import paper_printed as pp
 
     from derive import printed

@@ -1,4 +1,4 @@
-"""Sanity checks of the independent reference simulator (tests/reference.py).
+"""Sanity checks of the independent reference simulator (tests/support/reference.py).
 
 Table 1 parameters with f_c = 3.0 Hz, initial condition Eq. (27): Section 3
 (Fig. 4) reports a gait entrained to the wobbling motion.
@@ -59,10 +59,10 @@ def test_the_reference_is_built_from_the_print_not_from_the_derivation():
     import ast
     from pathlib import Path
 
-    tree = ast.parse(Path(__file__).with_name("reference.py").read_text())
+    source = (Path(__file__).parent / "support" / "reference.py").read_text()
+    tree = ast.parse(source)
     imported = {alias.name if isinstance(node, ast.Import) else f"{node.module}.{alias.name}"
                 for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))
                 for alias in node.names}
     assert {m for m in imported if m.startswith(("derive", "crw_sym"))} == {"derive.symbols"}
-    assert "paper_printed" in imported and "expressions.json" not in Path(
-        __file__).with_name("reference.py").read_text()
+    assert "paper_printed" in imported and "expressions.json" not in source

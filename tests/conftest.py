@@ -1,0 +1,45 @@
+"""The map of the tests.
+
+- tests/support/: the independent oracles the tests hold the code against:
+  paper_printed.py (the paper's equations typed by hand from the print) and
+  reference.py (a scipy simulator built from them). Importable here as
+  ``paper_printed`` and ``reference``.
+- test_paper_equations, test_derivation, test_generated, test_full_model: derive/ and
+  generated/ against the print, a second derivation route and sympy.
+- test_dop853, test_taylor, test_kernel, test_reference, test_exact_tracking,
+  test_limits, test_simulate, test_fast_gaits: the kernel against the oracles, by
+  convergence, on both integration paths.
+- test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
+  test_hysteresis, test_figures: the paper's procedures and what they show.
+- test_cli, test_workflows, test_dask: the command line and the workflows end to end
+  (marker ``workflow``); test_hostile_inputs, test_properties, test_files,
+  test_progress: bad input, random input, outputs that are never destroyed.
+
+Tiers: ``make check`` leaves out the markers ``slow`` (regenerating generated/, the
+long derivation checks) and ``workflow``; ``make test`` runs everything.
+"""
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).with_name("support")))
+
+#: Modules whose every test is a command-line workflow end to end, and single tests that
+#: run the command line in processes of their own.
+WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues"}
+WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once",
+                  "test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly"}
+#: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.
+SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model"}
+SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order",
+              "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        module = item.module.__name__.rsplit(".", 1)[-1]
+        if module in WORKFLOW_MODULES or item.originalname in WORKFLOW_TESTS:
+            item.add_marker(pytest.mark.workflow)
+        if module in SLOW_MODULES or item.originalname in SLOW_TESTS:
+            item.add_marker(pytest.mark.slow)
