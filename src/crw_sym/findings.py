@@ -1,0 +1,175 @@
+"""docs/results.md: what the model gives beside what the paper claims, from the stores.
+
+Every number of the document is computed here from the stores of `crw sweep`
+(procedures A, B and P); nothing is typed by hand. The paper's claims are quoted
+with their section, and each is set against the model's number with a verdict:
+"reproduced" where the model gives the claim's number or range, "close" where it
+gives it within one grid step, "differs" otherwise. `crw report` writes the
+document; tests/test_docs.py fails when the committed one no longer matches.
+"""
+from dataclasses import dataclass
+from pathlib import Path
+
+from .files import atomic_output
+from .store import Store
+from .summary import mass_summary
+
+#: The procedures the document reads, with their varied parameter and its unit.
+PROCEDURES = {"A": ("f_c", "Hz"), "B": ("phi", "rad"), "P": ("f_c", "Hz")}
+
+
+def summaries(out):
+    """{procedure: {m_c: mass_summary}} from the stores A, B and P in the folder ``out``."""
+    result = {}
+    for name in PROCEDURES:
+        with Store(Path(out) / f"{name}.sqlite") as store:
+            runs, steps = store.runs(), store.steps()
+        masses = sorted({r["m_c"] for r in runs})
+        result[name] = {m: mass_summary(runs, steps, m) for m in masses}
+    return result
+
+
+def _spans(spans, unit):
+    if not spans:
+        return "none"
+    text = ", ".join(f"{a:g}" if a == b else f"{a:g}-{b:g}" for a, b in spans)
+    return f"{text} {unit}"
+
+
+def _failures(failures):
+    if not failures:
+        return "none"
+    return ", ".join(f"{n} {cause.replace('_', ' ')}" for cause, n in
+                     sorted(failures.items(), key=lambda kv: -kv[1]))
+
+
+def _table(name, by_mass):
+    varied, unit = PROCEDURES[name]
+    kinds = sorted({k for s in by_mass.values() for k in s["entrainment"]},
+                   key=lambda k: tuple(int(x) for x in k.split(":")))
+    head = ["m_c [kg]", "runs", "natural f_w [Hz]", *(f"{k} at {varied}" for k in kinds),
+            "failures"]
+    rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for m_c, s in by_mass.items():
+        natural = "-" if s["natural_f_w"] is None else f"{s['natural_f_w']:.3f}"
+        cells = [f"{m_c:g}", str(s["n_runs"]), natural,
+                 *(_spans(s["entrainment"].get(k, []), unit) for k in kinds),
+                 _failures(s["failures"])]
+        rows.append("| " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of the paper: where, its words, and what the model gives for it."""
+
+    section: str
+    printed: str
+    model: str
+    verdict: str
+
+
+def _verdict(value, want, step):
+    if value is None:
+        return "differs"
+    if abs(value - want) < 1e-9:
+        return "reproduced"
+    return "close" if abs(value - want) <= step + 1e-9 else "differs"
+
+
+def _first(spans):
+    return spans[0] if spans else None
+
+
+def claims(s):
+    """The paper's checkable claims of Section 4 against the summaries ``s``."""
+    A, B = s["A"], s["B"]
+    out = []
+    light, panel_c = min(A), 1.0 if 1.0 in A else sorted(A)[len(A) // 2]
+    natural_c = A[panel_c]["natural_f_w"]
+    out.append(Claim("4.2, Fig. 6 (c)", "it oscillates with its own natural frequency of "
+                     "around 1.87 [Hz]", f"{natural_c:.3f} Hz at m_c = {panel_c:g} kg",
+                     _verdict(round(natural_c, 2), 1.87, 0.01)))
+    onset = _first(A[panel_c]["entrainment"].get("1:1", []))
+    out.append(Claim("4.2, Fig. 6 (c)", "As f_c becomes close to 1.75 [Hz], f_w shows a "
+                     "periodic motion, whose value coincides with f_c",
+                     f"1:1 first at f_c = {onset[0]:g} Hz" if onset else "no 1:1",
+                     _verdict(onset[0] if onset else None, 1.75, 0.05)))
+    naturals = [A[m]["natural_f_w"] for m in sorted(A)]
+    rising = all(b > a for a, b in zip(naturals, naturals[1:]))
+    out.append(Claim("4.2, Fig. 6 (a)-(d)", "the natural frequency of the CRW is slightly "
+                     "increased as the wobbling mass is increased",
+                     ", ".join(f"{f:.3f}" for f in naturals) + " Hz for m_c = "
+                     + ", ".join(f"{m:g}" for m in sorted(A)) + " kg",
+                     "reproduced" if rising else "differs"))
+    broken = _first(A[light]["entrainment"].get("1:1", []))
+    out.append(Claim("4.2, Fig. 7 (a)", f"for a small wobbling mass (m_c = {light:g} [kg]), "
+                     "the 1:1 entrainment ... is broken around f_c = 1.8 [Hz]",
+                     f"1:1 at f_c = {broken[0]:g}-{broken[1]:g} Hz" if broken else "no 1:1",
+                     _verdict(broken[1] if broken else None, 1.8, 0.05)))
+    halves = A[light]["entrainment"].get("1:2", [])
+    out.append(Claim("4.2, Fig. 6 (a)", "For f_c > 3.0 [Hz], however, the CRW is entrained "
+                     "to a half value of the wobbling frequency (f_w = f_c/2)",
+                     f"1:2 at f_c = {_spans(halves, 'Hz')}",
+                     "reproduced" if halves and halves[0][0] > 3.0 else "differs"))
+    b_half = _first(B[light]["entrainment"].get("1:2", []))
+    out.append(Claim("4.3, Fig. 10 (a)", "1:2 entrainment appears in the range of a small "
+                     "slope (phi <= 0.073 [rad])",
+                     f"1:2 at phi = {_spans(B[light]['entrainment'].get('1:2', []), 'rad')}",
+                     _verdict(b_half[1] if b_half else None, 0.073, 0.001)))
+    b_one = B[light]["entrainment"].get("1:1", [])
+    window = (b_one[0][0], b_one[-1][1]) if b_one else None
+    verdict = ("reproduced" if window and abs(window[0] - 0.097) < 1e-9
+               and abs(window[1] - 0.107) < 1e-9 else
+               "close" if window and abs(window[0] - 0.097) <= 0.001 + 1e-9
+               and abs(window[1] - 0.107) <= 0.001 + 1e-9 else "differs")
+    out.append(Claim("4.3, Fig. 10 (a)", "1:1 entrainment appears for 0.097 <= phi <= 0.107 "
+                     "[rad]", f"1:1 at phi = {_spans(b_one, 'rad')}", verdict))
+    widths = [sum(1 for _ in _points(B[m]["entrainment"].get("1:1", []), 0.001))
+              for m in sorted(B)]
+    growing = all(b >= a for a, b in zip(widths, widths[1:]))
+    out.append(Claim("4.3, Fig. 10 (a)-(d)", "The range of entrainment is increased as the "
+                     "size of the wobbling mass is increased from (a) to (d)",
+                     "1:1 grid points " + ", ".join(map(str, widths)) + " for m_c = "
+                     + ", ".join(f"{m:g}" for m in sorted(B)) + " kg",
+                     "reproduced" if growing else "differs"))
+    return out
+
+
+def _points(spans, step):
+    for a, b in spans:
+        yield from range(int(round((b - a) / step)) + 1)
+
+
+def document(s):
+    """The text of docs/results.md from the summaries ``s``."""
+    lines = ["# Results: the paper's claims against the model",
+             "",
+             "Generated by `crw report` (`make report`) from the stores of `make sweep`; do "
+             "not edit. Procedures A (phi = 0.07 rad, f_c from 0 to 5 Hz), B (f_c = 3.5 Hz, "
+             "phi from 0.06 to 0.18 rad) and P (the prototype of Table 2 on 3.9 deg), 100 s "
+             "of transient then 20 recorded steps per run, rtol 1e-9.",
+             "",
+             "## The paper's claims",
+             "",
+             "| section | printed | the model | verdict |",
+             "|---|---|---|---|"]
+    for c in claims(s):
+        lines.append(f"| {c.section} | {c.printed} | {c.model} | {c.verdict} |")
+    titles = {"A": "Procedure A: f_w against f_c (Figs 6, 7, 9)",
+              "B": "Procedure B: f_w against phi (Figs 10, 11)",
+              "P": "The prototype (Table 2, Fig 13's counterpart)"}
+    for name in PROCEDURES:
+        lines += ["", f"## {titles[name]}", "", _table(name, s[name])]
+    lines += ["", "n:m: every n consecutive recorded steps span m forcing periods; "
+              "\"unlocked\" runs are left out of the windows; failures count every run that "
+              "did not record its 20 steps."]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(out, path):
+    """Write docs/results.md (``path``) from the stores in ``out``; returns the path."""
+    text = document(summaries(out))
+    with atomic_output(path, name="report") as tmp:
+        Path(tmp).write_text(text)
+    return Path(path)

@@ -1,0 +1,35 @@
+"""The numbers in docs/ are generated: the committed documents are what the code gives."""
+from pathlib import Path
+
+import pytest
+
+from crw_sym.findings import PROCEDURES, document, summaries
+from crw_sym.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
+from crw_sym.sweep import run_sweep
+
+DOCS = Path(__file__).resolve().parent.parent / "docs"
+
+
+@pytest.fixture(scope="module")
+def sweep_stores(tmp_path_factory):
+    """The stores of `make sweep` (procedures A, B and P on their defaults)."""
+    out = tmp_path_factory.mktemp("sweep")
+    for name in PROCEDURES:
+        run_sweep(procedure(name), out / f"{name}.sqlite", masses=DEFAULT_MASSES[name],
+                  base=DEFAULT_BASE[name], progress=False)
+    return out
+
+
+@pytest.mark.workflow
+def test_results_md_is_what_the_sweep_gives_now(sweep_stores):
+    """If this fails, run `make report` and commit docs/results.md."""
+    assert (DOCS / "results.md").read_text() == document(summaries(sweep_stores))
+
+
+@pytest.mark.workflow
+def test_section_4_3s_ranges_for_the_lightest_mass_are_reproduced(sweep_stores):
+    from crw_sym.findings import claims
+    verdicts = {c.printed: c.verdict for c in claims(summaries(sweep_stores))}
+    assert verdicts["1:1 entrainment appears for 0.097 <= phi <= 0.107 [rad]"] == "reproduced"
+    assert verdicts["1:2 entrainment appears in the range of a small slope (phi <= 0.073 "
+                    "[rad])"] == "reproduced"
