@@ -94,9 +94,9 @@ def taylor_function(F, W_dd, printer, unpack_params):
         " * (as crw_zero_dynamics_taylor) and of its sensitivities w_j = dtheta1/dx0[j] to the\n"
         f" * start x0 = ({rows_doc}), from w_j'' = F_theta1 w_j + F_v dv/dx0[j].\n"
         " * Y[0], Y[1], V as crw_zero_dynamics_taylor; W: 4 rows of"
-        f" {n} (row j: w_j, in W[j {n} + 0, 1]\n"
-        " * and its coefficients out); DV: 4 rows of the same length, the Taylor coefficients\n"
-        " * of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend on them).\n"
+        f" {n}, row j holding w_j and w_j' in\n * W[{n} j], W[{n} j + 1] (in) and"
+        " its coefficients (out); DV: 4 rows of the same length, the\n * Taylor coefficients"
+        " of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend\n * on them).\n"
         f" * order <= {taylor.MAX_ORDER}.\n */")
     body = unpack + em.pre + aliases + [
         f"    double {', '.join(f'{a}[{n}]' for a in arrays)};",

@@ -223,9 +223,10 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
 /* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics
  * (as crw_zero_dynamics_taylor) and of its sensitivities w_j = dtheta1/dx0[j] to the
  * start x0 = (theta1, L_c, theta1_d, L_c_d), from w_j'' = F_theta1 w_j + F_v dv/dx0[j].
- * Y[0], Y[1], V as crw_zero_dynamics_taylor; W: 4 rows of 41 (row j: w_j, in W[j 41 + 0, 1]
- * and its coefficients out); DV: 4 rows of the same length, the Taylor coefficients
- * of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend on them).
+ * Y[0], Y[1], V as crw_zero_dynamics_taylor; W: 4 rows of 41, row j holding w_j and w_j' in
+ * W[41 j], W[41 j + 1] (in) and its coefficients (out); DV: 4 rows of the same length, the
+ * Taylor coefficients of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend
+ * on them).
  * order <= 40.
  */
 void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *p, double *Y, double *W);
