@@ -56,6 +56,9 @@ figures: $(RUNTIME)
 	$(BIN)/crw plot --out out
 
 # heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
+# Prints the tables and writes them to docs/performance.md (machine, commit, date);
+# perf and valgrind, where they work, add W's flat profile and instruction counts.
+# A few minutes on 2 cores.
 bench: $(TESTING)
 	$(BIN)/python -m pip install --quiet '.[bench]' || echo "bench: heyoka not installable, skipped"
 	$(BIN)/python benchmarks/bench_kernel.py

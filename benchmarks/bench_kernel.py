@@ -1,198 +1,323 @@
-"""Benchmarks of issues 3 and 4, measured side by side in one process (`make bench`).
+"""Benchmarks (`make bench`): printed and written to docs/performance.md.
 
-Workload W: one 120-s run (Table 1, f_c = 3.0 Hz, 360 impacts) and a batch of 100
-over f_c. Timed: the kernel (fast path and general path), the scipy reference of
-tests/reference.py, and heyoka (benchmarks/heyoka_w.py, optional). The impact-time
-error after 100 s is taken against heyoka in long double at tol 1e-18 (or, without
-heyoka, the kernel's general path at rtol 1e-13).
+Workload W: one 120-s run (Table 1, f_c = 3.0 Hz, 360 impacts). The kernel's fast path
+at the loosest tolerance whose impact times after 100 s are within the issue's 1e-10 s,
+against heyoka at the loosest tolerance that is as accurate (benchmarks/heyoka_lean.py,
+the strongest formulation: the ratios are taken against it); heyoka fed the record's
+Eq (10) whole (heyoka_record.py), the kernel's general path and scipy on the printed
+equations (tests/reference.py) as further rows. Impact-time errors against two tight
+references: heyoka (lean) in long double at tol 1e-18, and the kernel at tol 1e-14.
+A batch of 100 W runs over f_c: the kernel on 1 and 2 threads, heyoka scalar, in batch
+mode (SIMD lanes) and as a threaded ensemble.
 
-Sweep: the full `make sweep` workload of procedures A and B (four masses, 888 runs)
-on every core, and a slice of it through the scipy reference (--slice runs, spread
-over the workload), in runs per second.
-
-Gaits: a Newton solve, a continuation of 200 points and a 100 x 100 basin, each beside
-the brute-force simulation that would give the same information.
+Sweep: the `make sweep` workload of procedures A and B (four masses, 888 runs) on every
+core, and a slice of it through the scipy reference, in runs per second.
+Gaits: a Newton solve, a continuation and a basin. Profile: where W's time goes in the
+kernel (benchmarks/profile_w.py).
 """
 import argparse
 import statistics
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict
-from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests"), str(ROOT / "benchmarks")]
-from reference import TABLE1, simulate_reference  # noqa: E402
+import bench_report
+import profile_w
+from reference import TABLE1, simulate_reference
 
-from crw_sym import Params, simulate, simulate_many  # noqa: E402
-from crw_sym.procedures import M_C, procedure  # noqa: E402
-from crw_sym.recorded import MAX_STEP_TIME  # noqa: E402
-from crw_sym.sweep import run_batch  # noqa: E402
+from crw_sym import Params, simulate, simulate_many
+from crw_sym.procedures import M_C, procedure
+from crw_sym.recorded import recorded_run
 
 try:
-    import heyoka_w
+    import heyoka_hybrid as H
+    import heyoka_lean
+    import heyoka_record
 except ImportError:
-    heyoka_w = None
+    H = None
 
-TOL = 1e-10
+T_W = 120.0                                   # W's length [s]
+TARGET = 1e-10                                # the issue's impact-time error after 100 s [s]
+TOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
 BATCH_FC = np.linspace(0.05, 5.0, 100)
 
 
-def median_time(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+def race(fns, rounds):
+    """Each of ``fns`` (name -> callable) once per round, in an order rotated from round
+    to round, so that a load on the machine falls on all alike: name -> (median
+    seconds, the last result)."""
+    names, times, out = list(fns), {n: [] for n in fns}, {}
+    for r in range(rounds):
+        for name in names[r % len(names):] + names[:r % len(names)]:
+            t0 = time.perf_counter()
+            out[name] = fns[name]()
+            times[name].append(time.perf_counter() - t0)
+    return {n: (statistics.median(times[n]), out[n]) for n in names}
 
 
 def after_100(times, tight):
-    times = np.asarray(times, dtype=float)
+    """Largest impact-time error [s] after t = 100 s against ``tight``."""
+    times, tight = np.asarray(times, dtype=float), np.asarray(tight, dtype=float)
     n = min(len(times), len(tight))
     late = tight[:n] > 100.0
-    return np.max(np.abs(times[:n] - tight[:n])[late]) if late.any() else float("nan")
+    return float(np.max(np.abs(times[:n] - tight[:n])[late])) if late.any() else float("nan")
 
 
-def line(name, seconds, work, err, base=None):
-    ratio = f"  {seconds / base:7.1f} x kernel" if base else ""
-    print(f"{name:<44} {1e3 * seconds:9.2f} ms  {work:<28} err@100s {err:8.1e} s{ratio}")
+def _row(*cells):
+    return "| " + " | ".join(cells) + " |"
 
 
-def workload_w():
+def _ms(seconds):
+    return f"{1e3 * seconds:.2f} ms"
+
+
+def _table(header, rows):
+    return "\n".join([_row(*header), _row(*["---"] * len(header)), *(_row(*r) for r in rows)])
+
+
+def references():
+    """name -> W's impact times from the tight runs."""
     p = Params(f_c=3.0)
-    if heyoka_w:
-        heyoka_w.prepare(1e-18, long_double=True)
-        tight = np.asarray(heyoka_w.run(3.0, 120.0, 1e-18, long_double=True)["impact_times"],
-                           dtype=float)
-        ref_name = "heyoka long double, tol 1e-18"
-    else:
-        tight = simulate(p, 120.0, rtol=1e-13, atol=1e-13, exact_tracking=False).steps["t_impact"]
-        ref_name = "the kernel's general path at rtol 1e-13 (heyoka not installed)"
-    print(f"Workload W: 120 s, Table 1, f_c = 3.0 Hz; tolerance {TOL:g}; "
-          f"reference impact times: {ref_name}")
-    # The fast path (Taylor series) from a loose tolerance down, until the impact-time
-    # error after 100 s meets the issue's 1e-10 s: the ratios below are taken against
-    # that accuracy-matched run.
-    t_k = None
-    for tol in (1e-7, 1e-8, 1e-9, 1e-10, 1e-11):
-        t_run, run = median_time(lambda: simulate(p, 120.0, rtol=tol, atol=tol), 21)
-        err = after_100(run.steps["t_impact"], tight)
-        line(f"kernel, fast path, tol {tol:g} ({len(run.steps)} impacts)", t_run,
-             f"{run.nfev} Taylor steps", err)
-        if err <= 1e-10:
-            t_k = t_run
-            print("  (ratios below: against this run, the first within 1e-10 s after 100 s)")
-            break
-    t_k = t_k or t_run
-    t_g, gen = median_time(lambda: simulate(p, 120.0, rtol=TOL, atol=TOL,
-                                            exact_tracking=False), 7)
-    line("kernel, general path (Eq 10 whole)", t_g, f"{gen.nfev} RHS evaluations",
-         after_100(gen.steps["t_impact"], tight), t_k)
-    t_s, ref = median_time(lambda: simulate_reference(dict(TABLE1, f_c=3.0), 120.0, rtol=TOL,
-                                                      atol=TOL), 1)
-    line("scipy DOP853 on the lambdified record", t_s, f"{ref['nfev']} RHS evaluations",
-         after_100(ref["impact_times"], tight), t_k)
-    if heyoka_w:
-        compile_s = heyoka_w.prepare(TOL)
-        t_h, hy = median_time(lambda: heyoka_w.run(3.0, 120.0, TOL), 21)
-        line(f"heyoka scalar, tol {TOL:g} (compiled in {compile_s:.2f} s)", t_h,
-             f"{hy['n_steps']} Taylor steps, order {hy['order']}",
-             after_100(hy["impact_times"], tight), t_k)
-    else:
-        print("heyoka: not installed (pip install heyoka) -- skipped")
-    batch = [Params(f_c=f) for f in BATCH_FC]
-    print("Batch of 100 x 120 s over f_c in [0.05, 5] Hz:")
-    for workers in (1, 2):
-        t_b, _ = median_time(lambda: simulate_many(batch, 120.0, workers=workers, rtol=TOL,
-                                                   atol=TOL, max_steps=2000), 3)
-        print(f"  kernel, fast path, {workers} worker(s): {1e3 * t_b:8.1f} ms "
-              f"({1e3 * t_b / 100:.2f} ms per run)")
-    if heyoka_w:
-        heyoka_w.prepare(TOL, batch=True)
-        t_hb, _ = median_time(lambda: heyoka_w.batch(BATCH_FC, 120.0, TOL), 3)
-        print(f"  heyoka batch mode (SIMD lanes), 1 core: {1e3 * t_hb:8.1f} ms "
-              f"({1e3 * t_hb / 100:.2f} ms per run)")
+    refs = {"kernel, tol 1e-14": simulate(p, T_W, rtol=1e-14, atol=1e-14).steps["t_impact"]}
+    if H:
+        ld = H.run(heyoka_lean.formulation(), 3.0, T_W, 1e-18, long_double=True)
+        refs["heyoka lean, long double, tol 1e-18"] = np.asarray(ld["impact_times"], dtype=float)
+    return refs
+
+
+def errors(times, refs):
+    return " / ".join(f"{after_100(times, r):.1e} s" for r in refs.values())
+
+
+def workload_w(rounds):
+    """W: (markdown, the matched tolerances of the kernel and of heyoka)."""
+    p = Params(f_c=3.0)
+    refs = references()
+    ref = list(refs.values())[-1]
+    kern = {tol: simulate(p, T_W, rtol=tol, atol=tol) for tol in TOLS}
+    tol_k = next((t for t in TOLS if after_100(kern[t].steps["t_impact"], ref) <= TARGET),
+                 TOLS[-1])
+    err_k = after_100(kern[tol_k].steps["t_impact"], ref)
+    fns = {("kernel", tol): (lambda tol=tol: simulate(p, T_W, rtol=tol, atol=tol)) for tol in TOLS}
+    tol_h, peers = None, {}
+    if H:
+        lean, record = heyoka_lean.formulation(), heyoka_record.formulation()
+        discrepancy = heyoka_lean.record_discrepancy()
+        if discrepancy > 1e-12:
+            raise RuntimeError(f"heyoka_lean disagrees with the record by {discrepancy:.1e}")
+        compiled = {tol: H.compile_w(lean, tol).seconds for tol in TOLS}
+        lean_err = {tol: after_100(H.run(lean, 3.0, T_W, tol)["impact_times"], ref)
+                    for tol in TOLS}
+        tol_h = next((t for t in TOLS if lean_err[t] <= err_k), TOLS[-1])
+        fns.update({("heyoka", tol): (lambda tol=tol: H.run(lean, 3.0, T_W, tol))
+                    for tol in TOLS})
+        peers = {"lean, compact mode": {"form": lean, "compact_mode": True},
+                 "fed the record's Eq (10) whole": {"form": record}}
+        for name, kw in peers.items():
+            kw["compile"] = H.compile_w(kw["form"], tol_h,
+                                        compact_mode=kw.get("compact_mode", False)).seconds
+            fns[("peer", name)] = (lambda kw=kw: H.run(kw["form"], 3.0, T_W, tol_h,
+                                                       compact_mode=kw.get("compact_mode",
+                                                                           False)))
+    fns[("general", TARGET)] = lambda: simulate(p, T_W, rtol=TARGET, atol=TARGET,
+                                                exact_tracking=False)
+    res = race(fns, rounds)
+    t0 = time.perf_counter()
+    sci = simulate_reference(dict(TABLE1, f_c=3.0), T_W, rtol=TARGET, atol=TARGET)
+    t_sci = time.perf_counter() - t0
+
+    t_k, run_k = res[("kernel", tol_k)]
+    rows, best = [], None
+    if H:
+        heyoka_rows = {f"heyoka {_version()}, lean (by hand), tol {tol_h:g}, order "
+                       f"{H.compile_w(lean, tol_h).ta.order}, compiled in "
+                       f"{compiled[tol_h]:.2f} s": res[("heyoka", tol_h)]}
+        for name, kw in peers.items():
+            heyoka_rows[f"heyoka, {name}, tol {tol_h:g}, compiled in {kw['compile']:.2f} s"] = \
+                res[("peer", name)]
+        best = min(heyoka_rows, key=lambda n: heyoka_rows[n][0])
+    t_best = heyoka_rows[best][0] if best else None
+
+    def ratio(seconds):
+        return f"{seconds / t_best:.2f}" if t_best else "-"
+
+    rows.append([f"kernel, fast path (Taylor), tol {tol_k:g}", f"{run_k.nfev} Taylor steps",
+                 _ms(t_k), errors(run_k.steps["t_impact"], refs), ratio(t_k)])
+    if best:
+        for name, (t, out) in sorted(heyoka_rows.items(), key=lambda kv: kv[1][0]):
+            label = f"**{name}** (strongest peer)" if name == best else name
+            rows.append([label, f"{out['n_steps']} Taylor steps", _ms(t),
+                         errors(out["impact_times"], refs), ratio(t)])
+    t_g, gen = res[("general", TARGET)]
+    rows.append([f"kernel, general path (DOP853, Eq 10 whole), rtol {TARGET:g}",
+                 f"{gen.nfev} field evaluations", _ms(t_g), errors(gen.steps["t_impact"], refs),
+                 ratio(t_g)])
+    rows.append([(f"scipy DOP853 on the printed equations (tests/reference.py), rtol {TARGET:g}, "
+                 "one run"), f"{sci['nfev']} field evaluations", _ms(t_sci),
+                 errors(sci["impact_times"], refs), ratio(t_sci)])
+    ref_names = " / ".join(refs)
+    text = [(f"One run of 120 s, Table 1, f_c = 3.0 Hz ({len(run_k.steps)} impacts), from Python. "
+            f"The kernel at the loosest tolerance of {', '.join(f'{t:g}' for t in TOLS)} whose "
+            f"impact times after 100 s are within {TARGET:g} s; heyoka at the loosest tolerance "
+            "that is at least as accurate (same error measure), each heyoka integrator compiled "
+            "once, outside the timing. Errors: the largest impact-time error after 100 s against "
+            f"{ref_names}."), "",
+            _table(["W", "work", "time", f"error vs {ref_names}", "time / strongest peer"],
+                   rows)]
+    if best:
+        text += ["", (f"The kernel runs W in {t_k / t_best:.2f} of the strongest peer's time "
+                 f"({t_best / t_k:.1f}x faster). The lean equations agree with the record's to "
+                 f"{discrepancy:.1e} (relative, at 50 random states). The two references agree "
+                 f"to {after_100(*refs.values()):.1e} s.")]
+    scan = []
+    for tol in TOLS:
+        t, r = res[("kernel", tol)]
+        cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
+        if H:
+            t, r = res[("heyoka", tol)]
+            cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
+        scan.append(cells)
+    head = ["tol", "kernel fast path", "error"]
+    if H:
+        head += ["heyoka lean", "error", "heyoka order"]
+    text += ["", f"Accuracy against time (errors against {list(refs)[-1]}):", "",
+             _table(head, scan)]
+    if not H:
+        text += ["", "heyoka is not installed (pip install heyoka): no peer rows."]
+    return "\n".join(text), tol_k, tol_h
+
+
+def _version():
+    return H.hy.__version__ if H else ""
+
+
+def _agree(kernel_runs, heyoka_runs):
+    """How many runs end with the same status and number of impacts on both."""
+    return sum(k.status == h["status"] and k.n_steps == len(h["impact_times"])
+               for k, h in zip(kernel_runs, heyoka_runs))
+
+
+def workload_batch(tol_k, tol_h, rounds):
+    """100 W runs over f_c in [0.05, 5] Hz."""
+    batch = [Params(f_c=float(f)) for f in BATCH_FC]
+    fns = {f"kernel, fast path, tol {tol_k:g}, {w} thread(s)":
+           (lambda w=w: simulate_many(batch, T_W, workers=w, rtol=tol_k, atol=tol_k,
+                                      max_steps=2000)) for w in (1, 2)}
+    if H:
+        lean = heyoka_lean.formulation()
+        H.compile_w(lean, tol_h, batch=True)
+        fns.update({
+            f"heyoka lean, tol {tol_h:g}, batch mode ({H.hy.recommended_simd_size()} SIMD lanes), "
+            "1 thread": lambda: H.batch(lean, BATCH_FC, T_W, tol_h),
+            f"heyoka lean, tol {tol_h:g}, scalar, 1 thread":
+                lambda: [H.run(lean, f, T_W, tol_h) for f in BATCH_FC],
+            f"heyoka lean, tol {tol_h:g}, ensemble_propagate_until, 2 threads":
+                lambda: H.ensemble(lean, BATCH_FC, T_W, tol_h, workers=2)})
+    res = race(fns, rounds)
+    peers = [n for n in res if n.startswith("heyoka")]
+    best = min(peers, key=lambda n: res[n][0]) if peers else None
+    kernel_runs = res[next(iter(res))][1]
+    rows = []
+    for name, (t, out) in res.items():
+        label = f"**{name}** (strongest peer)" if name == best else name
+        agree = "" if name.startswith("kernel") else f"{_agree(kernel_runs, out)} / 100"
+        rows.append([label, _ms(t), f"{1e3 * t / len(BATCH_FC):.2f} ms", agree,
+                     f"{t / res[best][0]:.2f}" if best else "-"])
+    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall); "
+                      "'agree': runs with the kernel's status and number of impacts."), "",
+                      _table(["batch", "time", "per run", "agree", "time / strongest peer"],
+                             rows)])
 
 
 def workload_sweep(n_slice):
-    print("Sweep: the `make sweep` workload of procedures A and B, four masses")
-    points = [(name, p) for name in "AB" for p in procedure(name).points(M_C)]
-    todo = [(p.m_c, 0.0, asdict(p)) for _, p in points]
-    size = 16
-    batches = [todo[i:i + size] for i in range(0, len(todo), size)]
+    """The `make sweep` workload of A and B, kernel on every core vs a scipy slice."""
+    points = [p for name in "AB" for p in procedure(name).points(M_C)]
 
     def whole():
         with ThreadPoolExecutor() as pool:
-            return [r for b in pool.map(lambda b: run_batch(b, 100.0, 20, 1e-9), batches)
-                    for r in b]
-    t_w, results = median_time(whole, 3)
-    print(f"  kernel, every core: {len(todo)} runs in {t_w:.2f} s ({len(todo) / t_w:.0f} runs/s)")
+            return list(pool.map(lambda p: recorded_run(p, 100.0, 20, 1e-9), points))
+    t_w, runs = race({"sweep": whole}, 3)["sweep"]
     pick = np.linspace(0, len(points) - 1, n_slice).round().astype(int)
     t0 = time.perf_counter()
     for i in pick:
-        p = points[i][1]
-        t_end = results[i][2]["t_final"] + 1e-3
-        simulate_reference({**TABLE1, **{k: getattr(p, k) for k in ("m_c", "f_c", "phi")},
-                            "m_w": p.m_w}, min(t_end, 100.0 + MAX_STEP_TIME * 20),
-                           rtol=1e-9, atol=1e-9)
+        p = points[i]
+        simulate_reference({**TABLE1, "m_c": p.m_c, "f_c": p.f_c, "phi": p.phi, "m_w": p.m_w},
+                           runs[i].t_final + 1e-3, rtol=1e-9, atol=1e-9)
     t_s = time.perf_counter() - t0
-    rate_k, rate_s = len(todo) / t_w, n_slice / t_s
-    print(f"  scipy reference, 1 core, slice of {n_slice} runs: {t_s:.1f} s "
-          f"({rate_s:.2f} runs/s); kernel / scipy in runs per second: {rate_k / rate_s:.0f}")
+    rate_k, rate_s = len(points) / t_w, n_slice / t_s
+    return _table(["sweep (A and B, four masses, rtol 1e-9)", "time", "runs per second"],
+                  [[f"kernel, every core, {len(points)} runs", f"{t_w:.2f} s", f"{rate_k:.0f}"],
+                   [(f"scipy reference, 1 core, a slice of {n_slice} runs spread over the "
+                    "workload"), f"{t_s:.1f} s", f"{rate_s:.2f}"]]) + \
+        f"\n\nThe kernel completes {rate_k / rate_s:.0f} times as many runs per second."
 
 
 def workload_orbits():
+    """Gaits: Newton, continuation and a basin, beside brute force."""
     from crw_sym.basins import basin
     from crw_sym.continuation import continue_gait
-    from crw_sym.orbits import find_gait, seed_from_simulation
-    print("Gaits (issue 5):")
-    seed = seed_from_simulation(Params(f_c=3.0))
-    for exact, path in ((True, "fast path"), (False, "general path, the oracle")):
-        t_n, g = median_time(partial(find_gait, Params(f_c=3.0), seed=seed,
-                                     exact_tracking=exact), 11)
-        print(f"  Newton alone for the 1:1 gait at f_c = 3 Hz from the seed, {path}: "
-              f"{1e3 * t_n:.2f} ms ({g.iterations} iterations, |F| {g.residual:.1e})")
-    t_n, g = median_time(lambda: find_gait(Params(f_c=3.0)), 3)
-    t_s, run = median_time(lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12), 3)
+    from crw_sym.orbits import find_gait
+    res = race({"newton": lambda: find_gait(Params(f_c=3.0)),
+                "brute": lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12)}, 3)
+    (t_n, g), (t_s, run) = res["newton"], res["brute"]
     drift = abs(np.diff(run.steps["t_impact"][-3:]) - 1 / 3.0).max()
-    print(f"  Newton for the 1:1 gait at f_c = 3 Hz, m_c = 1 kg (seed simulation included): "
-          f"{1e3 * t_n:.0f} ms, |F| {g.residual:.1e}, multipliers and stability included; "
-          f"brute force, 100 s simulated at rtol 1e-12: {1e3 * t_s:.0f} ms, step periods "
-          f"still {drift:.0e} s from 1/f_c, no multipliers")
     gait = find_gait(Params(f_c=3.5, m_c=0.1), 1, 2)
     t0 = time.perf_counter()
     branch = continue_gait(gait, "f_c", stop=2.0, max_points=200)
     t_c = time.perf_counter() - t0
-    values = np.linspace(min(q.value for q in branch.points), max(q.value for q in branch.points),
-                         200)
+    values = [q.value for q in branch.points]
     t0 = time.perf_counter()
-    simulate_many([Params(m_c=0.1, f_c=float(f)) for f in values], 107.0, rtol=1e-9, atol=1e-9)
+    simulate_many([Params(m_c=0.1, f_c=float(f)) for f in np.linspace(min(values), max(values),
+                                                                        200)],
+                  107.0, rtol=1e-9, atol=1e-9)
     t_b = time.perf_counter() - t0
-    print(f"  continuation of the 1:2 gait, {len(branch.points)} points with multipliers and "
-          f"{len(branch.bifurcations())} bifurcations/end: {t_c:.1f} s; brute force over the "
-          f"same f_c range, 200 runs of 107 s on every core: {t_b:.1f} s (stable gaits "
-          "reached from Eq 27 only)")
-    grid = (np.linspace(2.0, 6.0, 100), np.linspace(0, 2 * np.pi, 100, endpoint=False))
     t0 = time.perf_counter()
-    b = basin(Params(f_c=1.9), *grid, progress=False)
+    b = basin(Params(f_c=1.9), np.linspace(2.0, 6.0, 100),
+              np.linspace(0, 2 * np.pi, 100, endpoint=False), progress=False)
     t_bs = time.perf_counter() - t0
-    print(f"  100 x 100 basin at f_c = 1.9 Hz, m_c = 1 kg: {t_bs:.1f} s on every core "
-          f"({1e4 / t_bs:.0f} runs/s); {b.fractions()}")
+    return _table(["gaits", "time", "beside"], [
+        [("Newton for the 1:1 gait at f_c = 3 Hz, m_c = 1 kg (seed simulation, multipliers "
+         f"included), residual {g.residual:.1e}"), _ms(t_n),
+         (f"100 s simulated at rtol 1e-12: {_ms(t_s)}, step periods still {drift:.0e} s from "
+         "1/f_c, no multipliers")],
+        [(f"continuation of the 1:2 gait, m_c = 0.1 kg: {len(branch.points)} points, "
+         f"{len(branch.bifurcations())} bifurcations or ends"), f"{t_c:.1f} s",
+         (f"200 runs of 107 s over the same f_c, every core: {t_b:.1f} s (only the gaits "
+         "reached from Eq 27)")],
+        [f"100 x 100 basin at f_c = 1.9 Hz, every core: {b.fractions()}", f"{t_bs:.1f} s",
+         f"{1e4 / t_bs:.0f} runs/s"]])
+
+
+def workload_profile(tol):
+    return profile_w.markdown(profile_w.profile(tol), tol)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--slice", type=int, default=100,
-                    help="runs of the sweep slice through the scipy reference (100)")
+    ap.add_argument("--slice", type=int, default=5,
+                    help="runs of the sweep slice through the scipy reference (5)")
+    ap.add_argument("--rounds", type=int, default=21, help="rounds of the W race (21)")
+    ap.add_argument("--no-write", action="store_true", help="print only, leave docs/ alone")
     args = ap.parse_args()
-    workload_w()
-    workload_sweep(args.slice)
-    workload_orbits()
+    sections = []
+
+    def section(title, body):
+        print(f"\n## {title}\n\n{body}", flush=True)
+        sections.append((title, body))
+
+    text, tol_k, tol_h = workload_w(args.rounds)
+    section("Workload W", text)
+    section("A batch of W", workload_batch(tol_k, tol_h or tol_k, max(3, args.rounds // 4)))
+    section("Where W's time goes", workload_profile(tol_k))
+    section("Sweep", workload_sweep(args.slice))
+    section("Gaits", workload_orbits())
+    if not args.no_write:
+        print(f"\nwritten: {bench_report.write(sections).relative_to(ROOT)}")
 
 
 if __name__ == "__main__":

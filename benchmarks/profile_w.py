@@ -1,0 +1,164 @@
+"""Where W's time goes in the kernel: benchmarks/profile_w.c, built from the kernel's own
+C sources with the package's compiler flags (build_ext.py), run plain and instrumented,
+and, where perf works, perf's flat profile of the plain driver.
+
+The instrumented driver times the Taylor steps (series, step size, dense output at the
+step end) and each event location by event (Newton or Brent, their evaluations
+included), and counts the lambda2 evaluations; the rest of a run (the events' values at
+every step end, the splits' state, samples, impacts, the tracking error's closed form)
+is what remains of the plain driver's time. Times are medians over repeats, less the
+instrument's own cost.
+"""
+import re
+import shutil
+import subprocess
+import sysconfig
+import tempfile
+from pathlib import Path
+
+from crw_sym import Params
+
+ROOT = Path(__file__).resolve().parent.parent
+DRIVER = ROOT / "benchmarks" / "profile_w.c"
+HYBRID = ROOT / "src" / "crw_sym" / "_c" / "hybrid.c"
+WRAPPED = ("taylor_step", "root_newton", "root_brent", "crw_lambda2_zero_dynamics")
+
+
+def event_names():
+    """The event names of hybrid.c, in their index order."""
+    m = re.search(r"enum \{ (EV_\w+(?:, EV_\w+)*), N_EV \};", HYBRID.read_text())
+    if not m:
+        raise RuntimeError(f"no event enum in {HYBRID}")
+    return [name.removeprefix("EV_") for name in m.group(1).split(", ")]
+
+
+def build(out_dir, instrumented):
+    """Compile the driver (instrumented: with the wraps) into out_dir; its path."""
+    import sys
+    sys.path.insert(0, str(ROOT))
+    from build_ext import ffibuilder
+    kw = ffibuilder._assigned_source[3]       # sources, include dirs, flags of the package
+    exe = Path(out_dir) / ("profile_w_events" if instrumented else "profile_w")
+    cmd = [sysconfig.get_config_var("CC") or "gcc", *sysconfig.get_config_var("CFLAGS").split(),
+           *kw["extra_compile_args"], *(f"-I{ROOT / d}" for d in kw["include_dirs"]),
+           str(DRIVER), *(str(ROOT / s) for s in kw["sources"]), "-o", str(exe), "-lm"]
+    if instrumented:
+        cmd[1:1] = ["-DPROFILE_EVENTS"]
+        cmd.append("-Wl," + ",".join(f"--wrap={f}" for f in WRAPPED))
+    subprocess.run(cmd, check=True, cwd=ROOT)
+    return exe
+
+
+def _args(params, t_end, tol, repeats):
+    p = params.kernel_array()
+    return [str(repeats), repr(t_end), repr(tol), *(repr(p[i]) for i in range(len(p))),
+            *(repr(float(v)) for v in params.initial_state())]
+
+
+def run(exe, params, t_end, tol, repeats):
+    """The driver's "key value" lines as a dict of lists of numbers."""
+    out = subprocess.run([str(exe), *_args(params, t_end, tol, repeats)], check=True,
+                         capture_output=True, text=True).stdout
+    rows = {}
+    for line in out.splitlines():
+        key, *values = line.split()
+        rows.setdefault(key, []).append([float(v) for v in values])
+    return rows
+
+
+def perf_flat(exe, params, t_end, tol, repeats, top=12):
+    """perf's flat profile of the plain driver: [(percent of samples, symbol)], or None
+    where perf is missing or refuses to sample."""
+    if not shutil.which("perf"):
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "perf.data"
+        rec = subprocess.run(["perf", "record", "-q", "-F", "4999", "-o", str(data), str(exe),
+                              *_args(params, t_end, tol, repeats)], capture_output=True,
+                             check=False)
+        if rec.returncode:
+            return None
+        rep = subprocess.run(["perf", "report", "-i", str(data), "--stdio", "--sort", "symbol",
+                              "--percent-limit", "1"], capture_output=True, text=True,
+                             check=False)
+    rows = [re.match(r"\s*([\d.]+)%\s+\[\.\]\s+(\S+)", line) for line in rep.stdout.splitlines()]
+    return [(float(m.group(1)), m.group(2)) for m in rows if m][:top]
+
+
+def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
+    """W at f_c on the fast path at ``tol``: a dict of the plain and instrumented runs'
+    numbers (seconds per run), the breakdown and perf's flat profile. The two drivers
+    run in turns, ``rounds`` times ``repeats`` runs each; the plain wall time is the
+    median of its rounds, the breakdown that of the instrumented round of median wall."""
+    params = Params(f_c=f_c)
+    with tempfile.TemporaryDirectory() as tmp:
+        plain, inst = build(tmp, False), build(tmp, True)
+        pairs = [(run(plain, params, t_end, tol, repeats), run(inst, params, t_end, tol, repeats))
+                 for _ in range(rounds)]
+        flat = perf_flat(plain, params, t_end, tol, repeats * rounds)
+    a = sorted((x for x, _ in pairs), key=lambda x: x["wall"][0][0])[rounds // 2]
+    b = sorted((y for _, y in pairs), key=lambda y: y["wall"][0][0])[rounds // 2]
+    names = event_names()
+    series_t, n_series = b["series"][0]
+    events = [{"event": names[int(k)], "seconds": t, "located": int(n), "evaluations": int(ne)}
+              for k, t, n, ne in b.get("locate", [])]
+    l2_in, l2_out = (int(v) for v in b["lambda2_evals"][0])
+    return {"wall": a["wall"][0][0], "wall_instrumented": b["wall"][0][0],
+            "impacts": int(a["impacts"][0][0]), "taylor_steps": int(a["taylor_steps"][0][0]),
+            "series": series_t, "n_series": int(n_series), "events": events,
+            "lambda2_in_locate": l2_in, "lambda2_elsewhere": l2_out,
+            "lambda2_cost": b["lambda2_cost"][0][0], "tick_overhead": b["tick_overhead"][0][0],
+            "perf": flat,
+            "last_impact": a["last_impact"][0][0]}
+
+
+def _row(*cells):
+    return "| " + " | ".join(cells) + " |"
+
+
+def markdown(prof, tol):
+    """The profile as a section of docs/performance.md: shares of the instrumented run,
+    whose wall time holds the instrument's own cost in "the rest"."""
+    wall = prof["wall_instrumented"]
+    located = sum(e["seconds"] for e in prof["events"])
+    l2 = prof["lambda2_cost"] * prof["lambda2_elsewhere"]
+    rest = wall - prof["series"] - located - l2
+
+    def ms(s):
+        return f"{1e3 * s:.3f} ms"
+
+    def share(s):
+        return f"{100 * s / wall:.0f}%"
+
+    lines = [(f"W on the fast path at tol {tol:g}, in the C driver `benchmarks/profile_w.c` "
+              f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} a run "
+              f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps; median of the "
+              f"repeats), {ms(wall)} instrumented, whose parts follow."), "",
+             _row("part of W", "time per run", "share", "count", "per call"),
+             _row(*["---"] * 5),
+             _row("Taylor steps (series of the zero dynamics, step size, dense output at the end)",
+                  ms(prof["series"]), share(prof["series"]), str(prof["n_series"]),
+                  f"{1e6 * prof['series'] / prof['n_series']:.2f} us"),
+             _row("event location, every event (Newton or Brent on the dense output)",
+                  ms(located), share(located), str(sum(e["located"] for e in prof["events"])), "")]
+    for e in sorted(prof["events"], key=lambda e: -e["seconds"]):
+        lines.append(_row(f"- {e['event']} ({e['evaluations'] / e['located']:.1f} evaluations "
+                          "each)", ms(e["seconds"]), share(e["seconds"]), str(e["located"]),
+                          f"{1e6 * e['seconds'] / e['located']:.2f} us"))
+    lines += [_row("lambda2 outside the root finders (every step end, the minima, the impacts): "
+                   "count x unit cost in a loop", ms(l2), share(l2), str(prof["lambda2_elsewhere"]),
+                   f"{1e9 * prof['lambda2_cost']:.0f} ns"),
+              _row("the rest (guards and rates at step ends, split states, impacts, closed-form "
+                   "L_c, the instrument)", ms(rest), share(rest), "", ""), "",
+              (f"lambda2 is evaluated {prof['lambda2_in_locate']} times inside the root finders "
+               f"(in their rows) and {prof['lambda2_elsewhere']} times elsewhere; the "
+               f"instrument's own {1e9 * prof['tick_overhead']:.0f} ns (two reads of the "
+               "time-stamp counter) is taken off each timed call.")]
+    if prof["perf"]:
+        lines += ["", ("perf's flat profile of the plain driver (self time, symbols above 1%; "
+                       "hybrid.c's static functions are inlined into crw_integrate):"), "",
+                  _row("share", "symbol"), _row("---", "---")]
+        lines += [_row(f"{s:.1f}%", f"`{symbol}`") for s, symbol in prof["perf"]]
+    else:
+        lines += ["", "(perf is not available here: no flat profile.)"]
+    return "\n".join(lines)
