@@ -46,6 +46,21 @@ TARGET = 1e-10                                # the issue's impact-time error af
 TOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
 BATCH_FC = np.linspace(0.05, 5.0, 100)
 
+HEYOKA_SETUP = (
+    "How heyoka is set up (benchmarks/heyoka_lean.py, heyoka_hybrid.py), as its docs "
+    "recommend: `taylor_adaptive` on the lean equations written by hand (4 states: theta1, "
+    "L_c and their rates; L_c'' = v of Eq 25, theta1'' from the zero dynamics, every constant "
+    "folded into one `par`), explicit time for Eq (26); three terminal `t_event`s: the impact "
+    "(theta1 up through phi + alpha), whose callback logs t and applies the reset of Eqs (16), "
+    "(20), (21) in place and lets the run go on, falling backward (theta1 down through "
+    "phi - alpha) and lift-off (the compact lambda2 down through 0); one `propagate_until` "
+    "a run. Compact mode on and off (the faster is the strongest row), batch mode "
+    "(`taylor_adaptive_batch`, SIMD lanes refilled as runs end) and `ensemble_propagate_until` "
+    "for the batch. (†) Compile time, outside the timing (heyoka's disk cache makes a later "
+    "compile a load). heyoka's event detection isolates every root of each event's Taylor "
+    "polynomial in a step; the kernel also locates the markers t_w, t_c and the minima of "
+    "lambda2, which only the row with markers does too.")
+
 
 def race(fns, rounds):
     """Each of ``fns`` (name -> callable) once per round, in an order rotated from round
@@ -116,14 +131,14 @@ def workload_w(rounds):
         tol_h = next((t for t in TOLS if lean_err[t] <= err_k), TOLS[-1])
         fns.update({("heyoka", tol): (lambda tol=tol: H.run(lean, 3.0, T_W, tol))
                     for tol in TOLS})
-        peers = {"lean, compact mode": {"form": lean, "compact_mode": True},
-                 "fed the record's Eq (10) whole": {"form": record}}
-        for name, kw in peers.items():
-            kw["compile"] = H.compile_w(kw["form"], tol_h,
-                                        compact_mode=kw.get("compact_mode", False)).seconds
-            fns[("peer", name)] = (lambda kw=kw: H.run(kw["form"], 3.0, T_W, tol_h,
-                                                       compact_mode=kw.get("compact_mode",
-                                                                           False)))
+        peers = {"lean, compact mode": (lean, {"compact_mode": True}),
+                 "lean, with the kernel's markers (t_w, t_c, minima of lambda2) as "
+                 "non-terminal events": (lean, {"markers": True}),
+                 "fed the record's Eq (10) whole": (record, {})}
+        for name, (form, options) in peers.items():
+            compiled[name] = H.compile_w(form, tol_h, **options).seconds
+            fns[("peer", name)] = (lambda form=form, options=options:
+                                   H.run(form, 3.0, T_W, tol_h, **options))
     fns[("general", TARGET)] = lambda: simulate(p, T_W, rtol=TARGET, atol=TARGET,
                                                 exact_tracking=False)
     res = race(fns, rounds)
@@ -136,10 +151,10 @@ def workload_w(rounds):
     if H:
         heyoka_rows = {f"heyoka {_version()}, lean (by hand), tol {tol_h:g}, order "
                        f"{H.compile_w(lean, tol_h).ta.order}, compiled in "
-                       f"{compiled[tol_h]:.2f} s": res[("heyoka", tol_h)]}
-        for name, kw in peers.items():
-            heyoka_rows[f"heyoka, {name}, tol {tol_h:g}, compiled in {kw['compile']:.2f} s"] = \
-                res[("peer", name)]
+                       f"{compiled[tol_h]:.2f} s (†)": res[("heyoka", tol_h)]}
+        for name in peers:
+            label = f"heyoka, {name}, tol {tol_h:g}, compiled in {compiled[name]:.2f} s (†)"
+            heyoka_rows[label] = res[("peer", name)]
         best = min(heyoka_rows, key=lambda n: heyoka_rows[n][0])
     t_best = heyoka_rows[best][0] if best else None
 

@@ -48,6 +48,7 @@ class Formulation:
     pars: Callable
     x0: Callable
     reset: Callable
+    markers: dict = None
 
 
 class ImpactLog:
@@ -77,6 +78,16 @@ class ImpactLog:
         return self.lifted_at_start is not None and self.lifted_at_start(*self._lane(ta, lane))
 
 
+class MarkerLog:
+    """A non-terminal event's callback (scalar): log the times."""
+
+    def __init__(self):
+        self.times = []
+
+    def __call__(self, ta, t, d_sgn):
+        self.times.append(t)
+
+
 @dataclass
 class Compiled:
     ta: object
@@ -87,11 +98,11 @@ class Compiled:
 _CACHE = {}
 
 
-def compile_w(form, tol, long_double=False, batch=False, compact_mode=False):
+def compile_w(form, tol, long_double=False, batch=False, compact_mode=False, markers=False):
     """The integrator of ``form`` at ``tol`` (compiled on the first call, then cached):
     ``Compiled`` with the integrator, its own impact callback and the compile time [s]
     (a hit of heyoka's disk cache makes it small)."""
-    key = (form.name, float(tol), long_double, batch, compact_mode)
+    key = (form.name, float(tol), long_double, batch, compact_mode, markers)
     if key in _CACHE:
         return _CACHE[key]
     fp = np.longdouble if long_double else float
@@ -103,6 +114,8 @@ def compile_w(form, tol, long_double=False, batch=False, compact_mode=False):
     events = [ev(form.impact_up, direction=up, callback=impact, **kw),
               ev(form.fall_down, direction=down, **kw),
               ev(form.lambda2, direction=down, **kw)]
+    nt = [hy.nt_event(g, callback=MarkerLog(), direction=up, fp_type=fp)
+          for g in form.markers.values()] if markers else []
     x0, pars = np.asarray(form.x0(3.0)), np.asarray(form.pars(3.0, fp))   # finite placeholders
     if batch:
         ta = hy.taylor_adaptive_batch(form.ode, np.tile(x0[:, None], lanes), tol=tol,
@@ -110,7 +123,7 @@ def compile_w(form, tol, long_double=False, batch=False, compact_mode=False):
                                       compact_mode=compact_mode)
     else:
         ta = hy.taylor_adaptive(form.ode, [fp(v) for v in x0], tol=fp(tol), t_events=events,
-                                fp_type=fp, pars=[fp(v) for v in pars],
+                                nt_events=nt, fp_type=fp, pars=[fp(v) for v in pars],
                                 compact_mode=compact_mode)
     # Events deep-copy their callbacks: use the integrator's own copy.
     _CACHE[key] = Compiled(ta, ta.t_events[0].callback, time.perf_counter() - t0)
@@ -143,16 +156,23 @@ def _start(ta, impact, form, f_c):
     return impact.start(ta)
 
 
-def run(form, f_c=3.0, t_end=120.0, tol=1e-10, long_double=False, compact_mode=False):
+def run(form, f_c=3.0, t_end=120.0, tol=1e-10, **options):
     """One W run from t = 0 to ``t_end`` or a failure; a dict with ``impact_times``,
     ``status`` ('walking', 'fell_backward', 'lift_off'), ``n_steps`` (Taylor steps),
-    ``order`` and ``t_final`` (long doubles with ``long_double``)."""
-    c = compile_w(form, tol, long_double, compact_mode=compact_mode)
+    ``order`` and ``t_final`` (long doubles with ``long_double``), and with ``markers``
+    the times of each marker. ``options``: those of compile_w but batch."""
+    c = compile_w(form, tol, **options)
     ta, impact = c.ta, c.impact
+    logs = [e.callback for e in ta.nt_events]
+    for log in logs:
+        log.times = []
     if _start(ta, impact, form, f_c):
         return _result([], "lift_off", 0, ta, ta.time)
     outcome, _, _, n_steps, *_ = ta.propagate_until(type(ta.time)(t_end))
-    return _result(impact.times[0], _status(outcome, impact.lifted[0]), n_steps, ta, ta.time)
+    out = _result(impact.times[0], _status(outcome, impact.lifted[0]), n_steps, ta, ta.time)
+    if logs:
+        out["markers"] = {name: log.times for name, log in zip(form.markers, logs)}
+    return out
 
 
 def ensemble(form, f_cs, t_end=120.0, tol=1e-10, workers=None):

@@ -57,7 +57,8 @@ def pars(f_c, fp=float):
     value = {"g/L": x["g"] / x["L"], "k/L": k / x["L"], "phi": x["phi"],
              "(K_P - w^2) A_m": (x["K_P"] - w * w) * x["A_m"], "K_D A_m w": x["K_D"] * x["A_m"] * w,
              "w": w, "K_D": x["K_D"], "K_P": x["K_P"], "phi + alpha": x["phi"] + x["alpha"],
-             "phi - alpha": x["phi"] - x["alpha"], "L3 (m_c + m_w)": x["L3"] * (x["m_c"] + x["m_w"]),
+             "phi - alpha": x["phi"] - x["alpha"],
+             "L3 (m_c + m_w)": x["L3"] * (x["m_c"] + x["m_w"]),
              "m_c": x["m_c"], "g": x["g"], "L": x["L"], "k": k, "1/(2 L3)": 1 / (2 * x["L3"])}
     return [value[name] for name in PARS]
 
@@ -76,7 +77,8 @@ def _par(name):
 
 @lru_cache(maxsize=1)
 def equations():
-    """(state variables, [(variable, rhs)], lambda2): the lean W."""
+    """(state variables, [(variable, rhs)], lambda2, dlambda2/dt along the flow): the
+    lean W."""
     theta1, L_c, theta1_d, L_c_d = xs = hy.make_vars("theta1", "L_c", "theta1_d", "L_c_d")
     wt = _par("w") * hy.time
     v = (_par("(K_P - w^2) A_m") * hy.sin(wt) + _par("K_D A_m w") * hy.cos(wt)     # Eqs (25)-(26)
@@ -86,7 +88,12 @@ def equations():
     lambda2 = ((_par("L3 (m_c + m_w)") + _par("m_c") * L_c * s / c)             # Section 2.1
                * (_par("g") * hy.cos(theta1) - _par("L") * theta1_d ** 2 - _par("k") * v * c)
                * hy.cos(theta1) * _par("1/(2 L3)"))
-    return xs, [(theta1, theta1_d), (L_c, L_c_d), (theta1_d, theta1_dd), (L_c_d, v)], lambda2
+    ode = [(theta1, theta1_d), (L_c, L_c_d), (theta1_d, theta1_dd), (L_c_d, v)]
+    # heyoka differentiates by variables only: time stands in as one, tau, for the rate.
+    tau = hy.make_vars("tau")
+    at_tau = hy.subs(lambda2, {hy.time: tau})
+    rate = sum((hy.diff(at_tau, x) * rhs for x, (_, rhs) in zip(xs, ode)), hy.diff(at_tau, tau))
+    return xs, ode, lambda2, hy.subs(rate, {tau: hy.time})
 
 
 def _reset(fp):
@@ -106,13 +113,16 @@ def _reset(fp):
 
 @lru_cache(maxsize=1)
 def formulation():
-    """The lean W as a heyoka ``Formulation``."""
-    xs, ode, lambda2 = equations()
+    """The lean W as a heyoka ``Formulation``; its markers are the kernel's: t_w
+    (theta1 up through phi), t_c (L_c_d up through 0: a minimum of L_c) and the minima
+    of lambda2 (its rate up through 0)."""
+    xs, ode, lambda2, rate = equations()
     return Formulation(name="heyoka, lean (by hand)", ode=ode, lambda2=lambda2,
                        impact_up=xs[0] - _par("phi + alpha"),
                        fall_down=xs[0] - _par("phi - alpha"), pars=pars,
-                       x0=lambda f_c: Params(f_c=f_c).initial_state(),
-                       reset=_reset)
+                       x0=lambda f_c: Params(f_c=f_c).initial_state(), reset=_reset,
+                       markers={"t_w": xs[0] - _par("phi"), "t_c": xs[3],
+                                "lambda2 minima": rate})
 
 
 def record_discrepancy(n=50, seed=0):
@@ -123,7 +133,7 @@ def record_discrepancy(n=50, seed=0):
 
     from derive import symbols as S
     from derive.record import load
-    xs, ode, lambda2 = equations()
+    xs, ode, lambda2, _ = equations()
     lean = hy.cfunc([rhs for _, rhs in ode] + [lambda2], vars=list(xs))
     rec = {name: expr for name, (_, expr) in load().items()}
     desired = {S.L_d: rec["L_d"], S.L_d_d: rec["L_d_d"], S.L_d_dd: rec["L_d_dd"]}

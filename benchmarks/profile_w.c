@@ -8,11 +8,13 @@
  * Built with -DPROFILE_EVENTS and linked with --wrap=taylor_step, --wrap=root_newton,
  * --wrap=root_brent and --wrap=crw_lambda2_zero_dynamics (cross-file calls, so the
  * kernel's own code is compiled exactly as in the package), it also times the series
- * steps and each event location by event index (by the time-stamp counter), and counts the evaluations of
- * lambda2 inside and outside the root finders, and the root finders' evaluations.
+ * steps and each event location by event index (on the time-stamp counter), and
+ * counts the evaluations of lambda2 inside and outside the root finders, and the root
+ * finders' evaluations.
  * The event index is the first member of the context hybrid.c hands its root finders
  * (evctx_t); profile_w.py reads the events' names from hybrid.c's enum. */
 #define _POSIX_C_SOURCE 199309L
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -163,19 +165,23 @@ static double tick_overhead(void)
     return median(d, 1001);
 }
 
-/* Seconds per lambda2 evaluation (generated compact form) at the start of W. */
+/* Seconds per lambda2 evaluation (generated compact form) at the start of W: the
+ * least disturbed of 10 loops. */
 static double lambda2_cost(const double *p, const double *x0)
 {
-    const int n = 200000;
-    double Ld[3], out[2], sum = 0.0;
+    const int n = 20000;
+    double Ld[3], out[2], sum = 0.0, best = INFINITY;
     crw_desired(0.0123, p, Ld);
-    const double t0 = now();
-    for (int i = 0; i < n; i++) {
-        __real_crw_lambda2_zero_dynamics(x0, Ld, p, out);
-        sum += out[0];
+    for (int loop = 0; loop < 10; loop++) {
+        const double t0 = now();
+        for (int i = 0; i < n; i++) {
+            __real_crw_lambda2_zero_dynamics(x0, Ld, p, out);
+            sum += out[0];
+        }
+        const double dt = (now() - t0) / n;
+        if (dt < best) best = dt;
     }
-    const double dt = (now() - t0) / n;
-    return sum != sum ? -1.0 : dt;          /* the sum keeps the calls */
+    return sum != sum ? -1.0 : best;        /* the sum keeps the calls */
 }
 #endif
 

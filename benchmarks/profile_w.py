@@ -11,12 +11,14 @@ instrument's own cost.
 """
 import re
 import shutil
+import statistics
 import subprocess
 import sysconfig
 import tempfile
+import time
 from pathlib import Path
 
-from crw_sym import Params
+from crw_sym import Params, simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 DRIVER = ROOT / "benchmarks" / "profile_w.c"
@@ -85,25 +87,37 @@ def perf_flat(exe, params, t_end, tol, repeats, top=12):
     return [(float(m.group(1)), m.group(2)) for m in rows if m][:top]
 
 
+def _from_python(params, t_end, tol, repeats):
+    """Median seconds of W through crw_sym.simulate (the Python face of the same kernel)."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        simulate(params, t_end, rtol=tol, atol=tol)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
 def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
     """W at f_c on the fast path at ``tol``: a dict of the plain and instrumented runs'
     numbers (seconds per run), the breakdown and perf's flat profile. The two drivers
-    run in turns, ``rounds`` times ``repeats`` runs each; the plain wall time is the
-    median of its rounds, the breakdown that of the instrumented round of median wall."""
+    and crw_sym.simulate run in turns, ``rounds`` times ``repeats`` runs each (a round
+    gives the median of its runs); each reports its round least disturbed by other load
+    (of least wall time), the breakdown included."""
     params = Params(f_c=f_c)
     with tempfile.TemporaryDirectory() as tmp:
         plain, inst = build(tmp, False), build(tmp, True)
-        pairs = [(run(plain, params, t_end, tol, repeats), run(inst, params, t_end, tol, repeats))
-                 for _ in range(rounds)]
+        pairs = [(run(plain, params, t_end, tol, repeats), run(inst, params, t_end, tol, repeats),
+                  _from_python(params, t_end, tol, repeats)) for _ in range(rounds)]
         flat = perf_flat(plain, params, t_end, tol, repeats * rounds)
-    a = sorted((x for x, _ in pairs), key=lambda x: x["wall"][0][0])[rounds // 2]
-    b = sorted((y for _, y in pairs), key=lambda y: y["wall"][0][0])[rounds // 2]
+    a = min((x for x, _, _ in pairs), key=lambda x: x["wall"][0][0])
+    b = min((y for _, y, _ in pairs), key=lambda y: y["wall"][0][0])
     names = event_names()
     series_t, n_series = b["series"][0]
     events = [{"event": names[int(k)], "seconds": t, "located": int(n), "evaluations": int(ne)}
               for k, t, n, ne in b.get("locate", [])]
     l2_in, l2_out = (int(v) for v in b["lambda2_evals"][0])
     return {"wall": a["wall"][0][0], "wall_instrumented": b["wall"][0][0],
+            "wall_python": min(s for _, _, s in pairs),
             "impacts": int(a["impacts"][0][0]), "taylor_steps": int(a["taylor_steps"][0][0]),
             "series": series_t, "n_series": int(n_series), "events": events,
             "lambda2_in_locate": l2_in, "lambda2_elsewhere": l2_out,
@@ -130,10 +144,21 @@ def markdown(prof, tol):
     def share(s):
         return f"{100 * s / wall:.0f}%"
 
+    l2_all = prof["lambda2_cost"] * (prof["lambda2_elsewhere"] + prof["lambda2_in_locate"])
+    by_name = {e["event"]: e for e in prof["events"]}
+    splits = sum(by_name[k]["seconds"] for k in ("LCD_EXT", "TH_EXT") if k in by_name)
+    minima = by_name["L2MIN"]["seconds"] if "L2MIN" in by_name else 0.0
     lines = [(f"W on the fast path at tol {tol:g}, in the C driver `benchmarks/profile_w.c` "
               f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} a run "
-              f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps; median of the "
-              f"repeats), {ms(wall)} instrumented, whose parts follow."), "",
+              f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps), "
+              f"{ms(wall)} instrumented, whose parts follow; through crw_sym.simulate, "
+              f"{ms(prof['wall_python'])} (each the least disturbed of rounds run in turns, a "
+              "round the median of its runs)."), "",
+             (f"In short: series {share(prof['series'])}, event location {share(located)}, "
+              f"lambda2 evaluations {share(l2_all)} in all (inside and outside the root "
+              f"finders, count x unit cost); locating the minima of lambda2 {share(minima)}, "
+              f"lambda2 at the step ends and impacts {share(l2)}, locating the extrema of "
+              f"theta1 and L_c-dot for the splits {share(splits)}."), "",
              _row("part of W", "time per run", "share", "count", "per call"),
              _row(*["---"] * 5),
              _row("Taylor steps (series of the zero dynamics, step size, dense output at the end)",
