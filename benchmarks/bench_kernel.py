@@ -6,7 +6,8 @@ against heyoka at the loosest tolerance that is as accurate (benchmarks/heyoka_l
 the strongest formulation: the ratios are taken against it); heyoka fed the record's
 Eq (10) whole (heyoka_record.py), the kernel's general path and scipy on the printed
 equations (tests/reference.py) as further rows. Impact-time errors against two tight
-references: heyoka (lean) in long double at tol 1e-18, and the kernel at tol 1e-14.
+references: the kernel at tol 1e-14 and heyoka (lean) in long double at tol 1e-18
+(where long double is wider than double).
 A batch of 100 W runs over f_c: the kernel on 1 and 2 threads, heyoka scalar, in batch
 mode (SIMD lanes) and as a threaded ensemble.
 
@@ -99,7 +100,7 @@ def references():
     """name -> W's impact times from the tight runs."""
     p = Params(f_c=3.0)
     refs = {"kernel, tol 1e-14": simulate(p, T_W, rtol=1e-14, atol=1e-14).steps["t_impact"]}
-    if H:
+    if H and H.long_double_is_wider():
         ld = H.run(heyoka_lean.formulation(), 3.0, T_W, 1e-18, long_double=True)
         refs["heyoka lean, long double, tol 1e-18"] = np.asarray(ld["impact_times"], dtype=float)
     return refs

@@ -38,8 +38,9 @@ def _version(package):
 def header():
     """Machine, commit and date of this measurement."""
     commit = _git("rev-parse", "--short=12", "HEAD") or "unknown"
-    dirty = " (with uncommitted changes)" if _git("status", "--porcelain", "--untracked-files=no") \
-        else ""
+    changed = _git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                   f":!{DOC.relative_to(ROOT).as_posix()}")
+    dirty = " (with uncommitted changes)" if changed else ""
     cc = subprocess.run(["gcc", "--version"], capture_output=True, text=True, check=False)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     return "\n".join([

@@ -98,6 +98,11 @@ class Compiled:
 _CACHE = {}
 
 
+def long_double_is_wider():
+    """Whether long double really is wider than double on this machine."""
+    return np.finfo(np.longdouble).nmant > np.finfo(float).nmant
+
+
 def compile_w(form, tol, long_double=False, batch=False, compact_mode=False, markers=False):
     """The integrator of ``form`` at ``tol`` (compiled on the first call, then cached):
     ``Compiled`` with the integrator, its own impact callback and the compile time [s]

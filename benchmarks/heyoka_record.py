@@ -7,8 +7,6 @@ d/dt [theta1, L_c, theta1_d, L_c_d] with Eq (26) in absolute time, the
 applies ``impact_map`` (Eqs 16, 20, 21) with a compiled function (``heyoka.cfunc``)
 and stops the run if lambda2 < 0 right after the jump. This is the formulation a user
 who takes the record as it stands would write; heyoka_lean.py is the strongest one.
-In long double at tol 1e-18 it is the bench's independent reference for the impact
-times (heyoka keeps pi and the record's rationals to the working precision).
 """
 import sys
 from functools import lru_cache
@@ -25,11 +23,6 @@ from derive import symbols as S
 from derive.record import load
 
 _PAR = {name: hy.par[i] for i, name in enumerate(PARAM_NAMES)}
-
-
-def long_double_is_wider():
-    """Whether long double really is wider than double on this machine."""
-    return np.finfo(np.longdouble).nmant > np.finfo(float).nmant
 
 
 @lru_cache(maxsize=1)
