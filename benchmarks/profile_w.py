@@ -1,6 +1,7 @@
 """Where W's time goes in the kernel: benchmarks/profile_w.c, built from the kernel's own
 C sources with the package's compiler flags (build_ext.py), run plain and instrumented,
-and, where perf works, perf's flat profile of the plain driver.
+and, where they work, perf's flat profile and callgrind's instruction counts of the plain
+driver.
 
 The instrumented driver times the Taylor steps (series, step size, dense output at the
 step end) and each event location by event (Newton or Brent, their evaluations
@@ -87,6 +88,38 @@ def perf_flat(exe, params, t_end, tol, repeats, top=12):
     return [(float(m.group(1)), m.group(2)) for m in rows if m][:top]
 
 
+#: The kernel's functions whose inclusive instruction counts callgrind gives (each call
+#: included wherever it is made; nested ones overlap).
+GRIND = (("taylor_step", "Taylor steps"), ("crw_zero_dynamics_taylor", "the series itself"),
+         ("taylor_dense", "dense output, everywhere"), ("root_newton", "Newton locations"),
+         ("root_brent", "Brent locations"), ("crw_lambda2_zero_dynamics", "lambda2, everywhere"),
+         ("crw_desired", "L_d of Eq 26, everywhere"))
+
+
+def _collected(exe, args, function):
+    """Instructions executed inside ``function`` (valgrind's callgrind, --toggle-collect)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        grind = subprocess.run(["valgrind", "--tool=callgrind", f"--toggle-collect={function}",
+                                f"--callgrind-out-file={Path(tmp) / 'callgrind.out'}",
+                                str(exe), *args], capture_output=True, text=True, check=False)
+    m = re.search(r"Collected : (\d+)", grind.stderr)
+    return int(m.group(1)) if grind.returncode == 0 and m else None
+
+
+def callgrind_inclusive(exe, params, t_end, tol, repeats=1):
+    """[(percent, function, what)]: the inclusive instruction counts of GRIND's functions
+    in the plain driver as shares of crw_integrate's (a count, unmoved by other load), or
+    None where valgrind is missing or fails."""
+    if not shutil.which("valgrind"):
+        return None
+    args = _args(params, t_end, tol, repeats)
+    total = _collected(exe, args, "crw_integrate")
+    if not total:
+        return None
+    rows = [(_collected(exe, args, name), name, what) for name, what in GRIND]
+    return [(100.0 * n / total, name, what) for n, name, what in rows if n is not None]
+
+
 def _from_python(params, t_end, tol, repeats):
     """Median seconds of W through crw_sym.simulate (the Python face of the same kernel)."""
     times = []
@@ -109,6 +142,7 @@ def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
         pairs = [(run(plain, params, t_end, tol, repeats), run(inst, params, t_end, tol, repeats),
                   _from_python(params, t_end, tol, repeats)) for _ in range(rounds)]
         flat = perf_flat(plain, params, t_end, tol, repeats * rounds)
+        grind = callgrind_inclusive(plain, params, t_end, tol)
     a = min((x for x, _, _ in pairs), key=lambda x: x["wall"][0][0])
     b = min((y for _, y, _ in pairs), key=lambda y: y["wall"][0][0])
     names = event_names()
@@ -122,7 +156,7 @@ def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
             "series": series_t, "n_series": int(n_series), "events": events,
             "lambda2_in_locate": l2_in, "lambda2_elsewhere": l2_out,
             "lambda2_cost": b["lambda2_cost"][0][0], "tick_overhead": b["tick_overhead"][0][0],
-            "perf": flat,
+            "perf": flat, "callgrind": grind,
             "last_impact": a["last_impact"][0][0]}
 
 
@@ -186,4 +220,14 @@ def markdown(prof, tol):
         lines += [_row(f"{s:.1f}%", f"`{symbol}`") for s, symbol in prof["perf"]]
     else:
         lines += ["", "(perf is not available here: no flat profile.)"]
+    if prof["callgrind"]:
+        lines += ["", ("callgrind's inclusive instruction counts in the plain driver, as shares "
+                       "of W's (crw_integrate): a count, unmoved by other load; nested "
+                       "functions overlap (the series is inside the Taylor steps, lambda2 and "
+                       "the dense output also inside the root finders):"), "",
+                  _row("share of W's instructions", "function", "what"),
+                  _row("---", "---", "---")]
+        lines += [_row(f"{s:.1f}%", f"`{name}`", what) for s, name, what in prof["callgrind"]]
+    else:
+        lines += ["", "(valgrind is not available here: no instruction counts.)"]
     return "\n".join(lines)
