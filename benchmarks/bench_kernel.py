@@ -65,15 +65,17 @@ HEYOKA_SETUP = (
 
 def race(fns, rounds):
     """Each of ``fns`` (name -> callable) once per round, in an order rotated from round
-    to round, so that a load on the machine falls on all alike: name -> (median
-    seconds, the last result)."""
-    names, times, out = list(fns), {n: [] for n in fns}, {}
+    to round, so that a load on the machine falls on all alike: name -> (median wall
+    seconds, median CPU seconds of the process, all its threads, the last result).
+    The CPU time leaves out the time the process waits while other work runs."""
+    names, wall, cpu, out = list(fns), {n: [] for n in fns}, {n: [] for n in fns}, {}
     for r in range(rounds):
         for name in names[r % len(names):] + names[:r % len(names)]:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             out[name] = fns[name]()
-            times[name].append(time.perf_counter() - t0)
-    return {n: (statistics.median(times[n]), out[n]) for n in names}
+            cpu[name].append(time.process_time() - c0)
+            wall[name].append(time.perf_counter() - t0)
+    return {n: (statistics.median(wall[n]), statistics.median(cpu[n]), out[n]) for n in names}
 
 
 def after_100(times, tight):
@@ -143,19 +145,21 @@ def workload_w(rounds):
     fns[("general", TARGET)] = lambda: simulate(p, T_W, rtol=TARGET, atol=TARGET,
                                                 exact_tracking=False)
     res = race(fns, rounds)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     sci = simulate_reference(dict(TABLE1, f_c=3.0), T_W, rtol=TARGET, atol=TARGET)
-    t_sci = time.perf_counter() - t0
+    t_sci = time.process_time() - t0
 
-    t_k, run_k = res[("kernel", tol_k)]
+    # One thread each: CPU time, which the other load on the machine does not inflate.
+    cpu = {key: (c, out) for key, (_, c, out) in res.items()}
+    t_k, run_k = cpu[("kernel", tol_k)]
     rows, best = [], None
     if H:
         heyoka_rows = {f"heyoka {_version()}, lean (by hand), tol {tol_h:g}, order "
                        f"{H.compile_w(lean, tol_h).ta.order}, compiled in "
-                       f"{compiled[tol_h]:.2f} s (†)": res[("heyoka", tol_h)]}
+                       f"{compiled[tol_h]:.2f} s (†)": cpu[("heyoka", tol_h)]}
         for name in peers:
             label = f"heyoka, {name}, tol {tol_h:g}, compiled in {compiled[name]:.2f} s (†)"
-            heyoka_rows[label] = res[("peer", name)]
+            heyoka_rows[label] = cpu[("peer", name)]
         best = min(heyoka_rows, key=lambda n: heyoka_rows[n][0])
     t_best = heyoka_rows[best][0] if best else None
 
@@ -169,7 +173,7 @@ def workload_w(rounds):
             label = f"**{name}** (strongest peer)" if name == best else name
             rows.append([label, f"{out['n_steps']} Taylor steps", _ms(t),
                          errors(out["impact_times"], refs), ratio(t)])
-    t_g, gen = res[("general", TARGET)]
+    t_g, gen = cpu[("general", TARGET)]
     rows.append([f"kernel, general path (DOP853, Eq 10 whole), rtol {TARGET:g}",
                  f"{gen.nfev} field evaluations", _ms(t_g), errors(gen.steps["t_impact"], refs),
                  ratio(t_g)])
@@ -181,9 +185,11 @@ def workload_w(rounds):
             f"The kernel at the loosest tolerance of {', '.join(f'{t:g}' for t in TOLS)} whose "
             f"impact times after 100 s are within {TARGET:g} s; heyoka at the loosest tolerance "
             "that is at least as accurate (same error measure), each heyoka integrator compiled "
-            "once, outside the timing. Errors: the largest impact-time error after 100 s against "
+            "once, outside the timing. Times: the CPU time of one run (every row runs on one "
+            "thread; the CPU time leaves out the waits that other load on the machine causes). "
+            "Errors: the largest impact-time error after 100 s against "
             f"{ref_names}."), "",
-            _table(["W", "work", "time", f"error vs {ref_names}", "time / strongest peer"],
+            _table(["W", "work", "CPU time", f"error vs {ref_names}", "time / strongest peer"],
                    rows)]
     if best:
         text += ["", (f"The kernel runs W in {t_k / t_best:.2f} of the strongest peer's time "
@@ -192,10 +198,10 @@ def workload_w(rounds):
                  f"to {after_100(*refs.values()):.1e} s.")]
     scan = []
     for tol in TOLS:
-        t, r = res[("kernel", tol)]
+        t, r = cpu[("kernel", tol)]
         cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
         if H:
-            t, r = res[("heyoka", tol)]
+            t, r = cpu[("heyoka", tol)]
             cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
         scan.append(cells)
     head = ["tol", "kernel fast path", "error"]
@@ -237,17 +243,18 @@ def workload_batch(tol_k, tol_h, rounds):
     res = race(fns, rounds)
     peers = [n for n in res if n.startswith("heyoka")]
     best = min(peers, key=lambda n: res[n][0]) if peers else None
-    kernel_runs = res[next(iter(res))][1]
+    kernel_runs = res[next(iter(res))][2]
     rows = []
-    for name, (t, out) in res.items():
+    for name, (t, c, out) in res.items():
         label = f"**{name}** (strongest peer)" if name == best else name
         agree = "" if name.startswith("kernel") else f"{_agree(kernel_runs, out)} / 100"
-        rows.append([label, _ms(t), f"{1e3 * t / len(BATCH_FC):.2f} ms", agree,
+        rows.append([label, _ms(t), f"{1e3 * t / len(BATCH_FC):.2f} ms", _ms(c), agree,
                      f"{t / res[best][0]:.2f}" if best else "-"])
-    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall); "
-                      "'agree': runs with the kernel's status and number of impacts."), "",
-                      _table(["batch", "time", "per run", "agree", "time / strongest peer"],
-                             rows)])
+    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall), "
+                       "in wall time (the strongest peer: the least), and the CPU time of all "
+                       "threads; 'agree': runs with the kernel's status and number of impacts."),
+                      "", _table(["batch", "wall time", "per run", "CPU time", "agree",
+                                  "wall / strongest peer's"], rows)])
 
 
 def workload_sweep(n_slice):
@@ -257,7 +264,7 @@ def workload_sweep(n_slice):
     def whole():
         with ThreadPoolExecutor() as pool:
             return list(pool.map(lambda p: recorded_run(p, 100.0, 20, 1e-9), points))
-    t_w, runs = race({"sweep": whole}, 3)["sweep"]
+    t_w, _, runs = race({"sweep": whole}, 3)["sweep"]
     pick = np.linspace(0, len(points) - 1, n_slice).round().astype(int)
     t0 = time.perf_counter()
     for i in pick:
@@ -280,7 +287,7 @@ def workload_orbits():
     from crw_sym.orbits import find_gait
     res = race({"newton": lambda: find_gait(Params(f_c=3.0)),
                 "brute": lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12)}, 3)
-    (t_n, g), (t_s, run) = res["newton"], res["brute"]
+    (t_n, _, g), (t_s, _, run) = res["newton"], res["brute"]
     drift = abs(np.diff(run.steps["t_impact"][-3:]) - 1 / 3.0).max()
     gait = find_gait(Params(f_c=3.5, m_c=0.1), 1, 2)
     t0 = time.perf_counter()

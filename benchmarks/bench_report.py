@@ -53,7 +53,9 @@ def header():
         f"- date: {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC",
         f"- commit: {commit}{dirty}",
         (f"- machine: {_cpu()}, {os.cpu_count()} cores, {platform.system()} "
-        f"{platform.release()}; load average {load:.2f} at the start"),
+        f"{platform.release()}; load average {load:.2f} at the start"
+        + (" (other work was running: these numbers move by tens of percent between runs; "
+           "regenerate on a quiet machine)" if load >= 1.0 else "")),
         (f"- software: Python {platform.python_version()}, numpy {_version('numpy')}, "
         f"scipy {_version('scipy')}, heyoka {_version('heyoka')}, "
         f"{(cc.stdout.splitlines() or ['gcc: unknown'])[0]}"),
