@@ -4,7 +4,8 @@
  *   profile_w REPEATS T_END TOL p[0] .. p[10] x0[0] .. x0[3]
  *
  * runs crw_run on the fast path REPEATS times and prints "key value" lines: the
- * median wall time of a run, and the run's counts (impacts, Taylor steps).
+ * median CPU time of a run ("wall", as the package's callers see it, less the waits
+ * that other load causes), and the run's counts (impacts, Taylor steps).
  * Built with -DPROFILE_EVENTS and linked with --wrap=taylor_step, --wrap=root_newton,
  * --wrap=root_brent and --wrap=crw_lambda2_zero_dynamics (cross-file calls, so the
  * kernel's own code is compiled exactly as in the package), it also times the series
@@ -26,12 +27,15 @@
 #define MAX_EVENTS 16
 #define MAX_RECORDS 100000
 
-static double now(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
+
+/* The process's CPU time: a run's time without the waits other load causes. */
+static double cpu_now(void) { return clock_s(CLOCK_PROCESS_CPUTIME_ID); }
 
 static int by_value(const void *a, const void *b)
 {
@@ -46,6 +50,8 @@ static double median(double *v, int n)
 }
 
 #ifdef PROFILE_EVENTS
+static double now(void) { return clock_s(CLOCK_MONOTONIC); }
+
 /* The instrument: the time-stamp counter where there is one (a read costs a few ns,
  * against a clock read's 50-150 ns on a virtual machine), in ticks; else the clock. */
 #if defined(__x86_64__) || defined(__i386__)
@@ -207,10 +213,10 @@ int main(int argc, char **argv)
 #ifdef PROFILE_EVENTS
         clear_counts();
 #endif
-        const double t0 = now();
+        const double t0 = cpu_now();
         crw_run(p, CRW_CONTROL_TRACKING_EXACT, x0, 0.0, t_end, 0.0, tol, tol, MAX_RECORDS, steps,
                 NULL, 0, NULL, &run);
-        wall[r] = now() - t0;
+        wall[r] = cpu_now() - t0;
 #ifdef PROFILE_EVENTS
         series[r] = t_series;
         for (int k = 0; k < MAX_EVENTS; k++) locate[k][r] = t_locate[k];

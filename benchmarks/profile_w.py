@@ -121,12 +121,13 @@ def callgrind_inclusive(exe, params, t_end, tol, repeats=1):
 
 
 def _from_python(params, t_end, tol, repeats):
-    """Median seconds of W through crw_sym.simulate (the Python face of the same kernel)."""
+    """Median CPU seconds of W through crw_sym.simulate (the Python face of the same
+    kernel)."""
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         simulate(params, t_end, rtol=tol, atol=tol)
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return statistics.median(times)
 
 
@@ -183,7 +184,7 @@ def markdown(prof, tol):
     splits = sum(by_name[k]["seconds"] for k in ("LCD_EXT", "TH_EXT") if k in by_name)
     minima = by_name["L2MIN"]["seconds"] if "L2MIN" in by_name else 0.0
     lines = [(f"W on the fast path at tol {tol:g}, in the C driver `benchmarks/profile_w.c` "
-              f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} a run "
+              f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} of CPU a run "
               f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps), "
               f"{ms(wall)} instrumented, whose parts follow; through crw_sym.simulate, "
               f"{ms(prof['wall_python'])} (each the least disturbed of rounds run in turns, a "
