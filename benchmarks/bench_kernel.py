@@ -196,6 +196,7 @@ def workload_w(rounds):
                  f"({t_best / t_k:.1f}x faster). The lean equations agree with the record's to "
                  f"{discrepancy:.1e} (relative, at 50 random states). The two references agree "
                  f"to {after_100(*refs.values()):.1e} s.")]
+        text += ["", HEYOKA_SETUP]
     scan = []
     for tol in TOLS:
         t, r = cpu[("kernel", tol)]
