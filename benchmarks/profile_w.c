@@ -71,7 +71,7 @@ static double tick_seconds(void)
 
 /* Per run: ticks in series steps and in the location of each event; counts. */
 static double t_series, t_locate[MAX_EVENTS];
-static long n_series, n_locate[MAX_EVENTS], n_eval[MAX_EVENTS], n_l2_in, n_l2_out;
+static long n_series, n_capped, n_locate[MAX_EVENTS], n_eval[MAX_EVENTS], n_l2_in, n_l2_out;
 static int in_locate;
 
 static int event_index(const void *ctx)
@@ -88,6 +88,7 @@ int __wrap_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     const int rc = __real_taylor_step(s, f, ctx, t_max);
     t_series += tick() - t0;
     n_series++;
+    if (rc == 0 && t_max - s->t <= 1e-12 * fabs(t_max)) n_capped++;   /* cut at the cap */
     return rc;
 }
 
@@ -156,7 +157,7 @@ double __wrap_root_brent(double (*f)(double, void *), void *ctx, double ta, doub
 static void clear_counts(void)
 {
     t_series = 0.0;
-    n_series = n_l2_in = n_l2_out = 0;
+    n_series = n_capped = n_l2_in = n_l2_out = 0;
     for (int k = 0; k < MAX_EVENTS; k++) t_locate[k] = 0.0, n_locate[k] = n_eval[k] = 0;
 }
 
@@ -229,8 +230,9 @@ int main(int argc, char **argv)
     /* Seconds, less the instrument's share of each timed call. */
     const double sec = tick_seconds(), over = tick_overhead();
     printf("tick_overhead %.9g\nlambda2_cost %.9g\n", over * sec, lambda2_cost(p, x0));
-    printf("series %.9g %ld\nlambda2_evals %ld %ld\n",
-           (median(series, repeats) - n_series * over) * sec, n_series, n_l2_in, n_l2_out);
+    printf("series %.9g %ld %ld\nlambda2_evals %ld %ld\n",
+           (median(series, repeats) - n_series * over) * sec, n_series, n_capped, n_l2_in,
+           n_l2_out);
     for (int k = 0; k < MAX_EVENTS; k++)
         if (n_locate[k])
             printf("locate %d %.9g %ld %ld\n", k,

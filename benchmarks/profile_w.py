@@ -147,14 +147,15 @@ def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
     a = min((x for x, _, _ in pairs), key=lambda x: x["wall"][0][0])
     b = min((y for _, y, _ in pairs), key=lambda y: y["wall"][0][0])
     names = event_names()
-    series_t, n_series = b["series"][0]
+    series_t, n_series, n_capped = b["series"][0]
     events = [{"event": names[int(k)], "seconds": t, "located": int(n), "evaluations": int(ne)}
               for k, t, n, ne in b.get("locate", [])]
     l2_in, l2_out = (int(v) for v in b["lambda2_evals"][0])
     return {"wall": a["wall"][0][0], "wall_instrumented": b["wall"][0][0],
             "wall_python": min(s for _, _, s in pairs),
             "impacts": int(a["impacts"][0][0]), "taylor_steps": int(a["taylor_steps"][0][0]),
-            "series": series_t, "n_series": int(n_series), "events": events,
+            "series": series_t, "n_series": int(n_series), "n_capped": int(n_capped),
+            "events": events,
             "lambda2_in_locate": l2_in, "lambda2_elsewhere": l2_out,
             "lambda2_cost": b["lambda2_cost"][0][0], "tick_overhead": b["tick_overhead"][0][0],
             "perf": flat, "callgrind": grind,
@@ -193,7 +194,9 @@ def markdown(prof, tol):
               f"lambda2 evaluations {share(l2_all)} in all (inside and outside the root "
               f"finders, count x unit cost); locating the minima of lambda2 {share(minima)}, "
               f"lambda2 at the step ends and impacts {share(l2)}, locating the extrema of "
-              f"theta1 and L_c-dot for the splits {share(splits)}."), "",
+              f"theta1 and L_c-dot for the splits {share(splits)}. {prof['n_capped']} of the "
+              f"{prof['n_series']} Taylor steps end at the step cap (a quarter forcing period, "
+              "or t_end), shorter than the tolerance would allow."), "",
              _row("part of W", "time per run", "share", "count", "per call"),
              _row(*["---"] * 5),
              _row("Taylor steps (series of the zero dynamics, step size, dense output at the end)",
