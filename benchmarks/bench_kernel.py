@@ -243,19 +243,21 @@ def workload_batch(tol_k, tol_h, rounds):
                 lambda: H.ensemble(lean, BATCH_FC, T_W, tol_h, workers=2)})
     res = race(fns, rounds)
     peers = [n for n in res if n.startswith("heyoka")]
-    best = min(peers, key=lambda n: res[n][0]) if peers else None
+    best = min(peers, key=lambda n: res[n][1]) if peers else None
     kernel_runs = res[next(iter(res))][2]
     rows = []
     for name, (t, c, out) in res.items():
         label = f"**{name}** (strongest peer)" if name == best else name
         agree = "" if name.startswith("kernel") else f"{_agree(kernel_runs, out)} / 100"
-        rows.append([label, _ms(t), f"{1e3 * t / len(BATCH_FC):.2f} ms", _ms(c), agree,
-                     f"{t / res[best][0]:.2f}" if best else "-"])
-    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall), "
-                       "in wall time (the strongest peer: the least), and the CPU time of all "
-                       "threads; 'agree': runs with the kernel's status and number of impacts."),
-                      "", _table(["batch", "wall time", "per run", "CPU time", "agree",
-                                  "wall / strongest peer's"], rows)])
+        rows.append([label, _ms(t), _ms(c), f"{1e3 * c / len(BATCH_FC):.2f} ms", agree,
+                     f"{c / res[best][1]:.2f}" if best else "-"])
+    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall): "
+                       "wall time, and the CPU time of all threads, which other load on the "
+                       "machine does not inflate; the strongest peer is the heyoka row of least "
+                       "CPU time, the ratios are of CPU times. 'agree': runs with the kernel's "
+                       "status and number of impacts."),
+                      "", _table(["batch", "wall time", "CPU time", "CPU per run", "agree",
+                                  "CPU / strongest peer's"], rows)])
 
 
 def workload_sweep(n_slice):
