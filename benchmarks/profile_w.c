@@ -12,15 +12,18 @@
  * steps and each event location by event index (on the time-stamp counter), and
  * counts the evaluations of lambda2 inside and outside the root finders, and the root
  * finders' evaluations.
- * The event index is the first member of the context hybrid.c hands its root finders
- * (evctx_t); profile_w.py reads the events' names from hybrid.c's enum. */
+ * The event is the first member of the context events.c hands its root finders (along_t:
+ * a pointer to its row of crw_events); profile_w.py reads the events' names from the
+ * enum of events.h. A root finding of another context (DOP853's) counts as row N_EV. */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 #include "crw_model.h"
+#include "events.h"
 #include "hybrid.h"
+#include "mode.h"
 #include "taylor.h"
 
 #define MAX_REPEATS 4096
@@ -76,9 +79,8 @@ static int in_locate;
 
 static int event_index(const void *ctx)
 {
-    const int k = *(const int *)ctx;          /* evctx_t begins with the event index */
-    if (k < 0 || k >= MAX_EVENTS) { fprintf(stderr, "event index %d?\n", k); exit(2); }
-    return k;
+    const event_t *e = *(const event_t *const *)ctx;   /* along_t begins with the row */
+    return e >= crw_events && e < crw_events + N_EV ? (int)(e - crw_events) : N_EV;
 }
 
 int __real_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
@@ -204,6 +206,10 @@ int main(int argc, char **argv)
     for (int i = 0; i < CRW_NP; i++) p[i] = atof(argv[4 + i]);
     for (int i = 0; i < CRW_NX; i++) x0[i] = atof(argv[4 + CRW_NP + i]);
     if (repeats < 1 || repeats > MAX_REPEATS) { fprintf(stderr, "REPEATS?\n"); return 1; }
+    const crw_options_t o = { .mode = CRW_MODE_TRACKING_EXACT, .t0 = 0.0, .t_end = t_end,
+                              .t_record = 0.0, .rtol = tol, .atol = tol,
+                              .max_steps = MAX_RECORDS, .t_max_step = INFINITY,
+                              .t_samples = NULL, .n_samples = 0 };
     static crw_step_t steps[MAX_RECORDS];
     static double wall[MAX_REPEATS];
     crw_run_t run;
@@ -215,8 +221,7 @@ int main(int argc, char **argv)
         clear_counts();
 #endif
         const double t0 = cpu_now();
-        crw_run(p, CRW_CONTROL_TRACKING_EXACT, x0, 0.0, t_end, 0.0, tol, tol, MAX_RECORDS, steps,
-                NULL, 0, NULL, &run);
+        crw_run(p, x0, &o, steps, NULL, NULL, &run);
         wall[r] = cpu_now() - t0;
 #ifdef PROFILE_EVENTS
         series[r] = t_series;

@@ -23,16 +23,19 @@ from crw_sym import Params, simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 DRIVER = ROOT / "benchmarks" / "profile_w.c"
-HYBRID = ROOT / "src" / "crw_sym" / "_c" / "hybrid.c"
+EVENTS = ROOT / "src" / "crw_sym" / "_c" / "events.h"
 WRAPPED = ("taylor_step", "root_newton", "root_brent", "crw_lambda2_zero_dynamics")
 
 
 def event_names():
-    """The event names of hybrid.c, in their index order."""
-    m = re.search(r"enum \{ (EV_\w+(?:, EV_\w+)*), N_EV \};", HYBRID.read_text())
+    """The event names of events.h, in their row order, and "other" (a root finding
+    outside the event table) last."""
+    m = re.search(r"enum \{(\s*EV_IMPACT,.*?)^\s*N_EV\b", EVENTS.read_text(),
+                  re.DOTALL | re.MULTILINE)
     if not m:
-        raise RuntimeError(f"no event enum in {HYBRID}")
-    return [name.removeprefix("EV_") for name in m.group(1).split(", ")]
+        raise RuntimeError(f"no event enum in {EVENTS}")
+    names = re.findall(r"^\s*EV_(\w+),", m.group(1), re.MULTILINE)
+    return [*names, "other"]
 
 
 def build(out_dir, instrumented):
@@ -108,12 +111,12 @@ def _collected(exe, args, function):
 
 def callgrind_inclusive(exe, params, t_end, tol, repeats=1):
     """[(percent, function, what)]: the inclusive instruction counts of GRIND's functions
-    in the plain driver as shares of crw_integrate's (a count, unmoved by other load), or
+    in the plain driver as shares of crw_run's (the whole of W) (a count, unmoved by other load), or
     None where valgrind is missing or fails."""
     if not shutil.which("valgrind"):
         return None
     args = _args(params, t_end, tol, repeats)
-    total = _collected(exe, args, "crw_integrate")
+    total = _collected(exe, args, "crw_run")
     if not total:
         return None
     rows = [(_collected(exe, args, name), name, what) for name, what in GRIND]
@@ -219,19 +222,19 @@ def markdown(prof, tol):
                "time-stamp counter) is taken off each timed call.")]
     if prof["perf"]:
         lines += ["", ("perf's flat profile of the plain driver (self time, symbols above 1%; "
-                       "hybrid.c's static functions are inlined into crw_integrate):"), "",
+                       "the kernel's static functions are inlined into their callers):"), "",
                   _row("share", "symbol"), _row("---", "---")]
         lines += [_row(f"{s:.1f}%", f"`{symbol}`") for s, symbol in prof["perf"]]
     else:
         lines += ["", "(perf is not available here: no flat profile.)"]
     if prof["callgrind"]:
         lines += ["", ("callgrind's inclusive instruction counts in the plain driver, as shares "
-                       "of W's (crw_integrate): a count, unmoved by other load; nested "
+                       "of W's (crw_run): a count, unmoved by other load; nested "
                        "functions overlap (the series is inside the Taylor steps, lambda2 and "
                        "the dense output also inside the root finders):"), "",
                   _row("share of W's instructions", "function", "what"),
                   _row("---", "---", "---")]
         lines += [_row(f"{s:.1f}%", f"`{name}`", what) for s, name, what in prof["callgrind"]]
     else:
-        lines += ["", "(valgrind is not available here: no instruction counts.)"]
+        lines += ["", "(valgrind is not available here, or failed: no instruction counts.)"]
     return "\n".join(lines)
