@@ -21,19 +21,20 @@ import statistics
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests"), str(ROOT / "benchmarks")]
-import bench_report
-import profile_w
-from reference import TABLE1, simulate_reference
+import bench_report  # noqa: E402
+import profile_w  # noqa: E402
+from reference import TABLE1, simulate_reference  # noqa: E402
 
-from crw_sym import Params, simulate, simulate_many
-from crw_sym.procedures import M_C, procedure
-from crw_sym.recorded import recorded_run
+from crw_sym import Params, simulate, simulate_many  # noqa: E402
+from crw_sym.procedures import M_C, procedure  # noqa: E402
+from crw_sym.recorded import recorded_run  # noqa: E402
 
 try:
     import heyoka_hybrid as H
@@ -112,6 +113,74 @@ def errors(times, refs):
     return " / ".join(f"{after_100(times, r):.1e} s" for r in refs.values())
 
 
+def _heyoka_w(fns, ref, err_k):
+    """Add heyoka's W runs to ``fns``: (its matched tol, the labels of the peer rows ->
+    their key in fns, the check against the record)."""
+    lean, record = heyoka_lean.formulation(), heyoka_record.formulation()
+    discrepancy = heyoka_lean.record_discrepancy()
+    if discrepancy > 1e-12:
+        raise RuntimeError(f"heyoka_lean disagrees with the record by {discrepancy:.1e}")
+    compiled = {tol: H.compile_w(lean, tol).seconds for tol in TOLS}
+    lean_err = {tol: after_100(H.run(lean, 3.0, T_W, tol)["impact_times"], ref) for tol in TOLS}
+    tol_h = next((t for t in TOLS if lean_err[t] <= err_k), TOLS[-1])
+    fns.update({("heyoka", tol): partial(H.run, lean, 3.0, T_W, tol) for tol in TOLS})
+    labels = {f"heyoka {H.hy.__version__}, lean (by hand), tol {tol_h:g}, order "
+              f"{H.compile_w(lean, tol_h).ta.order}, compiled in {compiled[tol_h]:.2f} s (†)":
+              ("heyoka", tol_h)}
+    peers = {"lean, compact mode": (lean, {"compact_mode": True}),
+             "lean, with the kernel's markers (t_w, t_c, minima of lambda2) as non-terminal "
+             "events": (lean, {"markers": True}),
+             "fed the record's Eq (10) whole": (record, {})}
+    for name, (form, options) in peers.items():
+        seconds = H.compile_w(form, tol_h, **options).seconds
+        fns[("peer", name)] = partial(H.run, form, 3.0, T_W, tol_h, **options)
+        labels[f"heyoka, {name}, tol {tol_h:g}, compiled in {seconds:.2f} s (†)"] = ("peer", name)
+    return tol_h, labels, discrepancy
+
+
+def _w_rows(cpu, refs, kernel, labels, scipy_run):
+    """The rows of W's table, and the strongest peer's time (or None)."""
+    t_k, run_k = cpu[kernel]
+    peers = {label: cpu[key] for label, key in labels.items()}
+    best = min(peers, key=lambda n: peers[n][0]) if peers else None
+    t_best = peers[best][0] if best else None
+
+    def ratio(seconds):
+        return f"{seconds / t_best:.2f}" if t_best else "-"
+
+    rows = [[f"kernel, fast path (Taylor), tol {kernel[1]:g}", f"{run_k.nfev} Taylor steps",
+             _ms(t_k), errors(run_k.steps["t_impact"], refs), ratio(t_k)]]
+    for name, (t, out) in sorted(peers.items(), key=lambda kv: kv[1][0]):
+        label = f"**{name}** (strongest peer)" if name == best else name
+        rows.append([label, f"{out['n_steps']} Taylor steps", _ms(t),
+                     errors(out["impact_times"], refs), ratio(t)])
+    t_g, gen = cpu[("general", TARGET)]
+    rows.append([f"kernel, general path (DOP853, Eq 10 whole), rtol {TARGET:g}",
+                 f"{gen.nfev} field evaluations", _ms(t_g), errors(gen.steps["t_impact"], refs),
+                 ratio(t_g)])
+    t_sci, sci = scipy_run
+    rows.append([(f"scipy DOP853 on the printed equations (tests/reference.py), rtol {TARGET:g}, "
+                  "one run"), f"{sci['nfev']} field evaluations", _ms(t_sci),
+                 errors(sci["impact_times"], refs), ratio(t_sci)])
+    return rows, t_best
+
+
+def _w_scan(cpu, refs):
+    """Accuracy against time at every tolerance, kernel and heyoka lean."""
+    name, ref = list(refs.items())[-1]
+    head, scan = ["tol", "kernel fast path", "error"], []
+    if H:
+        head += ["heyoka lean", "error", "heyoka order"]
+    for tol in TOLS:
+        t, r = cpu[("kernel", tol)]
+        cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
+        if H:
+            t, r = cpu[("heyoka", tol)]
+            cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
+        scan.append(cells)
+    return f"Accuracy against time (errors against {name}):\n\n" + _table(head, scan)
+
+
 def workload_w(rounds):
     """W: (markdown, the matched tolerances of the kernel and of heyoka)."""
     p = Params(f_c=3.0)
@@ -120,103 +189,41 @@ def workload_w(rounds):
     kern = {tol: simulate(p, T_W, rtol=tol, atol=tol) for tol in TOLS}
     tol_k = next((t for t in TOLS if after_100(kern[t].steps["t_impact"], ref) <= TARGET),
                  TOLS[-1])
-    err_k = after_100(kern[tol_k].steps["t_impact"], ref)
-    fns = {("kernel", tol): (lambda tol=tol: simulate(p, T_W, rtol=tol, atol=tol)) for tol in TOLS}
-    tol_h, peers = None, {}
-    if H:
-        lean, record = heyoka_lean.formulation(), heyoka_record.formulation()
-        discrepancy = heyoka_lean.record_discrepancy()
-        if discrepancy > 1e-12:
-            raise RuntimeError(f"heyoka_lean disagrees with the record by {discrepancy:.1e}")
-        compiled = {tol: H.compile_w(lean, tol).seconds for tol in TOLS}
-        lean_err = {tol: after_100(H.run(lean, 3.0, T_W, tol)["impact_times"], ref)
-                    for tol in TOLS}
-        tol_h = next((t for t in TOLS if lean_err[t] <= err_k), TOLS[-1])
-        fns.update({("heyoka", tol): (lambda tol=tol: H.run(lean, 3.0, T_W, tol))
-                    for tol in TOLS})
-        peers = {"lean, compact mode": (lean, {"compact_mode": True}),
-                 "lean, with the kernel's markers (t_w, t_c, minima of lambda2) as "
-                 "non-terminal events": (lean, {"markers": True}),
-                 "fed the record's Eq (10) whole": (record, {})}
-        for name, (form, options) in peers.items():
-            compiled[name] = H.compile_w(form, tol_h, **options).seconds
-            fns[("peer", name)] = (lambda form=form, options=options:
-                                   H.run(form, 3.0, T_W, tol_h, **options))
-    fns[("general", TARGET)] = lambda: simulate(p, T_W, rtol=TARGET, atol=TARGET,
-                                                exact_tracking=False)
+    fns = {("kernel", tol): partial(simulate, p, T_W, rtol=tol, atol=tol) for tol in TOLS}
+    fns[("general", TARGET)] = partial(simulate, p, T_W, rtol=TARGET, atol=TARGET,
+                                       exact_tracking=False)
+    tol_h, labels, discrepancy = (_heyoka_w(fns, ref, after_100(kern[tol_k].steps["t_impact"],
+                                                                ref))
+                                  if H else (None, {}, None))
     res = race(fns, rounds)
     t0 = time.process_time()
     sci = simulate_reference(dict(TABLE1, f_c=3.0), T_W, rtol=TARGET, atol=TARGET)
-    t_sci = time.process_time() - t0
-
+    scipy_run = (time.process_time() - t0, sci)
     # One thread each: CPU time, which the other load on the machine does not inflate.
     cpu = {key: (c, out) for key, (_, c, out) in res.items()}
-    t_k, run_k = cpu[("kernel", tol_k)]
-    rows, best = [], None
-    if H:
-        heyoka_rows = {f"heyoka {_version()}, lean (by hand), tol {tol_h:g}, order "
-                       f"{H.compile_w(lean, tol_h).ta.order}, compiled in "
-                       f"{compiled[tol_h]:.2f} s (†)": cpu[("heyoka", tol_h)]}
-        for name in peers:
-            label = f"heyoka, {name}, tol {tol_h:g}, compiled in {compiled[name]:.2f} s (†)"
-            heyoka_rows[label] = cpu[("peer", name)]
-        best = min(heyoka_rows, key=lambda n: heyoka_rows[n][0])
-    t_best = heyoka_rows[best][0] if best else None
-
-    def ratio(seconds):
-        return f"{seconds / t_best:.2f}" if t_best else "-"
-
-    rows.append([f"kernel, fast path (Taylor), tol {tol_k:g}", f"{run_k.nfev} Taylor steps",
-                 _ms(t_k), errors(run_k.steps["t_impact"], refs), ratio(t_k)])
-    if best:
-        for name, (t, out) in sorted(heyoka_rows.items(), key=lambda kv: kv[1][0]):
-            label = f"**{name}** (strongest peer)" if name == best else name
-            rows.append([label, f"{out['n_steps']} Taylor steps", _ms(t),
-                         errors(out["impact_times"], refs), ratio(t)])
-    t_g, gen = cpu[("general", TARGET)]
-    rows.append([f"kernel, general path (DOP853, Eq 10 whole), rtol {TARGET:g}",
-                 f"{gen.nfev} field evaluations", _ms(t_g), errors(gen.steps["t_impact"], refs),
-                 ratio(t_g)])
-    rows.append([(f"scipy DOP853 on the printed equations (tests/reference.py), rtol {TARGET:g}, "
-                 "one run"), f"{sci['nfev']} field evaluations", _ms(t_sci),
-                 errors(sci["impact_times"], refs), ratio(t_sci)])
+    rows, t_best = _w_rows(cpu, refs, ("kernel", tol_k), labels, scipy_run)
+    t_k = cpu[("kernel", tol_k)][0]
     ref_names = " / ".join(refs)
-    text = [(f"One run of 120 s, Table 1, f_c = 3.0 Hz ({len(run_k.steps)} impacts), from Python. "
-            f"The kernel at the loosest tolerance of {', '.join(f'{t:g}' for t in TOLS)} whose "
-            f"impact times after 100 s are within {TARGET:g} s; heyoka at the loosest tolerance "
-            "that is at least as accurate (same error measure), each heyoka integrator compiled "
-            "once, outside the timing. Times: the CPU time of one run (every row runs on one "
-            "thread; the CPU time leaves out the waits that other load on the machine causes). "
-            "Errors: the largest impact-time error after 100 s against "
-            f"{ref_names}."), "",
+    text = [(f"One run of 120 s, Table 1, f_c = 3.0 Hz ({kern[tol_k].n_steps} impacts), from "
+             f"Python. The kernel at the loosest tolerance of {', '.join(f'{t:g}' for t in TOLS)} "
+             f"whose impact times after 100 s are within {TARGET:g} s; heyoka at the loosest "
+             "tolerance that is at least as accurate (same error measure), each heyoka "
+             "integrator compiled once, outside the timing. Times: the CPU time of one run "
+             "(every row runs on one thread; the CPU time leaves out the waits that other load "
+             "on the machine causes). Errors: the largest impact-time error after 100 s against "
+             f"{ref_names}."), "",
             _table(["W", "work", "CPU time", f"error vs {ref_names}", "time / strongest peer"],
                    rows)]
-    if best:
+    if t_best:
         text += ["", (f"The kernel runs W in {t_k / t_best:.2f} of the strongest peer's time "
-                 f"({t_best / t_k:.1f}x faster). The lean equations agree with the record's to "
-                 f"{discrepancy:.1e} (relative, at 50 random states). The two references agree "
-                 f"to {after_100(*refs.values()):.1e} s.")]
-        text += ["", HEYOKA_SETUP]
-    scan = []
-    for tol in TOLS:
-        t, r = cpu[("kernel", tol)]
-        cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
-        if H:
-            t, r = cpu[("heyoka", tol)]
-            cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
-        scan.append(cells)
-    head = ["tol", "kernel fast path", "error"]
-    if H:
-        head += ["heyoka lean", "error", "heyoka order"]
-    text += ["", f"Accuracy against time (errors against {list(refs)[-1]}):", "",
-             _table(head, scan)]
-    if not H:
+                      f"({t_best / t_k:.1f}x faster). The lean equations agree with the "
+                      f"record's to {discrepancy:.1e} (relative, at 50 random states)."
+                      + (f" The two references agree to {after_100(*refs.values()):.1e} s."
+                         if len(refs) == 2 else "")),
+                 "", HEYOKA_SETUP]
+    else:
         text += ["", "heyoka is not installed (pip install heyoka): no peer rows."]
-    return "\n".join(text), tol_k, tol_h
-
-
-def _version():
-    return H.hy.__version__ if H else ""
+    return "\n".join([*text, "", _w_scan(cpu, refs)]), tol_k, tol_h
 
 
 def _agree(kernel_runs, heyoka_runs):
@@ -287,11 +294,18 @@ def workload_orbits():
     """Gaits: Newton, continuation and a basin, beside brute force."""
     from crw_sym.basins import basin
     from crw_sym.continuation import continue_gait
-    from crw_sym.orbits import find_gait
-    res = race({"newton": lambda: find_gait(Params(f_c=3.0)),
-                "brute": lambda: simulate(Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12)}, 3)
+    from crw_sym.orbits import find_gait, seed_from_simulation
+    seed = seed_from_simulation(Params(f_c=3.0))
+    res = race({"newton": partial(find_gait, Params(f_c=3.0)),
+                "brute": partial(simulate, Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12),
+                **{path: partial(find_gait, Params(f_c=3.0), seed=seed, exact_tracking=exact)
+                   for exact, path in ((True, "fast path"), (False, "general path, the oracle"))}},
+               11)
     (t_n, _, g), (t_s, _, run) = res["newton"], res["brute"]
     drift = abs(np.diff(run.steps["t_impact"][-3:]) - 1 / 3.0).max()
+    alone = [[(f"Newton alone for that gait from the seed, {path}: {res[path][2].iterations} "
+               f"iterations, residual {res[path][2].residual:.1e}"), _ms(res[path][0]), ""]
+             for path in ("fast path", "general path, the oracle")]
     gait = find_gait(Params(f_c=3.5, m_c=0.1), 1, 2)
     t0 = time.perf_counter()
     branch = continue_gait(gait, "f_c", stop=2.0, max_points=200)
@@ -311,6 +325,7 @@ def workload_orbits():
          f"included), residual {g.residual:.1e}"), _ms(t_n),
          (f"100 s simulated at rtol 1e-12: {_ms(t_s)}, step periods still {drift:.0e} s from "
          "1/f_c, no multipliers")],
+        *alone,
         [(f"continuation of the 1:2 gait, m_c = 0.1 kg: {len(branch.points)} points, "
          f"{len(branch.bifurcations())} bifurcations or ends"), f"{t_c:.1f} s",
          (f"200 runs of 107 s over the same f_c, every core: {t_b:.1f} s (only the gaits "

@@ -33,7 +33,7 @@ from heyoka_hybrid import Formulation, hy
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [p for p in (str(ROOT),) if p not in sys.path]
-from crw_sym import Params
+from crw_sym import Params  # noqa: E402
 
 #: The folded constants, in heyoka.par order.
 PARS = ("g/L", "k/L", "phi", "(K_P - w^2) A_m", "K_D A_m w", "w", "K_D", "K_P", "phi + alpha",

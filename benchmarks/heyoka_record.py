@@ -17,10 +17,10 @@ from heyoka_hybrid import Formulation, hy
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [p for p in (str(ROOT), str(ROOT / "tests")) if p not in sys.path]
-from reference import PARAM_NAMES, STATE, TABLE1, initial_state
+from reference import PARAM_NAMES, STATE, TABLE1, initial_state  # noqa: E402
 
-from derive import symbols as S
-from derive.record import load
+from derive import symbols as S  # noqa: E402
+from derive.record import load  # noqa: E402
 
 _PAR = {name: hy.par[i] for i, name in enumerate(PARAM_NAMES)}
 
