@@ -94,19 +94,21 @@ def perf_flat(exe, params, t_end, tol, repeats, top=12):
 #: The kernel's functions whose inclusive instruction counts callgrind gives (each call
 #: included wherever it is made; nested ones overlap).
 GRIND = (("taylor_step", "Taylor steps"), ("crw_zero_dynamics_taylor", "the series itself"),
-         ("taylor_dense", "dense output, everywhere"), ("root_newton", "Newton locations"),
-         ("root_brent", "Brent locations"), ("crw_lambda2_zero_dynamics", "lambda2, everywhere"),
+         ("taylor_polynomial", "the Taylor polynomial's value (dense output, step ends)"),
+         ("root_newton", "Newton locations"), ("root_brent", "Brent locations"),
+         ("crw_lambda2_zero_dynamics", "lambda2, everywhere"),
          ("crw_desired", "L_d of Eq 26, everywhere"))
 
 
 def _collected(exe, args, function):
-    """Instructions executed inside ``function`` (valgrind's callgrind, --toggle-collect)."""
+    """Instructions executed inside ``function`` (valgrind's callgrind, --toggle-collect);
+    None if none are (no such function) or valgrind fails."""
     with tempfile.TemporaryDirectory() as tmp:
         grind = subprocess.run(["valgrind", "--tool=callgrind", f"--toggle-collect={function}",
                                 f"--callgrind-out-file={Path(tmp) / 'callgrind.out'}",
                                 str(exe), *args], capture_output=True, text=True, check=False)
     m = re.search(r"Collected : (\d+)", grind.stderr)
-    return int(m.group(1)) if grind.returncode == 0 and m else None
+    return int(m.group(1)) if grind.returncode == 0 and m and int(m.group(1)) else None
 
 
 def callgrind_inclusive(exe, params, t_end, tol, repeats=1):
