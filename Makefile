@@ -60,7 +60,7 @@ figures: $(RUNTIME)
 # perf and valgrind, where they work, add W's flat profile and instruction counts.
 # A few minutes on 2 cores.
 bench: $(TESTING)
-	$(BIN)/python -m pip install --quiet '.[bench]' || echo "bench: heyoka not installable, skipped"
+	$(BIN)/python -m pip install --quiet -e '.[bench]' || echo "bench: heyoka not installable, skipped"
 	$(BIN)/python benchmarks/bench_kernel.py
 
 clean:

@@ -16,7 +16,7 @@ import numpy as np
 from heyoka_hybrid import Formulation, hy
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path[:0] = [p for p in (str(ROOT), str(ROOT / "tests")) if p not in sys.path]
+sys.path[:0] = [p for p in (str(ROOT), str(ROOT / "tests" / "support")) if p not in sys.path]
 from reference import PARAM_NAMES, STATE, TABLE1, initial_state  # noqa: E402
 
 from derive import symbols as S  # noqa: E402
