@@ -144,11 +144,12 @@ void plant_flow(double t, const double *y, double *dy, void *vc)
 void plant_series(double t, const double *y, int order, double *Y, void *vc)
 {
     plant_t *c = (plant_t *)vc;
-    double Ld[3], e, e_d, V[TAYLOR_NMAX];
+    double Ld[3], e, e_d;
     forcing(c, t, Ld, &e, &e_d);
     for (int k = 0; k + 2 <= order; k++)
-        V[k] = Ld[0] * c->VB[0][k] + Ld[1] * c->VB[1][k] + e * c->VB[2][k] + e_d * c->VB[3][k];
+        c->V[k] = Ld[0] * c->VB[0][k] + Ld[1] * c->VB[1][k] + e * c->VB[2][k]
+                  + e_d * c->VB[3][k];
     Y[0] = y[0];
     Y[1] = y[1];
-    crw_zero_dynamics_taylor(V, order, c->p, Y);
+    crw_zero_dynamics_taylor(c->V, order, c->p, Y);
 }

@@ -18,6 +18,7 @@ typedef struct {
     double t_a, e_a, e_d_a;
     double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
     double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
+    double V[TAYLOR_NMAX];              /* v's Taylor coefficients at the last series' start */
     int variational;                    /* the general path carries Phi = dx/dx0 too */
     double f0[4];                       /* x-dot at the step's start, for the saltation */
 } plant_t;

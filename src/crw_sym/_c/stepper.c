@@ -1,5 +1,7 @@
 /* The stepper over the two integration paths; see stepper.h. */
 #include <math.h>
+#include "bernstein.h"
+#include "crw_model.h"
 #include "mode.h"
 #include "stepper.h"
 
@@ -12,10 +14,37 @@ void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol,
     else dop853_init(&s->d, n, plant_flow, c, t0, y, rtol, atol, 0.0);
 }
 
+/* The shortest step the cut below makes [s]. */
+#define H_MIN_CUT 1e-6
+
+/* On the fast path the step is halved (the same series, a shorter step) until theta1-dot
+ * has at most one zero in it, and v = L_c-ddot too unless L_c-dot has none
+ * (bernstein.h): then theta1 has at most one extremum per step, and L_c-dot too where
+ * it can vanish, which the events locate and split at; so no zero of L_c-dot and no
+ * touch of a guard on theta1 is passed over. */
+static void one_extremum_per_step(taylor_t *tl, plant_t *c)
+{
+    const int p = tl->order;
+    double theta1_d[TAYLOR_NMAX], L_c_d[TAYLOR_NMAX], x[4], Ld[3];
+    const double y_unread[2] = { 0.0, 0.0 };        /* L_c is in closed form */
+    expand(c, tl->t_old, y_unread, x, Ld);
+    L_c_d[0] = x[3];
+    for (int k = 0; k < p; k++) L_c_d[k + 1] = c->V[k] * crw_taylor_recip[k + 1];
+    for (int k = 0; k <= p; k++) theta1_d[k] = (k + 1) * tl->Y[k + 1];
+    double h = tl->h_done;
+    while (h > H_MIN_CUT && !(poly_at_most_one_zero(theta1_d, p, h)
+                              && (poly_no_zero(L_c_d, p, h)
+                                  || poly_at_most_one_zero(c->V, p - 1, h))))
+        h *= 0.5;
+    if (h < tl->h_done) taylor_truncate(tl, h);
+}
+
 int st_step(stepper_t *s, plant_t *c, double t_max)
 {
-    return s->taylor ? taylor_step(&s->tl, plant_series, c, t_max)
-                     : dop853_step(&s->d, plant_flow, c, t_max);
+    if (!s->taylor) return dop853_step(&s->d, plant_flow, c, t_max);
+    const int rc = taylor_step(&s->tl, plant_series, c, t_max);
+    if (rc == 0) one_extremum_per_step(&s->tl, c);
+    return rc;
 }
 
 void st_dense(stepper_t *s, double tt, double *y)

@@ -63,6 +63,13 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     return 0;
 }
 
+void taylor_truncate(taylor_t *s, double h)
+{
+    s->h_done = h;
+    s->t = s->t_old + h;
+    taylor_dense(s, s->t, s->y);
+}
+
 void taylor_dense(const taylor_t *s, double tt, double *y)
 {
     /* theta = sum Y_k tau^k and theta-dot = sum k Y_k tau^(k-1), each split into its

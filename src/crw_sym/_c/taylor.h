@@ -30,6 +30,9 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
 /* (theta, theta-dot) at tt in the last step. */
 void taylor_dense(const taylor_t *s, double tt, double *y);
 
+/* Cut the last step to length h <= h_done: the same series, a shorter step. */
+void taylor_truncate(taylor_t *s, double h);
+
 /* Continue from (t, y) after a reset of the state. */
 void taylor_reset(taylor_t *s, double t, const double *y);
 
