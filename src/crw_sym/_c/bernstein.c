@@ -40,7 +40,7 @@ static int sign_kept(const double *a, int n, double h, int m)
 
 int poly_no_zero(const double *a, int n, double h)
 {
-    return sign_kept(a, n, h, n < LOW_DEGREE ? n : LOW_DEGREE);
+    return sign_kept(a, n, h, 0) || sign_kept(a, n, h, n < LOW_DEGREE ? n : LOW_DEGREE);
 }
 
 /* Sign variations of the Bernstein coefficients on [0, h]. */

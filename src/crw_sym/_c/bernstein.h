@@ -1,8 +1,8 @@
 /* Whether a polynomial can vanish, or vanish more than once, on an interval [0, h]. Its
  * coefficients in the Bernstein basis of [0, h] bound its range (their hull) and, by
  * their sign variations, the number of its real zeros in (0, h) (Descartes' rule of
- * signs in Bernstein form). No zero, for sure: the hull of its first terms'
- * coefficients clears the bound on the rest; at most one: no zero, or no zero of its
+ * signs in Bernstein form). No zero, for sure: its constant term, or the hull of
+ * its first terms' coefficients, clears the bound on the rest; at most one: no zero, or no zero of its
  * derivative, or at most one variation. */
 #ifndef BERNSTEIN_H
 #define BERNSTEIN_H
