@@ -71,6 +71,13 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     return 0;
 }
 
+void taylor_truncate(taylor_t *s, double h)
+{
+    s->h_done = h;
+    s->t = s->t_old + h;
+    taylor_dense(s, s->t, s->y);
+}
+
 void taylor_dense(const taylor_t *s, double tt, double *y)
 {
     taylor_polynomial(s->Y, s->order + 1, tt - s->t_old, y);

@@ -38,6 +38,9 @@ double taylor_step_size(const double *Y, int p, double tol, const double *y);
 /* (theta, theta-dot) at tau from the expansion point of the coefficients Y[0..n]. */
 void taylor_polynomial(const double *Y, int n, double tau, double *y);
 
+/* Cut the last step to length h <= h_done: the same series, a shorter step. */
+void taylor_truncate(taylor_t *s, double h);
+
 /* Continue from (t, y) after a reset of the state. */
 void taylor_reset(taylor_t *s, double t, const double *y);
 
