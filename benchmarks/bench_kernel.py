@@ -5,7 +5,7 @@ at the loosest tolerance whose impact times after 100 s are within the issue's 1
 against heyoka at the loosest tolerance that is as accurate (benchmarks/heyoka_lean.py,
 the strongest formulation: the ratios are taken against it); heyoka fed the record's
 Eq (10) whole (heyoka_record.py), the kernel's general path and scipy on the printed
-equations (tests/reference.py) as further rows. Impact-time errors against two tight
+equations (tests/support/reference.py) as further rows. Impact-time errors against two tight
 references: the kernel at tol 1e-14 and heyoka (lean) in long double at tol 1e-18
 (where long double is wider than double).
 A batch of 100 W runs over f_c: the kernel on 1 and 2 threads, heyoka scalar, in batch
@@ -159,8 +159,8 @@ def _w_rows(cpu, refs, kernel, labels, scipy_run):
                  f"{gen.nfev} field evaluations", _ms(t_g), errors(gen.steps["t_impact"], refs),
                  ratio(t_g)])
     t_sci, sci = scipy_run
-    rows.append([(f"scipy DOP853 on the printed equations (tests/reference.py), rtol {TARGET:g}, "
-                  "one run"), f"{sci['nfev']} field evaluations", _ms(t_sci),
+    rows.append([("scipy DOP853 on the printed equations (tests/support/reference.py), "
+                  f"rtol {TARGET:g}, one run"), f"{sci['nfev']} field evaluations", _ms(t_sci),
                  errors(sci["impact_times"], refs), ratio(t_sci)])
     return rows, t_best
 

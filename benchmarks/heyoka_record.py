@@ -1,5 +1,5 @@
 """W on heyoka fed the record's expressions (the second heyoka row of `make bench`):
-the closed-loop field of Eq (10) whole, as tests/reference.py integrates it.
+the closed-loop field of Eq (10) whole, as tests/support/reference.py integrates it.
 
 The record (generated/expressions.json) through ``heyoka.from_sympy``: the field
 d/dt [theta1, L_c, theta1_d, L_c_d] with Eq (26) in absolute time, the
