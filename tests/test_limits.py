@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from crw_sym import Params, simulate
+from crw_sym import Params, kernel, simulate
 
 GRID = np.linspace(0.0, 1.0, 200_001)          # 5 us
 
@@ -70,3 +70,15 @@ def test_limits_out_of_reach_change_no_bit_of_the_run(exact):
 
 def test_the_default_limits_are_off():
     assert Params().L_rail == math.inf and Params().u_max == math.inf
+
+
+@pytest.mark.parametrize("mode", ["tracking_exact", "tracking", "passive"])
+def test_a_flow_that_starts_with_lambda2_below_zero_lifts_off_at_once(mode):
+    """The rear tip cannot stay on the ground: lift-off at the start (or, the same check,
+    right after an impact), not a run that carries on with lambda2 < 0. simulate()
+    refuses such a start; the kernel, given it, ends the run there."""
+    p = Params(f_c=3.0)
+    x0 = np.array([p.phi, 0.0, -40.0, 0.0])          # L theta1_d^2 = 240 m/s^2 > g
+    assert kernel.lambda2(p.kernel_array(), x0, 0.0, mode != "passive") < 0
+    run = kernel.run(p.kernel_array(), mode, x0, 0.0, 1.0, 0.0, 1e-10, 1e-10, 10, None)
+    assert run.status == "lift_off" and run.t_final == 0.0 and len(run.steps) == 0

@@ -140,7 +140,7 @@ const event_t crw_events[N_EV] = {
     [EV_FALL] = { .value = fall_guard, .rate = { theta1_d, theta1_d }, .reads = READS_THETA1,
                   .direction = -1, .ends = CRW_FELL_BACKWARD, .tol = TOL_T },
     [EV_LIFT] = { .value = lambda2_value, .reads = READS_ALL, .direction = -1,
-                  .ends = CRW_LIFT_OFF, .tol = TOL_T },
+                  .ends = CRW_LIFT_OFF, .at_start = 1, .tol = TOL_T },
     [EV_RAIL] = { .value = rail_margin, .reads = READS_ALL, .direction = -1,
                   .ends = CRW_RAIL_LIMIT, .at_start = 1, .tol = TOL_T },
     [EV_FORCE] = { .value = force_margin, .reads = READS_ALL, .direction = -1,
