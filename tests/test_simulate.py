@@ -16,6 +16,7 @@ def test_defaults_are_table_1():
     assert (p.m1, p.m3, p.m_c, p.L, p.L3, p.phi, p.A_m, p.K_D, p.K_P) == \
         (1.0, 1.0, 1.0, 0.15, 0.20, 0.07, 0.03, 100.0, 2500.0)
     assert p.m_w == 3.0 and 2 * p.alpha == pytest.approx(math.pi / 4)
+    assert p.g == 9.81          # not in Table 1: standard gravity to the paper's precision
     np.testing.assert_allclose(Params(f_c=3.0).initial_state(),
                                [0.07 - math.pi / 8, 0.0, 4.0, 2 * math.pi * 3.0 * 0.03])
 
@@ -287,3 +288,26 @@ def test_the_kernel_array_follows_the_generated_layout_and_names():
     assert len(set(names)) == lib.CRW_NP
     for name in names:
         assert array[getattr(lib, f"CRW_P_{name.upper()}")] == getattr(p, name), name
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_events_are_located_to_the_event_tolerance_of_1e_12_s(exact):
+    """The impact guard theta1 = phi + alpha holds at every recorded impact to within
+    theta1-dot times 1e-12 s (Newton: in fact to rounding); and lift-off, located by
+    Brent's method on lambda2, lies within 1e-12 s of lambda2's zero: lambda2 is still
+    positive 1e-12 s before it and within its rate times 1e-12 s of zero at it."""
+    p = Params(f_c=3.0)
+    run = simulate(p, 10.0, exact_tracking=exact)
+    t = run.steps["t_impact"]
+    probe = simulate(p, 10.0, exact_tracking=exact, t_samples=t)
+    miss = np.abs(probe.sample("theta1") - (p.phi + p.alpha))
+    assert len(t) >= 25 and np.all(miss <= np.abs(probe.sample("theta1_d")) * 1e-12 + 1e-15)
+    q = Params(f_c=5.0)
+    lift = simulate(q, 5.0, exact_tracking=exact)
+    assert lift.status == "lift_off"
+    dt = 1e-6
+    at = simulate(q, lift.t_final, exact_tracking=exact,
+                  t_samples=[lift.t_final - dt, lift.t_final - 1e-12, lift.t_final])
+    l2_before, l2_just_before, l2_at = at.sample("lambda2")
+    rate = (l2_at - l2_before) / dt
+    assert l2_just_before > 0 and abs(l2_at) <= abs(rate) * 1e-12 + 1e-9
