@@ -36,6 +36,17 @@ def code_version():
     return h.hexdigest()[:16]
 
 
+#: Flags for each of setuptools' compiler types; setup.py's build_ext applies the one in use.
+#: gcc and clang: errno is never read; nothing relies on signed overflow wrapping, and Python's
+#: own -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W); libm is a
+#: library of its own. MSVC: its C runtime holds the maths, and /O2 is its full optimisation.
+COMPILER_OPTIONS = {
+    "unix": {"extra_compile_args": ["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv"],
+             "libraries": ["m"]},
+    "msvc": {"extra_compile_args": ["/O2"], "libraries": []},
+}
+COMPILER_OPTIONS["mingw32"] = COMPILER_OPTIONS["cygwin"] = COMPILER_OPTIONS["unix"]  # gcc
+
 CDEF = "\n".join([*(declarations(h) for h in PUBLIC), "const char *crw_code_version(void);"])
 
 ffibuilder = FFI()
@@ -46,10 +57,9 @@ ffibuilder.set_source(
     + f'const char *crw_code_version(void) {{ return "{code_version()}"; }}\n',
     sources=[str(p.relative_to(ROOT)) for p in SOURCES],
     include_dirs=[str(GENERATED.relative_to(ROOT)), str(C_DIR.relative_to(ROOT))],
-    # errno is never read; nothing relies on signed overflow wrapping, and Python's own
-    # -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W).
-    extra_compile_args=["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv"],
-    libraries=["m"],
+    # gcc's or clang's for `python build_ext.py`; under pip, setup.py's for the compiler in use.
+    # cffi compiles against the limited API (py_limited_api), so the wheel is abi3.
+    **COMPILER_OPTIONS["unix"],
 )
 
 if __name__ == "__main__":

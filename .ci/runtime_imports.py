@@ -1,0 +1,31 @@
+"""Run in the runtime-only venv of .ci/package_check.sh, outside the tree: every module of
+the installed crw_sym imports, the declared runtime dependencies are exactly the installed
+distributions those imports reach (nothing declared goes unused), and the kernel is the one
+the tree's generated/ and C describe (argv[1], build_ext.code_version())."""
+import importlib
+import importlib.metadata as metadata
+import pkgutil
+import re
+import sys
+
+import crw_sym
+from crw_sym.kernel import CODE_VERSION
+
+modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")]
+for name in modules:
+    importlib.import_module(name)
+
+declared = {re.match(r"[A-Za-z0-9_.-]+", r)[0].lower()
+            for r in metadata.requires("crw-sym") if "extra ==" not in r}
+owners = metadata.packages_distributions()
+reached = {d.lower() for name in list(sys.modules) for d in owners.get(name.partition(".")[0], ())}
+unused = sorted(declared - reached)
+problems = [f"declared but never imported: {unused}"] if unused else []
+if not crw_sym.__file__.startswith(sys.prefix):
+    problems.append(f"crw_sym imported from {crw_sym.__file__}, not from the venv {sys.prefix}")
+if CODE_VERSION != sys.argv[1]:
+    problems.append(f"the installed kernel is code version {CODE_VERSION}, the tree {sys.argv[1]}")
+if problems:
+    sys.exit("package check: " + "; ".join(problems))
+print(f"package check: {len(modules)} modules of crw_sym {crw_sym.__version__} import with "
+      f"{sorted(declared)} alone; code version {CODE_VERSION}")
