@@ -1,12 +1,15 @@
 """The `crw` command line: argv smoke tests, and its one mapping of failures to messages
 and exit statuses (the workflows themselves are tested where they live)."""
+import json
 import os
+import re
 import subprocess
 import sys
 
 import pytest
 
-from crw_sym.cli import main
+import crw_sym
+from crw_sym.cli import _parser, main
 
 A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
@@ -35,6 +38,53 @@ def test_help_names_every_subcommand():
     for command in ("sweep", "export", "plot", "orbit", "continue", "tongue", "hysteresis",
                     "basin", "simulate"):
         assert command in out
+
+
+def test_version_prints_the_package_version(capsys):
+    status, out, _ = status_and_output(["--version"], capsys)
+    assert status == 0 and out.strip() == f"crw {crw_sym.__version__}"
+
+
+def _subcommands():
+    sub = next(a for a in _parser()._actions if a.dest == "command")
+    return sub.choices
+
+
+def test_every_option_of_every_command_says_what_it_is():
+    """Each option has help of its own (not only its default), and every command has
+    -q/--quiet and -v."""
+    for name, parser in _subcommands().items():
+        flags = {flag for action in parser._actions for flag in action.option_strings}
+        assert {"-q", "--quiet", "-v"} <= flags, name
+        for action in parser._actions:
+            text = re.sub(r"\(.*?\)", "", action.help or "")
+            assert len(re.findall(r"[a-z]{2,}", text)) >= 2, (name, action.dest, action.help)
+
+
+def test_the_gait_and_run_commands_print_json_on_request():
+    commands = {n for n, p in _subcommands().items()
+                if any("--json" in a.option_strings for a in p._actions)}
+    assert commands == {"simulate", "orbit", "continue", "basin", "tongue", "hysteresis"}
+
+
+def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):
+    assert main(["orbit", "--set", "f_c=3.0", "--json"]) == 0
+    out = capsys.readouterr()
+    g = json.loads(out.out)
+    assert (g["n"], g["m"], g["stable"], g["f_w"]) == (1, 1, True, pytest.approx(3.0))
+    assert len(g["multipliers"]) == 4 and "Floquet multipliers" in out.err
+    assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--json", "-q"]) == 0
+    out = capsys.readouterr()
+    run = json.loads(out.out)
+    assert run["status"] == "walking" and out.err == ""
+    assert len(run["steps"]["T"]) == len(run["steps"]["psi_2"]) > 10
+    assert None in run["steps"]["psi_2"]                    # NaN as null: standard JSON
+
+
+def test_the_readme_example_gives_the_answer_the_readme_promises(capsys):
+    """`crw simulate --set f_c=3.5 --set m_c=0.1`, the defaults long enough to settle."""
+    assert main(["simulate", "--set", "f_c=3.5", "--set", "m_c=0.1"]) == 0
+    assert "entrainment of the last 20: 1:2" in capsys.readouterr().out
 
 
 def test_sweep_writes_store_csv_figures_and_a_summary(tmp_path, capsys):
@@ -73,7 +123,7 @@ def test_simulate_reports_the_entrainment(capsys):
     (["sweep", "--set", "A_m=big"], 2, "is not a number"),
     (["sweep", "--procedures", "A", "B", "--step", "0.1"], 2, "need exactly one procedure"),
     (["sweep", "--procedures", "Q"], 2, "invalid choice: 'Q'"),
-    (["sweep", "--procedures", "A", "--step", "-1"], 1, "step = -1.0: must be > 0"),
+    (["sweep", "--procedures", "A", "--step", "-1"], 1, "--step = -1.0: must lie in (0, inf)"),
     (["sweep", "--procedures", "A", "--step", "1e-13"], 1, "step = 1e-13: must be >= 1e-12"),
     (["sweep", "--procedures", "A", "--set", "f_c=1"], 1, "f_c is swept by procedure A"),
     (["sweep", "--procedures", "A", "--set", "m1=-1"], 1, "m1 = -1.0: must lie in (0, 1000] kg"),
@@ -82,8 +132,8 @@ def test_simulate_reports_the_entrainment(capsys):
      "crw export: store = '/nonexistent/A.sqlite': no such store"),
     (["orbit", "--set", "f_c=2.0", "--set", "m_c=0.1"], 1, "crw orbit: Newton for the 1:1 gait"),
     (["basin", "--theta1-d", "-1", "2", "--grid", "2", "1"], 1,
-     "crw basin: theta1_d = -1.0: must be > 0"),
-    (["hysteresis", "--range", "4", "3"], 1, "crw hysteresis: hi = 3.0: must be > lo = 4.0"),
+     "crw basin: --theta1-d = -1.0: must lie in (0, inf) rad/s"),
+    (["hysteresis", "--range", "4", "3"], 1, "crw hysteresis: --range = 4.0 3.0: HI must be > LO"),
     (["plot"], 1, "no such folder"),
 ])
 def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, capsys,

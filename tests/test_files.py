@@ -1,14 +1,18 @@
 """No output is ever half-written, and none is written over an input or a store."""
 import csv
+import json
 import shutil
+from dataclasses import fields
 
+import numpy as np
 import pytest
 
-from crw_sym import export
-from crw_sym.export import write_csv
+from crw_sym import Params, export, read_sweep
+from crw_sym.descriptors import STEP_FIELDS
+from crw_sym.export import UNITS, sidecar_path, write_csv
 from crw_sym.files import OutputError, atomic_output, check_output, is_sqlite
 from crw_sym.procedures import procedure
-from crw_sym.store import Store
+from crw_sym.store import STORE_VERSION, Store
 from crw_sym.sweep import run_sweep
 
 SMALL = procedure("A", start=2.9, stop=3.0, step=0.1, t_transient=5.0, n_steps=3)
@@ -82,3 +86,57 @@ def test_atomic_output_keeps_the_suffix_and_renames_into_place(tmp_path):
         assert tmp.suffix == ".png" and tmp.parent == tmp_path and not out.exists()
         tmp.write_bytes(b"new")
     assert out.read_bytes() == b"new" and len(list(tmp_path.iterdir())) == 1
+
+
+def test_beside_every_csv_a_sidecar_gives_units_parameters_version_and_command(store_path,
+                                                                               tmp_path):
+    out = tmp_path / "A.csv"
+    with Store(store_path) as store:
+        write_csv(store, out, command="crw export A.sqlite -o A.csv")
+        identity = store.identity
+    side = json.loads(sidecar_path(out).read_text())
+    header = out.read_text().splitlines()[0].split(",")
+    assert [c["name"] for c in side["columns"]] == header
+    units = {c["name"]: c["unit"] for c in side["columns"]}
+    assert (units["f_c"], units["phi"], units["m_c"], units["t_final"]) == ("Hz", "rad", "kg", "s")
+    assert (units["f_w"], units["psi_1"], units["speed"], units["lambda2_min"]) == \
+        ("Hz", "rad", "m/s", "N")
+    assert side["fixed"] == identity and side["fixed"]["params"]["phi"] == 0.07
+    assert side["code_version"] == STORE_VERSION
+    assert side["command"] == "crw export A.sqlite -o A.csv" and side["csv"] == "A.csv"
+
+
+def test_every_column_a_csv_can_have_has_a_unit():
+    names = [f.name for f in fields(Params)] + list(export.RUN_COLUMNS) + ["k", *STEP_FIELDS]
+    assert set(names) <= set(UNITS)
+    assert {kind for _, kind in UNITS.values()} == {"real", "integer", "text"}
+
+
+def test_read_sweep_is_the_csv_as_a_structured_array(store_path, tmp_path):
+    out = tmp_path / "A.csv"
+    with Store(store_path) as store:
+        write_csv(store, out)
+    table = list(csv.DictReader(out.open()))
+    array = read_sweep(store_path, as_frame=False)
+    assert list(array.dtype.names) == list(table[0]) and len(array) == len(table)
+    np.testing.assert_array_equal(array["f_w"], [float(r["f_w"] or "nan") for r in table])
+    assert np.isnan(array["k"][[r["k"] == "" for r in table]]).all()
+    np.testing.assert_array_equal(array["n"], [int(r["n"]) for r in table])
+    assert array["n"].dtype == np.int64 and list(array["status"]) == [r["status"] for r in table]
+
+
+def test_read_sweep_gives_a_dataframe_with_pandas(store_path):
+    pytest.importorskip("pandas")
+    frame = read_sweep(store_path)
+    array = read_sweep(store_path, as_frame=False)
+    assert list(frame.columns) == list(array.dtype.names)
+    np.testing.assert_array_equal(frame["psi_1"].to_numpy(), array["psi_1"])
+    assert str(frame["k"].dtype) == "Int64"
+    np.testing.assert_array_equal(frame["k"].to_numpy(float, na_value=np.nan), array["k"])
+
+
+def test_read_sweep_without_pandas_says_how_to_get_it(store_path, monkeypatch):
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)
+    with pytest.raises(ImportError, match=r"pip install 'crw-sym\[pandas\]', or pass "
+                                          "as_frame=False"):
+        read_sweep(store_path)

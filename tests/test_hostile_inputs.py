@@ -62,3 +62,81 @@ def test_every_parameter_has_a_physical_range(name, value):
 
 def test_numpy_scalars_are_numbers():
     assert Params(m_c=np.float64(0.5), legs=np.int64(8)).m_c == 0.5
+
+
+# --- the command line -----------------------------------------------------------------
+
+@pytest.mark.filterwarnings("error")          # no numpy warning before the refusal either
+@pytest.mark.parametrize("argv, words", [
+    (["hysteresis", "--step", "1e-10", "--set", "m_c=0.1", "--range", "3", "5"],
+     ["step = 1e-10", "4e+10 points", "limit of 1e+06", "CRW_MAX_POINTS"]),
+    (["sweep", "--procedures", "A", "--step", "1e-9"],
+     ["step = 1e-09", "5e+09 points", "CRW_MAX_POINTS"]),
+    (["basin", "--grid", "10000", "10000"], ["--grid = 10000 10000", "1e+08 points"]),
+    (["tongue", "--range", "0.06", "0.08", "--grid", "100000", "100"],
+     ["--grid = 100000 100", "1e+07 points"]),
+    (["continue", "--stop", "2", "--max-points", "100000000"],
+     ["--max-points = 100000000", "limit of 1e+06"]),
+    (["continue", "--stop", "nan"], ["--stop = nan: must be finite"]),
+    (["continue", "--stop", "inf"], ["--stop = inf: must be finite"]),
+    (["continue", "--stop", "2", "--switch", "-1"], ["--switch = -1", "[0, inf)"]),
+    (["tongue", "--range", "0.06", "0.08", "--f-c-range", "3", "1"],
+     ["--f-c-range = 3.0 1.0: HI must be > LO"]),
+    (["tongue", "--range", "0.08", "0.06"], ["--range = 0.08 0.06: HI must be > LO"]),
+    (["tongue", "--range", "0.06", "0.08", "--f-c-range", "-1", "2"],
+     ["--f-c-range = -1.0", "[0, 100] Hz"]),
+    (["basin", "--transient", "-1"], ["--transient = -1.0", "[0, inf) s"]),
+    (["basin", "--transient", "nan"], ["--transient = nan: must be finite"]),
+    (["basin", "--theta1-d", "3", "inf"], ["--theta1-d = inf: must be finite"]),
+    (["basin", "--theta1-d", "0", "3"], ["--theta1-d = 0.0", "(0, inf) rad/s"]),
+    (["hysteresis", "--range", "3", "nan"], ["--range = nan: must be finite"]),
+    (["hysteresis", "--range", "3", "4", "--step", "0"], ["--step = 0.0", "(0, inf)"]),
+    (["simulate", "--t-end", "inf"], ["--t-end = inf: must be finite"]),
+    (["simulate", "--t-end", "0"], ["--t-end = 0.0", "(0, inf) s"]),
+    (["simulate", "--rtol", "0"], ["--rtol = 0.0", "[1e-14, 1)"]),
+    (["sweep", "--rtol", "1e-300"], ["--rtol = 1e-300", "[1e-14, 1)"]),
+    (["basin", "--connect-timeout", "0"], ["--connect-timeout = 0.0", "(0, inf) s"]),
+])
+def test_a_bad_option_is_refused_by_name_before_any_work(argv, words, capsys, tmp_path):
+    out = tmp_path / "out"
+    argv = argv if argv[0] == "simulate" else [*argv, "--out", str(out)]
+    refused(argv, capsys, f"crw {argv[0]}: ", *words)
+    assert len(cli(argv, capsys)[1]) == 1                 # no progress line before it
+    assert not out.exists()                               # nor any file
+
+
+def test_a_bad_value_in_a_usage_error_is_status_2(capsys):
+    refused(["basin", "--grid", "0", "3"], capsys, "--grid", "'0': must be an integer >= 1",
+            status=2)
+
+
+@pytest.mark.parametrize("address, words", [
+    ("bogus", ["--scheduler = 'bogus'", "tcp://HOST:PORT"]),
+    ("tcp://127.0.0.1:1", ["--scheduler = 'tcp://127.0.0.1:1'", "--connect-timeout = 1 s"]),
+])
+@pytest.mark.parametrize("command", [["basin", "--grid", "1", "1"], ["sweep", "--procedures",
+                                                                        "A", "--step", "1"]])
+def test_a_scheduler_that_cannot_be_reached_is_refused_after_the_timeout(address, words,
+                                                                         command, capsys,
+                                                                         tmp_path):
+    pytest.importorskip("dask.distributed")
+    refused([*command, "--scheduler", address, "--connect-timeout", "1", "--out",
+             str(tmp_path)], capsys, *words)
+
+
+def test_the_scheduler_is_named_as_one_to_trust(capsys):
+    with pytest.raises(SystemExit):
+        main(["basin", "--help"])
+    assert "use only a scheduler you trust" in " ".join(capsys.readouterr().out.split())
+
+
+def test_plot_of_a_folder_without_stores_says_so(capsys, tmp_path):
+    refused(["plot", "--out", str(tmp_path)], capsys, f"--out = {str(tmp_path)!r}",
+            "holds no store (A.sqlite, B.sqlite, P.sqlite)")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_verbose_shows_the_traceback_of_a_refusal(capsys):
+    assert main(["simulate", "-v", "--set", "m_c=-1"]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" in err and err.strip().splitlines()[-1].startswith("crw simulate: m_c")

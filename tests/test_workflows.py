@@ -105,3 +105,29 @@ def test_the_command_line_settings_split_into_a_procedure_and_its_base():
     assert base.A_m == 0.04 and masses == (0.1, 0.5)
     with pytest.raises(ProcedureError, match="m_c is swept by procedure B .use --masses"):
         configure("B", [("m_c", 1.0)])
+
+
+def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
+    """The API behind the commands checks its ranges and sizes itself (issue 10)."""
+    from crw_sym.basins import basin_over
+    from crw_sym.procedures import procedure
+    g = find_gait(Params(f_c=3.0))
+    with pytest.raises(ValueError, match="stop = nan: must be finite"):
+        continue_with_doublings(g, "f_c", stop=float("nan"), progress=False)
+    with pytest.raises(ValueError, match=r"depth = -1: must be an integer in \[0, inf\)"):
+        continue_with_doublings(g, "f_c", stop=3.1, depth=-1, progress=False)
+    with pytest.raises(ValueError, match=r"f_c_range = \(3.0, 1.0\): must be increasing"):
+        tongue(g, "phi", (0.06, 0.08), f_c_range=(3.0, 1.0), progress=False)
+    with pytest.raises(ValueError, match="theta1_d = inf: must be finite"):
+        basin_over(Params(f_c=1.9), (3.0, float("inf")), (2, 2), progress=False)
+    monkeypatch.setenv("CRW_MAX_POINTS", "100")
+    with pytest.raises(ValueError, match="grid: the grid of starts would need 110 points"):
+        basin_over(Params(f_c=1.9), grid=(10, 11), progress=False)
+    with pytest.raises(ValueError, match="grid: the brute-force grid would need 400 points"):
+        tongue(g, "phi", (0.06, 0.08), grid=(20, 20), progress=False)
+    with pytest.raises(ValueError, match="step = 0.01: both passes of f_c from 3 to 4 would "
+                                         "need 202 points"):
+        hysteresis(Params(), "f_c", 3.0, 4.0, 0.01)
+    with pytest.raises(ValueError, match="step = 0.01: procedure A's grid of f_c from 0 to 5 "
+                                         "would need 501 points"):
+        procedure("A", step=0.01)

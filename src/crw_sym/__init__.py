@@ -3,12 +3,13 @@
 The equations are derived in derive/ and emitted as C into generated/; the
 compiled hybrid stepper integrates whole runs of them, reached through
 crw_sym.kernel. simulate() makes one run; find_gait() finds a periodic gait
-as a fixed point of the return map.
+as a fixed point of the return map; read_sweep() reads a sweep's store as a table.
 """
 from .orbits import Gait, GaitError, find_gait, return_map
 from .params import Params
 from .simulate import Run, simulate, simulate_many
+from .tables import read_sweep
 
 __version__ = "0.1.0"
-__all__ = ["Gait", "GaitError", "Params", "Run", "find_gait", "return_map", "simulate",
-           "simulate_many"]
+__all__ = ["Gait", "GaitError", "Params", "Run", "find_gait", "read_sweep", "return_map",
+           "simulate", "simulate_many"]

@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from . import checks
 from .executors import run_batches
 from .params import Params
 from .progress import Progress
@@ -87,13 +88,20 @@ def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_step
     Raises
     ------
     ValueError
-        An empty or not 1-d grid, or theta1_d <= 0.
+        An empty or not 1-d grid, theta1_d <= 0, a value that is not finite, a grid above
+        checks.limit("points"), or t_transient < 0.
     """
     theta1_d, phase = np.asarray(theta1_d, float), np.asarray(phase, float)
     if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
         raise ValueError("theta1_d and phase must be non-empty 1-d grids")
     if np.any(theta1_d <= 0):
         raise ValueError(f"theta1_d = {float(theta1_d.min())!r}: must be > 0 (walking forward)")
+    for name, grid in (("theta1_d", theta1_d), ("phase", phase)):
+        if not np.all(np.isfinite(grid)):
+            raise ValueError(f"{name} = {float(grid[~np.isfinite(grid)][0])!r}: must be finite")
+    checks.within_limit("theta1_d x phase", theta1_d.size * phase.size, "points",
+                        "the grid of starts")
+    checks.real("t_transient", t_transient, 0.0, unit="s")
     starts = [(i * phase.size + j, float(a), float(b))
               for i, a in enumerate(theta1_d) for j, b in enumerate(phase)]
     labels = np.empty(len(starts), dtype=object)
@@ -131,6 +139,10 @@ def save_basin(b: Basin, path):
 def basin_over(params: Params, theta1_d=THETA1_D_RANGE, grid=GRID, **options) -> Basin:
     """``basin`` over the regular grid of ``grid[0]`` values of theta1_d(0) from
     ``theta1_d[0]`` to ``theta1_d[1]`` [rad/s] and ``grid[1]`` forcing phases over
-    [0, 2 pi); ``options`` go to ``basin``."""
+    [0, 2 pi); ``options`` go to ``basin``. The grid's size is checked (checks.limit)
+    before it is allocated."""
+    for value in theta1_d:
+        checks.real("theta1_d", value, 0.0, unit="rad/s", low_open=True)
+    checks.within_limit("grid", grid[0] * grid[1], "points", "the grid of starts")
     return basin(params, np.linspace(theta1_d[0], theta1_d[1], grid[0]),
                  np.linspace(0, 2 * np.pi, grid[1], endpoint=False), **options)

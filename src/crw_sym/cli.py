@@ -1,8 +1,10 @@
-"""The `crw` command line: it parses, the modules do the work.
+"""The `crw` command line: it parses, crw_sym.commands wires, the modules do the work.
 
 Every expected failure (a bad value, a failed run, a store that is not this sweep's)
 ends in one line on stderr and exit status 1, a usage error in status 2 (argparse's);
-a traceback is shown only for a genuine bug, with a line asking to report it.
+a traceback is shown only for a genuine bug, with a line asking to report it (and,
+with ``-v``, for an expected failure too). Every option's value is checked
+(crw_sym.options) before any work or output starts.
 """
 import argparse
 import os
@@ -11,16 +13,19 @@ import traceback
 from dataclasses import fields
 from pathlib import Path
 
-from . import basins, continuation, hysteresis, procedures, reports, sweep, tongues
-from .executors import SchedulerError, scheduler
-from .export import write_csv
+from . import __version__, basins, continuation, hysteresis, options, procedures, sweep, tongues
+from .commands import COMMANDS
+from .executors import CONNECT_TIMEOUT, SchedulerError
 from .files import OutputError
-from .orbits import GaitError, find_gait
+from .orbits import GaitError
 from .params import Params
-from .simulate import simulate
-from .store import Store, StoreError
+from .store import StoreError
 
 PARAM_NAMES = tuple(f.name for f in fields(Params))
+
+#: Seconds `crw simulate` runs by default: procedure A's transient and about 20 steps,
+#: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
+T_END = 120.0
 
 #: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
 DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin")
@@ -44,14 +49,29 @@ def _positive_int(text):
     return value
 
 
-def _command(sub, name, help, description=None, *, gait=False, out=True):
-    """A subcommand with --set, and --n/--m with ``gait``, --out/--pdf with ``out``."""
-    parser = sub.add_parser(name, help=help, description=description)
+def _common():
+    """The options every command has: -q, -v."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress bars and no messages on stderr (errors only)")
+    common.add_argument("-v", "--verbose", action="store_true",
+                        help="with a refusal, also its traceback (for reporting)")
+    return common
+
+
+def _command(sub, name, help, description=None, *, gait=False, out=True, json=False):
+    """A subcommand with -q/-v and --set; --n/--m with ``gait``, --out/--pdf with ``out``,
+    --json with ``json``."""
+    parser = sub.add_parser(name, help=help, description=description, parents=[_common()])
     _add_set(parser)
     if gait:
         _add_gait(parser)
     if out:
         _add_out(parser)
+    if json:
+        parser.add_argument("--json", action="store_true",
+                            help="print the result as one JSON document on stdout (the "
+                            "text goes to stderr)")
     return parser
 
 
@@ -67,9 +87,15 @@ def _add_gait(parser):
 
 
 def _add_executor(parser):
-    parser.add_argument("--workers", type=_positive_int, help="threads (default: every core)")
+    parser.add_argument("--workers", type=_positive_int,
+                        help="threads to run on (default: every core)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
-                        help="a dask.distributed scheduler to run on (pip install 'crw-sym[dask]')")
+                        help="a dask.distributed scheduler to run on (pip install "
+                        "'crw-sym[dask]'); it exchanges pickled data, which can run code: "
+                        "use only a scheduler you trust")
+    parser.add_argument("--connect-timeout", type=float, default=CONNECT_TIMEOUT,
+                        metavar="SECONDS",
+                        help="seconds to wait for the scheduler to answer (%(default)g)")
 
 
 def _add_out(parser):
@@ -78,10 +104,16 @@ def _add_out(parser):
     parser.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
 
 
+def _add_max_points(parser, what):
+    parser.add_argument("--max-points", type=_positive_int, default=continuation.MAX_POINTS,
+                        help=f"points of {what} at most (%(default)s)")
+
+
 def _parser():
     ap = argparse.ArgumentParser(prog="crw", description=(
         "Combined rimless wheel with an active wobbling mass: the paper's gait sweeps "
         "(procedures A, B and the prototype P), their stores, CSV and figures."))
+    ap.add_argument("--version", action="version", version=f"crw {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
     a = procedures.procedure("A")
     masses = "; ".join(f"{', '.join(map(str, m))} for {n}"
@@ -105,167 +137,95 @@ def _parser():
                     help="integrator tolerance (%(default)g)")
     _add_executor(sw)
     sw.add_argument("--no-figures", action="store_true", help="stores and CSV only")
-    sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.add_argument("--set-aside-stale", action="store_true",
                     help="a store made by another code version is renamed aside "
                     "(NAME.<version>.sqlite) and the sweep starts afresh, instead of refusing")
 
-    ex = sub.add_parser("export", help="write a store as tidy CSV")
-    ex.add_argument("store", type=Path)
-    ex.add_argument("-o", "--output", type=Path, help="CSV path (default: the store's, .csv)")
+    ex = sub.add_parser("export", help="write a store as tidy CSV", parents=[_common()],
+                        description="One row per recorded step; beside the CSV, CSV.json "
+                        "holds the unit of every column, the fixed parameters, the code "
+                        "version and the command.")
+    ex.add_argument("store", type=Path, help="the store (a crw sweep's NAME.sqlite)")
+    ex.add_argument("-o", "--output", type=Path,
+                    help="the CSV to write (default: the store's path, .csv)")
 
-    pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder")
+    pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder",
+                        parents=[_common()])
     _add_out(pl)
 
     _command(sub, "orbit", "find an n:m gait by Newton's method; its multipliers",
              "An n:m entrained gait (n steps in m forcing periods) as a fixed point of the "
-             "return map, seeded by a simulation from Eq (27).", gait=True, out=False)
+             "return map, seeded by a simulation from Eq (27).", gait=True, out=False,
+             json=True)
 
     co = _command(sub, "continue", "continue a gait in one parameter: folds, period doublings, "
                   "tori", "Pseudo-arclength continuation of the n:m gait found as by "
-                  "`crw orbit`.", gait=True)
-    co.add_argument("--parameter", default="f_c", choices=continuation.CONTINUABLE)
-    co.add_argument("--stop", type=float, required=True, help="value to continue towards")
-    co.add_argument("--max-points", type=_positive_int, default=continuation.MAX_POINTS)
+                  "`crw orbit`.", gait=True, json=True)
+    co.add_argument("--parameter", default="f_c", choices=continuation.CONTINUABLE,
+                    help="the parameter continued in (%(default)s)")
+    co.add_argument("--stop", type=float, required=True,
+                    help="value to continue towards (finite, in the parameter's unit)")
+    _add_max_points(co, "each branch")
     co.add_argument("--switch", type=int, default=0, metavar="DEPTH",
                     help="at each period doubling, switch to the doubled gait and continue "
-                    "it, DEPTH doublings deep (0)")
+                    "it, DEPTH >= 0 doublings deep (0)")
 
     to = _command(sub, "tongue", "edges of n:m entrainment in (f_c, phi) or (f_c, A_m)",
                   "Finds the n:m gait, continues it in f_c to its folds, follows each fold in "
-                  "two parameters, and draws the curves over a brute-force grid.", gait=True)
-    to.add_argument("--second", default=tongues.SECOND[0], choices=tongues.SECOND)
+                  "two parameters, and draws the curves over a brute-force grid.", gait=True,
+                  json=True)
+    to.add_argument("--second", default=tongues.SECOND[0], choices=tongues.SECOND,
+                    help="the parameter beside f_c (%(default)s)")
     to.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
-                    help="range of the second parameter")
+                    help="range of the second parameter, LO < HI, containing its value")
     to.add_argument("--f-c-range", type=float, nargs=2, default=list(tongues.F_C_RANGE),
-                    metavar=("LO", "HI"), help="(%(default)s Hz)")
+                    metavar=("LO", "HI"), help="range of f_c, LO < HI (%(default)s Hz)")
     to.add_argument("--grid", type=_positive_int, nargs=2, default=list(tongues.GRID),
                     metavar=("N_F_C", "N_SECOND"), help="brute-force grid (%(default)s)")
-    to.add_argument("--max-points", type=_positive_int, default=continuation.MAX_POINTS)
+    _add_max_points(to, "the branch and of each half of a fold curve")
 
     hy = _command(sub, "hysteresis", "quasi-static sweep up and down, the state carried from "
                   "value to value", "Each value starts from the last impact of the previous "
-                  "one; the two passes differ where attractors coexist.")
-    hy.add_argument("--parameter", default=hysteresis.SWEPT[0], choices=hysteresis.SWEPT)
-    hy.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"))
-    hy.add_argument("--step", type=float, default=hysteresis.STEP, help="(%(default)g)")
+                  "one; the two passes differ where attractors coexist.", json=True)
+    hy.add_argument("--parameter", default=hysteresis.SWEPT[0], choices=hysteresis.SWEPT,
+                    help="the parameter swept (%(default)s)")
+    hy.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
+                    help="range of the swept parameter, LO < HI")
+    hy.add_argument("--step", type=float, default=hysteresis.STEP,
+                    help="grid step of the swept parameter (%(default)g)")
     hy.add_argument("--transient", type=float, default=hysteresis.T_TRANSIENT,
-                    help="seconds per value (%(default)g)")
+                    help="seconds walked at each value (%(default)g)")
 
     ba = _command(sub, "basin", "basin of attraction over theta1_d(0) and the forcing phase",
                   "Runs from a grid of starts (the impact posture, the mass on L_d), each "
-                  "labelled by where it ends.")
+                  "labelled by where it ends.", json=True)
     ba.add_argument("--theta1-d", type=float, nargs=2, default=list(basins.THETA1_D_RANGE),
                     metavar=("LO", "HI"), help="range of theta1_d(0) [rad/s] (%(default)s)")
     ba.add_argument("--grid", type=_positive_int, nargs=2, default=list(basins.GRID),
                     metavar=("N_THETA", "N_PHASE"), help="grid size (%(default)s)")
-    ba.add_argument("--transient", type=float, default=a.t_transient, help="(%(default)g s)")
-    ba.add_argument("--steps", type=_positive_int, default=a.n_steps, help="(%(default)s)")
+    ba.add_argument("--transient", type=float, default=a.t_transient,
+                    help="seconds before recording (%(default)g)")
+    ba.add_argument("--steps", type=_positive_int, default=a.n_steps,
+                    help="recorded steps per run (%(default)s)")
     _add_executor(ba)
 
-    si = _command(sub, "simulate", "one run: status, steps and entrainment", out=False)
-    si.add_argument("--t-end", type=float, default=20.0, help="seconds to simulate (20)")
+    si = _command(sub, "simulate", "one run: status, steps and entrainment", out=False,
+                  json=True)
+    si.add_argument("--t-end", type=float, default=T_END,
+                    help="seconds to simulate (%(default)g: procedure A's transient, then "
+                    "about 20 steps)")
     si.add_argument("--last", type=_positive_int, default=5, help="steps to print (5)")
-    si.add_argument("--rtol", type=float, default=1e-10)
+    si.add_argument("--rtol", type=float, default=1e-10,
+                    help="integrator tolerance, relative and absolute (%(default)g)")
     return ap
-
-
-def _params(args):
-    """The one parameter builder: Table 1 with every --set."""
-    return Params(**dict(args.set))
-
-
-def _gait(args):
-    return find_gait(_params(args), args.n, args.m)
-
-
-def cmd_sweep(args):
-    jobs = [procedures.configure(name, args.set, args.masses, start=args.start, stop=args.stop,
-                                 step=args.step, t_transient=args.transient, n_steps=args.steps)
-            for name in args.procedures]
-    with scheduler(args.scheduler) as executor:
-        for line in sweep.sweep_and_report(
-                jobs, args.out, rtol=args.rtol, workers=args.workers, executor=executor,
-                progress=not args.quiet, set_aside_stale=args.set_aside_stale,
-                figures=not args.no_figures, pdf=args.pdf):
-            print(line, flush=True)
-
-
-def cmd_export(args):
-    with Store(args.store) as store:
-        out = args.output or args.store.with_suffix(".csv")
-        print(f"{write_csv(store, out)} rows written to {out}")
-
-
-def cmd_plot(args):
-    from .figures import draw_everything
-    print(f"figures: {', '.join(draw_everything(args.out, args.pdf))} in {args.out}")
-
-
-def cmd_simulate(args):
-    print(reports.run_report(simulate(_params(args), args.t_end, rtol=args.rtol,
-                                      atol=args.rtol), args.last))
-
-
-def cmd_orbit(args):
-    print(reports.gait_report(_gait(args)))
-
-
-def cmd_continue(args):
-    from .figures import branch_figure, branch_stem
-    g = _gait(args)
-    done = continuation.continue_with_doublings(g, args.parameter, stop=args.stop,
-                                                max_points=args.max_points, depth=args.switch)
-    for item in done:
-        stem = branch_stem(args.parameter, g.params, item.start.n, item.start.m,
-                           getattr(item.start.params, args.parameter))
-        path = continuation.save_branch(item.branch, g.params, args.out / f"{stem}.sqlite")
-        print(reports.branch_report(item, path))
-    path = branch_figure([item.branch for item in done], g, args.parameter, args.out, args.pdf)
-    print(f"figure: {path}")
-
-
-def cmd_tongue(args):
-    from .figures import tongue_figure, tongue_stem
-    g = _gait(args)
-    t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
-                       max_points=args.max_points)
-    data = tongues.save_tongue(t, args.out / f"{tongue_stem(g, args.second)}.sqlite")
-    print(f"{reports.tongue_report(t)}\nwritten to {data} and "
-          f"{tongue_figure(t, args.out, args.pdf)}")
-
-
-def cmd_hysteresis(args):
-    from .figures import hysteresis_figure, hysteresis_stem
-    p = _params(args)
-    up, down = hysteresis.hysteresis(p, args.parameter, *args.range, args.step,
-                                     t_transient=args.transient)
-    data = hysteresis.save_hysteresis(up, down, p, args.parameter, args.out / (
-        hysteresis_stem(p, args.parameter) + ".sqlite"))
-    print(f"{reports.hysteresis_report(up, down, args.parameter)}\nwritten to {data} and "
-          f"{hysteresis_figure(up, down, p, args.parameter, args.out, args.pdf)}")
-
-
-def cmd_basin(args):
-    from .figures import basin_figure, basin_stem
-    p = _params(args)
-    with scheduler(args.scheduler) as executor:
-        b = basins.basin_over(p, args.theta1_d, args.grid, t_transient=args.transient,
-                              n_steps=args.steps, workers=args.workers, executor=executor)
-    data = basins.save_basin(b, args.out / f"{basin_stem(p)}.sqlite")
-    print(f"{reports.basin_report(b)}; written to {data} and "
-          f"{basin_figure(b, args.out, args.pdf)}")
-
-
-COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
-            "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
-            "basin": cmd_basin, "simulate": cmd_simulate}
 
 
 def main(argv=None) -> int:
     """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
     parser = _parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
+    args.argv = argv
     if (args.command == "sweep" and len(args.procedures) != 1
             and any(v is not None for v in (args.start, args.stop, args.step))):
         parser.error("--start/--stop/--step need exactly one procedure "
@@ -275,6 +235,7 @@ def main(argv=None) -> int:
         matplotlib.use("Agg")
     expected = (ValueError, OSError, StoreError, GaitError, SchedulerError, OutputError)
     try:
+        options.check(args)
         COMMANDS[args.command](args)
     except BrokenPipeError:
         # The reader of stdout left (`crw sweep | head`): stop quietly, as a pipe would.
@@ -284,6 +245,8 @@ def main(argv=None) -> int:
         print(f"crw {args.command}: interrupted", file=sys.stderr)
         return 130
     except expected as e:
+        if args.verbose:
+            traceback.print_exc()
         print(f"crw {args.command}: {e}", file=sys.stderr)
         return 1
     except Exception:           # noqa: BLE001 - anything else is a bug: say so, with its trace

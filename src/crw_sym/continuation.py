@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import checks
 from .orbits import Gait, GaitError, gait_residual, reduce_time, return_map
 from .params import Params
 from .progress import Progress
@@ -185,13 +186,14 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
     Raises
     ------
     ValueError
-        A parameter not in CONTINUABLE, or bad step settings.
+        A parameter not in CONTINUABLE, bad step settings, or a stop that is not finite.
     """
     if not 0 < h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
     if int(max_points) < 2:
         raise ValueError(f"max_points = {max_points!r}: must be >= 2")
+    checks.real("stop", stop)
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
     direction = np.sign(stop - lam0) or 1.0
@@ -350,8 +352,11 @@ def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
     Raises
     ------
     ValueError
-        A parameter not in CONTINUABLE or bad continuation settings.
+        A parameter not in CONTINUABLE, bad continuation settings, a stop that is not
+        finite or a depth < 0.
     """
+    checks.integer("depth", depth, 0)
+    checks.real("stop", stop)
     todo, done, switched = [(gait, 0)], [], set()
     while todo:
         start, level = todo.pop(0)

@@ -35,14 +35,26 @@ def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size
             pool.shutdown(wait=True, cancel_futures=True)
 
 
+#: Seconds to wait for a dask.distributed scheduler to answer, by default.
+CONNECT_TIMEOUT = 10.0
+
+
 class SchedulerError(RuntimeError):
     """A dask.distributed scheduler that cannot be used."""
 
 
 @contextmanager
-def scheduler(address: str | None):
+def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
     """The executor of a dask.distributed client of the scheduler at ``address``, closed
-    on leaving; None (the local threads) without an address.
+    on leaving; None (the local threads) without an address. The client exchanges
+    pickled data with the scheduler, which can run code: the scheduler must be trusted.
+
+    Parameters
+    ----------
+    address : str or None
+        The scheduler's address (tcp://host:port).
+    timeout : float
+        Seconds to wait for it to answer.
 
     Raises
     ------
@@ -58,9 +70,11 @@ def scheduler(address: str | None):
         raise SchedulerError("--scheduler needs dask.distributed: "
                              "pip install 'crw-sym[dask]'") from None
     try:
-        client = Client(address, timeout="10s")
+        client = Client(address, timeout=f"{timeout}s")
     except (OSError, TimeoutError, ValueError) as e:
-        raise SchedulerError(f"scheduler = {address!r}: cannot be reached ({e})") from None
+        raise SchedulerError(f"--scheduler = {address!r}: no scheduler reached at it "
+                             f"within --connect-timeout = {timeout:g} s ({e}); it must be the "
+                             "address of a running scheduler, tcp://HOST:PORT") from None
     try:
         yield client.get_executor()
     finally:

@@ -1,4 +1,5 @@
-"""Tidy CSV from a store: one row per recorded step, with its run's parameters and status.
+"""Tidy CSV from a store: one row per recorded step, with its run's parameters and status,
+and beside it a JSON sidecar (CSV.json) saying what every column is.
 
 Columns: the run's m_c, f_c, phi and every other parameter that varies in the
 store, its status, time of the end (t_final: the failure time for a failed
@@ -8,17 +9,37 @@ keeps one row with empty descriptor fields; a missing value is an empty cell.
 Floats are written with repr, so the file is byte-identical for identical stores
 and reads back to the same doubles. A text cell that a spreadsheet would read as
 a formula (it begins with =, +, -, @, a tab or a carriage return) is prefixed
-with a quote; numbers are never altered. The file is written atomically and
-never over the store it reads (files.atomic_output).
+with a quote; numbers are never altered. The files are written atomically and
+never over the store they read (files.atomic_output).
+
+The sidecar holds the unit and type of every column (``columns``), what every run
+of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
+recorded steps and fixed parameters), the ``code_version`` that made the store and
+the ``command`` that wrote the CSV.
 """
 import csv
 import json
+import shlex
+import sys
+from pathlib import Path
 
-from .descriptors import STEP_FIELDS
+from .descriptors import N_PSI, STEP_FIELDS
 from .files import atomic_output
+from .params import LIMITS, RANGES
 
 RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m")
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+#: Unit of every column that is not a parameter ("" for a count or a label), and its
+#: type ("real", "integer" or "text"); a parameter's unit is that of Params.RANGES.
+UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "text"),
+         "n": ("", "integer"), "m": ("", "integer"), "k": ("", "integer"),
+         "t_start": ("s", "real"), "t_impact": ("s", "real"), "T": ("s", "real"),
+         "f_w": ("Hz", "real"), "t_w": ("s", "real"), "n_tc": ("", "integer"),
+         **{f"psi_{i + 1}": ("rad", "real") for i in range(N_PSI)},
+         "speed": ("m/s", "real"), "lambda2_min": ("N", "real"),
+         "legs": ("", "integer"), **{name: (unit, "real") for name, unit in LIMITS.items()},
+         **{name: (r[2], "real") for name, r in RANGES.items()}}
 
 
 def _cell(value):
@@ -31,8 +52,33 @@ def _cell(value):
     return str(value)
 
 
-def write_csv(store, path):
-    """Write ``store`` to ``path`` as CSV.
+def table(store) -> tuple[list[str], list[list]]:
+    """The rows of the CSV of ``store`` as values (None where missing), and its header."""
+    runs = store.runs()
+    params = [json.loads(r["params"]) for r in runs]
+    names = list(params[0]) if params else []
+    varied = [n for n in names if len({p[n] for p in params}) > 1]
+    shown = ["m_c", "f_c", "phi"] + [n for n in varied if n not in ("m_c", "f_c", "phi")]
+    steps = {}
+    for s in store.steps():
+        steps.setdefault((s["m_c"], s["value"]), []).append(s)
+    rows = []
+    for run, p in zip(runs, params):
+        head = [p[n] for n in shown] + [run[c] for c in RUN_COLUMNS]
+        recorded = steps.get((run["m_c"], run["value"]), [])
+        rows += [head + [s["k"]] + [s[c] for c in STEP_FIELDS] for s in recorded]
+        if not recorded:
+            rows.append(head + [None] * (1 + len(STEP_FIELDS)))
+    return [*shown, *RUN_COLUMNS, "k", *STEP_FIELDS], rows
+
+
+def sidecar_path(path) -> Path:
+    """The sidecar of the CSV at ``path``: ``path`` with .json appended."""
+    return Path(f"{path}.json")
+
+
+def write_csv(store, path, command: str | None = None) -> int:
+    """Write ``store`` to ``path`` as CSV, and its sidecar (``sidecar_path``).
 
     Parameters
     ----------
@@ -40,6 +86,9 @@ def write_csv(store, path):
         An open store.
     path : path-like
         The CSV file; written under a temporary name and renamed into place.
+    command : str, optional
+        The command that writes it, for the sidecar (default: this process's command
+        line).
 
     Returns
     -------
@@ -49,27 +98,19 @@ def write_csv(store, path):
     Raises
     ------
     crw_sym.files.OutputError
-        ``path`` is the store itself, another SQLite store, or a folder.
+        ``path`` or its sidecar is the store itself, another SQLite store, or a folder.
     """
-    runs = store.runs()
-    params = [json.loads(r["params"]) for r in runs]
-    names = list(params[0]) if params else []
-    varied = [n for n in names if len({p[n] for p in params}) > 1]
-    shown = ["m_c", "f_c", "phi"] + [n for n in varied if n not in ("m_c", "f_c", "phi")]
-    steps = {}
-    for s in store.steps():
-        steps.setdefault((s["m_c"], s["value"]), []).append(s)
-    n_rows = 0
+    header, rows = table(store)
     with atomic_output(path, [store.path], name="csv") as tmp, \
             open(tmp, "w", newline="") as f:
         out = csv.writer(f, lineterminator="\n")
-        out.writerow([*shown, *RUN_COLUMNS, "k", *STEP_FIELDS])
-        for run, p in zip(runs, params):
-            head = [_cell(p[n]) for n in shown] + [_cell(run[c]) for c in RUN_COLUMNS]
-            rows = steps.get((run["m_c"], run["value"]), [])
-            for s in rows:
-                out.writerow(head + [_cell(s["k"])] + [_cell(s[c]) for c in STEP_FIELDS])
-            if not rows:
-                out.writerow(head + [""] * (1 + len(STEP_FIELDS)))
-            n_rows += max(1, len(rows))
-    return n_rows
+        out.writerow(header)
+        out.writerows([_cell(v) for v in row] for row in rows)
+    sidecar = {"csv": Path(path).name,
+               "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
+                           for name in header],
+               "fixed": store.identity, "code_version": store.code_version,
+               "command": shlex.join(sys.argv) if command is None else command}
+    with atomic_output(sidecar_path(path), [store.path], name="csv sidecar") as tmp:
+        tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+    return len(rows)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from . import checks
 from .descriptors import classify, describe
 from .params import Params
 from .recorded import recorded_run
@@ -113,13 +114,17 @@ def hysteresis(params: Params, parameter: str, lo: float, hi: float, step: float
     Raises
     ------
     ValueError
-        A step that is not positive, hi <= lo, or as ``quasistatic``.
+        A step that is not positive, hi <= lo, an end that is not finite, a grid above
+        checks.limit("points"), or as ``quasistatic``.
     """
+    lo, hi = checks.real("lo", lo), checks.real("hi", hi)
     if not step > 0:
         raise ValueError(f"step = {step!r}: must be > 0")
     if not hi > lo:
         raise ValueError(f"hi = {hi!r}: must be > lo = {lo!r}")
     n = math.floor((hi - lo) / step + 1e-9)
+    checks.within_limit(f"step = {step!r}", 2 * (n + 1), "points",
+                        f"both passes of {parameter} from {lo:g} to {hi:g}")
     values = [round(lo + k * step, 12) for k in range(n + 1)]
     return quasistatic(params, parameter, values, **options), \
         quasistatic(params, parameter, values[::-1], **options)

@@ -9,6 +9,7 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from . import checks
 from .params import PROTOTYPE, Params
 
 #: The four wobbling masses of Figs 6, 7, 9-11, panels (a)-(d) [kg]; see README.
@@ -53,17 +54,24 @@ class Procedure:
                                  f"values are rounded to {DECIMALS} decimals)")
         if not self.stop >= self.start:
             raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
+        checks.within_limit(f"step = {self.step!r}", self.size(), "points",
+                            f"procedure {self.name}'s grid of {self.varied} from "
+                            f"{self.start:g} to {self.stop:g}")
         if not self.t_transient >= 0:
             raise ProcedureError(f"t_transient = {self.t_transient!r}: must be >= 0")
         if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
             raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
 
+    def size(self) -> int:
+        """The number of values of the grid of the varied parameter (checked against
+        checks.limit("points") before a grid is built)."""
+        return math.floor((self.stop - self.start) / self.step + 1e-9) + 1
+
     def values(self) -> list[float]:
         """The grid of the varied parameter. Each value is rounded to DECIMALS decimals,
         so that a finer or wider grid reproduces the coarse grid's values exactly."""
-        n = math.floor((self.stop - self.start) / self.step + 1e-9)
         return list(dict.fromkeys(round(self.start + i * self.step, DECIMALS)
-                                  for i in range(n + 1)))
+                                  for i in range(self.size())))
 
     def points(self, masses=M_C, base: Params | None = None) -> list[Params]:
         """Params of every run, mass by mass (each mass once), in grid order (A2/B2 start

@@ -14,6 +14,7 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
+from . import checks
 from .continuation import MAX_POINTS, Z_NAMES, continue_gait, correct, progress_bar, tangent
 from .executors import run_batches
 from .orbits import Gait, GaitError, gait_residual, reduce_time
@@ -236,8 +237,13 @@ def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
     GaitError
         The branch has no fold.
     ValueError
-        ``bounds`` do not contain the gait's ``second``, or a bad setting.
+        ``bounds`` do not contain the gait's ``second``, a range that is not finite and
+        increasing, a grid above checks.limit("points"), or a bad setting.
     """
+    for name, (lo, hi) in (("f_c_range", f_c_range), ("bounds", bounds)):
+        if not checks.real(name, hi) > checks.real(name, lo):
+            raise ValueError(f"{name} = ({lo!r}, {hi!r}): must be increasing")
+    checks.within_limit("grid", grid[0] * grid[1], "points", "the brute-force grid")
     with progress_bar(max_points, f"{gait.n}:{gait.m} gait in f_c", progress) as bar:
         branch = continue_gait(gait, "f_c", stop=f_c_range[1], max_points=max_points,
                                progress=bar)

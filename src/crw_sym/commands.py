@@ -1,0 +1,143 @@
+"""What each `crw` command does with its parsed arguments: call its workflow, save what
+it computed, and print the result.
+
+Results go to stdout: the text of crw_sym.reports or, with ``--json``, one JSON
+document (crw_sym.jsonable) and the text on stderr. Messages and progress bars go to
+stderr, none with ``--quiet``.
+"""
+import shlex
+import sys
+
+from . import basins, continuation, hysteresis, jsonable, procedures, reports, sweep, tongues
+from .executors import scheduler
+from .export import write_csv
+from .orbits import find_gait
+from .params import Params
+from .simulate import simulate
+from .store import Store
+
+
+def _params(args):
+    """The one parameter builder: Table 1 with every --set."""
+    return Params(**dict(args.set))
+
+
+def _gait(args):
+    return find_gait(_params(args), args.n, args.m)
+
+
+def _message(args, text):
+    if not args.quiet:
+        print(text, file=sys.stderr, flush=True)
+
+
+def _result(args, text, document):
+    """The result: ``text`` on stdout, or ``document`` as JSON on stdout and ``text`` as a
+    message with ``--json``."""
+    if args.json:
+        _message(args, text)
+        print(jsonable.dumps(document), flush=True)
+    else:
+        print(text, flush=True)
+
+
+def _command_line(args):
+    return shlex.join(["crw", *args.argv])
+
+
+def cmd_sweep(args):
+    jobs = [procedures.configure(name, args.set, args.masses, start=args.start, stop=args.stop,
+                                 step=args.step, t_transient=args.transient, n_steps=args.steps)
+            for name in args.procedures]
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        for line in sweep.sweep_and_report(
+                jobs, args.out, rtol=args.rtol, workers=args.workers, executor=executor,
+                progress=not args.quiet, set_aside_stale=args.set_aside_stale,
+                figures=not args.no_figures, pdf=args.pdf):
+            print(line, flush=True)
+
+
+def cmd_export(args):
+    with Store(args.store) as store:
+        out = args.output or args.store.with_suffix(".csv")
+        rows = write_csv(store, out, command=_command_line(args))
+    print(f"{rows} rows written to {out} (units and provenance in {out}.json)")
+
+
+def cmd_plot(args):
+    from .figures import draw_everything
+    stores = [f"{name}.sqlite" for name in procedures.PROCEDURES]
+    if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
+        raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
+                                f"({', '.join(stores)}); run `crw sweep --out` first")
+    print(f"figures: {', '.join(draw_everything(args.out, args.pdf))} in {args.out}")
+
+
+def cmd_simulate(args):
+    run = simulate(_params(args), args.t_end, rtol=args.rtol, atol=args.rtol)
+    _result(args, reports.run_report(run, args.last), jsonable.run(run))
+
+
+def cmd_orbit(args):
+    g = _gait(args)
+    _result(args, reports.gait_report(g), jsonable.gait(g))
+
+
+def cmd_continue(args):
+    from .figures import branch_figure, branch_stem
+    g = _gait(args)
+    done = continuation.continue_with_doublings(g, args.parameter, stop=args.stop,
+                                                max_points=args.max_points, depth=args.switch,
+                                                progress=not args.quiet)
+    text, branches = [], []
+    for item in done:
+        stem = branch_stem(args.parameter, g.params, item.start.n, item.start.m,
+                           getattr(item.start.params, args.parameter))
+        path = continuation.save_branch(item.branch, g.params, args.out / f"{stem}.sqlite")
+        text.append(reports.branch_report(item, path))
+        branches.append(jsonable.branch(item, path))
+    figure = branch_figure([item.branch for item in done], g, args.parameter, args.out, args.pdf)
+    _result(args, "\n".join([*text, f"figure: {figure}"]),
+            {"branches": branches, "figure": str(figure)})
+
+
+def cmd_tongue(args):
+    from .figures import tongue_figure, tongue_stem
+    g = _gait(args)
+    t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
+                       max_points=args.max_points, progress=not args.quiet)
+    data = tongues.save_tongue(t, args.out / f"{tongue_stem(g, args.second)}.sqlite")
+    figure = tongue_figure(t, args.out, args.pdf)
+    _result(args, f"{reports.tongue_report(t)}\nwritten to {data} and {figure}",
+            {**jsonable.tongue(t), "file": str(data), "figure": str(figure)})
+
+
+def cmd_hysteresis(args):
+    from .figures import hysteresis_figure, hysteresis_stem
+    p = _params(args)
+    up, down = hysteresis.hysteresis(p, args.parameter, *args.range, args.step,
+                                     t_transient=args.transient)
+    data = hysteresis.save_hysteresis(up, down, p, args.parameter, args.out / (
+        hysteresis_stem(p, args.parameter) + ".sqlite"))
+    figure = hysteresis_figure(up, down, p, args.parameter, args.out, args.pdf)
+    _result(args, f"{reports.hysteresis_report(up, down, args.parameter)}\nwritten to {data} "
+            f"and {figure}", {**jsonable.hysteresis(up, down, args.parameter),
+                              "file": str(data), "figure": str(figure)})
+
+
+def cmd_basin(args):
+    from .figures import basin_figure, basin_stem
+    p = _params(args)
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        b = basins.basin_over(p, args.theta1_d, args.grid, t_transient=args.transient,
+                              n_steps=args.steps, workers=args.workers, executor=executor,
+                              progress=not args.quiet)
+    data = basins.save_basin(b, args.out / f"{basin_stem(p)}.sqlite")
+    figure = basin_figure(b, args.out, args.pdf)
+    _result(args, f"{reports.basin_report(b)}; written to {data} and {figure}",
+            {**jsonable.basin(b), "file": str(data), "figure": str(figure)})
+
+
+COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
+            "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
+            "basin": cmd_basin, "simulate": cmd_simulate}
