@@ -131,3 +131,25 @@ def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
     with pytest.raises(ValueError, match="step = 0.01: procedure A's grid of f_c from 0 to 5 "
                                          "would need 501 points"):
         procedure("A", step=0.01)
+
+
+def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
+    """`crw simulate` and `crw orbit` with --out save what they computed, as the other
+    commands do."""
+    from crw_sym.cli import main
+    from crw_sym.descriptors import describe
+    from crw_sym.simulate import simulate
+    assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--out", str(tmp_path)]) == 0
+    assert main(["orbit", "--set", "f_c=3.0", "--out", str(tmp_path)]) == 0
+    assert capsys.readouterr().out.count(f"written to {tmp_path}") == 2
+    run = load(tmp_path / "run_fc3_mc1_phi0.07.sqlite")
+    expected = describe(simulate(Params(f_c=3.0), 10.0, rtol=1e-10, atol=1e-10))
+    assert (run.kind, run.code_version, run.settings["status"]) == ("run", STORE_VERSION,
+                                                                    "walking")
+    np.testing.assert_array_equal(run.tables["steps"]["T"], expected["T"])
+    np.testing.assert_array_equal(run.tables["steps"]["psi_2"], expected["psi_2"])  # NaN kept
+    gait = load(tmp_path / "gait_1to1_fc3_mc1.sqlite")
+    g = find_gait(Params(f_c=3.0))
+    assert gait.settings == {"n": 1, "m": 1, "stable": True}
+    np.testing.assert_array_equal(gait.tables["multipliers"]["re"], g.multipliers.real)
+    assert gait.tables["z"]["theta1_d"][0] == g.z[1] and gait.tables["z"]["f_w"][0] == g.f_w

@@ -59,15 +59,14 @@ def _common():
     return common
 
 
-def _command(sub, name, help, description=None, *, gait=False, out=True, json=False):
-    """A subcommand with -q/-v and --set; --n/--m with ``gait``, --out/--pdf with ``out``,
-    --json with ``json``."""
+def _command(sub, name, help, description=None, *, gait=False, pdf=True, json=False):
+    """A subcommand with -q/-v, --set and --out; --n/--m with ``gait``, --pdf with ``pdf``
+    (it draws figures), --json with ``json``."""
     parser = sub.add_parser(name, help=help, description=description, parents=[_common()])
     _add_set(parser)
     if gait:
         _add_gait(parser)
-    if out:
-        _add_out(parser)
+    _add_out(parser, pdf)
     if json:
         parser.add_argument("--json", action="store_true",
                             help="print the result as one JSON document on stdout (the "
@@ -98,10 +97,15 @@ def _add_executor(parser):
                         help="seconds to wait for the scheduler to answer (%(default)g)")
 
 
-def _add_out(parser):
-    parser.add_argument("--out", type=Path, default=Path("out"),
-                        help="output folder (default out)")
-    parser.add_argument("--pdf", action="store_true", help="also write every figure as PDF")
+def _add_out(parser, pdf=True):
+    """--out: a folder the command always saves into (out) if it draws figures (``pdf``),
+    else one it saves into only when given."""
+    parser.add_argument("--out", type=Path, default=Path("out") if pdf else None,
+                        help="output folder of the saved data and figures (default out)"
+                        if pdf else "save the result in this folder too (default: print only)")
+    if pdf:
+        parser.add_argument("--pdf", action="store_true",
+                            help="also write every figure as PDF")
 
 
 def _add_max_points(parser, what):
@@ -155,8 +159,8 @@ def _parser():
 
     _command(sub, "orbit", "find an n:m gait by Newton's method; its multipliers",
              "An n:m entrained gait (n steps in m forcing periods) as a fixed point of the "
-             "return map, seeded by a simulation from Eq (27).", gait=True, out=False,
-             json=True)
+             "return map, seeded by a simulation from Eq (27); with --out, saved as "
+             "OUT/gait_....sqlite.", gait=True, pdf=False, json=True)
 
     co = _command(sub, "continue", "continue a gait in one parameter: folds, period doublings, "
                   "tori", "Pseudo-arclength continuation of the n:m gait found as by "
@@ -209,7 +213,9 @@ def _parser():
                     help="recorded steps per run (%(default)s)")
     _add_executor(ba)
 
-    si = _command(sub, "simulate", "one run: status, steps and entrainment", out=False,
+    si = _command(sub, "simulate", "one run: status, steps and entrainment",
+                  "One run from Eq (27); with --out, its steps saved as OUT/run_....sqlite.",
+                  pdf=False,
                   json=True)
     si.add_argument("--t-end", type=float, default=T_END,
                     help="seconds to simulate (%(default)g: procedure A's transient, then "

@@ -8,7 +8,17 @@ stderr, none with ``--quiet``.
 import shlex
 import sys
 
-from . import basins, continuation, hysteresis, jsonable, procedures, reports, sweep, tongues
+from . import (
+    basins,
+    continuation,
+    hysteresis,
+    jsonable,
+    procedures,
+    reports,
+    results,
+    sweep,
+    tongues,
+)
 from .executors import scheduler
 from .export import write_csv
 from .orbits import find_gait
@@ -75,12 +85,24 @@ def cmd_plot(args):
 
 def cmd_simulate(args):
     run = simulate(_params(args), args.t_end, rtol=args.rtol, atol=args.rtol)
-    _result(args, reports.run_report(run, args.last), jsonable.run(run))
+    _saved(args, reports.run_report(run, args.last), jsonable.run(run), lambda: results.save_run(
+        run, args.out / f"{results.run_stem(run.params)}.sqlite", args.t_end))
 
 
 def cmd_orbit(args):
     g = _gait(args)
-    _result(args, reports.gait_report(g), jsonable.gait(g))
+    _saved(args, reports.gait_report(g), jsonable.gait(g), lambda: results.save_gait(
+        g, args.out / f"{results.gait_stem(g)}.sqlite"))
+
+
+def _saved(args, text, document, save):
+    """The result of a command that saves only with --out: ``save()`` then, the file
+    named in the text and the document."""
+    if args.out is None:
+        _result(args, text, document)
+        return
+    data = save()
+    _result(args, f"{text}\nwritten to {data}", {**document, "file": str(data)})
 
 
 def cmd_continue(args):

@@ -141,3 +141,42 @@ def load(path) -> Saved:
         raise StoreError(f"result = {str(path)!r}: is not a saved result ({e})") from None
     finally:
         db.close()
+
+
+# The saved forms of the two commands without a workflow module of their own: one run
+# (`crw simulate`) and one gait (`crw orbit`), with their file stems.
+
+def run_stem(params: Params) -> str:
+    """A run of `crw simulate`."""
+    return f"run_fc{params.f_c:g}_mc{params.m_c:g}_phi{params.phi:g}"
+
+
+def gait_stem(gait) -> str:
+    """A gait of `crw orbit`."""
+    return f"gait_{gait.n}to{gait.m}_fc{gait.params.f_c:g}_mc{gait.params.m_c:g}"
+
+
+def save_run(run, path, t_end: float) -> Path:
+    """Write a simulate.Run of ``t_end`` seconds [s] as a saved result (kind "run"):
+    table ``steps``, one row per recorded step with the descriptors of Section 4.1
+    (descriptors.STEP_FIELDS: times [s], f_w [Hz], psi [rad], speed [m/s], lambda2_min
+    [N]); its status and final time [s] in the settings."""
+    from .descriptors import STEP_FIELDS, describe
+    d = describe(run)
+    return save(path, "run", run.params, {"steps": {name: d[name] for name in STEP_FIELDS}},
+                t_end=t_end, status=run.status, t_final=run.t_final)
+
+
+def save_gait(gait, path) -> Path:
+    """Write an orbits.Gait as a saved result (kind "gait"): table ``z`` (its one row:
+    L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s], period [s], f_w [Hz], speed [m/s]),
+    table ``multipliers`` (re, im, largest modulus first) and table ``psi`` (its phase
+    differences [rad]); n, m and stability in the settings."""
+    from .continuation import Z_NAMES
+    mu = np.asarray(gait.multipliers)
+    return save(path, "gait", gait.params, {
+        "z": {**{name: [v] for name, v in zip(Z_NAMES, gait.z)}, "period": [gait.period],
+              "f_w": [gait.f_w], "speed": [gait.speed]},
+        "multipliers": {"re": mu.real, "im": mu.imag},
+        "psi": {"psi": np.asarray(gait.psi(), float)}}, n=gait.n, m=gait.m,
+        stable=bool(gait.stable))
