@@ -81,6 +81,24 @@ def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):
     assert None in run["steps"]["psi_2"]                    # NaN as null: standard JSON
 
 
+def test_the_gait_commands_print_their_results_and_files_as_json(tmp_path, capsys):
+    def document(argv):
+        assert main([*argv, "--json", "-q", "--out", str(tmp_path)]) == 0
+        out = capsys.readouterr()
+        assert out.err == ""
+        return json.loads(out.out)
+    b = document(["basin", "--set", "f_c=1.9", "--grid", "2", "3", "--transient", "5",
+                  "--steps", "3"])
+    assert len(b["labels"]) == 2 and len(b["labels"][0]) == 3 == len(b["phase"])
+    assert sum(b["fractions"].values()) == pytest.approx(1.0) and b["file"].endswith(".sqlite")
+    h = document(["hysteresis", "--set", "m_c=0.1", "--range", "3.5", "3.6", "--step", "0.1",
+                  "--transient", "5"])
+    assert h["up"]["values"] == [3.5, 3.6] == h["down"]["values"][::-1]
+    c = document(["continue", "--set", "f_c=3.0", "--stop", "3.05", "--max-points", "3"])
+    assert [len(branch["points"]) for branch in c["branches"]] == [3]
+    assert c["branches"][0]["points"][0]["value"] == 3.0 and c["figure"].endswith(".png")
+
+
 def test_the_readme_example_gives_the_answer_the_readme_promises(capsys):
     """`crw simulate --set f_c=3.5 --set m_c=0.1`, the defaults long enough to settle."""
     assert main(["simulate", "--set", "f_c=3.5", "--set", "m_c=0.1"]) == 0
