@@ -9,7 +9,7 @@ derivation hands it.
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-from . import control, events, taylor, variational
+from . import control, events, positions, taylor, variational
 from .symbols import (A_m, K_D, K_P, L, L3, L_d, L_d_d, L_d_dd, L_rail, alpha, f_c, g, m_c, m_w,
                       phi, u_max, v, x_reduced)
 
@@ -148,6 +148,10 @@ def emit(entries):
         ("crw_impact_posture", ("Eq (21): theta1 just before the impact, where the landing "
                                 "leg touches the slope, and just after it."), [("p", PARAMS)],
          [("theta1-", e["theta1_impact"]), ("theta1+", e["theta1_fall"])]),
+        ("crw_positions", "Fig 1: the walker's points, the rear stance tip at the origin (x, z "
+         "of each).", [("x", STATE), ("p", PARAMS)],
+         [(f"{name} {c}", e["positions"][2 * i + k]) for i, name in enumerate(positions.POINTS)
+          for k, c in enumerate("xz")]),
         ("crw_limits", ("The machine's limits, each a margin that falls through zero: the "
                         "rail of the wobbling mass (L_rail/2 - |L_c|) and the actuator "
                         "(u_max - |u|)."),

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import analysis, control, events, impact, model, printed, reduction, variational
+from . import analysis, control, events, impact, model, positions, printed, reduction, variational
 from .algebra import equal_on_circle
 from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
                       theta2, theta3, u, x_reduced)
@@ -253,6 +253,7 @@ def build():
     d = analysis.floor_distance()
     entries["floor_distance"] = ("4.1", d)
     entries["theta1_w"] = ("4.1", analysis.theta1_at_top(d))
+    entries["positions"] = ("Fig 1", positions.flat(positions.stance()))
     lam_rate = sum(sp.diff(entries["lambda2"][1], a) * b for a, b in zip(x_reduced, flow))
     entries["lambda2_rate"] = ("2.1, 10", lam_rate)
 

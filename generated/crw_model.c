@@ -763,6 +763,40 @@ void crw_impact_posture(const double *p, double *out)
     out[1] = -alpha + phi;  /* theta1+ */
 }
 
+void crw_positions(const double *x, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double L = p[2];
+    const double L3 = p[3];
+    const double phi = p[5];
+    const double alpha = p[6];
+    const double w0 = L*sin(theta1);
+    const double w1 = cos(theta1);
+    const double w2 = L*w1;
+    const double w3 = cos(phi);
+    const double w4 = L3*w3;
+    const double w5 = 2*w4;
+    const double w6 = sin(phi);
+    const double w7 = L3*w6;
+    const double w8 = -2*w7;
+    const double w9 = w0 + w4;
+    const double w10 = alpha - theta1;
+    const double w11 = 2*L*sin(alpha);
+    out[0] = w0;  /* rear hub x */
+    out[1] = w2;  /* rear hub z */
+    out[2] = w0 + w5;  /* fore hub x */
+    out[3] = w2 + w8;  /* fore hub z */
+    out[4] = w9;  /* body CoM x */
+    out[5] = w2 - w7;  /* body CoM z */
+    out[6] = -L_c*w6 + w9;  /* wobbling mass x */
+    out[7] = L*w1 - L_c*w3 - w7;  /* wobbling mass z */
+    out[8] = w5;  /* fore tip x */
+    out[9] = w8;  /* fore tip z */
+    out[10] = w11*cos(w10);  /* landing tip x */
+    out[11] = w11*sin(w10);  /* landing tip z */
+}
+
 void crw_limits(const double *x, double u, const double *p, double *out)
 {
     const double L_c = x[1];

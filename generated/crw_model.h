@@ -208,6 +208,22 @@ void crw_guards(const double *x, const double *p, double *out);
  */
 void crw_impact_posture(const double *p, double *out);
 
+/* Fig 1: the walker's points, the rear stance tip at the origin (x, z of each).
+ *   out[0]: rear hub x
+ *   out[1]: rear hub z
+ *   out[2]: fore hub x
+ *   out[3]: fore hub z
+ *   out[4]: body CoM x
+ *   out[5]: body CoM z
+ *   out[6]: wobbling mass x
+ *   out[7]: wobbling mass z
+ *   out[8]: fore tip x
+ *   out[9]: fore tip z
+ *   out[10]: landing tip x
+ *   out[11]: landing tip z
+ */
+void crw_positions(const double *x, const double *p, double *out);
+
 /* The machine's limits, each a margin that falls through zero: the rail of the wobbling mass (L_rail/2 - |L_c|) and the actuator (u_max - |u|).
  *   out[0]: rail
  *   out[1]: force

@@ -1,25 +1,100 @@
-"""The time-series figures of Section 3 are drawn, and show what the paper says."""
+"""The model figures show what the paper says, are drawn once from what model_series
+computed once, are redrawn only when their inputs change, and keep their legends off
+the data."""
 import numpy as np
+import pytest
 
-from crw_sym import figures
+from crw_sym import figures, gait_figures, model_series
+from crw_sym.cli import main
+
+A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
+           "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
 
 
-def test_fig4_tracking_error_jumps_after_every_impact(tmp_path):
+def test_fig4_tracking_error_jumps_after_every_impact():
     """Fig 4 (f_c = 3.0 Hz): the walker walks; L_c-dot jumps up at each impact (Eq 20)."""
-    run = figures.time_series(3.0, tmp_path / "fig4.png")
-    assert run.status == "walking" and (tmp_path / "fig4.png").stat().st_size > 10_000
+    table, run = model_series.series(3.0, t_end=5.0)
+    assert run.status == "walking" and set(model_series.SERIES) < set(table)
     assert np.all(run.steps["L_c_d_plus"] > run.steps["L_c_d_minus"])
 
 
-def test_fig8_is_a_1_to_2_entrained_step_with_t_c_either_side_of_t_w(tmp_path):
+def test_fig8_is_a_1_to_2_entrained_step_with_t_c_either_side_of_t_w():
     """Section 4.2: m_c = 0.1 kg, f_c = 3.5 Hz: two minima of L_c in one step, T = 2 / f_c."""
-    step = figures.fig8(tmp_path / "fig8.png")
-    assert abs((step["t_impact"] - step["t_start"]) - 2 / 3.5) < 1e-6
-    assert step["n_tc"] == 2 and step["t_c"][0] < step["t_w"] < step["t_c"][1]
+    table, marks = model_series.fig8_step(n=50)
+    when = dict(zip(marks["name"], marks["time"]))
+    assert abs(when["T"] - 2 / 3.5) < 1e-6
+    assert 0 < when["t_c1"] < when["t_w"] < when["t_c2"] < when["T"]
+    assert table["t"][0] > 0 and table["t"][-1] < when["T"]
 
 
-def test_fig3_and_fig5_are_written(tmp_path):
-    figures.time_series(1.0, tmp_path / "fig3.png", t_end=5.0)
-    runs = figures.fig5(tmp_path / "fig5.png", t_end=5.0)
-    assert len(runs) == 3
-    assert all((tmp_path / f).stat().st_size > 10_000 for f in ("fig3.png", "fig5.png"))
+def test_fig5_records_how_each_of_its_three_runs_ends():
+    """Fig 5's panels at 1.85, 1.90, 1.95 Hz, each with its outcome and end (the derived
+    model walks all three; the paper's (b) falls backward, see the README)."""
+    table, runs = model_series.fig5_runs(t_end=5.0)
+    assert list(runs["f_c"]) == list(model_series.F_C_FIG5)
+    assert set(np.unique(table["f_c"])) == set(model_series.F_C_FIG5)
+    assert all(t <= 5.0 for t in runs["t_final"])
+
+
+def test_R_of_the_rimless_wheel_is_cos_2_alpha_for_a_vanishing_wobbling_mass():
+    """Eq (22) at beta -> 0: the rimless wheel's cos(2 alpha)."""
+    assert model_series.R(np.pi / 8, 1e-9) == pytest.approx(np.cos(np.pi / 4), abs=1e-8)
+
+
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    """A small sweep with its figures, drawn once."""
+    out = tmp_path_factory.mktemp("drawn")
+    assert main(["sweep", *A_SMALL, "--out", str(out), "--pdf"]) == 0
+    return out
+
+
+def test_every_figure_is_png_at_300_dpi_and_pdf(drawn):
+    from PIL import Image
+    names = [f for _, _, f, _ in figures.STORE_FIGURES if f.endswith("fc")]
+    names += ["fig1_model", "fig2_R", "fig3", "fig4", "fig5", "fig8"]
+    for name in names:
+        with Image.open(drawn / f"{name}.png") as im:
+            assert round(im.info["dpi"][0]) == 300, name
+        assert (drawn / f"{name}.pdf").read_bytes()[:5] == b"%PDF-", name
+
+
+def test_nothing_unchanged_is_redrawn_and_a_changed_store_is(drawn):
+    assert figures.draw_everything(drawn, pdf=True) == []
+    (drawn / "fig3.pdf").unlink()
+    assert figures.draw_everything(drawn, pdf=True) == ["fig3.png"]
+    wider = [*A_SMALL[:5], "3.2", *A_SMALL[6:]]
+    assert main(["sweep", *wider, "--out", str(drawn), "--no-figures"]) == 0
+    assert set(figures.draw_everything(drawn, pdf=True)) == {
+        f"{f}.png" for name, _, f, _ in figures.STORE_FIGURES if name == "A"}
+
+
+def _overlaps(fig):
+    """Pairs (axes title, legend) where a legend covers part of a panel."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    FigureCanvasAgg(fig).draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [ax.get_window_extent(renderer) for ax in fig.axes if ax.get_visible()]
+    legends = [lg.get_window_extent(renderer) for lg in fig.legends]
+    return [(i, j) for i, a in enumerate(boxes) for j, b in enumerate(legends) if a.overlaps(b)]
+
+
+@pytest.mark.parametrize("kind", ["frequency", "phase", "failures", "speed"])
+def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, kind):
+    from crw_sym.store import Store
+    with Store(drawn / "A.sqlite") as store:
+        fig = getattr(gait_figures, kind)(store, title="t")
+        values = [r["value"] for r in store.runs()]
+    assert fig.legends and not _overlaps(fig)
+    lo, hi = fig.axes[0].get_xlim()
+    assert lo <= min(values) and hi >= max(values)
+    assert len({ax.get_ylim() for ax in fig.axes if ax.get_visible()}) == 1
+
+
+def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
+    from crw_sym import results
+    tables = results.load(drawn / model_series.FILE).tables
+    fig = figures.fig8(tables["fig8"], tables["fig8_marks"])
+    markers = {line.get_label(): line.get_marker() for line in fig.axes[1].lines}
+    assert markers["$t_{c1}$ (minimum of $L_c$)"] == "o"
+    assert markers["$t_{c2}$ (minimum of $L_c$)"] == "x"

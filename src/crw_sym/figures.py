@@ -1,28 +1,37 @@
-"""Model figures: Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8."""
+"""The catalogue of figures and the model figures: Fig 1 (the schematic, schematic.py),
+Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8, drawn from
+what model_series computed once. Every figure is drawn only when its inputs changed
+(redraw.py)."""
+import hashlib
 
-import matplotlib.pyplot as plt
 import numpy as np
 
-from . import kernel
-from .params import Params
-from .simulate import simulate
+from . import model_series, redraw
+from .drawing import legend_below, new_figure, save
 
-SAMPLE_DT = 1e-3
-
-
-def R(alpha, beta):
-    """Eq (22), theta1_d+ / theta1_d-, as the compiled impact map (Eq 16) applies it:
-    a unit pre-impact theta1_d with L_c = L_c_d = 0, m_w = 1 and m_c = beta."""
-    p = Params(m1=0.25, m3=0.5, m_c=float(beta)).kernel_array(alpha=alpha)    # m_w = 1
-    return kernel.impact(p, np.array([0.07 + alpha, 0.0, 1.0, 0.0]))[2]
+PANELS = "abcdefghijklmnopqrstuvwxyz"
 
 
-def fig2(path, n=181):
-    """Fig 2: R(alpha, beta) over 0 <= alpha <= pi/4 and 1e-3 <= beta <= 1e3 (log beta)."""
-    alpha = np.linspace(0.0, np.pi / 4, n)
-    log_beta = np.linspace(-3, 3, n)
-    grid = np.array([[R(a, 10.0 ** b) for a in alpha] for b in log_beta])
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.3))
+def _letter(ax, i):
+    """The paper's panel letter, "(a)", at the panel's upper left, outside the data."""
+    ax.set_title(f"({PANELS[i]})", loc="left", fontsize=10, fontweight="bold")
+
+
+def _written(fig, path, pdf):
+    if path is not None:
+        save(fig, path, pdf)
+    return fig
+
+
+def fig2(table, path=None, *, pdf=False, fig=None):
+    """Fig 2: R(alpha, beta) of Eq (22) over 0 <= alpha <= pi/4 and 1e-3 <= beta <= 1e3
+    (log beta), from model_series.r_grid's ``table``: (a) the map, (b) cuts at five beta."""
+    n = int(round(np.sqrt(table["R"].size)))
+    alpha = table["alpha"].reshape(n, n)[0]
+    log_beta = table["log_beta"].reshape(n, n)[:, 0]
+    grid = table["R"].reshape(n, n)
+    fig = fig or new_figure(11, 4.6)
+    a1, a2 = fig.subplots(1, 2)
     cs = a1.contourf(alpha, log_beta, grid, levels=np.linspace(0, 1, 21), cmap="viridis")
     a1.contour(alpha, log_beta, grid, levels=np.linspace(0.1, 0.9, 9), colors="k",
                linewidths=0.4)
@@ -31,101 +40,126 @@ def fig2(path, n=181):
     a1.set_ylabel(r"$\log_{10}\beta$")
     fig.colorbar(cs, ax=a1, label=r"$R(\alpha, \beta)$")
     for b in (-3, -1, 0, 1, 3):
-        a2.plot(alpha, [R(a, 10.0 ** b) for a in alpha], label=rf"$\beta = 10^{{{b}}}$")
+        a2.plot(alpha, grid[np.argmin(abs(log_beta - b))], label=rf"$\beta = 10^{{{b}}}$")
     a2.plot(alpha, np.cos(2 * alpha), "k:", lw=0.8, label=r"$\cos 2\alpha$ (rimless wheel)")
     a2.set_xlabel(r"$\alpha$ [rad]")
     a2.set_ylabel(r"$R$")
     a2.grid(alpha=0.3)
-    a2.legend(fontsize=7)
-    fig.suptitle("Eq (22): the ratio of angular velocities at impact (white: alpha = pi/8)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return grid
+    for i, ax in enumerate((a1, a2)):
+        _letter(ax, i)
+    legend_below(fig, [a2], ncol=6)
+    fig.suptitle(r"Fig 2: Eq (22), the ratio of angular velocities at impact "
+                 r"(white: $\alpha = \pi/8$)")
+    return _written(fig, path, pdf)
 
 
-def _run(params, t_end):
-    t = np.arange(0.0, t_end + SAMPLE_DT / 2, SAMPLE_DT)
-    return simulate(params, t_end, t_samples=t)
+#: Figs 3 and 4's panels (a)-(f): model_series.SERIES with their axis labels.
+ROWS = {"theta1": r"$\theta_1$ [rad]", "L_c": r"$L_c$ [m]", "e": r"$L_d - L_c$ [m]",
+        "L_c_d": r"$\dot L_c$ [m/s]", "u": r"$u$ [N]", "lambda2": r"$\lambda_2$ [N]"}
 
 
-def time_series(f_c, path, t_end=10.0):
-    """Figs 3 and 4: theta1, L_c with its tracking error, L_c-dot, u and lambda2 at f_c."""
-    run = _run(Params(f_c=f_c), t_end)
-    t = run.sample("t")
-    rows = [("theta1", r"$\theta_1$ [rad]"), ("L_c", r"$L_c$ [m]"), ("e", r"$L_d - L_c$ [m]"),
-            ("L_c_d", r"$\dot L_c$ [m/s]"), ("u", r"$u$ [N]"), ("lambda2", r"$\lambda_2$ [N]")]
-    fig, axes = plt.subplots(len(rows), 1, figsize=(7, 11), sharex=True)
-    for ax, (name, label) in zip(axes, rows):
-        ax.plot(t, run.sample(name), lw=0.8)
+def time_series(table, f_c, path=None, *, number, pdf=False, fig=None):
+    """Figs 3 and 4 (``number``): (a) theta1, (b) L_c, (c) the tracking error, (d) L_c-dot,
+    (e) u, (f) lambda2 against t at f_c, from model_series.series's ``table``."""
+    fig = fig or new_figure(7, 11)
+    axes = fig.subplots(len(ROWS), 1, sharex=True)
+    for i, (ax, (name, label)) in enumerate(zip(axes, ROWS.items())):
+        ax.plot(table["t"], table[name], lw=0.8)
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
+        _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"f_c = {f_c} Hz (Table 1, Eq 27 start): {run.status}")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return run
+    fig.suptitle(f"Fig {number}: simulation at $f_c$ = {f_c:g} Hz (Table 1, Eq 27 start)")
+    return _written(fig, path, pdf)
 
 
-def fig5(path, t_end=20.0):
-    """Fig 5: theta1 for f_c = 1.85, 1.90, 1.95 Hz."""
-    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
-    runs = []
-    for ax, f_c in zip(axes, (1.85, 1.90, 1.95)):
-        run = _run(Params(f_c=f_c), t_end)
-        ax.plot(run.sample("t"), run.sample("theta1"), lw=0.8)
+def fig5(table, runs, path=None, *, pdf=False, fig=None):
+    """Fig 5: theta1 against t at the three f_c of model_series.F_C_FIG5, panels (a)-(c),
+    each titled with how its run ended."""
+    fig = fig or new_figure(7, 7.5)
+    axes = fig.subplots(len(runs["f_c"]), 1, sharex=True, sharey=True)
+    for i, (ax, f_c, status, t_final) in enumerate(zip(axes, runs["f_c"], runs["status"],
+                                                       runs["t_final"])):
+        sel = table["f_c"] == f_c
+        ax.plot(table["t"][sel], table["theta1"][sel], lw=0.8)
         ax.set_ylabel(r"$\theta_1$ [rad]")
-        ax.set_title(f"f_c = {f_c} Hz: {run.status}"
-                     + (f" at t = {run.t_final:.2f} s" if run.status != "walking" else ""))
+        end = "" if status == "walking" else f" at t = {t_final:.2f} s"
+        ax.set_title(f"$f_c$ = {f_c:.2f} Hz: {status.replace('_', ' ')}{end}")
         ax.grid(alpha=0.3)
-        runs.append(run)
+        _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return runs
+    fig.suptitle("Fig 5: three consecutive values of $f_c$")
+    return _written(fig, path, pdf)
 
 
-def fig8(path, m_c=0.1, t_transient=100.0):
-    """Fig 8: one steady step (phi = 0.07, f_c = 3.5 Hz, m_c = 0.1 kg) of theta1 and L_c,
-    with t_w and the minima t_c of L_c marked."""
-    p = Params(m_c=m_c, f_c=3.5)
-    run = simulate(p, t_transient + 2.0)
-    if run.status != "walking" or len(run.steps) < 2:
-        raise RuntimeError(f"Fig 8: the run did not walk ({run.status} at {run.t_final:.2f} s)")
-    step = run.steps[-1]
-    t = np.linspace(step["t_start"], step["t_impact"], 402)[1:-1]   # inside the stance
-    dense = simulate(p, step["t_impact"], t_samples=t)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    t0 = step["t_start"]
-    a1.plot(t - t0, dense.sample("theta1"))
+#: Fig 8's markers of the two minima of L_c: as Fig 7's circle and cross.
+TC_STYLE = {"t_c1": ("o", ":", "C0"), "t_c2": ("x", "-.", "C3")}
+
+
+def fig8(table, marks, path=None, *, pdf=False, fig=None):
+    """Fig 8: one steady step of theta1 and L_c (model_series.fig8_step), with t_w and the
+    minima of L_c marked: t_c1 by a circle, t_c2 by a cross (Fig 7's two phases)."""
+    when = dict(zip(marks["name"], marks["time"]))
+    fig = fig or new_figure(7, 5.8)
+    a1, a2 = fig.subplots(2, 1, sharex=True)
+    a1.plot(table["t"], table["theta1"], color="k", lw=1)
     a1.set_ylabel(r"$\theta_1$ [rad]")
-    a2.plot(t - t0, dense.sample("L_c"))
+    a2.plot(table["t"], table["L_c"], color="k", lw=1)
     a2.set_ylabel(r"$L_c$ [m]")
-    for ax in (a1, a2):
-        ax.axvline(step["t_w"] - t0, color="k", ls="--", lw=0.8, label="$t_w$")
-        for i, tc in enumerate(step["t_c"][:step["n_tc"]]):
-            ax.axvline(tc - t0, color="r", ls=":", lw=0.8, label=f"$t_{{c{i + 1}}}$")
+    for i, ax in enumerate((a1, a2)):
+        ax.axvline(when["t_w"], color="0.4", ls="--", lw=0.8, label="$t_w$")
+        for name, (_, style, color) in TC_STYLE.items():
+            if name in when:
+                ax.axvline(when[name], color=color, ls=style, lw=0.8)
         ax.grid(alpha=0.3)
-    a1.legend(loc="best")
+        _letter(ax, i)
+    for name, (marker, _, color) in TC_STYLE.items():
+        if name in when:
+            a2.plot(when[name], np.interp(when[name], table["t"], table["L_c"]), marker,
+                    color=color, ms=8, mfc="none", mew=1.5,
+                    label=f"$t_{{c{name[-1]}}}$ (minimum of $L_c$)")
     a2.set_xlabel("time within the step [s]")
-    fig.suptitle(f"one step at t = {t0:.2f} s, T = {step['t_impact'] - t0:.4f} s "
-                 f"(f_c = 3.5 Hz, m_c = {m_c} kg, phi = 0.07)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return step
+    p = model_series.FIG8
+    fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s ($f_c$ = {p['f_c']} Hz, "
+                 f"$m_c$ = {p['m_c']} kg, $\\phi$ = 0.07 rad)")
+    legend_below(fig, [a1, a2], ncol=3)
+    return _written(fig, path, pdf)
 
 
-def draw_all(out):
-    """Figs 2, 3, 4, 5 and 8 into the folder ``out``; returns the file names."""
-    fig2(out / "fig2_R.png")
-    time_series(1.0, out / "fig3.png")
-    time_series(3.0, out / "fig4.png")
-    fig5(out / "fig5.png")
-    fig8(out / "fig8.png")
-    return ["fig2_R.png", "fig3.png", "fig4.png", "fig5.png", "fig8.png"]
+def draw_model_figures(out, pdf=False):
+    """Figs 1, 2, 3, 4, 5 and 8 into the folder ``out``, each only if its inputs changed
+    (the tables from model_series.load_or_compute); returns the file names drawn now."""
+    from . import schematic
+    tables, _ = model_series.load_or_compute(out)
+    jobs = {
+        "fig1_model.png": (lambda p: schematic.fig1(p, pdf=pdf), ()),
+        "fig2_R.png": (lambda p: fig2(tables["fig2"], p, pdf=pdf), ("fig2",)),
+        "fig3.png": (lambda p: time_series(tables["fig3"], model_series.F_C_SERIES["fig3"], p,
+                                           number=3, pdf=pdf), ("fig3",)),
+        "fig4.png": (lambda p: time_series(tables["fig4"], model_series.F_C_SERIES["fig4"], p,
+                                           number=4, pdf=pdf), ("fig4",)),
+        "fig5.png": (lambda p: fig5(tables["fig5"], tables["fig5_runs"], p, pdf=pdf),
+                     ("fig5", "fig5_runs")),
+        "fig8.png": (lambda p: fig8(tables["fig8"], tables["fig8_marks"], p, pdf=pdf),
+                     ("fig8", "fig8_marks")),
+    }
+    drawn = []
+    for file, (draw, inputs) in jobs.items():
+        key = redraw.digest(file, pdf, [_table_digest(tables[n]) for n in inputs])
+        if not redraw.fresh(out / file, key, pdf):
+            draw(out / file)
+            redraw.mark(out / file, key)
+            drawn.append(file)
+    return drawn
+
+
+def _table_digest(table):
+    return {name: hash_array(column) for name, column in table.items()}
+
+
+def hash_array(column):
+    """A short sha256 of an array's bytes."""
+    return hashlib.sha256(np.ascontiguousarray(column).tobytes()).hexdigest()[:16]
 
 
 #: Every figure drawn from the stores: (procedure, drawing function of gait_figures,
@@ -145,7 +179,8 @@ STORE_FIGURES = (
 
 def draw_store_figures(out, pdf=False, procedures=None):
     """Every figure of STORE_FIGURES whose store ``out/NAME.sqlite`` exists (of
-    ``procedures`` only, if given) into ``out``; returns the file names."""
+    ``procedures`` only, if given) into ``out``, each only if its store's content, its
+    title or the drawing code changed; returns the file names drawn now."""
     from . import gait_figures
     from .store import Store
     written = []
@@ -154,18 +189,23 @@ def draw_store_figures(out, pdf=False, procedures=None):
         if (procedures and name not in procedures) or not path.is_file():
             continue
         with Store(path) as store:
-            getattr(gait_figures, kind)(store, out / f"{file}.png", title=title, pdf=pdf)
-        written.append(f"{file}.png")
+            key = redraw.digest(file, kind, title, pdf, store.identity, store.runs(),
+                                store.steps())
+            target = out / f"{file}.png"
+            if not redraw.fresh(target, key, pdf):
+                getattr(gait_figures, kind)(store, target, title=title, pdf=pdf)
+                redraw.mark(target, key)
+                written.append(target.name)
     return written
 
 
 def draw_everything(out, pdf=False, procedures=None):
-    """The store figures (draw_store_figures), then Figs 2, 3, 4, 5 and 8 (draw_all) into
-    the folder ``out``; returns the file names. Raises FileNotFoundError if there is no
-    folder ``out``."""
+    """The store figures (draw_store_figures), then Figs 1, 2, 3, 4, 5 and 8
+    (draw_model_figures) into the folder ``out``; returns the file names drawn now.
+    Raises FileNotFoundError if there is no folder ``out``."""
     if not out.is_dir():
         raise FileNotFoundError(f"out = {str(out)!r}: no such folder (run `crw sweep` first)")
-    return draw_store_figures(out, pdf, procedures) + draw_all(out)
+    return draw_store_figures(out, pdf, procedures) + draw_model_figures(out, pdf)
 
 
 # File names of the other commands' outputs: each writes STEM.sqlite (results.save) and

@@ -1,7 +1,11 @@
 """Figures of Section 4 from sweep stores: Figs 6, 7, 9 (procedure A), 10, 11 (B), the
-walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13)."""
-import matplotlib.pyplot as plt
+walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13).
+
+Every function takes an optional ``fig=`` (or ``ax=``) to draw into, writes ``path``
+(and its PDF with ``pdf``) when given, and returns the figure."""
 import numpy as np
+
+from .drawing import legend_below, new_figure, save
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
 PANELS = "abcdefghijklmnopqrstuvwxyz"
@@ -14,51 +18,57 @@ def _columns(store):
     return cols, store.runs()
 
 
-def _panels(masses, title):
+def _panels(masses, title, fig=None):
+    """One panel per m_c on a grid of two rows (one for two masses or fewer), sharing
+    both axes; every panel keeps its tick labels."""
     n = len(masses)
     rows = 2 if n > 2 else 1
     cols = (n + rows - 1) // rows
-    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 3.8 * rows), squeeze=False,
-                             sharex=True)
-    axes = axes.ravel()
+    fig = fig or new_figure(5.2 * cols, 3.8 * rows + 0.5)
+    axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True).ravel()
     for ax in axes[n:]:
         ax.set_visible(False)
+    for ax in axes:
+        ax.tick_params(labelbottom=True, labelleft=True)
     fig.suptitle(title)
     return fig, axes[:n]
 
 
-def _save(fig, path, pdf):
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    if pdf:
-        fig.savefig(path.with_suffix(".pdf"))
-    plt.close(fig)
+def _finish(fig, axes, runs, path, pdf):
+    """The x range of every panel the procedure's whole grid (as the paper's axes),
+    one legend below the panels, the files written; returns ``fig``."""
+    values = [r["value"] for r in runs]
+    if values:
+        lo, hi = min(values), max(values)
+        axes[0].set_xlim(lo - 0.01 * (hi - lo), hi + 0.01 * (hi - lo))
+    legend_below(fig, axes)
+    return _written(fig, path, pdf)
 
 
 def _masses(runs):
     return sorted({r["m_c"] for r in runs})
 
 
-def _decorate(ax, i, m_c, ylabel, varied, legend="upper left"):
-    ax.set_title(f"({PANELS[i]}) $m_c$ = {m_c:g} kg")
+def _decorate(ax, i, m_c, ylabel, varied, note=""):
+    ax.set_title(f"({PANELS[i]}) $m_c$ = {m_c:g} kg{note}")
     ax.set_ylabel(ylabel)
     ax.set_xlabel(LABEL.get(varied, varied))
     ax.grid(alpha=0.3)
-    ax.legend(loc=legend, fontsize=7)
 
 
-def frequency(store, path, *, title, pdf=False):
+def frequency(store, path=None, *, title, pdf=False, fig=None):
     """Figs 6 and 10: f_w of every recorded step against the varied parameter,
     one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title)
+    fig, axes = _panels(masses, title, fig)
     f_c_fixed = store.identity["params"].get("f_c")
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         sel = cols["m_c"] == m_c if cols else np.zeros(0, bool)
         if cols:
-            ax.plot(cols["value"][sel], cols["f_w"][sel], ".", ms=2.5, color="C0")
+            ax.plot(cols["value"][sel], cols["f_w"][sel], ".", ms=2.5, color="C0",
+                    label="$f_w$ of every recorded step")
         x = np.array([r["value"] for r in runs if r["m_c"] == m_c])
         if varied == "f_c":
             ax.plot(x, x, "k--", lw=0.6, label="$f_w = f_c$")
@@ -66,17 +76,17 @@ def frequency(store, path, *, title, pdf=False):
         elif f_c_fixed is not None:
             ax.axhline(f_c_fixed, color="k", ls="--", lw=0.6, label="$f_w = f_c$")
             ax.axhline(f_c_fixed / 2, color="k", ls=":", lw=0.6, label="$f_w = f_c/2$")
-        _decorate(ax, i, m_c, "$f_w$ [Hz]", varied, "upper left")
-    _save(fig, path, pdf)
+        _decorate(ax, i, m_c, "$f_w$ [Hz]", varied)
+    return _finish(fig, axes, runs, path, pdf)
 
 
-def phase(store, path, *, title, pdf=False):
+def phase(store, path=None, *, title, pdf=False, fig=None):
     """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
     minimum of a step as a circle, the second as a cross (Fig 7's two phases)."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title)
+    fig, axes = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         if cols:
             sel = cols["m_c"] == m_c
@@ -85,39 +95,38 @@ def phase(store, path, *, title, pdf=False):
             ax.plot(cols["value"][sel], cols["psi_2"][sel], "x", ms=3, mew=0.6, color="C3",
                     label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
-        _decorate(ax, i, m_c, r"$\psi$ [rad]", varied, "lower left")
-    _save(fig, path, pdf)
+        _decorate(ax, i, m_c, r"$\psi$ [rad]", varied)
+    return _finish(fig, axes, runs, path, pdf)
 
 
-def failures(store, path, *, title, pdf=False):
+def failures(store, path=None, *, title, pdf=False, fig=None):
     """Fig 9: the cause of every unsteady gait against the varied parameter, at the
-    time it happened: x falling backward, triangle lift-off (lambda2 <= 0)."""
+    time it happened: x falling backward, filled triangle lift-off (lambda2 <= 0), as the
+    paper's markers; each panel's title counts them."""
     _, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title)
+    fig, axes = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         mine = [r for r in runs if r["m_c"] == m_c]
+        counts = []
         for status, marker, color, label in (("fell_backward", "x", "C0", "falling backward"),
                                              ("lift_off", "^", "C3", r"negative $\lambda_2$")):
             x = [r["value"] for r in mine if r["status"] == status]
             y = [r["t_final"] for r in mine if r["status"] == status]
-            ax.plot(x, y, marker, color=color, ms=4, mfc="none" if marker == "^" else None,
-                    label=f"{label} ({len(x)})")
-        lo = min(r["value"] for r in mine)
-        hi = max(r["value"] for r in mine)
-        ax.set_xlim(lo - 0.02 * (hi - lo), hi + 0.02 * (hi - lo))
-        _decorate(ax, i, m_c, "time of failure [s]", varied, "upper left")
-    _save(fig, path, pdf)
+            ax.plot(x, y, marker, color=color, ms=4, label=label)
+            counts.append(f"{len(x)} {'x' if marker == 'x' else '▲'}")
+        _decorate(ax, i, m_c, "time of failure [s]", varied, f": {', '.join(counts)}")
+    return _finish(fig, axes, runs, path, pdf)
 
 
-def speed(store, path, *, title, pdf=False):
+def speed(store, path=None, *, title, pdf=False, fig=None):
     """Walking speed (step length 2 L sin(alpha) over T) of every recorded step, and
     each run's mean, against the varied parameter; one panel per m_c."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title)
+    fig, axes = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         xs = np.array([r["value"] for r in runs if r["m_c"] == m_c])
         if cols:
@@ -126,11 +135,11 @@ def speed(store, path, *, title, pdf=False):
             ax.plot(x, v, ".", ms=2, color="C0", alpha=0.5, label="every step")
             mean = [v[x == u].mean() if np.any(x == u) else np.nan for u in xs]
             ax.plot(xs, mean, "-", color="C1", lw=1, label="run mean (gaps: failed runs)")
-        _decorate(ax, i, m_c, "walking speed [m/s]", varied, "upper left")
-    _save(fig, path, pdf)
+        _decorate(ax, i, m_c, "walking speed [m/s]", varied)
+    return _finish(fig, axes, runs, path, pdf)
 
 
-def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
+def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=None):
     """Continued branches against their parameter: theta1_d just after impact, the
     mean f_w and psi; stable points solid, unstable dashed, bifurcations marked;
     over the brute-force f_w (Fig 6) and psi (Fig 7) of the sweep store ``sweep``
@@ -138,7 +147,8 @@ def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
     from dataclasses import replace
 
     from .orbits import phases
-    fig, axes = plt.subplots(3, 1, figsize=(7, 9.5), sharex=True)
+    fig = fig or new_figure(7, 10)
+    axes = fig.subplots(3, 1, sharex=True)
     if sweep is not None:
         cols, _ = _columns(sweep)
         if cols:
@@ -167,10 +177,26 @@ def bifurcation(branches, base, path, *, sweep=None, title, pdf=False):
     for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", r"$\psi$ [rad]")):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="best")
+        ax.tick_params(labelbottom=True)
     axes[-1].set_xlabel(LABEL.get(branches[0].parameter, branches[0].parameter))
     fig.suptitle(title)
-    _save(fig, path, pdf)
+    legend_below(fig, axes, ncol=3)
+    return _written(fig, path, pdf)
+
+
+def _axes(ax, width, height):
+    """``ax``'s figure and ``ax``, or a new figure of ``width`` x ``height`` inches and its
+    one axes."""
+    if ax is not None:
+        return ax.figure, ax
+    fig = new_figure(width, height)
+    return fig, fig.subplots()
+
+
+def _written(fig, path, pdf):
+    if path is not None:
+        save(fig, path, pdf)
+    return fig
 
 
 def _categorical(ax, labels, x, y):
@@ -191,39 +217,39 @@ def _categorical(ax, labels, x, y):
         ax.plot([], [], "s", color=c, ms=8, label=f"{k.replace('_', ' ')} ({100 * share:.0f}%)")
 
 
-def basin_map(basin, path, *, title, pdf=False):
+def basin_map(basin, path=None, *, title, pdf=False, ax=None):
     """A basin of attraction: every start of the grid (theta1_d(0), forcing phase)
     coloured by where its run ends."""
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = _axes(ax, 7, 5.5)
     _categorical(ax, basin.labels, basin.phase, basin.theta1_d)
-    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    legend_below(fig, [ax])
     ax.set_xlabel(r"forcing phase $2\pi f_c t_0$ at the first impact [rad]")
     ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
     fig.suptitle(title)
-    _save(fig, path, pdf)
+    return _written(fig, path, pdf)
 
 
-def tongue_map(curves, labels, f_c, q, second, path, *, title, pdf=False):
+def tongue_map(curves, labels, f_c, q, second, path=None, *, title, pdf=False, ax=None):
     """Fold curves (the edges of entrainment found by continuation) over the
     brute-force grid of entrainment labels in the (f_c, second) plane."""
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    fig, ax = _axes(ax, 7.5, 6)
     _categorical(ax, labels.T, f_c, q)
     for k, c in enumerate(curves):
         ax.plot(c.f_c, c.q, "-", color="k", lw=1.5, label="folds (continuation)" if k == 0
                 else None)
     ax.set_xlim(f_c[0], f_c[-1])
     ax.set_ylim(q[0], q[-1])
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    legend_below(fig, [ax])
     ax.set_xlabel(LABEL["f_c"])
     ax.set_ylabel(LABEL.get(second, second))
     fig.suptitle(title)
-    _save(fig, path, pdf)
+    return _written(fig, path, pdf)
 
 
-def hysteresis_map(up, down, parameter, path, *, title, pdf=False):
+def hysteresis_map(up, down, parameter, path=None, *, title, pdf=False, ax=None):
     """The two passes of a quasi-static sweep: mean f_w per value (up: triangles up,
     down: triangles down), failures marked on the axis."""
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, ax = _axes(ax, 7, 5)
     for p, marker, color, word in ((up, "^", "C0", "up"), (down, "v", "C3", "down")):
         ax.plot(p.values, p.f_w, marker, color=color, ms=5, mfc="none", label=f"{word} pass")
         fell = np.isnan(p.f_w)
@@ -232,6 +258,6 @@ def hysteresis_map(up, down, parameter, path, *, title, pdf=False):
     ax.set_xlabel(LABEL.get(parameter, parameter))
     ax.set_ylabel("mean $f_w$ [Hz]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    legend_below(fig, [ax], ncol=2)
     fig.suptitle(title)
-    _save(fig, path, pdf)
+    return _written(fig, path, pdf)

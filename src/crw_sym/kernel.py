@@ -191,3 +191,14 @@ def lambda2(p: Any, x: np.ndarray, t: float, control: bool) -> float:
         lib.crw_control(xs, ffi.new("double[3]", list(desired(p, t))), p, u)
     lib.crw_lambda2(xs, u[0], p, out)
     return float(out[0])
+
+
+#: crw_positions' points, in its order (derive/positions.py, POINTS).
+POSITIONS = ("rear hub", "fore hub", "body CoM", "wobbling mass", "fore tip", "landing tip")
+
+
+def positions(p: Any, x: np.ndarray) -> dict[str, np.ndarray]:
+    """crw_positions (Fig 1): each point of POSITIONS, (x, z) [m], at the reduced state x
+    (theta1 and L_c are read), the rear stance tip at the origin."""
+    xy = _pointwise(lib.crw_positions, p, x, 2 * len(POSITIONS)).reshape(-1, 2)
+    return dict(zip(POSITIONS, xy))

@@ -151,5 +151,5 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
     if figures:
         from .figures import draw_everything
         files = draw_everything(out, pdf, [proc.name for proc, _, _ in jobs])
-        yield f"figures: {', '.join(files)} in {out}"
+        yield f"figures: {', '.join(files) or 'none changed'} in {out}"
     yield f"sweep {t_sweep:.1f} s, with figures {time.perf_counter() - t0:.1f} s"
