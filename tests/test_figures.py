@@ -91,6 +91,20 @@ def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, ki
     assert len({ax.get_ylim() for ax in fig.axes if ax.get_visible()}) == 1
 
 
+def test_the_prototype_figure_keeps_its_whole_title(tmp_path):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from crw_sym.store import Store
+    main(["sweep", "--procedures", "P", "--start", "2.9", "--stop", "3.0", "--step", "0.1",
+          "--steps", "3", "--quiet", "--no-figures", "--out", str(tmp_path)])
+    name, kind, _, title = figures.STORE_FIGURES[-1]
+    with Store(tmp_path / f"{name}.sqlite") as store:
+        fig = getattr(gait_figures, kind)(store, title=title)
+    FigureCanvasAgg(fig).draw()
+    box = fig._suptitle.get_window_extent()
+    assert box.x0 >= 0 and box.x1 <= fig.bbox.width
+
+
 def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
     from crw_sym import results
     tables = results.load(drawn / model_series.FILE).tables

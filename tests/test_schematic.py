@@ -71,3 +71,14 @@ def test_a_fall_is_shown_up_to_where_the_run_ends():
     case = animate.CASES["fall"]
     f = animate.frames(case.params, case.t_end, 0.5, fps=10)
     assert f.status == "fell_backward" and f.t[-1] < f.t_final <= f.t[-1] + 0.1
+
+
+def test_crw_animate_films_a_case_with_set_on_top(tmp_path, capsys):
+    from crw_sym.cli import main
+    assert main(["animate", "--case", "1to1", "--set", "m_c=0.5", "--shown", "0.4", "--fps",
+                 "5", "--dpi", "30", "--snapshots", "2", "--out", str(tmp_path)]) == 0
+    assert "1to1.gif" in capsys.readouterr().out
+    assert (tmp_path / "1to1_strip.png").is_file()
+    assert animate.request("1to1", [("m_c", 0.5)])[0] == Params(f_c=3.0, m_c=0.5)
+    assert main(["animate", "--case", "2to3", "--out", str(tmp_path)]) == 1
+    assert "must be one of 1to1, 1to2, fall" in capsys.readouterr().err

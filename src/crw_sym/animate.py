@@ -157,6 +157,11 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
         The files' name.
     shown : float, optional
         Seconds of run shown, up to its end.
+
+    Raises
+    ------
+    ValueError
+        fps < 1, speed <= 0 or snapshots < 1.
     fps : int
         Frames per second of film.
     speed : float
@@ -179,6 +184,7 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
         raise ValueError(f"fps = {fps!r}, speed = {speed!r}, snapshots = {snapshots!r}: "
                          "need fps >= 1, speed > 0 and snapshots >= 1")
     out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
     f = frames(params, t_end, t_end if shown is None else shown, fps=fps, speed=speed)
     title = f"$f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg: "
     written = [film(params, f, out / f"{stem}.gif", fps=fps, dpi=dpi, title=title)]
@@ -189,7 +195,16 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     return written
 
 
-def animate_case(name, out, **options):
-    """animate() of CASES[name], into ``out/NAME.*``; returns the files written."""
-    case = CASES[name]
-    return animate(case.params, case.t_end, out, stem=name, shown=case.shown, **options)
+def request(case=None, overrides=(), t_end=None, shown=None):
+    """What `crw animate` asked for: (params, t_end, shown, stem). A case of CASES gives
+    its parameters (``overrides``, (name, value) pairs, on top), its t_end and its shown
+    seconds, and its name as the stem; without one, Table 1 with ``overrides``, 10 s, all
+    of it, "walker"."""
+    from dataclasses import replace
+    if case is None:
+        return Params(**dict(overrides)), t_end or 10.0, shown, "walker"
+    if case not in CASES:
+        raise ValueError(f"case = {case!r}: must be one of {', '.join(CASES)}")
+    c = CASES[case]
+    return (replace(c.params, **dict(overrides)), t_end or c.t_end,
+            c.shown if shown is None else shown, case)

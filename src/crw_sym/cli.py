@@ -23,7 +23,7 @@ from .store import Store, StoreError
 PARAM_NAMES = tuple(f.name for f in fields(Params))
 
 #: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
-DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin")
+DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate")
 
 
 def _assignment(text):
@@ -117,6 +117,17 @@ def _parser():
     pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder")
     _add_out(pl)
 
+    an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
+                  "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")
+    an.add_argument("--case", help="1to1 (f_c = 3 Hz), 1to2 (the gait of Fig 8) or fall "
+                    "(a failure point of Fig 9), before --set")
+    an.add_argument("--t-end", type=float, help="end of the run [s] (the case's, or 10)")
+    an.add_argument("--shown", type=float, help="seconds shown, up to the end (the case's)")
+    an.add_argument("--fps", type=_positive_int, default=25, help="frames per second (25)")
+    an.add_argument("--speed", type=float, default=1.0, help="run seconds per film second (1)")
+    an.add_argument("--dpi", type=_positive_int, default=80, help="the film's dpi (80)")
+    an.add_argument("--snapshots", type=_positive_int, default=6, help="panels of the strip")
+
     _command(sub, "orbit", "find an n:m gait by Newton's method; its multipliers",
              "An n:m entrained gait (n steps in m forcing periods) as a fixed point of the "
              "return map, seeded by a simulation from Eq (27).", gait=True, out=False)
@@ -202,6 +213,15 @@ def cmd_plot(args):
     print(f"figures: {', '.join(draw_everything(args.out, args.pdf))} in {args.out}")
 
 
+def cmd_animate(args):
+    from . import animate
+    params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
+    files = animate.animate(params, t_end, args.out, stem=stem, shown=shown, fps=args.fps,
+                            speed=args.speed, dpi=args.dpi, snapshots=args.snapshots,
+                            pdf=args.pdf)
+    print(f"written: {', '.join(map(str, files))}")
+
+
 def cmd_simulate(args):
     print(reports.run_report(simulate(_params(args), args.t_end, rtol=args.rtol,
                                       atol=args.rtol), args.last))
@@ -259,7 +279,7 @@ def cmd_basin(args):
 
 COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
             "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
-            "basin": cmd_basin, "simulate": cmd_simulate}
+            "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate}
 
 
 def main(argv=None) -> int:

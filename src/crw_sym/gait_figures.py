@@ -24,7 +24,7 @@ def _panels(masses, title, fig=None):
     n = len(masses)
     rows = 2 if n > 2 else 1
     cols = (n + rows - 1) // rows
-    fig = fig or new_figure(5.2 * cols, 3.8 * rows + 0.5)
+    fig = fig or new_figure(max(5.2 * cols, 8.0), 3.8 * rows + 0.5)    # room for the title
     axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True).ravel()
     for ax in axes[n:]:
         ax.set_visible(False)
