@@ -29,7 +29,7 @@ def test_fig8_is_a_1_to_2_entrained_step_with_t_c_either_side_of_t_w():
 
 def test_fig5_records_how_each_of_its_three_runs_ends():
     """Fig 5's panels at 1.85, 1.90, 1.95 Hz, each with its outcome and end (the derived
-    model walks all three; the paper's (b) falls backward, see the README)."""
+    model walks all three; the paper's (b) falls backward)."""
     table, runs = model_series.fig5_runs(t_end=5.0)
     assert list(runs["f_c"]) == list(model_series.F_C_FIG5)
     assert set(np.unique(table["f_c"])) == set(model_series.F_C_FIG5)
@@ -112,3 +112,13 @@ def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
     markers = {line.get_label(): line.get_marker() for line in fig.axes[1].lines}
     assert markers["$t_{c1}$ (minimum of $L_c$)"] == "o"
     assert markers["$t_{c2}$ (minimum of $L_c$)"] == "x"
+
+
+def test_the_model_series_are_computed_once_per_code_version_and_module(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(model_series, "compute", lambda: calls.append(1) or {"x": {"y": [1.0]}})
+    assert model_series.load_or_compute(tmp_path)[1] is True
+    tables, computed = model_series.load_or_compute(tmp_path)
+    assert not computed and list(tables["x"]["y"]) == [1.0] and len(calls) == 1
+    monkeypatch.setattr(model_series, "_source", lambda: "another module")
+    assert model_series.load_or_compute(tmp_path)[1] is True and len(calls) == 2

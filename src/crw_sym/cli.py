@@ -210,7 +210,8 @@ def cmd_export(args):
 
 def cmd_plot(args):
     from .figures import draw_everything
-    print(f"figures: {', '.join(draw_everything(args.out, args.pdf))} in {args.out}")
+    drawn = draw_everything(args.out, args.pdf)
+    print(f"figures: {', '.join(drawn) or 'none changed'} in {args.out}")
 
 
 def cmd_animate(args):

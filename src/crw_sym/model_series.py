@@ -1,7 +1,8 @@
 """What Figs 2, 3, 4, 5 and 8 show, computed once: Eq (22)'s R over its grid and the
 runs of Section 3 sampled densely, saved in one results file (crw_sym.results, kind
 "model_series") beside the sweep's stores. The figures only read it; it is computed
-again only when the code version changes."""
+again only when the code version or this module changes."""
+import hashlib
 from pathlib import Path
 
 import numpy as np
@@ -94,16 +95,22 @@ def compute():
     return tables
 
 
+def _source():
+    """A hash of this module: what is computed and how (grids, runs, sampling)."""
+    return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:16]
+
+
 def load_or_compute(out):
-    """The saved tables of ``out``/FILE when this code version made them, else computed
-    and saved there; returns (tables, whether they were computed now)."""
+    """The saved tables of ``out``/FILE when this code version and this module made them,
+    else computed and saved there; returns (tables, whether they were computed now)."""
     path = Path(out) / FILE
     try:
         saved = results.load(path)
-        if saved.code_version == STORE_VERSION and saved.kind == "model_series":
+        if (saved.code_version, saved.kind, saved.settings.get("source")) == (
+                STORE_VERSION, "model_series", _source()):
             return saved.tables, False
     except StoreError:
         pass
     tables = compute()
-    results.save(path, "model_series", Params(), tables, sample_dt=SAMPLE_DT, n_r=N_R)
+    results.save(path, "model_series", Params(), tables, source=_source())
     return tables, True
