@@ -28,7 +28,7 @@ PARAM_NAMES = tuple(f.name for f in fields(Params))
 T_END = 120.0
 
 #: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
-DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin")
+DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate")
 
 
 def _assignment(text):
@@ -156,6 +156,17 @@ def _parser():
     pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder",
                         parents=[_common()])
     _add_out(pl)
+
+    an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
+                  "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")
+    an.add_argument("--case", help="1to1 (f_c = 3 Hz), 1to2 (the gait of Fig 8) or fall "
+                    "(a failure point of Fig 9), before --set")
+    an.add_argument("--t-end", type=float, help="end of the run [s] (the case's, or 10)")
+    an.add_argument("--shown", type=float, help="seconds shown, up to the end (the case's)")
+    an.add_argument("--fps", type=_positive_int, default=25, help="frames per second (25)")
+    an.add_argument("--speed", type=float, default=1.0, help="run seconds per film second (1)")
+    an.add_argument("--dpi", type=_positive_int, default=80, help="the film's dpi (80)")
+    an.add_argument("--snapshots", type=_positive_int, default=6, help="panels of the strip")
 
     _command(sub, "orbit", "find an n:m gait by Newton's method; its multipliers",
              "An n:m entrained gait (n steps in m forcing periods) as a fixed point of the "

@@ -160,6 +160,15 @@ def cmd_basin(args):
             {**jsonable.basin(b), "file": str(data), "figure": str(figure)})
 
 
+def cmd_animate(args):
+    from . import animate
+    params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
+    files = animate.animate(params, t_end, args.out, stem=stem, shown=shown, fps=args.fps,
+                            speed=args.speed, dpi=args.dpi, snapshots=args.snapshots,
+                            pdf=args.pdf)
+    print(f"written: {', '.join(map(str, files))}")
+
+
 COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
             "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
-            "basin": cmd_basin, "simulate": cmd_simulate}
+            "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate}
