@@ -1,18 +1,17 @@
-"""What later work needs beyond the paper's equations: energy, Jacobians, t_w.
+"""What later work needs beyond the paper's equations: energy, Jacobians.
 
 * The mechanical energy of the reduced model (I = 0), from the same
   positions as :mod:`derive.model`, with the stance tip as height reference;
   along the flow dE/dt = u L_c-dot, so E is conserved when u = 0.
 * Jacobians of the reduced vector field (state x = (theta1, L_c, theta1_d,
   L_c_d)) and of the impact map, for variational equations and stability.
-* t_w of Section 4.1: the perpendicular distance between the CRW body's CoM
-  and the floor, and the angle theta1 at which it is largest.
+(t_w of Section 4.1, under both its readings, is derive/mid_stance.py's.)
 """
 import sympy as sp
 
 from . import model
 from .reduction import CONFIGURATION, MASSES, stance_velocities
-from .symbols import I1, I2, L_c, phi, q_d, theta1, x1, x3, x_reduced, z1, z3
+from .symbols import I1, I2, L_c, q_d, theta1, x1, x3, x_reduced, z1, z3
 
 
 def _on_stance(expr):
@@ -42,25 +41,3 @@ def energy_rate(E, flow):
 def jacobian(vector, wrt=x_reduced):
     """Jacobian of a vector of expressions with respect to the reduced state."""
     return sp.Matrix(vector).jacobian(sp.Matrix(wrt)).applyfunc(sp.factor)
-
-
-def floor_distance():
-    """Perpendicular distance from the CRW body's CoM (x3, z3) to the slope line.
-
-    The floor passes through the stance tip with direction (cos phi, -sin phi),
-    so its upward normal is (sin phi, cos phi).
-    """
-    closure = sp.solve(list(model.frame_end(1) - model.hub(1)), [x3, z3], dict=True)[0]
-    com = sp.Matrix([x3, z3]).xreplace(closure).xreplace(CONFIGURATION)
-    d = (sp.Matrix([sp.sin(phi), sp.cos(phi)]).T * (com - sp.Matrix([x1, z1])))[0]
-    return sp.simplify(d)
-
-
-def theta1_at_top(d):
-    """The theta1 where d is largest within a stance: d' = 0 with d'' < 0."""
-    candidates = sp.solve(sp.diff(d, theta1), theta1)
-    tops = [c for c in candidates if sp.simplify(sp.diff(d, theta1, 2).subs(theta1, c)).is_negative]
-    if len(tops) != 1:
-        raise ValueError(f"no unique maximum of the floor distance: {candidates}")
-    return tops[0]
-

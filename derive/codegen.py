@@ -141,10 +141,12 @@ def emit(entries):
          [("x", STATE), ("u", None), ("p", PARAMS)], [("dlambda2/dt", e["lambda2_rate"])]),
         ("crw_guards", ("Eq (21), Section 4.1: the guards on theta1, zero at the impact "
                         "(theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at "
-                        "mid-stance (theta1_w)."),
+                        "mid-stance under both readings: the body's CoM farthest from the "
+                        "floor (theta1_w) and highest in the vertical (theta1_w_vertical)."),
          [("x", STATE), ("p", PARAMS)],
          [(name, events.guard(e[level])) for name, level in
-          (("impact", "theta1_impact"), ("fall", "theta1_fall"), ("mid-stance", "theta1_w"))]),
+          (("impact", "theta1_impact"), ("fall", "theta1_fall"), ("mid-stance", "theta1_w"),
+           ("mid-stance, vertical", "theta1_w_vertical"))]),
         ("crw_impact_posture", ("Eq (21): theta1 just before the impact, where the landing "
                                 "leg touches the slope, and just after it."), [("p", PARAMS)],
          [("theta1-", e["theta1_impact"]), ("theta1+", e["theta1_fall"])]),

@@ -4,7 +4,8 @@
   the slope; its tip's height above the slope vanishes at theta1 = phi + alpha.
 * Falling backward: theta1 back at the posture the step began in, theta1+ of Eq (21)
   (the landing leg of the last impact behind the stance leg again).
-* Mid-stance (Section 4.1): theta1 = theta1_w, the body's CoM farthest from the floor.
+* Mid-stance (Section 4.1, derive/mid_stance.py): theta1 = theta1_w, the body's CoM
+  farthest from the floor, and theta1 = theta1_w_vertical, highest in the vertical.
 * Beyond the paper, two limits of the machine: the rail of the wobbling mass, L_rail
   long and centred on the frame (L_c = 0, the start of Eq 27), ends at
   |L_c| = L_rail / 2; the actuator delivers at most |u| = u_max. Each limit is a

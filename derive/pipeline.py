@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import analysis, control, events, impact, model, printed, reduction, variational
+from . import analysis, control, events, impact, mid_stance, model, printed, reduction, variational
 from .algebra import equal_on_circle
 from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
                       theta2, theta3, u, x_reduced)
@@ -250,9 +250,11 @@ def build():
     if sp.simplify(rate - u * L_c_d) != 0:
         raise AssertionError(f"dE/dt = {rate}, not u L_c-dot")
     entries["E_rate"] = ("28-35", rate)
-    d = analysis.floor_distance()
+    d, h = mid_stance.floor_distance(), mid_stance.vertical_height()
     entries["floor_distance"] = ("4.1", d)
-    entries["theta1_w"] = ("4.1", analysis.theta1_at_top(d))
+    entries["theta1_w"] = ("4.1", mid_stance.theta1_at_top(d))
+    entries["body_height"] = ("4.1", h)
+    entries["theta1_w_vertical"] = ("4.1", mid_stance.theta1_at_top(h))
     lam_rate = sum(sp.diff(entries["lambda2"][1], a) * b for a, b in zip(x_reduced, flow))
     entries["lambda2_rate"] = ("2.1, 10", lam_rate)
 

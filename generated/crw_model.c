@@ -753,6 +753,7 @@ void crw_guards(const double *x, const double *p, double *out)
     out[0] = theta1 - (alpha + phi);  /* impact */
     out[1] = theta1 - (-alpha + phi);  /* fall */
     out[2] = theta1 - phi;  /* mid-stance */
+    out[3] = theta1 - 0;  /* mid-stance, vertical */
 }
 
 void crw_impact_posture(const double *p, double *out)

@@ -195,10 +195,11 @@ void crw_floor_distance(const double *x, const double *p, double *out);
  */
 void crw_lambda2_rate(const double *x, double u, const double *p, double *out);
 
-/* Eq (21), Section 4.1: the guards on theta1, zero at the impact (theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at mid-stance (theta1_w).
+/* Eq (21), Section 4.1: the guards on theta1, zero at the impact (theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at mid-stance under both readings: the body's CoM farthest from the floor (theta1_w) and highest in the vertical (theta1_w_vertical).
  *   out[0]: impact
  *   out[1]: fall
  *   out[2]: mid-stance
+ *   out[3]: mid-stance, vertical
  */
 void crw_guards(const double *x, const double *p, double *out);
 

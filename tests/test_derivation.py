@@ -56,6 +56,16 @@ def test_body_com_is_highest_at_theta1_equal_phi():
     assert sp.simplify(sp.diff(d, theta1, 2).subs(theta1, phi)).is_negative
 
 
+def test_body_com_is_highest_in_the_vertical_with_the_stance_leg_upright():
+    """Section 4.1's other reading of t_w: the CRW body's CoM is highest above the stance
+    tip at theta1 = 0, phi before the text's mid-stance."""
+    assert REC["theta1_w_vertical"] == 0
+    h = REC["body_height"]
+    assert sp.simplify(sp.diff(h, theta1).subs(theta1, 0)) == 0
+    assert sp.simplify(sp.diff(h, theta1, 2).subs(theta1, 0)).is_negative
+    assert REC["theta1_w"] - REC["theta1_w_vertical"] == phi
+
+
 def test_R_follows_from_the_impact_with_m_c_equal_beta_m_w():
     from derive.symbols import beta
     ratio = (REC["theta1_d_plus"] / sp.Symbol("theta1_d", real=True)).subs(m_c, beta * m_w)

@@ -60,7 +60,7 @@ int main(void) {
     SHOW("crw_energy", 1, crw_energy(x, p, out))
     SHOW("crw_floor_distance", 1, crw_floor_distance(x, p, out))
     SHOW("crw_lambda2_rate", 1, crw_lambda2_rate(x, u, p, out))
-    SHOW("crw_guards", 3, crw_guards(x, p, out))
+    SHOW("crw_guards", 4, crw_guards(x, p, out))
     SHOW("crw_impact_posture", 2, crw_impact_posture(p, out))
     SHOW("crw_limits", 2, crw_limits(x, u, p, out))
     return 0;
@@ -105,7 +105,8 @@ def _expected(rec):
         "crw_energy": [r["E"]],
         "crw_floor_distance": [r["floor_distance"]],
         "crw_lambda2_rate": [r["lambda2_rate"]],
-        "crw_guards": [theta1 - r[level] for level in ("theta1_impact", "theta1_fall", "theta1_w")],
+        "crw_guards": [theta1 - r[level] for level in ("theta1_impact", "theta1_fall", "theta1_w",
+                                                       "theta1_w_vertical")],
         "crw_impact_posture": [r["theta1_impact"], r["theta1_fall"]],
         "crw_limits": [r["rail_margin"], r["force_margin"]],
     }

@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 from crw_sym import Params, simulate
 from crw_sym.cli import main
 from crw_sym.params import LEGS, LIMITS, RANGES
-from crw_sym.recorded import run_point
 from crw_sym.store import Store
+from crw_sym.sweep import confirm
 
 REAL_FIELDS = [f.name for f in fields(Params) if f.name in RANGES]
 SETTINGS = settings(max_examples=60, deadline=None,
@@ -105,16 +105,18 @@ def test_any_bad_run_argument_is_refused_by_name(name, value):
 def test_a_store_gives_back_exactly_what_was_added(tmp_path_factory, points):
     path = tmp_path_factory.mktemp("store") / "S.sqlite"
     results = {}
-    with Store(path, identity={"test": True}, code_version="v") as store:
+    with Store(path, identity={"test": True, "varied": "f_c"}, code_version="v") as store:
         for m_c, f_c in points:
             key = (round(m_c, 12), round(f_c, 12))
-            results[key] = run_point(Params(m_c=key[0], f_c=key[1]), 0.5, 2, 1e-8)
+            results[key] = confirm(Params(m_c=key[0], f_c=key[1]), 0.5, 2, 1e-8)
             store.add(*key, results[key])
     with Store(path) as store:
         runs = store.runs()
         assert {(r["m_c"], r["value"]) for r in runs} == set(results)
         for r in runs:
-            assert r["status"] == results[(r["m_c"], r["value"])]["status"]
+            added = results[(r["m_c"], r["value"])]
+            assert {f: r[f] for f in added if f != "steps"} == {f: v for f, v in added.items()
+                                                                if f != "steps"}
         assert len(store.steps()) == sum(len(r["steps"]) for r in results.values())
 
 

@@ -73,6 +73,17 @@ def test_entrained_gait_at_3_hz_has_the_forcing_period_and_loses_R_at_each_impac
     assert np.all(s["lambda2_min"] > 0)
 
 
+def test_both_mid_stance_instants_are_where_theta1_crosses_their_angles():
+    """Section 4.1's two readings (derive/mid_stance.py): theta1 = 0 at t_w_vertical, the
+    body CoM highest, before theta1 = phi at t_w, the CoM farthest from the floor."""
+    p = Params(f_c=3.0)
+    s = simulate(p, 5.0).steps[1:]
+    for t_w, theta1_w in (("t_w_vertical", 0.0), ("t_w", p.phi)):
+        theta1 = simulate(p, 5.0, t_samples=s[t_w]).sample("theta1")
+        np.testing.assert_allclose(theta1, theta1_w, atol=1e-9)
+    assert np.all((s["t_start"] < s["t_w_vertical"]) & (s["t_w_vertical"] < s["t_w"]))
+
+
 def test_step_limit_and_falling_backward_are_reported():
     p = Params(f_c=3.0)
     assert simulate(p, 20.0, max_steps=5).status == "step_limit"

@@ -12,10 +12,9 @@ import pytest
 from crw_sym.export import write_csv
 from crw_sym.params import Params
 from crw_sym.procedures import ProcedureError, procedure
-from crw_sym.recorded import run_point
 from crw_sym.store import STORE_VERSION, Store, StoreError
 from crw_sym.summary import mass_summary, ranges
-from crw_sym.sweep import open_store, run_sweep
+from crw_sym.sweep import confirm, open_store, run_sweep
 
 SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=10.0, n_steps=5)
 
@@ -250,7 +249,7 @@ def test_runs_still_in_the_write_ahead_log_are_read_from_a_read_only_folder(tmp_
     copy.parent.mkdir()
     with open_store(live, SMALL) as store:
         for value in (2.8, 2.9):
-            store.add(1.0, value, run_point(Params(f_c=value), 10.0, 5, 1e-9))
+            store.add(1.0, value, confirm(Params(f_c=value), 10.0, 5, 1e-9))
         for suffix in ("", "-wal", "-shm"):
             shutil.copy(live.with_name(live.name + suffix), copy.with_name(copy.name + suffix))
     assert copy.with_name("A.sqlite-wal").stat().st_size > 0
@@ -297,3 +296,28 @@ def test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly(tmp_pa
     runs, steps = contents(tmp_path / "A.sqlite")
     assert len(runs) == 301 and len({(r["m_c"], r["value"]) for r in runs}) == 301
     assert len(steps) == len({(s["m_c"], s["value"], s["k"]) for s in steps})
+
+
+def test_an_outcome_decided_by_the_integration_error_is_marked_sensitive():
+    """Procedure A, m_c = 0.5 kg, f_c = 1.40 Hz: entrained 1:1 at the sweep's rtol 1e-9,
+    falling backward at 15.9 s at every tighter tolerance; both outcomes are kept."""
+    record = confirm(Params(m_c=0.5, f_c=1.40, phi=0.07), 100.0, 20, 1e-9)
+    assert (record["status"], record["entrainment"]) == ("walking", "1:1")
+    assert record["sensitive"] == 1 and record["confirmed_outcome"] == "fell_backward"
+    assert record["confirmed_rtol"] == pytest.approx(1e-11)
+    steady = confirm(Params(m_c=1.0, f_c=3.0), 100.0, 20, 1e-9)
+    assert (steady["sensitive"], steady["confirmed_outcome"]) == (0, "1:1")
+    assert steady["confirmed_rtol"] == 1e-9
+
+
+def test_the_varied_column_is_named_after_its_parameter_in_the_file(tmp_path):
+    path = tmp_path / "A.sqlite"
+    run_sweep(SMALL, path, masses=(1.0,), progress=False)
+    db = sqlite3.connect(path)
+    for table in ("runs", "steps"):
+        columns = [row[1] for row in db.execute(f"PRAGMA table_info({table})")]
+        assert columns[:2] == ["m_c", "f_c"] and "value" not in columns
+    db.close()
+    runs, steps = contents(path)
+    assert [r["value"] for r in runs] == pytest.approx([2.8, 2.9, 3.0, 3.1, 3.2])
+    assert {s["value"] for s in steps} <= {r["value"] for r in runs}

@@ -1,10 +1,12 @@
 """Gait descriptors of Section 4.1, per recorded step, and the entrainment of a run.
 
 A step runs from one impact to the next. Its period is T, its frequency
-f_w = 1/T (the cadence); t_w is the instant at which the body CoM is farthest
-from the floor (theta1 = phi, derived in derive/analysis.py); every minimum t_c
-of L_c in the step gives a phase difference psi = 2 pi (t_c - t_w) / T, in time
-order (the paper's circle and cross of Fig 7 in 1:2 entrainment).
+f_w = 1/T (the cadence). Mid-stance t_w has two readings (derive/mid_stance.py): the
+text's, the body CoM farthest from the floor (theta1 = phi, ``t_w``), and the one that
+reproduces the paper's Figs 7 and 11, the body CoM highest in the vertical (theta1 = 0,
+``t_w_vertical``). Every minimum t_c of L_c in the step gives a phase difference
+psi = 2 pi (t_c - t_w) / T under each, in time order (the paper's circle and cross of
+Fig 7 in 1:2 entrainment): ``psi_i`` from t_w, ``psi_vertical_i`` from t_w_vertical.
 """
 import math
 from dataclasses import dataclass
@@ -20,9 +22,17 @@ if TYPE_CHECKING:
 #: Phase differences kept per step (psi_1 .. psi_4; 1:1 has one, 1:2 two).
 N_PSI = 4
 
+#: The two readings of mid-stance (derive/mid_stance.py): the step record's field of
+#: each and the prefix of its phase differences.
+MID_STANCE = {"floor": ("t_w", "psi"), "vertical": ("t_w_vertical", "psi_vertical")}
+
 #: One recorded step's descriptors, in the order of the store and the CSV.
 STEP_FIELDS = ("t_start", "t_impact", "T", "f_w", "t_w", "n_tc",
-               *(f"psi_{i + 1}" for i in range(N_PSI)), "speed", "lambda2_min")
+               *(f"psi_{i + 1}" for i in range(N_PSI)), "speed", "lambda2_min",
+               "t_w_vertical", *(f"psi_vertical_{i + 1}" for i in range(N_PSI)))
+
+#: Largest n and m of an n:m entrainment that classify tries.
+MAX_ORDER = 12
 
 
 def step_length(params: "Params") -> float:
@@ -42,22 +52,59 @@ def describe(run: "Run") -> dict[str, np.ndarray]:
     Returns
     -------
     dict of str to ndarray
-        Keyed by STEP_FIELDS: t_start, t_impact, t_w [s]; T [s]; f_w [Hz]; n_tc, the
-        minima of L_c in the step; psi_1..psi_4 [rad] (NaN where the step has fewer
-        than i minima); speed [m/s]; lambda2_min [N].
+        Keyed by STEP_FIELDS: t_start, t_impact, t_w, t_w_vertical [s]; T [s]; f_w
+        [Hz]; n_tc, the minima of L_c in the step; psi_1..psi_4 and
+        psi_vertical_1..psi_vertical_4 [rad], from t_w and t_w_vertical (NaN where the
+        step has fewer than i minima); speed [m/s], the step's length over T;
+        lambda2_min [N].
     """
     s = run.steps
     T = s["t_impact"] - s["t_start"]
     out = {"t_start": s["t_start"], "t_impact": s["t_impact"], "T": T, "f_w": 1.0 / T,
-           "t_w": s["t_w"], "n_tc": s["n_tc"].astype(np.int64)}
-    for i in range(N_PSI):
-        has = s["n_tc"] > i
-        psi = np.full(len(s), np.nan)
-        psi[has] = 2 * np.pi * (s["t_c"][has, i] - s["t_w"][has]) / T[has]
-        out[f"psi_{i + 1}"] = psi
+           "n_tc": s["n_tc"].astype(np.int64)}
+    for t_w, prefix in MID_STANCE.values():
+        out[t_w] = s[t_w]
+        for i in range(N_PSI):
+            has = s["n_tc"] > i
+            psi = np.full(len(s), np.nan)
+            psi[has] = 2 * np.pi * (s["t_c"][has, i] - s[t_w][has]) / T[has]
+            out[f"{prefix}_{i + 1}"] = psi
     out["speed"] = step_length(run.params) / T
     out["lambda2_min"] = s["lambda2_min"]
     return out
+
+
+def walking_speed(d: dict[str, np.ndarray], params: "Params") -> float:
+    """Walking speed over the recorded steps [m/s]: the distance walked, one step length
+    per step, over the time the steps took (not the mean of per-step speeds, which
+    weighs short steps more); NaN without a recorded step.
+
+    Parameters
+    ----------
+    d : dict of str to ndarray
+        describe()'s descriptors.
+    params : Params
+        The run's parameters (the step length).
+    """
+    if len(d["T"]) == 0:
+        return math.nan
+    return step_length(params) * len(d["T"]) / float(d["t_impact"][-1] - d["t_start"][0])
+
+
+def rotation_number(t_impact: ArrayLike, f_c: float) -> float:
+    """Mean steps per forcing period, (steps between the first and last impacts) / (their
+    span f_c): n/m under n:m entrainment, irrational for a quasi-periodic gait; NaN
+    unforced or with fewer than two impacts.
+
+    Parameters
+    ----------
+    t_impact, f_c
+        As for classify: impact times [s], the forcing frequency [Hz].
+    """
+    t = np.asarray(t_impact, dtype=float)
+    if f_c == 0 or len(t) < 2:
+        return math.nan
+    return (len(t) - 1) / (float(t[-1] - t[0]) * f_c)
 
 
 @dataclass(frozen=True)
@@ -67,9 +114,10 @@ class Entrainment:
     ``kind`` is "n:m" (n steps in exactly m forcing periods, f_w = (n/m) f_c on
     average; n > 1 with n, m not coprime, such as "2:2", is a period-n gait whose
     steps differ but which is locked at the ratio n/m), "unlocked" (forced, but no
-    n:m with n, m <= max_order fits: quasi-periodic or chaotic; 20 steps do not tell
-    the two apart), "natural" (f_c = 0: the walker's own gait; n is then its period
-    in steps, 0 if it has none), or "none" (fewer than two recorded steps).
+    n:m with n, m <= max_order fits: quasi-periodic or chaotic, which the largest
+    Lyapunov exponent tells apart, lyapunov.py), "natural" (f_c = 0: the walker's own
+    gait; n is then its period in steps, 0 if it has none), or "none" (fewer than two
+    recorded steps).
     """
 
     kind: str
@@ -77,7 +125,7 @@ class Entrainment:
     m: int = 0
 
 
-def classify(t_impact: ArrayLike, f_c: float, *, max_order: int = 4,
+def classify(t_impact: ArrayLike, f_c: float, *, max_order: int = MAX_ORDER,
              tol: float = 1e-6) -> Entrainment:
     """Entrainment of a sequence of impact times (Section 4.2).
 
@@ -93,7 +141,8 @@ def classify(t_impact: ArrayLike, f_c: float, *, max_order: int = 4,
     f_c : float
         Forcing frequency [Hz], >= 0.
     max_order : int, optional
-        Largest n and m tried; default 4.
+        Largest n and m tried; default MAX_ORDER, 12 (an n:m with n steps needs at least
+        n + 1 impacts to be seen, and a few more to be told from chance).
     tol : float, optional
         Tolerance on each span [s]; default 1e-6.
 

@@ -3,6 +3,8 @@ walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13)."
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .descriptors import MID_STANCE
+
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
 PANELS = "abcdefghijklmnopqrstuvwxyz"
 
@@ -47,9 +49,46 @@ def _decorate(ax, i, m_c, ylabel, varied, legend="upper left"):
     ax.legend(loc=legend, fontsize=7)
 
 
-def frequency(store, path, *, title, pdf=False):
+def _sensitive(ax, runs, m_c):
+    """The runs whose outcome the integration error decides (sweep.confirm: it changes
+    at a 100x tighter tolerance), as red ticks along the bottom of the panel."""
+    x = [r["value"] for r in runs if r["m_c"] == m_c and r["sensitive"]]
+    if x:
+        ax.plot(x, np.full(len(x), 0.03), "|", transform=ax.get_xaxis_transform(), ms=14,
+                mew=1.5, color="C3", label=f"outcome sensitive to the tolerance ({len(x)})")
+
+
+#: How each verdict of lyapunov.Exponent.kind is drawn.
+GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"color": "C3"},
+              "converging": {"color": "C2", "mfc": "none"}}
+
+
+def _lyapunov_panel(ax, runs, m_c, varied):
+    """A panel under ``ax``: the largest Lyapunov exponent of the return map along each
+    unlocked run, with its error (lyapunov.py), by its verdict."""
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+    below = make_axes_locatable(ax).append_axes("bottom", size="45%", pad=0.1, sharex=ax)
+    for kind, style in GAIT_STYLE.items():
+        mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
+        if mine:
+            below.errorbar([r["value"] for r in mine], [r["lyapunov"] for r in mine],
+                           yerr=[r["lyapunov_error"] for r in mine], fmt="o", ms=3, lw=0.6,
+                           label=f"{kind} ({len(mine)})", **style)
+    below.axhline(0, color="k", lw=0.5)
+    below.set_ylabel("Lyapunov exp.\n[1/step]", fontsize=8)
+    below.set_xlabel(LABEL.get(varied, varied))
+    below.grid(alpha=0.3)
+    if below.get_legend_handles_labels()[0]:
+        below.legend(loc="upper left", fontsize=6)
+    ax.set_xlabel("")
+    ax.tick_params(labelbottom=False)
+
+
+def frequency(store, path, *, title, pdf=False, lyapunov=True):
     """Figs 6 and 10: f_w of every recorded step against the varied parameter,
-    one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies."""
+    one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies, the
+    runs of sensitive outcome marked; with ``lyapunov``, a panel under each with the
+    Lyapunov exponents of the unlocked runs (quasi-periodic or chaotic)."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -66,13 +105,25 @@ def frequency(store, path, *, title, pdf=False):
         elif f_c_fixed is not None:
             ax.axhline(f_c_fixed, color="k", ls="--", lw=0.6, label="$f_w = f_c$")
             ax.axhline(f_c_fixed / 2, color="k", ls=":", lw=0.6, label="$f_w = f_c/2$")
+        _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, "$f_w$ [Hz]", varied, "upper left")
+        if lyapunov:
+            _lyapunov_panel(ax, runs, m_c, varied)
     _save(fig, path, pdf)
 
 
-def phase(store, path, *, title, pdf=False):
+#: The y label of Figs 7 and 11 under each reading of mid-stance (descriptors.MID_STANCE).
+PSI_LABEL = {"vertical": r"$\psi$ [rad], $t_w$: $\theta_1 = 0$ (CoM highest)",
+             "floor": r"$\psi$ [rad], $t_w$: $\theta_1 = \phi$ (farthest from floor)"}
+
+
+def phase(store, path, *, title, pdf=False, psi="vertical"):
     """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
-    minimum of a step as a circle, the second as a cross (Fig 7's two phases)."""
+    minimum of a step as a circle, the second as a cross (Fig 7's two phases); the runs
+    of sensitive outcome marked. ``psi`` is the reading of mid-stance t_w
+    (descriptors.MID_STANCE): "vertical" (theta1 = 0, the default: it reproduces the
+    paper's figures) or "floor" (theta1 = phi, the text's definition)."""
+    prefix = MID_STANCE[psi][1]
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -80,12 +131,13 @@ def phase(store, path, *, title, pdf=False):
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         if cols:
             sel = cols["m_c"] == m_c
-            ax.plot(cols["value"][sel], cols["psi_1"][sel], "o", mfc="none", ms=3, mew=0.6,
-                    color="C0", label=r"$\psi$ of $t_{c1}$")
-            ax.plot(cols["value"][sel], cols["psi_2"][sel], "x", ms=3, mew=0.6, color="C3",
-                    label=r"$\psi$ of $t_{c2}$")
+            ax.plot(cols["value"][sel], cols[f"{prefix}_1"][sel], "o", mfc="none", ms=3,
+                    mew=0.6, color="C0", label=r"$\psi$ of $t_{c1}$")
+            ax.plot(cols["value"][sel], cols[f"{prefix}_2"][sel], "x", ms=3, mew=0.6,
+                    color="C3", label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
-        _decorate(ax, i, m_c, r"$\psi$ [rad]", varied, "lower left")
+        _sensitive(ax, runs, m_c)
+        _decorate(ax, i, m_c, PSI_LABEL[psi], varied, "lower left")
     _save(fig, path, pdf)
 
 

@@ -6,8 +6,10 @@ RUN_FIELDS is the record's layout, field by field with its type: the store's sch
 ``Store.add`` and ``run_point`` all read it.
 """
 import json
+import math
 
-from .descriptors import STEP_FIELDS, classify, describe
+from .descriptors import STEP_FIELDS, classify, describe, rotation_number, walking_speed
+from .lyapunov import largest_exponent
 from .params import Params
 from .simulate import Run, simulate
 
@@ -15,9 +17,24 @@ from .simulate import Run, simulate
 #: two are its point (m_c [kg] and the varied parameter's value); ``params`` is the run's
 #: Params as JSON; ``t_final`` [s] the end (the failure time of a failed run); ``n``, ``m``
 #: the entrainment ratio; ``steps_total`` the impacts of the whole run; ``nfev`` the
-#: kernel's right-hand-side evaluations.
+#: kernel's right-hand-side evaluations; ``rotation`` the mean steps per forcing period,
+#: n/m when entrained, else over the recorded steps (descriptors.rotation_number);
+#: ``speed`` the walking speed, distance over time (descriptors.walking_speed) [m/s];
+#: ``lyapunov``, ``lyapunov_error`` the largest Lyapunov exponent of the return map and
+#: its error [per step], and ``gait`` its verdict (lyapunov.Exponent.kind), for unlocked
+#: runs only; ``sensitive``, ``confirmed_outcome``, ``confirmed_rtol``: the confirmation
+#: of the outcome at tighter tolerances (sweep.confirm).
 RUN_FIELDS = {"m_c": float, "value": float, "params": str, "status": str, "t_final": float,
-              "entrainment": str, "n": int, "m": int, "steps_total": int, "nfev": int}
+              "entrainment": str, "n": int, "m": int, "steps_total": int, "nfev": int,
+              "rotation": float, "speed": float, "lyapunov": float, "lyapunov_error": float,
+              "gait": str, "sensitive": int, "confirmed_outcome": str, "confirmed_rtol": float}
+
+#: The fields that may be missing (None; NaN in the computation): no forcing, no
+#: recorded step, no exponent.
+OPTIONAL_FIELDS = ("rotation", "speed", "lyapunov", "lyapunov_error")
+
+#: The fields that sweep.confirm fills in.
+CONFIRMATION_FIELDS = ("sensitive", "confirmed_outcome", "confirmed_rtol")
 
 #: The fields that key a run in a store: its point.
 POINT_FIELDS = ("m_c", "value")
@@ -58,25 +75,41 @@ def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
 
 
 def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
-              x0=None, t0: float = 0.0) -> dict:
+              x0=None, t0: float = 0.0, *, lyapunov_steps: int = 0) -> dict:
     """recorded_run as plain data.
 
-    Parameters are those of ``recorded_run``.
+    Parameters are those of ``recorded_run``, and
+
+    lyapunov_steps : int, optional
+        Impacts over which the largest Lyapunov exponent of an unlocked walking run is
+        measured from its last recorded impact (lyapunov.largest_exponent); 0, the
+        default: none is.
 
     Returns
     -------
     dict
-        The fields of RUN_FIELDS but the point, each of its type, and ``steps``: one tuple
-        of STEP_FIELDS per recorded step.
+        The fields of RUN_FIELDS but the point and CONFIRMATION_FIELDS, each of its type
+        (None for a missing one of OPTIONAL_FIELDS), and ``steps``: one tuple of
+        STEP_FIELDS per recorded step.
     """
     run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
     d = describe(run)
     ent = classify(d["t_impact"], params.f_c)
+    status = STATUS.get(run.status, run.status)
+    exponent = math.nan, math.nan, ""
+    if lyapunov_steps and status == "walking" and ent.kind == "unlocked":
+        e = largest_exponent(params, run.z_after_impact(), lyapunov_steps, rtol=rtol)
+        exponent = e.value, e.error, e.kind
     raw = {"params": json.dumps(params.record(), sort_keys=True),
-           "status": STATUS.get(run.status, run.status), "t_final": run.t_final,
+           "status": status, "t_final": run.t_final,
            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
-           "nfev": run.nfev}
-    record = {f: kind(raw[f]) for f, kind in RUN_FIELDS.items() if f not in POINT_FIELDS}
+           "nfev": run.nfev,
+           "rotation": ent.n / ent.m if ent.m else rotation_number(d["t_impact"], params.f_c),
+           "speed": walking_speed(d, params), "lyapunov": exponent[0],
+           "lyapunov_error": exponent[1], "gait": exponent[2]}
+    record = {f: None if f in OPTIONAL_FIELDS and math.isnan(raw[f]) else kind(raw[f])
+              for f, kind in RUN_FIELDS.items()
+              if f not in POINT_FIELDS and f not in CONFIRMATION_FIELDS}
     record["steps"] = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k])
                              for f in STEP_FIELDS) for k in range(len(run.steps))]
     return record

@@ -5,7 +5,9 @@ Procedure.identity) and the code version (STORE_VERSION: CODE_VERSION, a hash of
 generated/ and the kernel's C, with the package version). A sweep reopening the store
 with another identity or code version is refused before anything is written, and so is
 any file that is not a crw store. Runs are keyed by their point (m_c and the varied
-value), so a resumed or extended sweep computes only the points the store lacks.
+value), so a resumed or extended sweep computes only the points the store lacks. In the
+file the varied value's column is named after its parameter (f_c, phi: the identity's
+``varied``); runs() and steps() give it as ``value``, as RUN_FIELDS names it.
 
 One writer at a time: a writer holds an exclusive lock on the file (flock, released
 by the system when the process ends, however it ends); a second writer waits for it.
@@ -23,23 +25,36 @@ from urllib.parse import quote
 from . import __version__
 from .descriptors import STEP_FIELDS
 from .kernel import CODE_VERSION
-from .recorded import POINT_FIELDS, RUN_FIELDS
+from .recorded import OPTIONAL_FIELDS, POINT_FIELDS, RUN_FIELDS
 
 #: What a store's code version is: the kernel's hash and the package version.
 STORE_VERSION = f"{CODE_VERSION}+{__version__}"
 
 _SQL_TYPE = {float: "REAL", str: "TEXT", int: "INTEGER"}
 
-SCHEMA = f"""
+
+
+def _column(name, varied):
+    """The column in the file of a field of RUN_FIELDS: the varied value's named after
+    its parameter."""
+    return varied if name == "value" else name
+
+
+def schema(varied: str) -> str:
+    """The store's tables, for a sweep varying the parameter ``varied``."""
+    point = ", ".join(_column(f, varied) for f in POINT_FIELDS)
+    runs = ", ".join(f"{_column(name, varied)} {_SQL_TYPE[kind]}"
+                     + ("" if name in OPTIONAL_FIELDS else " NOT NULL")
+                     for name, kind in RUN_FIELDS.items())
+    step_point = ", ".join(f"{_column(name, varied)} {_SQL_TYPE[RUN_FIELDS[name]]} NOT NULL"
+                           for name in POINT_FIELDS)
+    steps = ", ".join(f"{name} {'INTEGER' if name == 'n_tc' else 'REAL'}"
+                      for name in STEP_FIELDS)
+    return f"""
 CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL) WITHOUT ROWID;
-CREATE TABLE IF NOT EXISTS runs (
-    {", ".join(f"{name} {_SQL_TYPE[kind]} NOT NULL" for name, kind in RUN_FIELDS.items())},
-    PRIMARY KEY ({", ".join(POINT_FIELDS)})) WITHOUT ROWID;
-CREATE TABLE IF NOT EXISTS steps (
-    {", ".join(f"{name} {_SQL_TYPE[kind]} NOT NULL" for name, kind in RUN_FIELDS.items()
-               if name in POINT_FIELDS)}, k INTEGER NOT NULL,
-    {", ".join(f"{name} {'INTEGER' if name == 'n_tc' else 'REAL'}" for name in STEP_FIELDS)},
-    PRIMARY KEY ({", ".join(POINT_FIELDS)}, k)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS runs ({runs}, PRIMARY KEY ({point})) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS steps ({step_point}, k INTEGER NOT NULL, {steps},
+    PRIMARY KEY ({point}, k)) WITHOUT ROWID;
 """
 
 
@@ -92,7 +107,9 @@ class Store:
                 raise StoreError(f"store = {str(self.path)!r}: no such store")
             self._db = self._guard(lambda: connect_read_only(self.path), "cannot be read")
             self._guard(self._check_is_store, "cannot be read")
+            self._varied = self.identity["varied"]
             return
+        self._varied = identity["varied"]
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self._lock = open(self.path, "ab")     # noqa: SIM115 - held while the store is open
@@ -156,7 +173,7 @@ class Store:
         self._db.execute("PRAGMA journal_mode=WAL")     # while written: readers go on reading
         if not existing:
             with self._transaction():
-                for statement in SCHEMA.split(";"):
+                for statement in schema(self._varied).split(";"):
                     if statement.strip():
                         self._db.execute(statement)
                 self._db.executemany("INSERT INTO meta VALUES (?, ?)", wanted.items())
@@ -187,9 +204,13 @@ class Store:
     def _meta(self, name):
         return self._db.execute("SELECT value FROM meta WHERE name = ?", (name,)).fetchone()[0]
 
+    def _columns(self, names):
+        """SELECT's list for fields of RUN_FIELDS, each read back under its field name."""
+        return ", ".join(f"{_column(n, self._varied)} AS {n}" for n in names)
+
     def done(self) -> set:
         """The (m_c, value) points already finished."""
-        return set(self._db.execute(f"SELECT {', '.join(POINT_FIELDS)} FROM runs"))
+        return set(self._db.execute(f"SELECT {self._columns(POINT_FIELDS)} FROM runs"))
 
     def add(self, m_c: float, value: float, result: dict) -> None:
         """Commit one finished run and its steps, atomically.
@@ -213,13 +234,15 @@ class Store:
 
     def runs(self) -> list[dict]:
         """Every finished run as a dict (RUN_FIELDS), ordered by m_c, then value."""
-        cur = self._db.execute(f"SELECT {', '.join(RUN_FIELDS)} FROM runs ORDER BY m_c, value")
+        cur = self._db.execute(f"SELECT {self._columns(RUN_FIELDS)} FROM runs "
+                               "ORDER BY m_c, value")
         return [dict(zip(RUN_FIELDS, row)) for row in cur]
 
     def steps(self) -> list[dict]:
         """Every recorded step as a dict (m_c, value, k, STEP_FIELDS), in run order."""
         names = (*POINT_FIELDS, "k", *STEP_FIELDS)
-        cur = self._db.execute(f"SELECT {', '.join(names)} FROM steps ORDER BY m_c, value, k")
+        cur = self._db.execute(f"SELECT {self._columns(names)} FROM steps "
+                               "ORDER BY m_c, value, k")
         return [dict(zip(names, row)) for row in cur]
 
     def close(self) -> None:

@@ -4,7 +4,8 @@ the order of `crw sweep`: run, export, summarise, draw.
 Work goes through executors.run_batches (any concurrent.futures-style executor;
 threads on every core by default), the task ``run_batch`` being a module-level
 function of plain data; the stored results are identical whatever the executor.
-What one run is, is recorded.run_point's business.
+What one run is, is recorded.run_point's business; a sweep point is one confirmed
+run (confirm).
 """
 import sys
 import time
@@ -13,21 +14,66 @@ from contextlib import closing
 from dataclasses import asdict
 from pathlib import Path
 
+from .checks import MIN_TOL
 from .executors import run_batches
+from .lyapunov import N_STEPS
 from .params import Params
 from .procedures import Procedure
 from .progress import Progress
-from .recorded import run_point
+from .recorded import outcome, run_point
 from .store import STORE_VERSION, Store, set_aside_if_stale
 
 #: The integrator tolerance of a sweep's runs.
 RTOL = 1e-9
 
+#: Each confirmation of an outcome runs this many times tighter than the last.
+TIGHTER = 100.0
+
+
+def confirm(params: Params, t_transient: float, n_steps: int, rtol: float) -> dict:
+    """One sweep point: run_point at ``rtol`` (with the Lyapunov exponent of an unlocked
+    run), its outcome confirmed at tighter tolerances.
+
+    The point is run again at rtol / TIGHTER; where the two outcomes (recorded.outcome)
+    differ, again TIGHTER times tighter, until two successive tolerances agree or the
+    tightest (checks.MIN_TOL) is reached. A chaotic transient of 100 s decides a point
+    at the edge between walking and failing, so its outcome at ``rtol`` may be the
+    integration error's.
+
+    Parameters
+    ----------
+    params : Params
+        The run's parameters.
+    t_transient, n_steps, rtol
+        As for recorded.run_point.
+
+    Returns
+    -------
+    dict
+        run_point's record at ``rtol``, with ``sensitive`` (0: the outcome holds at
+        rtol / TIGHTER; 1: it does not), ``confirmed_outcome`` (the outcome at which two
+        successive tolerances agree; "undecided" if none do) and ``confirmed_rtol``
+        (the looser of those two tolerances; the tightest tried if undecided, and
+        undecided at once when ``rtol`` is already MIN_TOL).
+    """
+    record = run_point(params, t_transient, n_steps, rtol, lyapunov_steps=N_STEPS)
+    previous, tol = outcome(record), rtol
+    while tol > MIN_TOL:
+        tighter = max(tol / TIGHTER, MIN_TOL)
+        now = outcome(run_point(params, t_transient, n_steps, tighter))
+        if now == previous:
+            record.update(sensitive=int(tol != rtol), confirmed_outcome=now,
+                          confirmed_rtol=tol)
+            return record
+        previous, tol = now, tighter
+    record.update(sensitive=1, confirmed_outcome="undecided", confirmed_rtol=tol)
+    return record
+
 
 def run_batch(points, t_transient, n_steps, rtol):
-    """run_point over a batch of (m_c, value, params dict): the unit of work sent
+    """confirm over a batch of (m_c, value, params dict): the unit of work sent
     to an executor, sized so that scheduling costs little."""
-    return [(m_c, value, run_point(Params(**p), t_transient, n_steps, rtol))
+    return [(m_c, value, confirm(Params(**p), t_transient, n_steps, rtol))
             for m_c, value, p in points]
 
 

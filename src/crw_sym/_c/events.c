@@ -18,7 +18,8 @@
 
 static int exact(const plant_t *c) { return c->mode == CRW_MODE_TRACKING_EXACT; }
 
-/* The guards on theta1 (generated: Eq 21 and Section 4.1), once per point. */
+/* The guards on theta1 (generated: Eq 21 and Section 4.1's two readings of mid-stance),
+ * once per point. */
 static double guard(event_point_t *pt, int i)
 {
     if (!pt->have_guards) {
@@ -31,6 +32,7 @@ static double guard(event_point_t *pt, int i)
 static double impact_guard(event_point_t *pt) { return guard(pt, 0); }
 static double fall_guard(event_point_t *pt) { return guard(pt, 1); }
 static double mid_stance_guard(event_point_t *pt) { return guard(pt, 2); }
+static double mid_stance_vertical_guard(event_point_t *pt) { return guard(pt, 3); }
 static double theta1_d(event_point_t *pt) { return pt->x[2]; }
 static double L_c_d(event_point_t *pt) { return pt->x[3]; }
 
@@ -111,11 +113,18 @@ static double force_margin(event_point_t *pt)
     return m[1];
 }
 
-/* The step record's markers (Section 4.1): t_w, the minima of L_c, lambda2's minimum. */
+/* The step record's markers (Section 4.1): t_w under both readings, the minima of L_c,
+ * lambda2's minimum. */
 static void mark_t_w(crw_step_t *step, double t, double g_split)
 {
     (void)g_split;
     step->t_w = t;
+}
+
+static void mark_t_w_vertical(crw_step_t *step, double t, double g_split)
+{
+    (void)g_split;
+    step->t_w_vertical = t;
 }
 
 static void mark_t_c(crw_step_t *step, double t, double g_split)
@@ -147,6 +156,9 @@ const event_t crw_events[N_EV] = {
                    .ends = CRW_FORCE_LIMIT, .at_start = 1, .tol = TOL_T },
     [EV_TW] = { .value = mid_stance_guard, .rate = { theta1_d, theta1_d },
                 .reads = READS_THETA1, .direction = +1, .tol = TOL_T, .mark = mark_t_w },
+    [EV_TW_VERTICAL] = { .value = mid_stance_vertical_guard, .rate = { theta1_d, theta1_d },
+                         .reads = READS_THETA1, .direction = +1, .tol = TOL_T,
+                         .mark = mark_t_w_vertical },
     [EV_TC] = { .value = L_c_d, .rate = { L_c_dd, L_c_dd }, .reads = READS_L_C, .direction = +1,
                 .tol = TOL_T, .mark = mark_t_c },
     [EV_L2MIN] = { .value = lambda2_rate, .reads = READS_ALL, .direction = +1, .tol = TOL_T_MIN,
@@ -158,7 +170,8 @@ const event_t crw_events[N_EV] = {
                     .direction = 0, .tol = TOL_T_MIN, .splits = BIT(EV_RAIL) },
     [EV_TH_EXT] = { .value = theta1_d, .rate = { theta1_dd, theta1_dd }, .reads = READS_ALL,
                     .direction = 0, .tol = TOL_T,
-                    .splits = BIT(EV_IMPACT) | BIT(EV_FALL) | BIT(EV_TW) },
+                    .splits = BIT(EV_IMPACT) | BIT(EV_FALL) | BIT(EV_TW)
+                               | BIT(EV_TW_VERTICAL) },
 };
 
 static int is_live(const events_t *ev, int k) { return (ev->live >> k) & 1u; }

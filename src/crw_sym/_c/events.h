@@ -19,6 +19,7 @@ enum {
     EV_RAIL,        /* |L_c| up through L_rail/2: the wobbling mass at an end of its rail */
     EV_FORCE,       /* |u| up through u_max: the actuator's limit */
     EV_TW,          /* theta1 up through theta1_w = phi: mid-stance, t_w (Section 4.1) */
+    EV_TW_VERTICAL, /* theta1 up through theta1_w_vertical = 0: mid-stance, t_w_vertical */
     EV_TC,          /* L_c-dot up through zero: a minimum of L_c, t_c (Section 4.1) */
     EV_L2MIN,       /* the rate of lambda2 up through zero: a minimum of lambda2 */
     EV_LCD_EXT,     /* L_c-ddot through zero: an extremum of L_c-dot */
@@ -39,7 +40,7 @@ typedef struct {
     const double *x, *Ld;
     const plant_t *c;
     int have_guards, have_lambda2;
-    double guards[3], lambda2[2];
+    double guards[4], lambda2[2];
 } event_point_t;
 
 typedef double (*event_fn)(event_point_t *pt);

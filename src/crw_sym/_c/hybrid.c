@@ -40,7 +40,7 @@ static int begin_step(crw_step_t *step, double t, const double *x, const double 
 {
     memset(step, 0, sizeof *step);
     step->t_start = t;
-    step->t_w = NAN;
+    step->t_w = step->t_w_vertical = NAN;
     const int first = events_restart(ev, x, Ld, c);
     step->lambda2_min = ev->g[EV_LIFT];
     return first;

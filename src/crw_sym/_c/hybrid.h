@@ -1,7 +1,7 @@
 /* The hybrid walker of Sections 2-3: one call integrates a whole run, flow (Eq 10
  * closed by Eqs 24-26) and events (events.h: the impact and its reset, Eqs 16, 20,
  * 21; falling backward, lift-off, the rail's ends, the force limit; the markers t_w
- * and t_c of Section 4.1), and fills step records. */
+ * (under both readings) and t_c of Section 4.1), and fills step records. */
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
 
@@ -14,6 +14,7 @@ typedef struct {                /* one step: from an impact to the next */
     double theta1_d_minus, theta1_d_plus, L_c_d_minus, L_c_d_plus;   /* at t_impact */
     double L_c_impact;          /* L_c at t_impact (continuous, Eq 21) */
     double t_w;                 /* theta1 = phi: the body CoM farthest from the floor */
+    double t_w_vertical;        /* theta1 = 0: the body CoM highest in the vertical */
     double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
     int n_tc;
     double lambda2_min;         /* smallest lambda2 in the step (its minima are located) */
