@@ -9,7 +9,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import analysis, control, events, impact, mid_stance, model, printed, reduction, variational
+from . import (analysis, control, events, impact, mid_stance, model, printed, reduction,
+               variational, volume)
 from .algebra import equal_on_circle
 from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
                       theta2, theta3, u, x_reduced)
@@ -244,6 +245,15 @@ def build():
                         entries["theta1_d_plus"][1], entries["L_c_d_plus"][1]])
     entries["impact_map"] = ("16, 20, 21", x_plus)
     entries["impact_jacobian_x"] = ("16, 20, 21", analysis.jacobian(x_plus))
+    entries["flow_divergence"] = ("10, 24-25", volume.flow_divergence(compact, entries["v"][1]))
+    entries["impact_determinant_z"] = ("16, 20-22", volume.impact_determinant(
+        entries["impact_jacobian_x"][1], entries["R"][1].subs(beta, m_c / m_w)))
+    verdicts.append(Verdict(
+        "16, 20-25", "det dP^n", None, entries["impact_determinant_z"][1], True,
+        "not in the paper: the flow under tracking has divergence -K_D (proved) and the "
+        "impact's Jacobian in (L_c, theta1_d, L_c_d) has determinant R (proved); with the "
+        "section's invariant measure theta1_d dt dtheta1_d, |det dP^n| of an n:m gait is "
+        "R^(2n) exp(-K_D m / f_c) (derive/volume.py)"))
     E = analysis.energy()
     entries["E"] = ("28-35", E)
     rate = analysis.energy_rate(E, flow)

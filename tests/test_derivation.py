@@ -66,6 +66,16 @@ def test_body_com_is_highest_in_the_vertical_with_the_stance_leg_upright():
     assert REC["theta1_w"] - REC["theta1_w_vertical"] == phi
 
 
+def test_the_return_map_contracts_volume_by_R_at_impacts_and_K_D_between():
+    """derive/volume.py: the flow under tracking has divergence -K_D, and the impact's
+    Jacobian in z's (L_c, theta1_d, L_c_d) has determinant R of Eq (22)."""
+    from derive.symbols import K_D, beta
+    assert REC["flow_divergence"] == -K_D
+    R = REC["R"].subs(beta, m_c / m_w)
+    assert sp.simplify(REC["impact_determinant_z"] - R) == 0
+    assert sp.simplify(REC["impact_jacobian_x"][1:, 1:].det() - R) == 0
+
+
 def test_R_follows_from_the_impact_with_m_c_equal_beta_m_w():
     from derive.symbols import beta
     ratio = (REC["theta1_d_plus"] / sp.Symbol("theta1_d", real=True)).subs(m_c, beta * m_w)

@@ -7,7 +7,7 @@ import pytest
 
 from crw_sym import Params, simulate
 from crw_sym.continuation import continue_gait
-from crw_sym.orbits import GaitError, find_gait, return_map
+from crw_sym.orbits import GaitError, find_gait, return_map, volume_contraction
 from crw_sym.sweep import run_point
 
 
@@ -163,3 +163,17 @@ def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, 
     monkeypatch.setattr(orbits, "LONGEST_STEP", 0.01)
     with pytest.raises(GaitError, match=r"a step longer than 0.01 s after 0 of 1 impacts"):
         return_map(p, g.z, 1)
+
+
+@pytest.mark.parametrize("f_c, m_c, m", [(3.0, 1.0, 1), (2.5, 0.5, 1), (3.0, 2.0, 1),
+                                         (3.5, 0.1, 2)])
+def test_det_dP_is_R_squared_per_step_times_the_tracking_errors_contraction(f_c, m_c, m):
+    """derive/volume.py: |det dP^n| = R^(2n) exp(-K_D m / f_c), about 1e-15 per step; the
+    dominant pair of multipliers takes close to cos^2(2 alpha), not R^2, and the pair
+    near exp(-K_D T) the rest."""
+    gait = find_gait(Params(f_c=f_c, m_c=m_c), 1, m)
+    mu = np.abs(gait.multipliers)
+    assert np.prod(mu) == pytest.approx(volume_contraction(gait.params, 1, m), rel=0.02)
+    assert mu[0] * mu[1] == pytest.approx(math.cos(2 * gait.params.alpha) ** 2, rel=0.02)
+    R2 = volume_contraction(gait.params, 1, 0)             # no forcing period: R^2 alone
+    assert abs(mu[0] * mu[1] - R2) > 5 * abs(mu[0] * mu[1] - 0.5)

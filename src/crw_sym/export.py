@@ -2,7 +2,9 @@
 
 Columns: the run's m_c, f_c, phi and every other parameter that varies in the
 store, its status, time of the end (t_final: the failure time for a failed
-run), entrainment (kind, n, m), then the step's index k and the descriptors of
+run), entrainment (kind, n, m), rotation number, walking speed, Lyapunov exponent with
+its error and verdict (gait), the confirmation of its outcome (sensitive,
+confirmed_outcome, confirmed_rtol), then the step's index k and the descriptors of
 STEP_FIELDS. A run without recorded steps (it failed during the transient)
 keeps one row with empty descriptor fields; a missing value is an empty cell.
 Floats are written with repr, so the file is byte-identical for identical stores
@@ -17,7 +19,9 @@ import json
 from .descriptors import STEP_FIELDS
 from .files import atomic_output
 
-RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m")
+RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walking_speed",
+               "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
+               "confirmed_rtol")
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 

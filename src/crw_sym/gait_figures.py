@@ -165,7 +165,8 @@ def failures(store, path, *, title, pdf=False):
 
 def speed(store, path, *, title, pdf=False):
     """Walking speed (step length 2 L sin(alpha) over T) of every recorded step, and
-    each run's mean, against the varied parameter; one panel per m_c."""
+    each run's, distance over time (descriptors.walking_speed), against the varied
+    parameter; one panel per m_c."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -176,8 +177,10 @@ def speed(store, path, *, title, pdf=False):
             sel = cols["m_c"] == m_c
             x, v = cols["value"][sel], cols["speed"][sel]
             ax.plot(x, v, ".", ms=2, color="C0", alpha=0.5, label="every step")
-            mean = [v[x == u].mean() if np.any(x == u) else np.nan for u in xs]
-            ax.plot(xs, mean, "-", color="C1", lw=1, label="run mean (gaps: failed runs)")
+            speed = [np.nan if r["walking_speed"] is None else r["walking_speed"]
+                     for r in runs if r["m_c"] == m_c]
+            ax.plot(xs, speed, "-", color="C1", lw=1,
+                    label="run: distance over time (gaps: failed runs)")
         _decorate(ax, i, m_c, "walking speed [m/s]", varied, "upper left")
     _save(fig, path, pdf)
 

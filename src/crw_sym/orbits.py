@@ -8,8 +8,10 @@ path by default (theta1 and its sensitivities by the Taylor series of the zero
 dynamics, the tracking error in closed form), or on the general path (Eq 10 closed
 by Eqs 24-26, integrated whole), kept as the oracle. An n:m entrained gait, n steps in m
 forcing periods, is a zero of F(z) = P^n(z) - z - (0, 0, 0, m / f_c); its
-Floquet multipliers are the eigenvalues of dP^n/dz.
+Floquet multipliers are the eigenvalues of dP^n/dz, and their product, det dP^n, is
+R^(2n) exp(-K_D m / f_c) in closed form (volume_contraction, derive/volume.py).
 """
+import math
 from dataclasses import dataclass
 from typing import Literal, overload
 
@@ -92,6 +94,31 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
                         "impacts")
     return (out.z, out.jacobian) if jacobian else out.z
+
+
+def volume_contraction(params: Params, n: int, m: int) -> float:
+    """|det dP^n| of an n:m gait in closed form (derive/volume.py): R^(2n) exp(-K_D m / f_c).
+
+    The flow under tracking has divergence -K_D, the impact's Jacobian in z determinant
+    R of Eq (22), and the section's measure theta1_d dt dtheta1_d makes each flow scale
+    volume by exp(-K_D T) theta1_d+ / theta1_d-, which telescope over a period. R here
+    is theta1_d+ / theta1_d- as the compiled impact map (Eq 16) applies it.
+
+    Parameters
+    ----------
+    params : Params
+        The walker and its control, with f_c > 0 [Hz].
+    n, m : int
+        Steps and forcing periods of the gait.
+
+    Returns
+    -------
+    float
+        |det dP^n|, the product of the moduli of the four Floquet multipliers.
+    """
+    x_minus = np.array([params.phi + params.alpha, 0.0, 1.0, 0.0])
+    R = kernel.impact(params.kernel_array(), x_minus)[2]
+    return R ** (2 * n) * math.exp(-params.K_D * m / params.f_c)
 
 
 @dataclass(frozen=True)

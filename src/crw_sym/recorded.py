@@ -19,19 +19,20 @@ from .simulate import Run, simulate
 #: the entrainment ratio; ``steps_total`` the impacts of the whole run; ``nfev`` the
 #: kernel's right-hand-side evaluations; ``rotation`` the mean steps per forcing period,
 #: n/m when entrained, else over the recorded steps (descriptors.rotation_number);
-#: ``speed`` the walking speed, distance over time (descriptors.walking_speed) [m/s];
+#: ``walking_speed`` the run's speed, distance over time (descriptors.walking_speed) [m/s];
 #: ``lyapunov``, ``lyapunov_error`` the largest Lyapunov exponent of the return map and
 #: its error [per step], and ``gait`` its verdict (lyapunov.Exponent.kind), for unlocked
 #: runs only; ``sensitive``, ``confirmed_outcome``, ``confirmed_rtol``: the confirmation
 #: of the outcome at tighter tolerances (sweep.confirm).
 RUN_FIELDS = {"m_c": float, "value": float, "params": str, "status": str, "t_final": float,
               "entrainment": str, "n": int, "m": int, "steps_total": int, "nfev": int,
-              "rotation": float, "speed": float, "lyapunov": float, "lyapunov_error": float,
-              "gait": str, "sensitive": int, "confirmed_outcome": str, "confirmed_rtol": float}
+              "rotation": float, "walking_speed": float, "lyapunov": float,
+              "lyapunov_error": float, "gait": str, "sensitive": int, "confirmed_outcome": str,
+              "confirmed_rtol": float}
 
 #: The fields that may be missing (None; NaN in the computation): no forcing, no
 #: recorded step, no exponent.
-OPTIONAL_FIELDS = ("rotation", "speed", "lyapunov", "lyapunov_error")
+OPTIONAL_FIELDS = ("rotation", "walking_speed", "lyapunov", "lyapunov_error")
 
 #: The fields that sweep.confirm fills in.
 CONFIRMATION_FIELDS = ("sensitive", "confirmed_outcome", "confirmed_rtol")
@@ -105,7 +106,7 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
            "nfev": run.nfev,
            "rotation": ent.n / ent.m if ent.m else rotation_number(d["t_impact"], params.f_c),
-           "speed": walking_speed(d, params), "lyapunov": exponent[0],
+           "walking_speed": walking_speed(d, params), "lyapunov": exponent[0],
            "lyapunov_error": exponent[1], "gait": exponent[2]}
     record = {f: None if f in OPTIONAL_FIELDS and math.isnan(raw[f]) else kind(raw[f])
               for f, kind in RUN_FIELDS.items()
