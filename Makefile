@@ -9,7 +9,7 @@ RUNTIME := $(VENV)/.installed-runtime
 TESTING := $(VENV)/.installed-test
 C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c
 
-.PHONY: test check lint derive sweep figures bench clean
+.PHONY: test check lint derive sweep report figures bench clean
 
 $(VENV)/.created:
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -50,6 +50,10 @@ derive: $(TESTING)
 # Stores of an older code version are renamed aside, not reused and not deleted.
 sweep: $(RUNTIME)
 	$(BIN)/crw sweep --out out --set-aside-stale
+
+# docs/results.md from the stores of `make sweep` (tests/test_docs.py holds it).
+report: sweep
+	$(BIN)/crw report --out out --doc docs/results.md
 
 # Redraw every figure from the stores in out/ without recomputing.
 figures: $(RUNTIME)

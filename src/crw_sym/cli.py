@@ -157,6 +157,15 @@ def _parser():
                         parents=[_common()])
     _add_out(pl)
 
+    rp = sub.add_parser("report", help="write docs/results.md from the stores in a folder",
+                        parents=[_common()],
+                        description="The paper's claims against the model and the tables "
+                        "of procedures A, B and P, every number computed from the stores.")
+    rp.add_argument("--out", type=Path, default=Path("out"),
+                    help="the folder of the stores A, B, P.sqlite (default out)")
+    rp.add_argument("--doc", type=Path, default=Path("docs") / "results.md",
+                    help="the document to write (default docs/results.md)")
+
     an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
                   "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")
     an.add_argument("--case", help="1to1 (f_c = 3 Hz), 1to2 (the gait of Fig 8) or fall "

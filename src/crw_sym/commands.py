@@ -160,6 +160,11 @@ def cmd_basin(args):
             {**jsonable.basin(b), "file": str(data), "figure": str(figure)})
 
 
+def cmd_report(args):
+    from .findings import write_report
+    print(f"written: {write_report(args.out, args.doc)}")
+
+
 def cmd_animate(args):
     from . import animate
     params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
@@ -171,4 +176,5 @@ def cmd_animate(args):
 
 COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
             "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
-            "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate}
+            "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
+            "report": cmd_report}

@@ -3,7 +3,9 @@ and beside it a JSON sidecar (CSV.json) saying what every column is.
 
 Columns: the run's m_c, f_c, phi and every other parameter that varies in the
 store, its status, time of the end (t_final: the failure time for a failed
-run), entrainment (kind, n, m), then the step's index k and the descriptors of
+run), entrainment (kind, n, m), rotation number, walking speed, Lyapunov exponent with
+its error and verdict (gait), the confirmation of its outcome (sensitive,
+confirmed_outcome, confirmed_rtol), then the step's index k and the descriptors of
 STEP_FIELDS. A run without recorded steps (it failed during the transient)
 keeps one row with empty descriptor fields; a missing value is an empty cell.
 Floats are written with repr, so the file is byte-identical for identical stores
@@ -27,7 +29,9 @@ from .descriptors import N_PSI, STEP_FIELDS
 from .files import atomic_output
 from .params import LIMITS, RANGES
 
-RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m")
+RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walking_speed",
+               "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
+               "confirmed_rtol")
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 #: Unit of every column that is not a parameter ("" for a count or a label), and its
@@ -38,6 +42,12 @@ UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "
          "f_w": ("Hz", "real"), "t_w": ("s", "real"), "n_tc": ("", "integer"),
          **{f"psi_{i + 1}": ("rad", "real") for i in range(N_PSI)},
          "speed": ("m/s", "real"), "lambda2_min": ("N", "real"),
+         "t_w_vertical": ("s", "real"),
+         **{f"psi_vertical_{i + 1}": ("rad", "real") for i in range(N_PSI)},
+         "rotation": ("steps per forcing period", "real"), "walking_speed": ("m/s", "real"),
+         "lyapunov": ("1/step", "real"), "lyapunov_error": ("1/step", "real"),
+         "gait": ("", "text"), "sensitive": ("", "integer"), "confirmed_outcome": ("", "text"),
+         "confirmed_rtol": ("", "real"),
          "legs": ("", "integer"), **{name: (unit, "real") for name, unit in LIMITS.items()},
          **{name: (r[2], "real") for name, r in RANGES.items()}}
 

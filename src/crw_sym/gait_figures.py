@@ -5,6 +5,7 @@ Every function takes an optional ``fig=`` (or ``ax=``) to draw into, writes ``pa
 (and its PDF with ``pdf``) when given, and returns the figure."""
 import numpy as np
 
+from .descriptors import MID_STANCE
 from .drawing import legend_below, new_figure, save
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
@@ -56,9 +57,45 @@ def _decorate(ax, i, m_c, ylabel, varied, note=""):
     ax.grid(alpha=0.3)
 
 
-def frequency(store, path=None, *, title, pdf=False, fig=None):
+def _sensitive(ax, runs, m_c):
+    """The runs whose outcome the integration error decides (sweep.confirm: it changes
+    at a 100x tighter tolerance), as red ticks along the bottom of the panel."""
+    x = [r["value"] for r in runs if r["m_c"] == m_c and r["sensitive"]]
+    if x:
+        ax.plot(x, np.full(len(x), 0.03), "|", transform=ax.get_xaxis_transform(), ms=14,
+                mew=1.5, color="C3", label="outcome sensitive to the tolerance")
+
+
+#: How each verdict of lyapunov.Exponent.kind is drawn.
+GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"color": "C3"},
+              "converging": {"color": "C2", "mfc": "none"}}
+
+
+def _lyapunov_panel(ax, runs, m_c, varied):
+    """A panel under ``ax``: the largest Lyapunov exponent of the return map along each
+    unlocked run, with its error (lyapunov.py), by its verdict."""
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+    below = make_axes_locatable(ax).append_axes("bottom", size="45%", pad=0.1, sharex=ax)
+    for kind, style in GAIT_STYLE.items():
+        mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
+        if mine:
+            below.errorbar([r["value"] for r in mine], [r["lyapunov"] for r in mine],
+                           yerr=[r["lyapunov_error"] for r in mine], fmt="o", ms=3, lw=0.6,
+                           label=f"Lyapunov exponent: {kind}", **style)
+    below.axhline(0, color="k", lw=0.5)
+    below.set_ylabel("Lyapunov exp.\n[1/step]", fontsize=8)
+    below.set_xlabel(LABEL.get(varied, varied))
+    below.grid(alpha=0.3)
+    ax.set_xlabel("")
+    ax.tick_params(labelbottom=False)
+    return below
+
+
+def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
     """Figs 6 and 10: f_w of every recorded step against the varied parameter,
-    one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies."""
+    one panel per m_c, with f_w = f_c and f_w = f_c / 2 drawn where f_c varies, the
+    runs of sensitive outcome marked; with ``lyapunov``, a panel under each with the
+    Lyapunov exponents of the unlocked runs (quasi-periodic or chaotic)."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -76,13 +113,25 @@ def frequency(store, path=None, *, title, pdf=False, fig=None):
         elif f_c_fixed is not None:
             ax.axhline(f_c_fixed, color="k", ls="--", lw=0.6, label="$f_w = f_c$")
             ax.axhline(f_c_fixed / 2, color="k", ls=":", lw=0.6, label="$f_w = f_c/2$")
+        _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, "$f_w$ [Hz]", varied)
+        if lyapunov:
+            _lyapunov_panel(ax, runs, m_c, varied)
     return _finish(fig, axes, runs, path, pdf)
 
 
-def phase(store, path=None, *, title, pdf=False, fig=None):
+#: The y label of Figs 7 and 11 under each reading of mid-stance (descriptors.MID_STANCE).
+PSI_LABEL = {"vertical": r"$\psi$ [rad], $t_w$: $\theta_1 = 0$ (CoM highest)",
+             "floor": r"$\psi$ [rad], $t_w$: $\theta_1 = \phi$ (farthest from floor)"}
+
+
+def phase(store, path=None, *, title, pdf=False, fig=None, psi="vertical"):
     """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
-    minimum of a step as a circle, the second as a cross (Fig 7's two phases)."""
+    minimum of a step as a circle, the second as a cross (Fig 7's two phases); the runs
+    of sensitive outcome marked. ``psi`` is the reading of mid-stance t_w
+    (descriptors.MID_STANCE): "vertical" (theta1 = 0, the default: it reproduces the
+    paper's figures) or "floor" (theta1 = phi, the text's definition)."""
+    prefix = MID_STANCE[psi][1]
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -90,12 +139,13 @@ def phase(store, path=None, *, title, pdf=False, fig=None):
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         if cols:
             sel = cols["m_c"] == m_c
-            ax.plot(cols["value"][sel], cols["psi_1"][sel], "o", mfc="none", ms=3, mew=0.6,
-                    color="C0", label=r"$\psi$ of $t_{c1}$")
-            ax.plot(cols["value"][sel], cols["psi_2"][sel], "x", ms=3, mew=0.6, color="C3",
-                    label=r"$\psi$ of $t_{c2}$")
+            ax.plot(cols["value"][sel], cols[f"{prefix}_1"][sel], "o", mfc="none", ms=3,
+                    mew=0.6, color="C0", label=r"$\psi$ of $t_{c1}$")
+            ax.plot(cols["value"][sel], cols[f"{prefix}_2"][sel], "x", ms=3, mew=0.6,
+                    color="C3", label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
-        _decorate(ax, i, m_c, r"$\psi$ [rad]", varied)
+        _sensitive(ax, runs, m_c)
+        _decorate(ax, i, m_c, PSI_LABEL[psi], varied)
     return _finish(fig, axes, runs, path, pdf)
 
 
@@ -122,7 +172,8 @@ def failures(store, path=None, *, title, pdf=False, fig=None):
 
 def speed(store, path=None, *, title, pdf=False, fig=None):
     """Walking speed (step length 2 L sin(alpha) over T) of every recorded step, and
-    each run's mean, against the varied parameter; one panel per m_c."""
+    each run's, distance over time (descriptors.walking_speed), against the varied
+    parameter; one panel per m_c."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -133,8 +184,10 @@ def speed(store, path=None, *, title, pdf=False, fig=None):
             sel = cols["m_c"] == m_c
             x, v = cols["value"][sel], cols["speed"][sel]
             ax.plot(x, v, ".", ms=2, color="C0", alpha=0.5, label="every step")
-            mean = [v[x == u].mean() if np.any(x == u) else np.nan for u in xs]
-            ax.plot(xs, mean, "-", color="C1", lw=1, label="run mean (gaps: failed runs)")
+            run_speed = [np.nan if r["walking_speed"] is None else r["walking_speed"]
+                         for r in runs if r["m_c"] == m_c]
+            ax.plot(xs, run_speed, "-", color="C1", lw=1,
+                    label="run: distance over time (gaps: failed runs)")
         _decorate(ax, i, m_c, "walking speed [m/s]", varied)
     return _finish(fig, axes, runs, path, pdf)
 
