@@ -10,8 +10,26 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from . import control, events, positions, taylor, variational
-from .symbols import (A_m, K_D, K_P, L, L3, L_d, L_d_d, L_d_dd, L_rail, alpha, f_c, g, m_c, m_w,
-                      phi, u_max, v, x_reduced)
+from .symbols import (
+    K_D,
+    K_P,
+    L3,
+    A_m,
+    L,
+    L_d,
+    L_d_d,
+    L_d_dd,
+    L_rail,
+    alpha,
+    f_c,
+    g,
+    m_c,
+    m_w,
+    phi,
+    u_max,
+    v,
+    x_reduced,
+)
 
 #: Layout of the parameter array p[] shared by every generated function.
 PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max)

@@ -8,8 +8,28 @@ error e = L_d - L_c obeys e'' + K_D e' + K_P e = 0 between impacts.
 """
 import sympy as sp
 
-from .symbols import (A_m, K_D, K_P, L, L3, L_c, L_c_d, L_d, L_d_d, L_d_dd, f_c, g, m_c, m_w,
-                      phi, t, theta1, theta1_d, u, v)
+from .symbols import (
+    K_D,
+    K_P,
+    L3,
+    A_m,
+    L,
+    L_c,
+    L_c_d,
+    L_d,
+    L_d_d,
+    L_d_dd,
+    f_c,
+    g,
+    m_c,
+    m_w,
+    phi,
+    t,
+    theta1,
+    theta1_d,
+    u,
+    v,
+)
 
 
 def affine_form(L_c_dd):

@@ -12,14 +12,38 @@ The paper's route, Eq (13), needs M^-1: it runs with I1 = eps, I2 = k eps and
 eps -> 0 at exact rational points, as in :mod:`derive.reduction`.
 """
 import sympy as sp
+from sympy.polys.matrices import DomainMatrix
 
 from . import model
 from .algebra import TrigField, solve
-from .reduction import (CONFIGURATION, MASSES, NU, at_point, eps, k, limit_vector,
-                        null_space_velocities, stance_velocities)
-from .symbols import (I1, I2, L, L3, L_c, L_c_d, alpha, beta, m1, m_c, m_w, phi, q_d, theta1,
-                      theta1_d)
-from sympy.polys.matrices import DomainMatrix
+from .reduction import (
+    CONFIGURATION,
+    MASSES,
+    NU,
+    at_point,
+    eps,
+    k,
+    limit_vector,
+    null_space_velocities,
+    stance_velocities,
+)
+from .symbols import (
+    I1,
+    I2,
+    L3,
+    L,
+    L_c,
+    L_c_d,
+    alpha,
+    beta,
+    m1,
+    m_c,
+    m_w,
+    phi,
+    q_d,
+    theta1,
+    theta1_d,
+)
 
 #: The instant of impact: the guard theta1 = phi + alpha, Section 2.2.
 IMPACT = {theta1: phi + alpha}

@@ -16,8 +16,31 @@ impact Jacobian J_I(q) (gradients of the constraint positions), and S (Eq 1).
 import sympy as sp
 
 from .algebra import DerivationError
-from .symbols import (I1, I2, L, L3, L_c, alpha, g, m1, m2, m3, m_c, q, q_d, q_dd,
-                      theta1, theta2, theta3, x1, x2, x3, z1, z2, z3)
+from .symbols import (
+    I1,
+    I2,
+    L3,
+    L,
+    L_c,
+    alpha,
+    g,
+    m1,
+    m2,
+    m3,
+    m_c,
+    q,
+    q_d,
+    q_dd,
+    theta1,
+    theta2,
+    theta3,
+    x1,
+    x2,
+    x3,
+    z1,
+    z2,
+    z3,
+)
 
 
 def _wheel(i):

@@ -9,11 +9,39 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import (analysis, control, events, impact, mid_stance, model, positions, printed,
-               reduction, variational, volume)
+from . import (
+    analysis,
+    control,
+    events,
+    impact,
+    mid_stance,
+    model,
+    positions,
+    printed,
+    reduction,
+    variational,
+    volume,
+)
 from .algebra import equal_on_circle
-from .symbols import (L, L3, L_c, L_c_d, alpha, beta, g, m1, m_c, m_w, phi, theta1, theta1_d,
-                      theta2, theta3, u, x_reduced)
+from .symbols import (
+    L3,
+    L,
+    L_c,
+    L_c_d,
+    alpha,
+    beta,
+    g,
+    m1,
+    m_c,
+    m_w,
+    phi,
+    theta1,
+    theta1_d,
+    theta2,
+    theta3,
+    u,
+    x_reduced,
+)
 
 #: Exact random points for the paper's routes (Eqs 4-7 and 13).  Seeded: the
 #: record must be byte-for-byte reproducible.
@@ -65,19 +93,22 @@ def _appendix(verdicts):
     return M, h
 
 
-def build():
-    """Every entry of the record and every verdict of the report."""
-    rng = random.Random(SEED)
-    entries, verdicts = {}, []
-    M, h = _appendix(verdicts)
-    entries.update({"M": ("28-31", M), "h": ("32-35", h), "S": ("1", model.S()),
-                    "J": ("2", model.J()), "J_d_q_d": ("3", model.J_d_q_d()),
-                    "J_I": ("12", model.J_I())})
-    J_I_ok = all(equal_on_circle(a, b, [theta1, theta2, theta3, alpha])
-                 for a, b in zip(model.J_I(), printed.J_I()))
-    verdicts.append(Verdict("12", "J_I", printed.J_I(), model.J_I(), J_I_ok,
-                            "gradient of the landing-tip and hub-closure positions"))
+def _only_m_w(entries, F, names):
+    """In the motion and the ground reactions (lambda1-4) only m_w = 2 m1 + m3 may
+    survive: where m1 still shows, its derivative must vanish identically, and then
+    m1 = 0 gives the same function. (lambda5-8, the pins between wheels and frame, do
+    carry the wheel mass.)"""
+    for name in names:
+        label, e = entries[name]
+        if m1 in e.free_symbols:
+            if not F.is_zero(F.element(sp.diff(e, m1))):
+                raise AssertionError(f"{name} depends on the wheel mass beyond m_w")
+            entries[name] = (label, e.subs(m1, 0))
 
+
+def _reduction(entries, verdicts, rng):
+    """Eq (8), then Eqs (9)-(10) and lambda by the null-space route, checked against the
+    paper's route (Eqs 4-7) at exact random points; and the verdicts on Eq (10), lambda2."""
     # Eq (8), then Eqs (9)-(10) and lambda by the null-space route.
     qd = reduction.stance_velocities()
     entries["q_d_constrained"] = ("8", qd)
@@ -95,16 +126,7 @@ def build():
         raise AssertionError("Eq (9): the zero rows or theta2_dd = theta1_dd fail")
     for i, e in enumerate(lam):
         entries[f"lambda{i + 1}"] = ("4", e)
-    # In the motion and the ground reactions (lambda1-4) only m_w = 2 m1 + m3
-    # may survive: where m1 still shows, its derivative must vanish
-    # identically, and then m1 = 0 gives the same function.  (lambda5-8, the
-    # pins between wheels and frame, do carry the wheel mass.)
-    for name in list(names.values()) + [f"lambda{i + 1}" for i in range(4)]:
-        label, e = entries[name]
-        if m1 in e.free_symbols:
-            if not F.is_zero(F.element(sp.diff(e, m1))):
-                raise AssertionError(f"{name} depends on the wheel mass beyond m_w")
-            entries[name] = (label, e.subs(m1, 0))
+    _only_m_w(entries, F, list(names.values()) + [f"lambda{i + 1}" for i in range(4)])
 
     # The paper's route at exact random points must give the same numbers.
     pts = _random_points(rng, [theta1, phi])
@@ -134,6 +156,11 @@ def build():
                             + route_proof + ". Holds for identical wheels (m2 = m1, as the paper "
                             "assumes); for m1 != m2 the rear reaction also depends on m1 - m2."))
 
+    return pts
+
+
+def _impact(entries, verdicts, rng):
+    """The impact, Eqs (13)-(21), by the momentum route against Eq (13); Eq (22)."""
     # The impact, Eqs (13)-(21).
     Fi = impact.impact_field()
     plus = impact.momentum_route()
@@ -168,6 +195,10 @@ def build():
                                 equal_on_circle(e, printed.eq22()[name], [alpha]),
                                 "theta1_d+/theta1_d- with m_c = beta m_w, differentiated"))
 
+
+
+def _control(entries, verdicts, pts):
+    """Eqs (23)-(26), the zero dynamics and lambda2 under tracking."""
     # Eqs (23)-(26).
     A, B = control.affine_form(entries["L_c_dd"][1])
     entries["A"], entries["B"] = ("23", A), ("23", B)
@@ -233,6 +264,12 @@ def build():
         sp.Symbol("v", real=True), control.outer_loop()), u_law, True,
         "u = (v - B)/A; substituted into the derived L_c-ddot it gives L_c-ddot = v exactly"))
 
+    return th_cl, Lc_cl, compact
+
+
+def _beyond(entries, verdicts, th_cl, Lc_cl, compact):
+    """Beyond the paper: the reduced flow, its Jacobians, volume, energy, the impact map,
+    the mid-stance instants, the positions; the events; v's Taylor basis."""
     # Beyond the paper: the reduced flow, its Jacobians, energy, impact map, t_w.
     flow = sp.Matrix([theta1_d, L_c_d, entries["theta1_dd"][1], entries["L_c_dd"][1]])
     flow_cl = sp.Matrix([theta1_d, L_c_d, th_cl, Lc_cl])
@@ -285,5 +322,23 @@ def build():
     entries["L_d_ode"] = ("26", sp.Matrix([a1, a0]))
     entries["e_ode"] = ("24-25", sp.Matrix(control.tracking_error_ode()))
     entries["v_in_errors"] = ("25", sp.Matrix(list(control.outer_loop_in_errors().values())))
-    return entries, verdicts
 
+
+def build():
+    """Every entry of the record and every verdict of the report."""
+    rng = random.Random(SEED)
+    entries, verdicts = {}, []
+    M, h = _appendix(verdicts)
+    entries.update({"M": ("28-31", M), "h": ("32-35", h), "S": ("1", model.S()),
+                    "J": ("2", model.J()), "J_d_q_d": ("3", model.J_d_q_d()),
+                    "J_I": ("12", model.J_I())})
+    J_I_ok = all(equal_on_circle(a, b, [theta1, theta2, theta3, alpha])
+                 for a, b in zip(model.J_I(), printed.J_I()))
+    verdicts.append(Verdict("12", "J_I", printed.J_I(), model.J_I(), J_I_ok,
+                            "gradient of the landing-tip and hub-closure positions"))
+
+    pts = _reduction(entries, verdicts, rng)
+    _impact(entries, verdicts, rng)
+    th_cl, Lc_cl, compact = _control(entries, verdicts, pts)
+    _beyond(entries, verdicts, th_cl, Lc_cl, compact)
+    return entries, verdicts

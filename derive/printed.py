@@ -7,9 +7,39 @@ transcription, and the tests check that both read the paper alike.
 """
 import sympy as sp
 
-from .symbols import (A_m, I1, I2, K_D, K_P, L, L3, L_c, L_c_d, L_d, L_d_d, L_d_dd, alpha,
-                      beta, f_c, g, m1, m2, m3, m_c, m_w, phi, t, theta1, theta1_d, theta2,
-                      theta2_d, theta3, theta3_d, u, v)
+from .symbols import (
+    I1,
+    I2,
+    K_D,
+    K_P,
+    L3,
+    A_m,
+    L,
+    L_c,
+    L_c_d,
+    L_d,
+    L_d_d,
+    L_d_dd,
+    alpha,
+    beta,
+    f_c,
+    g,
+    m1,
+    m2,
+    m3,
+    m_c,
+    m_w,
+    phi,
+    t,
+    theta1,
+    theta1_d,
+    theta2,
+    theta2_d,
+    theta3,
+    theta3_d,
+    u,
+    v,
+)
 
 _c13 = sp.cos(theta1 - phi)
 

@@ -24,8 +24,27 @@ from sympy.polys.matrices import DomainMatrix
 
 from . import model
 from .algebra import TrigField, leading_limit, solve
-from .symbols import (I1, I2, L, L3, L_c, L_c_d, g, m1, m2, m3, m_c, m_w, phi, q_d, theta1,
-                      theta1_d, theta2, theta3, u)
+from .symbols import (
+    I1,
+    I2,
+    L3,
+    L,
+    L_c,
+    L_c_d,
+    g,
+    m1,
+    m2,
+    m3,
+    m_c,
+    m_w,
+    phi,
+    q_d,
+    theta1,
+    theta1_d,
+    theta2,
+    theta3,
+    u,
+)
 
 eps, k = sp.symbols("epsilon k", positive=True)   # I1 = eps, I2 = k * eps
 

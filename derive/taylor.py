@@ -149,8 +149,8 @@ def _without_dead(body, root):
     """``body`` without the one-line assignments to arrays nothing reads."""
     body = list(body)
     while True:
-        def read(name):
-            return name == root or any(_mentions(line.split("=", 1)[-1], name) for line in body
+        def read(name, lines=body):
+            return name == root or any(_mentions(line.split("=", 1)[-1], name) for line in lines
                                        if not line.strip().startswith(f"{name}[k] ="))
         dead = [line for line in body if line.strip().endswith(";")
                 and line.strip().split("[")[0].startswith("n")
