@@ -69,6 +69,12 @@ def test_nothing_unchanged_is_redrawn_and_a_changed_store_is(drawn):
         f"{f}.png" for name, _, f, _ in figures.STORE_FIGURES if name == "A"}
 
 
+def test_crw_plot_says_when_no_figure_needed_drawing(drawn, capsys):
+    figures.draw_everything(drawn, pdf=True)
+    assert main(["plot", "--out", str(drawn), "--pdf"]) == 0
+    assert f"figures: none changed in {drawn}" in capsys.readouterr().out
+
+
 def _overlaps(fig):
     """Pairs (axes title, legend) where a legend covers part of a panel."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg

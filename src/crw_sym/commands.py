@@ -80,7 +80,8 @@ def cmd_plot(args):
     if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
         raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
                                 f"({', '.join(stores)}); run `crw sweep --out` first")
-    print(f"figures: {', '.join(draw_everything(args.out, args.pdf))} in {args.out}")
+    drawn = draw_everything(args.out, args.pdf)
+    print(f"figures: {', '.join(drawn) or 'none changed'} in {args.out}")
 
 
 def cmd_simulate(args):
