@@ -15,6 +15,7 @@ from pathlib import Path
 
 from . import __version__, basins, continuation, hysteresis, options, procedures, sweep, tongues
 from .commands import COMMANDS
+from .descriptors import MID_STANCE
 from .executors import CONNECT_TIMEOUT, SchedulerError
 from .files import OutputError
 from .orbits import GaitError
@@ -108,6 +109,13 @@ def _add_out(parser, pdf=True):
                             help="also write every figure as PDF")
 
 
+def _add_psi(parser):
+    parser.add_argument("--psi", choices=sorted(MID_STANCE), default="vertical",
+                        help="the reading of mid-stance t_w that Figs 7 and 11 draw psi with: "
+                        "vertical (theta1 = 0, the body CoM highest: the paper's figures; "
+                        "default) or floor (theta1 = phi, farthest from the floor: its text)")
+
+
 def _add_max_points(parser, what):
     parser.add_argument("--max-points", type=_positive_int, default=continuation.MAX_POINTS,
                         help=f"points of {what} at most (%(default)s)")
@@ -144,6 +152,7 @@ def _parser():
     sw.add_argument("--set-aside-stale", action="store_true",
                     help="a store made by another code version is renamed aside "
                     "(NAME.<version>.sqlite) and the sweep starts afresh, instead of refusing")
+    _add_psi(sw)
 
     ex = sub.add_parser("export", help="write a store as tidy CSV", parents=[_common()],
                         description="One row per recorded step; beside the CSV, CSV.json "
@@ -156,6 +165,7 @@ def _parser():
     pl = sub.add_parser("plot", help="redraw every figure from the stores in a folder",
                         parents=[_common()])
     _add_out(pl)
+    _add_psi(pl)
 
     rp = sub.add_parser("report", help="write docs/results.md from the stores in a folder",
                         parents=[_common()],

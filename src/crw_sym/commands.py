@@ -63,7 +63,7 @@ def cmd_sweep(args):
         for line in sweep.sweep_and_report(
                 jobs, args.out, rtol=args.rtol, workers=args.workers, executor=executor,
                 progress=not args.quiet, set_aside_stale=args.set_aside_stale,
-                figures=not args.no_figures, pdf=args.pdf):
+                figures=not args.no_figures, pdf=args.pdf, psi=args.psi):
             print(line, flush=True)
 
 
@@ -80,7 +80,7 @@ def cmd_plot(args):
     if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
         raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
                                 f"({', '.join(stores)}); run `crw sweep --out` first")
-    drawn = draw_everything(args.out, args.pdf)
+    drawn = draw_everything(args.out, args.pdf, psi=args.psi)
     print(f"figures: {', '.join(drawn) or 'none changed'} in {args.out}")
 
 

@@ -177,10 +177,11 @@ STORE_FIGURES = (
 )
 
 
-def draw_store_figures(out, pdf=False, procedures=None):
+def draw_store_figures(out, pdf=False, procedures=None, psi="vertical"):
     """Every figure of STORE_FIGURES whose store ``out/NAME.sqlite`` exists (of
     ``procedures`` only, if given) into ``out``, each only if its store's content, its
-    title or the drawing code changed; returns the file names drawn now."""
+    title or the drawing code changed; Figs 7 and 11 with psi of the reading ``psi``
+    of mid-stance (descriptors.MID_STANCE); returns the file names drawn now."""
     from . import gait_figures
     from .store import Store
     written = []
@@ -189,23 +190,24 @@ def draw_store_figures(out, pdf=False, procedures=None):
         if (procedures and name not in procedures) or not path.is_file():
             continue
         with Store(path) as store:
+            options = {"psi": psi} if kind == "phase" else {}
             key = redraw.digest(file, kind, title, pdf, store.identity, store.runs(),
-                                store.steps())
+                                store.steps(), options)
             target = out / f"{file}.png"
             if not redraw.fresh(target, key, pdf):
-                getattr(gait_figures, kind)(store, target, title=title, pdf=pdf)
+                getattr(gait_figures, kind)(store, target, title=title, pdf=pdf, **options)
                 redraw.mark(target, key)
                 written.append(target.name)
     return written
 
 
-def draw_everything(out, pdf=False, procedures=None):
+def draw_everything(out, pdf=False, procedures=None, psi="vertical"):
     """The store figures (draw_store_figures), then Figs 1, 2, 3, 4, 5 and 8
     (draw_model_figures) into the folder ``out``; returns the file names drawn now.
     Raises FileNotFoundError if there is no folder ``out``."""
     if not out.is_dir():
         raise FileNotFoundError(f"out = {str(out)!r}: no such folder (run `crw sweep` first)")
-    return draw_store_figures(out, pdf, procedures) + draw_model_figures(out, pdf)
+    return draw_store_figures(out, pdf, procedures, psi) + draw_model_figures(out, pdf)
 
 
 # File names of the other commands' outputs: each writes STEM.sqlite (results.save) and

@@ -19,14 +19,47 @@ PROCEDURES = {"A": ("f_c", "Hz"), "B": ("phi", "rad"), "P": ("f_c", "Hz")}
 
 
 def summaries(out):
-    """{procedure: {m_c: mass_summary}} from the stores A, B and P in the folder ``out``."""
-    result = {}
+    """{procedure: {m_c: mass_summary}} from the stores A, B and P in the folder ``out``,
+    and under "psi", "outcomes" what Figs 7 and 11 and the confirmation need."""
+    result = {"psi": {}, "outcomes": {}}
     for name in PROCEDURES:
         with Store(Path(out) / f"{name}.sqlite") as store:
             runs, steps = store.runs(), store.steps()
         masses = sorted({r["m_c"] for r in runs})
         result[name] = {m: mass_summary(runs, steps, m) for m in masses}
+        result["psi"][name] = {m: _psi_crossings(runs, steps, m) for m in masses}
+        result["outcomes"][name] = _outcomes(runs)
     return result
+
+
+def _psi_crossings(runs, steps, m_c):
+    """Where psi of the first minimum of L_c, averaged over each 1:1 run, first changes
+    sign along the grid, under each reading of mid-stance: {"floor": value or None,
+    "vertical": ...} (linear interpolation between the two runs either side)."""
+    locked = {r["value"] for r in runs if r["m_c"] == m_c and r["entrainment"] == "1:1"}
+    out = {}
+    for reading, column in (("floor", "psi_1"), ("vertical", "psi_vertical_1")):
+        mean = {}
+        for s in steps:
+            if s["m_c"] == m_c and s["value"] in locked and s[column] is not None:
+                mean.setdefault(s["value"], []).append(s[column])
+        xs = sorted(mean)
+        ys = [sum(mean[x]) / len(mean[x]) for x in xs]
+        out[reading] = next((x0 + (x1 - x0) * y0 / (y0 - y1) for x0, x1, y0, y1 in
+                             zip(xs, xs[1:], ys, ys[1:]) if (y0 < 0) != (y1 < 0)), None)
+        out[f"{reading}_range"] = (min(ys), max(ys)) if ys else None
+    return out
+
+
+def _outcomes(runs):
+    """How many runs' outcomes the integration error decides (sensitive), and the
+    verdicts of the Lyapunov exponent over the unlocked runs."""
+    verdicts = {}
+    for r in runs:
+        if r["gait"]:
+            verdicts[r["gait"]] = verdicts.get(r["gait"], 0) + 1
+    sensitive = [(r["m_c"], r["value"], r["confirmed_outcome"]) for r in runs if r["sensitive"]]
+    return {"runs": len(runs), "sensitive": sensitive, "gaits": verdicts}
 
 
 def _spans(spans, unit):
@@ -141,6 +174,47 @@ def _points(spans, step):
         yield from range(int(round((b - a) / step)) + 1)
 
 
+def _psi_section(s):
+    lines = ["## psi: the text's reading of mid-stance and the figures'", "",
+             "Section 4.1 takes t_w where the body's CoM is farthest from the floor "
+             "(theta1 = phi, `psi_1`); Figs 7 and 11 are drawn here with t_w where it is "
+             "highest in the vertical (theta1 = 0, `psi_vertical_1`), the reading that "
+             "gives the sign pattern the text describes for them (psi > 0 below the natural "
+             "frequency, negative above). Both are derived in derive/mid_stance.py. Mean psi "
+             "of the first minimum of L_c over each 1:1 run, and where it changes sign:", "",
+             "| procedure, m_c [kg] | natural f_w at phi = 0.07 [Hz] | floor: psi range [rad] | "
+             "floor: "
+             "crosses 0 at | vertical: psi range [rad] | vertical: crosses 0 at |",
+             "|---|---|---|---|---|---|"]
+    for name in ("A", "B"):
+        varied, unit = PROCEDURES[name]
+        for m_c, c in s["psi"][name].items():
+            natural = s["A"].get(m_c, {}).get("natural_f_w")
+            cells = [f"{name}, {m_c:g}", "-" if natural is None else f"{natural:.3f}"]
+            for reading in ("floor", "vertical"):
+                span, x = c[f"{reading}_range"], c[reading]
+                cells.append("-" if span is None else f"{span[0]:.2f} to {span[1]:.2f}")
+                cells.append("never" if x is None else f"{varied} = {x:.4g} {unit}")
+            lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _outcomes_section(s):
+    lines = ["## Outcomes that do not depend on the tolerance", "",
+             "Every point is run at the sweep's tolerance and 100x tighter, and again tighter "
+             "until two successive tolerances agree; a point where they disagree is "
+             "sensitive. Unlocked runs get the largest Lyapunov exponent of the return map "
+             "(lyapunov.py): quasi-periodic where it is zero within its error, chaotic where "
+             "it is positive.", "",
+             "| procedure | runs | sensitive (m_c, value: confirmed outcome) | unlocked runs "
+             "by their exponent |", "|---|---|---|---|"]
+    for name, o in s["outcomes"].items():
+        sens = "; ".join(f"{m:g}, {v:g}: {c}" for m, v, c in o["sensitive"]) or "none"
+        gaits = ", ".join(f"{n} {k}" for k, n in sorted(o["gaits"].items())) or "none"
+        lines.append(f"| {name} | {o['runs']} | {len(o['sensitive'])} ({sens}) | {gaits} |")
+    return lines
+
+
 def document(s):
     """The text of docs/results.md from the summaries ``s``."""
     lines = ["# Results: the paper's claims against the model",
@@ -161,6 +235,7 @@ def document(s):
               "P": "The prototype (Table 2, Fig 13's counterpart)"}
     for name in PROCEDURES:
         lines += ["", f"## {titles[name]}", "", _table(name, s[name])]
+    lines += ["", *_psi_section(s), "", *_outcomes_section(s)]
     lines += ["", "n:m: every n consecutive recorded steps span m forcing periods; "
               "\"unlocked\" runs are left out of the windows; failures count every run that "
               "did not record its 20 steps."]

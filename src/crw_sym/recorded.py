@@ -7,6 +7,7 @@ RUN_FIELDS is the record's layout, field by field with its type: the store's sch
 """
 import json
 import math
+from typing import Any
 
 from .descriptors import STEP_FIELDS, classify, describe, rotation_number, walking_speed
 from .lyapunov import largest_exponent
@@ -101,7 +102,7 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
     if lyapunov_steps and status == "walking" and ent.kind == "unlocked":
         e = largest_exponent(params, run.z_after_impact(), lyapunov_steps, rtol=rtol)
         exponent = e.value, e.error, e.kind
-    raw = {"params": json.dumps(params.record(), sort_keys=True),
+    raw: dict[str, Any] = {"params": json.dumps(params.record(), sort_keys=True),
            "status": status, "t_final": run.t_final,
            "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
            "nfev": run.nfev,

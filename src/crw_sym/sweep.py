@@ -151,7 +151,8 @@ def run_sweep(procedure: Procedure, path, *, masses: Sequence[float],
 def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], out: Path, *,
                      rtol: float = RTOL, workers: int | None = None, executor=None,
                      progress: bool = True, set_aside_stale: bool = False,
-                     figures: bool = True, pdf: bool = False) -> Iterator[str]:
+                     figures: bool = True, pdf: bool = False,
+                     psi: str = "vertical") -> Iterator[str]:
     """`crw sweep`: each job run into ``out/NAME.sqlite`` and exported to ``out/NAME.csv``,
     its summary per m_c, then every figure; yields the report, line by line.
 
@@ -170,6 +171,8 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
         Draw the figures of figures.STORE_FIGURES and the model figures.
     pdf : bool
         Also write every figure as PDF.
+    psi : str
+        The reading of mid-stance Figs 7 and 11 draw psi with (descriptors.MID_STANCE).
 
     Raises
     ------
@@ -196,6 +199,6 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
     t_sweep = time.perf_counter() - t0
     if figures:
         from .figures import draw_everything
-        files = draw_everything(out, pdf, [proc.name for proc, _, _ in jobs])
+        files = draw_everything(out, pdf, [proc.name for proc, _, _ in jobs], psi)
         yield f"figures: {', '.join(files) or 'none changed'} in {out}"
     yield f"sweep {t_sweep:.1f} s, with figures {time.perf_counter() - t0:.1f} s"
