@@ -94,7 +94,8 @@ def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, ki
     assert fig.legends and not _overlaps(fig)
     lo, hi = fig.axes[0].get_xlim()
     assert lo <= min(values) and hi >= max(values)
-    assert len({ax.get_ylim() for ax in fig.axes if ax.get_visible()}) == 1
+    panels = [ax for ax in fig.axes if ax.get_visible() and "Lyapunov" not in ax.get_ylabel()]
+    assert len({ax.get_ylim() for ax in panels}) == 1       # the Lyapunov panels: their own
 
 
 def test_the_prototype_figure_keeps_its_whole_title(tmp_path):

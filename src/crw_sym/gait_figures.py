@@ -19,20 +19,32 @@ def _columns(store):
     return cols, store.runs()
 
 
-def _panels(masses, title, fig=None):
+def _panels(masses, title, fig=None, below=False):
     """One panel per m_c on a grid of two rows (one for two masses or fewer), sharing
-    both axes; every panel keeps its tick labels."""
+    both axes; every panel keeps its tick labels. With ``below``, a lower panel under
+    each, sharing its x axis: returns (fig, panels, lower panels or None)."""
     n = len(masses)
     rows = 2 if n > 2 else 1
     cols = (n + rows - 1) // rows
-    fig = fig or new_figure(max(5.2 * cols, 8.0), 3.8 * rows + 0.5)    # room for the title
-    axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True).ravel()
-    for ax in axes[n:]:
+    fig = fig or new_figure(max(5.2 * cols, 8.0), (5.4 if below else 3.8) * rows + 0.5)
+    if below:
+        grid = fig.add_gridspec(2 * rows, cols, height_ratios=[3, 1.3] * rows)
+        axes, lower = [], []
+        for k in range(rows * cols):
+            r, c = divmod(k, cols)
+            ax = fig.add_subplot(grid[2 * r, c], sharex=axes[0] if axes else None,
+                                 sharey=axes[0] if axes else None)
+            axes.append(ax)
+            lower.append(fig.add_subplot(grid[2 * r + 1, c], sharex=ax))
+    else:
+        axes = list(fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True).ravel())
+        lower = None
+    for ax in axes[n:] + (lower[n:] if lower else []):
         ax.set_visible(False)
     for ax in axes:
         ax.tick_params(labelbottom=True, labelleft=True)
     fig.suptitle(title)
-    return fig, axes[:n]
+    return fig, axes[:n], lower[:n] if lower else None
 
 
 def _finish(fig, axes, runs, path, pdf):
@@ -71,11 +83,9 @@ GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"col
               "converging": {"color": "C2", "mfc": "none"}}
 
 
-def _lyapunov_panel(ax, runs, m_c, varied):
-    """A panel under ``ax``: the largest Lyapunov exponent of the return map along each
-    unlocked run, with its error (lyapunov.py), by its verdict."""
-    from mpl_toolkits.axes_grid1 import make_axes_locatable
-    below = make_axes_locatable(ax).append_axes("bottom", size="45%", pad=0.1, sharex=ax)
+def _lyapunov_panel(ax, below, runs, m_c, varied):
+    """In ``below``, the panel under ``ax``: the largest Lyapunov exponent of the return
+    map along each unlocked run, with its error (lyapunov.py), by its verdict."""
     for kind, style in GAIT_STYLE.items():
         mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
         if mine:
@@ -88,7 +98,6 @@ def _lyapunov_panel(ax, runs, m_c, varied):
     below.grid(alpha=0.3)
     ax.set_xlabel("")
     ax.tick_params(labelbottom=False)
-    return below
 
 
 def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
@@ -99,7 +108,7 @@ def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title, fig)
+    fig, axes, lower = _panels(masses, title, fig, below=lyapunov)
     f_c_fixed = store.identity["params"].get("f_c")
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         sel = cols["m_c"] == m_c if cols else np.zeros(0, bool)
@@ -115,9 +124,9 @@ def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
             ax.axhline(f_c_fixed / 2, color="k", ls=":", lw=0.6, label="$f_w = f_c/2$")
         _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, "$f_w$ [Hz]", varied)
-        if lyapunov:
-            _lyapunov_panel(ax, runs, m_c, varied)
-    return _finish(fig, axes, runs, path, pdf)
+        if lower:
+            _lyapunov_panel(ax, lower[i], runs, m_c, varied)
+    return _finish(fig, axes + (lower or []), runs, path, pdf)
 
 
 #: The y label of Figs 7 and 11 under each reading of mid-stance (descriptors.MID_STANCE).
@@ -135,7 +144,7 @@ def phase(store, path=None, *, title, pdf=False, fig=None, psi="vertical"):
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title, fig)
+    fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         if cols:
             sel = cols["m_c"] == m_c
@@ -156,7 +165,7 @@ def failures(store, path=None, *, title, pdf=False, fig=None):
     _, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title, fig)
+    fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         mine = [r for r in runs if r["m_c"] == m_c]
         counts = []
@@ -177,7 +186,7 @@ def speed(store, path=None, *, title, pdf=False, fig=None):
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
-    fig, axes = _panels(masses, title, fig)
+    fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         xs = np.array([r["value"] for r in runs if r["m_c"] == m_c])
         if cols:
