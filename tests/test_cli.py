@@ -161,7 +161,7 @@ def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, 
                                       if argv[0] in ("sweep", "plot", "basin", "hysteresis")
                                       else argv, capsys)
     assert got == status and message in err, err
-    assert "Traceback" not in err and "report" not in err
+    assert "Traceback" not in err and "please report" not in err
 
 
 def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):

@@ -33,3 +33,12 @@ def test_section_4_3s_ranges_for_the_lightest_mass_are_reproduced(sweep_stores):
     assert verdicts["1:1 entrainment appears for 0.097 <= phi <= 0.107 [rad]"] == "reproduced"
     assert verdicts["1:2 entrainment appears in the range of a small slope (phi <= 0.073 "
                     "[rad])"] == "reproduced"
+
+
+@pytest.mark.workflow
+def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
+    from crw_sym.cli import main
+    doc = tmp_path / "results.md"
+    assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
+    assert doc.read_text() == document(summaries(sweep_stores))
+    assert "written" in capsys.readouterr().out
