@@ -35,9 +35,11 @@ test: $(TESTING)
 check: $(TESTING)
 	$(BIN)/python -m pytest -q -m "not slow and not workflow"
 
-# ruff over the Python, the C compiler's warnings as errors over every C file.
+# ruff over the Python, mypy over the public API's type hints ([tool.mypy] files), the C
+# compiler's warnings as errors over every C file.
 lint: $(TESTING)
 	$(BIN)/ruff check .
+	$(BIN)/mypy
 	for f in $(C_FILES); do \
 		cc -std=c99 -O2 -Wall -Wextra -Werror -Igenerated -Isrc/crw_sym/_c -c $$f -o /dev/null \
 			|| exit 1; \

@@ -42,3 +42,18 @@ def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
     assert doc.read_text() == document(summaries(sweep_stores))
     assert "written" in capsys.readouterr().out
+
+
+def test_performance_md_is_what_make_bench_writes():
+    """The numbers of docs/performance.md are measured, so only its make is checked: the
+    header benchmarks/bench_report.py writes (machine, commit, date) and one section for
+    each section benchmarks/bench_kernel.py writes, in its order. If this fails, run
+    `make bench` and commit docs/performance.md."""
+    import re
+    bench = (DOCS.parent / "benchmarks" / "bench_kernel.py").read_text()
+    wanted = re.findall(r'^\s+section\("([^"]+)"', bench, flags=re.MULTILINE)
+    text = (DOCS / "performance.md").read_text()
+    assert text.startswith("# Performance\n\nWritten by `make bench`")
+    for field in ("- date: ", "- commit: ", "- machine: ", "- software: "):
+        assert field in text
+    assert wanted and re.findall(r"^## (.+)$", text, flags=re.MULTILINE) == wanted
