@@ -12,8 +12,9 @@
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
 - test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the
-  workflows, the generated docs and the examples end to end (marker ``workflow``); test_hostile_inputs, test_properties, test_files,
-  test_progress: bad input, random input, outputs that are never destroyed.
+  workflows, the generated docs and the examples end to end (marker ``workflow``);
+  test_hostile_inputs, test_properties, test_files, test_progress: bad input, random
+  input, outputs that are never destroyed.
 
 Tiers: ``make check`` leaves out the markers ``slow`` (regenerating generated/, the
 long derivation checks) and ``workflow``; ``make test`` runs everything.
