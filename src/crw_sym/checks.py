@@ -44,7 +44,8 @@ def real(name, value, low=-math.inf, high=math.inf, *, unit="", low_open=False,
          high_open=False):
     """``value`` as a float: a real number (a numpy scalar is one, a bool is not), finite,
     within [low, high] (an end excluded where ``low_open`` / ``high_open``)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if type(value) is not float and (isinstance(value, bool)      # float: the common case
+                                     or not isinstance(value, numbers.Real)):
         raise TypeError(f"{name} = {value!r}: must be a real number")
     v = float(value)
     if not math.isfinite(v):
