@@ -153,3 +153,17 @@ def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
     assert gait.settings == {"n": 1, "m": 1, "stable": True}
     np.testing.assert_array_equal(gait.tables["multipliers"]["re"], g.multipliers.real)
     assert gait.tables["z"]["theta1_d"][0] == g.z[1] and gait.tables["z"]["f_w"][0] == g.f_w
+
+
+def test_a_branchs_psi_is_computed_once_and_saved_with_it(tmp_path):
+    """The bifurcation figure only draws: psi of every point comes from the branch
+    (continuation.with_phases, one simulated period each), and is saved with it."""
+    from crw_sym.orbits import phases
+    p = Params(f_c=1.6, m_c=0.1)
+    done = continue_with_doublings(find_gait(p), "f_c", stop=1.7, max_points=6, progress=False)
+    branch = done[0].branch
+    for q in branch.points[:3]:
+        want = phases(Params(f_c=q.value, m_c=0.1), q.z, 1, 1)[0]
+        assert q.psi == want
+    saved = load(save_branch(branch, p, tmp_path / "b.sqlite"))
+    np.testing.assert_array_equal(saved.tables["points"]["psi"], [q.psi for q in branch.points])

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import checks
-from .orbits import Gait, GaitError, gait_residual, reduce_time, return_map
+from .orbits import Gait, GaitError, gait_residual, phases, reduce_time, return_map
 from .params import Params
 from .progress import Progress
 from .results import save
@@ -40,13 +40,16 @@ CONTINUABLE = ("f_c", "phi", "m_c", "A_m")
 
 @dataclass
 class BranchPoint:
-    """One corrected point: the parameter value, z, the multipliers, and its type
-    ("regular", "fold", "period_doubling", "neimark_sacker", or "end: <reason>")."""
+    """One corrected point: the parameter value, z, the multipliers, its type
+    ("regular", "fold", "period_doubling", "neimark_sacker", or "end: <reason>"), and
+    psi of Section 4.1 at the gait's first minimum of L_c [rad] once with_phases has
+    computed it (NaN before, and where the gait has no minimum of L_c)."""
 
     value: float
     z: np.ndarray
     multipliers: np.ndarray
     kind: str = "regular"
+    psi: float = float("nan")
 
     @property
     def stable(self):
@@ -277,11 +280,26 @@ def _locate(system, u, v, h, i, kind, tol, iterations=30):
     return BranchPoint(u_b[4], u_b[:4].copy(), np.linalg.eigvals(J), kind)
 
 
+def with_phases(branch: Branch, base: Params) -> Branch:
+    """Fill in psi of every point of ``branch`` (continued from the parameters ``base``):
+    psi of the gait's first minimum of L_c (orbits.phases, one period simulated), so
+    that what the bifurcation figure draws is computed once, here, and saved with the
+    branch. Returns ``branch``."""
+    for q in branch.points:
+        try:
+            psi = phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
+                         branch.m)
+        except ValueError:      # a branch's last point where the rear tip lifts off: no start
+            psi = []
+        q.psi = psi[0] if psi else float("nan")
+    return branch
+
+
 def save_branch(branch: Branch, base: Params, path) -> Path:
     """Write ``branch`` (continued from the parameters ``base``) as a saved result
     (results.save, kind "branch"): table ``points``, one row per point with its parameter
-    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability and the
-    Floquet multipliers (mu<k>_re, mu<k>_im).
+    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability, psi [rad]
+    (with_phases) and the Floquet multipliers (mu<k>_re, mu<k>_im).
 
     Returns
     -------
@@ -291,7 +309,8 @@ def save_branch(branch: Branch, base: Params, path) -> Path:
     points = branch.points
     columns = {"value": [q.value for q in points],
                **{name: [q.z[k] for q in points] for k, name in enumerate(Z_NAMES)},
-               "kind": [q.kind for q in points], "stable": [q.stable for q in points]}
+               "kind": [q.kind for q in points], "stable": [q.stable for q in points],
+               "psi": [q.psi for q in points]}
     for k in range(len(points[0].multipliers) if points else 0):
         columns[f"mu{k}_re"] = [q.multipliers[k].real for q in points]
         columns[f"mu{k}_im"] = [q.multipliers[k].imag for q in points]
@@ -364,7 +383,7 @@ def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
                           progress) as bar:
             branch = continue_gait(start, parameter, stop=stop, max_points=max_points,
                                    progress=bar)
-        item = Continued(start, level, branch)
+        item = Continued(start, level, with_phases(branch, gait.params))
         done.append(item)
         for q in branch.bifurcations():
             key = (start.n, round(q.value, 6))

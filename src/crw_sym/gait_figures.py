@@ -203,12 +203,10 @@ def speed(store, path=None, *, title, pdf=False, fig=None):
 
 def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=None):
     """Continued branches against their parameter: theta1_d just after impact, the
-    mean f_w and psi; stable points solid, unstable dashed, bifurcations marked;
+    mean f_w and psi (the points' own, continuation.with_phases: the figure only draws);
+    stable points solid, unstable dashed, bifurcations marked;
     over the brute-force f_w (Fig 6) and psi (Fig 7) of the sweep store ``sweep``
     for the same m_c."""
-    from dataclasses import replace
-
-    from .orbits import phases
     fig = fig or new_figure(7, 10)
     axes = fig.subplots(3, 1, sharex=True)
     if sweep is not None:
@@ -225,8 +223,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
         stable = np.array([q.stable for q in branch.points])
         f_c = value if branch.parameter == "f_c" else np.full(value.size, base.f_c)
         rows = [np.array([q.z[1] for q in branch.points]), f_c * branch.n / branch.m,
-                np.array([(phases(replace(base, **{branch.parameter: q.value}), q.z, branch.n,
-                                  branch.m) or [np.nan])[0] for q in branch.points])]
+                np.array([q.psi for q in branch.points])]       # continuation.with_phases
         for ax, y in zip(axes, rows):
             for mask, style, word in ((stable, "-", "stable"), (~stable, "--", "unstable")):
                 ax.plot(value, np.where(mask, y, np.nan), style, color=color, lw=1.2,
