@@ -4,10 +4,11 @@ file in docs/, renamed into place)."""
 import os
 import platform
 import subprocess
-import tempfile
 from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
+
+from crw_sym.files import atomic_output
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "performance.md"
@@ -66,12 +67,6 @@ def write(sections):
     """docs/performance.md from [(title, markdown)], atomically; its path."""
     text = header() + "".join(f"\n\n## {title}\n\n{body}" for title, body in sections) + "\n"
     DOC.parent.mkdir(exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=DOC.parent, prefix=".performance.", suffix=".md.tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, DOC)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_output(DOC, name="performance") as tmp:
+        tmp.write_text(text)
     return DOC

@@ -40,8 +40,9 @@ def test_params_are_immutable():
     ("legs", 2, r"legs = 2: must be an integer in \[3, 360\]"),
     ("legs", 10**30, r"legs = 10+: must be an integer in \[3, 360\]"),
     ("legs", 8.0, "legs = 8.0: must be an integer"),
-    ("L_rail", 0.0, r"L_rail = 0.0: must lie in \(0, inf\] m \(inf: no limit\)"),
-    ("u_max", float("nan"), r"u_max = nan: must lie in \(0, inf\] N \(inf: no limit\)"),
+    ("L_rail", 0.0, r"L_rail = 0.0: must lie in \(0, inf\] m"),
+    ("u_max", float("nan"), r"u_max = nan: must be a number"),
+    ("u_max", True, r"u_max = True: must be a real number"),
 ])
 def test_invalid_parameters_name_themselves_and_the_allowed_range(field, value, message):
     with pytest.raises((ValueError, TypeError), match=message):

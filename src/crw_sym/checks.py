@@ -36,25 +36,27 @@ def within_limit(name, size, kind, what):
 
 def _range_text(low, high, low_open=False, high_open=False, unit=""):
     left = "(" if low_open or low == -math.inf else "["
-    right = ")" if high_open or high == math.inf else "]"
+    right = ")" if high_open else "]"
     return f"{left}{low:g}, {high:g}{right}" + (f" {unit}" if unit else "")
 
 
 def real(name, value, low=-math.inf, high=math.inf, *, unit="", low_open=False,
-         high_open=False):
-    """``value`` as a float: a real number (a numpy scalar is one, a bool is not), finite,
-    within [low, high] (an end excluded where ``low_open`` / ``high_open``)."""
+         high_open=False, finite=True):
+    """``value`` as a float: a real number (a numpy scalar is one, a bool is not), finite
+    (or, with ``finite`` False, possibly infinite: inf as "no limit"), within [low, high]
+    (an end excluded where ``low_open`` / ``high_open``)."""
     if type(value) is not float and (isinstance(value, bool)      # float: the common case
                                      or not isinstance(value, numbers.Real)):
         raise TypeError(f"{name} = {value!r}: must be a real number")
     v = float(value)
-    if not math.isfinite(v):
-        raise ValueError(f"{name} = {value!r}: must be finite")
+    if math.isnan(v) or (finite and math.isinf(v)):
+        raise ValueError(f"{name} = {value!r}: must be {'finite' if finite else 'a number'}")
     below = v <= low if low_open else v < low
     above = v >= high if high_open else v > high
     if below or above:
-        raise ValueError(f"{name} = {value!r}: must lie in "
-                         f"{_range_text(low, high, low_open, high_open, unit)}")
+        span = _range_text(low, high, low_open, high_open or (finite and high == math.inf),
+                           unit)
+        raise ValueError(f"{name} = {value!r}: must lie in {span}")
     return v
 
 
@@ -65,7 +67,7 @@ def integer(name, value, low, high=math.inf):
     v = int(value)
     if not low <= v <= high:
         raise ValueError(f"{name} = {value!r}: must be an integer in "
-                         f"{_range_text(low, high)}")
+                         f"{_range_text(low, high, high_open=high == math.inf)}")
     return v
 
 

@@ -79,7 +79,9 @@ class Params:
                 object.__setattr__(self, "legs", checks.integer("legs", value, *LEGS))
                 continue
             if f.name in LIMITS:
-                object.__setattr__(self, f.name, _limit(f.name, value))
+                object.__setattr__(self, f.name, checks.real(
+                    f.name, value, 0.0, math.inf, unit=LIMITS[f.name], low_open=True,
+                    finite=False))
                 continue
             low, high, unit, low_open = RANGES[f.name]
             object.__setattr__(self, f.name, checks.real(f.name, value, low, high, unit=unit,
@@ -162,15 +164,6 @@ RANGES = {
 }
 #: The machine's limits (beyond the paper): (0, inf], inf meaning no limit, in [m], [N].
 LIMITS = {"L_rail": "m", "u_max": "N"}
-
-
-def _limit(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} = {value!r}: must be a real number")
-    if not value > 0:
-        raise ValueError(f"{name} = {value!r}: must lie in (0, inf] {LIMITS[name]} "
-                         "(inf: no limit)")
-    return float(value)
 
 
 #: The number of legs of each wheel: 2 alpha = 2 pi / legs in [1 deg, 120 deg].
