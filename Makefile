@@ -48,10 +48,11 @@ lint: $(TESTING)
 derive: $(TESTING)
 	$(BIN)/python -m derive
 
-# The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure.
+# The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure
+# (PNG at 300 dpi and PDF).
 # Stores of an older code version are renamed aside, not reused and not deleted.
 sweep: $(RUNTIME)
-	$(BIN)/crw sweep --out out --set-aside-stale
+	$(BIN)/crw sweep --out out --set-aside-stale --pdf
 
 # docs/results.md from the stores of `make sweep` (tests/test_docs.py holds it).
 report: sweep
@@ -59,7 +60,7 @@ report: sweep
 
 # Redraw every figure from the stores in out/ without recomputing.
 figures: $(RUNTIME)
-	$(BIN)/crw plot --out out
+	$(BIN)/crw plot --out out --pdf
 
 # heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
 # Prints the tables and writes them to docs/performance.md (machine, commit, date);
