@@ -3,20 +3,24 @@ import sys
 import time
 from pathlib import Path
 
-from . import codegen, pipeline, record, report
+from . import codegen, pipeline, record, report, sensitivity
 
 
 def write(outdir):
-    """Derive, then write expressions.json, crw_model.[ch] and DERIVATION.md into outdir."""
+    """Derive, then write expressions.json, crw_model.[ch], crw_sensitivity.[ch] and
+    DERIVATION.md into outdir."""
     start = time.perf_counter()
     entries, verdicts = pipeline.build()
     header, source = codegen.emit(entries)
+    sens_header, sens_source = sensitivity.emit(entries)
     seconds = time.perf_counter() - start
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     (outdir / "expressions.json").write_text(record.dumps(entries))
     (outdir / "crw_model.h").write_text(header)
     (outdir / "crw_model.c").write_text(source)
+    (outdir / "crw_sensitivity.h").write_text(sens_header)
+    (outdir / "crw_sensitivity.c").write_text(sens_source)
     (outdir / "DERIVATION.md").write_text(report.render(verdicts))
     return seconds
 

@@ -8,7 +8,8 @@
   generated/ against the print, a second derivation route and sympy.
 - test_dop853, test_taylor, test_kernel, test_reference, test_exact_tracking,
   test_limits, test_simulate, test_fast_gaits: the kernel against the oracles, by
-  convergence, on both integration paths.
+  convergence, on both integration paths; test_sensitivity: the parameter sensitivities
+  of gaits against central differences.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
 - test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the
@@ -34,7 +35,8 @@ WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_
 #: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.
 SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model"}
 SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order",
-              "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes"}
+              "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes",
+              "test_the_generated_sensitivities_are_what_derive_emits_from_the_record"}
 
 
 def pytest_collection_modifyitems(config, items):

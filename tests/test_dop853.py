@@ -8,6 +8,7 @@ solutions.
 import importlib.util
 import math
 import pathlib
+import re
 import shutil
 import subprocess
 
@@ -19,16 +20,18 @@ cffi = pytest.importorskip("cffi")
 
 C_DIR = pathlib.Path(__file__).resolve().parents[1] / "src" / "crw_sym" / "_c"
 
+#: The integrator's largest state (dop853.h), which sizes its struct's arrays.
+NMAX = int(re.search(r"#define DOP853_NMAX (\d+)", (C_DIR / "dop853.h").read_text()).group(1))
 CDEF = """
-#define DOP853_NMAX 20
+#define DOP853_NMAX @NMAX@
 typedef void (*dop853_rhs)(double t, const double *y, double *dydt, void *ctx);
 typedef double (*dop853_event)(double t, const double *y, void *ctx);
 typedef struct {
     int n; double rtol, atol;
     double t, h;
-    double y[20], f[20];
+    double y[@NMAX@], f[@NMAX@];
     double t_old, h_done;
-    double rcont[8][20];
+    double rcont[8][@NMAX@];
     long nfev, naccept, nreject;
     ...;
 } dop853_t;
@@ -46,7 +49,7 @@ void rhs_kepler(double t, const double *y, double *dydt, void *ctx);
 void rhs_nan_after_half(double t, const double *y, double *dydt, void *ctx);
 void rhs_blowup(double t, const double *y, double *dydt, void *ctx);
 double event_y0(double t, const double *y, void *ctx);
-"""
+""".replace("@NMAX@", str(NMAX))
 
 TEST_RHS = r"""
 #include <math.h>

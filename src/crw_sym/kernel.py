@@ -202,3 +202,96 @@ def positions(p: Any, x: np.ndarray) -> dict[str, np.ndarray]:
     (theta1 and L_c are read), the rear stance tip at the origin."""
     xy = _pointwise(lib.crw_positions, p, x, 2 * len(POSITIONS)).reshape(-1, 2)
     return dict(zip(POSITIONS, xy))
+
+
+# Sensitivities (sensitivity.h, generated/crw_sensitivity.h) ---------------------------
+
+#: The parameters the sensitivities differentiate by (crw_sens_param_index), in the order
+#: of the d/dp columns: every continuous parameter of p[].
+SENSITIVITY_PARAMETERS: tuple[str, ...] = tuple(
+    ffi.string(lib.crw_param_names[lib.crw_sens_param_index[j]]).decode()
+    for j in range(lib.CRW_NS))
+
+#: The drives with generated sensitivities (crw_sens_drive_names), by name.
+SENSITIVITY_DRIVE: dict[str, int] = {ffi.string(lib.crw_sens_drive_names[i]).decode(): i
+                                     for i in range(lib.CRW_N_DRIVES)}
+
+#: Output sizes of each generated crw_sens_<drive>_<quantity>(x, t, p, out): the value(s),
+#: then their derivatives in x, in t for the extrema's quantities, and in p.
+_DRIVE_OUTPUTS = {"flow": 4 * (5 + lib.CRW_NS), "power": 5 + lib.CRW_NS,
+                  "force": 6 + lib.CRW_NS, "lambda2": 6 + lib.CRW_NS}
+
+
+@dataclass(frozen=True)
+class KernelSensitivity:
+    """What crw_sensitivity returns, every derivative over the columns (z0's four, then
+    SENSITIVITY_PARAMETERS): the status name, the impacts reached, z_n and dz_n (4 x NC);
+    the works (W, W+, W_abs) [J] and their derivatives (3 x NC); per impact its time,
+    the states just before and after it and their total derivatives (n x 4 x NC), and
+    dt_i (n x NC); the state at the sample times (k x 4) and dx/d(z0, p) there
+    (k x 4 x NC, NaN past the run); the right-hand side evaluations."""
+
+    status: str
+    n_done: int
+    z: np.ndarray
+    dz: np.ndarray
+    works: np.ndarray
+    dworks: np.ndarray
+    t_impact: np.ndarray
+    x_minus: np.ndarray
+    x_plus: np.ndarray
+    dt_impact: np.ndarray
+    dx_minus: np.ndarray
+    dx_plus: np.ndarray
+    x_samples: np.ndarray
+    dx_samples: np.ndarray
+    nfev: int
+
+
+def sensitivity(p: Any, drive: str, z: np.ndarray, n: int, rtol: float, atol: float,
+                t_max_step: float, t_samples: np.ndarray) -> KernelSensitivity:
+    """crw_sensitivity (sensitivity.h): n steps of the general path from z = (L_c [m],
+    theta1_d [rad/s], L_c_d [m/s], t [s]) just after an impact under ``drive`` (a name of
+    SENSITIVITY_DRIVE), with the forward sensitivities in z and the parameters, and the
+    state and its sensitivities at the increasing times ``t_samples`` [s] (contiguous
+    float64)."""
+    nc = lib.CRW_SENS_NC
+    samples = np.full((t_samples.size, lib.CRW_SENS_NSAMPLE), np.nan)
+    impacts = np.full((n, lib.CRW_SENS_NIMPACT), np.nan)
+    out = np.full(lib.CRW_SENS_NOUT, np.nan)
+    info = ffi.new("long[2]")
+    status = lib.crw_sensitivity(p, SENSITIVITY_DRIVE[drive], _doubles(z), n, rtol, atol,
+                                 t_max_step, ffi.from_buffer("double[]", t_samples),
+                                 t_samples.size, ffi.from_buffer("double[]", samples),
+                                 ffi.from_buffer("double[]", impacts),
+                                 ffi.from_buffer("double[]", out), info)
+    states = impacts[:, 9:].reshape(n, 9, nc)
+    return KernelSensitivity(
+        STATUS[status], int(info[0]), out[:4], out[4:4 + 4 * nc].reshape(4, nc),
+        out[4 + 4 * nc:7 + 4 * nc], out[7 + 4 * nc:].reshape(3, nc), impacts[:, 0],
+        impacts[:, 1:5], impacts[:, 5:9], states[:, 0], states[:, 1:5], states[:, 5:9],
+        samples[:, :4], samples[:, 4:].reshape(-1, 4, nc), int(info[1]))
+
+
+def drive_derivatives(p: Any, drive: str, quantity: str, x: np.ndarray,
+                      t: float) -> np.ndarray:
+    """crw_sens_<drive>_<quantity> (generated/crw_sensitivity.h) at state x and time t [s]:
+    "flow" (f, df/dx, df/dp), "power" (P [W], dP/dx, dP/dp), "force" (u [N], du/dx,
+    du/dt, du/dp) or "lambda2" (lambda2 [N], d/dx, d/dt, d/dp), flat as the header lays
+    them out."""
+    out = ffi.new("double[]", _DRIVE_OUTPUTS[quantity])
+    getattr(lib, f"crw_sens_{drive}_{quantity}")(_doubles(x), t, p, out)
+    return np.array(list(out))
+
+
+def impact_derivatives(p: Any, x: np.ndarray) -> np.ndarray:
+    """crw_sens_impact: x+ of Eqs (16), (20), (21), d(x+)/dx (4 x 4) and d(x+)/dp
+    (4 x CRW_NS), flat, from the state x just before the impact."""
+    return _pointwise(lib.crw_sens_impact, p, x, 4 * (5 + lib.CRW_NS))
+
+
+def guard_derivatives(p: Any) -> np.ndarray:
+    """crw_sens_guard: d(guard)/dx (4), d(guard)/dp and d(theta1+)/dp (Eq 21), flat."""
+    out = ffi.new("double[]", 4 + 2 * lib.CRW_NS)
+    lib.crw_sens_guard(p, out)
+    return np.array(list(out))

@@ -12,7 +12,10 @@
 #ifndef DOP853_H
 #define DOP853_H
 
-#define DOP853_NMAX 20         /* largest state dimension supported: the 4 states and their 16 variations */
+/* Largest state dimension supported: the 4 states with their 16 variations (the return
+ * map), or with the sensitivities in z0 and every parameter and the works (sensitivity.c:
+ * 4 + 7 (4 + CRW_NS), room for CRW_NS up to 18). */
+#define DOP853_NMAX 160
 
 typedef void (*dop853_rhs)(double t, const double *y, double *dydt, void *ctx);
 

@@ -1,0 +1,142 @@
+"""Parameter sensitivities of the hybrid walker: the partial derivatives the forward
+variational equations and the saltation need, emitted as C (generated/crw_sensitivity.[ch]).
+
+Between impacts the state x = (theta1, L_c, theta1_d, L_c_d) obeys x' = f(x, t, p), the
+closed loop of Eq (10) with u of Eqs (24)-(25) and L_d of Eq (26) written out in t (so that
+df/dp carries L_d's own dependence on A_m and f_c); the sensitivities Y = dx/d(z0, p) obey
+Y' = df/dx Y + [0 | df/dp]. At an impact, the guard theta1 - theta1_impact(p) (Eq 21) fixes
+dt_i, and the reset of Eqs (16), (20), (21) maps the variation through d(x+)/dx and
+d(x+)/dp; theta1 just after it, phi - alpha (Eq 21), depends on phi. The actuator's power
+P = u L_c_d (Eqs 1, 24-25), u itself and lambda2 of Section 2.1 with their derivatives in
+x, t and p give the works and the gradients of the gait's extrema.
+
+Everything is read from the record (generated/expressions.json), so the C can be
+regenerated from it alone; the parameters are those of p[] (codegen.PARAMS) that vary
+continuously: alpha follows from the integer number of legs, and L_rail and u_max are
+limits checked by events, absent from the flow and the impact.
+"""
+from dataclasses import dataclass
+
+import sympy as sp
+
+from . import codegen
+from .symbols import L_c_d, L_d, L_d_d, L_d_dd, L_rail, alpha, t, theta1, u, u_max
+
+#: The parameters of p[] differentiated by: every one that varies continuously.
+FIXED = (alpha, L_rail, u_max)
+SENSITIVITY = tuple(s for s in codegen.PARAMS if s not in FIXED)
+#: Layout of the state array x[] (Eq 10).
+STATE = codegen.STATE
+NS = len(SENSITIVITY)
+
+
+@dataclass(frozen=True)
+class Drive:
+    """A law driving the wobbling mass: its name (the C functions' infix), the record
+    entry of its closed-loop vector field (with L_d of Eq 26 as inputs), and of its force
+    u (Eq 1). A new drive is one more entry of DRIVES."""
+
+    name: str
+    flow: str
+    force: str
+
+
+DRIVES = (Drive("tracking", "closed_loop", "u_control"),)
+
+
+def _in_time(e, expr):
+    """expr with L_d and its derivatives of Eq (26) written out in t."""
+    return sp.sympify(expr).xreplace({L_d: e["L_d"], L_d_d: e["L_d_d"], L_d_dd: e["L_d_dd"]})
+
+
+def _labelled(prefix, exprs, by):
+    """[(label, d expr / d symbol)] row-major over exprs and by."""
+    return [(f"d({prefix[i]})/d({s.name})", sp.diff(x, s))
+            for i, x in enumerate(exprs) for s in by]
+
+
+def drive_outputs(e, drive):
+    """The generated groups of one drive: (C name, doc, outputs) with inputs (x, t, p)."""
+    names = [s.name for s in STATE]
+    rates = [f"d{n}/dt" for n in names]
+    f = [_in_time(e, fi) for fi in e[drive.flow]]
+    force = _in_time(e, e[drive.force])
+    lambda2 = _in_time(e, sp.sympify(e["lambda2"]).xreplace({u: e[drive.force]}))
+    power = force * L_c_d
+    return [
+        (f"crw_sens_{drive.name}_flow",
+         "Eqs (10), (24)-(26): the closed-loop field f, df/dx (row-major 4x4) and df/dp "
+         "(row-major 4 x CRW_NS), L_d of Eq (26) written out in t.",
+         list(zip(rates, f)) + _labelled(rates, f, STATE) + _labelled(rates, f, SENSITIVITY)),
+        (f"crw_sens_{drive.name}_power",
+         "Eqs (1), (24)-(26): the actuator's power P = u L_c_d on the wobbling mass, dP/dx, "
+         "dP/dp.",
+         [("P", power)] + _labelled(["P"], [power], STATE)
+         + _labelled(["P"], [power], SENSITIVITY)),
+        (f"crw_sens_{drive.name}_force",
+         "Eqs (24)-(26): u, du/dx, du/dt (explicit, through L_d), du/dp.",
+         [("u", force)] + _labelled(["u"], [force], (*STATE, t))
+         + _labelled(["u"], [force], SENSITIVITY)),
+        (f"crw_sens_{drive.name}_lambda2",
+         "Section 2.1, Eqs (24)-(26): lambda2 under the drive, d/dx, d/dt (explicit), d/dp.",
+         [("lambda2", lambda2)] + _labelled(["lambda2"], [lambda2], (*STATE, t))
+         + _labelled(["lambda2"], [lambda2], SENSITIVITY)),
+    ]
+
+
+def impact_outputs(e):
+    """The impact's groups: the reset of Eqs (16), (20), (21) with its derivatives, and
+    the guard and the post-impact posture of Eq (21)."""
+    plus = [f"{s.name}+" for s in STATE]
+    reset = list(e["impact_map"])
+    guard = theta1 - e["theta1_impact"]
+    posture = e["theta1_fall"]
+    return [
+        ("crw_sens_impact",
+         "Eqs (16), (20), (21): x+ (x[0] the pre-impact angle phi + alpha), d(x+)/dx "
+         "(row-major 4x4), d(x+)/dp (row-major 4 x CRW_NS).",
+         [("x", STATE), ("p", codegen.PARAMS)],
+         list(zip(plus, reset)) + _labelled(plus, reset, STATE)
+         + _labelled(plus, reset, SENSITIVITY)),
+        ("crw_sens_guard",
+         "Eq (21): the impact guard theta1 - (phi + alpha): d/dx, d/dp; then d(theta1+)/dp, "
+         "theta1 just after the impact (phi - alpha).",
+         [("p", codegen.PARAMS)],
+         _labelled(["guard"], [guard], STATE) + _labelled(["guard"], [guard], SENSITIVITY)
+         + _labelled(["theta1+"], [posture], SENSITIVITY)),
+    ]
+
+
+def emit(entries):
+    """(header, source) of generated/crw_sensitivity.[ch] from the record ``entries``."""
+    e = {name: expr for name, (_, expr) in entries.items()}
+    signature = [("x", STATE), ("t", None), ("p", codegen.PARAMS)]
+    groups = [(name, doc, signature, outputs) for drive in DRIVES
+              for name, doc, outputs in drive_outputs(e, drive)]
+    groups += impact_outputs(e)
+    protos, defs = [], []
+    for name, doc, sig, outputs in groups:
+        proto, definition = codegen.function(name, doc, sig, outputs)
+        protos.append(proto)
+        defs.append(definition)
+    index = ", ".join(str(codegen.PARAMS.index(s)) for s in SENSITIVITY)
+    protos.append(f"/* Index in p[] of each sensitivity parameter, in the order of the d/dp "
+                  f"columns. */\nextern const int crw_sens_param_index[{NS}];")
+    defs.append(f"const int crw_sens_param_index[{NS}] = {{{index}}};")
+    kinds = ", ".join(f'"{d.name}"' for d in DRIVES)
+    protos.append(f"/* The drives, in the order of crw_sens_drives (sensitivity.c). */\n"
+                  f"extern const char *const crw_sens_drive_names[{len(DRIVES)}];")
+    defs.append(f"const char *const crw_sens_drive_names[{len(DRIVES)}] = {{{kinds}}};")
+    preamble = "\n".join([
+        "/* Generated by `make derive` (python -m derive); do not edit.",
+        " * The partial derivatives of the flow, the impact and the actuator's power in the",
+        " * state and in the continuous parameters (derive/sensitivity.py). Arrays x[], p[]",
+        " * as in crw_model.h; t the time [s]; d/dp columns in the order of",
+        " * crw_sens_param_index:",
+        *[f" *   [{i}] {s.name}" for i, s in enumerate(SENSITIVITY)],
+        " */"])
+    return codegen.c_files(
+        "crw_sensitivity", preamble,
+        [f"#define CRW_NS {NS}", f"#define CRW_N_DRIVES {len(DRIVES)}",
+         *[f"#define CRW_DRIVE_{d.name.upper()} {i}" for i, d in enumerate(DRIVES)]],
+        protos, defs)

@@ -1,0 +1,266 @@
+"""The sensitivities of gaits to their parameters (derive/sensitivity.py, sensitivity.c,
+crw_sym.sensitivity) against central differences: the emitted partial derivatives against
+the already-generated model functions, the kernel's dz_n/dp against the return map at
+p +- h, and every gradient of a gait against the gait re-solved by Newton at p +- h."""
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from crw_sym import Params, find_gait, kernel
+from crw_sym.orbits import LONGEST_STEP, return_map
+from crw_sym.sensitivity import PARAMETERS, QUANTITIES, gait_sensitivity
+
+ROOT = Path(__file__).resolve().parent.parent
+lib, ffi = kernel.lib, kernel.ffi
+NS = lib.CRW_NS
+#: The kernel's index in p[] of each sensitivity column.
+INDEX = [kernel.PARAMETER_INDEX[name] for name in kernel.SENSITIVITY_PARAMETERS]
+
+
+def central(f, h):
+    """df/dv at 0 of f(v) (an array) by central differences, Richardson-extrapolated
+    from steps h and h/2 (error O(h^4))."""
+    def d(step):
+        return (np.asarray(f(step)) - np.asarray(f(-step))) / (2 * step)
+    return (4 * d(h / 2) - d(h)) / 3
+
+
+def call(function, *args, size):
+    out = ffi.new("double[]", size)
+    function(*args, out)
+    return np.array(list(out))
+
+
+def doubles(values):
+    return ffi.new("double[]", [float(v) for v in values])
+
+
+# The already-generated model (generated/crw_model.h), as functions of (x, t, p[]).
+def desired(t, p):
+    return call(lib.crw_desired, t, doubles(p), size=3)
+
+
+def force(x, t, p):
+    return call(lib.crw_control, doubles(x), doubles(desired(t, p)), doubles(p), size=1)
+
+
+def flow(x, t, p):
+    return call(lib.crw_closed_loop, doubles(x), doubles(desired(t, p)), doubles(p), size=4)
+
+
+def power(x, t, p):
+    return force(x, t, p) * x[3]
+
+
+def lambda2(x, t, p):
+    return call(lib.crw_lambda2, doubles(x), float(force(x, t, p)[0]), doubles(p), size=1)
+
+
+def reset(x, t, p):
+    return call(lib.crw_impact, doubles(x), doubles(p), size=4)
+
+
+def guard_and_posture(x, t, p):
+    guard = call(lib.crw_guards, doubles(x), doubles(p), size=4)[0]
+    return np.array([guard, call(lib.crw_impact_posture, doubles(p), size=2)[1]])
+
+
+def random_points(rng, count):
+    """(x, t, p[]) about Table 1: every continuous parameter within +-20 %, f_c in
+    [1, 5] Hz, theta1 within the step, the wobbling mass within 4 cm."""
+    base = np.array(list(Params(f_c=2.5).kernel_array()))
+    for _ in range(count):
+        p = base.copy()
+        p[INDEX] *= rng.uniform(0.8, 1.2, NS)
+        p[kernel.PARAMETER_INDEX["f_c"]] = rng.uniform(1.0, 5.0)
+        phi, alpha = p[kernel.PARAMETER_INDEX["phi"]], p[kernel.PARAMETER_INDEX["alpha"]]
+        x = np.array([rng.uniform(phi - alpha, phi + alpha), rng.uniform(-0.04, 0.04),
+                      rng.uniform(1.0, 4.0), rng.uniform(-0.5, 0.5)])
+        yield x, rng.uniform(0.0, 1.0), p
+
+
+def by_differences(f, x, t, p, with_t):
+    """(value, d/dx, d/dt if with_t, d/dp) of f(x, t, p) by central differences."""
+    def along(vector, unit, k):
+        return central(lambda s: f(*vector(unit * s)), 1e-4 * max(abs(k), 1e-2))
+    parts = [f(x, t, p)]
+    parts += [along(lambda dx: (x + dx, t, p), np.eye(4)[i], x[i]) for i in range(4)]
+    if with_t:
+        parts.append(along(lambda dt: (x, t + dt, p), 1.0, t))
+    parts += [along(lambda dp: (x, t, p + dp), np.eye(len(p))[i], p[i]) for i in INDEX]
+    return parts
+
+
+#: Each emitted group's oracle among the generated model's functions, and whether it has
+#: a d/dt (explicit, through L_d of Eq 26).
+ORACLES = {"flow": (flow, False), "power": (power, False), "force": (force, True),
+           "lambda2": (lambda2, True), "reset": (reset, False),
+           "guard": (guard_and_posture, False)}
+
+
+def emitted(name, x, t, p):
+    """The emitted derivatives of one quantity, split as by_differences() gives them."""
+    if name in ("flow", "power", "force", "lambda2"):
+        out = kernel.drive_derivatives(doubles(p), "tracking", name, x, t)
+    elif name == "reset":
+        out = kernel.impact_derivatives(doubles(p), x)
+    else:
+        g = kernel.guard_derivatives(doubles(p))
+        value = guard_and_posture(x, t, p)
+        return [value] + [np.array([g[i], 0.0]) for i in range(4)] \
+            + [np.array([g[4 + j], g[4 + NS + j]]) for j in range(NS)]
+    rows = 4 if name in ("flow", "reset") else 1
+    with_t = ORACLES[name][1]
+    n_x = 4 + with_t              # d/dx (and d/dt) row-major, then d/dp row-major
+    D_x = out[rows:rows + rows * n_x].reshape(rows, n_x)
+    D_p = out[rows + rows * n_x:].reshape(rows, NS)
+    return [out[:rows]] + [D_x[:, j] for j in range(n_x)] + [D_p[:, j] for j in range(NS)]
+
+
+@pytest.mark.parametrize("name", list(ORACLES))
+def test_every_emitted_derivative_is_the_central_difference_of_the_generated_model(name):
+    """Eqs (10), (16), (20), (21), (24)-(26) and Section 2.1: df/dx, df/dp (with L_d's
+    dependence on A_m and f_c), the impact map's, the guard's and the posture's, u's,
+    lambda2's and the power's, at random states, to 1e-7 of each output's largest."""
+    f, with_t = ORACLES[name]
+    for x, t, p in random_points(np.random.default_rng(14), 4):
+        if name == "reset":
+            x[0] = p[kernel.PARAMETER_INDEX["phi"]] + p[kernel.PARAMETER_INDEX["alpha"]]
+        want = by_differences(f, x, t, p, with_t)
+        got = emitted(name, x, t, p)
+        np.testing.assert_allclose(got[0], want[0], rtol=1e-14, atol=0)
+        scale = np.max(np.abs(np.array(want[1:])), axis=0)
+        for k, (a, b) in enumerate(zip(got[1:], want[1:])):
+            assert np.all(np.abs(a - b) <= 1e-7 * np.maximum(scale, 1e-300)), (name, k, a, b)
+
+
+def test_the_generated_sensitivities_are_what_derive_emits_from_the_record():
+    from derive import record, sensitivity
+    header, source = sensitivity.emit(record.load())
+    assert (ROOT / "generated" / "crw_sensitivity.h").read_text() == header
+    assert (ROOT / "generated" / "crw_sensitivity.c").read_text() == source
+
+
+@pytest.fixture(scope="module")
+def gait_1to1():
+    return find_gait(Params(f_c=2.5), tol=1e-13)
+
+
+@pytest.fixture(scope="module")
+def gait_1to2():
+    return find_gait(Params(f_c=3.5, m_c=0.1), n=1, m=2, tol=1e-13)
+
+
+def test_the_sensitivity_run_is_the_return_map_with_its_jacobian(gait_1to1):
+    """z_n and dz_n/dz0 over two steps as crw_return_map gives them on the general path."""
+    p = gait_1to1.params
+    s = kernel.sensitivity(p.kernel_array(), "tracking", gait_1to1.z, 2, 1e-12, 1e-12,
+                           LONGEST_STEP, np.zeros(0))
+    z, J = return_map(p, gait_1to1.z, 2, exact_tracking=False)
+    np.testing.assert_allclose(s.z, z, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(s.dz[:, :4], J, rtol=0, atol=1e-8 * np.abs(J).max())
+
+
+def test_the_work_is_the_change_of_energy_and_the_absolute_work_twice_the_positive_less_it(
+        gait_1to1):
+    """dE/dt = u L_c_d along the flow (derive/, E_rate): over one step's flow the work is
+    E(just before the impact) - E(just after the previous); W_abs = 2 W+ - W."""
+    p = gait_1to1.params.kernel_array()
+    s = kernel.sensitivity(p, "tracking", gait_1to1.z, 1, 1e-12, 1e-12, LONGEST_STEP,
+                           np.zeros(0))
+    x0, _ = gait_1to1.params.state_after_impact(gait_1to1.z)
+    W, W_plus, W_abs = s.works
+    assert W == pytest.approx(kernel.energy(p, s.x_minus[0]) - kernel.energy(p, x0),
+                              abs=1e-11)
+    assert W_abs == pytest.approx(2 * W_plus - W, abs=1e-11)
+
+
+def test_the_kernel_s_parameter_derivatives_over_two_steps_are_central_differences(gait_1to1):
+    """dz_n/dp and the works' d/dp from a fixed z0, across an intermediate impact, against
+    the same run at p +- h: the saltation with the parameter columns."""
+    base = np.array(list(gait_1to1.params.kernel_array()))
+    s = kernel.sensitivity(doubles(base), "tracking", gait_1to1.z, 2, 1e-13, 1e-13,
+                           LONGEST_STEP, np.zeros(0))
+
+    def run(j, step):
+        p = base.copy()
+        p[INDEX[j]] += step
+        r = kernel.sensitivity(doubles(p), "tracking", gait_1to1.z, 2, 1e-13, 1e-13,
+                               LONGEST_STEP, np.zeros(0))
+        return np.concatenate([r.z, r.works])
+    for j in range(NS):
+        h = 1e-3 * max(abs(base[INDEX[j]]), 1e-2)
+        want = central(lambda step, j=j: run(j, step), h)
+        got = np.concatenate([s.dz[:, 4 + j], s.dworks[:, 4 + j]])
+        scale = np.abs(np.concatenate([s.z, s.works])) / max(abs(base[INDEX[j]]), 1e-2)
+        assert np.all(np.abs(got - want) <= 1e-6 * np.maximum(np.abs(want), scale)), \
+            (kernel.SENSITIVITY_PARAMETERS[j], got, want)
+
+
+EXTREMA = ("u_peak", "lambda2_min", "L_c_min", "L_c_max")
+
+
+def gradient_errors(gait):
+    """Per parameter, the worst error of dz*/dp and of every gradient against central
+    differences of the gait re-solved by Newton (fast path) at p +- h, relative to the
+    larger of the difference and |quantity| / |parameter|; and the extrema that moved to
+    another instant under some of the re-solves (a tie of two extrema: their maximum is
+    not differentiable there), whose errors are left out."""
+    sens = gait_sensitivity(gait)
+    moved = {}
+
+    def solved(name, step):
+        j = sens.parameters.index(name)
+        params = replace(gait.params, **{name: getattr(gait.params, name) + step})
+        again = find_gait(params, gait.n, gait.m, gait.z + step * sens.dz_dp[:, j], tol=1e-13)
+        other = gait_sensitivity(again)
+        for q in EXTREMA:
+            if abs(other.extrema[q].t - sens.extrema[q].t) > 1e-3:
+                moved.setdefault(name, set()).add(q)
+        return np.concatenate([again.z, [other.values[q] for q in QUANTITIES]])
+    errors = {}
+    for j, name in enumerate(sens.parameters):
+        value = abs(getattr(gait.params, name))
+        want = central(lambda step, name=name: solved(name, step), 1e-3 * max(value, 1e-2))
+        got = np.concatenate([sens.dz_dp[:, j], [sens.gradients[q][j] for q in QUANTITIES]])
+        size = np.abs(np.concatenate([gait.z, [sens.values[q] for q in QUANTITIES]]))
+        error = np.abs(got - want) / np.maximum(np.abs(want), size / max(value, 1e-2))
+        errors[name] = {q: e for q, e in zip(["L_c", "theta1_d", "L_c_d", "t", *QUANTITIES],
+                                              error) if q not in moved.get(name, ())}
+    return sens, errors, moved
+
+
+@pytest.mark.parametrize("which", ["gait_1to1", "gait_1to2"])
+def test_dz_dp_and_every_gradient_of_a_gait_are_central_differences(which, request):
+    """Table 1's 1:1 gait at f_c = 2.5 Hz and the 1:2 gait at f_c = 3.5 Hz (m_c = 0.1 kg):
+    dz*/dp by the implicit function theorem, and speed, period, the works, mean power,
+    cost of transport, specific resistance, u_peak, lambda2_min, L_c_min, L_c_max, for
+    every parameter, to 1e-6. In the 1:2 gait the wobbling mass reaches L_c = A_m at both
+    peaks of L_d within the step, equal to about 1e-12 m: L_c_max may jump from one to the
+    other, and only there is a gradient left out."""
+    sens, errors, moved = gradient_errors(request.getfixturevalue(which))
+    assert sens.parameters == PARAMETERS
+    assert set(sens.gradients) == set(QUANTITIES)
+    assert set().union(*moved.values()) <= ({"L_c_max"} if which == "gait_1to2" else set())
+    for name, error in errors.items():
+        worst = max(error, key=error.get)
+        assert error[worst] < 1e-6, (name, worst, error[worst])
+
+
+def test_the_multiplier_s_gradient_is_the_same_on_the_general_path(gait_1to2):
+    """d|mu_max|/dp by central differences of the exact Jacobian: the fast path's against
+    the general path's re-solved gaits (their multipliers agree to about 1e-10, divided
+    by steps of 1e-3 of each parameter)."""
+    sens = gait_sensitivity(gait_1to2, ["f_c", "A_m", "K_D"])
+    general = replace(sens, exact_tracking=False)
+    np.testing.assert_allclose(sens.multiplier_gradient(), general.multiplier_gradient(),
+                               rtol=1e-4)
+
+
+def test_an_unknown_parameter_is_refused_by_name(gait_1to1):
+    with pytest.raises(ValueError, match="legs"):
+        gait_sensitivity(gait_1to1, ["legs"])
+    with pytest.raises(KeyError, match="speed"):
+        gait_sensitivity(gait_1to1, ["f_c"]).gradient("velocity")
