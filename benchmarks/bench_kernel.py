@@ -13,8 +13,8 @@ mode (SIMD lanes) and as a threaded ensemble.
 
 Sweep: the `make sweep` workload of procedures A and B (four masses, 888 runs) on every
 core, and a slice of it through the scipy reference, in runs per second.
-Gaits: a Newton solve, a continuation and a basin. Profile: where W's time goes in the
-kernel (benchmarks/profile_w.py).
+Gaits: a Newton solve, a continuation, a basin and a gait's sensitivities. Profile: where
+W's time goes in the kernel (benchmarks/profile_w.py).
 """
 import argparse
 import statistics
@@ -331,7 +331,29 @@ def workload_orbits():
          (f"200 runs of 107 s over the same f_c, every core: {t_b:.1f} s (only the gaits "
          "reached from Eq 27)")],
         [f"100 x 100 basin at f_c = 1.9 Hz, every core: {b.fractions()}", f"{t_bs:.1f} s",
-         f"{1e4 / t_bs:.0f} runs/s"]])
+         f"{1e4 / t_bs:.0f} runs/s"],
+        *_sensitivity_rows()])
+
+
+def _sensitivity_rows():
+    """One evaluation of gait_sensitivity (every parameter, every gradient) at the 1:1 gait
+    at f_c = 2.5 Hz, found on either path (the issue's targets: 10 ms on the fast path,
+    50 ms on the general one), and the multiplier's gradient by central differences."""
+    from crw_sym.orbits import find_gait
+    from crw_sym.sensitivity import gait_sensitivity
+    gaits = {exact: find_gait(Params(f_c=2.5), exact_tracking=exact) for exact in (True, False)}
+    res = race({exact: partial(gait_sensitivity, gait, exact_tracking=exact)
+                for exact, gait in gaits.items()}, 21)
+    rows = [[(f"gait_sensitivity of the 1:1 gait at f_c = 2.5 Hz, {path}: dz*/dp and "
+              f"{len(res[exact][2].gradients)} gradients in {len(res[exact][2].parameters)} "
+              "parameters (the sensitivity run on the general path)"), _ms(res[exact][0]),
+             "target " + ("10 ms" if exact else "50 ms")]
+            for exact, path in ((True, "fast path"), (False, "general path"))]
+    t0 = time.perf_counter()
+    res[True][2].multiplier_gradient()
+    rows.append(["its largest multiplier's gradient, central differences of re-solved gaits",
+                 _ms(time.perf_counter() - t0), ""])
+    return rows
 
 
 def workload_profile(tol):

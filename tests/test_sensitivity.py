@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crw_sym import Params, find_gait, kernel
+from crw_sym import Params, find_gait, kernel, simulate
 from crw_sym.orbits import LONGEST_STEP, return_map
 from crw_sym.sensitivity import PARAMETERS, QUANTITIES, gait_sensitivity
 
@@ -163,18 +163,29 @@ def test_the_sensitivity_run_is_the_return_map_with_its_jacobian(gait_1to1):
     np.testing.assert_allclose(s.dz[:, :4], J, rtol=0, atol=1e-8 * np.abs(J).max())
 
 
-def test_the_work_is_the_change_of_energy_and_the_absolute_work_twice_the_positive_less_it(
+def test_the_work_is_the_change_of_energy_and_the_positive_and_absolute_works_quadratures(
         gait_1to1):
     """dE/dt = u L_c_d along the flow (derive/, E_rate): over one step's flow the work is
-    E(just before the impact) - E(just after the previous); W_abs = 2 W+ - W."""
-    p = gait_1to1.params.kernel_array()
+    E(just before the impact) - E(just after the previous). W+ and W_abs against
+    Simpson's rule on 40001 samples of u L_c_d from simulate()."""
+    params = gait_1to1.params
+    p = params.kernel_array()
     s = kernel.sensitivity(p, "tracking", gait_1to1.z, 1, 1e-12, 1e-12, LONGEST_STEP,
                            np.zeros(0))
-    x0, _ = gait_1to1.params.state_after_impact(gait_1to1.z)
+    x0, t0 = params.state_after_impact(gait_1to1.z)
     W, W_plus, W_abs = s.works
     assert W == pytest.approx(kernel.energy(p, s.x_minus[0]) - kernel.energy(p, x0),
                               abs=1e-11)
-    assert W_abs == pytest.approx(2 * W_plus - W, abs=1e-11)
+    t = np.linspace(t0, s.t_impact[0], 40001)
+    run = simulate(params, s.t_impact[0] + 1e-9, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
+                   t_samples=t)
+    P = run.sample("u") * run.sample("L_c_d")
+    h = t[1] - t[0]
+
+    def simpson(y):
+        return h / 3 * (y[0] + y[-1] + 4 * y[1:-1:2].sum() + 2 * y[2:-1:2].sum())
+    assert W_plus == pytest.approx(simpson(np.maximum(P, 0.0)), rel=1e-7)
+    assert W_abs == pytest.approx(simpson(np.abs(P)), rel=1e-7)
 
 
 def test_the_kernel_s_parameter_derivatives_over_two_steps_are_central_differences(gait_1to1):

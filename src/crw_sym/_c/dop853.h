@@ -13,9 +13,9 @@
 #define DOP853_H
 
 /* Largest state dimension supported: the 4 states with their 16 variations (the return
- * map), or with the sensitivities in z0 and every parameter and the works (sensitivity.c:
- * 4 + 7 (4 + CRW_NS), room for CRW_NS up to 18). */
-#define DOP853_NMAX 160
+ * map), or with the sensitivities in z0 and every parameter and the work (sensitivity.c:
+ * 5 (1 + CRW_SENS_NC), room for CRW_NS up to 20). */
+#define DOP853_NMAX 128
 
 typedef void (*dop853_rhs)(double t, const double *y, double *dydt, void *ctx);
 

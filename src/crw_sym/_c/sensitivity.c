@@ -9,12 +9,13 @@
 
 #define NC CRW_SENS_NC
 #define NS CRW_NS
-/* y = (x (4), Y (4 x NC), W, W+, W_abs (3), Q (3 x NC)). */
+/* y = (x (4), Y (4 x NC), W (1), Q = dW/d(z0, p) at fixed t (NC)). */
 #define OFF_Y 4
 #define OFF_W (4 + 4 * NC)
-#define OFF_Q (OFF_W + 3)
-#define NY (OFF_Q + 3 * NC)
-/* The impact's time to within this [s] (Newton's last step; the guard is smooth). */
+#define OFF_Q (OFF_W + 1)
+#define NY (OFF_Q + NC)
+/* The impact's time to within this [s] (Newton's last step; the guard is smooth), and a
+ * zero of the power's. */
 #define TOL_T 1e-13
 
 /* DOP853 must hold the whole augmented state. */
@@ -33,17 +34,23 @@ typedef struct {
     const double *p;
     const drive_t *drive;
     double theta1_impact;       /* the guard's level, phi + alpha (Eq 21) */
+    dop853_t *s;                /* for the zeros of P along the dense output */
 } sens_ctx_t;
 
-/* The works' integrands q = (P, max(P, 0), |P|) and their slopes s = dq/dP. */
-static void integrands(double P, double *q, double *s)
+/* W+ and W_abs: between two zeros of P (or impacts) P keeps its sign sigma, so each
+ * piece is sigma (J_b - J_a) of the smooth J = int P; its total derivative is
+ * D_b - D_a with D = dJ/d(z0, p) as the boundary moves (Q at a zero of P; at an impact
+ * Q(t_i-) + P- dt_i, the same from either side). */
+typedef struct {
+    double sigma, J_a, D_a[NC];
+    double pos, abs, d_pos[NC], d_abs[NC];
+} pieces_t;
+
+static double power_at(const sens_ctx_t *ctx, const double *x, double t)
 {
-    q[0] = P;
-    q[1] = P > 0.0 ? P : 0.0;
-    q[2] = fabs(P);
-    s[0] = 1.0;
-    s[1] = P > 0.0;
-    s[2] = P > 0.0 ? 1.0 : P < 0.0 ? -1.0 : 0.0;
+    double Pw[1 + 4 + NS];
+    ctx->drive->power(x, t, ctx->p, Pw);
+    return Pw[0];
 }
 
 /* v = a^T Y[:, c] + b[c - 4] (b over the parameter columns only): the variation of a
@@ -58,7 +65,7 @@ static double along(const double *a, const double *b, const double *Y, int c)
 static void rhs(double t, const double *y, double *dy, void *vctx)
 {
     const sens_ctx_t *ctx = vctx;
-    double F[4 + 16 + 4 * NS], Pw[1 + 4 + NS], q[3], s[3];
+    double F[4 + 16 + 4 * NS], Pw[1 + 4 + NS];
     ctx->drive->flow(y, t, ctx->p, F);
     ctx->drive->power(y, t, ctx->p, Pw);
     memcpy(dy, F, 4 * sizeof *dy);
@@ -66,35 +73,68 @@ static void rhs(double t, const double *y, double *dy, void *vctx)
     for (int i = 0; i < 4; i++)             /* Y' = A Y + [0 | df/dp] */
         for (int c = 0; c < NC; c++)
             dy[OFF_Y + NC * i + c] = along(F + 4 + 4 * i, F + 20 + NS * i, Y, c);
-    integrands(Pw[0], q, s);
-    for (int k = 0; k < 3; k++) {
-        dy[OFF_W + k] = q[k];
-        for (int c = 0; c < NC; c++)
-            dy[OFF_Q + NC * k + c] = s[k] * along(Pw + 1, Pw + 5, Y, c);
-    }
+    dy[OFF_W] = Pw[0];
+    for (int c = 0; c < NC; c++) dy[OFF_Q + c] = along(Pw + 1, Pw + 5, Y, c);
 }
 
-static void guard_along(double t, void *vs, double *g, double *dg)
+/* The piece up to a boundary where J = J_b and D = D_b; the next from there, of sign
+ * sigma. */
+static void close_piece(pieces_t *w, double J_b, const double *D_b, double sigma)
 {
-    dop853_t *s = vs;
+    const double c = w->sigma * (J_b - w->J_a);
+    w->abs += c;
+    if (w->sigma > 0.0) w->pos += c;
+    for (int k = 0; k < NC; k++) {
+        const double d = w->sigma * (D_b[k] - w->D_a[k]);
+        w->d_abs[k] += d;
+        if (w->sigma > 0.0) w->d_pos[k] += d;
+    }
+    w->J_a = J_b;
+    memcpy(w->D_a, D_b, sizeof w->D_a);
+    w->sigma = sigma;
+}
+
+static double power_along(double t, void *vctx)
+{
+    const sens_ctx_t *ctx = vctx;
     double y[DOP853_NMAX];
-    dop853_dense(s, t, y);
-    *g = y[0] - ((const sens_ctx_t *)s->ctx)->theta1_impact;
+    dop853_dense(ctx->s, t, y);
+    return power_at(ctx, y, t);
+}
+
+/* A zero of P in the last step up to t_b, where P = P_b: located, the piece closed there
+ * (P changes sign at most once a step: the steps are far shorter than the forcing's
+ * quarter period). */
+static void split_at_zero(sens_ctx_t *ctx, pieces_t *w, double P_a, double t_b, double P_b)
+{
+    if (!(w->sigma * P_b < 0.0)) return;
+    double y[DOP853_NMAX];
+    const double t_z = root_brent(power_along, ctx, ctx->s->t_old, t_b, P_a, P_b, TOL_T);
+    dop853_dense(ctx->s, t_z, y);
+    close_piece(w, y[OFF_W], y + OFF_Q, -w->sigma);
+}
+
+static void guard_along(double t, void *vctx, double *g, double *dg)
+{
+    const sens_ctx_t *ctx = vctx;
+    double y[DOP853_NMAX];
+    dop853_dense(ctx->s, t, y);
+    *g = y[0] - ctx->theta1_impact;
     *dg = y[2];
 }
 
 /* The state just after the impact at t_i from y just before it (dense output): x+ and
- * the new start of Y and Q in y, and this impact's row; the last impact leaves Y and Q
- * as the total derivatives of z_n and the works. */
-static void impact(const sens_ctx_t *ctx, double t_i, double *y, int last, double *row)
+ * the new start of Y and Q in y, the pieces of W+ and W_abs, and this impact's row; the
+ * last impact leaves Y and Q as the total derivatives of z_n and W. Returns P+. */
+static double impact(const sens_ctx_t *ctx, double t_i, double *y, int last, pieces_t *w,
+                     double *row)
 {
     const double *p = ctx->p;
     double Fm[4 + 16 + 4 * NS], Fp[4 + 16 + 4 * NS], G[4 + 2 * NS], I[4 + 16 + 4 * NS];
-    double Pm[1 + 4 + NS], Pp[1 + 4 + NS], qm[3], qp[3], s[3];
     double *x = y, *Y = y + OFF_Y, *Q = y + OFF_Q;
     double *dt = row + 9, *dxm = dt + NC, *dxp = dxm + 4 * NC;
     ctx->drive->flow(x, t_i, p, Fm);
-    ctx->drive->power(x, t_i, p, Pm);
+    const double P_minus = power_at(ctx, x, t_i);
     crw_sens_guard(p, G);
     crw_sens_impact(x, p, I);
     const double rate = G[0] * Fm[0] + G[1] * Fm[1] + G[2] * Fm[2] + G[3] * Fm[3];
@@ -109,38 +149,39 @@ static void impact(const sens_ctx_t *ctx, double t_i, double *y, int last, doubl
     memcpy(row + 1, x, 4 * sizeof *x);
     memcpy(row + 5, I, 4 * sizeof *I);
     memcpy(x, I, 4 * sizeof *x);
-    integrands(Pm[0], qm, s);
+    const double P_plus = power_at(ctx, x, t_i);
     ctx->drive->flow(x, t_i, p, Fp);
-    ctx->drive->power(x, t_i, p, Pp);
-    integrands(Pp[0], qp, s);
+    for (int c = 0; c < NC; c++) Q[c] += P_minus * dt[c];      /* the end of int P moves */
+    close_piece(w, y[OFF_W], Q, P_plus >= 0.0 ? 1.0 : -1.0);
+    if (last) return P_plus;
     for (int c = 0; c < NC; c++) {
-        for (int k = 0; k < 3; k++) Q[NC * k + c] += (qm[k] - (last ? 0.0 : qp[k])) * dt[c];
-        for (int i = 0; i < 4; i++)
-            Y[NC * i + c] = dxp[NC * i + c] - (last ? 0.0 : Fp[i] * dt[c]);
+        Q[c] -= P_plus * dt[c];                 /* and the start of the next flow's */
+        for (int i = 0; i < 4; i++) Y[NC * i + c] = dxp[NC * i + c] - Fp[i] * dt[c];
     }
+    return P_plus;
 }
 
-/* y at the start z0: x0, Y0 and the works' Q0 (see sensitivity.h). */
-static void start(const sens_ctx_t *ctx, const double *z0, double *y)
+/* y at the start z0: x0, Y0 and Q0 (see sensitivity.h); returns P there. */
+static double start(const sens_ctx_t *ctx, const double *z0, double *y)
 {
-    double posture[2], G[4 + 2 * NS], F[4 + 16 + 4 * NS], Pw[1 + 4 + NS], q[3], s[3];
+    double posture[2], G[4 + 2 * NS], F[4 + 16 + 4 * NS];
     memset(y, 0, NY * sizeof *y);
     crw_impact_posture(ctx->p, posture);
     crw_sens_guard(ctx->p, G);
     y[0] = posture[1];
     memcpy(y + 1, z0, 3 * sizeof *y);
     ctx->drive->flow(y, z0[3], ctx->p, F);
-    ctx->drive->power(y, z0[3], ctx->p, Pw);
-    integrands(Pw[0], q, s);
+    const double P0 = power_at(ctx, y, z0[3]);
     double *Y = y + OFF_Y;
     for (int i = 0; i < 3; i++) Y[NC * (i + 1) + i] = 1.0;
     for (int i = 0; i < 4; i++) Y[NC * i + 3] = -F[i];
     for (int j = 0; j < NS; j++) Y[4 + j] = G[4 + NS + j];
-    for (int k = 0; k < 3; k++) y[OFF_Q + NC * k + 3] = -q[k];
+    y[OFF_Q + 3] = -P0;
+    return P0;
 }
 
-/* z_n and the works with their derivatives from y after the last impact. */
-static void finish(const double *y, const double *row, double *out)
+/* z_n and the works with their derivatives after the last impact. */
+static void finish(const double *y, const pieces_t *w, const double *row, double *out)
 {
     const double *dt = row + 9, *dxp = dt + 5 * NC;
     for (int i = 0; i < 3; i++) {
@@ -149,23 +190,32 @@ static void finish(const double *y, const double *row, double *out)
     }
     out[3] = row[0];
     memcpy(out + 4 + 3 * NC, dt, NC * sizeof *out);
-    memcpy(out + 4 + 4 * NC, y + OFF_W, (3 + 3 * NC) * sizeof *out);
+    double *works = out + 4 + 4 * NC, *dworks = works + 3;
+    works[0] = y[OFF_W];
+    works[1] = w->pos;
+    works[2] = w->abs;
+    memcpy(dworks, y + OFF_Q, NC * sizeof *out);
+    memcpy(dworks + NC, w->d_pos, NC * sizeof *out);
+    memcpy(dworks + 2 * NC, w->d_abs, NC * sizeof *out);
 }
 
 int crw_sensitivity(const double *p, int drive, const double *z0, int n, double rtol,
                     double atol, double t_max_step, const double *t_samples, long n_samples,
                     double *samples, double *impacts, double *out, long *info)
 {
+    dop853_t s;
     sens_ctx_t ctx = { .p = p, .drive = &drives[drive],
-                       .theta1_impact = p[CRW_P_PHI] + p[CRW_P_ALPHA] };
+                       .theta1_impact = p[CRW_P_PHI] + p[CRW_P_ALPHA], .s = &s };
     double y[NY], ys[DOP853_NMAX];
     /* the longest integrator step, a quarter forcing period, as crw_run takes it */
     const double h_max = p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
-    dop853_t s;
     long js = 0;
     int status = CRW_T_END;
+    pieces_t w;
+    memset(&w, 0, sizeof w);
     info[0] = 0;
-    start(&ctx, z0, y);
+    double P = start(&ctx, z0, y);
+    w.sigma = P >= 0.0 ? 1.0 : -1.0;
     dop853_init(&s, NY, rhs, &ctx, z0[3], y, rtol, atol, 0.0);
     while (info[0] < n) {
         const double t_start = s.t;
@@ -175,8 +225,15 @@ int crw_sensitivity(const double *p, int drive, const double *z0, int n, double 
             const int rc = dop853_step(&s, rhs, &ctx, s.t + h_max);
             if (rc) { status = rc == 1 ? CRW_UNDERFLOW : CRW_NONFINITE; break; }
             const double g_new = s.y[0] - ctx.theta1_impact;
-            if (g_new >= 0.0) t_i = root_newton(guard_along, &s, s.t_old, s.t, g_old, g_new, TOL_T);
-            for (; js < n_samples && t_samples[js] <= (isnan(t_i) ? s.t : t_i); js++)
+            if (g_new >= 0.0) {
+                t_i = root_newton(guard_along, &ctx, s.t_old, s.t, g_old, g_new, TOL_T);
+                dop853_dense(&s, t_i, y);
+            }
+            const double t_b = isnan(t_i) ? s.t : t_i;
+            const double P_b = power_at(&ctx, isnan(t_i) ? s.y : y, t_b);
+            split_at_zero(&ctx, &w, P, t_b, P_b);
+            P = P_b;
+            for (; js < n_samples && t_samples[js] <= t_b; js++)
                 if (t_samples[js] >= s.t_old) {
                     double *row = samples + CRW_SENS_NSAMPLE * js;
                     dop853_dense(&s, t_samples[js], ys);
@@ -186,10 +243,9 @@ int crw_sensitivity(const double *p, int drive, const double *z0, int n, double 
         }
         if (status != CRW_T_END) break;
         double *row = impacts + CRW_SENS_NIMPACT * info[0];
-        dop853_dense(&s, t_i, y);
         info[0]++;
-        impact(&ctx, t_i, y, info[0] == n, row);
-        if (info[0] == n) finish(y, row, out);
+        P = impact(&ctx, t_i, y, info[0] == n, &w, row);
+        if (info[0] == n) finish(y, &w, row, out);
         else dop853_reset(&s, rhs, &ctx, t_i, y);
     }
     info[1] = s.nfev;

@@ -6,17 +6,17 @@
  * matrix of NC = 4 + CRW_NS columns (z0's four, then the parameters of
  * crw_sens_param_index): Y' = df/dx Y + [0 | df/dp], Y(t0) = [e2 e3 e4 -f(t0) | dx0/dp]
  * (a later start by dt0 is the same trajectory earlier by dt0; dx0/dp is d(theta1+)/dp
- * in the first row). Alongside, the works W = int P, W+ = int max(P, 0) and
- * W_abs = int |P| of the power P = u L_c_d and their derivatives Q (3 x NC),
- * Q' = s_k (dP/dx Y + [0 | dP/dp]) with s = (1, [P > 0], sign P).
+ * in the first row). Alongside, the work W = int P of the power P = u L_c_d and its
+ * derivatives Q (NC), Q' = dP/dx Y + [0 | dP/dp]; W+ = int max(P, 0) and
+ * W_abs = int |P| are sums of the pieces of W between the zeros of P, located on the dense
+ * output, so that no kink is integrated.
  *
  * An impact ends a step when the guard theta1 - theta1_impact(p) of Eq (21) reaches
  * zero, located by Newton on the dense output. Its time varies by
  * dt_i = -(dg/dx Y + [0 | dg/dp]) / (dg/dx f-), the state just before it by
  * dx- = Y + f- dt_i, just after it by dx+ = D dx- + [0 | dx+/dp] (D = d(x+)/dx-, Eqs 16,
- * 20, 21); the flow after it starts from Y = dx+ - f+ dt_i, and each work's derivative
- * gains (q(P-) - q(P+)) dt_i (its integrand's end moves with the impact; at the start
- * Q = -q(P0) dt0). */
+ * 20, 21); the flow after it starts from Y = dx+ - f+ dt_i, and Q gains
+ * (P- - P+) dt_i (the integral's end moves with the impact; at the start Q = -P0 dt0). */
 #ifndef CRW_SENS_H
 #define CRW_SENS_H
 
