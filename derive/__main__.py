@@ -21,7 +21,8 @@ def write(outdir):
     (outdir / "crw_model.c").write_text(source)
     (outdir / "crw_sensitivity.h").write_text(sens_header)
     (outdir / "crw_sensitivity.c").write_text(sens_source)
-    (outdir / "DERIVATION.md").write_text(report.render(verdicts))
+    (outdir / "DERIVATION.md").write_text(report.render(
+        verdicts, [sensitivity.report_section(entries)]))
     return seconds
 
 

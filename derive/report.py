@@ -13,8 +13,8 @@ def _tex(expr):
     return f"${sp.latex(expr)}$"
 
 
-def render(verdicts):
-    """The report text from the pipeline's verdicts."""
+def render(verdicts, sections=()):
+    """The report text from the pipeline's verdicts, and further sections (markdown)."""
     differ = [v for v in verdicts if not v.matches]
     lines = [
         "# Derivation report",
@@ -41,4 +41,5 @@ def render(verdicts):
                    else "matches" if v.matches else "**differs**")
         lines.append(f"| {v.label} | `{v.name}` | {_tex(v.printed)} | {_tex(v.derived)} | "
                      f"{verdict} | {v.proof} |")
+    lines += [f"\n{section}" for section in sections]
     return "\n".join(lines) + "\n"

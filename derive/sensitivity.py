@@ -19,8 +19,25 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import codegen
-from .symbols import L_c_d, L_d, L_d_d, L_d_dd, L_rail, alpha, t, theta1, u, u_max
+from . import codegen, control
+from .symbols import (
+    L3,
+    L,
+    L_c_d,
+    L_d,
+    L_d_d,
+    L_d_dd,
+    L_rail,
+    alpha,
+    g,
+    m_c,
+    m_w,
+    phi,
+    t,
+    theta1,
+    u,
+    u_max,
+)
 
 #: The parameters of p[] differentiated by: every one that varies continuously.
 FIXED = (alpha, L_rail, u_max)
@@ -105,6 +122,44 @@ def impact_outputs(e):
          _labelled(["guard"], [guard], STATE) + _labelled(["guard"], [guard], SENSITIVITY)
          + _labelled(["theta1+"], [posture], SENSITIVITY)),
     ]
+
+
+def facts(entries):
+    """What the sensitivities' structure owes to the model, proved exactly: (claim, holds)."""
+    e = {name: expr for name, (_, expr) in entries.items()}
+    claims = []
+    for drive in (d for d in DRIVES if d.flow == "closed_loop"):     # Eqs (24)-(26)
+        row = _in_time(e, e[drive.flow][3])
+        claims.append((f"{drive.name}: the L_c_d row of the closed loop is v of Eq (25) with "
+                       "Eq (26), so its d/dp vanish in every parameter but A_m, f_c, K_P and "
+                       "K_D", sp.simplify(row - _in_time(e, control.outer_loop())) == 0
+                       and not {m_w, m_c, L, L3, g, phi} & row.free_symbols))
+    guard = theta1 - e["theta1_impact"]
+    only_phi = [sp.diff(guard, q) for q in SENSITIVITY] == [-1 if q == phi else 0
+                                                             for q in SENSITIVITY]
+    posture = [sp.diff(e["theta1_fall"], q) for q in SENSITIVITY] == [
+        1 if q == phi else 0 for q in SENSITIVITY]
+    claims.append(("the impact guard theta1 - (phi + alpha) and the posture after it, "
+                   "phi - alpha (Eq 21), move with phi alone, by -1 and +1", only_phi and posture))
+    return claims
+
+
+def report_section(entries):
+    """The derivation report's section: what is emitted, and facts()."""
+    e = {name: expr for name, (_, expr) in entries.items()}
+    lines = ["## Sensitivities", "",
+             "Emitted into `generated/crw_sensitivity.[ch]` by derive/sensitivity.py for the "
+             "forward variational equations in the parameters "
+             f"({', '.join(s.name for s in SENSITIVITY)}; alpha follows from the integer "
+             "legs, L_rail and u_max are limits outside the dynamics):", "",
+             "| C function | outputs |", "| --- | --- |"]
+    groups = [(name, outputs) for drive in DRIVES
+              for name, _, outputs in drive_outputs(e, drive)] + \
+        [(name, outputs) for name, _, _, outputs in impact_outputs(e)]
+    lines += [f"| `{name}` | {len(outputs)} |" for name, outputs in groups]
+    lines += ["", "Proved exactly:", ""]
+    lines += [f"- {claim}: {'holds' if holds else '**fails**'}" for claim, holds in facts(entries)]
+    return "\n".join(lines)
 
 
 def emit(entries):

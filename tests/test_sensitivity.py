@@ -275,3 +275,11 @@ def test_an_unknown_parameter_is_refused_by_name(gait_1to1):
         gait_sensitivity(gait_1to1, ["legs"])
     with pytest.raises(KeyError, match="speed"):
         gait_sensitivity(gait_1to1, ["f_c"]).gradient("velocity")
+
+
+def test_the_structure_the_sensitivities_rely_on_is_proved_exactly():
+    """derive/sensitivity.py's facts (the report's section): the tracking loop's L_c_d row
+    is v of Eq (25), and the guard and posture of Eq (21) move with phi alone."""
+    from derive import record, sensitivity
+    claims = sensitivity.facts(record.load())
+    assert claims and all(holds for _, holds in claims), claims

@@ -120,22 +120,20 @@ def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremu
     fine = np.sort(np.concatenate([w for _, w in windows.values()]))
     run2 = simulate(gait.params, t0 + T * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
                     max_steps=gait.n, exact_tracking=exact_tracking, t_samples=fine)
-    located = {}
     p = gait.params.kernel_array()
+    impacts = [(k, where, x, t) for k in range(gait.n)
+               for where, x, t in (("start", *_after(gait, run, k)),
+                                   ("end", _before(run, k), float(run.steps[k]["t_impact"])))]
+    located = {}
     for name, (step, window) in windows.items():
         column, sense, _, absolute = EXTREMA[name]
         y = run2.sample(column)[np.searchsorted(fine, window)]
         t_star = _refine(window, np.abs(y) if absolute else y, sense)
-        best = (-sense * np.inf, None) if t_star is None else \
-            (_value(p, name, *_at(run2, t_star)), Extremum(int(step), "interior", t_star))
-        for k in range(gait.n):
-            step_k = run.steps[k]
-            for where, x, t in (("start", *_after(gait, run, k)),
-                                ("end", _before(run, k), float(step_k["t_impact"]))):
-                value = _value(p, name, x, t)
-                if sense * value > sense * best[0]:
-                    best = (value, Extremum(k, where, t))
-        located[name] = best[1]
+        candidates = [] if t_star is None else [
+            (_value(p, name, *_at(run2, t_star)), Extremum(int(step), "interior", t_star))]
+        candidates += [(_value(p, name, x, t), Extremum(k, where, t))
+                       for k, where, x, t in impacts]
+        located[name] = max(candidates, key=lambda c: sense * c[0])[1]
     return located
 
 
