@@ -1100,4 +1100,5 @@ void crw_sens_guard(const double *p, double *out)
 
 const int crw_sens_param_index[10] = {0, 1, 2, 3, 4, 5, 7, 8, 9, 10};
 
+const crw_sens_drive_t crw_sens_drives[1] = {{crw_sens_tracking_flow, crw_sens_tracking_power, crw_sens_tracking_force, crw_sens_tracking_lambda2}};
 const char *const crw_sens_drive_names[1] = {"tracking"};

@@ -238,7 +238,10 @@ void crw_sens_guard(const double *p, double *out);
 /* Index in p[] of each sensitivity parameter, in the order of the d/dp columns. */
 extern const int crw_sens_param_index[10];
 
-/* The drives, in the order of crw_sens_drives (sensitivity.c). */
+/* Each drive's functions above, by CRW_DRIVE_*, and its name. */
+typedef void (*crw_sens_fn)(const double *x, double t, const double *p, double *out);
+typedef struct { crw_sens_fn flow, power, force, lambda2; } crw_sens_drive_t;
+extern const crw_sens_drive_t crw_sens_drives[1];
 extern const char *const crw_sens_drive_names[1];
 
 #endif /* CRW_SENSITIVITY_H */

@@ -216,7 +216,7 @@ SENSITIVITY_PARAMETERS: tuple[str, ...] = tuple(
 SENSITIVITY_DRIVE: dict[str, int] = {ffi.string(lib.crw_sens_drive_names[i]).decode(): i
                                      for i in range(lib.CRW_N_DRIVES)}
 
-#: Output sizes of each generated crw_sens_<drive>_<quantity>(x, t, p, out): the value(s),
+#: Output sizes of each generated function of a drive (crw_sens_drive_t): the value(s),
 #: then their derivatives in x, in t for the extrema's quantities, and in p.
 _DRIVE_OUTPUTS = {"flow": 4 * (5 + lib.CRW_NS), "power": 5 + lib.CRW_NS,
                   "force": 6 + lib.CRW_NS, "lambda2": 6 + lib.CRW_NS}
@@ -275,12 +275,13 @@ def sensitivity(p: Any, drive: str, z: np.ndarray, n: int, rtol: float, atol: fl
 
 def drive_derivatives(p: Any, drive: str, quantity: str, x: np.ndarray,
                       t: float) -> np.ndarray:
-    """crw_sens_<drive>_<quantity> (generated/crw_sensitivity.h) at state x and time t [s]:
+    """The drive's function ``quantity`` (crw_sens_drives, generated/crw_sensitivity.h) at
+    state x and time t [s]:
     "flow" (f, df/dx, df/dp), "power" (P [W], dP/dx, dP/dp), "force" (u [N], du/dx,
     du/dt, du/dp) or "lambda2" (lambda2 [N], d/dx, d/dt, d/dp), flat as the header lays
     them out."""
     out = ffi.new("double[]", _DRIVE_OUTPUTS[quantity])
-    getattr(lib, f"crw_sens_{drive}_{quantity}")(_doubles(x), t, p, out)
+    getattr(lib.crw_sens_drives[SENSITIVITY_DRIVE[drive]], quantity)(_doubles(x), t, p, out)
     return np.array(list(out))
 
 

@@ -52,8 +52,9 @@ EXTREMA = {"u_peak": ("u", +1, "force", True), "lambda2_min": ("lambda2", -1, "l
 GRID, WINDOW = 600, 17
 #: Tolerances of the sensitivity run and of the locating runs.
 TOL = 1e-12
-#: The drive whose generated sensitivities each kernel mode integrates.
-DRIVE = {"tracking": "tracking", "tracking_exact": "tracking"}
+#: The drive whose generated sensitivities are integrated (kernel.SENSITIVITY_DRIVE): the
+#: tracking of Eqs (24)-(26), which both kernel modes ("tracking", "tracking_exact") run.
+DRIVE = "tracking"
 
 
 @dataclass(frozen=True)
@@ -167,7 +168,7 @@ def _derivatives(p: Any, name: str, x: np.ndarray, t: float) -> tuple[float, np.
     _, _, quantity, absolute = EXTREMA[name]
     if quantity is None:                      # L_c itself
         return float(x[1]), np.eye(4)[1], 0.0, np.zeros(len(kernel.SENSITIVITY_PARAMETERS))
-    d = kernel.drive_derivatives(p, DRIVE["tracking"], quantity, x, t)
+    d = kernel.drive_derivatives(p, DRIVE, quantity, x, t)
     sign = np.sign(d[0]) if absolute else 1.0
     return float(sign * d[0]), sign * d[1:5], float(sign * d[5]), sign * d[6:]
 
@@ -281,7 +282,7 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     C = _chain(names)
     extrema = locate_extrema(gait, exact_tracking)
     interior = sorted({e.t for e in extrema.values() if e.where == "interior"})
-    s = kernel.sensitivity(p, DRIVE["tracking"], gait.z, n, TOL, TOL, LONGEST_STEP,
+    s = kernel.sensitivity(p, DRIVE, gait.z, n, TOL, TOL, LONGEST_STEP,
                            np.array(interior, dtype=float))
     if s.status != "walking":
         raise RuntimeError(f"sensitivity run from z = {list(gait.z)}: {s.status} after "

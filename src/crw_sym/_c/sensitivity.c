@@ -21,18 +21,9 @@
 /* DOP853 must hold the whole augmented state. */
 typedef char sens_fits_dop853[NY <= DOP853_NMAX ? 1 : -1];
 
-typedef void (*sens_fn)(const double *x, double t, const double *p, double *out);
-
-/* A drive: its closed loop (f, df/dx, df/dp) and its power (P, dP/dx, dP/dp), both
- * generated (derive/sensitivity.py, DRIVES). */
-typedef struct { sens_fn flow, power; } drive_t;
-static const drive_t drives[CRW_N_DRIVES] = {
-    [CRW_DRIVE_TRACKING] = { crw_sens_tracking_flow, crw_sens_tracking_power },
-};
-
 typedef struct {
     const double *p;
-    const drive_t *drive;
+    const crw_sens_drive_t *drive;   /* generated (derive/sensitivity.py, DRIVES) */
     double theta1_impact;       /* the guard's level, phi + alpha (Eq 21) */
     dop853_t *s;                /* for the zeros of P along the dense output */
 } sens_ctx_t;
@@ -204,7 +195,7 @@ int crw_sensitivity(const double *p, int drive, const double *z0, int n, double 
                     double *samples, double *impacts, double *out, long *info)
 {
     dop853_t s;
-    sens_ctx_t ctx = { .p = p, .drive = &drives[drive],
+    sens_ctx_t ctx = { .p = p, .drive = &crw_sens_drives[drive],
                        .theta1_impact = p[CRW_P_PHI] + p[CRW_P_ALPHA], .s = &s };
     double y[NY], ys[DOP853_NMAX];
     /* the longest integrator step, a quarter forcing period, as crw_run takes it */
