@@ -7,7 +7,7 @@ SOURCES := pyproject.toml setup.py build_ext.py $(wildcard generated/*) \
 	$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
 RUNTIME := $(VENV)/.installed-runtime
 TESTING := $(VENV)/.installed-test
-C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c
+C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c generated/crw_sensitivity.c
 
 .PHONY: test check lint derive sweep report figures bench clean
 
