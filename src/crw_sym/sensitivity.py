@@ -98,10 +98,25 @@ def _refine(t: np.ndarray, y: np.ndarray, sense: int) -> float | None:
 
 
 def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremum]:
-    """Where each extremum of EXTREMA lies in the gait: from a dense simulate() of one
-    period (GRID samples), each interior candidate refined on WINDOW samples of a second
-    run (_refine), against the values just after and just before every impact. A
-    locator of its own, so that the kernel's located times can take its place."""
+    """Where each extremum of EXTREMA lies in the gait.
+
+    From a dense simulate() of one period (GRID samples), the best interior sample of
+    each quantity is refined on WINDOW samples of a second run (_refine) and compared
+    with the values just after and just before every impact. A locator of its own, so
+    that the kernel's located times (t_u_peak, ...) can take its place.
+
+    Parameters
+    ----------
+    gait : Gait
+        A gait of find_gait().
+    exact_tracking : bool, optional
+        The path of the runs (simulate's); default True, the fast one.
+
+    Returns
+    -------
+    dict of str to Extremum
+        For each name of EXTREMA.
+    """
     x0, t0 = gait.params.state_after_impact(gait.z)
     T = gait.period
     grid = np.linspace(t0, t0 + T, GRID)
