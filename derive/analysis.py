@@ -14,7 +14,7 @@ from .reduction import CONFIGURATION, MASSES, stance_velocities
 from .symbols import I1, I2, L_c, q_d, theta1, x1, x3, x_reduced, z1, z3
 
 
-def _on_stance(expr):
+def on_stance(expr):
     """Substitute the stance configuration, its velocities (Eq 8) and frame position."""
     closure = sp.solve(list(model.frame_end(1) - model.hub(1)), [x3, z3], dict=True)[0]
     sub = dict(CONFIGURATION)
@@ -27,8 +27,8 @@ def _on_stance(expr):
 
 def energy():
     """E = T + V on the stance manifold, constants dropped (Eqs 8, 28-35)."""
-    T = _on_stance(model.kinetic_energy())
-    V = _on_stance(model.potential_energy())
+    T = on_stance(model.kinetic_energy())
+    V = on_stance(model.potential_energy())
     V = V - V.subs({theta1: sp.pi / 2, L_c: 0})       # drop the constant part
     return sp.factor_terms(sp.simplify(sp.expand(T + V)))
 

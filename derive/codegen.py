@@ -152,6 +152,12 @@ def emit(entries):
          [("x", STATE), ("p", PARAMS)], mat("impact_jacobian_x", plus, names)),
         ("crw_energy", "Mechanical energy of the reduced model (stance tip as height zero).",
          [("x", STATE), ("p", PARAMS)], [("E", e["E"])]),
+        ("crw_energy_parts", "Eqs (8), (28)-(35): the kinetic energy T and gravity's potential V "
+         "(E = T + V, the stance tip at height zero, derive/energy.py).",
+         [("x", STATE), ("p", PARAMS)], [("T", e["kinetic"]), ("V", e["potential"])]),
+        ("crw_power", "Eqs (1), (10): the actuator's power on the wobbling mass, P = u L_c-dot "
+         "(= dE/dt along Eq 10, derive/energy.py).",
+         [("x", STATE), ("u", None), ("p", PARAMS)], [("P", e["power"])]),
         ("crw_floor_distance", "Section 4.1: distance of the CRW body's CoM from the floor.",
          [("x", STATE), ("p", PARAMS)], [("d", e["floor_distance"])]),
         ("crw_lambda2_rate", ("Section 2.1, Eq (10): dlambda2/dt along Eq (10) with u held "

@@ -12,6 +12,7 @@ import sympy as sp
 from . import (
     analysis,
     control,
+    energy,
     events,
     impact,
     mid_stance,
@@ -324,6 +325,45 @@ def _beyond(entries, verdicts, th_cl, Lc_cl, compact):
     entries["v_in_errors"] = ("25", sp.Matrix(list(control.outer_loop_in_errors().values())))
 
 
+def _energy(entries, verdicts, rng):
+    """The energy balance of a step (derive/energy.py): T and V, gravity's work, the
+    actuator's power, the impact loss, each proved."""
+    flow = entries["flow"][1]
+    T, V, P = energy.kinetic(), energy.potential(), energy.power()
+    if sp.simplify(T + V - entries["E"][1]) != 0:
+        raise AssertionError("T + V is not the energy E")
+    gravity = energy.gravity_power()
+    if sp.simplify(energy.rate(V, flow) + gravity) != 0:
+        raise AssertionError("gravity's power is not -dV/dt")
+    if sp.simplify(entries["E_rate"][1] - P) != 0:
+        raise AssertionError("dE/dt is not the actuator's power u L_c-dot")
+    loss = energy.impact_loss_check(_random_points(rng, [phi, alpha]))
+    entries["kinetic"] = ("8, 28-31", T)
+    entries["potential"] = ("8, 32-35", V)
+    entries["gravity_power"] = ("8, 32-35", gravity)
+    entries["power"] = ("1, 10", P)
+    entries["impact_loss"] = ("16, 20, 21", loss)
+    verdicts += [
+        Verdict("8, 28-35", "kinetic", None, T, True,
+                "not in the paper: T of the four masses on the stance manifold (Eq 8), "
+                "I1 = I2 = 0; T + V equals E exactly"),
+        Verdict("8, 32-35", "gravity_power", None, gravity, True,
+                "not in the paper: -g times the masses' vertical velocities; equals -dV/dt "
+                "along Eq (10) exactly, so gravity's work over a flow is V(start) - V(end)"),
+        Verdict("1, 10", "power", None, P, True,
+                "not in the paper: dE/dt along Eq (10) simplifies to u L_c-dot exactly (the "
+                "constraint forces of Eq 4 do no work), so dT/dt = u L_c-dot + gravity's "
+                "power and the actuator's work over a flow is the integral of P = u L_c-dot"),
+        Verdict("16, 20, 21", "impact_loss", None, loss, True,
+                "not in the paper: T(x-) - T(x+) with x+ of Eqs (16), (20), (21); the reduced T "
+                "equals the full T of qdot- and of qdot+ (Eq 13), and the loss equals "
+                "1/2 (qdot- - qdot+)^T M (qdot- - qdot+) >= 0 (Carnot: G_I^T M (qdot+ - "
+                f"qdot-) = 0), exactly at {N_POINTS} random rational points. Per step: "
+                "T(after its impact) - T(start) = gravity's work + the actuator's work - the "
+                "impact loss"),
+    ]
+
+
 def build():
     """Every entry of the record and every verdict of the report."""
     rng = random.Random(SEED)
@@ -341,4 +381,5 @@ def build():
     _impact(entries, verdicts, rng)
     th_cl, Lc_cl, compact = _control(entries, verdicts, pts)
     _beyond(entries, verdicts, th_cl, Lc_cl, compact)
+    _energy(entries, verdicts, rng)
     return entries, verdicts

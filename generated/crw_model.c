@@ -644,6 +644,31 @@ void crw_energy(const double *x, const double *p, double *out)
     out[0] = -L*L_c_d*m_c*theta1_d*sin(phi - theta1) - L_c*w1*cos(phi) + pow(L_c_d, 2)*w0 + g*m_w*w2 + (1.0/2.0)*m_w*w3 + w0*w3 + w1*w2;  /* E */
 }
 
+void crw_energy_parts(const double *x, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double w0 = (1.0/2.0)*m_c;
+    const double w1 = pow(L, 2)*pow(theta1_d, 2);
+    const double w2 = L*cos(theta1);
+    out[0] = -L*L_c_d*m_c*theta1_d*sin(phi - theta1) + pow(L_c_d, 2)*w0 + (1.0/2.0)*m_w*w1 + w0*w1;  /* T */
+    out[1] = g*(-L_c*m_c*cos(phi) + m_c*w2 + m_w*w2);  /* V */
+}
+
+void crw_power(const double *x, double u, const double *p, double *out)
+{
+    const double L_c_d = x[3];
+    (void)p;
+    out[0] = L_c_d*u;  /* P */
+}
+
 void crw_floor_distance(const double *x, const double *p, double *out)
 {
     const double theta1 = x[0];

@@ -185,6 +185,17 @@ void crw_impact_jacobian(const double *x, const double *p, double *out);
  */
 void crw_energy(const double *x, const double *p, double *out);
 
+/* Eqs (8), (28)-(35): the kinetic energy T and gravity's potential V (E = T + V, the stance tip at height zero, derive/energy.py).
+ *   out[0]: T
+ *   out[1]: V
+ */
+void crw_energy_parts(const double *x, const double *p, double *out);
+
+/* Eqs (1), (10): the actuator's power on the wobbling mass, P = u L_c-dot (= dE/dt along Eq 10, derive/energy.py).
+ *   out[0]: P
+ */
+void crw_power(const double *x, double u, const double *p, double *out);
+
 /* Section 4.1: distance of the CRW body's CoM from the floor.
  *   out[0]: d
  */
