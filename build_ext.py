@@ -22,7 +22,7 @@ def declarations(header):
 SOURCES = (GENERATED / "crw_model.c", C_DIR / "root.c", C_DIR / "dop853.c", C_DIR / "taylor.c",
            C_DIR / "taylor_var.c", C_DIR / "saltation.c", C_DIR / "bernstein.c", C_DIR / "plant.c",
            C_DIR / "stepper.c",
-           C_DIR / "events.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
+           C_DIR / "events.c", C_DIR / "tally.c", C_DIR / "hybrid.c", C_DIR / "orbit.c")
 #: The headers between the kernel and Python, in cffi's cdef.
 PUBLIC = (GENERATED / "crw_model.h", C_DIR / "mode.h", C_DIR / "status.h", C_DIR / "hybrid.h",
           C_DIR / "orbit.h")

@@ -122,6 +122,9 @@ def emit(entries):
          list(zip(["L_d", "L_d_d", "L_d_dd"], [e["L_d"], e["L_d_d"], e["L_d_dd"]]))),
         ("crw_control", "Eqs (24)-(25): the actuator force u.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("u", e["u_control"])]),
+        ("crw_control_rate", "Eqs (24)-(26): du/dt along the closed loop (L_c-ddot = v), for "
+         "the extrema of u.",
+         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("du/dt", e["u_control_rate"])]),
         ("crw_closed_loop", "Eqs (10), (24)-(26): the closed-loop vector field.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
          [(f"d{n}/dt", v) for n, v in zip(names, e["closed_loop"])]),

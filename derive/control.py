@@ -103,6 +103,13 @@ def rate_under_tracking(expr, theta1_dd):
     return rate.subs(v, outer_loop())
 
 
+def control_rate(A, B, theta1_dd):
+    """du/dt of Eqs (24)-(25) along the closed loop: u = (v - B)/A with L_c-ddot = v,
+    differentiated by rate_under_tracking (theta1 by ``theta1_dd``, the zero dynamics; v by
+    outer_loop_rate); a function of the state and L_d. It locates the extrema of u."""
+    return rate_under_tracking((v - B) / A, theta1_dd)
+
+
 #: The tracking error e = L_d - L_c and its rates, and the forcing's angular frequency.
 e, e_d, e_dd = sp.symbols("e e_d e_dd", real=True)
 omega = sp.Symbol("omega", positive=True)

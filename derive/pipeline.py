@@ -255,6 +255,7 @@ def _control(entries, verdicts, pts):
     entries["lambda2_zero_dynamics_rate"] = ("2.1, 24-26", control.rate_under_tracking(
         lam_zd, compact))
     entries["v_d"] = ("25-26", control.outer_loop_rate())
+    entries["u_control_rate"] = ("24-26", control.control_rate(A, B, compact))
     verdicts.append(Verdict(
         "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
         "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "

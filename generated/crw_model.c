@@ -202,6 +202,50 @@ void crw_control(const double *x, const double *Ld, const double *p, double *out
     out[0] = -m_c*(2*K_D*L_c_d*m_c*w11*w12*w5*w7 + 2*K_D*L_c_d*m_c*w6*w8 + K_D*L_c_d*m_c + K_D*L_c_d*m_w + K_D*L_d_d*m_c*w6 + K_D*L_d_d*m_c*w8 + 2*K_P*L_c*m_c*w11*w12*w5*w7 + 2*K_P*L_c*m_c*w6*w8 + K_P*L_c*m_c + K_P*L_c*m_w + K_P*L_d*m_c*w6 + K_P*L_d*m_c*w8 + L_d_dd*m_c*w6 + L_d_dd*m_c*w8 - L_d_dd*m_w + g*m_c*w11*w12*w7 + g*m_c*w5*w8 + g*m_w*w11*w12*w7 + g*m_w*w5*w8 - m_w*w1 - m_w*w3 - w0*w18*w6 - w0*w19 - w0 - w10*w6 - w10*w8 - w13*w15 - w13*w17 - w15*w16 - w16*w17 - w18*w2*w6 - w18*w4*w6 - w19*w2 - w19*w4 - w2 - w4 - w6*w9 - w8*w9)/(m_c + m_w);  /* u */
 }
 
+void crw_control_rate(const double *x, const double *Ld, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double L_d = Ld[0];
+    const double L_d_d = Ld[1];
+    const double L_d_dd = Ld[2];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double f_c = p[8];
+    const double K_P = p[9];
+    const double K_D = p[10];
+    const double w0 = sin(phi);
+    const double w1 = sin(theta1);
+    const double w2 = cos(phi);
+    const double w3 = cos(theta1);
+    const double w4 = w0*w1 + w2*w3;
+    const double w5 = -L_c_d + L_d_d;
+    const double w6 = K_D*w5 + K_P*(-L_c + L_d);
+    const double w7 = L_d_dd + w6;
+    const double w8 = m_c + m_w;
+    const double w9 = m_c/w8;
+    const double w10 = 2*m_c;
+    const double w11 = m_c*pow(w2, 2);
+    const double w12 = pow(w3, 2);
+    const double w13 = m_c*w12;
+    const double w14 = w0*w3;
+    const double w15 = w1*w2;
+    const double w16 = w10*w14*w15 + 2*w11*w12 - w11 - w13 + w8;
+    const double w17 = w16*w9;
+    const double w18 = -L*pow(theta1_d, 2) + g*w3;
+    const double w19 = 1.0/w16;
+    const double w20 = w18*w19*w8;
+    const double w21 = w1*w3;
+    const double w22 = w0*w2;
+    const double w23 = pow(w1, 2)*w10*w22 - w10*w21 + 4*w11*w21 - 2*w13*w22;
+    out[0] = theta1_d*w10*w4*(g*w1 + w7*w9*sin(phi - theta1)) + theta1_d*(w17*(g*w1*w19*w4*w8 - w20*(w14 - w15) - w18*w23*w4*w8/pow(w16, 2)) - w23*w9*(-w20*w4 + w7)) + w17*(-K_D*w6 + K_P*w5 - 4*pow(M_PI, 2)*L_d_d*pow(f_c, 2));  /* du/dt */
+}
+
 void crw_closed_loop(const double *x, const double *Ld, const double *p, double *out)
 {
     const double theta1 = x[0];

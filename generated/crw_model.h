@@ -92,6 +92,11 @@ void crw_desired(double t, const double *p, double *out);
  */
 void crw_control(const double *x, const double *Ld, const double *p, double *out);
 
+/* Eqs (24)-(26): du/dt along the closed loop (L_c-ddot = v), for the extrema of u.
+ *   out[0]: du/dt
+ */
+void crw_control_rate(const double *x, const double *Ld, const double *p, double *out);
+
 /* Eqs (10), (24)-(26): the closed-loop vector field.
  *   out[0]: dtheta1/dt
  *   out[1]: dL_c/dt

@@ -175,6 +175,13 @@ def energy(p: Any, x: np.ndarray) -> float:
     return float(_pointwise(lib.crw_energy, p, x, 1)[0])
 
 
+def energy_parts(p: Any, x: np.ndarray) -> tuple[float, float]:
+    """crw_energy_parts (derive/energy.py): the kinetic energy T and gravity's potential V
+    of state x [J], the stance tip at height zero (T + V = energy())."""
+    T, V = _pointwise(lib.crw_energy_parts, p, x, 2)
+    return float(T), float(V)
+
+
 def desired(p: Any, t: float) -> np.ndarray:
     """crw_desired: Eq (26), L_d(t) [m] and its first two derivatives [m/s, m/s^2]."""
     out = ffi.new("double[3]")

@@ -47,7 +47,13 @@ class Run(kernel.KernelRun):
         the start) to its impact ``t_impact`` [s]; ``theta1_d_minus``, ``theta1_d_plus``
         [rad/s], ``L_c_d_minus``, ``L_c_d_plus`` [m/s] and ``L_c_impact`` [m] at the
         impact; ``t_w`` mid-stance (theta1 = phi) [s]; ``t_c[:n_tc]`` the minima of L_c
-        [s]; ``lambda2_min`` the smallest ground reaction in the step [N].
+        [s]; ``lambda2_min`` the smallest ground reaction in the step [N] at
+        ``t_lambda2_min`` [s]; its efficiency (crw_sym.efficiency, derive/energy.py):
+        ``work``, ``work_positive``, ``work_absolute`` the integrals of P = u L_c_d, of
+        max(P, 0) and of |P| [J], ``gravity_work`` gravity's work over the flow and
+        ``impact_loss`` the kinetic energy the impact takes [J]; ``u_peak`` the largest |u|
+        [N] at ``t_u_peak``, ``L_c_min`` and ``L_c_max`` the rail travel [m] at
+        ``t_L_c_min`` and ``t_L_c_max`` [s], all located, the step's first instant included.
     n_steps : int
         Steps completed, recorded or not.
     nfev : int

@@ -135,8 +135,10 @@ static void mark_t_c(crw_step_t *step, double t, double g_split)
 
 static void mark_lambda2_min(crw_step_t *step, double t, double lambda2)
 {
-    (void)t;
-    if (lambda2 < step->lambda2_min) step->lambda2_min = lambda2;
+    if (lambda2 < step->lambda2_min) {
+        step->lambda2_min = lambda2;
+        step->t_lambda2_min = t;
+    }
 }
 
 /* The extrema of lambda2, theta1, L_c and L_c-dot are events so that a dip of

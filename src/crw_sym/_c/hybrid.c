@@ -11,6 +11,7 @@
 #include "plant.h"
 #include "status.h"
 #include "stepper.h"
+#include "tally.h"
 
 static const char *const status_names[CRW_N_STATUS] = {
     [CRW_T_END] = "walking", [CRW_FELL_BACKWARD] = "fell_backward",
@@ -33,16 +34,18 @@ static double max_step(const double *p)
     return p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
 }
 
-/* A new step from t, with the events' values there; the first terminal event already
- * past zero, or -1. */
+/* A new step from t, with the events' values there and its tally begun; the first
+ * terminal event already past zero, or -1. */
 static int begin_step(crw_step_t *step, double t, const double *x, const double *Ld,
-                      plant_t *c, events_t *ev)
+                      plant_t *c, events_t *ev, tally_t *ty)
 {
     memset(step, 0, sizeof *step);
     step->t_start = t;
     step->t_w = step->t_w_vertical = NAN;
     const int first = events_restart(ev, x, Ld, c);
     step->lambda2_min = ev->g[EV_LIFT];
+    step->t_lambda2_min = t;
+    tally_begin(ty, step, t, x, Ld, c);
     return first;
 }
 
@@ -90,13 +93,14 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
     stepper_t s;
     events_t ev;
     crw_step_t cur;
+    tally_t ty;
     double x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
     memset(run, 0, sizeof *run);
     const double h_max = max_step(p);
     st_init(&s, &ctx, o->t0, x0, o->rtol, o->atol);
     expand(&ctx, o->t0, st_y(&s), x, Ld);
     events_init(&ev, x, Ld, &ctx);
-    int first = begin_step(&cur, o->t0, x, Ld, &ctx, &ev);
+    int first = begin_step(&cur, o->t0, x, Ld, &ctx, &ev, &ty);
     run->status = CRW_T_END;
     if (first >= 0) {
         run->status = crw_events[first].ends;
@@ -118,13 +122,20 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
             if (crw_events[k].mark && ev.t[k] <= t_cut)
                 crw_events[k].mark(&cur, ev.t[k], ev.g_split[k]);
         if (first < 0) {                 /* no terminal event: lambda2 at the step end */
-            if (ev.g[EV_LIFT] < cur.lambda2_min) cur.lambda2_min = ev.g[EV_LIFT];
+            if (ev.g[EV_LIFT] < cur.lambda2_min) {
+                cur.lambda2_min = ev.g[EV_LIFT];
+                cur.t_lambda2_min = t;
+            }
+            tally_span(&ty, &cur, &s, &ctx, t, x, Ld);
             if (t - cur.t_start > o->t_max_step) { run->status = CRW_STEP_TIME; break; }
             continue;
         }
         state_at(&s, &ctx, t_cut, x, Ld);
         const double l2 = first == EV_LIFT ? 0.0 : lambda2_at(x, Ld, &ctx);
-        if (l2 < cur.lambda2_min) cur.lambda2_min = l2;
+        if (l2 < cur.lambda2_min) {
+            cur.lambda2_min = l2;
+            cur.t_lambda2_min = t_cut;
+        }
         if (crw_events[first].ends != EV_RESETS) {
             run->status = crw_events[first].ends;
             t_fail = t_cut;
@@ -132,10 +143,12 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
         }
         double xp[4];
         impact_reset(&s, &ctx, t_cut, x, Ld, jac, xp);
+        tally_span(&ty, &cur, &s, &ctx, t_cut, x, Ld);     /* x on the guard, just before */
+        tally_impact(&ty, &cur, x, xp, &ctx);
         end_step(&cur, t_cut, x, xp, o, steps, run);
         memcpy(x, xp, sizeof x);
         st_reset(&s, &ctx, t_cut, xp);
-        first = begin_step(&cur, t_cut, x, Ld, &ctx, &ev);
+        first = begin_step(&cur, t_cut, x, Ld, &ctx, &ev, &ty);
         if (first >= 0) {               /* a limit passed at the reset itself */
             run->status = crw_events[first].ends;
             t_fail = t_cut;

@@ -1,7 +1,8 @@
 /* The hybrid walker of Sections 2-3: one call integrates a whole run, flow (Eq 10
  * closed by Eqs 24-26) and events (events.h: the impact and its reset, Eqs 16, 20,
  * 21; falling backward, lift-off, the rail's ends, the force limit; the markers t_w
- * (under both readings) and t_c of Section 4.1), and fills step records. */
+ * (under both readings) and t_c of Section 4.1), and fills step records, with each
+ * step's efficiency (tally.h). */
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
 
@@ -18,6 +19,13 @@ typedef struct {                /* one step: from an impact to the next */
     double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
     int n_tc;
     double lambda2_min;         /* smallest lambda2 in the step (its minima are located) */
+    /* The efficiency (tally.h, derive/energy.py) [J]: the actuator's work, integral of
+     * P = u L_c_d, of max(P, 0) and of |P|; gravity's work over the flow; the impact loss
+     * T(x-) - T(x+). */
+    double work, work_positive, work_absolute, gravity_work, impact_loss;
+    double u_peak, t_u_peak;    /* the largest |u| [N] (the first instant included), located */
+    double L_c_min, t_L_c_min, L_c_max, t_L_c_max;      /* the rail travel [m], located */
+    double t_lambda2_min;       /* the time of lambda2_min */
 } crw_step_t;
 
 typedef struct {

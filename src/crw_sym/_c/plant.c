@@ -103,6 +103,13 @@ double actuator(const double *x, const double *Ld, const plant_t *c)
     return u;
 }
 
+double actuator_rate(const double *x, const double *Ld, const plant_t *c)
+{
+    double u_d = 0.0;
+    if (c->mode != CRW_MODE_PASSIVE) crw_control_rate(x, Ld, c->p, &u_d);
+    return u_d;
+}
+
 /* d/dt of the full state: Eq (10), closed by the controller when one runs. */
 void flow4(const double *x, const double *Ld, const plant_t *c, double *dx)
 {

@@ -36,6 +36,9 @@ void expand(plant_t *c, double t, const double *y, double *x, double *Ld);
 /* u of Eqs (24)-(26), or 0 for the passive walker. */
 double actuator(const double *x, const double *Ld, const plant_t *c);
 
+/* du/dt along the closed loop (Eqs 24-26, generated), or 0 for the passive walker. */
+double actuator_rate(const double *x, const double *Ld, const plant_t *c);
+
 /* d/dt of the full state: Eq (10), closed by the controller when one runs. */
 void flow4(const double *x, const double *Ld, const plant_t *c, double *dx);
 
