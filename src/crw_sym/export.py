@@ -47,7 +47,9 @@ UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "
          "rotation": ("steps per forcing period", "real"), "walking_speed": ("m/s", "real"),
          "lyapunov": ("1/step", "real"), "lyapunov_error": ("1/step", "real"),
          "gait": ("", "text"), "sensitive": ("", "integer"), "confirmed_outcome": ("", "text"),
-         "confirmed_rtol": ("", "real"),
+         "confirmed_rtol": ("", "real"), "cost_of_transport": ("", "real"),
+         "specific_resistance": ("", "real"), "u_peak": ("N", "real"), "L_c_min": ("m", "real"),
+         "L_c_max": ("m", "real"),
          "legs": ("", "integer"), **{name: (unit, "real") for name, unit in LIMITS.items()},
          **{name: (r[2], "real") for name, r in RANGES.items()}}
 

@@ -141,6 +141,8 @@ class Gait:
         Newton iterations made.
     residuals : tuple of float
         |F| at every iteration.
+    exact_tracking : bool
+        The path it was found on: the fast one (True) or the general one.
     """
 
     params: Params
@@ -151,6 +153,7 @@ class Gait:
     residual: float
     iterations: int
     residuals: tuple[float, ...]
+    exact_tracking: bool = True
 
     @property
     def period(self) -> float:
@@ -279,7 +282,7 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
             if history[-1] < tol:
                 multipliers = np.linalg.eigvals(J)
                 return Gait(params, n, m, z, multipliers[np.argsort(-np.abs(multipliers))],
-                            history[-1], it, tuple(history))
+                            history[-1], it, tuple(history), exact_tracking)
             dz = np.linalg.solve(J - np.eye(4), -r)
             for _ in range(20):
                 try:

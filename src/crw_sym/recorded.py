@@ -10,6 +10,7 @@ import math
 from typing import Any
 
 from .descriptors import STEP_FIELDS, classify, describe, rotation_number, walking_speed
+from .efficiency import steps_efficiency
 from .lyapunov import largest_exponent
 from .params import Params
 from .simulate import Run, simulate
@@ -24,16 +25,24 @@ from .simulate import Run, simulate
 #: ``lyapunov``, ``lyapunov_error`` the largest Lyapunov exponent of the return map and
 #: its error [per step], and ``gait`` its verdict (lyapunov.Exponent.kind), for unlocked
 #: runs only; ``sensitive``, ``confirmed_outcome``, ``confirmed_rtol``: the confirmation
-#: of the outcome at tighter tolerances (sweep.confirm).
+#: of the outcome at tighter tolerances (sweep.confirm); over the recorded steps
+#: (efficiency.steps_efficiency; walking_speed is their mean speed): ``cost_of_transport``
+#: and ``specific_resistance`` [-], ``u_peak`` the largest |u| [N], ``L_c_min``, ``L_c_max``
+#: the rail travel [m].
 RUN_FIELDS = {"m_c": float, "value": float, "params": str, "status": str, "t_final": float,
               "entrainment": str, "n": int, "m": int, "steps_total": int, "nfev": int,
               "rotation": float, "walking_speed": float, "lyapunov": float,
               "lyapunov_error": float, "gait": str, "sensitive": int, "confirmed_outcome": str,
-              "confirmed_rtol": float}
+              "confirmed_rtol": float, "cost_of_transport": float,
+              "specific_resistance": float, "u_peak": float, "L_c_min": float, "L_c_max": float}
+
+#: The efficiency's fields (efficiency.Efficiency's names), over the recorded steps.
+EFFICIENCY_FIELDS = ("cost_of_transport", "specific_resistance", "u_peak", "L_c_min", "L_c_max")
 
 #: The fields that may be missing (None; NaN in the computation): no forcing, no
-#: recorded step, no exponent.
-OPTIONAL_FIELDS = ("rotation", "walking_speed", "lyapunov", "lyapunov_error")
+#: recorded step, no exponent; and in a store made before the efficiency was recorded.
+OPTIONAL_FIELDS = ("rotation", "walking_speed", "lyapunov", "lyapunov_error",
+                   *EFFICIENCY_FIELDS)
 
 #: The fields that sweep.confirm fills in.
 CONFIRMATION_FIELDS = ("sensitive", "confirmed_outcome", "confirmed_rtol")
@@ -109,6 +118,8 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
            "rotation": ent.n / ent.m if ent.m else rotation_number(d["t_impact"], params.f_c),
            "walking_speed": walking_speed(d, params), "lyapunov": exponent[0],
            "lyapunov_error": exponent[1], "gait": exponent[2]}
+    efficiency = steps_efficiency(run) if len(run.steps) else None
+    raw.update({f: getattr(efficiency, f) if efficiency else math.nan for f in EFFICIENCY_FIELDS})
     record = {f: None if f in OPTIONAL_FIELDS and math.isnan(raw[f]) else kind(raw[f])
               for f, kind in RUN_FIELDS.items()
               if f not in POINT_FIELDS and f not in CONFIRMATION_FIELDS}

@@ -205,8 +205,15 @@ class Store:
         return self._db.execute("SELECT value FROM meta WHERE name = ?", (name,)).fetchone()[0]
 
     def _columns(self, names):
-        """SELECT's list for fields of RUN_FIELDS, each read back under its field name."""
-        return ", ".join(f"{_column(n, self._varied)} AS {n}" for n in names)
+        """SELECT's list for fields of RUN_FIELDS, each read back under its field name;
+        NULL for a run field the store has no column for (a store made before the field
+        existed: OPTIONAL_FIELDS)."""
+        have = {row[1] for row in self._db.execute("PRAGMA table_info(runs)")}
+
+        def column(n):
+            name = _column(n, self._varied)
+            return name if name in have or n not in OPTIONAL_FIELDS else "NULL"
+        return ", ".join(f"{column(n)} AS {n}" for n in names)
 
     def done(self) -> set:
         """The (m_c, value) points already finished."""

@@ -1,0 +1,88 @@
+"""The efficiency of a gait and of a run (crw_sym.efficiency): its definitions, the energy
+balance over a period (a gait returns to its kinetic energy), both paths alike, and the
+sweep's records of it."""
+import dataclasses
+import sqlite3
+
+import numpy as np
+import pytest
+
+from crw_sym import Params, find_gait, simulate
+from crw_sym.efficiency import Efficiency, gait_efficiency, steps_efficiency
+from crw_sym.recorded import EFFICIENCY_FIELDS, recorded_run, run_point
+from crw_sym.store import Store
+
+SHARED = {"n_steps", "period", "distance", "speed", "work", "work_positive", "work_absolute",
+          "gravity_work", "impact_loss", "mean_power", "cost_of_transport",
+          "specific_resistance", "total_cost_of_transport", "u_peak", "lambda2_min", "L_c_min",
+          "L_c_max"}
+
+
+@pytest.fixture(scope="module")
+def gait():
+    return find_gait(Params(f_c=2.5), 1, 1)
+
+
+def test_efficiency_has_exactly_the_shared_names():
+    assert {f.name for f in dataclasses.fields(Efficiency)} == SHARED
+
+
+def test_over_a_gait_gravity_and_the_actuator_pay_exactly_the_impact_losses(gait):
+    e = gait_efficiency(gait)
+    assert e.gravity_work + e.work - e.impact_loss == pytest.approx(0.0, abs=1e-10)
+    assert e.impact_loss > 0 and e.work_positive <= e.work_absolute
+
+
+def test_a_gaits_efficiency_follows_the_definitions(gait):
+    e, p = gait_efficiency(gait), gait.params
+    weight = (p.m_w + p.m_c) * p.g
+    assert e.n_steps == 1 and e.period == pytest.approx(gait.period, rel=1e-10)
+    assert e.speed == pytest.approx(gait.speed, rel=1e-10)
+    assert e.mean_power == pytest.approx(e.work_absolute / e.period)
+    assert e.specific_resistance == pytest.approx(e.mean_power / (weight * e.speed))
+    assert e.cost_of_transport == pytest.approx(e.work_positive / (weight * e.distance))
+    assert e.total_cost_of_transport == pytest.approx(
+        (e.gravity_work + e.work_positive) / (weight * e.distance))
+    assert e.L_c_min < 0 < e.L_c_max and e.lambda2_min > 0 and e.u_peak > 0
+
+
+def test_a_gait_on_either_path_has_the_same_efficiency(gait):
+    general = find_gait(gait.params, 1, 1, seed=gait.z, exact_tracking=False)
+    a, b = gait_efficiency(gait), gait_efficiency(general)
+    for name in SHARED - {"n_steps"}:
+        assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-7, abs=1e-9), name
+
+
+def test_a_run_without_a_recorded_step_has_no_efficiency():
+    run = simulate(Params(f_c=2.5), 0.1)
+    assert len(run.steps) == 0
+    with pytest.raises(ValueError, match="no step"):
+        steps_efficiency(run)
+
+
+def test_a_sweep_run_records_the_efficiency_of_its_recorded_steps():
+    params = Params(f_c=2.5)
+    record = run_point(params, 10.0, 5, 1e-10)
+    e = steps_efficiency(recorded_run(params, 10.0, 5, 1e-10))
+    assert record["walking_speed"] == pytest.approx(e.speed, rel=1e-12)
+    for name in EFFICIENCY_FIELDS:
+        assert record[name] == getattr(e, name)
+
+
+def test_a_store_made_before_the_efficiency_reads_it_as_missing(tmp_path):
+    params = Params(f_c=2.5)
+    path = tmp_path / "old.sqlite"
+    identity = {"varied": "f_c", "procedure": "test"}
+    with_efficiency = Store(path, identity, "test")
+    record = run_point(params, 2.0, 2, 1e-10)
+    record.update(sensitive=0, confirmed_outcome="walking", confirmed_rtol=1e-10)
+    with_efficiency.add(1.0, 2.5, record)
+    with_efficiency.close()
+    db = sqlite3.connect(path)
+    for name in EFFICIENCY_FIELDS:
+        db.execute(f"ALTER TABLE runs DROP COLUMN {name}")
+    db.commit()
+    db.close()
+    (run,) = Store(path).runs()
+    assert run["status"] == "walking" and all(run[n] is None for n in EFFICIENCY_FIELDS)
+    assert np.isfinite(run["walking_speed"])
