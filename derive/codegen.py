@@ -14,6 +14,7 @@ from .symbols import (
     K_D,
     K_P,
     L3,
+    L_0,
     A_m,
     L,
     L_d,
@@ -21,10 +22,13 @@ from .symbols import (
     L_d_dd,
     L_rail,
     alpha,
+    c,
     f_c,
     g,
+    k,
     m_c,
     m_w,
+    phase_0,
     phi,
     u_max,
     v,
@@ -32,7 +36,7 @@ from .symbols import (
 )
 
 #: Layout of the parameter array p[] shared by every generated function.
-PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max)
+PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max, k, c, L_0, phase_0)
 #: Layout of the state array x[] (the reduced state of Eq 10).
 STATE = tuple(x_reduced)
 #: Layout of the desired-trajectory array Ld[] (Eq 26 and derivatives).
@@ -120,6 +124,13 @@ def emit(entries):
         ("crw_desired", "Eq (26): L_d(t) and its first two derivatives.",
          [("t", None), ("p", PARAMS)],
          list(zip(["L_d", "L_d_d", "L_d_dd"], [e["L_d"], e["L_d_d"], e["L_d_dd"]]))),
+        ("crw_desired_phase_reset", "Eq (26) restarted at every impact (the phase-reset "
+         "drive): L_d and its first two derivatives at tau, the time since the last impact.",
+         [("tau", None), ("p", PARAMS)],
+         list(zip(["L_d", "L_d_d", "L_d_dd"], e["L_d_phase_reset"]))),
+        ("crw_spring", "The spring-damper drive: u = -k (L_c - L_0) - c L_c_d and its "
+         "gradient.", [("x", STATE), ("p", PARAMS)],
+         list(zip(["u", "du/dL_c", "du/dL_c_d"], e["u_spring"]))),
         ("crw_control", "Eqs (24)-(25): the actuator force u.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("u", e["u_control"])]),
         ("crw_control_rate", "Eqs (24)-(26): du/dt along the closed loop (L_c-ddot = v), for "
@@ -166,6 +177,9 @@ def emit(entries):
         ("crw_lambda2_rate", ("Section 2.1, Eq (10): dlambda2/dt along Eq (10) with u held "
                               "constant (the passive walker, u = 0)."),
          [("x", STATE), ("u", None), ("p", PARAMS)], [("dlambda2/dt", e["lambda2_rate"])]),
+        ("crw_lambda2_du", "Section 2.1: dlambda2/du, for lambda2's rate when u varies along "
+         "the flow (the spring-damper drive).",
+         [("x", STATE), ("u", None), ("p", PARAMS)], [("dlambda2/du", e["lambda2_du"])]),
         ("crw_guards", ("Eq (21), Section 4.1: the guards on theta1, zero at the impact "
                         "(theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at "
                         "mid-stance under both readings: the body's CoM farthest from the "

@@ -12,6 +12,7 @@ from .symbols import (
     K_D,
     K_P,
     L3,
+    L_0,
     A_m,
     L,
     L_c,
@@ -19,12 +20,16 @@ from .symbols import (
     L_d,
     L_d_d,
     L_d_dd,
+    c,
     f_c,
     g,
+    k,
     m_c,
     m_w,
+    phase_0,
     phi,
     t,
+    tau,
     theta1,
     theta1_d,
     u,
@@ -50,6 +55,35 @@ def desired():
     """Eq (26) and its first two time derivatives: L_d, L_d-dot, L_d-ddot."""
     L_d_t = A_m * sp.sin(2 * sp.pi * f_c * t)
     return [L_d_t, sp.diff(L_d_t, t), sp.diff(L_d_t, t, 2)]
+
+
+def desired_phase_reset():
+    """The phase-reset drive: Eq (26) restarted at every impact, L_d = A_m sin(2 pi f_c tau
+    + phase_0), tau the time since the last impact (or the start), and its first two
+    derivatives; Eq (26) itself at tau = t, phase_0 = 0 (checked)."""
+    L_d_tau = A_m * sp.sin(2 * sp.pi * f_c * tau + phase_0)
+    out = [L_d_tau, sp.diff(L_d_tau, tau), sp.diff(L_d_tau, tau, 2)]
+    if any(sp.simplify(a.subs({tau: t, phase_0: 0}) - b) != 0 for a, b in zip(out, desired())):
+        raise AssertionError("the phase reset at phase_0 = 0 is not Eq (26) restarted")
+    if sp.simplify(out[2] + (2 * sp.pi * f_c) ** 2 * out[0]) != 0:
+        raise AssertionError("the phase reset's L_d is not on Eq (26)'s ODE")
+    return out
+
+
+def spring():
+    """The passive drive: a spring and damper in the rail, u = -k (L_c - L_0) - c L_c-dot,
+    with its gradient in (L_c, L_c-dot) (the return map's variations, the rate of u)."""
+    law = -k * (L_c - L_0) - c * L_c_d
+    return [law, sp.diff(law, L_c), sp.diff(law, L_c_d)]
+
+
+def spring_potential():
+    """k (L_c - L_0)^2 / 2: with c = 0, u L_c-dot = -d/dt of it (checked), so E plus it is
+    conserved between impacts (dE/dt = u L_c-dot, derive/energy.py)."""
+    U = k * (L_c - L_0) ** 2 / 2
+    if sp.simplify(spring()[0].subs(c, 0) * L_c_d + sp.diff(U, L_c) * L_c_d) != 0:
+        raise AssertionError("the spring's power is not minus the rate of its potential")
+    return U
 
 
 def control_law(A, B):

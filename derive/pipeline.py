@@ -256,6 +256,19 @@ def _control(entries, verdicts, pts):
         lam_zd, compact))
     entries["v_d"] = ("25-26", control.outer_loop_rate())
     entries["u_control_rate"] = ("24-26", control.control_rate(A, B, compact))
+    entries["L_d_phase_reset"] = ("26", sp.Matrix(control.desired_phase_reset()))
+    entries["u_spring"] = ("1", sp.Matrix(control.spring()))
+    entries["spring_potential"] = ("1", control.spring_potential())
+    verdicts.append(Verdict(
+        "26", "L_d_phase_reset", None, entries["L_d_phase_reset"][1][0], True,
+        "not in the paper: Eq (26) restarted at every impact, L_d = A_m sin(2 pi f_c tau + "
+        "phase_0), tau the time since it; Eq (26) at tau = t, phase_0 = 0, and on its ODE "
+        "L_d'' = -(2 pi f_c)^2 L_d, so Eqs (24)-(25) and v's rate hold unchanged (checked)"))
+    verdicts.append(Verdict(
+        "1", "u_spring", None, entries["u_spring"][1][0], True,
+        "not in the paper: the passive wobbling mass (ref [10]), a spring and damper in the "
+        "rail; at c = 0, u L_c-dot = -d/dt k (L_c - L_0)^2 / 2 (checked): with dE/dt = u "
+        "L_c-dot, E plus the spring's potential is conserved between impacts"))
     verdicts.append(Verdict(
         "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
         "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "
@@ -307,6 +320,7 @@ def _beyond(entries, verdicts, th_cl, Lc_cl, compact):
     entries["positions"] = ("Fig 1", positions.flat(positions.stance()))
     lam_rate = sum(sp.diff(entries["lambda2"][1], a) * b for a, b in zip(x_reduced, flow))
     entries["lambda2_rate"] = ("2.1, 10", lam_rate)
+    entries["lambda2_du"] = ("2.1", sp.diff(entries["lambda2"][1], u))
 
     # The events: where the impact and the fall happen, the machine's limits.
     touchdown = events.theta1_at_impact()

@@ -24,6 +24,12 @@ u = sp.Symbol("u", **_REAL)                   # actuator force, Eq (1)
 # Beyond the paper: the rail's length (centred on the frame) and the actuator's force limit.
 L_rail, u_max = sp.symbols("L_rail u_max", **_POS)
 t = sp.Symbol("t", **_REAL)
+# Beyond the paper, the other drives of the wobbling mass: a spring and damper in the rail
+# (stiffness k, damping c, rest position L_0; the passive wobbling mass of the paper's
+# ref [10]), and the phase-reset tracking, L_d restarted at every impact with phase_0;
+# tau is the time since the last impact (or the start).
+k, c = sp.symbols("k c", nonnegative=True)
+L_0, phase_0, tau = sp.symbols("L_0 phase_0 tau", **_REAL)
 
 # Generalised coordinates, velocities and accelerations, Eq (1).
 Q_NAMES = ("x1", "z1", "theta1", "x2", "z2", "theta2", "x3", "z3", "theta3", "L_c")
@@ -42,4 +48,4 @@ x_reduced = sp.Matrix([theta1, L_c, theta1_d, L_c_d])
 
 BY_NAME = {s.name: s for s in (
     m1, m2, m3, m_c, m_w, L, L3, g, I1, I2, alpha, phi, beta, A_m, f_c, K_D,
-    K_P, L_rail, u_max, u, t, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}
+    K_P, L_rail, u_max, u, t, k, c, L_0, phase_0, tau, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}

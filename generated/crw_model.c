@@ -163,6 +163,31 @@ void crw_desired(double t, const double *p, double *out)
     out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*w2;  /* L_d_dd */
 }
 
+void crw_desired_phase_reset(double tau, const double *p, double *out)
+{
+    const double A_m = p[7];
+    const double f_c = p[8];
+    const double phase_0 = p[16];
+    const double w0 = 2*M_PI*f_c;
+    const double w1 = phase_0 + tau*w0;
+    const double w2 = A_m*sin(w1);
+    out[0] = w2;  /* L_d */
+    out[1] = A_m*w0*cos(w1);  /* L_d_d */
+    out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*w2;  /* L_d_dd */
+}
+
+void crw_spring(const double *x, const double *p, double *out)
+{
+    const double L_c = x[1];
+    const double L_c_d = x[3];
+    const double k = p[13];
+    const double c = p[14];
+    const double L_0 = p[15];
+    out[0] = -L_c_d*c - k*(-L_0 + L_c);  /* u */
+    out[1] = -k;  /* du/dL_c */
+    out[2] = -c;  /* du/dL_c_d */
+}
+
 void crw_control(const double *x, const double *Ld, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -814,6 +839,33 @@ void crw_lambda2_rate(const double *x, double u, const double *p, double *out)
     out[0] = L_c_d*w18*w19*w33 + theta1_d*(-w0*w18*w57*w7 - w32*w48*w58 - w44*w66*w7 + w45*(m_c*u*w0*w68 - m_c*w73 + m_w*u*w0*w68 - 2*w51 - 2*w53 - w56 - w68*w71) + w47*(m_c*w70 + m_w*w70 - 2*w34*w46 + w63*w9 + 2*w64 + w65 - 2*w71*w8) + w49*(w0*w29 + w0*w35*w75 - w0*w4*w72 + w0*w73 + w11*w28*w7 - w24*w3*w31 + w30*w74 - w30 - w69*w74 + w69) - w59*w60 + w59*w76 - w61*w62 - w61*w67 + w62*w77 + w67*w77) + w14*(w45*(-m_w*w41*w7 - w43*w7) + w47*(-w3*w43 - w41*w46) + w49*(2*L*m_w*theta1_d*w0*w7 - w31*w40*w46))*(g*w3*w36 - m_c*w37 - w0*w21 - w2*w23 + w24 + w27*w36 - w27*w39 + w3*w35 + w34 + w37*w6)/L;  /* dlambda2/dt */
 }
 
+void crw_lambda2_du(const double *x, double u, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L3 = p[3];
+    const double phi = p[5];
+    (void)u;
+    const double w0 = sin(theta1);
+    const double w1 = cos(theta1);
+    const double w2 = w0*w1;
+    const double w3 = sin(phi);
+    const double w4 = cos(phi);
+    const double w5 = pow(w1, 2);
+    const double w6 = 2*w5;
+    const double w7 = pow(w4, 2);
+    const double w8 = m_c*w7;
+    const double w9 = m_c*w5;
+    const double w10 = m_c*w3;
+    const double w11 = w10*w2;
+    const double w12 = (1.0/2.0)*w1/((m_c + m_w + 2*w11*w4 + w6*w8 - w8 - w9)*cos(phi - theta1));
+    const double w13 = m_w*w4;
+    const double w14 = m_w*w3;
+    out[0] = w12*w3*(-m_c*w2*w4 + m_c*w3*w5 + m_w*w3*w5 - w10 - w13*w2 - w14) + w12*w4*(-w11 - w13*w5 - w14*w2 - w4*w9) + L_c*m_c*w12*(2*w0*w1*w7 - w2 - w3*w4*w6 + w3*w4)/L3;  /* dlambda2/du */
+}
+
 void crw_guards(const double *x, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -992,4 +1044,4 @@ void crw_outer_loop_basis(const double *p, double *VB)
     }
 }
 
-const char *const crw_param_names[13] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max"};
+const char *const crw_param_names[17] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max", "k", "c", "L_0", "phase_0"};

@@ -20,6 +20,10 @@
  *   [10] K_D
  *   [11] L_rail
  *   [12] u_max
+ *   [13] k
+ *   [14] c
+ *   [15] L_0
+ *   [16] phase_0
  * Ld[] the desired trajectory of L_c and its derivatives, Eq (26):
  *   [0] L_d
  *   [1] L_d_d
@@ -29,7 +33,7 @@
 #ifndef CRW_MODEL_H
 #define CRW_MODEL_H
 #define CRW_NX 4
-#define CRW_NP 13
+#define CRW_NP 17
 #define CRW_TAYLOR_MAX 40
 #define CRW_P_M_W 0
 #define CRW_P_M_C 1
@@ -44,6 +48,10 @@
 #define CRW_P_K_D 10
 #define CRW_P_L_RAIL 11
 #define CRW_P_U_MAX 12
+#define CRW_P_K 13
+#define CRW_P_C 14
+#define CRW_P_L_0 15
+#define CRW_P_PHASE_0 16
 
 /* 1/k for k = 1..42, correctly rounded ([0] = 0). */
 extern const double crw_taylor_recip[43];
@@ -86,6 +94,20 @@ void crw_flow_jacobian(const double *x, double u, const double *p, double *out);
  *   out[2]: L_d_dd
  */
 void crw_desired(double t, const double *p, double *out);
+
+/* Eq (26) restarted at every impact (the phase-reset drive): L_d and its first two derivatives at tau, the time since the last impact.
+ *   out[0]: L_d
+ *   out[1]: L_d_d
+ *   out[2]: L_d_dd
+ */
+void crw_desired_phase_reset(double tau, const double *p, double *out);
+
+/* The spring-damper drive: u = -k (L_c - L_0) - c L_c_d and its gradient.
+ *   out[0]: u
+ *   out[1]: du/dL_c
+ *   out[2]: du/dL_c_d
+ */
+void crw_spring(const double *x, const double *p, double *out);
 
 /* Eqs (24)-(25): the actuator force u.
  *   out[0]: u
@@ -211,6 +233,11 @@ void crw_floor_distance(const double *x, const double *p, double *out);
  */
 void crw_lambda2_rate(const double *x, double u, const double *p, double *out);
 
+/* Section 2.1: dlambda2/du, for lambda2's rate when u varies along the flow (the spring-damper drive).
+ *   out[0]: dlambda2/du
+ */
+void crw_lambda2_du(const double *x, double u, const double *p, double *out);
+
 /* Eq (21), Section 4.1: the guards on theta1, zero at the impact (theta1 = phi + alpha), at falling backward (theta1+ of Eq 21) and at mid-stance under both readings: the body's CoM farthest from the floor (theta1_w) and highest in the vertical (theta1_w_vertical).
  *   out[0]: impact
  *   out[1]: fall
@@ -271,6 +298,6 @@ void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int
 void crw_outer_loop_basis(const double *p, double *VB);
 
 /* The names of p[]'s entries, in its order. */
-extern const char *const crw_param_names[13];
+extern const char *const crw_param_names[17];
 
 #endif /* CRW_MODEL_H */

@@ -12,7 +12,8 @@
 - test_energy_balance: each step's kinetic energy against gravity's work, the actuator's
   work and the impact loss (derive/energy.py) on both paths, and the efficiency fields of
   the step record against the dense samples; test_efficiency: a gait's and a run's
-  efficiency (crw_sym.efficiency) and the sweep's records of it.
+  efficiency (crw_sym.efficiency) and the sweep's records of it; test_drives: the
+  spring-damper and phase-reset drives, each with an exact check.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
 - test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the

@@ -11,11 +11,16 @@ from crw_sym import Params, kernel, simulate
 from crw_sym.params import PROTOTYPE
 
 WALKERS = {"Table 1, f_c = 2.5 Hz": Params(f_c=2.5), "Table 1, f_c = 5 Hz": Params(f_c=5.0),
-           "prototype, f_c = 3 Hz": dataclasses.replace(PROTOTYPE, f_c=3.0)}
+           "prototype, f_c = 3 Hz": dataclasses.replace(PROTOTYPE, f_c=3.0),
+           "spring-damper": Params(drive="spring", k=300.0, c=3.0),
+           "phase reset": Params(f_c=2.5, drive="phase_reset", phase_0=-1.0)}
 #: Each walker's start: an impact at t0 [s] with theta1_d [rad/s] after it, the mass on L_d
 #: (Eq 27 at t0 = 0; at 5 Hz Eq 27 lifts off in its second step, this start walks).
 STARTS = {"Table 1, f_c = 2.5 Hz": (0.0, 4.0), "Table 1, f_c = 5 Hz": (0.1, 4.0),
-          "prototype, f_c = 3 Hz": (0.0, 4.0)}
+          "prototype, f_c = 3 Hz": (0.0, 4.0), "spring-damper": (0.0, 4.0),
+          "phase reset": (0.0, 4.0)}
+#: The tracking drive's walkers, which run on either path (the others on the general one).
+TRACKING = [w for w in WALKERS if WALKERS[w].drive == "tracking"]
 PATHS = {"fast": True, "general": False}
 
 
@@ -54,7 +59,7 @@ def test_each_step_balances_kinetic_energy_gravity_work_and_impact_loss(walker, 
     assert np.all(np.abs(s["work"]) > 1e-3)       # the actuator does work: the check has teeth
 
 
-@pytest.mark.parametrize("walker", WALKERS)
+@pytest.mark.parametrize("walker", TRACKING)
 def test_both_paths_measure_the_same_efficiency(walker):
     fast, general = run_of(walker).steps, run_of(walker, exact_tracking=False).steps
     for name in ("work", "work_positive", "work_absolute", "gravity_work", "impact_loss",

@@ -46,15 +46,30 @@ class Params:
         Beyond the paper: the largest force the actuator delivers [N]; a run ends with
         status "force_limit" when the control of Eqs (24)-(25) asks for |u| = u_max.
         Default inf: no limit.
+    drive : str
+        Beyond the paper: what drives the wobbling mass, one of DRIVES: "tracking" (Eqs
+        24-26, the default), "spring" (a spring and damper in the rail, u = -k (L_c - L_0)
+        - c L_c_d: the passive wobbling mass) or "phase_reset" (Eqs 24-25 tracking L_d =
+        A_m sin(2 pi f_c (t - t_impact) + phase_0), restarted at every impact and at the
+        start). The spring and the phase reset run on the general path; their gaits are
+        autonomous (free period).
+    k : float
+        The spring's stiffness [N/m] (drive "spring"); default 0.
+    c : float
+        The damper's coefficient [N s/m] (drive "spring"); default 0.
+    L_0 : float
+        The spring's rest position along the rail [m] (drive "spring"); default 0.
+    phase_0 : float
+        The phase of L_d just after every impact [rad] (drive "phase_reset"); default 0.
 
     Raises
     ------
     TypeError
-        Naming the parameter that is not a real number (an integer for ``legs``; a
-        bool is neither).
+        Naming the parameter that is not a real number (an integer for ``legs``, a str
+        for ``drive``; a bool is neither).
     ValueError
         Naming the parameter, its value and its range (RANGES, LEGS) when it lies
-        outside, or a slope |phi| >= alpha.
+        outside, a ``drive`` not in DRIVES, or a slope |phi| >= alpha.
     """
 
     m1: float = 1.0
@@ -71,10 +86,21 @@ class Params:
     f_c: float = 0.0
     L_rail: float = math.inf
     u_max: float = math.inf
+    drive: str = "tracking"
+    k: float = 0.0
+    c: float = 0.0
+    L_0: float = 0.0
+    phase_0: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name == "drive":
+                if not isinstance(value, str):
+                    raise TypeError(f"drive must be a str, got {type(value).__name__}")
+                if value not in DRIVES:
+                    raise ValueError(f"drive = {value!r}: must be one of {DRIVES}")
+                continue
             if f.name == "legs":
                 object.__setattr__(self, "legs", checks.integer("legs", value, *LEGS))
                 continue
@@ -93,10 +119,13 @@ class Params:
     def record(self) -> dict[str, Any]:
         """The parameters as a JSON-safe dict for stores and files: every field, except
         a machine limit while it is off (inf), so that no non-standard JSON 'Infinity' is
-        written and a record made before the limits existed reads the same;
-        ``Params(**record)`` gives the parameters back."""
+        written, and the drive and its parameters while at their defaults (DRIVE_DEFAULTS),
+        so that a record made before they existed reads the same; ``Params(**record)``
+        gives the parameters back."""
         return {f.name: getattr(self, f.name) for f in fields(self)
-                if not (f.name in LIMITS and getattr(self, f.name) == math.inf)}
+                if not (f.name in LIMITS and getattr(self, f.name) == math.inf)
+                and not (f.name in DRIVE_DEFAULTS
+                         and getattr(self, f.name) == DRIVE_DEFAULTS[f.name])}
 
     @property
     def m_w(self) -> float:
@@ -161,7 +190,13 @@ RANGES = {
     "K_D": (0.0, 2000.0, "1/s", False), "K_P": (0.0, 1e6, "1/s^2", False),
     "g": (0.0, 100.0, "m/s^2", True),
     "f_c": (0.0, 100.0, "Hz", False),
+    "k": (0.0, 1e6, "N/m", False), "c": (0.0, 1e4, "N s/m", False),
+    "L_0": (-1.0, 1.0, "m", False), "phase_0": (-2 * math.pi, 2 * math.pi, "rad", False),
 }
+#: What can drive the wobbling mass (Params.drive).
+DRIVES = ("tracking", "spring", "phase_reset")
+#: The drive and its parameters at their defaults, which Params.record() leaves out.
+DRIVE_DEFAULTS = {"drive": "tracking", "k": 0.0, "c": 0.0, "L_0": 0.0, "phase_0": 0.0}
 #: The machine's limits (beyond the paper): (0, inf], inf meaning no limit, in [m], [N].
 LIMITS = {"L_rail": "m", "u_max": "N"}
 

@@ -118,7 +118,7 @@ class Run(kernel.KernelRun):
         return np.array([s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"], s["t_impact"]])
 
 
-def _start(params: Params, x0: ArrayLike, t0: float, control: bool) -> np.ndarray:
+def _start(params: Params, x0: ArrayLike, t0: float, mode: str) -> np.ndarray:
     """x0 as a state the walker can be in: four finite numbers, theta1 within the stance
     range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), the
     wobbling mass inside its rail (|L_c| < L_rail / 2), and the rear tip on the ground,
@@ -132,7 +132,7 @@ def _start(params: Params, x0: ArrayLike, t0: float, control: bool) -> np.ndarra
     if params.L_rail < np.inf:
         checks.real("x0[1] (L_c)", start[1], -params.L_rail / 2, params.L_rail / 2, unit="m",
                     low_open=True, high_open=True)
-    lambda2 = kernel.lambda2(params.kernel_array(), start, t0, control)
+    lambda2 = kernel.lambda2(params.kernel_array(), start, t0, mode)
     if not lambda2 >= 0:
         raise ValueError(f"x0 = {x0!r}: lambda2 = {lambda2:.6g} N at the start, must be >= 0 "
                          "(the rear tip would lift off the ground at once)")
@@ -159,6 +159,17 @@ def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
         raise ValueError(f"t_samples: must lie within [t0, t_end] = [{t0}, {t_end}] s, "
                          f"got [{ts[0]}, {ts[-1]}]")
     return ts
+
+
+def drive_mode(params: Params, control: bool = True, exact_tracking: bool = True) -> str:
+    """The kernel's mode (kernel.MODE) for ``params.drive``: "passive" without control;
+    for "tracking", "tracking_exact" (the fast path) or "tracking" (the general path) as
+    ``exact_tracking`` says; "spring" and "phase_reset" run on the general path."""
+    if not control:
+        return "passive"
+    if params.drive == "tracking":
+        return "tracking_exact" if exact_tracking else "tracking"
+    return params.drive
 
 
 def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
@@ -192,12 +203,13 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     control : bool, optional
         False sets u = 0 [N]: the passive walker whose wobbling mass slides freely
         along its rail (for energy checks; the rail has no end stop). Default True,
-        the controller of Eqs (24)-(26).
+        the drive of ``params.drive`` (Eqs (24)-(26) for "tracking").
     exact_tracking : bool, optional
-        With the controller: True (the fast path, default) takes L_c in closed form,
-        since the tracking error obeys e'' + K_D e' + K_P e = 0 between impacts, and
-        integrates only theta1 by Taylor series of the zero dynamics; False integrates
-        Eq (10) whole with DOP853 (the general path).
+        For ``params.drive`` "tracking" only: True (the fast path, default) takes L_c in
+        closed form, since the tracking error obeys e'' + K_D e' + K_P e = 0 between
+        impacts, and integrates only theta1 by Taylor series of the zero dynamics; False
+        integrates Eq (10) whole with DOP853 (the general path). The "spring" and
+        "phase_reset" drives always run on the general path (drive_mode).
     t_samples : array_like of float, optional
         Increasing times within [t0, t_end] [s] at which to sample the state densely
         (Run.samples, Run.sample()).
@@ -233,9 +245,9 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
                         f"room for {max_steps} step records")
     t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
                                                        unit="s")
-    start = params.initial_state() if x0 is None else _start(params, x0, t0, control)
+    mode = drive_mode(params, control, exact_tracking)
+    start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
     ts = None if t_samples is None else _samples(t_samples, t0, t_end)
-    mode = ("passive" if not control else "tracking_exact" if exact_tracking else "tracking")
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).
     room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)

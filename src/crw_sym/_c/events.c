@@ -70,9 +70,10 @@ static double L_c_ddd(event_point_t *pt)
 }
 
 /* lambda2 (Section 2.1) and its rate along the flow, both generated. Under tracking
- * (either path: the control makes L_c-ddot = v) from the compact form, u eliminated
- * through L_c-ddot = v, whose rate derive/ takes along the closed loop and L_d of
- * Eq (26), once per point; for the passive walker along Eq (10) at u = 0. */
+ * (either path, and the phase reset: the control makes L_c-ddot = v) from the compact
+ * form, u eliminated through L_c-ddot = v, whose rate derive/ takes along the closed loop
+ * and L_d of Eq (26), once per point; for the passive walker along Eq (10) at u = 0, and
+ * for the spring-damper with u's own rate. */
 static const double *compact_lambda2(event_point_t *pt)
 {
     if (!pt->have_lambda2) {
@@ -92,10 +93,13 @@ static double lambda2_value(event_point_t *pt)
 
 static double lambda2_rate(event_point_t *pt)
 {
-    double rate;
-    if (pt->c->mode != CRW_MODE_PASSIVE) return compact_lambda2(pt)[1];
-    crw_lambda2_rate(pt->x, 0.0, pt->c->p, &rate);
-    return rate;
+    double rate, du;
+    if (plant_forced(pt->c)) return compact_lambda2(pt)[1];
+    const double u = actuator(pt->x, pt->Ld, pt->c);
+    crw_lambda2_rate(pt->x, u, pt->c->p, &rate);
+    if (u == 0.0 && pt->c->mode == CRW_MODE_PASSIVE) return rate;
+    crw_lambda2_du(pt->x, u, pt->c->p, &du);        /* u varies along the flow */
+    return rate + du * actuator_rate(pt->x, pt->Ld, pt->c);
 }
 
 /* The machine's limits (generated margins). */

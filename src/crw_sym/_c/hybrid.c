@@ -62,7 +62,7 @@ static void sample(stepper_t *s, plant_t *c, double t, double *row)
     state_at(s, c, t, row + 1, Ld);
     row[5] = actuator(row + 1, Ld, c);
     row[6] = lambda2_at(row + 1, Ld, c);
-    if (c->mode == CRW_MODE_PASSIVE) crw_desired(t, c->p, Ld);
+    if (!plant_forced(c)) crw_desired(t, c->p, Ld);
     row[7] = Ld[0] - row[2];
 }
 
@@ -148,6 +148,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
         end_step(&cur, t_cut, x, xp, o, steps, run);
         memcpy(x, xp, sizeof x);
         st_reset(&s, &ctx, t_cut, xp);
+        plant_desired(&ctx, t_cut, Ld);     /* the phase reset's L_d restarted */
         first = begin_step(&cur, t_cut, x, Ld, &ctx, &ev, &ty);
         if (first >= 0) {               /* a limit passed at the reset itself */
             run->status = crw_events[first].ends;

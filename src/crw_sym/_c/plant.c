@@ -11,7 +11,7 @@ void plant_init(plant_t *c, const double *p, int mode, double t0, int variationa
     memset(c, 0, sizeof *c);
     c->p = p;
     c->mode = mode;
-    c->t_a = t0;
+    c->t_a = c->t_r = t0;
     c->t_m = NAN;                       /* nothing remembered yet */
     c->variational = variational;
     if (mode == CRW_MODE_TRACKING_EXACT) crw_outer_loop_basis(p, &c->VB[0][0]);
@@ -64,13 +64,21 @@ static void tracking_error_fundamental(const plant_t *c, double t, double *E)
     tracking_error_from(c->p, t - c->t_a, 0.0, 1.0, &E[1], &E[3]);
 }
 
-/* L_d (Eq 26) with its derivatives and, on the exact-tracking path, e and e_d at t;
- * remembered, since each step starts where the last one ended. */
+int plant_forced(const plant_t *c)
+{
+    return c->mode == CRW_MODE_TRACKING || c->mode == CRW_MODE_TRACKING_EXACT
+           || c->mode == CRW_MODE_PHASE_RESET;
+}
+
+/* L_d (Eq 26, or restarted at t_r by the phase reset) with its derivatives and, on the
+ * exact-tracking path, e and e_d at t; remembered, since each step starts where the last
+ * one ended. */
 static void forcing(plant_t *c, double t, double *Ld, double *e, double *e_d)
 {
     if (t != c->t_m) {
         c->t_m = t;
-        crw_desired(t, c->p, c->Ld_m);
+        if (c->mode == CRW_MODE_PHASE_RESET) crw_desired_phase_reset(t - c->t_r, c->p, c->Ld_m);
+        else crw_desired(t, c->p, c->Ld_m);
         if (c->mode == CRW_MODE_TRACKING_EXACT) tracking_error(c, t, &c->e_m, &c->e_d_m);
     }
     memcpy(Ld, c->Ld_m, sizeof c->Ld_m);
@@ -81,10 +89,16 @@ static void forcing(plant_t *c, double t, double *Ld, double *e, double *e_d)
 /* The full state x = (theta1, L_c, theta1_d, L_c_d) at time t from the
  * integrator's own state y (4 numbers, or 2 on the exact-tracking path), and
  * L_d with its derivatives (Eq 26) when a controller runs. */
+void plant_desired(plant_t *c, double t, double *Ld)
+{
+    double e, e_d;
+    if (plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
+}
+
 void expand(plant_t *c, double t, const double *y, double *x, double *Ld)
 {
     double e, e_d;
-    if (c->mode != CRW_MODE_PASSIVE) forcing(c, t, Ld, &e, &e_d);
+    if (plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
     if (c->mode != CRW_MODE_TRACKING_EXACT) {
         memcpy(x, y, 4 * sizeof *x);
         return;
@@ -95,46 +109,81 @@ void expand(plant_t *c, double t, const double *y, double *x, double *Ld)
     x[3] = Ld[1] - e_d;
 }
 
-/* u of Eqs (24)-(26) for L_d of Eq (26), in absolute time; or none. */
+/* u and its gradient in (L_c, L_c_d): the spring-damper's, or zero for the passive walker
+ * (the tracking modes do not ask). */
+static void unforced(const double *x, const plant_t *c, double *u)
+{
+    u[0] = u[1] = u[2] = 0.0;
+    if (c->mode == CRW_MODE_SPRING) crw_spring(x, c->p, u);
+}
+
+/* u of Eqs (24)-(25) for the L_d being tracked; the spring-damper's; or none. */
 double actuator(const double *x, const double *Ld, const plant_t *c)
 {
-    double u = 0.0;
-    if (c->mode != CRW_MODE_PASSIVE) crw_control(x, Ld, c->p, &u);
-    return u;
+    double u[3];
+    if (plant_forced(c)) {
+        crw_control(x, Ld, c->p, u);
+        return u[0];
+    }
+    unforced(x, c, u);
+    return u[0];
 }
 
 double actuator_rate(const double *x, const double *Ld, const plant_t *c)
 {
-    double u_d = 0.0;
-    if (c->mode != CRW_MODE_PASSIVE) crw_control_rate(x, Ld, c->p, &u_d);
-    return u_d;
+    double u[3], dx[4];
+    if (plant_forced(c)) {
+        crw_control_rate(x, Ld, c->p, u);
+        return u[0];
+    }
+    unforced(x, c, u);
+    crw_flow(x, u[0], c->p, dx);
+    return u[1] * x[3] + u[2] * dx[3];
 }
 
-/* d/dt of the full state: Eq (10), closed by the controller when one runs. */
+/* d/dt of the full state: Eq (10), closed by the controller when one tracks L_d, or with
+ * the spring-damper's u (0 for the passive walker). */
 void flow4(const double *x, const double *Ld, const plant_t *c, double *dx)
 {
-    if (c->mode == CRW_MODE_PASSIVE) crw_flow(x, 0.0, c->p, dx);
-    else crw_closed_loop(x, Ld, c->p, dx);
+    double u[3];
+    if (plant_forced(c)) {
+        crw_closed_loop(x, Ld, c->p, dx);
+        return;
+    }
+    unforced(x, c, u);
+    crw_flow(x, u[0], c->p, dx);
 }
 
-/* Phi' = A Phi, A = d(x-dot)/dx of the closed loop (generated): the variational
- * equations of the return map. */
+/* Phi' = A Phi, A = d(x-dot)/dx of the closed loop (generated), or of Eq (10) with u's
+ * gradient: d(flow)/dx + d(flow)/du du/dx. The variational equations of the return map. */
 static void variations(const double *x, const double *Ld, const plant_t *c, const double *Phi,
                        double *dPhi)
 {
-    double A[16];
-    crw_closed_loop_jacobian(x, Ld, c->p, A);
+    double A[16], u[3], J[20];
+    if (plant_forced(c)) {
+        crw_closed_loop_jacobian(x, Ld, c->p, A);
+    } else {
+        unforced(x, c, u);
+        crw_flow_jacobian(x, u[0], c->p, J);
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++)
+                A[4 * i + j] = J[4 * i + j] + J[16 + i] * (j == 1 ? u[1] : j == 3 ? u[2] : 0.0);
+    }
     memcpy(dPhi, Phi, 16 * sizeof *dPhi);
     mat4_left_multiply(A, dPhi);
 }
 
 int plant_anchor(plant_t *c, double t, const double *x, double *y)
 {
+    if (c->mode == CRW_MODE_PHASE_RESET) {      /* L_d restarts here */
+        c->t_r = t;
+        c->t_m = NAN;
+    }
     if (c->mode != CRW_MODE_TRACKING_EXACT) {
         memcpy(y, x, 4 * sizeof *y);
         if (!c->variational) return 4;
         double Ld[3] = { 0.0, 0.0, 0.0 };
-        crw_desired(t, c->p, Ld);
+        plant_desired(c, t, Ld);
         flow4(x, Ld, c, c->f0);
         for (int i = 0; i < 16; i++) y[4 + i] = i % 5 == 0;     /* Phi = I */
         return 20;

@@ -17,6 +17,7 @@ typedef struct {
     const double *p;
     int mode;                           /* a crw_mode (mode.h) */
     double t_a, e_a, e_d_a;
+    double t_r;                         /* the phase reset's last restart (CRW_MODE_PHASE_RESET) */
     double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
     double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
     double V[TAYLOR_NMAX];              /* v's Taylor coefficients at the last series' start */
@@ -33,17 +34,27 @@ void plant_init(plant_t *c, const double *p, int mode, double t0, int variationa
  * and L_d with its derivatives (Eq 26) when a controller runs. */
 void expand(plant_t *c, double t, const double *y, double *x, double *Ld);
 
-/* u of Eqs (24)-(26), or 0 for the passive walker. */
+/* Whether a controller tracks an L_d (the tracking modes and the phase reset). */
+int plant_forced(const plant_t *c);
+
+/* L_d with its derivatives at t when a controller tracks one (Eq 26, or the phase reset's
+ * from its last restart); Ld is left alone otherwise. */
+void plant_desired(plant_t *c, double t, double *Ld);
+
+/* u: of Eqs (24)-(25) when a controller tracks L_d, the spring-damper's, or 0 for the
+ * passive walker. */
 double actuator(const double *x, const double *Ld, const plant_t *c);
 
-/* du/dt along the closed loop (Eqs 24-26, generated), or 0 for the passive walker. */
+/* du/dt along the flow (generated: Eqs 24-26 under tracking, the spring's gradient), or 0
+ * for the passive walker. */
 double actuator_rate(const double *x, const double *Ld, const plant_t *c);
 
 /* d/dt of the full state: Eq (10), closed by the controller when one runs. */
 void flow4(const double *x, const double *Ld, const plant_t *c, double *dx);
 
 /* Make (t, x) the start of a flow (the run's start, or just after an impact): the
- * anchor of the tracking error, and the integrator's state y; returns its length. */
+ * anchor of the tracking error, the phase reset's restart, and the integrator's state y;
+ * returns its length. */
 int plant_anchor(plant_t *c, double t, const double *x, double *y);
 
 /* The general path's right-hand side (dop853_rhs): Eq (10) whole, and the
