@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 from . import checks, kernel
 from .descriptors import N_PSI, step_length
 from .params import Params
-from .simulate import simulate
+from .simulate import drive_mode, simulate
 
 #: Longest step, impact to impact, that the return map integrates before it gives up [s]
 #: (not sweep.MAX_STEP_TIME, the time budget per recorded step of a sweep run).
@@ -59,9 +59,10 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     rtol, atol : float, optional
         Tolerances of the integrator; default 1e-12.
     exact_tracking : bool, optional
-        The fast path (as in simulate: theta1 and its sensitivities by the Taylor series
-        of the zero dynamics, the tracking error in closed form); False: the general
-        path, Eq (10) whole with its 4 x 4 variational system, the oracle. Default True.
+        For ``params.drive`` "tracking": the fast path (as in simulate: theta1 and its
+        sensitivities by the Taylor series of the zero dynamics, the tracking error in
+        closed form); False: the general path, Eq (10) whole with its 4 x 4 variational
+        system, the oracle. Default True. The other drives run on the general path.
 
     Returns
     -------
@@ -85,7 +86,7 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         raise ValueError(f"z = {z!r}: must be 4 finite numbers (L_c, theta1_d, L_c_d, t)")
     if int(n) < 1:
         raise ValueError(f"n = {n!r}: must be >= 1")
-    mode = "tracking_exact" if checks.flag("exact_tracking", exact_tracking) else "tracking"
+    mode = drive_mode(params, True, checks.flag("exact_tracking", exact_tracking))
     out = kernel.return_map(params.kernel_array(), mode, z, int(n), rtol, atol, LONGEST_STEP,
                             bool(jacobian))
     if out.status != "walking":
@@ -121,20 +122,27 @@ def volume_contraction(params: Params, n: int, m: int) -> float:
     return R ** (2 * n) * math.exp(-params.K_D * m / params.f_c)
 
 
+#: The drives whose gaits are autonomous: the flow does not depend on the time (the spring)
+#: or only on the time since the last impact (the phase reset), so the period is free.
+AUTONOMOUS = ("spring", "phase_reset")
+
+
 @dataclass(frozen=True)
 class Gait:
-    """An n:m periodic gait, as find_gait() returns it.
+    """An n:m periodic gait, or an autonomous n-step gait, as find_gait() returns it.
 
     Attributes
     ----------
     params : Params
         The walker and its control.
     n, m : int
-        n steps in m forcing periods.
+        n steps in m forcing periods (m is not used by an autonomous gait).
     z : ndarray (4,)
-        (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after one of its impacts.
-    multipliers : ndarray (4,) of complex
-        Floquet multipliers, the eigenvalues of dP^n/dz, largest modulus first.
+        (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after one of its impacts
+        (t = 0 for an autonomous gait).
+    multipliers : ndarray (4,) or (3,) of complex
+        Floquet multipliers, the eigenvalues of dP^n/dz, largest modulus first; of its
+        (L_c, theta1_d, L_c_d) block for an autonomous gait (find_gait).
     residual : float
         |F(z)| at the end of Newton's method.
     iterations : int
@@ -143,6 +151,9 @@ class Gait:
         |F| at every iteration.
     exact_tracking : bool
         The path it was found on: the fast one (True) or the general one.
+    duration : float or None
+        An autonomous gait's period, its n steps' duration as measured [s]; None for an
+        n:m gait, whose period is m / f_c.
     """
 
     params: Params
@@ -154,11 +165,12 @@ class Gait:
     iterations: int
     residuals: tuple[float, ...]
     exact_tracking: bool = True
+    duration: float | None = None
 
     @property
     def period(self) -> float:
-        """Duration of the n steps, m / f_c [s]."""
-        return self.m / self.params.f_c
+        """Duration of the n steps [s]: m / f_c, or an autonomous gait's measured duration."""
+        return self.m / self.params.f_c if self.duration is None else self.duration
 
     @property
     def f_w(self) -> float:
@@ -216,9 +228,11 @@ def gait_residual(params: Params, z: ArrayLike, n: int, m: int, *, jacobian: boo
 
 def reduce_time(params: Params, z: ArrayLike) -> np.ndarray:
     """z with its time taken modulo the forcing period 1/f_c [s] (Eq 26 depends on t only
-    through sin(2 pi f_c t)), so that continuation does not drag a large t along."""
+    through sin(2 pi f_c t)), so that continuation does not drag a large t along; 0 for an
+    autonomous drive (AUTONOMOUS), whose flow does not depend on it."""
     z = np.array(z, dtype=float)
-    z[3] = z[3] % (1.0 / params.f_c) if params.f_c > 0 else 0.0
+    forced = params.f_c > 0 and params.drive not in AUTONOMOUS
+    z[3] = z[3] % (1.0 / params.f_c) if forced else 0.0
     return z
 
 
@@ -231,72 +245,101 @@ def seed_from_simulation(params: Params, t_transient: float = 100.0) -> np.ndarr
     return run.z_after_impact()
 
 
+def autonomous_residual(params: Params, y: ArrayLike, n: int, *,
+                        exact_tracking: bool = True) -> tuple[np.ndarray, np.ndarray, float]:
+    """G(y) = Q^n(y) - y [m, rad/s, m/s], zero at an autonomous n-step gait (AUTONOMOUS
+    drives), with dQ^n/dy (3 x 3) and the n steps' duration [s]: Q^n is P^n in y = (L_c,
+    theta1_d, L_c_d) from t = 0. Raises as return_map()."""
+    zn, J = return_map(params, np.append(np.asarray(y, dtype=float), 0.0), n,
+                       exact_tracking=exact_tracking)
+    return zn[:3] - np.asarray(y, dtype=float), J[:3, :3], float(zn[3])
+
+
 def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = None, *,
               tol: float = 1e-11, max_iter: int = 30, exact_tracking: bool = True) -> Gait:
     """The n:m gait, n steps in m forcing periods, by Newton's method on
     F(z) = P^n(z) - z - (0, 0, 0, m / f_c), with step halving when a full step does not
-    reduce |F|.
+    reduce |F|; for an autonomous drive (AUTONOMOUS: the spring, the phase reset) the
+    n-step gait of free period, by Newton on G(y) = Q^n(y) - y (autonomous_residual).
+
+    An autonomous drive's flow depends on the time only through the time since the
+    step's start, so P^n(y, t) = (Q^n(y), t + T(y)): dP^n/dz is block triangular, its
+    t column (0, 0, 0, 1) and its t row (dT/dy, 1). Its eigenvalues are those of the
+    3 x 3 block dQ^n/dy and a 1, the neutral shift along the orbit in time: the gait's
+    3 Floquet multipliers are those of dQ^n/dy, and the fixed point lies in y alone, its
+    period T(y) measured (Gait.duration).
 
     Parameters
     ----------
     params : Params
-        The walker and its control, with f_c > 0 [Hz].
+        The walker and its drive; a tracking drive needs f_c > 0 [Hz].
     n, m : int, optional
-        Steps and forcing periods, >= 1; default 1:1.
+        Steps and forcing periods, >= 1; default 1:1 (m is not used by an autonomous
+        drive).
     seed : array_like of 4 floats, optional
-        z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) to start Newton from;
-        default seed_from_simulation(params).
+        z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) to start Newton from (t is
+        not used by an autonomous drive); default seed_from_simulation(params).
     tol : float, optional
         |F| at which Newton stops; default 1e-11.
     max_iter : int, optional
         Newton iterations allowed; default 30.
     exact_tracking : bool, optional
-        The return map on the fast path; False: on the general path. Default True.
+        The return map on the fast path; False: on the general path. Default True. The
+        other drives run on the general path.
 
     Returns
     -------
     Gait
+        With 3 multipliers and its measured ``duration`` for an autonomous drive.
 
     Raises
     ------
     ValueError
-        If f_c <= 0, or n or m < 1.
+        If f_c <= 0 for the tracking drive, or n or m < 1.
     GaitError
         If the return map fails or Newton does not converge, with the |F| history.
     """
-    if not params.f_c > 0:
+    autonomous = params.drive in AUTONOMOUS
+    if not autonomous and not params.f_c > 0:
         raise ValueError(f"f_c = {params.f_c!r}: must be > 0 for an entrained gait")
     for name, v in (("n", n), ("m", m)):
         if int(v) < 1:
             raise ValueError(f"{name} = {v!r}: must be >= 1")
     z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
 
-    def F(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return gait_residual(params, z, n, m, exact_tracking=exact_tracking)
+    def F(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if autonomous:
+            return autonomous_residual(params, u, n, exact_tracking=exact_tracking)[:2]
+        return gait_residual(params, u, n, m, exact_tracking=exact_tracking)
 
+    u = z[:3] if autonomous else z
     history: list[float] = []
     try:
-        r, J = F(z)
+        r, J = F(u)
         for it in range(max_iter + 1):
             history.append(float(np.linalg.norm(r)))
             if history[-1] < tol:
                 multipliers = np.linalg.eigvals(J)
-                return Gait(params, n, m, z, multipliers[np.argsort(-np.abs(multipliers))],
-                            history[-1], it, tuple(history), exact_tracking)
-            dz = np.linalg.solve(J - np.eye(4), -r)
+                duration = (autonomous_residual(params, u, n, exact_tracking=exact_tracking)[2]
+                            if autonomous else None)
+                return Gait(params, n, m, np.append(u, 0.0) if autonomous else u,
+                            multipliers[np.argsort(-np.abs(multipliers))], history[-1], it,
+                            tuple(history), exact_tracking, duration)
+            du = np.linalg.solve(J - np.eye(len(u)), -r)
             for _ in range(20):
                 try:
-                    r_new, J_new = F(z + dz)
+                    r_new, J_new = F(u + du)
                 except GaitError:
                     r_new = None
                 if r_new is not None and np.linalg.norm(r_new) < history[-1]:
                     break
-                dz = dz / 2
+                du = du / 2
             else:
                 raise GaitError("no step along the Newton direction reduces |F|")
-            z, r, J = z + dz, r_new, J_new
+            u, r, J = u + du, r_new, J_new
     except (GaitError, np.linalg.LinAlgError) as e:
-        raise GaitError(f"Newton for the {n}:{m} gait at {params} failed after "
+        kind = f"autonomous {n}-step" if autonomous else f"{n}:{m}"
+        raise GaitError(f"Newton for the {kind} gait at {params} failed after "
                         f"{len(history)} evaluations: {e}; |F| history {history}") from None
     raise GaitError(f"Newton for the {n}:{m} gait did not converge in {max_iter} iterations; "
                     f"|F| history {history}")

@@ -358,5 +358,12 @@ void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double 
     flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
     saltation_step(Phi, c->f0, fm, D, J);
+    if (c->mode == CRW_MODE_PHASE_RESET) {
+        /* The flow depends on t only through t - t_r, and t_r is the step's start: a
+         * later start shifts the whole step in time (dx+/dt0 = 0, dt_i/dt0 = 1), where
+         * saltation_step's -Phi f0 assumes a forcing fixed in absolute time. */
+        J[3] = J[7] = J[11] = 0.0;
+        J[15] = 1.0;
+    }
     mat4_left_multiply(J, jac);
 }
