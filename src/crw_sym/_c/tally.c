@@ -62,6 +62,51 @@ static double u_d_along(double t, void *va)
     return actuator_rate(a->x, a->Ld, a->c);
 }
 
+/* On the fast path, L_c and L_c-dot within the last series are polynomials in tau =
+ * t - t_old: L_c-ddot = v under exact tracking, whose Taylor coefficients the series holds
+ * (plant_t.V), from their values at t_old, the span's start. A zero of L_c-dot is found
+ * on them, with no closed form to evaluate. */
+typedef struct { const plant_t *c; int order; double t_old, L_c, L_c_d; } series_t;
+
+static void L_c_series(const series_t *sr, double t, double *L_c, double *L_c_d, double *v)
+{
+    const double tau = t - sr->t_old, *V = sr->c->V;
+    double a = 0.0, b = 0.0, w = 0.0;
+    for (int k = sr->order - 1; k >= 0; k--) {
+        w = w * tau + V[k];
+        b = b * tau + V[k] * crw_taylor_recip[k + 1];
+        a = a * tau + V[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+    }
+    *L_c = sr->L_c + tau * (sr->L_c_d + tau * a);
+    *L_c_d = sr->L_c_d + tau * b;
+    *v = w;
+}
+
+static void L_c_d_series(double t, void *vs, double *f, double *df)
+{
+    double L_c;
+    L_c_series((const series_t *)vs, t, &L_c, f, df);
+}
+
+/* The zero of L_c-dot in [t_a, t_b] (values g_a, g_b there) and the state x there. */
+static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b, double g_b,
+                         double *x)
+{
+    if (!s->taylor) {
+        const double t = root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, TOL_ZERO);
+        memcpy(x, a->x, 4 * sizeof *x);
+        return t;
+    }
+    const series_t sr = { a->c, s->tl.order, s->tl.t_old, ty->x[1], ty->x[3] };
+    const double t = root_newton(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b, TOL_ZERO);
+    double y[2], v;
+    taylor_dense(&s->tl, t, y);
+    x[0] = y[0];
+    x[2] = y[1];
+    L_c_series(&sr, t, &x[1], &x[3], &v);
+    return t;
+}
+
 static double energy(const double *x, const plant_t *c)
 {
     double TV[2];
@@ -149,8 +194,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
         memcpy(x_cut[n++], a.x, sizeof a.x);
     }
     if ((ty->x[3] < 0.0) != (x[3] < 0.0)) {
-        cut[n] = root_newton(L_c_d_along, &a, ty->t, t_b, ty->x[3], x[3], TOL_ZERO);
-        memcpy(x_cut[n], a.x, sizeof a.x);
+        cut[n] = L_c_d_zero(ty, s, &a, t_b, x[3], x_cut[n]);
         travel(step, cut[n], x_cut[n][1]);
         n++;
     }
