@@ -133,9 +133,10 @@ def emit(entries):
          list(zip(["u", "du/dL_c", "du/dL_c_d"], e["u_spring"]))),
         ("crw_control", "Eqs (24)-(25): the actuator force u.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("u", e["u_control"])]),
-        ("crw_control_rate", "Eqs (24)-(26): du/dt along the closed loop (L_c-ddot = v), for "
-         "the extrema of u.",
-         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)], [("du/dt", e["u_control_rate"])]),
+        ("crw_control_rate", "Eqs (24)-(26): u and du/dt along the closed loop (L_c-ddot = v), "
+         "for the zeros and extrema of u (one pass over their common terms).",
+         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
+         [("u", e["u_control"]), ("du/dt", e["u_control_rate"])]),
         ("crw_closed_loop", "Eqs (10), (24)-(26): the closed-loop vector field.",
          [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
          [(f"d{n}/dt", v) for n, v in zip(names, e["closed_loop"])]),

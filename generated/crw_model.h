@@ -114,8 +114,9 @@ void crw_spring(const double *x, const double *p, double *out);
  */
 void crw_control(const double *x, const double *Ld, const double *p, double *out);
 
-/* Eqs (24)-(26): du/dt along the closed loop (L_c-ddot = v), for the extrema of u.
- *   out[0]: du/dt
+/* Eqs (24)-(26): u and du/dt along the closed loop (L_c-ddot = v), for the zeros and extrema of u (one pass over their common terms).
+ *   out[0]: u
+ *   out[1]: du/dt
  */
 void crw_control_rate(const double *x, const double *Ld, const double *p, double *out);
 

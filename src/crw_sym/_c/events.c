@@ -93,13 +93,13 @@ static double lambda2_value(event_point_t *pt)
 
 static double lambda2_rate(event_point_t *pt)
 {
-    double rate, du;
+    double rate, du, u_d;
     if (plant_forced(pt->c)) return compact_lambda2(pt)[1];
-    const double u = actuator(pt->x, pt->Ld, pt->c);
+    const double u = actuator_and_rate(pt->x, pt->Ld, pt->c, &u_d);
     crw_lambda2_rate(pt->x, u, pt->c->p, &rate);
-    if (u == 0.0 && pt->c->mode == CRW_MODE_PASSIVE) return rate;
+    if (pt->c->mode == CRW_MODE_PASSIVE) return rate;
     crw_lambda2_du(pt->x, u, pt->c->p, &du);        /* u varies along the flow */
-    return rate + du * actuator_rate(pt->x, pt->Ld, pt->c);
+    return rate + du * u_d;
 }
 
 /* The machine's limits (generated margins). */

@@ -129,16 +129,18 @@ double actuator(const double *x, const double *Ld, const plant_t *c)
     return u[0];
 }
 
-double actuator_rate(const double *x, const double *Ld, const plant_t *c)
+double actuator_and_rate(const double *x, const double *Ld, const plant_t *c, double *rate)
 {
     double u[3], dx[4];
     if (plant_forced(c)) {
         crw_control_rate(x, Ld, c->p, u);
+        *rate = u[1];
         return u[0];
     }
     unforced(x, c, u);
     crw_flow(x, u[0], c->p, dx);
-    return u[1] * x[3] + u[2] * dx[3];
+    *rate = u[1] * x[3] + u[2] * dx[3];
+    return u[0];
 }
 
 /* d/dt of the full state: Eq (10), closed by the controller when one tracks L_d, or with

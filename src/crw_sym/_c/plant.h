@@ -45,9 +45,9 @@ void plant_desired(plant_t *c, double t, double *Ld);
  * passive walker. */
 double actuator(const double *x, const double *Ld, const plant_t *c);
 
-/* du/dt along the flow (generated: Eqs 24-26 under tracking, the spring's gradient), or 0
- * for the passive walker. */
-double actuator_rate(const double *x, const double *Ld, const plant_t *c);
+/* u (as actuator) and du/dt along the flow into *rate (generated: Eqs 24-26 under
+ * tracking, the spring's gradient; 0 for the passive walker). */
+double actuator_and_rate(const double *x, const double *Ld, const plant_t *c, double *rate);
 
 /* d/dt of the full state: Eq (10), closed by the controller when one runs. */
 void flow4(const double *x, const double *Ld, const plant_t *c, double *dx);

@@ -66,10 +66,16 @@ double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double
 double root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
                    double ta, double tb, double fa, double fb, double tol_t)
 {
+    return root_newton_from(fdf, ctx, ta, tb, fa, fb, NAN, tol_t);
+}
+
+double root_newton_from(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+                        double ta, double tb, double fa, double fb, double t0, double tol_t)
+{
     double a = ta, b = tb;
     if (fa == 0.0) return a;
     if (fb == 0.0) return b;
-    double t = a - fa * (b - a) / (fb - fa);
+    double t = t0 > a && t0 < b ? t0 : a - fa * (b - a) / (fb - fa);
     for (int it = 0; it < 100; it++) {
         double f, df;
         fdf(t, ctx, &f, &df);

@@ -43,8 +43,7 @@ static void u_along(double t, void *va, double *f, double *df)
 {
     along_t *a = (along_t *)va;
     state_at(a->s, a->c, t, a->x, a->Ld);
-    *f = actuator(a->x, a->Ld, a->c);
-    *df = actuator_rate(a->x, a->Ld, a->c);
+    *f = actuator_and_rate(a->x, a->Ld, a->c, df);
 }
 
 static void L_c_d_along(double t, void *va, double *f, double *df)
@@ -58,8 +57,10 @@ static void L_c_d_along(double t, void *va, double *f, double *df)
 static double u_d_along(double t, void *va)
 {
     along_t *a = (along_t *)va;
+    double u_d;
     state_at(a->s, a->c, t, a->x, a->Ld);
-    return actuator_rate(a->x, a->Ld, a->c);
+    actuator_and_rate(a->x, a->Ld, a->c, &u_d);
+    return u_d;
 }
 
 /* On the fast path, L_c and L_c-dot within the last series are polynomials in tau =
@@ -88,6 +89,26 @@ static void L_c_d_series(double t, void *vs, double *f, double *df)
     L_c_series((const series_t *)vs, t, &L_c, f, df);
 }
 
+/* A start for Newton: the zero in (t_a, t_b) of the cubic with the values f_a, f_b and
+ * the rates d_a, d_b at the ends (opposite signs at the ends: it has one), by Newton on
+ * the cubic kept inside its bracket; usually within Newton's last step of the true zero. */
+static double hermite_zero(double t_a, double t_b, double f_a, double f_b, double d_a,
+                           double d_b)
+{
+    const double h = t_b - t_a;
+    const double c1 = h * d_a, c2 = 3.0 * (f_b - f_a) - h * (2.0 * d_a + d_b);
+    const double c3 = 2.0 * (f_a - f_b) + h * (d_a + d_b);
+    double lo = 0.0, hi = 1.0, s = f_a / (f_a - f_b);
+    for (int i = 0; i < 4; i++) {
+        const double p = ((c3 * s + c2) * s + c1) * s + f_a, dp = (3.0 * c3 * s + 2.0 * c2) * s + c1;
+        if ((p < 0.0) == (f_a < 0.0)) lo = s;
+        else hi = s;
+        const double next = s - p / dp;
+        s = next > lo && next < hi ? next : 0.5 * (lo + hi);
+    }
+    return t_a + s * h;
+}
+
 /* The zero of L_c-dot in [t_a, t_b] (values g_a, g_b there) and the state x there. */
 static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b, double g_b,
                          double *x)
@@ -98,8 +119,11 @@ static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b
         return t;
     }
     const series_t sr = { a->c, s->tl.order, s->tl.t_old, ty->x[1], ty->x[3] };
-    const double t = root_newton(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b, TOL_ZERO);
-    double y[2], v;
+    double y[2], v, L_c, L_c_d;
+    L_c_series(&sr, t_b, &L_c, &L_c_d, &v);
+    const double guess = hermite_zero(ty->t, t_b, ty->x[3], g_b, a->c->V[0], v);
+    const double t = root_newton_from(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b,
+                                      guess, TOL_ZERO);
     taylor_dense(&s->tl, t, y);
     x[0] = y[0];
     x[2] = y[1];
@@ -142,8 +166,7 @@ void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const
     ty->V0 = TV[1];
     ty->E_mark = TV[0] + TV[1];
     ty->t = t;
-    ty->u = actuator(x, Ld, c);
-    ty->u_d = actuator_rate(x, Ld, c);
+    ty->u = actuator_and_rate(x, Ld, c, &ty->u_d);
     memcpy(ty->x, x, sizeof ty->x);
     step->u_peak = fabs(ty->u);
     step->t_u_peak = t;
@@ -182,7 +205,8 @@ static void add_work(crw_step_t *step, double W)
 void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
                 const double *x, const double *Ld)
 {
-    const double u_b = actuator(x, Ld, c), u_d_b = actuator_rate(x, Ld, c);
+    double u_d_b;
+    const double u_b = actuator_and_rate(x, Ld, c, &u_d_b);
     along_t a = { .s = s, .c = c, .Ld = { 0.0, 0.0, 0.0 } };
     memcpy(a.x, ty->x, sizeof a.x);         /* a root at the span's start is its state */
     double cut[2], x_cut[2][4];
@@ -190,7 +214,8 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
     /* Each zero's state is the last one its root finder evaluated, within the tolerance:
      * the two pieces it separates share it, so the work still adds up exactly. */
     if ((ty->u < 0.0) != (u_b < 0.0)) {
-        cut[n] = root_newton(u_along, &a, ty->t, t_b, ty->u, u_b, TOL_ZERO);
+        const double guess = hermite_zero(ty->t, t_b, ty->u, u_b, ty->u_d, u_d_b);
+        cut[n] = root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, TOL_ZERO);
         memcpy(x_cut[n++], a.x, sizeof a.x);
     }
     if ((ty->x[3] < 0.0) != (x[3] < 0.0)) {
