@@ -63,6 +63,12 @@ int main(void) {
     SHOW("crw_guards", 4, crw_guards(x, p, out))
     SHOW("crw_impact_posture", 2, crw_impact_posture(p, out))
     SHOW("crw_limits", 2, crw_limits(x, u, p, out))
+    SHOW("crw_control_rate", 2, crw_control_rate(x, Ld, p, out))
+    SHOW("crw_energy_parts", 2, crw_energy_parts(x, p, out))
+    SHOW("crw_power", 1, crw_power(x, u, p, out))
+    SHOW("crw_spring", 3, crw_spring(x, p, out))
+    SHOW("crw_lambda2_du", 1, crw_lambda2_du(x, u, p, out))
+    SHOW("crw_desired_phase_reset", 3, crw_desired_phase_reset(t, p, out))
     return 0;
 }
 """
@@ -84,7 +90,7 @@ def _flat(e):
 
 def _expected(rec):
     """The same outputs, from the record, in the harness's order."""
-    from derive.symbols import theta1, u, v
+    from derive.symbols import t, tau, theta1, u, v
     r = {k: v for k, (_, v) in rec.items()}
     return {
         "crw_flow": _flat(r["flow"]),
@@ -109,6 +115,12 @@ def _expected(rec):
                                                        "theta1_w_vertical")],
         "crw_impact_posture": [r["theta1_impact"], r["theta1_fall"]],
         "crw_limits": [r["rail_margin"], r["force_margin"]],
+        "crw_control_rate": [r["u_control"], r["u_control_rate"]],
+        "crw_energy_parts": [r["kinetic"], r["potential"]],
+        "crw_power": [r["power"]],
+        "crw_spring": _flat(r["u_spring"]),
+        "crw_lambda2_du": [r["lambda2_du"]],
+        "crw_desired_phase_reset": [e.subs(tau, t) for e in r["L_d_phase_reset"]],  # t is tau
     }
 
 
@@ -129,7 +141,8 @@ def test_generated_c_agrees_with_sympy_at_random_states(harness):
                   rng.uniform(1, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 0.5),
                   rng.uniform(0.05, 0.5), 9.81, phi, alpha, rng.uniform(0.01, 0.05),
                   rng.uniform(0, 5), rng.uniform(100, 5000), rng.uniform(10, 200),
-                  rng.uniform(0.02, 0.2), rng.uniform(10, 500)]
+                  rng.uniform(0.02, 0.2), rng.uniform(10, 500), rng.uniform(0, 1000),
+                  rng.uniform(0, 10), rng.uniform(-0.02, 0.02), rng.uniform(-3, 3)]
         out = subprocess.run([str(harness)], input=" ".join(repr(v) for v in values),
                              capture_output=True, text=True, check=True).stdout
         for line in out.splitlines():

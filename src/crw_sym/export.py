@@ -50,7 +50,8 @@ UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "
          "confirmed_rtol": ("", "real"), "cost_of_transport": ("", "real"),
          "specific_resistance": ("", "real"), "u_peak": ("N", "real"), "L_c_min": ("m", "real"),
          "L_c_max": ("m", "real"),
-         "legs": ("", "integer"), **{name: (unit, "real") for name, unit in LIMITS.items()},
+         "legs": ("", "integer"), "drive": ("", "text"),
+         **{name: (unit, "real") for name, unit in LIMITS.items()},
          **{name: (r[2], "real") for name, r in RANGES.items()}}
 
 
