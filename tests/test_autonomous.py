@@ -61,3 +61,21 @@ def test_a_two_step_autonomous_gait_repeats_the_one_step_gait(gait):
     assert double.period == pytest.approx(2 * gait.period, rel=1e-10)
     np.testing.assert_allclose(np.sort(np.abs(double.multipliers)),
                                np.sort(np.abs(gait.multipliers) ** 2), atol=1e-8)
+
+
+@pytest.mark.parametrize("drive, parameter, stop", [("spring-damper", "k", 320.0),
+                                                    ("phase reset", "phase_0", -0.9)])
+def test_continuation_follows_an_autonomous_gait(drive, parameter, stop):
+    from dataclasses import replace
+
+    from crw_sym.continuation import continue_gait
+    gait = find_gait(DRIVES[drive])
+    branch = continue_gait(gait, parameter, stop=stop, h=0.05, h_max=2.0, max_points=40)
+    last = branch.points[-1]
+    assert last.kind == "regular" and len(last.multipliers) == 3
+    start = getattr(gait.params, parameter)
+    assert (last.value - stop) * (stop - start) >= 0           # it reached stop
+    again = find_gait(replace(gait.params, **{parameter: last.value}), seed=last.z)
+    np.testing.assert_allclose(again.z, last.z, atol=1e-9)
+    np.testing.assert_allclose(np.sort(np.abs(again.multipliers)),
+                               np.sort(np.abs(last.multipliers)), atol=1e-8)

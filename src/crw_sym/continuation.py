@@ -23,7 +23,16 @@ from pathlib import Path
 import numpy as np
 
 from . import checks
-from .orbits import Gait, GaitError, gait_residual, phases, reduce_time, return_map
+from .orbits import (
+    AUTONOMOUS,
+    Gait,
+    GaitError,
+    autonomous_residual,
+    gait_residual,
+    phases,
+    reduce_time,
+    return_map,
+)
 from .params import Params
 from .progress import Progress
 from .results import save
@@ -34,8 +43,9 @@ MAX_POINTS = 200
 #: The coordinates of z, the state just after an impact.
 Z_NAMES = ("L_c", "theta1_d", "L_c_d", "t")
 
-#: Parameters a branch may be continued in.
-CONTINUABLE = ("f_c", "phi", "m_c", "A_m")
+#: Parameters a branch may be continued in (k, c, L_0: the spring-damper drive's; phase_0:
+#: the phase reset's).
+CONTINUABLE = ("f_c", "phi", "m_c", "A_m", "k", "c", "L_0", "phase_0")
 
 
 @dataclass
@@ -90,15 +100,38 @@ class _System:
     def at(self, lam):
         return replace(self.params, **{self.parameter: float(lam)})
 
+    @property
+    def autonomous(self):
+        return self.params.drive in AUTONOMOUS
+
+    def period(self, lam):
+        """What z's time is defined modulo: the forcing period, or 1 s for an autonomous
+        gait (whose time is held at 0)."""
+        return 1.0 if self.autonomous else 1.0 / self.at(lam).f_c
+
+    def _residual(self, z, lam):
+        """F and the matrix whose eigenvalues are the multipliers: for an autonomous gait
+        G(y) = Q^n(y) - y (orbits.autonomous_residual) and the time z[3] held at 0, with
+        dQ^n/dy (3 x 3); otherwise F of orbits.gait_residual with dP^n/dz."""
+        if not self.autonomous:
+            return gait_residual(self.at(lam), z, self.n, self.m, rtol=self.rtol)
+        g, J3, _ = autonomous_residual(self.at(lam), z[:3], self.n, rtol=self.rtol)
+        return np.r_[g, z[3]], J3
+
     def F(self, u, jacobian=True):
-        """F and, with ``jacobian``, [dF/dz | dF/dlam] (4 x 5) and dP^n/dz at u = (z, lam)."""
+        """F and, with ``jacobian``, [dF/dz | dF/dlam] (4 x 5) and the multipliers' matrix
+        (dP^n/dz, or dQ^n/dy for an autonomous gait) at u = (z, lam)."""
         z, lam = u[:4], u[4]
-        if not jacobian:
+        if not jacobian and not self.autonomous:
             return gait_residual(self.at(lam), z, self.n, self.m, jacobian=False, rtol=self.rtol)
-        r, J = gait_residual(self.at(lam), z, self.n, self.m, rtol=self.rtol)
+        r, J = self._residual(z, lam)
+        if not jacobian:
+            return r
+        DFz = J - np.eye(4) if not self.autonomous else np.block(
+            [[J - np.eye(3), np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
         h = 1e-6 * max(1.0, abs(lam))
         col = (self.F(np.r_[z, lam + h], False) - self.F(np.r_[z, lam - h], False)) / (2 * h)
-        return r, np.c_[J - np.eye(4), col], J
+        return r, np.c_[DFz, col], J
 
 
 def tangent(DF, previous=None):
@@ -164,9 +197,13 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
     Parameters
     ----------
     gait : orbits.Gait
-        The n:m gait to start from.
+        The n:m gait to start from, or an autonomous gait (the spring-damper and
+        phase-reset drives: orbits.AUTONOMOUS), followed in y = z[:3] with its time held
+        at 0 and its 3 multipliers (continue_with_doublings' switch at a period doubling
+        is for n:m gaits only).
     parameter : str
-        One of CONTINUABLE (f_c [Hz], phi [rad], m_c [kg], A_m [m]).
+        One of CONTINUABLE (f_c [Hz], phi [rad], m_c [kg], A_m [m], k [N/m], c [N s/m],
+        L_0 [m], phase_0 [rad]).
     stop : float
         The value to continue towards, in the parameter's unit.
     h, h_min, h_max : float
@@ -234,7 +271,7 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
         if progress:
             progress.update()
         if len(branch.points) > 10 and _near_segment(u_start, u_prev, u, 0.1 * h + 1e-6,
-                                                    1.0 / system.at(u[4]).f_c):
+                                                    system.period(u[4])):
             branch.points[-1].kind = "end: the branch closed on its first point (an isola)"
             break
         h = min(h_max, h * 1.5) if its <= 3 else max(h_min, h / 2)

@@ -245,13 +245,14 @@ def seed_from_simulation(params: Params, t_transient: float = 100.0) -> np.ndarr
     return run.z_after_impact()
 
 
-def autonomous_residual(params: Params, y: ArrayLike, n: int, *,
+def autonomous_residual(params: Params, y: ArrayLike, n: int, *, rtol: float = 1e-12,
                         exact_tracking: bool = True) -> tuple[np.ndarray, np.ndarray, float]:
     """G(y) = Q^n(y) - y [m, rad/s, m/s], zero at an autonomous n-step gait (AUTONOMOUS
     drives), with dQ^n/dy (3 x 3) and the n steps' duration [s]: Q^n is P^n in y = (L_c,
-    theta1_d, L_c_d) from t = 0. Raises as return_map()."""
-    zn, J = return_map(params, np.append(np.asarray(y, dtype=float), 0.0), n,
-                       exact_tracking=exact_tracking)
+    theta1_d, L_c_d) from t = 0, at the integrator tolerance rtol = atol. Raises as
+    return_map()."""
+    zn, J = return_map(params, np.append(np.asarray(y, dtype=float), 0.0), n, rtol=rtol,
+                       atol=rtol, exact_tracking=exact_tracking)
     return zn[:3] - np.asarray(y, dtype=float), J[:3, :3], float(zn[3])
 
 
