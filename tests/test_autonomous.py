@@ -27,6 +27,11 @@ def test_the_gait_is_a_fixed_point_with_its_measured_period(gait):
     assert gait.f_w == pytest.approx(1 / gait.period)
 
 
+def test_its_phases_are_measured_over_its_own_steps(gait):
+    psi = gait.psi()
+    assert len(psi) >= 1 and all(np.isfinite(psi))
+
+
 def test_the_simulation_settles_on_the_gait(gait):
     run = simulate(gait.params, 40.0, rtol=1e-12, atol=1e-12)
     assert run.T[-1] == pytest.approx(gait.period, rel=1e-9)

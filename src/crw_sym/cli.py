@@ -38,7 +38,7 @@ def _assignment(text):
         raise argparse.ArgumentTypeError(
             f"{text!r}: expected NAME=VALUE with NAME one of {', '.join(PARAM_NAMES)}")
     try:
-        return name, int(value) if name == "legs" else float(value)
+        return name, value if name == "drive" else int(value) if name == "legs" else float(value)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a number") from None
 

@@ -194,9 +194,11 @@ class Gait:
 
 def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
     """psi of Section 4.1 [rad] for every minimum of L_c in the n steps of the n:m gait
-    through z, step by step, by simulating one period m / f_c from z (general path)."""
+    through z, step by step, by simulating one period m / f_c from z (general path); its n
+    steps for an autonomous gait (AUTONOMOUS), whose m is not used."""
     x0, t0 = params.state_after_impact(np.asarray(z, dtype=float))
-    run = simulate(params, t0 + m / params.f_c * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
+    span = n * LONGEST_STEP if params.drive in AUTONOMOUS else m / params.f_c
+    run = simulate(params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
                    atol=1e-12, max_steps=n, exact_tracking=False)
     d = run.describe()
     return [float(d[f"psi_{i + 1}"][k]) for k in range(len(run.steps))
