@@ -12,6 +12,7 @@ import sympy as sp
 from . import (
     analysis,
     control,
+    energy,
     events,
     impact,
     mid_stance,
@@ -254,6 +255,20 @@ def _control(entries, verdicts, pts):
     entries["lambda2_zero_dynamics_rate"] = ("2.1, 24-26", control.rate_under_tracking(
         lam_zd, compact))
     entries["v_d"] = ("25-26", control.outer_loop_rate())
+    entries["u_control_rate"] = ("24-26", control.control_rate(A, B, compact))
+    entries["L_d_phase_reset"] = ("26", sp.Matrix(control.desired_phase_reset()))
+    entries["u_spring"] = ("1", sp.Matrix(control.spring()))
+    entries["spring_potential"] = ("1", control.spring_potential())
+    verdicts.append(Verdict(
+        "26", "L_d_phase_reset", None, entries["L_d_phase_reset"][1][0], True,
+        "not in the paper: Eq (26) restarted at every impact, L_d = A_m sin(2 pi f_c tau + "
+        "phase_0), tau the time since it; Eq (26) at tau = t, phase_0 = 0, and on its ODE "
+        "L_d'' = -(2 pi f_c)^2 L_d, so Eqs (24)-(25) and v's rate hold unchanged (checked)"))
+    verdicts.append(Verdict(
+        "1", "u_spring", None, entries["u_spring"][1][0], True,
+        "not in the paper: the passive wobbling mass (ref [10]), a spring and damper in the "
+        "rail; at c = 0, u L_c-dot = -d/dt k (L_c - L_0)^2 / 2 (checked): with dE/dt = u "
+        "L_c-dot, E plus the spring's potential is conserved between impacts"))
     verdicts.append(Verdict(
         "2.1, 24-25", "lambda2_zero_dynamics", None, lam_zd, True,
         "not in the paper: lambda2 of Section 2.1 with u eliminated through L_c-ddot = v; "
@@ -305,6 +320,7 @@ def _beyond(entries, verdicts, th_cl, Lc_cl, compact):
     entries["positions"] = ("Fig 1", positions.flat(positions.stance()))
     lam_rate = sum(sp.diff(entries["lambda2"][1], a) * b for a, b in zip(x_reduced, flow))
     entries["lambda2_rate"] = ("2.1, 10", lam_rate)
+    entries["lambda2_du"] = ("2.1", sp.diff(entries["lambda2"][1], u))
 
     # The events: where the impact and the fall happen, the machine's limits.
     touchdown = events.theta1_at_impact()
@@ -324,6 +340,45 @@ def _beyond(entries, verdicts, th_cl, Lc_cl, compact):
     entries["v_in_errors"] = ("25", sp.Matrix(list(control.outer_loop_in_errors().values())))
 
 
+def _energy(entries, verdicts, rng):
+    """The energy balance of a step (derive/energy.py): T and V, gravity's work, the
+    actuator's power, the impact loss, each proved."""
+    flow = entries["flow"][1]
+    T, V, P = energy.kinetic(), energy.potential(), energy.power()
+    if sp.simplify(T + V - entries["E"][1]) != 0:
+        raise AssertionError("T + V is not the energy E")
+    gravity = energy.gravity_power()
+    if sp.simplify(energy.rate(V, flow) + gravity) != 0:
+        raise AssertionError("gravity's power is not -dV/dt")
+    if sp.simplify(entries["E_rate"][1] - P) != 0:
+        raise AssertionError("dE/dt is not the actuator's power u L_c-dot")
+    loss = energy.impact_loss_check(_random_points(rng, [phi, alpha]))
+    entries["kinetic"] = ("8, 28-31", T)
+    entries["potential"] = ("8, 32-35", V)
+    entries["gravity_power"] = ("8, 32-35", gravity)
+    entries["power"] = ("1, 10", P)
+    entries["impact_loss"] = ("16, 20, 21", loss)
+    verdicts += [
+        Verdict("8, 28-35", "kinetic", None, T, True,
+                "not in the paper: T of the four masses on the stance manifold (Eq 8), "
+                "I1 = I2 = 0; T + V equals E exactly"),
+        Verdict("8, 32-35", "gravity_power", None, gravity, True,
+                "not in the paper: -g times the masses' vertical velocities; equals -dV/dt "
+                "along Eq (10) exactly, so gravity's work over a flow is V(start) - V(end)"),
+        Verdict("1, 10", "power", None, P, True,
+                "not in the paper: dE/dt along Eq (10) simplifies to u L_c-dot exactly (the "
+                "constraint forces of Eq 4 do no work), so dT/dt = u L_c-dot + gravity's "
+                "power and the actuator's work over a flow is the integral of P = u L_c-dot"),
+        Verdict("16, 20, 21", "impact_loss", None, loss, True,
+                "not in the paper: T(x-) - T(x+) with x+ of Eqs (16), (20), (21); the reduced T "
+                "equals the full T of qdot- and of qdot+ (Eq 13), and the loss equals "
+                "1/2 (qdot- - qdot+)^T M (qdot- - qdot+) >= 0 (Carnot: G_I^T M (qdot+ - "
+                f"qdot-) = 0), exactly at {N_POINTS} random rational points. Per step: "
+                "T(after its impact) - T(start) = gravity's work + the actuator's work - the "
+                "impact loss"),
+    ]
+
+
 def build():
     """Every entry of the record and every verdict of the report."""
     rng = random.Random(SEED)
@@ -341,4 +396,5 @@ def build():
     _impact(entries, verdicts, rng)
     th_cl, Lc_cl, compact = _control(entries, verdicts, pts)
     _beyond(entries, verdicts, th_cl, Lc_cl, compact)
+    _energy(entries, verdicts, rng)
     return entries, verdicts

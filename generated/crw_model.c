@@ -163,6 +163,31 @@ void crw_desired(double t, const double *p, double *out)
     out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*w2;  /* L_d_dd */
 }
 
+void crw_desired_phase_reset(double tau, const double *p, double *out)
+{
+    const double A_m = p[7];
+    const double f_c = p[8];
+    const double phase_0 = p[16];
+    const double w0 = 2*M_PI*f_c;
+    const double w1 = phase_0 + tau*w0;
+    const double w2 = A_m*sin(w1);
+    out[0] = w2;  /* L_d */
+    out[1] = A_m*w0*cos(w1);  /* L_d_d */
+    out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*w2;  /* L_d_dd */
+}
+
+void crw_spring(const double *x, const double *p, double *out)
+{
+    const double L_c = x[1];
+    const double L_c_d = x[3];
+    const double k = p[13];
+    const double c = p[14];
+    const double L_0 = p[15];
+    out[0] = -L_c_d*c - k*(-L_0 + L_c);  /* u */
+    out[1] = -k;  /* du/dL_c */
+    out[2] = -c;  /* du/dL_c_d */
+}
+
 void crw_control(const double *x, const double *Ld, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -200,6 +225,67 @@ void crw_control(const double *x, const double *Ld, const double *p, double *out
     const double w18 = 2*w8;
     const double w19 = 2*w13*w5*w7;
     out[0] = -m_c*(2*K_D*L_c_d*m_c*w11*w12*w5*w7 + 2*K_D*L_c_d*m_c*w6*w8 + K_D*L_c_d*m_c + K_D*L_c_d*m_w + K_D*L_d_d*m_c*w6 + K_D*L_d_d*m_c*w8 + 2*K_P*L_c*m_c*w11*w12*w5*w7 + 2*K_P*L_c*m_c*w6*w8 + K_P*L_c*m_c + K_P*L_c*m_w + K_P*L_d*m_c*w6 + K_P*L_d*m_c*w8 + L_d_dd*m_c*w6 + L_d_dd*m_c*w8 - L_d_dd*m_w + g*m_c*w11*w12*w7 + g*m_c*w5*w8 + g*m_w*w11*w12*w7 + g*m_w*w5*w8 - m_w*w1 - m_w*w3 - w0*w18*w6 - w0*w19 - w0 - w10*w6 - w10*w8 - w13*w15 - w13*w17 - w15*w16 - w16*w17 - w18*w2*w6 - w18*w4*w6 - w19*w2 - w19*w4 - w2 - w4 - w6*w9 - w8*w9)/(m_c + m_w);  /* u */
+}
+
+void crw_control_rate(const double *x, const double *Ld, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double L_d = Ld[0];
+    const double L_d_d = Ld[1];
+    const double L_d_dd = Ld[2];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double f_c = p[8];
+    const double K_P = p[9];
+    const double K_D = p[10];
+    const double w0 = L_d_dd*m_c;
+    const double w1 = K_D*L_d_d;
+    const double w2 = m_c*w1;
+    const double w3 = K_P*L_d;
+    const double w4 = m_c*w3;
+    const double w5 = cos(phi);
+    const double w6 = pow(w5, 2);
+    const double w7 = cos(theta1);
+    const double w8 = pow(w7, 2);
+    const double w9 = m_c*w6;
+    const double w10 = K_D*L_c_d;
+    const double w11 = m_c*w8;
+    const double w12 = K_P*L_c;
+    const double w13 = sin(phi);
+    const double w14 = sin(theta1);
+    const double w15 = w13*w14;
+    const double w16 = L*pow(theta1_d, 2);
+    const double w17 = m_c*w16;
+    const double w18 = w5*w7;
+    const double w19 = m_w*w16;
+    const double w20 = 2*w8;
+    const double w21 = w13*w7;
+    const double w22 = w14*w5;
+    const double w23 = w21*w22;
+    const double w24 = 2*w23;
+    const double w25 = m_c + m_w;
+    const double w26 = m_c/w25;
+    const double w27 = w15 + w18;
+    const double w28 = -L_c_d + L_d_d;
+    const double w29 = K_D*w28 + K_P*(-L_c + L_d);
+    const double w30 = L_d_dd + w29;
+    const double w31 = 2*m_c;
+    const double w32 = -w11 + w20*w9 + w23*w31 + w25 - w9;
+    const double w33 = w26*w32;
+    const double w34 = g*w7 - w16;
+    const double w35 = 1.0/w32;
+    const double w36 = w25*w34*w35;
+    const double w37 = w14*w7;
+    const double w38 = w13*w5;
+    const double w39 = -2*w11*w38 + pow(w14, 2)*w31*w38 - w31*w37 + 4*w37*w9;
+    out[0] = -w26*(2*K_D*L_c_d*m_c*w13*w14*w5*w7 + 2*K_D*L_c_d*m_c*w6*w8 + K_D*L_c_d*m_c + K_D*L_c_d*m_w + K_D*L_d_d*m_c*w6 + K_D*L_d_d*m_c*w8 + 2*K_P*L_c*m_c*w13*w14*w5*w7 + 2*K_P*L_c*m_c*w6*w8 + K_P*L_c*m_c + K_P*L_c*m_w + K_P*L_d*m_c*w6 + K_P*L_d*m_c*w8 + L_d_dd*m_c*w6 + L_d_dd*m_c*w8 - L_d_dd*m_w + g*m_c*w13*w14*w7 + g*m_c*w5*w8 + g*m_w*w13*w14*w7 + g*m_w*w5*w8 - m_w*w1 - m_w*w3 - w0*w20*w6 - w0*w24 - w0 - w1*w20*w9 - w10*w11 - w10*w9 - w11*w12 - w12*w9 - w15*w17 - w15*w19 - w17*w18 - w18*w19 - w2*w24 - w2 - w20*w3*w9 - w24*w4 - w4);  /* u */
+    out[1] = theta1_d*w27*w31*(g*w14 + w26*w30*sin(phi - theta1)) + theta1_d*(-w26*w39*(-w27*w36 + w30) + w33*(g*w14*w25*w27*w35 - w25*w27*w34*w39/pow(w32, 2) - w36*(w21 - w22))) + w33*(-K_D*w29 + K_P*w28 - 4*pow(M_PI, 2)*L_d_d*pow(f_c, 2));  /* du/dt */
 }
 
 void crw_closed_loop(const double *x, const double *Ld, const double *p, double *out)
@@ -644,6 +730,31 @@ void crw_energy(const double *x, const double *p, double *out)
     out[0] = -L*L_c_d*m_c*theta1_d*sin(phi - theta1) - L_c*w1*cos(phi) + pow(L_c_d, 2)*w0 + g*m_w*w2 + (1.0/2.0)*m_w*w3 + w0*w3 + w1*w2;  /* E */
 }
 
+void crw_energy_parts(const double *x, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double theta1_d = x[2];
+    const double L_c_d = x[3];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L = p[2];
+    const double g = p[4];
+    const double phi = p[5];
+    const double w0 = (1.0/2.0)*m_c;
+    const double w1 = pow(L, 2)*pow(theta1_d, 2);
+    const double w2 = L*cos(theta1);
+    out[0] = -L*L_c_d*m_c*theta1_d*sin(phi - theta1) + pow(L_c_d, 2)*w0 + (1.0/2.0)*m_w*w1 + w0*w1;  /* T */
+    out[1] = g*(-L_c*m_c*cos(phi) + m_c*w2 + m_w*w2);  /* V */
+}
+
+void crw_power(const double *x, double u, const double *p, double *out)
+{
+    const double L_c_d = x[3];
+    (void)p;
+    out[0] = L_c_d*u;  /* P */
+}
+
 void crw_floor_distance(const double *x, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -743,6 +854,33 @@ void crw_lambda2_rate(const double *x, double u, const double *p, double *out)
     const double w76 = w17*(-w10 + w12*w68*w9 + w2*w75 - w39)/pow(w13, 2);
     const double w77 = w3*w76;
     out[0] = L_c_d*w18*w19*w33 + theta1_d*(-w0*w18*w57*w7 - w32*w48*w58 - w44*w66*w7 + w45*(m_c*u*w0*w68 - m_c*w73 + m_w*u*w0*w68 - 2*w51 - 2*w53 - w56 - w68*w71) + w47*(m_c*w70 + m_w*w70 - 2*w34*w46 + w63*w9 + 2*w64 + w65 - 2*w71*w8) + w49*(w0*w29 + w0*w35*w75 - w0*w4*w72 + w0*w73 + w11*w28*w7 - w24*w3*w31 + w30*w74 - w30 - w69*w74 + w69) - w59*w60 + w59*w76 - w61*w62 - w61*w67 + w62*w77 + w67*w77) + w14*(w45*(-m_w*w41*w7 - w43*w7) + w47*(-w3*w43 - w41*w46) + w49*(2*L*m_w*theta1_d*w0*w7 - w31*w40*w46))*(g*w3*w36 - m_c*w37 - w0*w21 - w2*w23 + w24 + w27*w36 - w27*w39 + w3*w35 + w34 + w37*w6)/L;  /* dlambda2/dt */
+}
+
+void crw_lambda2_du(const double *x, double u, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L3 = p[3];
+    const double phi = p[5];
+    (void)u;
+    const double w0 = sin(theta1);
+    const double w1 = cos(theta1);
+    const double w2 = w0*w1;
+    const double w3 = sin(phi);
+    const double w4 = cos(phi);
+    const double w5 = pow(w1, 2);
+    const double w6 = 2*w5;
+    const double w7 = pow(w4, 2);
+    const double w8 = m_c*w7;
+    const double w9 = m_c*w5;
+    const double w10 = m_c*w3;
+    const double w11 = w10*w2;
+    const double w12 = (1.0/2.0)*w1/((m_c + m_w + 2*w11*w4 + w6*w8 - w8 - w9)*cos(phi - theta1));
+    const double w13 = m_w*w4;
+    const double w14 = m_w*w3;
+    out[0] = w12*w3*(-m_c*w2*w4 + m_c*w3*w5 + m_w*w3*w5 - w10 - w13*w2 - w14) + w12*w4*(-w11 - w13*w5 - w14*w2 - w4*w9) + L_c*m_c*w12*(2*w0*w1*w7 - w2 - w3*w4*w6 + w3*w4)/L3;  /* dlambda2/du */
 }
 
 void crw_guards(const double *x, const double *p, double *out)
@@ -923,4 +1061,4 @@ void crw_outer_loop_basis(const double *p, double *VB)
     }
 }
 
-const char *const crw_param_names[13] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max"};
+const char *const crw_param_names[17] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max", "k", "c", "L_0", "phase_0"};

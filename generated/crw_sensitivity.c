@@ -224,36 +224,52 @@ void crw_sens_tracking_flow(const double *x, double t, const double *p, double *
     out[27] = 0;  /* d(dtheta1/dt)/d(f_c) */
     out[28] = 0;  /* d(dtheta1/dt)/d(K_P) */
     out[29] = 0;  /* d(dtheta1/dt)/d(K_D) */
-    out[30] = 0;  /* d(dL_c/dt)/d(m_w) */
-    out[31] = 0;  /* d(dL_c/dt)/d(m_c) */
-    out[32] = 0;  /* d(dL_c/dt)/d(L) */
-    out[33] = 0;  /* d(dL_c/dt)/d(L3) */
-    out[34] = 0;  /* d(dL_c/dt)/d(g) */
-    out[35] = 0;  /* d(dL_c/dt)/d(phi) */
-    out[36] = 0;  /* d(dL_c/dt)/d(A_m) */
-    out[37] = 0;  /* d(dL_c/dt)/d(f_c) */
-    out[38] = 0;  /* d(dL_c/dt)/d(K_P) */
-    out[39] = 0;  /* d(dL_c/dt)/d(K_D) */
-    out[40] = -w103 + w92*(-w118*w136 + w136*w86 + w138);  /* d(dtheta1_d/dt)/d(m_w) */
-    out[41] = w103*(w10 - w139 + w18 - w70 - 1) + w92*(-w1*w10 + 2*w10*w140 - w118*w145 + w138 - w140 + w145*w86 + w15 - w22*w32 + w5*w9 + w68*w85 - w87);  /* d(dtheta1_d/dt)/d(m_c) */
-    out[42] = w92*(2*m_c*w0*w10*w12*w4 + m_c*w0*w147*w27*w7 + m_c*w12*w7*w8 - w118*w147*w27 - w12*w17 - 2*w146*w20) - w88*w91/pow(L, 2);  /* d(dtheta1_d/dt)/d(L) */
-    out[43] = 0;  /* d(dtheta1_d/dt)/d(L3) */
-    out[44] = w92*(-w118*w148 + w118*w7 + w148*w86 + w16 - w23 + w44);  /* d(dtheta1_d/dt)/d(g) */
-    out[45] = w103*(-m_c*w99 + w129 + w150 - w25) + w92*(L*m_c*w10*w12 + 2*L*m_c*w12*w149*w18 + 2*g*m_c*w0*w7*w8 + m_c*w0*w151*w27*w7 - m_c*w13*w149 - w118*w151*w27 - w124 - w149*w6);  /* d(dtheta1_d/dt)/d(phi) */
-    out[46] = w92*(m_c*w0*w156*w27*w7 - w118*w156*w27);  /* d(dtheta1_d/dt)/d(A_m) */
-    out[47] = w92*(m_c*w0*w171*w27*w7 - w118*w171*w27);  /* d(dtheta1_d/dt)/d(f_c) */
-    out[48] = w92*(m_c*w0*w172*w27*w7 - w118*w172*w27);  /* d(dtheta1_d/dt)/d(K_P) */
-    out[49] = w92*(m_c*w0*w173*w27*w7 - w118*w173*w27);  /* d(dtheta1_d/dt)/d(K_D) */
-    out[50] = 0;  /* d(dL_c_d/dt)/d(m_w) */
-    out[51] = 0;  /* d(dL_c_d/dt)/d(m_c) */
-    out[52] = 0;  /* d(dL_c_d/dt)/d(L) */
-    out[53] = 0;  /* d(dL_c_d/dt)/d(L3) */
-    out[54] = 0;  /* d(dL_c_d/dt)/d(g) */
-    out[55] = 0;  /* d(dL_c_d/dt)/d(phi) */
-    out[56] = -w153 + w56 + w93;  /* d(dL_c_d/dt)/d(A_m) */
-    out[57] = 2*M_PI*A_m*K_D*w49 + 2*M_PI*A_m*K_P*t*w49 - K_D*w162 - w159*w81 - w165;  /* d(dL_c_d/dt)/d(f_c) */
-    out[58] = -L_c + w40;  /* d(dL_c_d/dt)/d(K_P) */
-    out[59] = -L_c_d + w52;  /* d(dL_c_d/dt)/d(K_D) */
+    out[30] = 0;  /* d(dtheta1/dt)/d(k) */
+    out[31] = 0;  /* d(dtheta1/dt)/d(c) */
+    out[32] = 0;  /* d(dtheta1/dt)/d(L_0) */
+    out[33] = 0;  /* d(dtheta1/dt)/d(phase_0) */
+    out[34] = 0;  /* d(dL_c/dt)/d(m_w) */
+    out[35] = 0;  /* d(dL_c/dt)/d(m_c) */
+    out[36] = 0;  /* d(dL_c/dt)/d(L) */
+    out[37] = 0;  /* d(dL_c/dt)/d(L3) */
+    out[38] = 0;  /* d(dL_c/dt)/d(g) */
+    out[39] = 0;  /* d(dL_c/dt)/d(phi) */
+    out[40] = 0;  /* d(dL_c/dt)/d(A_m) */
+    out[41] = 0;  /* d(dL_c/dt)/d(f_c) */
+    out[42] = 0;  /* d(dL_c/dt)/d(K_P) */
+    out[43] = 0;  /* d(dL_c/dt)/d(K_D) */
+    out[44] = 0;  /* d(dL_c/dt)/d(k) */
+    out[45] = 0;  /* d(dL_c/dt)/d(c) */
+    out[46] = 0;  /* d(dL_c/dt)/d(L_0) */
+    out[47] = 0;  /* d(dL_c/dt)/d(phase_0) */
+    out[48] = -w103 + w92*(-w118*w136 + w136*w86 + w138);  /* d(dtheta1_d/dt)/d(m_w) */
+    out[49] = w103*(w10 - w139 + w18 - w70 - 1) + w92*(-w1*w10 + 2*w10*w140 - w118*w145 + w138 - w140 + w145*w86 + w15 - w22*w32 + w5*w9 + w68*w85 - w87);  /* d(dtheta1_d/dt)/d(m_c) */
+    out[50] = w92*(2*m_c*w0*w10*w12*w4 + m_c*w0*w147*w27*w7 + m_c*w12*w7*w8 - w118*w147*w27 - w12*w17 - 2*w146*w20) - w88*w91/pow(L, 2);  /* d(dtheta1_d/dt)/d(L) */
+    out[51] = 0;  /* d(dtheta1_d/dt)/d(L3) */
+    out[52] = w92*(-w118*w148 + w118*w7 + w148*w86 + w16 - w23 + w44);  /* d(dtheta1_d/dt)/d(g) */
+    out[53] = w103*(-m_c*w99 + w129 + w150 - w25) + w92*(L*m_c*w10*w12 + 2*L*m_c*w12*w149*w18 + 2*g*m_c*w0*w7*w8 + m_c*w0*w151*w27*w7 - m_c*w13*w149 - w118*w151*w27 - w124 - w149*w6);  /* d(dtheta1_d/dt)/d(phi) */
+    out[54] = w92*(m_c*w0*w156*w27*w7 - w118*w156*w27);  /* d(dtheta1_d/dt)/d(A_m) */
+    out[55] = w92*(m_c*w0*w171*w27*w7 - w118*w171*w27);  /* d(dtheta1_d/dt)/d(f_c) */
+    out[56] = w92*(m_c*w0*w172*w27*w7 - w118*w172*w27);  /* d(dtheta1_d/dt)/d(K_P) */
+    out[57] = w92*(m_c*w0*w173*w27*w7 - w118*w173*w27);  /* d(dtheta1_d/dt)/d(K_D) */
+    out[58] = 0;  /* d(dtheta1_d/dt)/d(k) */
+    out[59] = 0;  /* d(dtheta1_d/dt)/d(c) */
+    out[60] = 0;  /* d(dtheta1_d/dt)/d(L_0) */
+    out[61] = 0;  /* d(dtheta1_d/dt)/d(phase_0) */
+    out[62] = 0;  /* d(dL_c_d/dt)/d(m_w) */
+    out[63] = 0;  /* d(dL_c_d/dt)/d(m_c) */
+    out[64] = 0;  /* d(dL_c_d/dt)/d(L) */
+    out[65] = 0;  /* d(dL_c_d/dt)/d(L3) */
+    out[66] = 0;  /* d(dL_c_d/dt)/d(g) */
+    out[67] = 0;  /* d(dL_c_d/dt)/d(phi) */
+    out[68] = -w153 + w56 + w93;  /* d(dL_c_d/dt)/d(A_m) */
+    out[69] = 2*M_PI*A_m*K_D*w49 + 2*M_PI*A_m*K_P*t*w49 - K_D*w162 - w159*w81 - w165;  /* d(dL_c_d/dt)/d(f_c) */
+    out[70] = -L_c + w40;  /* d(dL_c_d/dt)/d(K_P) */
+    out[71] = -L_c_d + w52;  /* d(dL_c_d/dt)/d(K_D) */
+    out[72] = 0;  /* d(dL_c_d/dt)/d(k) */
+    out[73] = 0;  /* d(dL_c_d/dt)/d(c) */
+    out[74] = 0;  /* d(dL_c_d/dt)/d(L_0) */
+    out[75] = 0;  /* d(dL_c_d/dt)/d(phase_0) */
 }
 
 void crw_sens_tracking_power(const double *x, double t, const double *p, double *out)
@@ -425,6 +441,10 @@ void crw_sens_tracking_power(const double *x, double t, const double *p, double 
     out[12] = -w93*(m_w*w129 - w10*w130 - w121*w3 - w121*w5 + w121*w53 + w121*w54 + w122*w43 + w122*w45 - w122*w6 - w122*w8 + w123*w64 + w124*w52 - w124*w55 - w124*w56 + w126*w3 + w126*w5 - w126*w53 - w126*w54 - w129*w87 - w13*w132*w43 + w130 - w131*w60 - w131*w61 - w132*w41*w6 + w133*w41*w47 + w133*w63 + w134*w60 + w134*w61 + w135*w136 + w136*w137);  /* d(P)/d(f_c) */
     out[13] = -w93*(A_m*m_c*w10*w26 + A_m*m_c*w13*w26 + 2*L_c*m_c*w10*w13 + 2*L_c*m_c*w12*w17*w20*w9 + L_c*m_c + L_c*m_w - w10*w138 - w13*w138 - w35*w55 - w42*w47 - w47 - w52);  /* d(P)/d(K_P) */
     out[14] = -w93*(2*M_PI*A_m*f_c*m_c*w10*w36 + 2*M_PI*A_m*f_c*m_c*w13*w36 + 2*L_c_d*m_c*w10*w13 + 2*L_c_d*m_c*w12*w17*w20*w9 + L_c_d*m_c + L_c_d*m_w - m_c*w39 - m_w*w39 - w0*w10 - w0*w13 - w135*w59 - w137*w59);  /* d(P)/d(K_D) */
+    out[15] = 0;  /* d(P)/d(k) */
+    out[16] = 0;  /* d(P)/d(c) */
+    out[17] = 0;  /* d(P)/d(L_0) */
+    out[18] = 0;  /* d(P)/d(phase_0) */
 }
 
 void crw_sens_tracking_force(const double *x, double t, const double *p, double *out)
@@ -610,6 +630,10 @@ void crw_sens_tracking_force(const double *x, double t, const double *p, double 
     out[13] = -w92*(w102*w143 - w104*w143 - w105*w146 - w106*w146 + w107*w149 + w112*w149 - w136*w2 - w136*w4 + w136*w52 + w136*w53 + w137*w42 + w137*w44 - w137*w5 - w137*w7 + w138*w62 + w139*w51 - w139*w54 - w139*w55 + w141*w2 + w141*w4 - w141*w52 - w141*w53 - w144*w9 + w144 - w145*w58 - w145*w59 + w147*w40*w46 + w147*w61 + w148*w58 + w148*w59);  /* d(u)/d(f_c) */
     out[14] = -w92*(A_m*m_c*w12*w25 + A_m*m_c*w25*w9 + 2*L_c*m_c*w11*w16*w19*w8 + 2*L_c*m_c*w12*w9 + L_c*m_c + L_c*m_w - w12*w150 - w150*w9 - w34*w54 - w41*w46 - w46 - w51);  /* d(u)/d(K_P) */
     out[15] = -w92*(2*M_PI*A_m*f_c*m_c*w12*w35 + 2*M_PI*A_m*f_c*m_c*w35*w9 + 2*L_c_d*m_c*w11*w16*w19*w8 + 2*L_c_d*m_c*w12*w9 + L_c_d*m_c + L_c_d*m_w - w102*w37 - w107*w56 - w111*w57 - w12*w151 - w151*w9 - w37*w96);  /* d(u)/d(K_D) */
+    out[16] = 0;  /* d(u)/d(k) */
+    out[17] = 0;  /* d(u)/d(c) */
+    out[18] = 0;  /* d(u)/d(L_0) */
+    out[19] = 0;  /* d(u)/d(phase_0) */
 }
 
 void crw_sens_tracking_lambda2(const double *x, double t, const double *p, double *out)
@@ -975,6 +999,10 @@ void crw_sens_tracking_lambda2(const double *x, double t, const double *p, doubl
     out[13] = w116*(w197*w319 + w198*w319 + w319*w92 + w32*w320) + w147*(-w1*w320 + w143*w321 + w202*w319 + w203*w319 - w204*w319 + w320) + w196*(-w159*w319 + w162*w319 - w188*w319 + w321);  /* d(lambda2)/d(f_c) */
     out[14] = w116*(w197*w323 + w198*w323 + w32*w324 + w323*w92) + w147*(-w1*w324 + w143*w325 + w202*w323 + w203*w323 - w204*w323 + w324) + w196*(-w159*w323 + w162*w323 - w188*w323 + w325);  /* d(lambda2)/d(K_P) */
     out[15] = w116*(w197*w328 + w198*w328 + w32*w329 + w328*w92) + w147*(-w1*w329 + w143*w330 + w202*w328 + w203*w328 - w204*w328 + w329) + w196*(-w159*w328 + w162*w328 - w188*w328 + w330);  /* d(lambda2)/d(K_D) */
+    out[16] = 0;  /* d(lambda2)/d(k) */
+    out[17] = 0;  /* d(lambda2)/d(c) */
+    out[18] = 0;  /* d(lambda2)/d(L_0) */
+    out[19] = 0;  /* d(lambda2)/d(phase_0) */
 }
 
 void crw_sens_impact(const double *x, const double *p, double *out)
@@ -1037,36 +1065,52 @@ void crw_sens_impact(const double *x, const double *p, double *out)
     out[27] = 0;  /* d(theta1+)/d(f_c) */
     out[28] = 0;  /* d(theta1+)/d(K_P) */
     out[29] = 0;  /* d(theta1+)/d(K_D) */
-    out[30] = 0;  /* d(L_c+)/d(m_w) */
-    out[31] = 0;  /* d(L_c+)/d(m_c) */
-    out[32] = 0;  /* d(L_c+)/d(L) */
-    out[33] = 0;  /* d(L_c+)/d(L3) */
-    out[34] = 0;  /* d(L_c+)/d(g) */
-    out[35] = 0;  /* d(L_c+)/d(phi) */
-    out[36] = 0;  /* d(L_c+)/d(A_m) */
-    out[37] = 0;  /* d(L_c+)/d(f_c) */
-    out[38] = 0;  /* d(L_c+)/d(K_P) */
-    out[39] = 0;  /* d(L_c+)/d(K_D) */
-    out[40] = w14*(w4 - 1) - w16;  /* d(theta1_d+)/d(m_w) */
-    out[41] = w0*w14 - w0*w16;  /* d(theta1_d+)/d(m_c) */
-    out[42] = 0;  /* d(theta1_d+)/d(L) */
-    out[43] = 0;  /* d(theta1_d+)/d(L3) */
-    out[44] = 0;  /* d(theta1_d+)/d(g) */
-    out[45] = 0;  /* d(theta1_d+)/d(phi) */
-    out[46] = 0;  /* d(theta1_d+)/d(A_m) */
-    out[47] = 0;  /* d(theta1_d+)/d(f_c) */
-    out[48] = 0;  /* d(theta1_d+)/d(K_P) */
-    out[49] = 0;  /* d(theta1_d+)/d(K_D) */
-    out[50] = -w18 + w3*(L_c_d + w17);  /* d(L_c_d+)/d(m_w) */
-    out[51] = -w0*w18 + w3*(L_c_d*w0 + w17);  /* d(L_c_d+)/d(m_c) */
-    out[52] = w3*(w10*w19 + w19*w5);  /* d(L_c_d+)/d(L) */
-    out[53] = 0;  /* d(L_c_d+)/d(L3) */
-    out[54] = 0;  /* d(L_c_d+)/d(g) */
-    out[55] = 0;  /* d(L_c_d+)/d(phi) */
-    out[56] = 0;  /* d(L_c_d+)/d(A_m) */
-    out[57] = 0;  /* d(L_c_d+)/d(f_c) */
-    out[58] = 0;  /* d(L_c_d+)/d(K_P) */
-    out[59] = 0;  /* d(L_c_d+)/d(K_D) */
+    out[30] = 0;  /* d(theta1+)/d(k) */
+    out[31] = 0;  /* d(theta1+)/d(c) */
+    out[32] = 0;  /* d(theta1+)/d(L_0) */
+    out[33] = 0;  /* d(theta1+)/d(phase_0) */
+    out[34] = 0;  /* d(L_c+)/d(m_w) */
+    out[35] = 0;  /* d(L_c+)/d(m_c) */
+    out[36] = 0;  /* d(L_c+)/d(L) */
+    out[37] = 0;  /* d(L_c+)/d(L3) */
+    out[38] = 0;  /* d(L_c+)/d(g) */
+    out[39] = 0;  /* d(L_c+)/d(phi) */
+    out[40] = 0;  /* d(L_c+)/d(A_m) */
+    out[41] = 0;  /* d(L_c+)/d(f_c) */
+    out[42] = 0;  /* d(L_c+)/d(K_P) */
+    out[43] = 0;  /* d(L_c+)/d(K_D) */
+    out[44] = 0;  /* d(L_c+)/d(k) */
+    out[45] = 0;  /* d(L_c+)/d(c) */
+    out[46] = 0;  /* d(L_c+)/d(L_0) */
+    out[47] = 0;  /* d(L_c+)/d(phase_0) */
+    out[48] = w14*(w4 - 1) - w16;  /* d(theta1_d+)/d(m_w) */
+    out[49] = w0*w14 - w0*w16;  /* d(theta1_d+)/d(m_c) */
+    out[50] = 0;  /* d(theta1_d+)/d(L) */
+    out[51] = 0;  /* d(theta1_d+)/d(L3) */
+    out[52] = 0;  /* d(theta1_d+)/d(g) */
+    out[53] = 0;  /* d(theta1_d+)/d(phi) */
+    out[54] = 0;  /* d(theta1_d+)/d(A_m) */
+    out[55] = 0;  /* d(theta1_d+)/d(f_c) */
+    out[56] = 0;  /* d(theta1_d+)/d(K_P) */
+    out[57] = 0;  /* d(theta1_d+)/d(K_D) */
+    out[58] = 0;  /* d(theta1_d+)/d(k) */
+    out[59] = 0;  /* d(theta1_d+)/d(c) */
+    out[60] = 0;  /* d(theta1_d+)/d(L_0) */
+    out[61] = 0;  /* d(theta1_d+)/d(phase_0) */
+    out[62] = -w18 + w3*(L_c_d + w17);  /* d(L_c_d+)/d(m_w) */
+    out[63] = -w0*w18 + w3*(L_c_d*w0 + w17);  /* d(L_c_d+)/d(m_c) */
+    out[64] = w3*(w10*w19 + w19*w5);  /* d(L_c_d+)/d(L) */
+    out[65] = 0;  /* d(L_c_d+)/d(L3) */
+    out[66] = 0;  /* d(L_c_d+)/d(g) */
+    out[67] = 0;  /* d(L_c_d+)/d(phi) */
+    out[68] = 0;  /* d(L_c_d+)/d(A_m) */
+    out[69] = 0;  /* d(L_c_d+)/d(f_c) */
+    out[70] = 0;  /* d(L_c_d+)/d(K_P) */
+    out[71] = 0;  /* d(L_c_d+)/d(K_D) */
+    out[72] = 0;  /* d(L_c_d+)/d(k) */
+    out[73] = 0;  /* d(L_c_d+)/d(c) */
+    out[74] = 0;  /* d(L_c_d+)/d(L_0) */
+    out[75] = 0;  /* d(L_c_d+)/d(phase_0) */
 }
 
 void crw_sens_guard(const double *p, double *out)
@@ -1086,19 +1130,27 @@ void crw_sens_guard(const double *p, double *out)
     out[11] = 0;  /* d(guard)/d(f_c) */
     out[12] = 0;  /* d(guard)/d(K_P) */
     out[13] = 0;  /* d(guard)/d(K_D) */
-    out[14] = 0;  /* d(theta1+)/d(m_w) */
-    out[15] = 0;  /* d(theta1+)/d(m_c) */
-    out[16] = 0;  /* d(theta1+)/d(L) */
-    out[17] = 0;  /* d(theta1+)/d(L3) */
-    out[18] = 0;  /* d(theta1+)/d(g) */
-    out[19] = 1;  /* d(theta1+)/d(phi) */
-    out[20] = 0;  /* d(theta1+)/d(A_m) */
-    out[21] = 0;  /* d(theta1+)/d(f_c) */
-    out[22] = 0;  /* d(theta1+)/d(K_P) */
-    out[23] = 0;  /* d(theta1+)/d(K_D) */
+    out[14] = 0;  /* d(guard)/d(k) */
+    out[15] = 0;  /* d(guard)/d(c) */
+    out[16] = 0;  /* d(guard)/d(L_0) */
+    out[17] = 0;  /* d(guard)/d(phase_0) */
+    out[18] = 0;  /* d(theta1+)/d(m_w) */
+    out[19] = 0;  /* d(theta1+)/d(m_c) */
+    out[20] = 0;  /* d(theta1+)/d(L) */
+    out[21] = 0;  /* d(theta1+)/d(L3) */
+    out[22] = 0;  /* d(theta1+)/d(g) */
+    out[23] = 1;  /* d(theta1+)/d(phi) */
+    out[24] = 0;  /* d(theta1+)/d(A_m) */
+    out[25] = 0;  /* d(theta1+)/d(f_c) */
+    out[26] = 0;  /* d(theta1+)/d(K_P) */
+    out[27] = 0;  /* d(theta1+)/d(K_D) */
+    out[28] = 0;  /* d(theta1+)/d(k) */
+    out[29] = 0;  /* d(theta1+)/d(c) */
+    out[30] = 0;  /* d(theta1+)/d(L_0) */
+    out[31] = 0;  /* d(theta1+)/d(phase_0) */
 }
 
-const int crw_sens_param_index[10] = {0, 1, 2, 3, 4, 5, 7, 8, 9, 10};
+const int crw_sens_param_index[14] = {0, 1, 2, 3, 4, 5, 7, 8, 9, 10, 13, 14, 15, 16};
 
 const crw_sens_drive_t crw_sens_drives[1] = {{crw_sens_tracking_flow, crw_sens_tracking_power, crw_sens_tracking_force, crw_sens_tracking_lambda2}};
 const char *const crw_sens_drive_names[1] = {"tracking"};

@@ -29,16 +29,17 @@ import numpy as np
 from . import kernel
 from .descriptors import step_length
 from .orbits import LONGEST_STEP, Gait, find_gait
-from .params import Params
+from .params import DRIVE_DEFAULTS, Params
 from .simulate import simulate
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
 #: each (m_w = 2 m1 + m3, Section 2.1).
 DERIVED = {"m_w": {"m1": 2.0, "m3": 1.0}}
-#: Every continuous Params field the kernel's dynamics use, in Params' order.
+#: Every continuous Params field the tracking drive's dynamics use, in Params' order (the
+#: other drives' parameters, DRIVE_DEFAULTS, do not enter it).
 PARAMETERS: tuple[str, ...] = tuple(
     f.name for f in fields(Params)
-    if f.name in kernel.SENSITIVITY_PARAMETERS
+    if (f.name in kernel.SENSITIVITY_PARAMETERS and f.name not in DRIVE_DEFAULTS)
     or any(f.name in parts for parts in DERIVED.values()))
 #: The per-gait quantities with gradients (the shared definitions of issue 14).
 QUANTITIES = ("speed", "period", "work", "work_positive", "work_absolute", "mean_power",

@@ -70,9 +70,10 @@ static double L_c_ddd(event_point_t *pt)
 }
 
 /* lambda2 (Section 2.1) and its rate along the flow, both generated. Under tracking
- * (either path: the control makes L_c-ddot = v) from the compact form, u eliminated
- * through L_c-ddot = v, whose rate derive/ takes along the closed loop and L_d of
- * Eq (26), once per point; for the passive walker along Eq (10) at u = 0. */
+ * (either path, and the phase reset: the control makes L_c-ddot = v) from the compact
+ * form, u eliminated through L_c-ddot = v, whose rate derive/ takes along the closed loop
+ * and L_d of Eq (26), once per point; for the passive walker along Eq (10) at u = 0, and
+ * for the spring-damper with u's own rate. */
 static const double *compact_lambda2(event_point_t *pt)
 {
     if (!pt->have_lambda2) {
@@ -92,10 +93,13 @@ static double lambda2_value(event_point_t *pt)
 
 static double lambda2_rate(event_point_t *pt)
 {
-    double rate;
-    if (pt->c->mode != CRW_MODE_PASSIVE) return compact_lambda2(pt)[1];
-    crw_lambda2_rate(pt->x, 0.0, pt->c->p, &rate);
-    return rate;
+    double rate, du, u_d;
+    if (plant_forced(pt->c)) return compact_lambda2(pt)[1];
+    const double u = actuator_and_rate(pt->x, pt->Ld, pt->c, &u_d);
+    crw_lambda2_rate(pt->x, u, pt->c->p, &rate);
+    if (pt->c->mode == CRW_MODE_PASSIVE) return rate;
+    crw_lambda2_du(pt->x, u, pt->c->p, &du);        /* u varies along the flow */
+    return rate + du * u_d;
 }
 
 /* The machine's limits (generated margins). */
@@ -135,8 +139,10 @@ static void mark_t_c(crw_step_t *step, double t, double g_split)
 
 static void mark_lambda2_min(crw_step_t *step, double t, double lambda2)
 {
-    (void)t;
-    if (lambda2 < step->lambda2_min) step->lambda2_min = lambda2;
+    if (lambda2 < step->lambda2_min) {
+        step->lambda2_min = lambda2;
+        step->t_lambda2_min = t;
+    }
 }
 
 /* The extrema of lambda2, theta1, L_c and L_c-dot are events so that a dip of
@@ -352,5 +358,12 @@ void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double 
     flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
     saltation_step(Phi, c->f0, fm, D, J);
+    if (c->mode == CRW_MODE_PHASE_RESET) {
+        /* The flow depends on t only through t - t_r, and t_r is the step's start: a
+         * later start shifts the whole step in time (dx+/dt0 = 0, dt_i/dt0 = 1), where
+         * saltation_step's -Phi f0 assumes a forcing fixed in absolute time. */
+        J[3] = J[7] = J[11] = 0.0;
+        J[15] = 1.0;
+    }
     mat4_left_multiply(J, jac);
 }
