@@ -1,0 +1,324 @@
+"""The design method the paper aims for (issue 14): the wobbling mass's parameters that
+make the best gait, under the machine's limits.
+
+``optimize`` finds the gait (orbits.find_gait) over a coarse brute-force grid of the
+varied parameters through the sweep engine's executors (design_grid), starts SLSQP
+(scipy.optimize) on scaled variables from the best few feasible grid points, with the
+exact gradients of crw_sym.sensitivity, and returns the best of the local optima with
+its active constraints and their Lagrange multipliers (design_kkt) and whether the
+optimal gait attracts (design_reach). ``pareto`` (crw_sym.pareto) builds on it.
+
+Every constraint is written g >= 0 (design_problem.CONSTRAINTS). A Lagrange multiplier
+lambda_i >= 0 is what one more unit of the limit i buys: the objective improves (speed
+rises, a cost falls) by lambda_i per unit the limit is relaxed, in the objective's unit
+per the limit's unit (m/s per N of force limit, for instance).
+"""
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from . import design_kkt, design_reach
+from .design_grid import Grid, Point, evaluate, grid_search
+from .design_problem import Constraints, Problem, problem
+from .efficiency import Efficiency
+from .executors import run_batches
+from .orbits import Gait, GaitError
+from .params import Params
+from .progress import Progress
+
+#: Grid points of the coarse search per varied parameter, by default.
+GRID = 7
+
+#: Feasible grid points that start a local optimisation.
+STARTS = 3
+
+#: A new gait off the prediction by more than BRANCH times the predicted step (plus
+#: BRANCH_FLOOR, in the units of z) is taken for another branch.
+BRANCH = 0.5
+BRANCH_FLOOR = 1e-6
+
+#: SLSQP's iterations per start, and its tolerance on the scaled objective.
+MAX_ITER = 60
+FTOL = 1e-10
+
+
+class NoFeasibleDesign(GaitError):
+    """No point of the search meets the constraints; ``closest`` is the grid point that
+    comes nearest (the least total violation of the scaled constraints), or None when
+    no gait was found at all."""
+
+    def __init__(self, message: str, grid: Grid, closest: Point | None):
+        super().__init__(message)
+        self.grid, self.closest = grid, closest
+
+
+@dataclass(frozen=True)
+class Local:
+    """One local optimisation: where it started and ended, its objective and whether
+    the end meets every constraint."""
+
+    start: dict[str, float]
+    x: dict[str, float]
+    value: float
+    feasible: bool
+    iterations: int
+    message: str
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """The answer of ``optimize``.
+
+    Attributes
+    ----------
+    objective : str
+        The objective's name (design_problem.OBJECTIVES).
+    value : float
+        Its value at the optimum, in its unit (design_problem.OBJECTIVES).
+    x : dict of str to float
+        The optimal values of the varied parameters, in their units (Params.RANGES).
+    params : Params
+        ``base`` with ``x``.
+    gait : Gait
+        The optimal gait: z, multipliers.
+    efficiency : Efficiency
+        Its efficiency.
+    constraints : dict of str to float
+        Every constraint's g >= 0, in its unit (design_problem.CONSTRAINTS), bounds
+        (``bound:NAME:low`` / ``bound:NAME:high``) included.
+    active : tuple of str
+        The constraints that bind at the optimum.
+    multipliers : dict of str to float
+        The Lagrange multiplier of each active constraint: the objective's improvement
+        per unit the limit is relaxed (units: ``multiplier_units``).
+    multiplier_units : dict of str to str
+        Their units.
+    kkt_residual : float
+        |grad f - sum lambda_i grad g_i| / |grad f| over the active set (0 when the
+        active set explains the gradient exactly).
+    reached_from_eq27 : bool
+        The run from Eq (27) (Params.initial_state) settles on this gait.
+    basin_fraction : float
+        The share of design_reach.N_BASIN perturbed starts around the gait that settle
+        on it.
+    locals : tuple of Local
+        Every local optimisation, in the order of its start.
+    grid : Grid
+        The coarse search.
+    """
+
+    objective: str
+    value: float
+    x: dict[str, float]
+    params: Params
+    gait: Gait
+    efficiency: Efficiency
+    constraints: dict[str, float]
+    active: tuple[str, ...]
+    multipliers: dict[str, float]
+    multiplier_units: dict[str, str]
+    kkt_residual: float
+    reached_from_eq27: bool
+    basin_fraction: float
+    locals: tuple[Local, ...]
+    grid: Grid
+
+
+def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
+             constraints: Constraints | Mapping[str, float] | None = None,
+             gait: int | tuple[int, int] = (1, 1), base: Params | None = None,
+             grid: int | Sequence[int] | Grid = GRID, starts: int = STARTS,
+             workers: int | None = None, executor=None, progress: bool = False) -> Optimum:
+    """The best gait over ``vary`` under ``constraints``.
+
+    Parameters
+    ----------
+    objective : str
+        "speed" (maximised) [m/s], or "cost_of_transport", "specific_resistance",
+        "total_cost_of_transport" (minimised) [dimensionless] (crw_sym.efficiency).
+    vary : dict of str to (float, float)
+        The varied parameters (names of Params.RANGES) and their bounds (low, high),
+        low < high, in the parameter's unit and within its range.
+    constraints : Constraints or dict, optional
+        The limits (design_problem.Constraints: rho, lambda2_margin [N], u_max [N],
+        rail [m], speed_min [m/s], cost_max); default: stable (rho = 1) and nothing else.
+    gait : (int, int) or int, optional
+        (n, m): the n:m gait of the tracking drive; n: an n-step autonomous gait (the
+        spring and phase-reset drives). Default (1, 1).
+    base : Params, optional
+        The walker; the varied parameters are replaced. Default Table 1.
+    grid : int, sequence of int, or Grid, optional
+        Points per varied parameter of the coarse search (one for all, or one each), or
+        a search already made by design_grid.grid_search over the same ``vary``.
+        Default GRID.
+    starts : int, optional
+        Grid points that start a local optimisation, >= 1; default STARTS.
+    workers : int, optional
+        Threads; default every core. The answer does not depend on it.
+    executor : concurrent.futures.Executor, optional
+        Instead of the threads: e.g. a dask.distributed client's executor.
+    progress : bool, optional
+        Progress bars on stderr.
+
+    Returns
+    -------
+    Optimum
+
+    Raises
+    ------
+    ValueError
+        An unknown objective, parameter or constraint, bounds outside Params.RANGES or
+        low >= high, a grid of the wrong size: naming the thing, its value and what is
+        allowed.
+    NoFeasibleDesign
+        No point of the search meets the constraints (with the closest one).
+    """
+    prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
+    found = grid if isinstance(grid, Grid) else grid_search(
+        prob.base, prob.bounds, prob.gait, grid, workers=workers, executor=executor,
+        progress=progress)
+    if found.names != prob.names:
+        raise ValueError(f"grid: searched over {found.names}, not vary = {prob.names}")
+    return solve(prob, found, _starting_points(prob, found, starts), workers=workers,
+                 executor=executor, progress=progress)
+
+
+def _starting_points(prob: Problem, found: Grid, starts: int) -> list[Point]:
+    """The best ``starts`` feasible points by objective (ties by grid order), or, when
+    none is feasible, the ``starts`` closest to feasibility."""
+    if int(starts) < 1:
+        raise ValueError(f"starts = {starts!r}: must be >= 1")
+    points = [q for q in found.points if q.gait is not None]
+    feasible = [q for q in points if prob.feasible(q.quantities)]
+    if feasible:
+        return sorted(feasible, key=lambda q: prob.minimised(q.quantities))[:starts]
+    return sorted(points, key=lambda q: prob.violation(q.quantities))[:starts]
+
+
+def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
+          executor=None, progress: bool = False) -> Optimum:
+    """SLSQP from each of ``starts`` (on the executor, one task each), the best feasible
+    end (ties by the order of ``starts``) with its KKT multipliers and reach. Raises
+    NoFeasibleDesign when no end is feasible."""
+    if not starts:
+        raise NoFeasibleDesign(f"no gait found at any of the {len(found.points)} grid points "
+                               f"over {dict(prob.bounds)}", found, None)
+    bar = Progress(len(starts), "local optima", unit="starts") if progress else None
+    ends: dict[int, tuple[Local, Point]] = {}
+    for done in run_batches(_local_batch, list(enumerate(starts)), (prob,), workers=workers,
+                            executor=executor, batch_size=1):
+        ends.update(done)
+        if bar is not None:
+            bar.update(len(done))
+    ordered = [ends[i] for i in range(len(starts))]
+    good = [(local, point) for local, point in ordered if local.feasible]
+    if not good:
+        closest = min(starts, key=lambda q: prob.violation(q.quantities))
+        raise NoFeasibleDesign(
+            f"no feasible gait: {len(starts)} local optimisations from the grid over "
+            f"{dict(prob.bounds)} end outside the constraints {prob.constraints.record()}; "
+            f"closest grid point {prob.x_dict(closest.x)} violates by "
+            f"{prob.violation(closest.quantities):.3g} (scaled)", found, closest)
+    local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
+    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found)
+
+
+def _local_batch(batch, prob: Problem) -> dict[int, tuple[Local, Point]]:
+    return {i: local(prob, start) for i, start in batch}
+
+
+def local(prob: Problem, start: Point) -> tuple[Local, Point]:
+    """SLSQP from the grid point ``start`` on the scaled variables s = (x - low) / (high
+    - low) in [0, 1], with exact gradients; each gait solve seeded by the last gait
+    found, a failed solve answered as infeasible (so that the line search backtracks)."""
+    from scipy.optimize import minimize
+
+    track = _Track(prob, start)
+    result = minimize(track.objective, prob.scaled(start.x), jac=True, method="SLSQP",
+                      bounds=[(0.0, 1.0)] * len(prob.names),
+                      constraints=[{"type": "ineq", "fun": track.constraints,
+                                    "jac": track.jacobian}],
+                      options={"maxiter": MAX_ITER, "ftol": FTOL})
+    end, first = track.point(np.clip(result.x, 0.0, 1.0)), track.point(prob.scaled(start.x))
+    improved = end.gait is not None and prob.feasible(end.quantities) \
+        and prob.minimised(end.quantities) <= prob.minimised(first.quantities)
+    if end.gait is None or prob.feasible(first.quantities) and not improved:
+        end = first             # SLSQP ended nowhere better than its feasible start
+    feasible = end.gait is not None and prob.feasible(end.quantities)
+    value = prob.value(end.quantities) if end.gait is not None else math.nan
+    return Local(prob.x_dict(start.x), prob.x_dict(end.x), value, feasible,
+                 int(result.nit), str(result.message)), end
+
+
+class _Track:
+    """The objective and constraints of one local optimisation at scaled points, each
+    point evaluated once (gait, efficiency, sensitivities), seeded by the last gait found
+    and its tangent dz/dx; a gait that lands farther than BRANCH times the predicted
+    step from the prediction is another branch, and counts as no gait."""
+
+    def __init__(self, prob: Problem, start: Point):
+        self.prob, self.last = prob, start
+        self.size = abs(prob.value(start.quantities)) or 1.0
+        self.cache: dict[bytes, Point] = {}
+
+    def point(self, s: np.ndarray) -> Point:
+        key = np.asarray(s, dtype=float).tobytes()
+        if key not in self.cache:
+            x = self.prob.unscaled(s)
+            last = self.last
+            step = last.dz_dx @ (x - last.x) if last.dz_dx is not None else np.zeros(4)
+            q = evaluate(self.prob.base, self.prob.names, x, self.prob.gait, last.gait.z + step,
+                         sensitivity=True)
+            if q.gait is not None and not on_branch(q.gait.z, last.gait.z, step):
+                q = replace(q, gait=None, error="Newton left the branch of the last gait")
+            if q.gait is not None:
+                self.last = q
+            self.cache[key] = q
+        return self.cache[key]
+
+    def objective(self, s):
+        q = self.point(s)
+        return self.prob.scaled_objective(q if q.gait is not None else self.last, self.size)
+
+    def constraints(self, s):
+        q = self.point(s)
+        if q.gait is None:
+            return self._lost(s)[0]
+        return self.prob.scaled_constraints(q)[0]
+
+    def jacobian(self, s):
+        q = self.point(s)
+        if q.gait is None:
+            return self._lost(s)[1]
+        return self.prob.scaled_constraints(q)[1]
+
+    def _lost(self, s):
+        """No gait at s: every constraint negative, growing with the distance from the
+        last gait found, and pointing back to it."""
+        back = np.asarray(s, dtype=float) - self.prob.scaled(self.last.x)
+        distance = float(np.linalg.norm(back)) or 1e-12
+        n = len(self.prob.scaled_constraints(self.last)[0])
+        return (np.full(n, -distance), np.tile(-back / distance, (n, 1)))
+
+
+def on_branch(z, z_last, step) -> bool:
+    """z (L_c, theta1_d, L_c_d; the time aside) lies within BRANCH times the predicted
+    step of the prediction z_last + step, or within BRANCH_FLOOR of it."""
+    miss = float(np.linalg.norm(z[:3] - z_last[:3] - step[:3]))
+    return miss <= BRANCH * float(np.linalg.norm(step[:3])) + BRANCH_FLOOR
+
+
+def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid) -> Optimum:
+    kkt = design_kkt.multipliers(prob, best)
+    reach = design_reach.reach(best.gait, best.efficiency.period, prob.autonomous)
+    return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
+                   best.params, best.gait, best.efficiency, prob.all_constraints(best),
+                   kkt.active, kkt.multipliers, kkt.units, kkt.residual, reach.from_eq27,
+                   reach.basin_fraction, locals_, found)
+
+
+def relaxed(prob: Problem, **limits: float) -> Problem:
+    """``prob`` with some limits of its Constraints changed (e.g. ``u_max=61.0``)."""
+    return replace(prob, constraints=replace(prob.constraints, **limits))
