@@ -11,6 +11,9 @@
   convergence, on both integration paths.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
+- test_design, test_design_cli: the design optimiser on problems with known answers
+  (the active limit, its KKT multiplier against a finite difference), its determinism
+  and its refusals; `crw optimize` and `crw pareto` end to end (marker ``workflow``).
 - test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the
   workflows, the generated docs and the examples end to end (marker ``workflow``);
   test_hostile_inputs, test_properties, test_files, test_progress: bad input, random
@@ -28,7 +31,7 @@ sys.path.insert(0, str(Path(__file__).with_name("support")))
 
 #: Modules whose every test is a command-line workflow end to end, and single tests that
 #: run the command line in processes of their own.
-WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues"}
+WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues", "test_design_cli"}
 WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once",
                   "test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly"}
 #: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.

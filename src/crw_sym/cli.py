@@ -13,13 +13,25 @@ import traceback
 from dataclasses import fields
 from pathlib import Path
 
-from . import __version__, basins, continuation, hysteresis, options, procedures, sweep, tongues
+from . import (
+    __version__,
+    basins,
+    continuation,
+    design,
+    hysteresis,
+    options,
+    pareto,
+    procedures,
+    sweep,
+    tongues,
+)
 from .commands import COMMANDS
 from .descriptors import MID_STANCE
+from .design_problem import OBJECTIVES
 from .executors import CONNECT_TIMEOUT, SchedulerError
 from .files import OutputError
 from .orbits import GaitError
-from .params import Params
+from .params import RANGES, Params
 from .store import StoreError
 
 PARAM_NAMES = tuple(f.name for f in fields(Params))
@@ -29,7 +41,8 @@ PARAM_NAMES = tuple(f.name for f in fields(Params))
 T_END = 120.0
 
 #: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
-DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate")
+DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate", "optimize",
+           "pareto")
 
 
 def _assignment(text):
@@ -114,6 +127,54 @@ def _add_psi(parser):
                         help="the reading of mid-stance t_w that Figs 7 and 11 draw psi with: "
                         "vertical (theta1 = 0, the body CoM highest: the paper's figures; "
                         "default) or floor (theta1 = phi, farthest from the floor: its text)")
+
+
+def _interval(text):
+    """NAME=LOW:HIGH of --vary, NAME a parameter with a range (Params.RANGES)."""
+    name, sep, span = text.partition("=")
+    low, colon, high = span.partition(":")
+    if not sep or not colon or name not in RANGES:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected NAME=LOW:HIGH with NAME one of {', '.join(RANGES)}")
+    try:
+        return name, (float(low), float(high))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: {span!r} is not LOW:HIGH") from None
+
+
+def _gait_spec(text):
+    """N:M (the tracking drive's n:m gait) or N (an autonomous n-step gait)."""
+    try:
+        spec = tuple(int(v) for v in text.split(":"))
+    except ValueError:
+        spec = ()
+    if len(spec) not in (1, 2) or min(spec) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected N:M or N, integers >= 1")
+    return spec if len(spec) == 2 else spec[0]
+
+
+def _add_design(parser):
+    """The options of design.optimize and pareto.pareto beside --set and --out."""
+    parser.add_argument("--vary", type=_interval, action="append", required=True,
+                        metavar="NAME=LOW:HIGH",
+                        help="a parameter to vary and its bounds (repeat for more)")
+    parser.add_argument("--gait", type=_gait_spec, default=(1, 1), metavar="N:M",
+                        help="the tracking drive's n:m gait, or N steps of an autonomous "
+                        "drive (1:1)")
+    parser.add_argument("--grid", type=_positive_int, nargs="+", default=[design.GRID],
+                        metavar="K", help="points of the coarse search per varied parameter, "
+                        "one for all or one each (%(default)s)")
+    for option, unit, what in (("rho", "", "largest Floquet multiplier modulus (default 1)"),
+                               ("lambda2-margin", "N", "least ground reaction lambda2 "
+                                "(default 0)"),
+                               ("u-max", "N", "largest peak actuator force |u| (default none)"),
+                               ("rail", "m", "largest travel of the wobbling mass, L_c max - "
+                                "min (default none)"),
+                               ("speed-min", "m/s", "least walking speed (default none)"),
+                               ("cost-max", "", "largest cost of transport (default none)")):
+        parser.add_argument(f"--{option}", type=float, metavar=unit or "VALUE",
+                            help=f"constraint: the {what}")
+    _add_executor(parser)
 
 
 def _add_max_points(parser, what):
@@ -242,6 +303,23 @@ def _parser():
     ba.add_argument("--steps", type=_positive_int, default=a.n_steps,
                     help="recorded steps per run (%(default)s)")
     _add_executor(ba)
+
+    op = _command(sub, "optimize", "the best gait over varied parameters under limits",
+                  "Finds the gait over a coarse grid of --vary, runs SLSQP with exact "
+                  "gradients from the best feasible points, and reports the optimum, the "
+                  "active constraints with their Lagrange multipliers and its reach; writes "
+                  "OUT/optimum_....json, .csv (+ .csv.json) and .png.", json=True)
+    op.add_argument("--objective", default="speed", choices=list(OBJECTIVES),
+                    help="the quantity maximised (speed) or minimised (a cost) (%(default)s)")
+    _add_design(op)
+
+    pa = _command(sub, "pareto", "least cost of transport against speed: the Pareto front",
+                  "The epsilon-constraint method over a grid of speeds from the cheapest "
+                  "gait's to the fastest's; writes OUT/pareto_....json, .csv (+ .csv.json) "
+                  "and .png.", json=True)
+    pa.add_argument("--speeds", type=_positive_int, default=pareto.N_SPEEDS,
+                    help="speeds of the front, both ends included (%(default)s)")
+    _add_design(pa)
 
     si = _command(sub, "simulate", "one run: status, steps and entrainment",
                   "One run from Eq (27); with --out, its steps saved as OUT/run_....sqlite.",

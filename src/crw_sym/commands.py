@@ -7,10 +7,13 @@ stderr, none with ``--quiet``.
 """
 import shlex
 import sys
+from dataclasses import fields
 
 from . import (
     basins,
     continuation,
+    design,
+    design_export,
     hysteresis,
     jsonable,
     procedures,
@@ -21,8 +24,10 @@ from . import (
 )
 from .executors import scheduler
 from .export import write_csv
+from .files import check_output
 from .orbits import find_gait
 from .params import Params
+from .pareto import pareto
 from .simulate import simulate
 from .store import Store
 
@@ -175,7 +180,55 @@ def cmd_animate(args):
     print(f"written: {', '.join(map(str, files))}")
 
 
+def _limits(args):
+    """The constraints of --rho, --lambda2-margin, --u-max, --rail, --speed-min, --cost-max
+    (those given)."""
+    return {f.name: getattr(args, f.name) for f in fields(design.Constraints)
+            if getattr(args, f.name, None) is not None}
+
+
+def _design(args):
+    """The arguments of design.optimize and pareto.pareto from the options."""
+    return {"constraints": _limits(args), "gait": args.gait, "base": _params(args),
+            "grid": args.grid if len(args.grid) > 1 else args.grid[0],
+            "workers": args.workers, "progress": not args.quiet}
+
+
+def _written(args, stem, document, write_csv, figure, text):
+    """JSON, CSV (with its sidecar) and the figure of a design command, into --out."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    paths = {kind: args.out / f"{stem}.{kind}" for kind in ("json", "csv", "png")}
+    for path in paths.values():        # refused before anything is written
+        check_output(path, name="--out")
+    design_export.write_json(paths["json"], document)
+    write_csv(paths["csv"])
+    figure(paths["png"], pdf=args.pdf)
+    _result(args, f"{text}\nwritten to {paths['json']}, {paths['csv']} and {paths['png']}",
+            {**document, "files": {k: str(v) for k, v in paths.items()}})
+
+
+def cmd_optimize(args):
+    from .design_figures import optimum_figure
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        o = design.optimize(args.objective, dict(args.vary), executor=executor, **_design(args))
+    _written(args, design_export.stem("optimum", o.problem), design_export.optimum_document(o),
+             lambda path: design_export.write_optimum_csv(path, o, _command_line(args)),
+             lambda path, pdf: optimum_figure(o, path, pdf=pdf),
+             design_export.optimum_report(o))
+
+
+def cmd_pareto(args):
+    from .design_figures import front_figure
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        front = pareto(dict(args.vary), speeds=args.speeds, executor=executor, **_design(args))
+    _written(args, design_export.stem("pareto", front.cheapest.problem),
+             design_export.front_document(front),
+             lambda path: design_export.write_front_csv(path, front, _command_line(args)),
+             lambda path, pdf: front_figure(front, path, pdf=pdf),
+             design_export.front_report(front))
+
+
 COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
             "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
             "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
-            "report": cmd_report}
+            "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto}

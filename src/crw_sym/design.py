@@ -107,6 +107,8 @@ class Optimum:
         Every local optimisation, in the order of its start.
     grid : Grid
         The coarse search.
+    problem : Problem
+        The problem solved (objective, bounds, constraints, gait, base).
     """
 
     objective: str
@@ -124,6 +126,7 @@ class Optimum:
     basin_fraction: float
     locals: tuple[Local, ...]
     grid: Grid
+    problem: Problem
 
 
 def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
@@ -181,11 +184,11 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         progress=progress)
     if found.names != prob.names:
         raise ValueError(f"grid: searched over {found.names}, not vary = {prob.names}")
-    return solve(prob, found, _starting_points(prob, found, starts), workers=workers,
+    return solve(prob, found, starting_points(prob, found, starts), workers=workers,
                  executor=executor, progress=progress)
 
 
-def _starting_points(prob: Problem, found: Grid, starts: int) -> list[Point]:
+def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Point]:
     """The best ``starts`` feasible points by objective (ties by grid order), or, when
     none is feasible, the ``starts`` closest to feasibility."""
     if int(starts) < 1:
@@ -316,7 +319,7 @@ def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid
     return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
                    best.params, best.gait, best.efficiency, prob.all_constraints(best),
                    kkt.active, kkt.multipliers, kkt.units, kkt.residual, reach.from_eq27,
-                   reach.basin_fraction, locals_, found)
+                   reach.basin_fraction, locals_, found, prob)
 
 
 def relaxed(prob: Problem, **limits: float) -> Problem:

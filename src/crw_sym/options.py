@@ -17,6 +17,11 @@ REAL = {
     "t_end": (0.0, math.inf, "s", True),
     "step": (0.0, math.inf, "", True),
     "connect_timeout": (0.0, math.inf, "s", True),
+    "rho": (0.0, math.inf, "", True),
+    "u_max": (0.0, math.inf, "N", True),
+    "rail": (0.0, math.inf, "m", True),
+    "speed_min": (0.0, math.inf, "m/s", False),
+    "cost_max": (0.0, math.inf, "", True),
 }
 
 #: Options given as LO HI (argparse dest): (low, high, unit, low end excluded); HI must

@@ -1,0 +1,74 @@
+"""`crw optimize` and `crw pareto`: what they write (JSON, CSV with its sidecar, the
+figure), atomically and never over an input or a store, and their exit statuses."""
+import json
+import sqlite3
+
+import pytest
+from test_cli import status_and_output as run
+
+#: A one-parameter problem that solves in about a second: the fastest 1:1 gait with a
+#: peak force of at most 56 N (f_c near 2.8 Hz).
+OPTIMIZE = ["optimize", "--vary", "f_c=2:3.2", "--u-max", "56", "--grid", "4", "--workers", "1",
+            "--quiet"]
+
+
+def test_optimize_writes_json_csv_and_the_figure_and_prints_the_json(tmp_path, capsys):
+    status, out, err = run([*OPTIMIZE, "--out", str(tmp_path), "--json"], capsys)
+    assert status == 0, err
+    document = json.loads(out)
+    assert document["active"]["force"]["unit"] == "m/s per N"
+    assert document["efficiency"]["u_peak"] == pytest.approx(56.0, abs=1e-6)
+    stem = tmp_path / "optimum_speed_f_c"
+    assert json.loads(stem.with_suffix(".json").read_text())["value"] == document["value"]
+    rows = stem.with_suffix(".csv").read_text().splitlines()
+    assert rows[0].startswith("kind,f_c,found,feasible,speed") and len(rows) == 1 + 4 + 1
+    assert rows[-1].startswith("optimum,")
+    sidecar = json.loads((tmp_path / "optimum_speed_f_c.csv.json").read_text())
+    assert {"name": "u_peak", "type": "real", "unit": "N"} in sidecar["columns"]
+    assert sidecar["fixed"]["limits"]["u_max"] == 56.0
+    assert stem.with_suffix(".png").stat().st_size > 0
+    assert not list(tmp_path.glob(".*tmp*"))         # no temporary file left behind
+
+
+def test_a_store_where_an_output_goes_is_refused_before_anything_is_written(tmp_path, capsys):
+    store = tmp_path / "optimum_speed_f_c.csv"
+    sqlite3.connect(store).execute("create table t (x)").connection.close()
+    status, _, err = run([*OPTIMIZE, "--out", str(tmp_path)], capsys)
+    assert status == 1
+    assert "holds an SQLite store: refusing to write over it" in err
+    assert len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["optimum_speed_f_c.csv"]
+
+
+@pytest.mark.parametrize("argv, status, message", [
+    (["optimize", "--vary", "f_cc=2:3"], 2, "expected NAME=LOW:HIGH with NAME one of"),
+    (["optimize", "--vary", "f_c=2"], 2, "expected NAME=LOW:HIGH"),
+    (["optimize", "--vary", "f_c=2:3", "--gait", "1:0"], 2, "expected N:M or N"),
+    (["optimize", "--vary", "f_c=3:2"], 1, "vary['f_c'] = (3.0, 2.0): low must be < high"),
+    (["optimize", "--vary", "f_c=2:300"], 1, "vary['f_c'] = 300.0: must lie in [0, 100] Hz"),
+    (["optimize", "--vary", "f_c=2:3", "--u-max", "-1"], 1, "--u-max = -1.0: must lie in"),
+    (["optimize", "--vary", "f_c=2:3", "--grid", "1"], 1, "grid = 1: must be an integer"),
+    (["optimize", "--vary", "f_c=2:3", "--objective", "fast"], 2, "invalid choice: 'fast'"),
+    (["pareto", "--vary", "f_c=2:3", "--speed-min", "-0.5"], 1, "--speed-min = -0.5"),
+])
+def test_bad_options_end_in_one_line_and_the_documented_status(argv, status, message, tmp_path,
+                                                                capsys):
+    got, out, err = run([*argv, "--out", str(tmp_path / "x"), "--quiet"], capsys)
+    assert got == status
+    assert message in err and out == ""
+    assert not (tmp_path / "x").exists()
+
+
+def test_pareto_writes_the_front_from_the_cheapest_to_the_fastest_gait(tmp_path, capsys):
+    status, out, err = run(["pareto", "--vary", "f_c=2:3.2", "--u-max", "56", "--grid", "4",
+                            "--speeds", "3", "--workers", "1", "--quiet", "--json", "--out",
+                            str(tmp_path)], capsys)
+    assert status == 0, err
+    document = json.loads(out)
+    speeds = [o["efficiency"]["speed"] for o in document["front"]]
+    assert speeds == sorted(speeds) and len(speeds) == 3
+    assert speeds[-1] == pytest.approx(document["fastest"]["efficiency"]["speed"], rel=1e-6)
+    rows = (tmp_path / "pareto_f_c.csv").read_text().splitlines()
+    assert rows[0] == ("speed_min,speed,cost_of_transport,specific_resistance,"
+                       "total_cost_of_transport,mean_power,u_peak,lambda2_min,f_c")
+    assert len(rows) == 4 and (tmp_path / "pareto_f_c.png").is_file()
