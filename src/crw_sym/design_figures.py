@@ -93,9 +93,11 @@ def front_figure(front, path=None, *, pdf=False, fig=None):
     ax = fig.subplots()
     ax.plot(t["speed"], t["cost_of_transport"], "o-", label="cost of transport (positive work)")
     ax.plot(t["speed"], t["specific_resistance"], "s--", label="specific resistance (|work|)")
-    for o, name in ((front.cheapest, "cheapest"), (front.fastest, "fastest")):
+    for o, name, colour in ((front.cheapest, "cheapest gait", "gold"),
+                            (front.fastest, "fastest gait (speed maximised, cost not)",
+                             "tab:red")):
         ax.scatter([o.efficiency.speed], [o.efficiency.cost_of_transport], marker="*", s=160,
-                   edgecolor="k", zorder=5, label=name)
+                   color=colour, edgecolor="k", zorder=5, label=name)
     ax.set_xlabel("speed [m/s]")
     ax.set_ylabel("cost [-]")
     ax.grid(alpha=0.3)

@@ -4,9 +4,11 @@
 the two quantities the constraints add (design_problem: ``multiplier``, ``travel``),
 and with ``sensitivity`` their gradients (crw_sym.sensitivity). ``grid_search`` runs
 it over a grid through the sweep engine's executors (threads, or dask): each point
-seeded by a simulation from Eq (27); then every point that found no gait is tried
-again, in grid order, seeded by a neighbour's gait, until no more are found. Both passes
-depend only on the grid, so the search is the same for any number of workers.
+seeded by a simulation from Eq (27); then every point that found no stable gait (Newton
+can land on an unstable one of the same n:m) is tried again, in grid order, seeded by a
+stable neighbour's gait, and takes what it finds if that is more stable, until nothing
+changes. Both passes depend only on the grid, so the search is the same for any number
+of workers.
 """
 import itertools
 from collections.abc import Sequence
@@ -144,17 +146,23 @@ def grid_search(base: Params, bounds: Sequence[tuple[str, tuple[float, float]]],
     while changed:
         changed = False
         for i, q in enumerate(points):
-            if q.gait is not None:
+            if _stable(q):
                 continue
             for j in _neighbours(i, shape):
                 nb = points[j]
-                if nb.gait is not None:
+                if _stable(nb):
                     found = evaluate(base, names, xs[i], gait, nb.gait.z,
                                      seed_params=nb.params)
-                    if found.gait is not None:
+                    if found.gait is not None and (
+                            q.gait is None or found.quantities["multiplier"]
+                            < q.quantities["multiplier"]):
                         points[i], changed = found, True
                         break
     return Grid(names, axes, tuple(points))
+
+
+def _stable(q: Point) -> bool:
+    return q.gait is not None and q.quantities["multiplier"] < 1.0
 
 
 def _neighbours(i: int, shape: tuple[int, ...]) -> list[int]:
