@@ -13,7 +13,6 @@ lambda_i >= 0 is what one more unit of the limit i buys: the objective improves 
 rises, a cost falls) by lambda_i per unit the limit is relaxed, in the objective's unit
 per the limit's unit (m/s per N of force limit, for instance).
 """
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 
@@ -31,6 +30,10 @@ from .progress import Progress
 #: Grid points of the coarse search per varied parameter, by default.
 GRID = 7
 
+#: The share of the objective's gradient (Optimum.kkt_residual) above which the active
+#: constraints do not explain an optimum: it lies on the edge of the gait's existence.
+EDGE = 1e-3
+
 #: Feasible grid points that start a local optimisation.
 STARTS = 3
 
@@ -39,8 +42,14 @@ STARTS = 3
 BRANCH = 0.5
 BRANCH_FLOOR = 1e-6
 
-#: SLSQP's iterations per start, and its tolerance on the scaled objective.
-MAX_ITER = 60
+#: The trust region of a local optimisation: its first half-width and least half-width
+#: in the scaled variables, and its rounds at most.
+BOX = 0.125
+BOX_MIN = 1.0 / 512
+ROUNDS = 24
+
+#: SLSQP's iterations per round, and its tolerance on the scaled objective.
+MAX_ITER = 40
 FTOL = 1e-10
 
 
@@ -127,6 +136,14 @@ class Optimum:
     locals: tuple[Local, ...]
     grid: Grid
     problem: Problem
+
+    @property
+    def at_edge(self) -> bool:
+        """The active constraints leave more than EDGE of the objective's gradient
+        unexplained (kkt_residual): the optimum lies where the gait ceases to exist (its
+        return map fails just beyond, e.g. by a grazing of a guard, which is no smooth
+        constraint), found to the trust region's least size."""
+        return self.kkt_residual > EDGE
 
 
 def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
@@ -234,25 +251,57 @@ def _local_batch(batch, prob: Problem) -> dict[int, tuple[Local, Point]]:
 
 def local(prob: Problem, start: Point) -> tuple[Local, Point]:
     """SLSQP from the grid point ``start`` on the scaled variables s = (x - low) / (high
-    - low) in [0, 1], with exact gradients; each gait solve seeded by the last gait
-    found, a failed solve answered as infeasible (so that the line search backtracks)."""
-    from scipy.optimize import minimize
-
+    - low) in [0, 1], with exact gradients, inside a box of half-width ``r`` about the
+    current point (a trust region: the edge of a gait's existence is no constraint SLSQP
+    can see, so steps are kept short). Each gait solve is seeded along the last gait's
+    tangent; a failed solve is answered as infeasible, so that the line search
+    backtracks. An end better than the current point (feasible and lower, or nearer
+    feasibility) is taken and the box doubled if the end lies on its edge; otherwise the
+    box is halved. It stops when an end lies inside its box, or the box is below
+    BOX_MIN."""
     track = _Track(prob, start)
-    result = minimize(track.objective, prob.scaled(start.x), jac=True, method="SLSQP",
-                      bounds=[(0.0, 1.0)] * len(prob.names),
-                      constraints=[{"type": "ineq", "fun": track.constraints,
-                                    "jac": track.jacobian}],
-                      options={"maxiter": MAX_ITER, "ftol": FTOL})
-    end, first = track.point(np.clip(result.x, 0.0, 1.0)), track.point(prob.scaled(start.x))
-    improved = end.gait is not None and prob.feasible(end.quantities) \
-        and prob.minimised(end.quantities) <= prob.minimised(first.quantities)
-    if end.gait is None or prob.feasible(first.quantities) and not improved:
-        end = first             # SLSQP ended nowhere better than its feasible start
-    feasible = end.gait is not None and prob.feasible(end.quantities)
-    value = prob.value(end.quantities) if end.gait is not None else math.nan
-    return Local(prob.x_dict(start.x), prob.x_dict(end.x), value, feasible,
-                 int(result.nit), str(result.message)), end
+    here = track.point(prob.scaled(start.x))
+    r, iterations, message = BOX, 0, "box below its least size"
+    for _ in range(ROUNDS):
+        s = prob.scaled(here.x)
+        lo, hi = np.maximum(s - r, 0.0), np.minimum(s + r, 1.0)
+        result = _slsqp(track, s, lo, hi)
+        iterations += int(result.nit)
+        end = track.point(np.clip(result.x, lo, hi))
+        if not _better(prob, end, here):
+            r /= 2
+            if r < BOX_MIN:
+                break
+            continue
+        here = end
+        inside = np.all(((end.x > prob.unscaled(lo)) | (lo == 0.0))
+                        & ((end.x < prob.unscaled(hi)) | (hi == 1.0)))
+        if inside and result.success:
+            message = str(result.message)
+            break
+        r = min(2 * r, 0.5)
+    feasible = prob.feasible(here.quantities)
+    return Local(prob.x_dict(start.x), prob.x_dict(here.x), prob.value(here.quantities),
+                 feasible, iterations, message), here
+
+
+def _slsqp(track, s, lo, hi):
+    from scipy.optimize import minimize
+    return minimize(track.objective, s, jac=True, method="SLSQP", bounds=list(zip(lo, hi)),
+                    constraints=[{"type": "ineq", "fun": track.constraints,
+                                  "jac": track.jacobian}],
+                    options={"maxiter": MAX_ITER, "ftol": FTOL})
+
+
+def _better(prob: Problem, new: Point, old: Point) -> bool:
+    """``new`` has a gait and is feasible with a lower minimised objective than ``old``,
+    or nearer feasibility than an infeasible ``old``."""
+    if new.gait is None:
+        return False
+    if prob.feasible(old.quantities):
+        return prob.feasible(new.quantities) and \
+            prob.minimised(new.quantities) < prob.minimised(old.quantities)
+    return prob.violation(new.quantities) < prob.violation(old.quantities)
 
 
 class _Track:

@@ -42,7 +42,8 @@ def optimum_document(o) -> dict:
         "constraints": o.constraints,
         "active": {name: {"multiplier": o.multipliers[name], "unit": o.multiplier_units[name]}
                    for name in o.active},
-        "kkt_residual": o.kkt_residual, "reached_from_eq27": o.reached_from_eq27,
+        "kkt_residual": o.kkt_residual, "at_edge": o.at_edge,
+        "reached_from_eq27": o.reached_from_eq27,
         "basin_fraction": o.basin_fraction,
         "locals": [vars(local) for local in o.locals]}
 
@@ -129,7 +130,8 @@ def optimum_report(o) -> str:
              f"{e.lambda2_min:.4g} N, |multiplier| {max(abs(o.gait.multipliers)):.4g}",
              "active: " + (", ".join(f"{n} ({o.multipliers[n]:.4g} {o.multiplier_units[n]})"
                                      for n in o.active) or "none")
-             + f"; KKT residual {o.kkt_residual:.2g}",
+             + f"; KKT residual {o.kkt_residual:.2g}"
+             + ("; on the edge of the gait's existence" if o.at_edge else ""),
              f"reached from Eq (27): {'yes' if o.reached_from_eq27 else 'no'}; basin sample: "
              f"{o.basin_fraction:.0%} settle on it"]
     return "\n".join(lines)

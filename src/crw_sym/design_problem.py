@@ -29,8 +29,9 @@ CONSTRAINTS = {"stability": ("multiplier", -1, "rho", ""),
                "speed": ("speed", +1, "speed_min", "m/s"),
                "cost": ("cost_of_transport", -1, "cost_max", "")}
 
-#: A scaled constraint within this of zero binds; a point is feasible down to -FEASIBLE.
-ACTIVE = 1e-5
+#: A scaled constraint within ACTIVE of zero binds (about the trust region's least size,
+#: design.BOX_MIN); a point is feasible down to -FEASIBLE.
+ACTIVE = 1e-3
 FEASIBLE = 1e-7
 
 
