@@ -4,7 +4,7 @@ step length and the fastest gait under a force limit lies where its peak |u| mee
 limit; the KKT multiplier of that limit is the derivative of the optimum in the limit."""
 import pytest
 
-from crw_sym import Params
+from crw_sym import Params, questions
 from crw_sym.descriptors import step_length
 from crw_sym.design import NoFeasibleDesign, optimize
 
@@ -78,3 +78,24 @@ def test_a_grid_of_the_wrong_size_is_refused():
         optimize("speed", VARY, grid=(3, 3))
     with pytest.raises(ValueError, match=r"grid = 1: must be an integer in \[2, inf\)"):
         optimize("speed", VARY, grid=1)
+
+
+def test_a_search_made_over_other_bounds_is_refused():
+    from crw_sym.design_grid import grid_search
+    found = grid_search(Params(), (("f_c", (2.0, 3.0)),), (1, 1), 3, workers=1)
+    with pytest.raises(ValueError, match="grid: searched over"):
+        optimize("speed", VARY, grid=found)
+
+
+def test_a_question_table_renders_as_markdown_with_every_column_in_order():
+    table = questions.markdown_table([{"u_max [N]": 50.0, "speed [m/s]": None},
+                                      {"u_max [N]": 60.0, "speed [m/s]": 0.3838123, "f_c": 3}])
+    assert table.splitlines() == ["| u_max [N] | speed [m/s] | f_c |", "|---|---|---|",
+                                  "| 50 | - | - |", "| 60 | 0.3838 | 3 |"]
+
+
+def test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit():
+    rows = questions.question4()
+    speeds = [r["speed [m/s]"] or 0.0 for r in rows]
+    assert [r["u_max [N]"] for r in rows] == list(questions.Q4_LIMITS)
+    assert all(b >= a - 1e-9 for a, b in zip(speeds, speeds[1:])), speeds

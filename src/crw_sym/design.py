@@ -199,8 +199,10 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
     found = grid if isinstance(grid, Grid) else grid_search(
         prob.base, prob.bounds, prob.gait, grid, workers=workers, executor=executor,
         progress=progress)
-    if found.names != prob.names:
-        raise ValueError(f"grid: searched over {found.names}, not vary = {prob.names}")
+    spans = tuple((float(a[0]), float(a[-1])) for a in found.axes)
+    if found.names != prob.names or spans != tuple(b for _, b in prob.bounds):
+        raise ValueError(f"grid: searched over {dict(zip(found.names, spans))}, not vary = "
+                         f"{dict(prob.bounds)}")
     return solve(prob, found, starting_points(prob, found, starts), workers=workers,
                  executor=executor, progress=progress)
 

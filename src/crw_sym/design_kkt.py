@@ -14,12 +14,16 @@ import numpy as np
 from .design_problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
 from .params import RANGES
 
+#: A gradient of the objective (per span of the bounds) below FLAT times the objective
+#: is none: the optimum is stationary.
+FLAT = 1e-6
+
 
 @dataclass(frozen=True)
 class KKT:
     """The active constraints, their multipliers and units, and the share of the
-    objective's gradient they leave unexplained (|grad f - sum lambda_i grad g_i| over
-    |f|, both per span of the bounds)."""
+    objective's gradient they leave unexplained, |grad f - sum lambda_i grad g_i| /
+    |grad f| (0 where grad f is below FLAT times |f|: an optimum inside the bounds)."""
 
     active: tuple[str, ...]
     multipliers: dict[str, float]
@@ -59,10 +63,12 @@ def multipliers(prob: Problem, point) -> KKT:
                 units[active[-1]] = per(top, RANGES[name][2])
     sense = -1.0 if OBJECTIVES[prob.objective][0] == "maximise" else 1.0
     b = sense * point.gradients[prob.objective] * span
-    size = abs(prob.value(point.quantities)) or 1.0
+    size = float(np.linalg.norm(b))
+    flat = size <= FLAT * abs(prob.value(point.quantities))
     if not columns:
-        return KKT((), {}, {}, float(np.linalg.norm(b)) / size)
+        return KKT((), {}, {}, 0.0 if flat else 1.0)
     A = np.array(columns).T
     lam, _ = nnls(A, b)
+    unexplained = float(np.linalg.norm(A @ lam - b))
     return KKT(tuple(active), {n: float(v) for n, v in zip(active, lam)}, units,
-               float(np.linalg.norm(A @ lam - b)) / size)
+               0.0 if flat else unexplained / size)

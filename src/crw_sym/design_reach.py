@@ -7,6 +7,7 @@ at all for an autonomous one). The basin sample is N_BASIN starts about the gait
 perturbed by uniform draws of a fixed seed within BASIN_SPREAD, so it is the same sample
 every time.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,8 +15,11 @@ import numpy as np
 from .orbits import Gait
 from .simulate import simulate
 
-#: Seconds a run from Eq (27) or from a perturbed start walks before it is compared.
+#: Seconds a run from Eq (27) or from a perturbed start walks before it is compared: at
+#: least T_SETTLE, and long enough for the gait's slowest multiplier mu to shrink a
+#: distance of 1 below SETTLED (periods log(SETTLED) / log|mu|), up to T_SETTLE_MAX.
 T_SETTLE = 300.0
+T_SETTLE_MAX = 3000.0
 
 #: Relative distance from a gait state within which a run has settled on it.
 SETTLED = 1e-5
@@ -52,10 +56,18 @@ def distance(z, orbit_z, forcing_period: float | None) -> float:
     return d
 
 
-def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, x0=None, t0=0.0) -> bool:
-    """A run from ``x0`` at ``t0`` (default Eq (27)) ends on the gait after T_SETTLE."""
+def settle_time(gait: Gait, period: float) -> float:
+    """Seconds to walk before comparing with the gait (T_SETTLE's comment)."""
+    mu = float(np.max(np.abs(gait.multipliers)))
+    periods = math.log(SETTLED) / math.log(mu) if 0.0 < mu < 1.0 else math.inf
+    return min(T_SETTLE_MAX, max(T_SETTLE, periods * period))
+
+
+def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float, x0=None,
+            t0=0.0) -> bool:
+    """A run from ``x0`` at ``t0`` (default Eq (27)) ends on the gait after ``t_settle``."""
     try:
-        run = simulate(gait.params, t0 + T_SETTLE, x0=x0, t0=t0)
+        run = simulate(gait.params, t0 + t_settle, x0=x0, t0=t0)
     except ValueError:                  # a start the walker cannot be in (lambda2 < 0)
         return False
     if not run.success or len(run.steps) == 0:
@@ -70,8 +82,9 @@ def reach(gait: Gait, period: float, autonomous: bool) -> Reach:
     orbit = impact_states(gait, period)
     rng = np.random.default_rng(BASIN_SEED)
     scale = np.array(BASIN_SPREAD) * np.array([1.0, abs(gait.z[1]), 1.0, period])
+    t_settle = settle_time(gait, period)
     hits = 0
     for delta in rng.uniform(-1.0, 1.0, (N_BASIN, 4)) * scale:
         x0, t0 = gait.params.state_after_impact(gait.z + delta)
-        hits += settles(gait, orbit, forcing, x0, t0)
-    return Reach(settles(gait, orbit, forcing), hits / N_BASIN)
+        hits += settles(gait, orbit, forcing, t_settle, x0, t0)
+    return Reach(settles(gait, orbit, forcing, t_settle), hits / N_BASIN)
