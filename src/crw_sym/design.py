@@ -150,7 +150,8 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
              constraints: Constraints | Mapping[str, float] | None = None,
              gait: int | tuple[int, int] = (1, 1), base: Params | None = None,
              grid: int | Sequence[int] | Grid = GRID, starts: int = STARTS,
-             workers: int | None = None, executor=None, progress: bool = False) -> Optimum:
+             warm: "Optimum | None" = None, workers: int | None = None, executor=None,
+             progress: bool = False) -> Optimum:
     """The best gait over ``vary`` under ``constraints``.
 
     Parameters
@@ -175,6 +176,10 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         Default GRID.
     starts : int, optional
         Grid points that start a local optimisation, >= 1; default STARTS.
+    warm : Optimum, optional
+        The optimum of a neighbouring problem (another limit, over the same ``vary``),
+        started from first: the answer is then at least as good as it wherever it is
+        feasible.
     workers : int, optional
         Threads; default every core. The answer does not depend on it.
     executor : concurrent.futures.Executor, optional
@@ -203,8 +208,18 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
     if found.names != prob.names or spans != tuple(b for _, b in prob.bounds):
         raise ValueError(f"grid: searched over {dict(zip(found.names, spans))}, not vary = "
                          f"{dict(prob.bounds)}")
-    return solve(prob, found, starting_points(prob, found, starts), workers=workers,
+    first = [] if warm is None else warm_start(prob, warm)
+    return solve(prob, found, first + starting_points(prob, found, starts), workers=workers,
                  executor=executor, progress=progress)
+
+
+def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:
+    """``optimum`` (of a neighbouring problem) as a start of ``prob``: its point with the
+    gait found again from its z, or none if it is lost."""
+    if tuple(optimum.x) != prob.names:
+        raise ValueError(f"warm: an optimum over {tuple(optimum.x)}, not vary = {prob.names}")
+    q = evaluate(prob.base, prob.names, list(optimum.x.values()), prob.gait, optimum.gait.z)
+    return [q] if q.gait is not None else []
 
 
 def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Point]:
@@ -372,7 +387,3 @@ def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid
                    kkt.active, kkt.multipliers, kkt.units, kkt.residual, reach.from_eq27,
                    reach.basin_fraction, locals_, found, prob)
 
-
-def relaxed(prob: Problem, **limits: float) -> Problem:
-    """``prob`` with some limits of its Constraints changed (e.g. ``u_max=61.0``)."""
-    return replace(prob, constraints=replace(prob.constraints, **limits))

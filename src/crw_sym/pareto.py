@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .design import GRID, NoFeasibleDesign, Optimum, relaxed, solve, starting_points
-from .design_grid import evaluate, grid_search
+from .design import GRID, NoFeasibleDesign, Optimum, optimize
+from .design_grid import grid_search
 from .design_problem import Constraints, problem
 from .params import Params
 
@@ -73,26 +73,24 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     """
     cost = problem("cost_of_transport", vary, constraints, gait,
                    Params() if base is None else base)
-    speed = problem("speed", vary, cost.constraints, gait, cost.base)
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
                         executor=executor, progress=progress)
-    run = {"workers": workers, "executor": executor, "progress": progress}
-    cheapest = solve(cost, found, starting_points(cost, found), **run)
-    fastest = solve(speed, found, starting_points(speed, found), **run)
+    run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
+           "executor": executor, "progress": progress}
+    limits = cost.constraints.record()
+    cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
+    fastest = optimize("speed", vary, constraints=limits, **run)
     if isinstance(speeds, (int, np.integer)):
         if speeds < 2:
             raise ValueError(f"speeds = {speeds!r}: must be >= 2 (or the speeds themselves)")
-        speeds = np.linspace(cheapest.efficiency.speed, fastest.value,
-                             int(speeds))
+        speeds = np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))
     optima, reached, missed = [], [], []
     previous = cheapest
     for v in sorted(float(s) for s in speeds):
-        bounded = relaxed(cost, speed_min=v)
-        warm = evaluate(cost.base, cost.names, list(previous.x.values()), cost.gait,
-                        previous.gait.z)
-        starts = [q for q in [warm] if q.gait is not None] + starting_points(bounded, found, 2)
         try:
-            previous = solve(bounded, found, starts, **run)
+            previous = optimize("cost_of_transport", vary,
+                                constraints={**limits, "speed_min": v}, starts=2,
+                                warm=previous, **run)
         except NoFeasibleDesign:
             missed.append(v)
             continue

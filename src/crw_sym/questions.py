@@ -84,19 +84,19 @@ def _none(err: design.NoFeasibleDesign, **head) -> dict:
             f"{len(points)} grid points have a gait; closest: {where})"}
 
 
-def _fastest_under(limits, vary, grid, base, gait=(1, 1), workers=None, label="u_max [N]",
-                   **fixed) -> list[dict]:
-    """The fastest gait under each force limit, over one coarse search."""
-    prob = problem("speed", vary, None, gait, base)
+def _fastest_under(limits, vary, grid, base, workers=None) -> list[dict]:
+    """The fastest gait under each force limit, over one coarse search, each limit started
+    also from the optimum of the one below (so that a looser limit is never slower)."""
+    prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
-    rows = []
-    for u in limits:
+    rows, previous = [], None
+    for u in sorted(limits):
         try:
-            o = design.optimize("speed", vary, constraints={"u_max": u, **fixed}, gait=gait,
-                                base=base, grid=found, workers=workers)
-            rows.append(_row(o, **{label: u}))
+            previous = design.optimize("speed", vary, constraints={"u_max": u}, base=base,
+                                       grid=found, warm=previous, workers=workers)
+            rows.append(_row(previous, **{"u_max [N]": u}))
         except design.NoFeasibleDesign as err:
-            rows.append(_none(err, **{label: u}))
+            rows.append(_none(err, **{"u_max [N]": u}))
     return rows
 
 
