@@ -20,13 +20,14 @@ SAMPLES = 801
 
 def gait_samples(optimum) -> dict[str, np.ndarray]:
     """The optimal gait over one period from its z: t - t0 [s] and SERIES, with L_d = L_c +
-    e [m], from simulate's dense samples."""
+    e [m], from simulate's dense samples (the general path for an autonomous gait, whose
+    drives run on no other)."""
     g = optimum.gait
     x0, t0 = g.params.state_after_impact(g.z)
     period = optimum.efficiency.period
     ts = np.linspace(t0, t0 + period, SAMPLES)
     run = simulate(g.params, t0 + period * (1 + 1e-9), x0=x0, t0=t0, max_steps=g.n,
-                   t_samples=ts)
+                   t_samples=ts, exact_tracking=not optimum.problem.autonomous)
     out = {name: run.sample(name) for name in SERIES}
     out["L_d"] = out["L_c"] + run.sample("e")
     out["t"] = ts - t0
@@ -68,7 +69,7 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     series = [fig.add_subplot(grid[r, c]) for r in range(2) for c in range(2)]
     for ax, (name, label) in zip(series, SERIES.items()):
         ax.plot(s["t"], s[name], color="tab:blue", label=name if name == "L_c" else None)
-        if name == "L_c":
+        if name == "L_c" and not optimum.problem.autonomous:     # Eq (26)'s L_d only
             ax.plot(s["t"], s["L_d"], "k--", lw=0.8, label=r"$L_d$")
             ax.legend(fontsize=8)
         ax.set_xlabel("t - t$_0$ [s]")

@@ -39,11 +39,12 @@ class Reach:
     basin_fraction: float
 
 
-def impact_states(gait: Gait, period: float) -> list[np.ndarray]:
-    """z just after each of the gait's n impacts, by one period simulated from z."""
+def impact_states(gait: Gait, period: float, fast: bool) -> list[np.ndarray]:
+    """z just after each of the gait's n impacts, by one period simulated from z (on the
+    fast path with ``fast``)."""
     x0, t0 = gait.params.state_after_impact(gait.z)
     run = simulate(gait.params, t0 + period * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
-                   atol=1e-12, max_steps=gait.n)
+                   atol=1e-12, max_steps=gait.n, exact_tracking=fast)
     return [gait.z] + [run.z_after_impact(k) for k in range(len(run.steps) - 1)]
 
 
@@ -65,9 +66,12 @@ def settle_time(gait: Gait, period: float) -> float:
 
 def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float, x0=None,
             t0=0.0) -> bool:
-    """A run from ``x0`` at ``t0`` (default Eq (27)) ends on the gait after ``t_settle``."""
+    """A run from ``x0`` at ``t0`` (default Eq (27)) ends on the gait after ``t_settle``;
+    a forced gait's on the fast path, an autonomous one's (forcing_period None) on the
+    general path, the only one its drives run on."""
     try:
-        run = simulate(gait.params, t0 + t_settle, x0=x0, t0=t0)
+        run = simulate(gait.params, t0 + t_settle, x0=x0, t0=t0,
+                       exact_tracking=forcing_period is not None)
     except ValueError:                  # a start the walker cannot be in (lambda2 < 0)
         return False
     if not run.success or len(run.steps) == 0:
@@ -79,7 +83,7 @@ def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float
 def reach(gait: Gait, period: float, autonomous: bool) -> Reach:
     """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share."""
     forcing = None if autonomous else 1.0 / gait.params.f_c
-    orbit = impact_states(gait, period)
+    orbit = impact_states(gait, period, not autonomous)
     rng = np.random.default_rng(BASIN_SEED)
     scale = np.array(BASIN_SPREAD) * np.array([1.0, abs(gait.z[1]), 1.0, period])
     t_settle = settle_time(gait, period)
