@@ -72,3 +72,19 @@ def test_pareto_writes_the_front_from_the_cheapest_to_the_fastest_gait(tmp_path,
     assert rows[0] == ("speed_min,speed,cost_of_transport,specific_resistance,"
                        "total_cost_of_transport,mean_power,u_peak,lambda2_min,f_c")
     assert len(rows) == 4 and (tmp_path / "pareto_f_c.png").is_file()
+
+
+def test_crw_optimize_on_a_dask_scheduler_gives_the_answer_of_the_local_threads(tmp_path,
+                                                                               capsys):
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        answers = []
+        for where, extra in (("local", []), ("dask", ["--scheduler", cluster.scheduler_address])):
+            status, out, err = run([*OPTIMIZE, *extra, "--json", "--out", str(tmp_path / where)],
+                                   capsys)
+            assert status == 0, err
+            answers.append(json.loads(out))
+    local, remote = answers
+    assert remote["x"] == local["x"] and remote["value"] == local["value"]
+    assert remote["locals"] == local["locals"]

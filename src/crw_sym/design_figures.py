@@ -34,29 +34,44 @@ def gait_samples(optimum) -> dict[str, np.ndarray]:
     return out
 
 
+#: The search's points by kind, drawn in this order (a feasible point on top where a
+#: projection of more than two parameters puts several on one spot).
+KINDS = {"no gait": (".", "0.6"), "gait, infeasible": ("x", "tab:orange"),
+         "feasible": ("o", "tab:green")}
+
+
+def plane(names) -> tuple[str, ...]:
+    """The plane the search is drawn in: (f_c, A_m) when both vary, else the first two
+    varied parameters (or the one)."""
+    return ("f_c", "A_m") if {"f_c", "A_m"} <= set(names) else tuple(names[:2])
+
+
+def _kind(prob, q) -> str:
+    if q.gait is None:
+        return "no gait"
+    return "feasible" if prob.feasible(q.quantities) else "gait, infeasible"
+
+
 def _search(ax, optimum):
-    """The coarse search in its first two varied parameters (or the objective over the
-    one): feasible, a gait outside the constraints, no gait; the optimum marked."""
-    prob = optimum.problem
-    grid = optimum.grid
-    kinds = {"feasible": ("o", "tab:green"), "gait, infeasible": ("x", "tab:orange"),
-             "no gait": (".", "0.6")}
-    names = grid.names
-    for label, (marker, colour) in kinds.items():
-        chosen = [q for q in grid.points
-                  if (q.gait is None) == (label == "no gait")
-                  and (label == "no gait" or prob.feasible(q.quantities) == (label == "feasible"))]
+    """The coarse search projected on ``plane`` (or the objective over the one varied
+    parameter): feasible, a gait outside the constraints, no gait; the optimum marked."""
+    names = optimum.grid.names
+    shown = [names.index(n) for n in plane(names)]
+    for label, (marker, colour) in KINDS.items():
+        chosen = [q for q in optimum.grid.points if _kind(optimum.problem, q) == label]
         if not chosen:
             continue
-        xs = np.array([q.x for q in chosen])
-        ys = (xs[:, 1] if len(names) > 1 else
+        xs = np.array([q.x[shown] for q in chosen])
+        ys = (xs[:, 1] if len(shown) > 1 else
               np.array([q.quantities.get(optimum.objective, np.nan) for q in chosen]))
         ax.scatter(xs[:, 0], ys, marker=marker, color=colour, label=label, s=28)
-    y_opt = optimum.x[names[1]] if len(names) > 1 else optimum.value
-    ax.scatter([optimum.x[names[0]]], [y_opt], marker="*", s=220, color="tab:red",
-               edgecolor="k", zorder=5, label="optimum")
-    ax.set_xlabel(LABEL.get(names[0], names[0]))
-    ax.set_ylabel(LABEL.get(names[1], names[1]) if len(names) > 1 else optimum.objective)
+    x, y = (optimum.x[names[i]] for i in shown) if len(shown) > 1 else \
+        (optimum.x[names[0]], optimum.value)
+    ax.scatter([x], [y], marker="*", s=220, color="tab:red", edgecolor="k", zorder=5,
+               label="optimum")
+    ax.set_xlabel(LABEL.get(names[shown[0]], names[shown[0]]))
+    ax.set_ylabel(LABEL.get(names[shown[1]], names[shown[1]]) if len(shown) > 1
+                  else optimum.objective)
     ax.grid(alpha=0.3)
 
 
@@ -79,8 +94,9 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     _search(search, optimum)
     legend_below(fig, [search], ncol=4)
     x = ", ".join(f"{k} = {v:.4g}" for k, v in optimum.x.items())
-    fig.suptitle(f"{optimum.objective} = {optimum.value:.4g} at {x}; active: "
-                 f"{', '.join(optimum.active) or 'none'}")
+    binds = [*optimum.active, *["the gait's edge"] * optimum.at_edge]
+    fig.suptitle(f"{optimum.objective} = {optimum.value:.4g} at {x}; binds: "
+                 f"{', '.join(binds) or 'none'}")
     if path is not None:
         save(fig, path, pdf)
     return fig

@@ -29,7 +29,7 @@ from .pareto import pareto
 from .simulate import simulate
 
 #: Question 1: the force limits [N], the two searches and their grids.
-Q1_LIMITS = (50.0, 54.0, 58.0, 62.0, 66.0, 70.0, 75.0, 80.0)
+Q1_LIMITS = (40.0, 45.0, 50.0, 54.0, 58.0, 62.0, 66.0, 70.0, 80.0)
 Q1_VARY = {"f_c": (1.5, 6.0), "A_m": (0.005, 0.05)}
 Q1_GRID = (10, 6)
 Q1_VARY_ALL = {**Q1_VARY, "m_c": (0.2, 2.0), "K_P": (1000.0, 5000.0), "K_D": (50.0, 200.0)}
