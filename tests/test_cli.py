@@ -64,7 +64,8 @@ def test_every_option_of_every_command_says_what_it_is():
 def test_the_gait_and_run_commands_print_json_on_request():
     commands = {n for n, p in _subcommands().items()
                 if any("--json" in a.option_strings for a in p._actions)}
-    assert commands == {"simulate", "orbit", "continue", "basin", "tongue", "hysteresis"}
+    assert commands == {"simulate", "orbit", "continue", "basin", "tongue", "hysteresis",
+                        "optimize", "pareto"}
 
 
 def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):

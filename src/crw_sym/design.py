@@ -278,6 +278,9 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
     BOX_MIN."""
     track = _Track(prob, start)
     here = track.point(prob.scaled(start.x))
+    if here.gait is None:           # the start's gait lost when found again with gradients
+        return Local(prob.x_dict(start.x), prob.x_dict(start.x), prob.value(start.quantities),
+                     False, 0, f"the start's gait is lost: {here.error}"), start
     r, iterations, message = BOX, 0, "box below its least size"
     for _ in range(ROUNDS):
         s = prob.scaled(here.x)
@@ -285,6 +288,9 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
         result = _slsqp(track, s, lo, hi)
         iterations += int(result.nit)
         end = track.point(np.clip(result.x, lo, hi))
+        if result.success and np.allclose(prob.scaled(end.x), s, rtol=0.0, atol=1e-12):
+            message = str(result.message)       # converged where it started
+            break
         if not _better(prob, end, here):
             r /= 2
             if r < BOX_MIN:
