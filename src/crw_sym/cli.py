@@ -163,16 +163,16 @@ def _add_design(parser):
                         "drive (1:1)")
     parser.add_argument("--grid", type=_positive_int, nargs="+", default=[design.GRID],
                         metavar="K", help="points of the coarse search per varied parameter, "
-                        "one for all or one each (%(default)s)")
-    for option, unit, what in (("rho", "", "largest Floquet multiplier modulus (default 1)"),
-                               ("lambda2-margin", "N", "least ground reaction lambda2 "
-                                "(default 0)"),
-                               ("u-max", "N", "largest peak actuator force |u| (default none)"),
-                               ("rail", "m", "largest travel of the wobbling mass, L_c max - "
-                                "min (default none)"),
-                               ("speed-min", "m/s", "least walking speed (default none)"),
-                               ("cost-max", "", "largest cost of transport (default none)")):
-        parser.add_argument(f"--{option}", type=float, metavar=unit or "VALUE",
+                        f"one for all or one each ({design.GRID})")
+    for option, what in (("rho", "largest Floquet multiplier modulus (default 1)"),
+                         ("lambda2-margin", "least ground reaction lambda2 [N] (default 0)"),
+                         ("u-max", "largest peak actuator force |u| [N] (default none; "
+                          "--set u_max instead ends a run at that force)"),
+                         ("rail", "largest travel of the wobbling mass, L_c max - min [m] "
+                          "(default none)"),
+                         ("speed-min", "least walking speed [m/s] (default none)"),
+                         ("cost-max", "largest cost of transport (default none)")):
+        parser.add_argument(f"--{option}", type=float, metavar="VALUE",
                             help=f"constraint: the {what}")
     _add_executor(parser)
 
