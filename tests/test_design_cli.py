@@ -88,3 +88,9 @@ def test_crw_optimize_on_a_dask_scheduler_gives_the_answer_of_the_local_threads(
     local, remote = answers
     assert remote["x"] == local["x"] and remote["value"] == local["value"]
     assert remote["locals"] == local["locals"]
+
+
+def test_a_parameter_varied_twice_is_refused(tmp_path, capsys):
+    status, _, err = run(["optimize", "--vary", "f_c=2:3", "--vary", "f_c=2:4", "--out",
+                          str(tmp_path), "-q"], capsys)
+    assert status == 1 and "--vary: 'f_c' is given 2 times" in err

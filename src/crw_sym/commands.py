@@ -23,7 +23,7 @@ from . import (
     tongues,
 )
 from .executors import scheduler
-from .export import write_csv
+from .export import sidecar_path, write_csv
 from .files import check_output
 from .orbits import find_gait
 from .params import Params
@@ -194,12 +194,31 @@ def _design(args):
             "workers": args.workers, "progress": not args.quiet}
 
 
-def _written(args, stem, document, write_csv, figure, text):
-    """JSON, CSV (with its sidecar) and the figure of a design command, into --out."""
-    args.out.mkdir(parents=True, exist_ok=True)
+def _vary(args):
+    """--vary as a dict, each parameter given once."""
+    names = [name for name, _ in args.vary]
+    for name in names:
+        if names.count(name) > 1:
+            raise ValueError(f"--vary: {name!r} is given {names.count(name)} times; give each "
+                             "parameter once")
+    return dict(args.vary)
+
+
+def _outputs(args, stem):
+    """The JSON, CSV and figure of a design command in --out, each refused before any work
+    if writing it (or the CSV's sidecar, or the figure's PDF) could destroy data (a folder
+    yet to be made holds nothing to destroy)."""
     paths = {kind: args.out / f"{stem}.{kind}" for kind in ("json", "csv", "png")}
-    for path in paths.values():        # refused before anything is written
+    every = [*paths.values(), sidecar_path(paths["csv"])] + [paths["png"].with_suffix(".pdf")] \
+        * args.pdf
+    for path in every if args.out.exists() else ():
         check_output(path, name="--out")
+    return paths
+
+
+def _written(args, paths, document, write_csv, figure, text):
+    """Write the design command's files (``_outputs``) and print the result."""
+    args.out.mkdir(parents=True, exist_ok=True)
     design_export.write_json(paths["json"], document)
     write_csv(paths["csv"])
     figure(paths["png"], pdf=args.pdf)
@@ -209,9 +228,11 @@ def _written(args, stem, document, write_csv, figure, text):
 
 def cmd_optimize(args):
     from .design_figures import optimum_figure
+    vary = _vary(args)
+    paths = _outputs(args, design_export.stem("optimum", args.objective, vary))
     with scheduler(args.scheduler, args.connect_timeout) as executor:
-        o = design.optimize(args.objective, dict(args.vary), executor=executor, **_design(args))
-    _written(args, design_export.stem("optimum", o.problem), design_export.optimum_document(o),
+        o = design.optimize(args.objective, vary, executor=executor, **_design(args))
+    _written(args, paths, design_export.optimum_document(o),
              lambda path: design_export.write_optimum_csv(path, o, _command_line(args)),
              lambda path, pdf: optimum_figure(o, path, pdf=pdf),
              design_export.optimum_report(o))
@@ -219,10 +240,11 @@ def cmd_optimize(args):
 
 def cmd_pareto(args):
     from .design_figures import front_figure
+    vary = _vary(args)
+    paths = _outputs(args, design_export.stem("pareto", None, vary))
     with scheduler(args.scheduler, args.connect_timeout) as executor:
-        front = pareto(dict(args.vary), speeds=args.speeds, executor=executor, **_design(args))
-    _written(args, design_export.stem("pareto", front.cheapest.problem),
-             design_export.front_document(front),
+        front = pareto(vary, speeds=args.speeds, executor=executor, **_design(args))
+    _written(args, paths, design_export.front_document(front),
              lambda path: design_export.write_front_csv(path, front, _command_line(args)),
              lambda path, pdf: front_figure(front, path, pdf=pdf),
              design_export.front_report(front))

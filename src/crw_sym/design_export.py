@@ -112,10 +112,11 @@ def write_front_csv(path, front, command=None) -> int:
                        _fixed(front.cheapest.problem), command)
 
 
-def stem(kind: str, prob) -> str:
-    """The files' name: the kind (optimum, pareto), the objective, the varied names."""
-    middle = f"_{prob.objective}" if kind == "optimum" else ""
-    return f"{kind}{middle}_{'_'.join(prob.names)}"
+def stem(kind: str, objective: str | None, vary) -> str:
+    """The files' name: the kind (optimum, pareto), the objective (if any), the names of
+    the varied parameters."""
+    middle = f"_{objective}" if objective else ""
+    return f"{kind}{middle}_{'_'.join(vary)}"
 
 
 def optimum_report(o) -> str:
