@@ -18,6 +18,9 @@
   gaits of free period, the return map's block structure, the multipliers.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
+- test_design, test_design_cli: the design optimiser on problems with known answers
+  (the active limit, its KKT multiplier against a finite difference), its determinism
+  and its refusals; `crw optimize` and `crw pareto` end to end (marker ``workflow``).
 - test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the
   workflows, the generated docs and the examples end to end (marker ``workflow``);
   test_hostile_inputs, test_properties, test_files, test_progress: bad input, random
@@ -35,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).with_name("support")))
 
 #: Modules whose every test is a command-line workflow end to end, and single tests that
 #: run the command line in processes of their own.
-WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues"}
+WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues", "test_design_cli"}
 WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once",
                   "test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly"}
 #: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.
@@ -43,7 +46,8 @@ SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model"}
 SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order",
               "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes",
               "test_the_generated_sensitivities_are_what_derive_emits_from_the_record",
-              "test_the_structure_the_sensitivities_rely_on_is_proved_exactly"}
+              "test_the_structure_the_sensitivities_rely_on_is_proved_exactly",
+              "test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit"}
 
 
 def pytest_collection_modifyitems(config, items):
