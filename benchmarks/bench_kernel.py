@@ -13,7 +13,8 @@ mode (SIMD lanes) and as a threaded ensemble.
 
 Sweep: the `make sweep` workload of procedures A and B (four masses, 888 runs) on every
 core, and a slice of it through the scipy reference, in runs per second.
-Gaits: a Newton solve, a continuation, a basin and a gait's sensitivities. Profile: where
+Gaits: a Newton solve, a continuation, a basin and a gait's sensitivities. Design: one
+evaluation of what the optimiser asks at a gait, and a three-parameter optimisation. Profile: where
 W's time goes in the kernel (benchmarks/profile_w.py).
 """
 import argparse
@@ -356,6 +357,52 @@ def _sensitivity_rows():
     return rows
 
 
+#: The design workload: the three parameters varied, their bounds, the grid and the limit.
+DESIGN_VARY = {"f_c": (2.0, 6.0), "A_m": (0.01, 0.04), "m_c": (0.5, 1.5)}
+DESIGN_GRID = (4, 3, 3)
+DESIGN_U_MAX = 54.0
+
+
+def _design_evaluation(exact):
+    """What the optimiser asks at one point: the gait by Newton from a seed, its
+    efficiency (objective and constraints), the exact gradients of all in the three
+    parameters of DESIGN_VARY and the multiplier's by central differences."""
+    from crw_sym.efficiency import gait_efficiency
+    from crw_sym.orbits import find_gait
+    from crw_sym.sensitivity import gait_sensitivity
+    params = Params(f_c=2.5)
+    seed = find_gait(params, exact_tracking=exact).z
+
+    def once():
+        gait = find_gait(params, seed=seed, exact_tracking=exact)
+        efficiency = gait_efficiency(gait)
+        s = gait_sensitivity(gait, tuple(DESIGN_VARY), exact_tracking=exact)
+        return efficiency, s.gradients, s.multiplier_gradient()
+    return once
+
+
+def workload_design():
+    """The issue's design targets: one evaluation of objective, constraints and gradients
+    at a gait under 10 ms on the fast path and 50 ms on the general path; a
+    three-parameter optimisation, multi-start included, under 30 s on 2 cores."""
+    from crw_sym import design
+    res = race({exact: _design_evaluation(exact) for exact in (True, False)}, 11)
+    rows = [[(f"one evaluation at the 1:1 gait, f_c = 2.5 Hz, {path}: Newton from a seed, "
+              f"the efficiency, {len(res[exact][2][1])} exact gradients and the multiplier's "
+              f"in {', '.join(DESIGN_VARY)}"), _ms(res[exact][0]),
+             "target " + ("10 ms" if exact else "50 ms")]
+            for exact, path in ((True, "fast path"), (False, "general path"))]
+    t0 = time.perf_counter()
+    o = design.optimize("speed", DESIGN_VARY, constraints={"u_max": DESIGN_U_MAX},
+                        grid=DESIGN_GRID, workers=2)
+    t_o = time.perf_counter() - t0
+    rows.append([(f"maximise speed over {', '.join(DESIGN_VARY)} with peak |u| <= "
+                  f"{DESIGN_U_MAX:g} N: a {'x'.join(map(str, DESIGN_GRID))} grid, "
+                  f"{len(o.locals)} local optimisations, 2 workers; optimum "
+                  f"{o.value:.4g} m/s"), f"{t_o:.1f} s", "target 30 s"])
+    return _table(["design", "time", "beside"], rows)
+
+
 def workload_profile(tol):
     return profile_w.markdown(profile_w.profile(tol), tol)
 
@@ -379,6 +426,7 @@ def main():
     section("Where W's time goes", workload_profile(tol_k))
     section("Sweep", workload_sweep(args.slice))
     section("Gaits", workload_orbits())
+    section("Design", workload_design())
     if not args.no_write:
         print(f"\nwritten: {bench_report.write(sections).relative_to(ROOT)}")
 

@@ -236,6 +236,22 @@ def _parser():
                     help="the folder of the stores A, B, P.sqlite (default out)")
     rp.add_argument("--doc", type=Path, default=Path("docs") / "results.md",
                     help="the document to write (default docs/results.md)")
+    rp.add_argument("--answers", type=Path, default=None,
+                    help="the saved answers of `crw questions` to add as the design "
+                    "section (default: none)")
+
+    qu = sub.add_parser("questions", help="answer the design questions of issue 14",
+                        parents=[_common()],
+                        description="Each question (crw_sym.questions) answered by the "
+                        "optimiser and the Pareto front with fixed settings; the tables "
+                        "saved as JSON for `crw report --answers`.")
+    qu.add_argument("questions", nargs="*", type=int, default=[1, 2, 3, 4, 5],
+                    choices=[1, 2, 3, 4, 5], metavar="N",
+                    help="the questions to answer, 1 to 5 (default all)")
+    qu.add_argument("--answers", type=Path, default=Path("docs") / "questions.json",
+                    help="the JSON file to write (default docs/questions.json)")
+    qu.add_argument("--workers", type=_positive_int, default=None,
+                    help="threads to run on (default: every core)")
 
     an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
                   "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")

@@ -168,7 +168,18 @@ def cmd_basin(args):
 
 def cmd_report(args):
     from .findings import write_report
-    print(f"written: {write_report(args.out, args.doc)}")
+    print(f"written: {write_report(args.out, args.doc, args.answers)}")
+
+
+def cmd_questions(args):
+    from . import questions
+    check_output(args.answers, name="answers")
+
+    def told(number, seconds):
+        if not args.quiet:
+            print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
+    found = questions.answers(args.questions, workers=args.workers, progress=told)
+    print(f"written: {questions.save_answers(found, args.answers)}")
 
 
 def cmd_animate(args):
@@ -253,4 +264,5 @@ def cmd_pareto(args):
 COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
             "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
             "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
-            "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto}
+            "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto,
+            "questions": cmd_questions}

@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from . import design_kkt, design_reach
+from . import design_edge, design_kkt, design_reach
 from .design_grid import Grid, Point, evaluate, grid_search
 from .design_problem import Constraints, Problem, problem
 from .efficiency import Efficiency
@@ -47,6 +47,9 @@ BRANCH_FLOOR = 1e-6
 BOX = 0.125
 BOX_MIN = 1.0 / 512
 ROUNDS = 24
+#: An end of a local optimisation this close to its box's edge (scaled) lies on it: the
+#: scaling's rounding moves a clipped end by about 1e-16 either way.
+EDGE_ROUNDING = 1e-9
 
 #: SLSQP's iterations per round, and its tolerance on the scaled objective.
 MAX_ITER = 40
@@ -107,6 +110,11 @@ class Optimum:
     kkt_residual : float
         |grad f - sum lambda_i grad g_i| / |grad f| over the active set (0 when the
         active set explains the gradient exactly).
+    edge : str
+        Where the active constraints leave more than EDGE of the gradient unexplained,
+        the status that ends the gait just beyond the optimum (design_edge: "lift_off",
+        "fell_backward", ...; at "lift_off" the lambda2 constraint counts as binding, its
+        multiplier included); else "".
     reached_from_eq27 : bool
         The run from Eq (27) (Params.initial_state) settles on this gait.
     basin_fraction : float
@@ -131,6 +139,7 @@ class Optimum:
     multipliers: dict[str, float]
     multiplier_units: dict[str, str]
     kkt_residual: float
+    edge: str
     reached_from_eq27: bool
     basin_fraction: float
     locals: tuple[Local, ...]
@@ -297,8 +306,9 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
                 break
             continue
         here = end
-        inside = np.all(((end.x > prob.unscaled(lo)) | (lo == 0.0))
-                        & ((end.x < prob.unscaled(hi)) | (hi == 1.0)))
+        s_end = prob.scaled(end.x)      # on the box's edge to rounding: not inside
+        inside = np.all(((s_end > lo + EDGE_ROUNDING) | (lo == 0.0))
+                        & ((s_end < hi - EDGE_ROUNDING) | (hi == 1.0)))
         if inside and result.success:
             message = str(result.message)
             break
@@ -387,9 +397,12 @@ def on_branch(z, z_last, step) -> bool:
 
 def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid) -> Optimum:
     kkt = design_kkt.multipliers(prob, best)
+    edge = design_edge.edge_status(prob, best) if kkt.residual > EDGE else ""
+    if edge == "lift_off":      # lambda2 reaches zero just beyond: its margin binds
+        kkt = design_kkt.multipliers(prob, best, binding=("lambda2",))
     reach = design_reach.reach(best.gait, best.efficiency.period, prob.autonomous)
     return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
                    best.params, best.gait, best.efficiency, prob.all_constraints(best),
-                   kkt.active, kkt.multipliers, kkt.units, kkt.residual, reach.from_eq27,
+                   kkt.active, kkt.multipliers, kkt.units, kkt.residual, edge, reach.from_eq27,
                    reach.basin_fraction, locals_, found, prob)
 

@@ -42,7 +42,7 @@ def optimum_document(o) -> dict:
         "constraints": o.constraints,
         "active": {name: {"multiplier": o.multipliers[name], "unit": o.multiplier_units[name]}
                    for name in o.active},
-        "kkt_residual": o.kkt_residual, "at_edge": o.at_edge,
+        "kkt_residual": o.kkt_residual, "at_edge": o.at_edge, "edge": o.edge,
         "reached_from_eq27": o.reached_from_eq27,
         "basin_fraction": o.basin_fraction,
         "locals": [vars(local) for local in o.locals]}
@@ -74,7 +74,7 @@ def write_table(path, header, units, rows, fixed, command=None) -> int:
                             "type": TYPES.get(n, "real")} for n in header],
                "fixed": fixed, "command": shlex.join(sys.argv) if command is None else command}
     with atomic_output(sidecar_path(path), name="csv sidecar") as tmp:
-        tmp.write_text(json.dumps(jsonable._plain(sidecar), indent=1, sort_keys=True) + "\n")
+        tmp.write_text(json.dumps(jsonable.plain(sidecar), indent=1, sort_keys=True) + "\n")
     return len(rows)
 
 
@@ -132,7 +132,8 @@ def optimum_report(o) -> str:
              "active: " + (", ".join(f"{n} ({o.multipliers[n]:.4g} {o.multiplier_units[n]})"
                                      for n in o.active) or "none")
              + f"; KKT residual {o.kkt_residual:.2g}"
-             + ("; on the edge of the gait's existence" if o.at_edge else ""),
+             + (f"; on the edge of the gait's existence ({o.edge} just beyond)" if o.at_edge
+                else ""),
              f"reached from Eq (27): {'yes' if o.reached_from_eq27 else 'no'}; basin sample: "
              f"{o.basin_fraction:.0%} settle on it"]
     return "\n".join(lines)

@@ -38,8 +38,10 @@ def per(top: str, bottom: str) -> str:
     return f"{top} per {bottom}" if top else f"per {bottom}"
 
 
-def multipliers(prob: Problem, point) -> KKT:
-    """The KKT multipliers of ``prob`` at the design point ``point`` (with gradients)."""
+def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
+    """The KKT multipliers of ``prob`` at the design point ``point`` (with gradients),
+    the constraints of ``binding`` counted as active wherever they are (an edge of the
+    gait's existence that one of them reaches just beyond: design_edge)."""
     from scipy.optimize import nnls
 
     span = prob.unscaled(np.ones(len(prob.names))) - prob.unscaled(np.zeros(len(prob.names)))
@@ -48,7 +50,7 @@ def multipliers(prob: Problem, point) -> KKT:
     columns, active, units = [], [], {}
     top = OBJECTIVES[prob.objective][1]
     for name in prob.constraints.on():
-        if abs(g[name]) / prob.scale(name) <= ACTIVE:
+        if abs(g[name]) / prob.scale(name) <= ACTIVE or name in binding:
             quantity, sign, _, unit = CONSTRAINTS[name]
             columns.append(sign * point.gradients[quantity] * span)
             active.append(name)

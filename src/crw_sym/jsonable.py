@@ -14,13 +14,13 @@ from .continuation import Z_NAMES
 from .descriptors import STEP_FIELDS, classify, describe
 
 
-def _plain(value):
+def plain(value):
     """``value`` with numpy scalars and arrays as Python numbers and lists, non-finite
     floats as None."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in value]
+        return [plain(v) for v in value]
     if isinstance(value, (np.bool_, bool)):
         return bool(value)
     if isinstance(value, (np.integer, int)):
@@ -28,13 +28,13 @@ def _plain(value):
     if isinstance(value, (np.floating, float)):
         return float(value) if math.isfinite(value) else None
     if isinstance(value, (complex, np.complexfloating)):
-        return [_plain(value.real), _plain(value.imag)]
+        return [plain(value.real), plain(value.imag)]
     return value if value is None else str(value)
 
 
 def dumps(document) -> str:
     """``document`` as one line of standard JSON (no NaN, no Infinity)."""
-    return json.dumps(_plain(document), allow_nan=False, sort_keys=True)
+    return json.dumps(plain(document), allow_nan=False, sort_keys=True)
 
 
 def run(r) -> dict:

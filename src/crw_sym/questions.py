@@ -18,12 +18,17 @@ renders them as markdown for docs/results.md.
 Every question keeps Table 1's stability and lambda2 >= 0; each takes seconds to a minute
 on 2 cores. ``workers`` changes only the time, never the answer.
 """
+import hashlib
+import json
 import math
+from pathlib import Path
 
-from . import design
+from . import design, kernel
 from .descriptors import describe, walking_speed
 from .design_grid import grid_search
 from .design_problem import problem
+from .files import atomic_output
+from .jsonable import plain
 from .params import PROTOTYPE, Params
 from .pareto import pareto
 from .simulate import simulate
@@ -67,7 +72,7 @@ def _row(o, **head) -> dict:
             "|multiplier|": max(abs(o.gait.multipliers)), "KKT residual": o.kkt_residual,
             "binds": ", ".join([f"{n} ({o.multipliers[n]:.3g} {o.multiplier_units[n]})"
                                 for n in o.active]
-                               + ["the gait's edge"] * o.at_edge) or "none",
+                               + [f"the gait's edge ({o.edge})"] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
             "basin": o.basin_fraction}
 
@@ -158,9 +163,11 @@ def question3(workers=None) -> list[dict]:
             rows.append(_row(o, drive="tracking", best="for speed at the spring's cost"))
         except design.NoFeasibleDesign as err:
             rows.append(_none(err, drive="tracking", best="for speed at the spring's cost"))
-    plain = Params(m_c=Q3_PLAIN)
+    wheel = Params(m_c=Q3_PLAIN)
+    # No actuator: gravity pays for all, M g d sin(phi) over any periodic gait.
     rows.append({"drive": "plain rimless wheel", "best": f"m_c = {Q3_PLAIN} kg, still",
-                 "speed [m/s]": natural_speed(plain), "cost of transport": 0.0})
+                 "speed [m/s]": natural_speed(wheel), "cost of transport": 0.0,
+                 "total cost of transport": math.sin(wheel.phi)})
     return rows
 
 
@@ -210,17 +217,73 @@ def markdown_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def design_report(questions=tuple(QUESTIONS), workers=None) -> str:
-    """The answers of ``questions`` (numbers of QUESTIONS) as markdown: a section each,
-    its settings (the function's docstring) and its table."""
-    parts = ["## The design questions (issue 14)",
-             "Each table is computed by crw_sym.questions with the settings it names; "
-             "`binds` lists the active constraints with their Lagrange multipliers (what "
-             "one more unit of the limit buys), `from Eq (27)` whether the run from Eq (27) "
-             "settles on the gait, `basin` the share of a fixed sample of perturbed starts "
-             "that does."]
+#: The modules whose code decides the answers, besides the kernel (kernel.CODE_VERSION):
+#: a change to any of them makes stored answers stale (answers_fingerprint).
+SOURCES = ("questions", "design", "design_edge", "design_grid", "design_kkt",
+           "design_problem", "design_reach", "pareto", "efficiency", "sensitivity", "orbits",
+           "simulate", "params", "descriptors", "continuation")
+
+
+def answers_fingerprint() -> str:
+    """A hash of the kernel (CODE_VERSION) and of the Python sources of SOURCES."""
+    h = hashlib.sha256(kernel.CODE_VERSION.encode())
+    here = Path(__file__).resolve().parent
+    for name in SOURCES:
+        h.update((here / f"{name}.py").read_bytes())
+    return h.hexdigest()[:16]
+
+
+def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
+    """The tables of ``questions`` (numbers of QUESTIONS), computed now:
+    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}. ``progress(number,
+    seconds)`` is called after each question."""
+    import time
+    tables = {}
     for number in questions:
+        start = time.perf_counter()
+        tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
+        if progress is not None:
+            progress(int(number), time.perf_counter() - start)
+    return {"fingerprint": answers_fingerprint(), "tables": tables}
+
+
+def as_saved(found: dict) -> dict:
+    """``found`` (answers()) as save_answers writes it and load_answers reads it back:
+    plain JSON numbers and text, missing values None, question numbers int."""
+    saved = json.loads(json.dumps(plain(found), allow_nan=False))
+    saved["tables"] = {int(k): v for k, v in saved["tables"].items()}
+    return saved
+
+
+def save_answers(found: dict, path) -> Path:
+    """``found`` (answers()) as JSON at ``path``, written atomically."""
+    with atomic_output(path, name="answers") as tmp:
+        Path(tmp).write_text(json.dumps(as_saved(found), indent=1) + "\n")
+    return Path(path)
+
+
+def load_answers(path) -> dict:
+    """Answers saved by save_answers (as_saved)."""
+    found = json.loads(Path(path).read_text())
+    found["tables"] = {int(k): v for k, v in found["tables"].items()}
+    return found
+
+
+def design_report(found: dict) -> str:
+    """The answers ``found`` (answers() or load_answers()) as markdown: a section per
+    question, its settings (the function's docstring) and its table."""
+    parts = ["## The design questions (issue 14)",
+             "Computed by `crw questions` (`make design`: crw_sym.questions, with the "
+             f"settings each names; answers fingerprint {found['fingerprint']}). `binds` "
+             "lists the active constraints with their Lagrange multipliers (what one more "
+             "unit of the limit buys); \"the gait's edge\" marks an optimum that the active "
+             "constraints do not explain, where the gait ceases to exist, with the status "
+             "that ends a walker started on it just beyond (lift_off: lambda2 reaches zero; "
+             "fell_backward: theta1 returns through phi - alpha); `from Eq (27)` whether "
+             "the run from Eq (27) settles on the gait, `basin` the share of a fixed "
+             "sample of perturbed starts that does."]
+    for number, rows in sorted(found["tables"].items()):
         title, ask = QUESTIONS[number]
-        parts += [f"### {number}. {title}", " ".join(ask.__doc__.split()),
-                  markdown_table(ask(workers=workers))]
+        parts += [f"### {number}. {title}", " ".join((ask.__doc__ or "").split()),
+                  markdown_table(rows)]
     return "\n\n".join(parts) + "\n"
