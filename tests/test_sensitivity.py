@@ -9,8 +9,15 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, find_gait, kernel, simulate
+from crw_sym.efficiency import gait_efficiency
 from crw_sym.orbits import LONGEST_STEP, return_map
-from crw_sym.sensitivity import PARAMETERS, QUANTITIES, gait_sensitivity
+from crw_sym.sensitivity import (
+    DRIVE_PARAMETERS,
+    PARAMETERS,
+    QUANTITIES,
+    gait_sensitivity,
+    locate_extrema,
+)
 
 ROOT = Path(__file__).resolve().parent.parent
 lib, ffi = kernel.lib, kernel.ffi
@@ -37,40 +44,51 @@ def doubles(values):
     return ffi.new("double[]", [float(v) for v in values])
 
 
-# The already-generated model (generated/crw_model.h), as functions of (x, t, p[]).
-def desired(t, p):
-    return call(lib.crw_desired, t, doubles(p), size=3)
+# The already-generated model (generated/crw_model.h), as functions of (x, t, p[]) under
+# each drive, t the drive's time (the time since the last impact for the phase reset).
+def desired(t, p, drive):
+    function = lib.crw_desired_phase_reset if drive == "phase_reset" else lib.crw_desired
+    return call(function, t, doubles(p), size=3)
 
 
-def force(x, t, p):
-    return call(lib.crw_control, doubles(x), doubles(desired(t, p)), doubles(p), size=1)
+def force(x, t, p, drive):
+    if drive == "spring":
+        return call(lib.crw_spring, doubles(x), doubles(p), size=3)[:1]
+    return call(lib.crw_control, doubles(x), doubles(desired(t, p, drive)), doubles(p), size=1)
 
 
-def flow(x, t, p):
-    return call(lib.crw_closed_loop, doubles(x), doubles(desired(t, p)), doubles(p), size=4)
+def flow(x, t, p, drive):
+    if drive == "spring":
+        return call(lib.crw_flow, doubles(x), float(force(x, t, p, drive)[0]), doubles(p),
+                    size=4)
+    return call(lib.crw_closed_loop, doubles(x), doubles(desired(t, p, drive)), doubles(p),
+                size=4)
 
 
-def power(x, t, p):
-    return force(x, t, p) * x[3]
+def power(x, t, p, drive):
+    return force(x, t, p, drive) * x[3]
 
 
-def lambda2(x, t, p):
-    return call(lib.crw_lambda2, doubles(x), float(force(x, t, p)[0]), doubles(p), size=1)
+def lambda2(x, t, p, drive):
+    return call(lib.crw_lambda2, doubles(x), float(force(x, t, p, drive)[0]), doubles(p),
+                size=1)
 
 
-def reset(x, t, p):
+def reset(x, t, p, drive):
     return call(lib.crw_impact, doubles(x), doubles(p), size=4)
 
 
-def guard_and_posture(x, t, p):
+def guard_and_posture(x, t, p, drive):
     guard = call(lib.crw_guards, doubles(x), doubles(p), size=4)[0]
     return np.array([guard, call(lib.crw_impact_posture, doubles(p), size=2)[1]])
 
 
 def random_points(rng, count):
-    """(x, t, p[]) about Table 1: every continuous parameter within +-20 %, f_c in
-    [1, 5] Hz, theta1 within the step, the wobbling mass within 4 cm."""
-    base = np.array(list(Params(f_c=2.5).kernel_array()))
+    """(x, t, p[]) about Table 1 (k = 300 N/m, c = 3 N s/m, L_0 = 1 cm, phase_0 = -1):
+    every continuous parameter within +-20 %, f_c in [1, 5] Hz, theta1 within the step,
+    the wobbling mass within 4 cm."""
+    base = np.array(list(Params(f_c=2.5, k=300.0, c=3.0, L_0=0.01,
+                                phase_0=-1.0).kernel_array()))
     for _ in range(count):
         p = base.copy()
         p[INDEX] *= rng.uniform(0.8, 1.2, NS)
@@ -81,11 +99,11 @@ def random_points(rng, count):
         yield x, rng.uniform(0.0, 1.0), p
 
 
-def by_differences(f, x, t, p, with_t):
-    """(value, d/dx, d/dt if with_t, d/dp) of f(x, t, p) by central differences."""
+def by_differences(f, x, t, p, with_t, drive):
+    """(value, d/dx, d/dt if with_t, d/dp) of f(x, t, p, drive) by central differences."""
     def along(vector, unit, k):
-        return central(lambda s: f(*vector(unit * s)), 1e-4 * max(abs(k), 1e-2))
-    parts = [f(x, t, p)]
+        return central(lambda s: f(*vector(unit * s), drive), 1e-4 * max(abs(k), 1e-2))
+    parts = [f(x, t, p, drive)]
     parts += [along(lambda dx: (x + dx, t, p), np.eye(4)[i], x[i]) for i in range(4)]
     if with_t:
         parts.append(along(lambda dt: (x, t + dt, p), 1.0, t))
@@ -95,20 +113,24 @@ def by_differences(f, x, t, p, with_t):
 
 #: Each emitted group's oracle among the generated model's functions, and whether it has
 #: a d/dt (explicit, through L_d of Eq 26).
-ORACLES = {"flow": (flow, False), "power": (power, False), "force": (force, True),
+ORACLES = {"flow": (flow, True), "power": (power, True), "force": (force, True),
            "lambda2": (lambda2, True), "reset": (reset, False),
            "guard": (guard_and_posture, False)}
+#: Each drive's groups, and the impact's (under the tracking drive, which it ignores).
+GROUPS = [(drive, name) for drive in kernel.SENSITIVITY_DRIVE
+          for name in ("flow", "power", "force", "lambda2")] \
+    + [("tracking", "reset"), ("tracking", "guard")]
 
 
-def emitted(name, x, t, p):
+def emitted(name, x, t, p, drive):
     """The emitted derivatives of one quantity, split as by_differences() gives them."""
     if name in ("flow", "power", "force", "lambda2"):
-        out = kernel.drive_derivatives(doubles(p), "tracking", name, x, t)
+        out = kernel.drive_derivatives(doubles(p), drive, name, x, t)
     elif name == "reset":
         out = kernel.impact_derivatives(doubles(p), x)
     else:
         g = kernel.guard_derivatives(doubles(p))
-        value = guard_and_posture(x, t, p)
+        value = guard_and_posture(x, t, p, drive)
         return [value] + [np.array([g[i], 0.0]) for i in range(4)] \
             + [np.array([g[4 + j], g[4 + NS + j]]) for j in range(NS)]
     rows = 4 if name in ("flow", "reset") else 1
@@ -119,17 +141,18 @@ def emitted(name, x, t, p):
     return [out[:rows]] + [D_x[:, j] for j in range(n_x)] + [D_p[:, j] for j in range(NS)]
 
 
-@pytest.mark.parametrize("name", list(ORACLES))
-def test_every_emitted_derivative_is_the_central_difference_of_the_generated_model(name):
-    """Eqs (10), (16), (20), (21), (24)-(26) and Section 2.1: df/dx, df/dp (with L_d's
-    dependence on A_m and f_c), the impact map's, the guard's and the posture's, u's,
-    lambda2's and the power's, at random states, to 1e-7 of each output's largest."""
+@pytest.mark.parametrize("drive, name", GROUPS)
+def test_every_emitted_derivative_is_the_central_difference_of_the_generated_model(drive, name):
+    """Eqs (10), (16), (20), (21), (24)-(26) and Section 2.1 under each drive (tracking,
+    spring-damper, phase reset): df/dx, df/dt, df/dp (with L_d's dependence on A_m, f_c
+    and phase_0), the impact map's, the guard's and the posture's, u's, lambda2's and the
+    power's, at random states, to 1e-7 of each output's largest."""
     f, with_t = ORACLES[name]
     for x, t, p in random_points(np.random.default_rng(14), 4):
         if name == "reset":
             x[0] = p[kernel.PARAMETER_INDEX["phi"]] + p[kernel.PARAMETER_INDEX["alpha"]]
-        want = by_differences(f, x, t, p, with_t)
-        got = emitted(name, x, t, p)
+        want = by_differences(f, x, t, p, with_t, drive)
+        got = emitted(name, x, t, p, drive)
         np.testing.assert_allclose(got[0], want[0], rtol=1e-14, atol=0)
         scale = np.max(np.abs(np.array(want[1:])), axis=0)
         for k, (a, b) in enumerate(zip(got[1:], want[1:])):
@@ -151,6 +174,23 @@ def gait_1to1():
 @pytest.fixture(scope="module")
 def gait_1to2():
     return find_gait(Params(f_c=3.5, m_c=0.1), n=1, m=2, tol=1e-13)
+
+
+@pytest.fixture(scope="module")
+def gait_spring():
+    """Table 1's walker with a spring-damper in the rail: an autonomous gait."""
+    return find_gait(Params(drive="spring", k=300.0, c=3.0), tol=1e-13)
+
+
+@pytest.fixture(scope="module")
+def gait_phase_reset():
+    """Table 1's walker tracking L_d restarted at every impact: an autonomous gait."""
+    return find_gait(Params(drive="phase_reset", f_c=2.5, phase_0=-1.0), tol=1e-13)
+
+
+#: The gaits of the gradient tests, and their periods [s] to 5 digits.
+GAITS = {"gait_1to1": 0.4, "gait_1to2": 0.57143, "gait_spring": 0.39947,
+         "gait_phase_reset": 0.25874}
 
 
 def test_the_sensitivity_run_is_the_return_map_with_its_jacobian(gait_1to1):
@@ -188,26 +228,34 @@ def test_the_work_is_the_change_of_energy_and_the_positive_and_absolute_works_qu
     assert W_abs == pytest.approx(simpson(np.abs(P)), rel=1e-7)
 
 
-def test_the_kernel_s_parameter_derivatives_over_two_steps_are_central_differences(gait_1to1):
-    """dz_n/dp and the works' d/dp from a fixed z0, across an intermediate impact, against
-    the same run at p +- h: the saltation with the parameter columns."""
-    base = np.array(list(gait_1to1.params.kernel_array()))
-    s = kernel.sensitivity(doubles(base), "tracking", gait_1to1.z, 2, 1e-13, 1e-13,
+@pytest.mark.parametrize("which", ["gait_1to1", "gait_spring", "gait_phase_reset"])
+def test_the_kernel_s_derivatives_over_two_steps_are_central_differences(which, request):
+    """dz_n/d(z0, p) and the works' d/d(z0, p) from a fixed z0, across an intermediate
+    impact, against the same run at z0 +- h and p +- h: the saltation with the parameter
+    columns, and for the phase reset the restart of L_d moving with the start and with
+    every impact."""
+    gait = request.getfixturevalue(which)
+    base = np.array(list(gait.params.kernel_array()))
+    s = kernel.sensitivity(doubles(base), gait.params.drive, gait.z, 2, 1e-13, 1e-13,
                            LONGEST_STEP, np.zeros(0))
 
-    def run(j, step):
-        p = base.copy()
-        p[INDEX[j]] += step
-        r = kernel.sensitivity(doubles(p), "tracking", gait_1to1.z, 2, 1e-13, 1e-13,
+    def run(c, step):
+        p, z = base.copy(), np.array(gait.z, dtype=float)
+        if c < 4:
+            z[c] += step
+        else:
+            p[INDEX[c - 4]] += step
+        r = kernel.sensitivity(doubles(p), gait.params.drive, z, 2, 1e-13, 1e-13,
                                LONGEST_STEP, np.zeros(0))
         return np.concatenate([r.z, r.works])
-    for j in range(NS):
-        h = 1e-3 * max(abs(base[INDEX[j]]), 1e-2)
-        want = central(lambda step, j=j: run(j, step), h)
-        got = np.concatenate([s.dz[:, 4 + j], s.dworks[:, 4 + j]])
-        scale = np.abs(np.concatenate([s.z, s.works])) / max(abs(base[INDEX[j]]), 1e-2)
+    for c in range(4 + NS):
+        value = abs(gait.z[c]) if c < 4 else abs(base[INDEX[c - 4]])
+        h = 1e-3 * max(value, 1e-2)
+        want = central(lambda step, c=c: run(c, step), h)
+        got = np.concatenate([s.dz[:, c], s.dworks[:, c]])
+        scale = np.abs(np.concatenate([s.z, s.works])) / max(value, 1e-2)
         assert np.all(np.abs(got - want) <= 1e-6 * np.maximum(np.abs(want), scale)), \
-            (kernel.SENSITIVITY_PARAMETERS[j], got, want)
+            (c, got, want)
 
 
 EXTREMA = ("u_peak", "lambda2_min", "L_c_min", "L_c_max")
@@ -237,22 +285,29 @@ def gradient_errors(gait):
         want = central(lambda step, name=name: solved(name, step), 1e-3 * max(value, 1e-2))
         got = np.concatenate([sens.dz_dp[:, j], [sens.gradients[q][j] for q in QUANTITIES]])
         size = np.abs(np.concatenate([gait.z, [sens.values[q] for q in QUANTITIES]]))
-        error = np.abs(got - want) / np.maximum(np.abs(want), size / max(value, 1e-2))
+        # an autonomous gait's t is 0, and so is its derivative: 0 / 1e-300
+        error = np.abs(got - want) / np.maximum(np.maximum(np.abs(want), size / max(value, 1e-2)),
+                                                1e-300)
         errors[name] = {q: e for q, e in zip(["L_c", "theta1_d", "L_c_d", "t", *QUANTITIES],
                                               error) if q not in moved.get(name, ())}
     return sens, errors, moved
 
 
-@pytest.mark.parametrize("which", ["gait_1to1", "gait_1to2"])
+@pytest.mark.parametrize("which", list(GAITS))
 def test_dz_dp_and_every_gradient_of_a_gait_are_central_differences(which, request):
-    """Table 1's 1:1 gait at f_c = 2.5 Hz and the 1:2 gait at f_c = 3.5 Hz (m_c = 0.1 kg):
-    dz*/dp by the implicit function theorem, and speed, period, the works, mean power,
-    cost of transport, specific resistance, u_peak, lambda2_min, L_c_min, L_c_max, for
-    every parameter, to 1e-6. In the 1:2 gait the wobbling mass reaches L_c = A_m at both
-    peaks of L_d within the step, equal to about 1e-12 m: L_c_max may jump from one to the
-    other, and only there is a gradient left out."""
-    sens, errors, moved = gradient_errors(request.getfixturevalue(which))
-    assert sens.parameters == PARAMETERS
+    """Table 1's 1:1 gait at f_c = 2.5 Hz and the 1:2 gait at f_c = 3.5 Hz (m_c = 0.1 kg),
+    and the autonomous gaits of the spring-damper (k = 300 N/m, c = 3 N s/m) and of the
+    phase reset (f_c = 2.5 Hz, phase_0 = -1): dz*/dp by the implicit function theorem
+    (dy*/dp on the 3 x 3 block for an autonomous gait, its t held at 0), and speed, period
+    (dT/dp from the time row when it is free), the works, mean power, cost of transport,
+    specific resistance, total cost of transport, u_peak, lambda2_min, L_c_min, L_c_max,
+    for every parameter of the drive, to 1e-6. In the 1:2 gait the wobbling mass reaches
+    L_c = A_m at both peaks of L_d within the step, equal to about 1e-12 m: L_c_max may
+    jump from one to the other, and only there is a gradient left out."""
+    gait = request.getfixturevalue(which)
+    assert gait.period == pytest.approx(GAITS[which], abs=5e-6)
+    sens, errors, moved = gradient_errors(gait)
+    assert sens.parameters == DRIVE_PARAMETERS[gait.params.drive]
     assert set(sens.gradients) == set(QUANTITIES)
     assert set().union(*moved.values()) <= ({"L_c_max"} if which == "gait_1to2" else set())
     for name, error in errors.items():
@@ -268,6 +323,45 @@ def test_the_multiplier_s_gradient_is_the_same_on_the_general_path(gait_1to2):
     general = replace(sens, exact_tracking=False)
     np.testing.assert_allclose(sens.multiplier_gradient(), general.multiplier_gradient(),
                                rtol=1e-4)
+
+
+@pytest.mark.parametrize("which", list(GAITS))
+def test_the_gait_s_quantities_are_the_kernel_s_and_gravity_s_share_is_sin_phi(which, request):
+    """Every value of the sensitivities is crw_sym.efficiency's of the same gait (its
+    extrema at the kernel's located times of the step records), to 1e-9; the total cost
+    of transport, (gravity_work + work_positive) / (M g d) with gravity's work integrated
+    along the flow, is sin(phi) + cost_of_transport: over a period the walker comes back to
+    its posture d further down the slope, so gravity does M g d sin(phi)."""
+    gait = request.getfixturevalue(which)
+    sens, efficiency = gait_sensitivity(gait), gait_efficiency(gait)
+    for q in QUANTITIES:
+        assert sens.values[q] == pytest.approx(getattr(efficiency, q), rel=1e-9, abs=1e-12), q
+    assert efficiency.total_cost_of_transport == pytest.approx(
+        np.sin(gait.params.phi) + efficiency.cost_of_transport, rel=1e-10)
+    run = simulate(gait.params, gait.period * 1.5, x0=gait.params.state_after_impact(gait.z)[0],
+                   t0=gait.z[3], rtol=1e-12, atol=1e-12, max_steps=gait.n)
+    steps = run.steps[:gait.n]
+    for name, e in locate_extrema(gait).items():
+        field = {"u_peak": "t_u_peak", "lambda2_min": "t_lambda2_min", "L_c_min": "t_L_c_min",
+                 "L_c_max": "t_L_c_max"}[name]
+        assert e.t == steps[e.step][field], name
+
+
+def test_each_drive_differentiates_by_the_parameters_it_reads(gait_spring, gait_phase_reset):
+    """The default parameters are the continuous Params fields each drive's dynamics read
+    (derived: crw_sens_drive_t.reads); a parameter of another drive is accepted, with zero
+    gradients and dz*/dp."""
+    walker = ("m1", "m3", "m_c", "L", "L3", "phi", "g")
+    tracking = ("A_m", "K_D", "K_P", "f_c")
+    assert set(DRIVE_PARAMETERS["tracking"]) == {*walker, *tracking}
+    assert set(DRIVE_PARAMETERS["spring"]) == {*walker, "k", "c", "L_0"}
+    assert set(DRIVE_PARAMETERS["phase_reset"]) == {*walker, *tracking, "phase_0"}
+    assert set(PARAMETERS) == set().union(*DRIVE_PARAMETERS.values())
+    for gait, others in ((gait_spring, ["f_c", "A_m", "phase_0"]),
+                         (gait_phase_reset, ["k", "c", "L_0"])):
+        sens = gait_sensitivity(gait, others)
+        assert not np.any(sens.dz_dp)
+        assert not any(np.any(g) for g in sens.gradients.values())
 
 
 def test_an_unknown_parameter_is_refused_by_name(gait_1to1):
@@ -293,7 +387,8 @@ def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
     twice = find_gait(gait_1to1.params, n=2, m=2, seed=gait_1to1.z, tol=1e-13)
     one, two = gait_sensitivity(gait_1to1), gait_sensitivity(twice)
     assert any(e.step == 1 for e in two.extrema.values())
-    values = np.maximum([abs(getattr(gait_1to1.params, name)) for name in PARAMETERS], 1e-2)
+    values = np.maximum([abs(getattr(gait_1to1.params, name))
+                         for name in DRIVE_PARAMETERS["tracking"]], 1e-2)
     scale = np.abs(gait_1to1.z)[:, None] / values
     assert np.all(np.abs(two.dz_dp - one.dz_dp) <= 1e-7 * np.maximum(np.abs(one.dz_dp), scale))
     for q in QUANTITIES:

@@ -232,9 +232,20 @@ SENSITIVITY_PARAMETERS: tuple[str, ...] = tuple(
 SENSITIVITY_DRIVE: dict[str, int] = {ffi.string(lib.crw_sens_drive_names[i]).decode(): i
                                      for i in range(lib.CRW_N_DRIVES)}
 
+#: The drives whose time is the time since the last impact (crw_sens_drive_t.resets).
+SENSITIVITY_RESETS: frozenset[str] = frozenset(
+    name for name, i in SENSITIVITY_DRIVE.items() if lib.crw_sens_drives[i].resets)
+
+#: The sensitivity parameters each drive's field and lambda2 read (crw_sens_drive_t.reads,
+#: derived), in the order of SENSITIVITY_PARAMETERS.
+SENSITIVITY_READS: dict[str, tuple[str, ...]] = {
+    name: tuple(q for j, q in enumerate(SENSITIVITY_PARAMETERS)
+                if lib.crw_sens_drives[i].reads[j])
+    for name, i in SENSITIVITY_DRIVE.items()}
+
 #: Output sizes of each generated function of a drive (crw_sens_drive_t): the value(s),
-#: then their derivatives in x, in t for the extrema's quantities, and in p.
-_DRIVE_OUTPUTS = {"flow": 4 * (5 + lib.CRW_NS), "power": 5 + lib.CRW_NS,
+#: then their derivatives in x, in t (explicit) and in p.
+_DRIVE_OUTPUTS = {"flow": 4 * (6 + lib.CRW_NS), "power": 6 + lib.CRW_NS,
                   "force": 6 + lib.CRW_NS, "lambda2": 6 + lib.CRW_NS}
 
 
@@ -292,10 +303,11 @@ def sensitivity(p: Any, drive: str, z: np.ndarray, n: int, rtol: float, atol: fl
 def drive_derivatives(p: Any, drive: str, quantity: str, x: np.ndarray,
                       t: float) -> np.ndarray:
     """The drive's function ``quantity`` (crw_sens_drives, generated/crw_sensitivity.h) at
-    state x and time t [s]:
-    "flow" (f, df/dx, df/dp), "power" (P [W], dP/dx, dP/dp), "force" (u [N], du/dx,
-    du/dt, du/dp) or "lambda2" (lambda2 [N], d/dx, d/dt, d/dp), flat as the header lays
-    them out."""
+    state x and the drive's time t [s] (the time itself, or for a drive that resets at
+    every impact, the phase reset, the time since the last one):
+    "flow" (f, df/d(x, t) row-major 4 x 5, df/dp), "power" (P [W], dP/dx, dP/dt, dP/dp),
+    "force" (u [N], du/dx, du/dt, du/dp) or "lambda2" (lambda2 [N], d/dx, d/dt, d/dp),
+    flat as the header lays them out."""
     out = ffi.new("double[]", _DRIVE_OUTPUTS[quantity])
     getattr(lib.crw_sens_drives[SENSITIVITY_DRIVE[drive]], quantity)(_doubles(x), t, p, out)
     return np.array(list(out))

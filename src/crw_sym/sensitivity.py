@@ -10,13 +10,18 @@ From there:
 
 - dz*/dp by the implicit function theorem on F(z, p) = P^n(z, p) - z - (0, 0, 0, T) = 0,
   T = m / f_c the gait's period (the t component's gauge is the impact phase, so
-  dF/df_c carries m / f_c^2);
+  dF/df_c carries m / f_c^2); for an autonomous gait (the spring-damper, the phase reset)
+  on G(y, p) = Q^n(y, p) - y = 0 in y = (L_c, theta1_d, L_c_d) with t = 0, and its free
+  period T = t_n with dT/dp from the time row;
 - the works W = int P, W+ = int max(P, 0), W_abs = int |P| of P = u L_c_d over the
-  period, and every per-gait quantity of the shared definitions built from them;
-- the extrema (u_peak, lambda2_min, L_c_min, L_c_max) by the envelope theorem at their
-  located time t*: dY/dp = dy/dx(t*) dx/dp(t*) + dy/dp, with dx/dp(t*) = dx/dz0 dz*/dp
-  + dx/dp|z0; at an impact (the step's first instant, or its last) the time's own
-  derivative dt_i/dp enters as well.
+  period, and every per-gait quantity of the shared definitions built from them; the
+  total cost of transport is sin(phi) plus the cost of transport, gravity's work over a
+  period being M g d sin(phi);
+- the extrema (u_peak, lambda2_min, L_c_min, L_c_max) by the envelope theorem at the
+  kernel's located time t* (the step records' t_u_peak, ...): dY/dp = dy/dx(t*)
+  dx/dp(t*) + dy/dp, with dx/dp(t*) = dx/dz0 dz*/dp + dx/dp|z0; at an impact (the step's
+  first instant, or its last) the time's own derivative dt_i/dp enters as well, and for
+  the phase reset, whose drive's time is t - t_r, so does -dt_r/dp of the step's start.
 
 Parameters are Params fields; a kernel parameter derived from several fields (m_w =
 2 m1 + m3, Section 2.1) is differentiated through its fields (DERIVED).
@@ -29,39 +34,47 @@ import numpy as np
 from . import kernel
 from .descriptors import step_length
 from .orbits import LONGEST_STEP, Gait, find_gait
-from .params import DRIVE_DEFAULTS, Params
+from .params import Params
 from .simulate import simulate
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
 #: each (m_w = 2 m1 + m3, Section 2.1).
 DERIVED = {"m_w": {"m1": 2.0, "m3": 1.0}}
-#: Every continuous Params field the tracking drive's dynamics use, in Params' order (the
-#: other drives' parameters, DRIVE_DEFAULTS, do not enter it).
-PARAMETERS: tuple[str, ...] = tuple(
-    f.name for f in fields(Params)
-    if (f.name in kernel.SENSITIVITY_PARAMETERS and f.name not in DRIVE_DEFAULTS)
-    or any(f.name in parts for parts in DERIVED.values()))
+
+
+def _fields_of(kernel_names: tuple[str, ...]) -> tuple[str, ...]:
+    """The Params fields, in Params' order, that are the kernel parameters ``kernel_names``
+    or enter one of them (DERIVED)."""
+    return tuple(f.name for f in fields(Params)
+                 if f.name in kernel_names
+                 or any(f.name in DERIVED.get(q, {}) for q in kernel_names))
+
+
+#: Every continuous Params field of the dynamics: the parameters gait_sensitivity accepts.
+PARAMETERS: tuple[str, ...] = _fields_of(kernel.SENSITIVITY_PARAMETERS)
+#: Per drive, the continuous Params fields its dynamics read (kernel.SENSITIVITY_READS,
+#: derived): gait_sensitivity's default parameters. A parameter of PARAMETERS that the
+#: drive does not read has zero gradients.
+DRIVE_PARAMETERS: dict[str, tuple[str, ...]] = {
+    drive: _fields_of(names) for drive, names in kernel.SENSITIVITY_READS.items()}
 #: The per-gait quantities with gradients (the shared definitions of issue 14).
 QUANTITIES = ("speed", "period", "work", "work_positive", "work_absolute", "mean_power",
-              "cost_of_transport", "specific_resistance", "u_peak", "lambda2_min",
-              "L_c_min", "L_c_max")
-#: The extrema: (sample column of simulate(), +1 for a maximum or -1 for a minimum, the
-#: kernel's quantity (kernel.drive_derivatives) or None for L_c itself, |y| if True).
-EXTREMA = {"u_peak": ("u", +1, "force", True), "lambda2_min": ("lambda2", -1, "lambda2", False),
-           "L_c_min": ("L_c", -1, None, False), "L_c_max": ("L_c", +1, None, False)}
-#: Samples per gait to find each extremum, and per window to refine it.
-GRID, WINDOW = 600, 17
-#: Tolerances of the sensitivity run and of the locating runs.
+              "cost_of_transport", "specific_resistance", "total_cost_of_transport",
+              "u_peak", "lambda2_min", "L_c_min", "L_c_max")
+#: The extrema: (the step record's field of its located time, +1 for a maximum or -1 for
+#: a minimum, the kernel's quantity (kernel.drive_derivatives) or None for L_c itself,
+#: |y| if True).
+EXTREMA = {"u_peak": ("t_u_peak", +1, "force", True),
+           "lambda2_min": ("t_lambda2_min", -1, "lambda2", False),
+           "L_c_min": ("t_L_c_min", -1, None, False), "L_c_max": ("t_L_c_max", +1, None, False)}
+#: Tolerances of the sensitivity run and of the locating run.
 TOL = 1e-12
-#: The drive whose generated sensitivities are integrated (kernel.SENSITIVITY_DRIVE): the
-#: tracking of Eqs (24)-(26), which both kernel modes ("tracking", "tracking_exact") run.
-DRIVE = "tracking"
 
 
 @dataclass(frozen=True)
 class Extremum:
-    """Where an extremum of the gait lies: the step (0 .. n-1), "interior" (located at
-    t by a bounded minimisation), "start" (just after the step's first impact) or "end"
+    """Where an extremum of the gait lies: the step (0 .. n-1), "interior" (at the
+    kernel's located time t), "start" (just after the step's first impact) or "end"
     (just before its last), and its time t [s]."""
 
     step: int
@@ -79,39 +92,18 @@ def _chain(names: tuple[str, ...]) -> np.ndarray:
     return C
 
 
-def _best(values: np.ndarray, sense: int) -> int:
-    return int(np.argmax(sense * values))
-
-
-def _refine(t: np.ndarray, y: np.ndarray, sense: int) -> float | None:
-    """The extremum of y (sense +1: maximum, -1: minimum) inside the window (t[0], t[-1])
-    of samples: a bounded minimisation of -sense y over the interpolating polynomial, at
-    the roots of its derivative inside the window; None if the window's ends beat them
-    (y is monotone there: the extremum is an impact's)."""
-    poly = np.polynomial.Polynomial.fit(t, y, len(t) - 5)
-    roots = poly.deriv().roots()
-    inside = roots[(np.abs(roots.imag) < 1e-12 * (t[-1] - t[0])) & (roots.real > t[0])
-                   & (roots.real < t[-1])].real
-    if inside.size == 0:
-        return None
-    best = inside[_best(poly(inside), sense)]
-    return float(best) if sense * poly(best) > np.max(sense * poly(t[[0, -1]])) else None
-
-
 def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremum]:
-    """Where each extremum of EXTREMA lies in the gait.
-
-    From a dense simulate() of one period (GRID samples), the best interior sample of
-    each quantity is refined on WINDOW samples of a second run (_refine) and compared
-    with the values just after and just before every impact. A locator of its own, so
-    that the kernel's located times (t_u_peak, ...) can take its place.
+    """Where each extremum of EXTREMA lies in the gait: the kernel's located times of the
+    step records (t_u_peak, t_lambda2_min, t_L_c_min, t_L_c_max) of one simulate() run
+    over the gait's n steps, in the step of the best value; "start" when the time is the
+    step's first instant (just after its impact), "end" when it is the impact ending it.
 
     Parameters
     ----------
     gait : Gait
         A gait of find_gait().
     exact_tracking : bool, optional
-        The path of the runs (simulate's); default True, the fast one.
+        The path of the run (simulate's); default True, the fast one.
 
     Returns
     -------
@@ -119,78 +111,29 @@ def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremu
         For each name of EXTREMA.
     """
     x0, t0 = gait.params.state_after_impact(gait.z)
-    T = gait.period
-    grid = np.linspace(t0, t0 + T, GRID)
-    run = simulate(gait.params, t0 + T * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
-                   max_steps=gait.n, exact_tracking=exact_tracking, t_samples=grid)
-    edges = np.concatenate([[t0], run.steps["t_impact"][:gait.n]])
-    step_of = np.searchsorted(edges, grid, side="right") - 1
-    windows = {}
-    for name, (column, sense, _, absolute) in EXTREMA.items():
-        y = run.sample(column)
-        y = np.abs(y) if absolute else y
-        # interior samples: their neighbours in the same step, away from the impacts
-        inside = np.zeros(GRID, dtype=bool)
-        inside[1:-1] = (step_of[:-2] == step_of[1:-1]) & (step_of[2:] == step_of[1:-1])
-        i = int(np.flatnonzero(inside)[_best(y[inside], sense)])
-        windows[name] = (step_of[i], np.linspace(grid[i - 1], grid[i + 1], WINDOW))
-    fine = np.sort(np.concatenate([w for _, w in windows.values()]))
-    run2 = simulate(gait.params, t0 + T * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
-                    max_steps=gait.n, exact_tracking=exact_tracking, t_samples=fine)
-    p = gait.params.kernel_array()
-    impacts = [(k, where, x, t) for k in range(gait.n)
-               for where, x, t in (("start", *_after(gait, run, k)),
-                                   ("end", _before(run, k), float(run.steps[k]["t_impact"])))]
+    span = gait.n * LONGEST_STEP if gait.duration is not None else gait.period
+    run = simulate(gait.params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
+                   max_steps=gait.n, exact_tracking=exact_tracking)
+    steps = run.steps[:gait.n]
     located = {}
-    for name, (step, window) in windows.items():
-        column, sense, _, absolute = EXTREMA[name]
-        y = run2.sample(column)[np.searchsorted(fine, window)]
-        t_star = _refine(window, np.abs(y) if absolute else y, sense)
-        candidates = [] if t_star is None else [
-            (_value(p, name, *_at(run2, t_star)), Extremum(int(step), "interior", t_star))]
-        candidates += [(_value(p, name, x, t), Extremum(k, where, t))
-                       for k, where, x, t in impacts]
-        located[name] = max(candidates, key=lambda c: sense * c[0])[1]
+    for name, (field, sense, _, _) in EXTREMA.items():
+        k = int(np.argmax(sense * steps[name]))
+        t, first, last = (float(steps[k][f]) for f in (field, "t_start", "t_impact"))
+        where = "start" if t == first else "end" if t >= last - 1e-12 else "interior"
+        located[name] = Extremum(k, where, t)
     return located
 
 
-def _at(run: Any, t: float) -> tuple[np.ndarray, float]:
-    """The state of the run nearest in its samples to t (for the candidate's value)."""
-    i = int(np.argmin(np.abs(run.sample("t") - t)))
-    return np.array([run.sample(c)[i] for c in ("theta1", "L_c", "theta1_d", "L_c_d")]), \
-        float(run.sample("t")[i])
-
-
-def _after(gait: Gait, run: Any, k: int) -> tuple[np.ndarray, float]:
-    """The state just after the impact that starts step k, and its time."""
-    if k == 0:
-        return gait.params.state_after_impact(gait.z)
-    s = run.steps[k - 1]
-    x_minus = np.array([gait.params.phi + gait.params.alpha, s["L_c_impact"],
-                        s["theta1_d_minus"], s["L_c_d_minus"]])
-    return kernel.impact(gait.params.kernel_array(), x_minus), float(s["t_impact"])
-
-
-def _before(run: Any, k: int) -> np.ndarray:
-    """The state just before the impact that ends step k."""
-    s = run.steps[k]
-    return np.array([run.params.phi + run.params.alpha, s["L_c_impact"],
-                     s["theta1_d_minus"], s["L_c_d_minus"]])
-
-
-def _derivatives(p: Any, name: str, x: np.ndarray, t: float) -> tuple[float, np.ndarray,
-                                                                       float, np.ndarray]:
-    """y, dy/dx, dy/dt (explicit), dy/dp (kernel parameters) of the extremum's quantity."""
+def _derivatives(p: Any, drive: str, name: str, x: np.ndarray,
+                 tau: float) -> tuple[float, np.ndarray, float, np.ndarray]:
+    """y, dy/dx, dy/dt (explicit), dy/dp (kernel parameters) of the extremum's quantity at
+    the drive's time tau."""
     _, _, quantity, absolute = EXTREMA[name]
     if quantity is None:                      # L_c itself
         return float(x[1]), np.eye(4)[1], 0.0, np.zeros(len(kernel.SENSITIVITY_PARAMETERS))
-    d = kernel.drive_derivatives(p, DRIVE, quantity, x, t)
+    d = kernel.drive_derivatives(p, drive, quantity, x, tau)
     sign = np.sign(d[0]) if absolute else 1.0
     return float(sign * d[0]), sign * d[1:5], float(sign * d[5]), sign * d[6:]
-
-
-def _value(p: Any, name: str, x: np.ndarray, t: float) -> float:
-    return _derivatives(p, name, x, t)[0]
 
 
 @dataclass(frozen=True)
@@ -203,7 +146,8 @@ class Sensitivity:
     parameters : tuple of str
         The Params fields differentiated by (k of them), the columns of every array.
     dz_dp : ndarray (4, k)
-        dz*/dp of the gait's z* = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]).
+        dz*/dp of the gait's z* = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]); for an
+        autonomous gait (orbits.AUTONOMOUS) the t row is 0, the gauge t = 0 of its z*.
     values : dict of str to float
         Each quantity of QUANTITIES at the gait (SI units).
     gradients : dict of str to ndarray (k,)
@@ -263,16 +207,36 @@ def _quotient(values: dict[str, float], grads: dict[str, np.ndarray], top: str,
     return float(value), grad
 
 
+def _fixed_point(s: Any, gait: Gait, names: tuple[str, ...],
+                 C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """dz*/dp (4 x k) and dT/dp (k) by the implicit function theorem. An n:m gait:
+    F(z, p) = P^n(z, p) - z - (0, 0, 0, T) = 0, T = m / f_c. An autonomous gait: G(y, p) =
+    Q^n(y, p) - y = 0 in y = (L_c, theta1_d, L_c_d) from t = 0 (its 3 x 3 block), its t
+    row 0, and T = t_n, so dT/dp = dt_n/dy dy*/dp + dt_n/dp."""
+    dF_dp = s.dz[:, 4:] @ C
+    if gait.duration is None:
+        dT = np.array([-gait.m / gait.params.f_c ** 2 if name == "f_c" else 0.0
+                       for name in names])
+        dF_dp[3] -= dT
+        return -np.linalg.solve(s.dz[:, :4] - np.eye(4), dF_dp), dT
+    dy_dp = -np.linalg.solve(s.dz[:3, :3] - np.eye(3), dF_dp[:3])
+    return np.vstack([dy_dp, np.zeros(len(names))]), s.dz[3, :3] @ dy_dp + dF_dp[3]
+
+
 def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None = None, *,
                      exact_tracking: bool = True) -> Sensitivity:
-    """The sensitivities of an n:m gait to its parameters.
+    """The sensitivities of a gait to its parameters: an n:m gait of the tracking drive
+    (Eqs 24-26), or an autonomous n-step gait (the spring-damper, the phase reset) of free
+    period.
 
     Parameters
     ----------
     gait : Gait
-        A gait of find_gait() under the tracking control (Eqs 24-26).
+        A gait of find_gait().
     parameters : sequence of str, optional
-        Params fields (of PARAMETERS); default every one of PARAMETERS.
+        Params fields (of PARAMETERS); default those the gait's drive reads,
+        DRIVE_PARAMETERS[gait.params.drive]. A field the drive does not read has zero
+        gradients.
     exact_tracking : bool, optional
         The path the gait was found on, for locating its extrema and re-solving it
         (the sensitivities themselves are integrated on the general path). Default True.
@@ -288,27 +252,23 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     RuntimeError
         If the sensitivity run does not complete the gait's n steps.
     """
-    names = PARAMETERS if parameters is None else tuple(parameters)
-    unknown = [n for n in names if n not in PARAMETERS]
+    params, n = gait.params, gait.n
+    drive = params.drive
+    names = DRIVE_PARAMETERS[drive] if parameters is None else tuple(parameters)
+    unknown = [name for name in names if name not in PARAMETERS]
     if unknown:
         raise ValueError(f"parameters {unknown}: not continuous parameters of the dynamics; "
                          f"choose from {', '.join(PARAMETERS)}")
-    params, n, m = gait.params, gait.n, gait.m
     p = params.kernel_array()
     C = _chain(names)
     extrema = locate_extrema(gait, exact_tracking)
     interior = sorted({e.t for e in extrema.values() if e.where == "interior"})
-    s = kernel.sensitivity(p, DRIVE, gait.z, n, TOL, TOL, LONGEST_STEP,
+    s = kernel.sensitivity(p, drive, gait.z, n, TOL, TOL, LONGEST_STEP,
                            np.array(interior, dtype=float))
     if s.status != "walking":
         raise RuntimeError(f"sensitivity run from z = {list(gait.z)}: {s.status} after "
                            f"{s.n_done} of {n} impacts")
-
-    # dz*/dp: F(z, p) = P^n(z, p) - z - (0, 0, 0, m / f_c) = 0.
-    dF_dp = s.dz[:, 4:] @ C
-    dT = np.array([-m / params.f_c ** 2 if name == "f_c" else 0.0 for name in names])
-    dF_dp[3] -= dT
-    dz_dp = -np.linalg.solve(s.dz[:, :4] - np.eye(4), dF_dp)
+    dz_dp, dT = _fixed_point(s, gait, names, C)
     total = np.vstack([dz_dp, C])           # d(z0, kernel p)/d(fields), (NC x k)
 
     values: dict[str, float] = {"period": gait.period}
@@ -331,28 +291,41 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     for name, top in (("cost_of_transport", "work_positive"),
                       ("specific_resistance", "work_absolute")):
         values[name], grads[name] = _quotient(values, grads, top, ("weight", "distance"))
+    # Over a period gravity's work is M g d sin(phi): the walker comes back to the same
+    # posture d further down the slope.
+    values["total_cost_of_transport"] = np.sin(params.phi) + values["cost_of_transport"]
+    grads["total_cost_of_transport"] = np.cos(params.phi) * C[kp.index("phi")] \
+        + grads["cost_of_transport"]
 
     x_plus0, t0 = params.state_after_impact(gait.z)
     posture = kernel.guard_derivatives(p)[4 + len(kp):]
-    start0 = np.zeros((4, 4 + len(kp)))     # the gait's first state, d/d(z0, p)
+    nc = 4 + len(kp)
+    start0 = np.zeros((4, nc))              # the gait's first state, d/d(z0, p)
     start0[1:, :3] = np.eye(3)
     start0[0, 4:] = posture
+    resets = drive in kernel.SENSITIVITY_RESETS
     for name, e in extrema.items():
+        # the step's start (its drive's time 0 if the drive resets) and its d/d(z0, p)
+        t_r, dt_r = (t0, np.eye(nc)[3]) if e.step == 0 else \
+            (s.t_impact[e.step - 1], s.dt_impact[e.step - 1])
+        if not resets:
+            t_r, dt_r = 0.0, np.zeros(nc)
         if e.where == "interior":
             j = interior.index(e.t)
-            x, t, dx, dt = s.x_samples[j], e.t, s.dx_samples[j], None
+            x, t, dx, dt = s.x_samples[j], e.t, s.dx_samples[j], np.zeros(nc)
         elif e.where == "start" and e.step == 0:
-            x, t, dx, dt = x_plus0, t0, start0, np.eye(4 + len(kp))[3]
+            x, t, dx, dt = x_plus0, t0, start0, np.eye(nc)[3]
         elif e.where == "start":
             k = e.step - 1
             x, t, dx, dt = s.x_plus[k], s.t_impact[k], s.dx_plus[k], s.dt_impact[k]
         else:
             k = e.step
             x, t, dx, dt = s.x_minus[k], s.t_impact[k], s.dx_minus[k], s.dt_impact[k]
-        y, y_x, y_t, y_p = _derivatives(p, name, x, t)
-        moved = y_x @ dx + (0.0 if dt is None else y_t * dt)   # envelope: y_t drops inside
+        y, y_x, y_t, y_p = _derivatives(p, drive, name, x, t - t_r)
+        # envelope: inside a step t* does not move, but the drive's time t* - t_r may
+        moved = y_x @ dx + y_t * (dt - dt_r)
         values[name] = y
         grads[name] = moved @ total + y_p @ C
     gradients = {q: np.asarray(grads[q], dtype=float) for q in QUANTITIES}
-    return Sensitivity(gait, names, dz_dp, {q: values[q] for q in QUANTITIES}, gradients,
-                       extrema, exact_tracking)
+    return Sensitivity(gait, names, dz_dp, {q: float(values[q]) for q in QUANTITIES},
+                       gradients, extrema, exact_tracking)

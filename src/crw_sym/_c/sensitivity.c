@@ -21,12 +21,39 @@
 /* DOP853 must hold the whole augmented state. */
 typedef char sens_fits_dop853[NY <= DOP853_NMAX ? 1 : -1];
 
+/* Offsets in a drive's flow output (4 x (1 + 5 + NS)): row i of df/dx, df_i/dt, row i
+ * of df/dp; and in its power output (1 + 5 + NS): dP/dx, dP/dt, dP/dp. */
+#define F_X(i) (4 + 5 * (i))
+#define F_T(i) (8 + 5 * (i))
+#define F_P(i) (24 + NS * (i))
+#define NF (24 + 4 * NS)
+#define P_X 1
+#define P_T 5
+#define P_P 6
+#define NP (6 + NS)
+
 typedef struct {
     const double *p;
     const crw_sens_drive_t *drive;   /* generated (derive/sensitivity.py, DRIVES) */
     double theta1_impact;       /* the guard's level, phi + alpha (Eq 21) */
     dop853_t *s;                /* for the zeros of P along the dense output */
+    /* The drive's time is t - t_r: t_r the last impact (or the start) for a drive that
+     * resets there, else 0; dt_r = dt_r/d(z0, p), zero unless it resets. */
+    double t_r, dt_r[NC];
 } sens_ctx_t;
+
+static double drive_time(const sens_ctx_t *ctx, double t)
+{
+    return t - ctx->t_r;
+}
+
+/* A resetting drive's time starts again at t, which moves by dt (NC). */
+static void reset_time(sens_ctx_t *ctx, double t, const double *dt)
+{
+    if (!ctx->drive->resets) return;
+    ctx->t_r = t;
+    memcpy(ctx->dt_r, dt, sizeof ctx->dt_r);
+}
 
 /* W+ and W_abs: between two zeros of P (or impacts) P keeps its sign sigma, so each
  * piece is sigma (J_b - J_a) of the smooth J = int P; its total derivative is
@@ -39,8 +66,8 @@ typedef struct {
 
 static double power_at(const sens_ctx_t *ctx, const double *x, double t)
 {
-    double Pw[1 + 4 + NS];
-    ctx->drive->power(x, t, ctx->p, Pw);
+    double Pw[NP];
+    ctx->drive->power(x, drive_time(ctx, t), ctx->p, Pw);
     return Pw[0];
 }
 
@@ -56,16 +83,19 @@ static double along(const double *a, const double *b, const double *Y, int c)
 static void rhs(double t, const double *y, double *dy, void *vctx)
 {
     const sens_ctx_t *ctx = vctx;
-    double F[4 + 16 + 4 * NS], Pw[1 + 4 + NS];
-    ctx->drive->flow(y, t, ctx->p, F);
-    ctx->drive->power(y, t, ctx->p, Pw);
+    double F[NF], Pw[NP];
+    const double tau = drive_time(ctx, t);
+    ctx->drive->flow(y, tau, ctx->p, F);
+    ctx->drive->power(y, tau, ctx->p, Pw);
     memcpy(dy, F, 4 * sizeof *dy);
     const double *Y = y + OFF_Y;
-    for (int i = 0; i < 4; i++)             /* Y' = A Y + [0 | df/dp] */
+    for (int i = 0; i < 4; i++)             /* Y' = A Y - df/dt dt_r + [0 | df/dp] */
         for (int c = 0; c < NC; c++)
-            dy[OFF_Y + NC * i + c] = along(F + 4 + 4 * i, F + 20 + NS * i, Y, c);
+            dy[OFF_Y + NC * i + c] = along(F + F_X(i), F + F_P(i), Y, c)
+                                     - F[F_T(i)] * ctx->dt_r[c];
     dy[OFF_W] = Pw[0];
-    for (int c = 0; c < NC; c++) dy[OFF_Q + c] = along(Pw + 1, Pw + 5, Y, c);
+    for (int c = 0; c < NC; c++)
+        dy[OFF_Q + c] = along(Pw + P_X, Pw + P_P, Y, c) - Pw[P_T] * ctx->dt_r[c];
 }
 
 /* The piece up to a boundary where J = J_b and D = D_b; the next from there, of sign
@@ -115,16 +145,17 @@ static void guard_along(double t, void *vctx, double *g, double *dg)
 }
 
 /* The state just after the impact at t_i from y just before it (dense output): x+ and
- * the new start of Y and Q in y, the pieces of W+ and W_abs, and this impact's row; the
- * last impact leaves Y and Q as the total derivatives of z_n and W. Returns P+. */
-static double impact(const sens_ctx_t *ctx, double t_i, double *y, int last, pieces_t *w,
+ * the new start of Y and Q in y, the pieces of W+ and W_abs, and this impact's row; a
+ * resetting drive's time starts again at t_i. The last impact leaves Y and Q as the total
+ * derivatives of z_n and W. Returns P+. */
+static double impact(sens_ctx_t *ctx, double t_i, double *y, int last, pieces_t *w,
                      double *row)
 {
     const double *p = ctx->p;
-    double Fm[4 + 16 + 4 * NS], Fp[4 + 16 + 4 * NS], G[4 + 2 * NS], I[4 + 16 + 4 * NS];
+    double Fm[NF], Fp[NF], G[4 + 2 * NS], I[4 + 16 + 4 * NS];
     double *x = y, *Y = y + OFF_Y, *Q = y + OFF_Q;
     double *dt = row + 9, *dxm = dt + NC, *dxp = dxm + 4 * NC;
-    ctx->drive->flow(x, t_i, p, Fm);
+    ctx->drive->flow(x, drive_time(ctx, t_i), p, Fm);
     const double P_minus = power_at(ctx, x, t_i);
     crw_sens_guard(p, G);
     crw_sens_impact(x, p, I);
@@ -140,8 +171,9 @@ static double impact(const sens_ctx_t *ctx, double t_i, double *y, int last, pie
     memcpy(row + 1, x, 4 * sizeof *x);
     memcpy(row + 5, I, 4 * sizeof *I);
     memcpy(x, I, 4 * sizeof *x);
+    reset_time(ctx, t_i, dt);
     const double P_plus = power_at(ctx, x, t_i);
-    ctx->drive->flow(x, t_i, p, Fp);
+    ctx->drive->flow(x, drive_time(ctx, t_i), p, Fp);
     for (int c = 0; c < NC; c++) Q[c] += P_minus * dt[c];      /* the end of int P moves */
     close_piece(w, y[OFF_W], Q, P_plus >= 0.0 ? 1.0 : -1.0);
     if (last) return P_plus;
@@ -152,16 +184,19 @@ static double impact(const sens_ctx_t *ctx, double t_i, double *y, int last, pie
     return P_plus;
 }
 
-/* y at the start z0: x0, Y0 and Q0 (see sensitivity.h); returns P there. */
-static double start(const sens_ctx_t *ctx, const double *z0, double *y)
+/* y at the start z0: x0, Y0 and Q0 (see sensitivity.h), a resetting drive's time
+ * started at t0 = z0[3]; returns P there. */
+static double start(sens_ctx_t *ctx, const double *z0, double *y)
 {
-    double posture[2], G[4 + 2 * NS], F[4 + 16 + 4 * NS];
+    double posture[2], G[4 + 2 * NS], F[NF], dt0[NC] = { 0.0 };
     memset(y, 0, NY * sizeof *y);
     crw_impact_posture(ctx->p, posture);
     crw_sens_guard(ctx->p, G);
     y[0] = posture[1];
     memcpy(y + 1, z0, 3 * sizeof *y);
-    ctx->drive->flow(y, z0[3], ctx->p, F);
+    dt0[3] = 1.0;
+    reset_time(ctx, z0[3], dt0);
+    ctx->drive->flow(y, drive_time(ctx, z0[3]), ctx->p, F);
     const double P0 = power_at(ctx, y, z0[3]);
     double *Y = y + OFF_Y;
     for (int i = 0; i < 3; i++) Y[NC * (i + 1) + i] = 1.0;
@@ -196,7 +231,8 @@ int crw_sensitivity(const double *p, int drive, const double *z0, int n, double 
 {
     dop853_t s;
     sens_ctx_t ctx = { .p = p, .drive = &crw_sens_drives[drive],
-                       .theta1_impact = p[CRW_P_PHI] + p[CRW_P_ALPHA], .s = &s };
+                       .theta1_impact = p[CRW_P_PHI] + p[CRW_P_ALPHA], .s = &s,
+                       .t_r = 0.0, .dt_r = { 0.0 } };
     double y[NY], ys[DOP853_NMAX];
     /* the longest integrator step, a quarter forcing period, as crw_run takes it */
     const double h_max = p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;

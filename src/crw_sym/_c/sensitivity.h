@@ -2,11 +2,13 @@
  * parameters (derive/sensitivity.py, generated/crw_sensitivity.h).
  *
  * From z0 = (L_c, theta1_d, L_c_d, t) just after an impact (theta1 = phi - alpha, Eq 21)
- * DOP853 integrates the closed loop x' = f(x, t, p) with Y = dx(t)/d(z0, p), a 4 x NC
- * matrix of NC = 4 + CRW_NS columns (z0's four, then the parameters of
- * crw_sens_param_index): Y' = df/dx Y + [0 | df/dp], Y(t0) = [e2 e3 e4 -f(t0) | dx0/dp]
- * (a later start by dt0 is the same trajectory earlier by dt0; dx0/dp is d(theta1+)/dp
- * in the first row). Alongside, the work W = int P of the power P = u L_c_d and its
+ * DOP853 integrates the drive's field x' = f(x, t - t_r, p) with Y = dx(t)/d(z0, p), a
+ * 4 x NC matrix of NC = 4 + CRW_NS columns (z0's four, then the parameters of
+ * crw_sens_param_index): Y' = df/dx Y - df/dt dt_r + [0 | df/dp], Y(t0) = [e2 e3 e4
+ * -f(t0) | dx0/dp] (x(t) moves with t0 as -Phi(t, t0) f(t0); dx0/dp is d(theta1+)/dp in
+ * the first row). t_r is 0 for a drive that does not reset (crw_sens_drive_t.resets);
+ * for the phase reset it is the start t0, then each impact's t_i, with dt_r = dt_i (e4 at
+ * the start), so that the field after an impact starts again at time 0. Alongside, the work W = int P of the power P = u L_c_d and its
  * derivatives Q (NC), Q' = dP/dx Y + [0 | dP/dp]; W+ = int max(P, 0) and
  * W_abs = int |P| are sums of the pieces of W between the zeros of P, located on the dense
  * output, so that no kink is integrated.
@@ -16,7 +18,8 @@
  * dt_i = -(dg/dx Y + [0 | dg/dp]) / (dg/dx f-), the state just before it by
  * dx- = Y + f- dt_i, just after it by dx+ = D dx- + [0 | dx+/dp] (D = d(x+)/dx-, Eqs 16,
  * 20, 21); the flow after it starts from Y = dx+ - f+ dt_i, and Q gains
- * (P- - P+) dt_i (the integral's end moves with the impact; at the start Q = -P0 dt0). */
+ * (P- - P+) dt_i (the integral's end moves with the impact; at the start Q = -P0 dt0); P's own
+ * explicit time derivative carries -dP/dt dt_r into Q'. */
 #ifndef CRW_SENS_H
 #define CRW_SENS_H
 
