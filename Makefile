@@ -9,7 +9,7 @@ RUNTIME := $(VENV)/.installed-runtime
 TESTING := $(VENV)/.installed-test
 C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c generated/crw_sensitivity.c
 
-.PHONY: test check lint derive sweep report figures bench clean
+.PHONY: test check lint derive sweep design report figures bench clean
 
 $(VENV)/.created:
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -54,9 +54,14 @@ derive: $(TESTING)
 sweep: $(RUNTIME)
 	$(BIN)/crw sweep --out out --set-aside-stale --pdf
 
-# docs/results.md from the stores of `make sweep` (tests/test_docs.py holds it).
+# The design questions of issue 14 answered (minutes): docs/questions.json.
+design: $(RUNTIME)
+	$(BIN)/crw questions --answers docs/questions.json
+
+# docs/results.md from the stores of `make sweep` and the answers of `make design`
+# (tests/test_docs.py holds it).
 report: sweep
-	$(BIN)/crw report --out out --doc docs/results.md
+	$(BIN)/crw report --out out --doc docs/results.md --answers docs/questions.json
 
 # Redraw every figure from the stores in out/ without recomputing.
 figures: $(RUNTIME)

@@ -94,3 +94,38 @@ def test_a_parameter_varied_twice_is_refused(tmp_path, capsys):
     status, _, err = run(["optimize", "--vary", "f_c=2:3", "--vary", "f_c=2:4", "--out",
                           str(tmp_path), "-q"], capsys)
     assert status == 1 and "--vary: 'f_c' is given 2 times" in err
+
+
+def test_crw_questions_refuses_a_question_that_is_not_one_of_the_five(capsys):
+    status, _, err = run(["questions", "6"], capsys)
+    assert status == 2
+    assert "'6': must be a question of issue 14, 1 to 5" in err
+
+
+def test_crw_report_refuses_missing_answers_in_one_line(tmp_path, capsys):
+    status, _, err = run(["report", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md"),
+                          "--answers", str(tmp_path / "none.json")], capsys)
+    assert status == 1
+    assert len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "r.md").exists()
+
+
+def test_saved_answers_read_back_as_they_were_computed(tmp_path):
+    """save_answers and load_answers round-trip a table exactly, column order, missing
+    values and numbers included (what test_docs compares)."""
+    from crw_sym import answers
+    found = {"fingerprint": answers.answers_fingerprint(),
+             "tables": {4: [{"u_max [N]": 60.0, "speed [m/s]": None, "binds": "none"},
+                            {"u_max [N]": 70.0, "speed [m/s]": 0.3043, "f_c": 2.651}]}}
+    path = answers.save_answers(found, tmp_path / "q.json")
+    back = answers.load_answers(path)
+    assert back == answers.as_saved(found)
+    assert list(back["tables"][4][1]) == ["u_max [N]", "speed [m/s]", "f_c"]
+    assert "| u_max [N] | speed [m/s] | binds | f_c |" in answers.design_report(back)
+
+
+def test_a_bar_in_a_column_name_does_not_split_the_markdown_cell():
+    from crw_sym.answers import markdown_table
+    table = markdown_table([{"peak |u| [N]": 45.0, "binds": "a | b"}])
+    assert table.splitlines()[0] == "| peak \\|u\\| [N] | binds |"
+    assert table.splitlines()[2] == "| 45 | a \\| b |"

@@ -3,6 +3,7 @@ from pathlib import Path
 
 import pytest
 
+from crw_sym import answer_figures, answers
 from crw_sym.findings import PROCEDURES, document, summaries
 from crw_sym.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
 from crw_sym.sweep import run_sweep
@@ -20,10 +21,35 @@ def sweep_stores(tmp_path_factory):
     return out
 
 
+ANSWERS = DOCS / "questions.json"
+#: The question test_a_saved_answer_is_what_the_questions_give_now computes again.
+RECOMPUTED = 5
+
+
 @pytest.mark.workflow
 def test_results_md_is_what_the_sweep_gives_now(sweep_stores):
     """If this fails, run `make report` and commit docs/results.md."""
-    assert (DOCS / "results.md").read_text() == document(summaries(sweep_stores))
+    found = answers.load_answers(ANSWERS)
+    assert (DOCS / "results.md").read_text() == document(summaries(sweep_stores), found,
+                                                         answer_figures.names(found))
+
+
+def test_the_saved_answers_are_of_the_code_as_it_is():
+    """The design section's answers were computed by today's kernel and design code (a
+    change to either makes them stale). If this fails, run `make design report` and
+    commit docs/questions.json and docs/results.md."""
+    assert answers.load_answers(ANSWERS)["fingerprint"] == answers.answers_fingerprint()
+
+
+@pytest.mark.workflow
+def test_a_saved_answer_is_what_the_questions_give_now():
+    """One question computed again (the quick one, RECOMPUTED: level ground's search by the
+    optimiser's grid and the walk search) gives its saved table as docs/results.md prints
+    it (4 significant digits, so that another machine's last bits do not count)."""
+    found = answers.as_saved(answers.answers((RECOMPUTED,), workers=2))
+    saved = answers.load_answers(ANSWERS)
+    assert answers.markdown_table(found["tables"][RECOMPUTED]) == \
+        answers.markdown_table(saved["tables"][RECOMPUTED])
 
 
 @pytest.mark.workflow
@@ -42,6 +68,12 @@ def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
     assert doc.read_text() == document(summaries(sweep_stores))
     assert "written" in capsys.readouterr().out
+    assert main(["report", "--out", str(sweep_stores), "--doc", str(doc), "--answers",
+                 str(ANSWERS)]) == 0
+    found = answers.load_answers(ANSWERS)
+    assert doc.read_text() == document(summaries(sweep_stores), found,
+                                       answer_figures.names(found))
+    assert all((tmp_path / name).stat().st_size > 0 for name in answer_figures.names(found))
 
 
 def test_performance_md_is_what_make_bench_writes():

@@ -63,6 +63,13 @@ def _positive_int(text):
     return value
 
 
+def _question(text):
+    value = int(text)
+    if not 1 <= value <= 5:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a question of issue 14, 1 to 5")
+    return value
+
+
 def _common():
     """The options every command has: -q, -v."""
     common = argparse.ArgumentParser(add_help=False)
@@ -245,8 +252,7 @@ def _parser():
                         description="Each question (crw_sym.questions) answered by the "
                         "optimiser and the Pareto front with fixed settings; the tables "
                         "saved as JSON for `crw report --answers`.")
-    qu.add_argument("questions", nargs="*", type=int, default=[1, 2, 3, 4, 5],
-                    choices=[1, 2, 3, 4, 5], metavar="N",
+    qu.add_argument("questions", nargs="*", type=_question, metavar="N",
                     help="the questions to answer, 1 to 5 (default all)")
     qu.add_argument("--answers", type=Path, default=Path("docs") / "questions.json",
                     help="the JSON file to write (default docs/questions.json)")

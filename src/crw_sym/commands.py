@@ -172,14 +172,15 @@ def cmd_report(args):
 
 
 def cmd_questions(args):
-    from . import questions
+    from . import answers, questions
     check_output(args.answers, name="answers")
 
     def told(number, seconds):
         if not args.quiet:
             print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
-    found = questions.answers(args.questions, workers=args.workers, progress=told)
-    print(f"written: {questions.save_answers(found, args.answers)}")
+    found = answers.answers(args.questions or tuple(questions.QUESTIONS),
+                            workers=args.workers, progress=told)
+    print(f"written: {answers.save_answers(found, args.answers)}")
 
 
 def cmd_animate(args):

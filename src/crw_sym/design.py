@@ -319,7 +319,7 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
 
 
 def _slsqp(track, s, lo, hi):
-    from scipy.optimize import minimize
+    from scipy.optimize import minimize  # type: ignore[import-untyped]
     return minimize(track.objective, s, jac=True, method="SLSQP", bounds=list(zip(lo, hi)),
                     constraints=[{"type": "ineq", "fun": track.constraints,
                                   "jac": track.jacobian}],
@@ -353,6 +353,7 @@ class _Track:
         if key not in self.cache:
             x = self.prob.unscaled(s)
             last = self.last
+            assert last.gait is not None            # the track's points all have a gait
             step = last.dz_dx @ (x - last.x) if last.dz_dx is not None else np.zeros(4)
             q = evaluate(self.prob.base, self.prob.names, x, self.prob.gait, last.gait.z + step,
                          sensitivity=True)
@@ -396,6 +397,7 @@ def on_branch(z, z_last, step) -> bool:
 
 
 def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid) -> Optimum:
+    assert best.gait is not None and best.efficiency is not None   # a feasible end
     kkt = design_kkt.multipliers(prob, best)
     edge = design_edge.edge_status(prob, best) if kkt.residual > EDGE else ""
     if edge == "lift_off":      # lambda2 reaches zero just beyond: its margin binds

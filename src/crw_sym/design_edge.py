@@ -56,3 +56,12 @@ def edge_status(prob: Problem, point) -> str:
         if run.status != "walking":
             return run.status
     return "walks on"
+
+
+def describe(edge: str) -> str:
+    """An edge status as the text the reports show: "the gait's edge (lift_off)", or, for
+    "walks on" (no edge found beyond: the local searches stopped short of an optimum),
+    "a stall (the walker walks on just beyond)"."""
+    if edge == "walks on":
+        return "a stall (the walker walks on just beyond)"
+    return f"the gait's edge ({edge})"

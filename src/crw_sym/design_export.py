@@ -11,7 +11,7 @@ import json
 import shlex
 import sys
 
-from . import jsonable
+from . import design_edge, jsonable
 from .design_problem import OBJECTIVES
 from .export import _cell, sidecar_path
 from .files import atomic_output
@@ -132,8 +132,7 @@ def optimum_report(o) -> str:
              "active: " + (", ".join(f"{n} ({o.multipliers[n]:.4g} {o.multiplier_units[n]})"
                                      for n in o.active) or "none")
              + f"; KKT residual {o.kkt_residual:.2g}"
-             + (f"; on the edge of the gait's existence ({o.edge} just beyond)" if o.at_edge
-                else ""),
+             + (f"; {design_edge.describe(o.edge)}" if o.at_edge else ""),
              f"reached from Eq (27): {'yes' if o.reached_from_eq27 else 'no'}; basin sample: "
              f"{o.basin_fraction:.0%} settle on it"]
     return "\n".join(lines)

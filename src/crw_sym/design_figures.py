@@ -5,6 +5,7 @@ Each function writes ``path`` (and its PDF with ``pdf``) through drawing.save an
 the figure."""
 import numpy as np
 
+from . import design_edge
 from .drawing import legend_below, new_figure, save
 from .simulate import simulate
 
@@ -94,7 +95,7 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     _search(search, optimum)
     legend_below(fig, [search], ncol=4)
     x = ", ".join(f"{k} = {v:.4g}" for k, v in optimum.x.items())
-    binds = [*optimum.active, *[f"the gait's edge ({optimum.edge})"] * optimum.at_edge]
+    binds = [*optimum.active, *[design_edge.describe(optimum.edge)] * optimum.at_edge]
     fig.suptitle(f"{optimum.objective} = {optimum.value:.4g} at {x}; binds: "
                  f"{', '.join(binds) or 'none'}")
     if path is not None:

@@ -83,10 +83,13 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     if isinstance(speeds, (int, np.integer)):
         if speeds < 2:
             raise ValueError(f"speeds = {speeds!r}: must be >= 2 (or the speeds themselves)")
-        speeds = np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))
+        levels = [float(v) for v in
+                  np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))]
+    else:
+        levels = sorted(float(v) for v in speeds)
     optima, reached, missed = [], [], []
     previous = cheapest
-    for v in sorted(float(s) for s in speeds):
+    for v in levels:
         try:
             previous = optimize("cost_of_transport", vary,
                                 constraints={**limits, "speed_min": v}, starts=2,

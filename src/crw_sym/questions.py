@@ -1,15 +1,15 @@
 """The questions of issue 14, each answered by design.optimize or pareto.pareto with fixed
-settings (the constants below), as a small table (a list of dicts); ``design_report``
-renders them as markdown for docs/results.md.
+settings (the constants below), as a small table (a list of dicts); crw_sym.answers saves
+them and renders them as markdown for docs/results.md.
 
 1. Table 1's walker on phi = 0.07: the fastest stable 1:1 gait under each peak force limit
    of Q1_LIMITS, over (f_c, A_m), then over (f_c, A_m, m_c, K_P, K_D).
 2. The least cost of transport at the walker's natural speed (the mass held still,
    f_c = 0, from Eq 27), and the front of speed against cost of transport.
-3. Active against passive: the best spring-damper (k, c) for speed and for total cost of
-   transport, the best tracking drive of the same mass, the plain rimless wheel
-   (m_c -> 0: Q3_PLAIN kg, the mass held still), and the fastest tracking drive at the
-   spring-damper's cost of transport.
+3. Active against passive: the fastest spring-damper (k, c) and the fastest tracking
+   drive of the same mass, what the tracking drive costs at the spring-damper's speed, the
+   fastest tracking gaits at nearly the passive's cost, and the plain rimless wheel
+   (m_c -> 0: Q3_PLAIN kg, the mass held still).
 4. The prototype of Table 2 (phi = 3.9 deg): the f_c and A_m of the fastest gait under each
    force limit of Q4_LIMITS.
 5. Level ground, phi = 0, with the phase-reset drive: the fastest stable gait over
@@ -18,17 +18,16 @@ renders them as markdown for docs/results.md.
 Every question keeps Table 1's stability and lambda2 >= 0; each takes seconds to a minute
 on 2 cores. ``workers`` changes only the time, never the answer.
 """
-import hashlib
-import json
+import itertools
 import math
-from pathlib import Path
+from dataclasses import replace
 
-from . import design, kernel
+import numpy as np
+
+from . import design, design_edge
 from .descriptors import describe, walking_speed
 from .design_grid import grid_search
 from .design_problem import problem
-from .files import atomic_output
-from .jsonable import plain
 from .params import PROTOTYPE, Params
 from .pareto import pareto
 from .simulate import simulate
@@ -41,8 +40,11 @@ Q1_VARY_ALL = {**Q1_VARY, "m_c": (0.2, 2.0), "K_P": (1000.0, 5000.0), "K_D": (50
 Q1_GRID_ALL = (6, 3, 3, 3, 3)
 Q1_LIMITS_ALL = (58.0, 70.0)
 
-#: Question 2: the search of the front, its speeds, the run that gives the natural speed.
+#: Question 2: the search of the front, its speeds, the run that gives the natural speed,
+#: and the stability margin: as A_m -> 0 the cost vanishes with the gait's entrainment
+#: (its largest multiplier -> 1), so the question asks for |multiplier| <= Q2_RHO.
 Q2_VARY = {"f_c": (1.0, 5.0), "A_m": (0.0, 0.05)}
+Q2_RHO = 0.9
 Q2_GRID = (9, 6)
 Q2_SPEEDS = 6
 T_NATURAL = 100.0
@@ -51,6 +53,8 @@ T_NATURAL = 100.0
 Q3_VARY = {"k": (50.0, 5000.0), "c": (0.0, 50.0)}
 Q3_GRID = (8, 6)
 Q3_PLAIN = 1e-3
+#: Question 3: the tracking drive's costs of transport "nearly the passive's" (which is 0).
+Q3_EQUAL_COST = (0.01, 0.03)
 
 #: Question 4: the force limits [N] and the search of the prototype.
 Q4_LIMITS = (60.0, 70.0, 80.0, 90.0, 100.0, 120.0, 150.0)
@@ -60,6 +64,13 @@ Q4_GRID = (12, 6)
 #: Question 5: level ground's search (f_c [Hz], A_m [m], phase_0 [rad]).
 Q5_VARY = {"f_c": (1.0, 6.0), "A_m": (0.005, 0.05), "phase_0": (0.0, 2 * math.pi)}
 Q5_GRID = (6, 4, 6)
+#: Question 5's walk search: the same region on a finer grid (phase_0 over a whole turn),
+#: each point started from Eq (27) with each theta1_d of Q5_STARTS [rad/s] (a start with
+#: lambda2 < 0 is none), run Q5_WALK s on the general path; Q5_CLOSEST longest walks shown.
+Q5_WALK_GRID = (11, 10, 12)
+Q5_STARTS = (3.0, 4.0, 6.0, 8.0)
+Q5_WALK = 20.0
+Q5_CLOSEST = 5
 
 
 def _row(o, **head) -> dict:
@@ -72,7 +83,7 @@ def _row(o, **head) -> dict:
             "|multiplier|": max(abs(o.gait.multipliers)), "KKT residual": o.kkt_residual,
             "binds": ", ".join([f"{n} ({o.multipliers[n]:.3g} {o.multiplier_units[n]})"
                                 for n in o.active]
-                               + [f"the gait's edge ({o.edge})"] * o.at_edge) or "none",
+                               + [design_edge.describe(o.edge)] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
             "basin": o.basin_fraction}
 
@@ -125,46 +136,64 @@ def natural_speed(params: Params) -> float:
 
 def question2(workers=None) -> list[dict]:
     """The least cost of transport at speed >= the natural speed over Q2_VARY, and the
-    front of Q2_SPEEDS speeds."""
+    front of Q2_SPEEDS speeds, both with |multiplier| <= Q2_RHO."""
     v = natural_speed(Params())
     rows = []
     try:
-        o = design.optimize("cost_of_transport", Q2_VARY, constraints={"speed_min": v},
-                            grid=Q2_GRID, workers=workers)
+        o = design.optimize("cost_of_transport", Q2_VARY,
+                            constraints={"speed_min": v, "rho": Q2_RHO}, grid=Q2_GRID,
+                            workers=workers)
         rows.append(_row(o, point="least cost at the natural speed", **{"speed_min": v}))
     except design.NoFeasibleDesign as err:
         rows.append(_none(err, point="least cost at the natural speed", speed_min=v))
-    front = pareto(Q2_VARY, speeds=Q2_SPEEDS, grid=Q2_GRID, workers=workers)
+    front = pareto(Q2_VARY, speeds=Q2_SPEEDS, constraints={"rho": Q2_RHO}, grid=Q2_GRID,
+                   workers=workers)
     rows += [_row(o, point="front", speed_min=s) for s, o in zip(front.speeds_min, front.optima)]
     return rows
 
 
+def _passive(row: dict, phi: float) -> dict:
+    """A spring-damper optimum's row with its costs as paid: the spring-damper only
+    exchanges energy with the mass (its work over a period is what its damper takes), so
+    nothing is supplied but gravity's share, sin(phi) over any periodic gait."""
+    return {**row, "cost of transport": 0.0, "total cost of transport": math.sin(phi)}
+
+
 def question3(workers=None) -> list[dict]:
-    """The spring-damper against the tracking drive (Table 1's mass) and the plain wheel."""
+    """The spring-damper (Q3_VARY) against the tracking drive (Q1_VARY, Table 1's mass)
+    and the plain rimless wheel (m_c = Q3_PLAIN, still): the fastest of each; what the
+    tracking drive costs to walk as fast as the best spring-damper (least cost of
+    transport at its speed); and the fastest tracking gait at nearly the passive's cost
+    (cost of transport at most each of Q3_EQUAL_COST). A passive mass is paid for by
+    gravity alone, sin(phi); the active one adds its cost of transport."""
     spring = Params(drive="spring")
     rows = []
-    passive = {}
-    for objective in ("speed", "total_cost_of_transport"):
+    try:
+        passive = design.optimize("speed", Q3_VARY, gait=1, base=spring, grid=Q3_GRID,
+                                  workers=workers)
+        rows.append(_passive(_row(passive, drive="spring-damper", best="fastest"),
+                             spring.phi))
+    except design.NoFeasibleDesign as err:
+        passive = None
+        rows.append(_none(err, drive="spring-damper", best="fastest"))
+    o = design.optimize("speed", Q1_VARY, grid=Q1_GRID, workers=workers)
+    rows.append(_row(o, drive="tracking", best="fastest"))
+    if passive is not None:
+        v = passive.efficiency.speed
         try:
-            o = design.optimize(objective, Q3_VARY, gait=1, base=spring, grid=Q3_GRID,
-                                workers=workers)
-            passive[objective] = o
-            rows.append(_row(o, drive="spring-damper", best="for " + objective))
-        except design.NoFeasibleDesign as err:
-            rows.append(_none(err, drive="spring-damper", best="for " + objective))
-    for objective in ("speed", "total_cost_of_transport"):
-        o = design.optimize(objective, Q1_VARY, grid=Q1_GRID, workers=workers)
-        rows.append(_row(o, drive="tracking", best="for " + objective))
-    if "speed" in passive:
-        cost = passive["speed"].efficiency.cost_of_transport
-        try:
-            o = design.optimize("speed", Q1_VARY, constraints={"cost_max": max(cost, 1e-9)},
+            o = design.optimize("cost_of_transport", Q1_VARY, constraints={"speed_min": v},
                                 grid=Q1_GRID, workers=workers)
-            rows.append(_row(o, drive="tracking", best="for speed at the spring's cost"))
+            rows.append(_row(o, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
         except design.NoFeasibleDesign as err:
-            rows.append(_none(err, drive="tracking", best="for speed at the spring's cost"))
+            rows.append(_none(err, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
+    for cost in Q3_EQUAL_COST:
+        try:
+            o = design.optimize("speed", Q1_VARY, constraints={"cost_max": cost},
+                                grid=Q1_GRID, workers=workers)
+            rows.append(_row(o, drive="tracking", best=f"fastest at cost <= {cost:g}"))
+        except design.NoFeasibleDesign as err:
+            rows.append(_none(err, drive="tracking", best=f"fastest at cost <= {cost:g}"))
     wheel = Params(m_c=Q3_PLAIN)
-    # No actuator: gravity pays for all, M g d sin(phi) over any periodic gait.
     rows.append({"drive": "plain rimless wheel", "best": f"m_c = {Q3_PLAIN} kg, still",
                  "speed [m/s]": natural_speed(wheel), "cost of transport": 0.0,
                  "total cost of transport": math.sin(wheel.phi)})
@@ -176,17 +205,51 @@ def question4(workers=None) -> list[dict]:
     return _fastest_under(Q4_LIMITS, Q4_VARY, Q4_GRID, PROTOTYPE, workers=workers)
 
 
+def walks(level: Params) -> list[dict]:
+    """Question 5's walk search over Q5_VARY: every start of Q5_WALK_GRID x Q5_STARTS,
+    the steps it walks and how it ends, longest first (ties in grid order)."""
+    axes = [np.linspace(lo, hi, k, endpoint=name != "phase_0")
+            for (name, (lo, hi)), k in zip(Q5_VARY.items(), Q5_WALK_GRID)]
+    found = []
+    for values in itertools.product(*axes):
+        params = replace(level, **{n: float(v) for n, v in zip(Q5_VARY, values)})
+        for theta1_d in Q5_STARTS:
+            x0 = params.initial_state()
+            x0[2] = theta1_d
+            try:
+                run = simulate(params, Q5_WALK, x0=x0, exact_tracking=False)
+            except ValueError:          # lambda2 < 0 at this start: no start
+                continue
+            found.append({**{n: float(v) for n, v in zip(Q5_VARY, values)},
+                          "theta1_d at the start [rad/s]": theta1_d,
+                          "steps walked": int(run.n_steps), "ends": run.status,
+                          "time walked [s]": float(run.t_final)})
+    return sorted(found, key=lambda r: -r["time walked [s]"] if r["ends"] == "walking"
+                  else -r["steps walked"])
+
+
 def question5(workers=None) -> list[dict]:
-    """The fastest stable gait on level ground with the phase-reset drive, or the
-    evidence that there is none."""
+    """The fastest stable gait on level ground with the phase-reset drive over Q5_VARY
+    (the optimiser from its grid Q5_GRID), or, if there is none, the evidence: the walk
+    search (walks) over the same region, its count and its Q5_CLOSEST longest walks."""
     level = Params(phi=0.0, drive="phase_reset")
+    searched = ", ".join(f"{k} in [{lo:.3g}, {hi:.3g}]" for k, (lo, hi) in Q5_VARY.items())
     try:
         o = design.optimize("speed", Q5_VARY, gait=1, base=level, grid=Q5_GRID,
                             workers=workers)
+        return [_row(o, searched=searched)]
     except design.NoFeasibleDesign as err:
-        return [_none(err, searched=", ".join(f"{k} in [{lo:.3g}, {hi:.3g}]"
-                                              for k, (lo, hi) in Q5_VARY.items()))]
-    return [_row(o, searched="f_c, A_m, phase_0")]
+        rows = [_none(err, searched=searched)]
+    found = walks(level)
+    walking = sum(r["ends"] == "walking" for r in found)
+    rows.append({"searched": f"walk search: {len(found)} starts ({Q5_WALK:g} s each, "
+                 f"theta1_d in {list(Q5_STARTS)} rad/s)",
+                 "binds": f"{walking} walk on to the end; the longest other walk "
+                 f"{max((r['steps walked'] for r in found if r['ends'] != 'walking'), default=0)}"
+                 " steps"})
+    rows += [{"searched": f"closest approach {i + 1}", **r}
+             for i, r in enumerate(found[:Q5_CLOSEST])]
+    return rows
 
 
 QUESTIONS = {
@@ -199,91 +262,3 @@ QUESTIONS = {
         "limit", question4),
     5: ("Level ground (phi = 0) with the phase-reset drive", question5),
 }
-
-
-def _cell(value) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
-
-
-def markdown_table(rows: list[dict]) -> str:
-    """``rows`` as a markdown table, the columns in order of first appearance."""
-    columns = list(dict.fromkeys(k for r in rows for k in r))
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(_cell(r.get(c)) for c in columns) + " |" for r in rows]
-    return "\n".join(lines)
-
-
-#: The modules whose code decides the answers, besides the kernel (kernel.CODE_VERSION):
-#: a change to any of them makes stored answers stale (answers_fingerprint).
-SOURCES = ("questions", "design", "design_edge", "design_grid", "design_kkt",
-           "design_problem", "design_reach", "pareto", "efficiency", "sensitivity", "orbits",
-           "simulate", "params", "descriptors", "continuation")
-
-
-def answers_fingerprint() -> str:
-    """A hash of the kernel (CODE_VERSION) and of the Python sources of SOURCES."""
-    h = hashlib.sha256(kernel.CODE_VERSION.encode())
-    here = Path(__file__).resolve().parent
-    for name in SOURCES:
-        h.update((here / f"{name}.py").read_bytes())
-    return h.hexdigest()[:16]
-
-
-def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
-    """The tables of ``questions`` (numbers of QUESTIONS), computed now:
-    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}. ``progress(number,
-    seconds)`` is called after each question."""
-    import time
-    tables = {}
-    for number in questions:
-        start = time.perf_counter()
-        tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
-        if progress is not None:
-            progress(int(number), time.perf_counter() - start)
-    return {"fingerprint": answers_fingerprint(), "tables": tables}
-
-
-def as_saved(found: dict) -> dict:
-    """``found`` (answers()) as save_answers writes it and load_answers reads it back:
-    plain JSON numbers and text, missing values None, question numbers int."""
-    saved = json.loads(json.dumps(plain(found), allow_nan=False))
-    saved["tables"] = {int(k): v for k, v in saved["tables"].items()}
-    return saved
-
-
-def save_answers(found: dict, path) -> Path:
-    """``found`` (answers()) as JSON at ``path``, written atomically."""
-    with atomic_output(path, name="answers") as tmp:
-        Path(tmp).write_text(json.dumps(as_saved(found), indent=1) + "\n")
-    return Path(path)
-
-
-def load_answers(path) -> dict:
-    """Answers saved by save_answers (as_saved)."""
-    found = json.loads(Path(path).read_text())
-    found["tables"] = {int(k): v for k, v in found["tables"].items()}
-    return found
-
-
-def design_report(found: dict) -> str:
-    """The answers ``found`` (answers() or load_answers()) as markdown: a section per
-    question, its settings (the function's docstring) and its table."""
-    parts = ["## The design questions (issue 14)",
-             "Computed by `crw questions` (`make design`: crw_sym.questions, with the "
-             f"settings each names; answers fingerprint {found['fingerprint']}). `binds` "
-             "lists the active constraints with their Lagrange multipliers (what one more "
-             "unit of the limit buys); \"the gait's edge\" marks an optimum that the active "
-             "constraints do not explain, where the gait ceases to exist, with the status "
-             "that ends a walker started on it just beyond (lift_off: lambda2 reaches zero; "
-             "fell_backward: theta1 returns through phi - alpha); `from Eq (27)` whether "
-             "the run from Eq (27) settles on the gait, `basin` the share of a fixed "
-             "sample of perturbed starts that does."]
-    for number, rows in sorted(found["tables"].items()):
-        title, ask = QUESTIONS[number]
-        parts += [f"### {number}. {title}", " ".join((ask.__doc__ or "").split()),
-                  markdown_table(rows)]
-    return "\n\n".join(parts) + "\n"
