@@ -32,3 +32,16 @@ def test_at_1_9_Hz_walking_and_falling_starts_interleave():
 def test_a_backward_start_is_refused():
     with pytest.raises(ValueError, match=r"theta1_d = -1.0: must be > 0"):
         basin(Params(f_c=1.9), [-1.0, 2.0], [0.0], progress=False)
+
+
+def test_an_autonomous_drives_basin_starts_the_mass_along_its_phase_and_labels_own_periods():
+    """The spring-damper has no forcing phase: the second axis starts the mass at
+    L_c = A_m sin(phase), at rest, and a walking run is labelled by its own period; a start
+    at which lambda2 < 0 is "no start" (here the slowest start, 1 rad/s, falls back)."""
+    spring = Params(drive="spring", k=300.0, c=3.0)
+    x0, t0 = start(spring, 4.0, np.pi / 2)
+    assert (x0[1], x0[3], t0) == (spring.A_m, 0.0, 0.0)
+    b = basin(spring, [1.0, 4.0], [0.0, np.pi / 2], t_transient=30.0, n_steps=8,
+              progress=False)
+    assert b.labels[1].tolist() == ["1-step", "1-step"]
+    assert set(b.labels[0]) <= {"fell_backward", "no start"}

@@ -4,7 +4,7 @@ step length and the fastest gait under a force limit lies where its peak |u| mee
 limit; the KKT multiplier of that limit is the derivative of the optimum in the limit."""
 import pytest
 
-from crw_sym import Params, questions
+from crw_sym import Params, answers, questions
 from crw_sym.descriptors import step_length
 from crw_sym.design import NoFeasibleDesign, optimize
 
@@ -88,7 +88,7 @@ def test_a_search_made_over_other_bounds_is_refused():
 
 
 def test_a_question_table_renders_as_markdown_with_every_column_in_order():
-    table = questions.markdown_table([{"u_max [N]": 50.0, "speed [m/s]": None},
+    table = answers.markdown_table([{"u_max [N]": 50.0, "speed [m/s]": None},
                                       {"u_max [N]": 60.0, "speed [m/s]": 0.3838123, "f_c": 3}])
     assert table.splitlines() == ["| u_max [N] | speed [m/s] | f_c |", "|---|---|---|",
                                   "| 50 | - | - |", "| 60 | 0.3838 | 3 |"]

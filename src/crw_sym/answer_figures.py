@@ -1,5 +1,5 @@
 """The figures of the design questions, drawn from their saved tables alone
-(questions.load_answers): no computation, so `crw report` draws them in a moment.
+(answers.load_answers): no computation, so `crw report` draws them in a moment.
 
 - ``force_limits``: questions 1 and 4, the fastest gait's speed and its f_c, A_m against
   the peak force limit u_max, each point marked by what binds there;

@@ -6,6 +6,13 @@ theta1_d = 4 and phase 0), for a grid of theta1_d(0) and of the forcing phase
 2 pi f_c t0 at that first impact. Each run walks t_transient seconds and records
 n_steps steps (as procedures A and B), and is labelled by its entrainment ("1:1",
 "1:2", ..., "unlocked") or by how it failed ("fell_backward", "lift_off", ...).
+
+An autonomous drive (the spring-damper, the phase reset: orbits.AUTONOMOUS) has no
+forcing phase to start from: its second axis is the phase of the mass's start on a
+sinusoid of amplitude A_m, L_c = A_m sin(phase) at rest (L_c_d = 0), t0 = 0; and with
+no forcing to lock to, a walking run is labelled by its own period, "n-step" (every n
+consecutive steps alike, descriptors.classify with f_c = 0), or "aperiodic". A start at
+which lambda2 < 0 (the rear tip would lift off at once) is "no start".
 Work goes through executors.run_batches (a dask.distributed client's executor
 included), in batches large enough for the scheduler's cost to vanish.
 """
@@ -16,7 +23,9 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from . import checks
+from .descriptors import classify
 from .executors import run_batches
+from .orbits import AUTONOMOUS
 from .params import Params
 from .progress import Progress
 from .recorded import outcome, run_point
@@ -28,10 +37,23 @@ GRID = (60, 60)
 
 
 def start(params, theta1_d, phase):
-    """(x0, t0) of the start with ``theta1_d`` [rad/s] and forcing ``phase`` [rad]: the
-    impact posture (Eq 21) at t0 = phase / (2 pi f_c) with the mass on L_d (Eq 26)."""
+    """(x0, t0) of the start with ``theta1_d`` [rad/s] and ``phase`` [rad]: the impact
+    posture (Eq 21) at t0 = phase / (2 pi f_c) with the mass on L_d (Eq 26); for an
+    autonomous drive at t0 = 0 with L_c = A_m sin(phase), L_c_d = 0."""
+    if params.drive in AUTONOMOUS:
+        return params.state_after_impact(
+            np.array([params.A_m * math.sin(phase), theta1_d, 0.0, 0.0]))
     t0 = phase / (2 * math.pi * params.f_c) if params.f_c > 0 else 0.0
     return params.state_after_impact(params.on_desired(theta1_d, t0))
+
+
+def label(params, record) -> str:
+    """A run's record as a basin's label (the module docstring): recorded.outcome, or
+    for an autonomous drive that walks, its own period."""
+    if record["status"] != "walking" or params.drive not in AUTONOMOUS:
+        return outcome(record)
+    own = classify([step[1] for step in record["steps"]], 0.0)
+    return f"{own.n}-step" if own.n else "aperiodic"
 
 
 def run_starts(starts, params_dict, t_transient, n_steps, rtol):
@@ -41,9 +63,13 @@ def run_starts(starts, params_dict, t_transient, n_steps, rtol):
     out = []
     for index, theta1_d, phase in starts:
         x0, t0 = start(params, theta1_d, phase)
-        r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0)
+        try:
+            r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0)
+        except ValueError:                  # lambda2 < 0 at this start
+            out.append((index, "no start", math.nan))
+            continue
         last = r["steps"][-1][1] if r["steps"] else math.nan        # t_impact
-        out.append((index, outcome(r), (params.f_c * last) % 1.0 if r["steps"] else math.nan))
+        out.append((index, label(params, r), (params.f_c * last) % 1.0 if r["steps"] else math.nan))
     return out
 
 
@@ -73,7 +99,8 @@ def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_step
     theta1_d : sequence of float
         theta1_d(0) of the starts [rad/s], each > 0.
     phase : sequence of float
-        The forcing phase 2 pi f_c t0 at the first impact [rad].
+        The forcing phase 2 pi f_c t0 at the first impact [rad] (for an autonomous
+        drive, the phase of the mass's start, L_c = A_m sin(phase): see the module).
     t_transient, n_steps, rtol
         As for recorded.run_point.
     workers, executor, batch_size

@@ -217,7 +217,7 @@ def _outcomes_section(s):
 
 def document(s, answers=None, figures=()):
     """The text of docs/results.md from the summaries ``s``, and the answers of the design
-    questions (questions.load_answers) when given, with links to ``figures`` (names
+    questions (answers.load_answers) when given, with links to ``figures`` (names
     beside the document, answer_figures.FIGURES)."""
     lines = ["# Results: the paper's claims against the model",
              "",
