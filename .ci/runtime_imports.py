@@ -1,7 +1,8 @@
 """Run in the runtime-only venv of .ci/package_check.sh, outside the tree: every module of
-the installed crw_sym imports, the declared runtime dependencies are exactly the installed
-distributions those imports reach (nothing declared goes unused), and the kernel is the one
-the tree's generated/ and C describe (argv[1], build_ext.code_version())."""
+the installed crw_sym imports and a small design optimisation runs (the optimiser imports
+scipy only where it calls it), the declared runtime dependencies are exactly the installed
+distributions those reach (nothing declared goes unused), and the kernel is the one the
+tree's generated/ and C describe (argv[1], build_ext.code_version())."""
 import importlib
 import importlib.metadata as metadata
 import pkgutil
@@ -14,6 +15,12 @@ from crw_sym.kernel import CODE_VERSION
 modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")]
 for name in modules:
     importlib.import_module(name)
+from crw_sym import design  # noqa: E402
+
+best = design.optimize("speed", {"f_c": (2.0, 3.2)}, constraints={"u_max": 56.0}, grid=3,
+                       workers=1)
+if "force" not in best.active:
+    sys.exit(f"package check: the small optimisation ended with {best.active}, not the force")
 
 declared = {re.match(r"[A-Za-z0-9_.-]+", r)[0].lower()
             for r in metadata.requires("crw-sym") if "extra ==" not in r}
