@@ -10,7 +10,7 @@ document; tests/test_docs.py fails when the committed one no longer matches.
 from dataclasses import dataclass
 from pathlib import Path
 
-from .files import atomic_output
+from .files import atomic_output, check_output
 from .store import Store
 from .summary import mass_summary
 
@@ -250,15 +250,19 @@ def document(s, answers=None, figures=()):
 
 def write_report(out, path, answers=None):
     """Write docs/results.md (``path``) from the stores in ``out`` and, when given, the
-    saved answers of the design questions at ``answers`` (a path); returns the path."""
-    from .answer_figures import draw
+    saved answers of the design questions at ``answers`` (a path) with their figures
+    beside it; returns the path. Nothing is written unless the stores, the answers and
+    every output can be read and written."""
+    from .answer_figures import draw, names
     from .answers import load_answers
-    if answers is None:
-        text = document(summaries(out))
-    else:
-        found = load_answers(answers)
-        names = [p.name for p in draw(found, Path(path).parent)]
-        text = document(summaries(out), found, names)
+    s = summaries(out)
+    found = None if answers is None else load_answers(answers)
+    figures = [] if found is None else names(found)
+    for target in [path, *[Path(path).parent / name for name in figures]]:
+        check_output(target, name="report")
+    if found is not None:
+        draw(found, Path(path).parent)
+    text = document(s, found, figures)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
     return Path(path)
