@@ -10,15 +10,16 @@ import re
 import sys
 
 import crw_sym
-from crw_sym.kernel import CODE_VERSION
+from crw_sym.core.kernel import CODE_VERSION
 
-modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")]
+# Every module of every subpackage; a __main__ runs the command, so it is not imported.
+modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")
+           if not m.name.endswith(".__main__")]
 for name in modules:
     importlib.import_module(name)
-from crw_sym import design  # noqa: E402
 
-best = design.optimize("speed", {"f_c": (2.0, 3.2)}, constraints={"u_max": 56.0}, grid=3,
-                       workers=1)
+best = crw_sym.optimize("speed", {"f_c": (2.0, 3.2)}, constraints={"u_max": 56.0}, grid=3,
+                        workers=1)
 if "force" not in best.active:
     sys.exit(f"package check: the small optimisation ended with {best.active}, not the force")
 

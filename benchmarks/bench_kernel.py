@@ -34,8 +34,8 @@ import profile_w  # noqa: E402
 from reference import TABLE1, simulate_reference  # noqa: E402
 
 from crw_sym import Params, simulate, simulate_many  # noqa: E402
-from crw_sym.procedures import M_C, procedure  # noqa: E402
-from crw_sym.recorded import recorded_run  # noqa: E402
+from crw_sym.gait.recorded import recorded_run  # noqa: E402
+from crw_sym.sweep.procedures import M_C, procedure  # noqa: E402
 
 try:
     import heyoka_hybrid as H
@@ -293,9 +293,9 @@ def workload_sweep(n_slice):
 
 def workload_orbits():
     """Gaits: Newton, continuation and a basin, beside brute force."""
-    from crw_sym.basins import basin
-    from crw_sym.continuation import continue_gait
-    from crw_sym.orbits import find_gait, seed_from_simulation
+    from crw_sym.gait.basins import basin
+    from crw_sym.gait.continuation import continue_gait
+    from crw_sym.gait.orbits import find_gait, seed_from_simulation
     seed = seed_from_simulation(Params(f_c=3.0))
     res = race({"newton": partial(find_gait, Params(f_c=3.0)),
                 "brute": partial(simulate, Params(f_c=3.0), 100.0, rtol=1e-12, atol=1e-12),
@@ -340,8 +340,8 @@ def _sensitivity_rows():
     """One evaluation of gait_sensitivity (every parameter, every gradient) at the 1:1 gait
     at f_c = 2.5 Hz, found on either path (the issue's targets: 10 ms on the fast path,
     50 ms on the general one), and the multiplier's gradient by central differences."""
-    from crw_sym.orbits import find_gait
-    from crw_sym.sensitivity import gait_sensitivity
+    from crw_sym.gait.orbits import find_gait
+    from crw_sym.gait.sensitivity import gait_sensitivity
     gaits = {exact: find_gait(Params(f_c=2.5), exact_tracking=exact) for exact in (True, False)}
     res = race({exact: partial(gait_sensitivity, gait, exact_tracking=exact)
                 for exact, gait in gaits.items()}, 21)
@@ -367,9 +367,9 @@ def _design_evaluation(exact):
     """What the optimiser asks at one point: the gait by Newton from a seed, its
     efficiency (objective and constraints), the exact gradients of all in the three
     parameters of DESIGN_VARY and the multiplier's by central differences."""
-    from crw_sym.efficiency import gait_efficiency
-    from crw_sym.orbits import find_gait
-    from crw_sym.sensitivity import gait_sensitivity
+    from crw_sym import gait_efficiency
+    from crw_sym.gait.orbits import find_gait
+    from crw_sym.gait.sensitivity import gait_sensitivity
     params = Params(f_c=2.5)
     seed = find_gait(params, exact_tracking=exact).z
 

@@ -126,7 +126,7 @@ def callgrind_inclusive(exe, params, t_end, tol, repeats=1):
 
 
 def _from_python(params, t_end, tol, repeats):
-    """Median CPU seconds of W through crw_sym.simulate (the Python face of the same
+    """Median CPU seconds of W through crw_sym.core.simulate (the Python face of the same
     kernel)."""
     times = []
     for _ in range(repeats):
@@ -139,7 +139,7 @@ def _from_python(params, t_end, tol, repeats):
 def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
     """W at f_c on the fast path at ``tol``: a dict of the plain and instrumented runs'
     numbers (seconds per run), the breakdown and perf's flat profile. The two drivers
-    and crw_sym.simulate run in turns, ``rounds`` times ``repeats`` runs each (a round
+    and crw_sym.core.simulate run in turns, ``rounds`` times ``repeats`` runs each (a round
     gives the median of its runs); each reports its round least disturbed by other load
     (of least wall time), the breakdown included."""
     params = Params(f_c=f_c)
@@ -192,7 +192,7 @@ def markdown(prof, tol):
     lines = [(f"W on the fast path at tol {tol:g}, in the C driver `benchmarks/profile_w.c` "
               f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} of CPU a run "
               f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps), "
-              f"{ms(wall)} instrumented, whose parts follow; through crw_sym.simulate, "
+              f"{ms(wall)} instrumented, whose parts follow; through crw_sym.core.simulate, "
               f"{ms(prof['wall_python'])} (each the least disturbed of rounds run in turns, a "
               "round the median of its runs)."), "",
              (f"In short: series {share(prof['series'])}, event location {share(located)}, "

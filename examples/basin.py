@@ -6,7 +6,7 @@ theta1_d(0) and forcing phases end, walking 1:1 or falling backward.
 import numpy as np
 
 from crw_sym import Params
-from crw_sym.basins import basin
+from crw_sym.gait.basins import basin
 
 b = basin(Params(f_c=1.9), np.linspace(2.0, 6.0, 8), np.linspace(0, 2 * np.pi, 8,
                                                                   endpoint=False),

@@ -4,7 +4,7 @@ window of Fig 7 (a) is bounded by two folds (saddle-node bifurcations).
     python examples/continuation.py
 """
 from crw_sym import Params, find_gait
-from crw_sym.continuation import continue_gait
+from crw_sym.gait.continuation import continue_gait
 
 gait = find_gait(Params(f_c=1.6, m_c=0.1))
 branch = continue_gait(gait, "f_c", stop=2.2, max_points=120)

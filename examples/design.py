@@ -4,9 +4,7 @@ of force would buy; last, a passive spring-damper wobbling mass's gait for compa
 
     python examples/design.py
 """
-from crw_sym import Params, design, find_gait
-from crw_sym.efficiency import gait_efficiency
-from crw_sym.sensitivity import gait_sensitivity
+from crw_sym import Params, design, find_gait, gait_efficiency, gait_sensitivity
 
 gait = find_gait(Params(f_c=2.5))                       # Table 1's 1:1 gait
 e = gait_efficiency(gait)

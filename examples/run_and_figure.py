@@ -12,7 +12,7 @@ matplotlib.use("Agg")                   # a script drawing to a file: no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from crw_sym import Params, simulate  # noqa: E402
+from crw_sym import Params, simulate
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "examples_out")
 out.mkdir(exist_ok=True)

@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 
 from crw_sym import read_sweep
-from crw_sym.procedures import procedure
-from crw_sym.sweep import run_sweep
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import procedure
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "examples_out")
 out.mkdir(exist_ok=True)

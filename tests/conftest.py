@@ -13,7 +13,7 @@
 - test_energy_balance: each step's kinetic energy against gravity's work, the actuator's
   work and the impact loss (derive/energy.py) on both paths, and the efficiency fields of
   the step record against the dense samples; test_efficiency: a gait's and a run's
-  efficiency (crw_sym.efficiency) and the sweep's records of it; test_drives: the
+  efficiency (crw_sym.core.efficiency) and the sweep's records of it; test_drives: the
   spring-damper and phase-reset drives, each with an exact check; test_autonomous: their
   gaits of free period, the return map's block structure, the multipliers.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, find_gait, simulate
-from crw_sym.descriptors import step_length
-from crw_sym.orbits import autonomous_residual, return_map
+from crw_sym.core.descriptors import step_length
+from crw_sym.gait.orbits import autonomous_residual, return_map
 
 DRIVES = {"spring-damper": Params(drive="spring", k=300.0, c=3.0),
           "phase reset": Params(f_c=2.5, drive="phase_reset", phase_0=-1.0)}
@@ -73,7 +73,7 @@ def test_a_two_step_autonomous_gait_repeats_the_one_step_gait(gait):
 def test_continuation_follows_an_autonomous_gait(drive, parameter, stop):
     from dataclasses import replace
 
-    from crw_sym.continuation import continue_gait
+    from crw_sym.gait.continuation import continue_gait
     gait = find_gait(DRIVES[drive])
     branch = continue_gait(gait, parameter, stop=stop, h=0.05, h_max=2.0, max_points=40)
     last = branch.points[-1]

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.basins import basin, start
-from crw_sym.sweep import run_point
+from crw_sym.gait.basins import basin, start
+from crw_sym.sweep.engine import run_point
 
 
 def test_the_start_at_phase_zero_with_theta1_d_4_is_eq_27():

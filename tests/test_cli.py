@@ -9,7 +9,7 @@ import sys
 import pytest
 
 import crw_sym
-from crw_sym.cli import _parser, main
+from crw_sym.cli.parser import _parser, main
 
 A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
@@ -166,12 +166,12 @@ def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, 
 
 
 def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):
-    from crw_sym import cli
+    from crw_sym.cli import parser
 
     def broken(args):
         raise IndexError("a bug")
 
-    monkeypatch.setitem(cli.COMMANDS, "simulate", broken)
+    monkeypatch.setitem(parser.COMMANDS, "simulate", broken)
     status, _, err = status_and_output(["simulate"], capsys)
     assert status == 1 and "IndexError" in err and "Traceback" in err
     assert "this is a bug in crw-sym; please report it" in err
@@ -229,8 +229,8 @@ def test_tongue_writes_fold_curves_over_a_grid(tmp_path, capsys):
 
 
 def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, capsys):
-    from crw_sym.procedures import procedure
-    from crw_sym.store import Store
+    from crw_sym.io.store import Store
+    from crw_sym.sweep.procedures import procedure
     path = tmp_path / "A.sqlite"
     small = procedure("A", start=2.9, stop=3.1, step=0.1, n_steps=5)
     Store(path, small.identity(), "0000000000000000+0.0.0").close()

@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.basins import basin
-from crw_sym.procedures import procedure
-from crw_sym.store import Store
-from crw_sym.sweep import run_sweep
+from crw_sym.gait.basins import basin
+from crw_sym.io.store import Store
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import procedure
 
 distributed = pytest.importorskip("dask.distributed")
 
@@ -27,7 +27,7 @@ def executor(cluster):
 
 
 def test_crw_sweep_runs_on_a_scheduler_address(tmp_path, cluster):
-    from crw_sym.cli import main
+    from crw_sym.cli.parser import main
     grid = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
             "--transient", "20", "--steps", "5", "--masses", "1.0", "--quiet", "--no-figures"]
     main(["sweep", *grid, "--out", str(tmp_path / "local")])

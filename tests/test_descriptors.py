@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.descriptors import (
+from crw_sym.core.descriptors import (
     MAX_ORDER,
     classify,
     describe,
@@ -14,9 +14,9 @@ from crw_sym.descriptors import (
     step_length,
     walking_speed,
 )
-from crw_sym.kernel import STEP_DTYPE
-from crw_sym.simulate import Run
-from crw_sym.sweep import run_point
+from crw_sym.core.kernel import STEP_DTYPE
+from crw_sym.core.simulate import Run
+from crw_sym.sweep.engine import run_point
 
 TABLE_1 = Params()
 

@@ -4,9 +4,10 @@ step length and the fastest gait under a force limit lies where its peak |u| mee
 limit; the KKT multiplier of that limit is the derivative of the optimum in the limit."""
 import pytest
 
-from crw_sym import Params, answers, questions
-from crw_sym.descriptors import step_length
-from crw_sym.design import NoFeasibleDesign, optimize
+from crw_sym import Params
+from crw_sym.core.descriptors import step_length
+from crw_sym.design import answers, questions
+from crw_sym.design.optimizer import NoFeasibleDesign, optimize
 
 #: Between f_c = 2.5 Hz (peak |u| about 54 N) and 3 Hz (about 58 N) on Table 1's walker.
 U_MAX = 56.0
@@ -81,7 +82,7 @@ def test_a_grid_of_the_wrong_size_is_refused():
 
 
 def test_a_search_made_over_other_bounds_is_refused():
-    from crw_sym.design_grid import grid_search
+    from crw_sym.design.grid import grid_search
     found = grid_search(Params(), (("f_c", (2.0, 3.0)),), (1, 1), 3, workers=1)
     with pytest.raises(ValueError, match="grid: searched over"):
         optimize("speed", VARY, grid=found)

@@ -113,7 +113,7 @@ def test_crw_report_refuses_missing_answers_in_one_line(tmp_path, capsys):
 def test_saved_answers_read_back_as_they_were_computed(tmp_path):
     """save_answers and load_answers round-trip a table exactly, column order, missing
     values and numbers included (what test_docs compares)."""
-    from crw_sym import answers
+    from crw_sym.design import answers
     found = {"fingerprint": answers.answers_fingerprint(),
              "tables": {4: [{"u_max [N]": 60.0, "speed [m/s]": None, "binds": "none"},
                             {"u_max [N]": 70.0, "speed [m/s]": 0.3043, "f_c": 2.651}]}}
@@ -125,7 +125,7 @@ def test_saved_answers_read_back_as_they_were_computed(tmp_path):
 
 
 def test_a_bar_in_a_column_name_does_not_split_the_markdown_cell():
-    from crw_sym.answers import markdown_table
+    from crw_sym.design.answers import markdown_table
     table = markdown_table([{"peak |u| [N]": 45.0, "binds": "a | b"}])
     assert table.splitlines()[0] == "| peak \\|u\\| [N] | binds |"
     assert table.splitlines()[2] == "| 45 | a \\| b |"

@@ -3,10 +3,11 @@ from pathlib import Path
 
 import pytest
 
-from crw_sym import answer_figures, answers
-from crw_sym.findings import PROCEDURES, document, summaries
-from crw_sym.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
-from crw_sym.sweep import run_sweep
+from crw_sym.design import answers
+from crw_sym.plot import answers as answer_figures
+from crw_sym.report.findings import PROCEDURES, document, summaries
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 
@@ -54,7 +55,7 @@ def test_a_saved_answer_is_what_the_questions_give_now():
 
 @pytest.mark.workflow
 def test_section_4_3s_ranges_for_the_lightest_mass_are_reproduced(sweep_stores):
-    from crw_sym.findings import claims
+    from crw_sym.report.findings import claims
     verdicts = {c.printed: c.verdict for c in claims(summaries(sweep_stores))}
     assert verdicts["1:1 entrainment appears for 0.097 <= phi <= 0.107 [rad]"] == "reproduced"
     assert verdicts["1:2 entrainment appears in the range of a small slope (phi <= 0.073 "
@@ -63,7 +64,7 @@ def test_section_4_3s_ranges_for_the_lightest_mass_are_reproduced(sweep_stores):
 
 @pytest.mark.workflow
 def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
-    from crw_sym.cli import main
+    from crw_sym.cli.parser import main
     doc = tmp_path / "results.md"
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
     assert doc.read_text() == document(summaries(sweep_stores))

@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from crw_sym import Params, kernel, simulate
+from crw_sym import Params, simulate
+from crw_sym.core import kernel
 
 
 def spring_energy(params, x):

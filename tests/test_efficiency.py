@@ -1,4 +1,4 @@
-"""The efficiency of a gait and of a run (crw_sym.efficiency): its definitions, the energy
+"""The efficiency of a gait and of a run (crw_sym.core.efficiency): its definitions, the energy
 balance over a period (a gait returns to its kinetic energy), both paths alike, and the
 sweep's records of it."""
 import dataclasses
@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, find_gait, simulate
-from crw_sym.efficiency import Efficiency, gait_efficiency, steps_efficiency
-from crw_sym.recorded import EFFICIENCY_FIELDS, recorded_run, run_point
-from crw_sym.store import Store
+from crw_sym.core.efficiency import Efficiency, steps_efficiency
+from crw_sym.core.schema import EFFICIENCY_FIELDS
+from crw_sym.gait.efficiency import gait_efficiency
+from crw_sym.gait.recorded import recorded_run, run_point
+from crw_sym.io.store import Store
 
 SHARED = {"n_steps", "period", "distance", "speed", "work", "work_positive", "work_absolute",
           "gravity_work", "impact_loss", "mean_power", "cost_of_transport",

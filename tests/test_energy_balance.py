@@ -7,8 +7,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from crw_sym import Params, kernel, simulate
-from crw_sym.params import PROTOTYPE
+from crw_sym import Params, simulate
+from crw_sym.core import kernel
+from crw_sym.core.params import PROTOTYPE
 
 WALKERS = {"Table 1, f_c = 2.5 Hz": Params(f_c=2.5), "Table 1, f_c = 5 Hz": Params(f_c=5.0),
            "prototype, f_c = 3 Hz": dataclasses.replace(PROTOTYPE, f_c=3.0),

@@ -8,9 +8,9 @@ import pytest
 import sympy as sp
 
 from crw_sym import Params
-from crw_sym.continuation import continue_gait
-from crw_sym.kernel import ffi, lib
-from crw_sym.orbits import find_gait, return_map
+from crw_sym.core.kernel import ffi, lib
+from crw_sym.gait.continuation import continue_gait
+from crw_sym.gait.orbits import find_gait, return_map
 from derive import symbols as S
 from derive import variational
 from derive.record import load

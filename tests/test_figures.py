@@ -4,8 +4,9 @@ the data."""
 import numpy as np
 import pytest
 
-from crw_sym import figures, gait_figures, model_series
-from crw_sym.cli import main
+from crw_sym.cli.parser import main
+from crw_sym.plot import gaits, paper
+from crw_sym.sweep import model_series
 
 A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
@@ -51,7 +52,7 @@ def drawn(tmp_path_factory):
 
 def test_every_figure_is_png_at_300_dpi_and_pdf(drawn):
     from PIL import Image
-    names = [f for _, _, f, _ in figures.STORE_FIGURES if f.endswith("fc")]
+    names = [f for _, _, f, _ in paper.STORE_FIGURES if f.endswith("fc")]
     names += ["fig1_model", "fig2_R", "fig3", "fig4", "fig5", "fig8"]
     for name in names:
         with Image.open(drawn / f"{name}.png") as im:
@@ -60,17 +61,17 @@ def test_every_figure_is_png_at_300_dpi_and_pdf(drawn):
 
 
 def test_nothing_unchanged_is_redrawn_and_a_changed_store_is(drawn):
-    assert figures.draw_everything(drawn, pdf=True) == []
+    assert paper.draw_everything(drawn, pdf=True) == []
     (drawn / "fig3.pdf").unlink()
-    assert figures.draw_everything(drawn, pdf=True) == ["fig3.png"]
+    assert paper.draw_everything(drawn, pdf=True) == ["fig3.png"]
     wider = [*A_SMALL[:5], "3.2", *A_SMALL[6:]]
     assert main(["sweep", *wider, "--out", str(drawn), "--no-figures"]) == 0
-    assert set(figures.draw_everything(drawn, pdf=True)) == {
-        f"{f}.png" for name, _, f, _ in figures.STORE_FIGURES if name == "A"}
+    assert set(paper.draw_everything(drawn, pdf=True)) == {
+        f"{f}.png" for name, _, f, _ in paper.STORE_FIGURES if name == "A"}
 
 
 def test_crw_plot_says_when_no_figure_needed_drawing(drawn, capsys):
-    figures.draw_everything(drawn, pdf=True)
+    paper.draw_everything(drawn, pdf=True)
     assert main(["plot", "--out", str(drawn), "--pdf"]) == 0
     assert f"figures: none changed in {drawn}" in capsys.readouterr().out
 
@@ -87,9 +88,9 @@ def _overlaps(fig):
 
 @pytest.mark.parametrize("kind", ["frequency", "phase", "failures", "speed"])
 def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, kind):
-    from crw_sym.store import Store
+    from crw_sym.io.store import Store
     with Store(drawn / "A.sqlite") as store:
-        fig = getattr(gait_figures, kind)(store, title="t")
+        fig = getattr(gaits, kind)(store, title="t")
         values = [r["value"] for r in store.runs()]
     assert fig.legends and not _overlaps(fig)
     lo, hi = fig.axes[0].get_xlim()
@@ -101,21 +102,21 @@ def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, ki
 def test_the_prototype_figure_keeps_its_whole_title(tmp_path):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from crw_sym.store import Store
+    from crw_sym.io.store import Store
     main(["sweep", "--procedures", "P", "--start", "2.9", "--stop", "3.0", "--step", "0.1",
           "--steps", "3", "--quiet", "--no-figures", "--out", str(tmp_path)])
-    name, kind, _, title = figures.STORE_FIGURES[-1]
+    name, kind, _, title = paper.STORE_FIGURES[-1]
     with Store(tmp_path / f"{name}.sqlite") as store:
-        fig = getattr(gait_figures, kind)(store, title=title)
+        fig = getattr(gaits, kind)(store, title=title)
     FigureCanvasAgg(fig).draw()
     box = fig._suptitle.get_window_extent()
     assert box.x0 >= 0 and box.x1 <= fig.bbox.width
 
 
 def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
-    from crw_sym import results
+    from crw_sym.io import results
     tables = results.load(drawn / model_series.FILE).tables
-    fig = figures.fig8(tables["fig8"], tables["fig8_marks"])
+    fig = paper.fig8(tables["fig8"], tables["fig8_marks"])
     markers = {line.get_label(): line.get_marker() for line in fig.axes[1].lines}
     assert markers["$t_{c1}$ (minimum of $L_c$)"] == "o"
     assert markers["$t_{c2}$ (minimum of $L_c$)"] == "x"

@@ -7,13 +7,14 @@ from dataclasses import fields
 import numpy as np
 import pytest
 
-from crw_sym import Params, export, read_sweep
-from crw_sym.descriptors import STEP_FIELDS
-from crw_sym.export import UNITS, sidecar_path, write_csv
-from crw_sym.files import OutputError, atomic_output, check_output, is_sqlite
-from crw_sym.procedures import procedure
-from crw_sym.store import STORE_VERSION, Store
-from crw_sym.sweep import run_sweep
+from crw_sym import Params, read_sweep
+from crw_sym.core.descriptors import STEP_FIELDS
+from crw_sym.io import export
+from crw_sym.io.export import UNITS, sidecar_path, write_csv
+from crw_sym.io.store import STORE_VERSION, Store
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import procedure
+from crw_sym.util.files import OutputError, atomic_output, check_output, is_sqlite
 
 SMALL = procedure("A", start=2.9, stop=3.0, step=0.1, t_transient=5.0, n_steps=3)
 

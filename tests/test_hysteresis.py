@@ -1,8 +1,8 @@
 """Hysteresis: carried from value to value, the 1:2 gait outlives the start of Eq (27)."""
 from crw_sym import Params
-from crw_sym.continuation import continue_gait
-from crw_sym.hysteresis import hysteresis
-from crw_sym.orbits import find_gait
+from crw_sym.gait.continuation import continue_gait
+from crw_sym.gait.hysteresis import hysteresis
+from crw_sym.gait.orbits import find_gait
 
 
 def test_the_up_pass_keeps_1_to_2_to_its_fold_and_the_down_pass_does_not():

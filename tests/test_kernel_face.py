@@ -1,4 +1,4 @@
-"""crw_sym.kernel, the one face of the compiled kernel: the only importer of _kernel, with
+"""crw_sym.core.kernel, the one face of the compiled kernel: the only importer of _kernel, with
 the layouts read from the kernel itself."""
 import ast
 import math
@@ -7,29 +7,35 @@ import pathlib
 import numpy as np
 import pytest
 
-from crw_sym import Params, kernel
-from crw_sym.simulate import MESSAGES
+import crw_sym
+from crw_sym import Params
+from crw_sym.core import kernel
+from crw_sym.core.simulate import MESSAGES
 
-PACKAGE = pathlib.Path(kernel.__file__).parent
+PACKAGE = pathlib.Path(crw_sym.__file__).parent
 
 
 def imports_of_the_compiled_kernel(path):
-    """True if the module at ``path`` imports crw_sym._kernel (or names from it)."""
+    """True if the module at ``path`` imports crw_sym._kernel (or names from it), by any
+    absolute or relative import."""
+    package = ["crw_sym", *path.relative_to(PACKAGE).parent.parts]
     for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom) and (
-                node.module == "crw_sym._kernel"
-                or (node.level == 1 and node.module == "_kernel")
-                or (node.level == 1 and node.module is None
-                    and any(a.name == "_kernel" for a in node.names))):
-            return True
+        if isinstance(node, ast.ImportFrom):
+            base = package[:len(package) - node.level + 1] if node.level else []
+            target = ".".join([*base, *([node.module] if node.module else [])])
+            if target == "crw_sym._kernel" or (
+                    target == "crw_sym" and any(a.name == "_kernel" for a in node.names)):
+                return True
         if isinstance(node, ast.Import) and any(a.name == "crw_sym._kernel" for a in node.names):
             return True
     return False
 
 
 def test_exactly_one_module_imports_the_compiled_kernel():
-    importers = [p.name for p in sorted(PACKAGE.glob("*.py")) if imports_of_the_compiled_kernel(p)]
-    assert importers == ["kernel.py"]
+    """The whole package, every subpackage searched."""
+    importers = [p.relative_to(PACKAGE).as_posix() for p in sorted(PACKAGE.rglob("*.py"))
+                 if imports_of_the_compiled_kernel(p)]
+    assert importers == ["core/kernel.py"]
 
 
 def test_the_step_records_are_read_at_the_c_structs_own_offsets():
@@ -85,8 +91,8 @@ def test_the_figure_modules_leave_the_matplotlib_backend_alone(tmp_path):
     """Importing the figures does not force Agg (it would break inline plots)."""
     import subprocess
     import sys
-    code = ("import matplotlib; matplotlib.use('svg'); import crw_sym.figures, "
-            "crw_sym.gait_figures; print(matplotlib.get_backend())")
+    code = ("import matplotlib; matplotlib.use('svg'); import crw_sym.plot.paper, "
+            "crw_sym.plot.gaits; print(matplotlib.get_backend())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, cwd=tmp_path)
     assert out.stdout.strip() == "svg"

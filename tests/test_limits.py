@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from crw_sym import Params, kernel, simulate
+from crw_sym import Params, simulate
+from crw_sym.core import kernel
 
 GRID = np.linspace(0.0, 1.0, 200_001)          # 5 us
 

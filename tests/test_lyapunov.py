@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.lyapunov import N_SIGMA, N_STEPS, kind_of, largest_exponent
-from crw_sym.orbits import find_gait
-from crw_sym.recorded import recorded_run, run_point
+from crw_sym.gait.lyapunov import N_SIGMA, N_STEPS, kind_of, largest_exponent
+from crw_sym.gait.orbits import find_gait
+from crw_sym.gait.recorded import recorded_run, run_point
 
 
 def after_transient(params):

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, simulate
-from crw_sym.continuation import continue_gait
-from crw_sym.orbits import GaitError, find_gait, return_map, volume_contraction
-from crw_sym.sweep import run_point
+from crw_sym.gait.continuation import continue_gait
+from crw_sym.gait.orbits import GaitError, find_gait, return_map, volume_contraction
+from crw_sym.sweep.engine import run_point
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +123,7 @@ def test_the_1_to_2_gait_period_doubles_near_3_Hz_and_the_branch_switches():
     """Section 4.2: for m_c = 0.1 kg the 1:2 entrainment holds for f_c > 3.0 Hz. Followed
     down in f_c, the 1:2 gait loses stability at a period doubling (a multiplier at -1)
     near 3.05 Hz; the 2:4 gait born there is found and continued."""
-    from crw_sym.continuation import switch_at_period_doubling
+    from crw_sym.gait.continuation import switch_at_period_doubling
     p = Params(f_c=3.5, m_c=0.1)
     g = find_gait(p, 1, 2)
     assert g.stable
@@ -151,7 +151,7 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
 def test_the_return_map_is_the_simulation_and_reports_a_step_too_long(gait_3hz, monkeypatch):
     """P runs on the simulation's own engine (crw_run): P^3 of a point off the gait
     lands where simulate() does; and a step longer than LONGEST_STEP is its own status."""
-    from crw_sym import orbits
+    from crw_sym.gait import orbits
     g = gait_3hz
     p = g.params
     z0 = g.z + np.array([1e-3, 0.05, 0.01, 0.0])

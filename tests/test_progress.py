@@ -1,7 +1,7 @@
 """Progress: a few plain lines in a log, never carriage returns or 'nan s left'."""
 import io
 
-from crw_sym.progress import Progress
+from crw_sym.util.progress import Progress
 
 
 class Terminal(io.StringIO):

@@ -12,10 +12,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from crw_sym import Params, simulate
-from crw_sym.cli import main
-from crw_sym.params import LEGS, LIMITS, RANGES
-from crw_sym.store import Store
-from crw_sym.sweep import confirm
+from crw_sym.cli.parser import main
+from crw_sym.core.params import LEGS, LIMITS, RANGES
+from crw_sym.io.store import Store
+from crw_sym.sweep.engine import confirm
 
 REAL_FIELDS = [f.name for f in fields(Params) if f.name in RANGES]
 SETTINGS = settings(max_examples=60, deadline=None,

@@ -1,5 +1,5 @@
 """The sensitivities of gaits to their parameters (derive/sensitivity.py, sensitivity.c,
-crw_sym.sensitivity) against central differences: the emitted partial derivatives against
+crw_sym.gait.sensitivity) against central differences: the emitted partial derivatives against
 the already-generated model functions, the kernel's dz_n/dp against the return map at
 p +- h, and every gradient of a gait against the gait re-solved by Newton at p +- h."""
 from dataclasses import replace
@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crw_sym import Params, find_gait, kernel, simulate
-from crw_sym.efficiency import gait_efficiency
-from crw_sym.orbits import LONGEST_STEP, return_map
-from crw_sym.sensitivity import (
+from crw_sym import Params, find_gait, gait_efficiency, simulate
+from crw_sym.core import kernel
+from crw_sym.gait.orbits import LONGEST_STEP, return_map
+from crw_sym.gait.sensitivity import (
     DRIVE_PARAMETERS,
     PARAMETERS,
     QUANTITIES,
@@ -327,7 +327,7 @@ def test_the_multiplier_s_gradient_is_the_same_on_the_general_path(gait_1to2):
 
 @pytest.mark.parametrize("which", list(GAITS))
 def test_the_gait_s_quantities_are_the_kernel_s_and_gravity_s_share_is_sin_phi(which, request):
-    """Every value of the sensitivities is crw_sym.efficiency's of the same gait (its
+    """Every value of the sensitivities is crw_sym.core.efficiency's of the same gait (its
     extrema at the kernel's located times of the step records), to 1e-9; the total cost
     of transport, (gravity_work + work_positive) / (M g d) with gravity's work integrated
     along the flow, is sin(phi) + cost_of_transport: over a period the walker comes back to

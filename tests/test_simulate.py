@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from crw_sym import Params, kernel, simulate
+from crw_sym import Params, simulate
+from crw_sym.core import kernel
 
 
 def test_defaults_are_table_1():
@@ -97,7 +98,7 @@ def test_step_limit_and_falling_backward_are_reported():
 def test_passive_walker_conserves_energy_between_impacts():
     """u = 0: dE/dt = u L_c-dot = 0 (derive/analysis.py), so E after one impact equals E
     before the next; each impact loses energy (R < 1)."""
-    from crw_sym.kernel import energy
+    from crw_sym.core.kernel import energy
     p = Params(phi=0.1)
     run = simulate(p, 1.5, control=False, rtol=1e-12, atol=1e-12)
     s = run.steps
@@ -167,7 +168,7 @@ def test_a_non_finite_state_is_reported_not_propagated(exact):
 
 
 def test_a_run_with_more_steps_than_first_made_room_for_is_whole(monkeypatch):
-    module = sys.modules["crw_sym.simulate"]        # the name is shadowed by the function
+    module = sys.modules["crw_sym.core.simulate"]        # the name is shadowed by the function
     p = Params(f_c=3.0)
     whole = simulate(p, 10.0)
     monkeypatch.setattr(module, "STEPS_PER_SECOND", 0)          # room for 16 steps at first

@@ -9,12 +9,12 @@ import time
 
 import pytest
 
-from crw_sym.export import write_csv
-from crw_sym.params import Params
-from crw_sym.procedures import ProcedureError, procedure
-from crw_sym.store import STORE_VERSION, Store, StoreError
-from crw_sym.summary import mass_summary, ranges
-from crw_sym.sweep import confirm, open_store, run_sweep
+from crw_sym.core.params import Params
+from crw_sym.io.export import write_csv
+from crw_sym.io.store import STORE_VERSION, Store, StoreError
+from crw_sym.sweep.engine import confirm, open_store, run_sweep
+from crw_sym.sweep.procedures import ProcedureError, procedure
+from crw_sym.sweep.summary import mass_summary, ranges
 
 SMALL = procedure("A", start=2.8, stop=3.2, step=0.1, t_transient=10.0, n_steps=5)
 
@@ -259,7 +259,7 @@ def test_runs_still_in_the_write_ahead_log_are_read_from_a_read_only_folder(tmp_
 
 
 def test_setting_aside_never_overwrites_an_earlier_set_aside_store(tmp_path):
-    from crw_sym.store import set_aside_if_stale
+    from crw_sym.io.store import set_aside_if_stale
     path, stale = tmp_path / "A.sqlite", "0000000000000000+0.0.0"
     kept = []
     for k in range(3):

@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.continuation import continue_gait
-from crw_sym.orbits import find_gait
-from crw_sym.tongues import brute_force, follow_fold
+from crw_sym.gait.continuation import continue_gait
+from crw_sym.gait.orbits import find_gait
+from crw_sym.gait.tongues import brute_force, follow_fold
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def edges():
 def test_the_fold_curves_stay_folds(edges):
     _, curves = edges
     assert len(curves) == 2 and all(len(c.q) > 5 for c in curves)
-    from crw_sym.orbits import return_map
+    from crw_sym.gait.orbits import return_map
     for c in curves:
         for f_c, phi, z in list(zip(c.f_c, c.q, c.z))[::5]:
             zn, J = return_map(Params(m_c=0.1, f_c=f_c, phi=phi), z)

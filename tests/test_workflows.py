@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 
 from crw_sym import Params
-from crw_sym.basins import basin, save_basin
-from crw_sym.continuation import continue_with_doublings, save_branch
-from crw_sym.files import OutputError
-from crw_sym.hysteresis import differences, hysteresis, save_hysteresis
-from crw_sym.orbits import GaitError, find_gait
-from crw_sym.procedures import ProcedureError, configure
-from crw_sym.results import load, save
-from crw_sym.store import STORE_VERSION, StoreError
-from crw_sym.tongues import save_tongue, tongue
+from crw_sym.gait.basins import basin, save_basin
+from crw_sym.gait.continuation import continue_with_doublings, save_branch
+from crw_sym.gait.hysteresis import differences, hysteresis, save_hysteresis
+from crw_sym.gait.orbits import GaitError, find_gait
+from crw_sym.gait.tongues import save_tongue, tongue
+from crw_sym.io.results import load, save
+from crw_sym.io.store import STORE_VERSION, StoreError
+from crw_sym.sweep.procedures import ProcedureError, configure
+from crw_sym.util.files import OutputError
 
 
 def test_a_period_doubling_is_followed_onto_the_doubled_branch_and_saved(tmp_path):
@@ -85,8 +85,8 @@ def test_a_saved_result_replaces_its_own_kind_but_never_a_store(tmp_path):
     path = save(tmp_path / "r.sqlite", "basin", p, {"grid": {"x": [1.0, 2.0]}})
     save(path, "basin", p, {"grid": {"x": [3.0]}})
     np.testing.assert_array_equal(load(path).tables["grid"]["x"], [3.0])
-    from crw_sym.procedures import procedure
-    from crw_sym.store import Store
+    from crw_sym.io.store import Store
+    from crw_sym.sweep.procedures import procedure
     Store(tmp_path / "A.sqlite", procedure("A").identity(), STORE_VERSION).close()
     before = (tmp_path / "A.sqlite").read_bytes()
     with pytest.raises(OutputError, match="holds an SQLite store"):
@@ -109,8 +109,8 @@ def test_the_command_line_settings_split_into_a_procedure_and_its_base():
 
 def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
     """The API behind the commands checks its ranges and sizes itself (issue 10)."""
-    from crw_sym.basins import basin_over
-    from crw_sym.procedures import procedure
+    from crw_sym.gait.basins import basin_over
+    from crw_sym.sweep.procedures import procedure
     g = find_gait(Params(f_c=3.0))
     with pytest.raises(ValueError, match="stop = nan: must be finite"):
         continue_with_doublings(g, "f_c", stop=float("nan"), progress=False)
@@ -136,9 +136,9 @@ def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
 def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
     """`crw simulate` and `crw orbit` with --out save what they computed, as the other
     commands do."""
-    from crw_sym.cli import main
-    from crw_sym.descriptors import describe
-    from crw_sym.simulate import simulate
+    from crw_sym.cli.parser import main
+    from crw_sym.core.descriptors import describe
+    from crw_sym.core.simulate import simulate
     assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--out", str(tmp_path)]) == 0
     assert main(["orbit", "--set", "f_c=3.0", "--out", str(tmp_path)]) == 0
     assert capsys.readouterr().out.count(f"written to {tmp_path}") == 2
@@ -158,7 +158,7 @@ def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
 def test_a_branchs_psi_is_computed_once_and_saved_with_it(tmp_path):
     """The bifurcation figure only draws: psi of every point comes from the branch
     (continuation.with_phases, one simulated period each), and is saved with it."""
-    from crw_sym.orbits import phases
+    from crw_sym.gait.orbits import phases
     p = Params(f_c=1.6, m_c=0.1)
     done = continue_with_doublings(find_gait(p), "f_c", stop=1.7, max_points=6, progress=False)
     branch = done[0].branch

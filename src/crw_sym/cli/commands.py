@@ -1,0 +1,261 @@
+"""What each `crw` command does with its parsed arguments: call its workflow, save what
+it computed, and print the result.
+
+Results go to stdout: the text of crw_sym.cli.reports or, with ``--json``, one JSON
+document (crw_sym.io.jsonable) and the text on stderr. Messages and progress bars go to
+stderr, none with ``--quiet``.
+"""
+import shlex
+import sys
+from dataclasses import fields
+
+from ..core.params import Params
+from ..core.simulate import simulate
+from ..design import export, optimizer
+from ..design.front import pareto
+from ..gait import basins, continuation, hysteresis, tongues
+from ..gait.orbits import find_gait
+from ..io import jsonable, results
+from ..io.export import sidecar_path, write_csv
+from ..io.store import Store
+from ..sweep import procedures
+from ..util.executors import scheduler
+from ..util.files import check_output
+from . import pipeline, reports
+
+
+def _params(args):
+    """The one parameter builder: Table 1 with every --set."""
+    return Params(**dict(args.set))
+
+
+def _gait(args):
+    return find_gait(_params(args), args.n, args.m)
+
+
+def _message(args, text):
+    if not args.quiet:
+        print(text, file=sys.stderr, flush=True)
+
+
+def _result(args, text, document):
+    """The result: ``text`` on stdout, or ``document`` as JSON on stdout and ``text`` as a
+    message with ``--json``."""
+    if args.json:
+        _message(args, text)
+        print(jsonable.dumps(document), flush=True)
+    else:
+        print(text, flush=True)
+
+
+def _command_line(args):
+    return shlex.join(["crw", *args.argv])
+
+
+def cmd_sweep(args):
+    jobs = [procedures.configure(name, args.set, args.masses, start=args.start, stop=args.stop,
+                                 step=args.step, t_transient=args.transient, n_steps=args.steps)
+            for name in args.procedures]
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        for line in pipeline.sweep_and_report(
+                jobs, args.out, rtol=args.rtol, workers=args.workers, executor=executor,
+                progress=not args.quiet, set_aside_stale=args.set_aside_stale,
+                figures=not args.no_figures, pdf=args.pdf, psi=args.psi):
+            print(line, flush=True)
+
+
+def cmd_export(args):
+    with Store(args.store) as store:
+        out = args.output or args.store.with_suffix(".csv")
+        rows = write_csv(store, out, command=_command_line(args))
+    print(f"{rows} rows written to {out} (units and provenance in {out}.json)")
+
+
+def cmd_plot(args):
+    from ..plot.paper import draw_everything
+    stores = [f"{name}.sqlite" for name in procedures.PROCEDURES]
+    if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
+        raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
+                                f"({', '.join(stores)}); run `crw sweep --out` first")
+    drawn = draw_everything(args.out, args.pdf, psi=args.psi)
+    print(f"figures: {', '.join(drawn) or 'none changed'} in {args.out}")
+
+
+def cmd_simulate(args):
+    run = simulate(_params(args), args.t_end, rtol=args.rtol, atol=args.rtol)
+    _saved(args, reports.run_report(run, args.last), jsonable.run(run), lambda: results.save_run(
+        run, args.out / f"{results.run_stem(run.params)}.sqlite", args.t_end))
+
+
+def cmd_orbit(args):
+    g = _gait(args)
+    _saved(args, reports.gait_report(g), jsonable.gait(g), lambda: results.save_gait(
+        g, args.out / f"{results.gait_stem(g)}.sqlite"))
+
+
+def _saved(args, text, document, save):
+    """The result of a command that saves only with --out: ``save()`` then, the file
+    named in the text and the document."""
+    if args.out is None:
+        _result(args, text, document)
+        return
+    data = save()
+    _result(args, f"{text}\nwritten to {data}", {**document, "file": str(data)})
+
+
+def cmd_continue(args):
+    from ..plot.paper import branch_figure, branch_stem
+    g = _gait(args)
+    done = continuation.continue_with_doublings(g, args.parameter, stop=args.stop,
+                                                max_points=args.max_points, depth=args.switch,
+                                                progress=not args.quiet)
+    text, branches = [], []
+    for item in done:
+        stem = branch_stem(args.parameter, g.params, item.start.n, item.start.m,
+                           getattr(item.start.params, args.parameter))
+        path = continuation.save_branch(item.branch, g.params, args.out / f"{stem}.sqlite")
+        text.append(reports.branch_report(item, path))
+        branches.append(jsonable.branch(item, path))
+    figure = branch_figure([item.branch for item in done], g, args.parameter, args.out, args.pdf)
+    _result(args, "\n".join([*text, f"figure: {figure}"]),
+            {"branches": branches, "figure": str(figure)})
+
+
+def cmd_tongue(args):
+    from ..plot.paper import tongue_figure, tongue_stem
+    g = _gait(args)
+    t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
+                       max_points=args.max_points, progress=not args.quiet)
+    data = tongues.save_tongue(t, args.out / f"{tongue_stem(g, args.second)}.sqlite")
+    figure = tongue_figure(t, args.out, args.pdf)
+    _result(args, f"{reports.tongue_report(t)}\nwritten to {data} and {figure}",
+            {**jsonable.tongue(t), "file": str(data), "figure": str(figure)})
+
+
+def cmd_hysteresis(args):
+    from ..plot.paper import hysteresis_figure, hysteresis_stem
+    p = _params(args)
+    up, down = hysteresis.hysteresis(p, args.parameter, *args.range, args.step,
+                                     t_transient=args.transient)
+    data = hysteresis.save_hysteresis(up, down, p, args.parameter, args.out / (
+        hysteresis_stem(p, args.parameter) + ".sqlite"))
+    figure = hysteresis_figure(up, down, p, args.parameter, args.out, args.pdf)
+    _result(args, f"{reports.hysteresis_report(up, down, args.parameter)}\nwritten to {data} "
+            f"and {figure}", {**jsonable.hysteresis(up, down, args.parameter),
+                              "file": str(data), "figure": str(figure)})
+
+
+def cmd_basin(args):
+    from ..plot.paper import basin_figure, basin_stem
+    p = _params(args)
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        b = basins.basin_over(p, args.theta1_d, args.grid, t_transient=args.transient,
+                              n_steps=args.steps, workers=args.workers, executor=executor,
+                              progress=not args.quiet)
+    data = basins.save_basin(b, args.out / f"{basin_stem(p)}.sqlite")
+    figure = basin_figure(b, args.out, args.pdf)
+    _result(args, f"{reports.basin_report(b)}; written to {data} and {figure}",
+            {**jsonable.basin(b), "file": str(data), "figure": str(figure)})
+
+
+def cmd_report(args):
+    from ..report.findings import write_report
+    print(f"written: {write_report(args.out, args.doc, args.answers)}")
+
+
+def cmd_questions(args):
+    from ..design import answers, questions
+    check_output(args.answers, name="answers")
+
+    def told(number, seconds):
+        if not args.quiet:
+            print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
+    found = answers.answers(args.questions or tuple(questions.QUESTIONS),
+                            workers=args.workers, progress=told)
+    print(f"written: {answers.save_answers(found, args.answers)}")
+
+
+def cmd_animate(args):
+    from ..plot import animate
+    params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
+    files = animate.animate(params, t_end, args.out, stem=stem, shown=shown, fps=args.fps,
+                            speed=args.speed, dpi=args.dpi, snapshots=args.snapshots,
+                            pdf=args.pdf)
+    print(f"written: {', '.join(map(str, files))}")
+
+
+def _limits(args):
+    """The constraints of --rho, --lambda2-margin, --u-max, --rail, --speed-min, --cost-max
+    (those given)."""
+    return {f.name: getattr(args, f.name) for f in fields(optimizer.Constraints)
+            if getattr(args, f.name, None) is not None}
+
+
+def _design(args):
+    """The arguments of optimizer.optimize and front.pareto from the options."""
+    return {"constraints": _limits(args), "gait": args.gait, "base": _params(args),
+            "grid": args.grid if len(args.grid) > 1 else args.grid[0],
+            "workers": args.workers, "progress": not args.quiet}
+
+
+def _vary(args):
+    """--vary as a dict, each parameter given once."""
+    names = [name for name, _ in args.vary]
+    for name in names:
+        if names.count(name) > 1:
+            raise ValueError(f"--vary: {name!r} is given {names.count(name)} times; give each "
+                             "parameter once")
+    return dict(args.vary)
+
+
+def _outputs(args, stem):
+    """The JSON, CSV and figure of a design command in --out, each refused before any work
+    if writing it (or the CSV's sidecar, or the figure's PDF) could destroy data (a folder
+    yet to be made holds nothing to destroy)."""
+    paths = {kind: args.out / f"{stem}.{kind}" for kind in ("json", "csv", "png")}
+    every = [*paths.values(), sidecar_path(paths["csv"])] + [paths["png"].with_suffix(".pdf")] \
+        * args.pdf
+    for path in every if args.out.exists() else ():
+        check_output(path, name="--out")
+    return paths
+
+
+def _written(args, paths, document, write_csv, figure, text):
+    """Write the design command's files (``_outputs``) and print the result."""
+    args.out.mkdir(parents=True, exist_ok=True)
+    export.write_json(paths["json"], document)
+    write_csv(paths["csv"])
+    figure(paths["png"], pdf=args.pdf)
+    _result(args, f"{text}\nwritten to {paths['json']}, {paths['csv']} and {paths['png']}",
+            {**document, "files": {k: str(v) for k, v in paths.items()}})
+
+
+def cmd_optimize(args):
+    from ..plot.design import optimum_figure
+    vary = _vary(args)
+    paths = _outputs(args, export.stem("optimum", args.objective, vary))
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        o = optimizer.optimize(args.objective, vary, executor=executor, **_design(args))
+    _written(args, paths, export.optimum_document(o),
+             lambda path: export.write_optimum_csv(path, o, _command_line(args)),
+             lambda path, pdf: optimum_figure(o, path, pdf=pdf),
+             export.optimum_report(o))
+
+
+def cmd_pareto(args):
+    from ..plot.design import front_figure
+    vary = _vary(args)
+    paths = _outputs(args, export.stem("pareto", None, vary))
+    with scheduler(args.scheduler, args.connect_timeout) as executor:
+        front = pareto(vary, speeds=args.speeds, executor=executor, **_design(args))
+    _written(args, paths, export.front_document(front),
+             lambda path: export.write_front_csv(path, front, _command_line(args)),
+             lambda path, pdf: front_figure(front, path, pdf=pdf),
+             export.front_report(front))
+
+
+COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit": cmd_orbit,
+            "continue": cmd_continue, "tongue": cmd_tongue, "hysteresis": cmd_hysteresis,
+            "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
+            "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto,
+            "questions": cmd_questions}

@@ -1,0 +1,85 @@
+"""The ranges of the command line's numeric options, checked before any work or output.
+
+argparse reads each option as a number; ``check`` then holds every option a command has
+against its range here, naming the option as it is typed, its value and the range
+(``--transient = -1.0: must lie in [0, inf) s``), so that a refusal comes before a
+progress bar, a thread or a file. A refusal is a ValueError (exit status 1). The sizes
+of the grids the options ask for are held against checks.limit("points").
+"""
+import math
+
+from ..util import checks
+
+#: Real options (argparse dest): (low, high, unit, low end excluded). Any real option
+#: not named here must be finite.
+REAL = {
+    "transient": (0.0, math.inf, "s", False),
+    "t_end": (0.0, math.inf, "s", True),
+    "step": (0.0, math.inf, "", True),
+    "connect_timeout": (0.0, math.inf, "s", True),
+    "rho": (0.0, math.inf, "", True),
+    "u_max": (0.0, math.inf, "N", True),
+    "rail": (0.0, math.inf, "m", True),
+    "speed_min": (0.0, math.inf, "m/s", False),
+    "cost_max": (0.0, math.inf, "", True),
+}
+
+#: Options given as LO HI (argparse dest): (low, high, unit, low end excluded); HI must
+#: exceed LO.
+RANGES = {
+    "range": (-math.inf, math.inf, "", False),
+    "f_c_range": (0.0, 100.0, "Hz", False),
+    "theta1_d": (0.0, math.inf, "rad/s", True),
+}
+
+#: Integer options (argparse dest): their least value.
+INTEGERS = {"switch": 0}
+
+#: Real options read as tolerances (checks.tolerance).
+TOLERANCES = ("rtol",)
+
+#: Options whose value is a count of points (or the sizes of a grid, multiplied).
+POINTS = {"grid": "the grid", "max_points": "the branch"}
+
+
+def option(dest: str) -> str:
+    """The option as typed on the command line (``t_end`` -> ``--t-end``)."""
+    return "--" + dest.replace("_", "-")
+
+
+def _real(dest, value):
+    low, high, unit, low_open = REAL.get(dest, (-math.inf, math.inf, "", False))
+    return checks.real(option(dest), value, low, high, unit=unit, low_open=low_open)
+
+
+def _pair(dest, values):
+    low, high, unit, low_open = RANGES[dest]
+    lo, hi = (checks.real(option(dest), v, low, high, unit=unit, low_open=low_open)
+              for v in values)
+    if not hi > lo:
+        raise ValueError(f"{option(dest)} = {lo!r} {hi!r}: HI must be > LO")
+
+
+def check(args) -> None:
+    """Refuse any option of the parsed ``args`` outside its range.
+
+    Raises
+    ------
+    ValueError
+        Naming the option, its value and its range.
+    """
+    for dest, value in vars(args).items():
+        if value is None or isinstance(value, bool):
+            continue
+        if dest in RANGES:
+            _pair(dest, value)
+        elif dest in TOLERANCES:
+            checks.tolerance(option(dest), value)
+        elif dest in INTEGERS:
+            checks.integer(option(dest), value, INTEGERS[dest])
+        elif dest in POINTS:
+            sizes = value if isinstance(value, list) else [value]
+            checks.within_limit(f"{option(dest)} = {' '.join(map(str, sizes))}",
+                                math.prod(sizes), "points", POINTS[dest])
+        elif isinstance(value, float):
+            _real(dest, value)

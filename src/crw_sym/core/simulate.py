@@ -1,0 +1,297 @@
+"""One run of the hybrid walker: simulate() and its result, Run (through crw_sym.core.kernel)."""
+import os
+from collections.abc import Iterable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..util import checks
+from . import kernel
+from .descriptors import Entrainment, classify, describe
+from .params import Params
+
+#: Steps per second of simulated time that simulate() makes room for at first.
+STEPS_PER_SECOND = 20
+
+#: What each status of kernel.STATUS means, as Run.message says it.
+MESSAGES = {
+    "walking": "reached t_end walking",
+    "step_limit": "recorded max_steps steps before t_end",
+    "fell_backward": "fell backward: theta1 returned to phi - alpha before the next impact",
+    "lift_off": "lifted off: the rear tip's ground reaction lambda2 reached zero",
+    "non_finite": "a non-finite state appeared",
+    "step_underflow": "the integrator's step size underflowed",
+    "step_too_long": "a step lasted longer than the longest allowed",
+    "rail_limit": "the wobbling mass reached an end of its rail, |L_c| = L_rail / 2",
+    "force_limit": "the control asked for more force than the actuator's u_max",
+}
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Run(kernel.KernelRun):
+    """The result of simulate(): how the run ended and one record per recorded step.
+
+    Attributes
+    ----------
+    status : str
+        How it ended: "walking" (reached t_end), "step_limit" (max_steps recorded),
+        or a failure, "fell_backward", "lift_off", "non_finite", "step_underflow".
+    t_final : float
+        t_end, or the time of the failure [s].
+    x_final : ndarray (4,)
+        The state (theta1 [rad], L_c [m], theta1_d [rad/s], L_c_d [m/s]) at t_final.
+    steps : structured ndarray (kernel.STEP_DTYPE)
+        One record per recorded step: it runs from ``t_start`` (the previous impact, or
+        the start) to its impact ``t_impact`` [s]; ``theta1_d_minus``, ``theta1_d_plus``
+        [rad/s], ``L_c_d_minus``, ``L_c_d_plus`` [m/s] and ``L_c_impact`` [m] at the
+        impact; ``t_w`` mid-stance (theta1 = phi) [s]; ``t_c[:n_tc]`` the minima of L_c
+        [s]; ``lambda2_min`` the smallest ground reaction in the step [N] at
+        ``t_lambda2_min`` [s]; its efficiency (crw_sym.core.efficiency, derive/energy.py):
+        ``work``, ``work_positive``, ``work_absolute`` the integrals of P = u L_c_d, of
+        max(P, 0) and of |P| [J], ``gravity_work`` gravity's work over the flow and
+        ``impact_loss`` the kinetic energy the impact takes [J]; ``u_peak`` the largest |u|
+        [N] at ``t_u_peak``, ``L_c_min`` and ``L_c_max`` the rail travel [m] at
+        ``t_L_c_min`` and ``t_L_c_max`` [s], all located, the step's first instant included.
+    n_steps : int
+        Steps completed, recorded or not.
+    nfev : int
+        Right-hand side evaluations (series expansions on the fast path).
+    samples : ndarray (len(t_samples), len(kernel.SAMPLE_COLUMNS)) or None
+        The dense output at ``t_samples``, NaN past the end of the run; see sample().
+    params : Params
+        The parameters of the run.
+    """
+
+    params: Params
+
+    def __repr__(self) -> str:
+        return (f"Run(status={self.status!r}, steps={len(self.steps)}, "
+                f"t_final={self.t_final!r}, entrainment={self.entrainment.kind!r})")
+
+    @property
+    def success(self) -> bool:
+        """True if the run ended at t_end or with max_steps recorded, not by a failure."""
+        return self.status in ("walking", "step_limit")
+
+    @property
+    def message(self) -> str:
+        """How the run ended, in words."""
+        return MESSAGES[self.status]
+
+    @property
+    def entrainment(self) -> Entrainment:
+        """descriptors.classify of the recorded impacts (Section 4.2)."""
+        return classify(self.steps["t_impact"], self.params.f_c)
+
+    def describe(self) -> dict[str, np.ndarray]:
+        """descriptors.describe: T, f_w, t_w, psi_1..psi_4, speed, ... of every recorded
+        step (Section 4.1)."""
+        return describe(self)
+
+    @property
+    def T(self) -> np.ndarray:
+        """Step periods, impact to impact [s] (Section 4.1)."""
+        return np.diff(self.steps["t_impact"])
+
+    def sample(self, name: str) -> np.ndarray:
+        """One column of the dense samples: t [s], theta1 [rad], L_c [m], theta1_d
+        [rad/s], L_c_d [m/s], u [N], lambda2 [N], or e = L_d - L_c [m], the tracking
+        error; NaN past the end of the run.
+
+        Raises
+        ------
+        ValueError
+            If the run was made without ``t_samples``, or ``name`` is not a column.
+        """
+        if self.samples is None:
+            raise ValueError("the run has no samples: pass t_samples to simulate()")
+        if name not in kernel.SAMPLE_COLUMNS:
+            raise ValueError(f"name = {name!r}: must be one of {kernel.SAMPLE_COLUMNS}")
+        return self.samples[:, kernel.SAMPLE_COLUMNS.index(name)]
+
+    def z_after_impact(self, k: int = -1) -> np.ndarray:
+        """z = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]) just after the impact of
+        recorded step ``k``, the return map's coordinates (orbits; Eq 21)."""
+        s = self.steps[k]
+        return np.array([s["L_c_impact"], s["theta1_d_plus"], s["L_c_d_plus"], s["t_impact"]])
+
+
+def _start(params: Params, x0: ArrayLike, t0: float, mode: str) -> np.ndarray:
+    """x0 as a state the walker can be in: four finite numbers, theta1 within the stance
+    range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), the
+    wobbling mass inside its rail (|L_c| < L_rail / 2), and the rear tip on the ground,
+    lambda2 >= 0 (Section 2.1)."""
+    start = np.asarray(x0, dtype=float)
+    if start.shape != (4,) or not np.all(np.isfinite(start)):
+        raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers "
+                         "(theta1, L_c, theta1_d, L_c_d)")
+    checks.real("x0[0] (theta1)", start[0], params.phi - params.alpha,
+                params.phi + params.alpha, unit="rad", high_open=True)
+    if params.L_rail < np.inf:
+        checks.real("x0[1] (L_c)", start[1], -params.L_rail / 2, params.L_rail / 2, unit="m",
+                    low_open=True, high_open=True)
+    lambda2 = kernel.lambda2(params.kernel_array(), start, t0, mode)
+    if not lambda2 >= 0:
+        raise ValueError(f"x0 = {x0!r}: lambda2 = {lambda2:.6g} N at the start, must be >= 0 "
+                         "(the rear tip would lift off the ground at once)")
+    return start
+
+
+def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
+    """t_samples as finite, non-decreasing times within [t0, t_end], sized before the
+    samples' array is made."""
+    ts = np.asarray(t_samples)
+    if ts.ndim != 1 or not np.issubdtype(ts.dtype, np.number) or np.iscomplexobj(ts):
+        raise ValueError("t_samples: must be a 1-D array of times [s]")
+    checks.within_limit("t_samples", ts.size * 8 * len(kernel.SAMPLE_COLUMNS), "bytes",
+                        f"{ts.size} samples of {len(kernel.SAMPLE_COLUMNS)} columns")
+    ts = np.ascontiguousarray(ts, dtype=float)
+    if not np.all(np.isfinite(ts)):
+        k = int(np.flatnonzero(~np.isfinite(ts))[0])
+        raise ValueError(f"t_samples[{k}] = {ts[k]!r}: every sample time must be finite")
+    if np.any(np.diff(ts) < 0):
+        k = int(np.flatnonzero(np.diff(ts) < 0)[0]) + 1
+        raise ValueError(f"t_samples[{k}] = {ts[k]!r} < t_samples[{k - 1}] = {ts[k - 1]!r}: "
+                         "sample times must be non-decreasing")
+    if ts.size and (ts[0] < t0 or ts[-1] > t_end):
+        raise ValueError(f"t_samples: must lie within [t0, t_end] = [{t0}, {t_end}] s, "
+                         f"got [{ts[0]}, {ts[-1]}]")
+    return ts
+
+
+def drive_mode(params: Params, control: bool = True, exact_tracking: bool = True) -> str:
+    """The kernel's mode (kernel.MODE) for ``params.drive``: "passive" without control;
+    for "tracking", "tracking_exact" (the fast path) or "tracking" (the general path) as
+    ``exact_tracking`` says; "spring" and "phase_reset" run on the general path."""
+    if not control:
+        return "passive"
+    if params.drive == "tracking":
+        return "tracking_exact" if exact_tracking else "tracking"
+    return params.drive
+
+
+def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
+             rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+             t_record: float | None = None, control: bool = True,
+             exact_tracking: bool = True, t_samples: ArrayLike | None = None) -> Run:
+    """Integrate the hybrid walker from Eq (27) (or ``x0``) at ``t0`` until ``t_end`` or
+    a failure.
+
+    Parameters
+    ----------
+    params : Params
+        The walker and its control.
+    t_end : float
+        End of the run [s], > t0.
+    x0 : array_like of 4 floats, optional
+        Start (theta1 [rad], L_c [m], theta1_d [rad/s], L_c_d [m/s]); default Eq (27),
+        Params.initial_state().
+    t0 : float, optional
+        Time of the start [s] (the forcing of Eq (26) is sin(2 pi f_c t)); default 0.
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the integrator, in [1e-14, 1)
+        (checks.MIN_TOL: below it double precision cannot honour them); default 1e-10.
+        The fast path uses min(rtol, atol).
+    max_steps : int, optional
+        The run stops with status "step_limit" once this many steps are recorded
+        (procedures A3, B3: 100 s of transient, then 20 steps); default 100000.
+    t_record : float, optional
+        Steps that start at or after ``t_record`` [s], in [t0, t_end], are recorded;
+        default ``t0``.
+    control : bool, optional
+        False sets u = 0 [N]: the passive walker whose wobbling mass slides freely
+        along its rail (for energy checks; the rail has no end stop). Default True,
+        the drive of ``params.drive`` (Eqs (24)-(26) for "tracking").
+    exact_tracking : bool, optional
+        For ``params.drive`` "tracking" only: True (the fast path, default) takes L_c in
+        closed form, since the tracking error obeys e'' + K_D e' + K_P e = 0 between
+        impacts, and integrates only theta1 by Taylor series of the zero dynamics; False
+        integrates Eq (10) whole with DOP853 (the general path). The "spring" and
+        "phase_reset" drives always run on the general path (drive_mode).
+    t_samples : array_like of float, optional
+        Increasing times within [t0, t_end] [s] at which to sample the state densely
+        (Run.samples, Run.sample()).
+
+    Returns
+    -------
+    Run
+        Its ``status``, ``success`` and ``message``, the recorded ``steps``, and the
+        ``entrainment`` and ``describe()`` descriptors of Section 4.
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a Params, a number is not a real number, max_steps is not
+        an integer, or control or exact_tracking is not a bool.
+    ValueError
+        Naming the argument, its value and its range: t_end not finite or <= t0, a
+        tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
+        limit (checks.LIMITS) allows, t_record outside [t0, t_end], x0 not 4 finite
+        numbers, with theta1 outside [phi - alpha, phi + alpha), |L_c| >= L_rail / 2
+        or lambda2 < 0, or
+        t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
+    """
+    if not isinstance(params, Params):
+        raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
+    t0 = checks.real("t0", t0, unit="s")
+    t_end = checks.real("t_end", t_end, t0, unit="s", low_open=True)
+    rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
+    control = checks.flag("control", control)
+    exact_tracking = checks.flag("exact_tracking", exact_tracking)
+    max_steps = checks.integer("max_steps", max_steps, 1)
+    checks.within_limit("max_steps", max_steps * kernel.STEP_DTYPE.itemsize, "bytes",
+                        f"room for {max_steps} step records")
+    t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
+                                                       unit="s")
+    mode = drive_mode(params, control, exact_tracking)
+    start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
+    ts = None if t_samples is None else _samples(t_samples, t0, t_end)
+    # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
+    # with room for all max_steps (the kernel is deterministic: same result).
+    room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
+    while True:
+        run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
+                         room, ts)
+        if run.status != "step_limit" or room == int(max_steps):
+            break
+        room = int(max_steps)
+    return Run(params=params, **{f.name: getattr(run, f.name) for f in fields(run)})
+
+
+def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int | None = None,
+                  **options: Any) -> list[Run]:
+    """simulate() for each parameter point, on threads.
+
+    The kernel releases the GIL, so the threads run in parallel; each run is
+    independent, so the results are identical whatever the number of workers.
+
+    Parameters
+    ----------
+    params_list : iterable of Params
+        The parameter points.
+    t_end : float
+        End of every run [s].
+    workers : int, optional
+        Threads, >= 1; default every core.
+    **options
+        Keyword arguments of simulate(), the same for every run.
+
+    Returns
+    -------
+    list of Run
+        In the order of ``params_list``.
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` < 1, or as simulate() does.
+    """
+    points = list(params_list)
+    n_workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if n_workers < 1:
+        raise ValueError(f"workers = {workers!r}: must be >= 1")
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        return list(pool.map(lambda p: simulate(p, t_end, **options), points))

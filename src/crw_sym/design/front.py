@@ -1,0 +1,102 @@
+"""The front of speed against cost of transport, by the epsilon-constraint method.
+
+One coarse search (grid) serves every point of the front: the cheapest gait
+(least cost of transport) and the fastest (most speed) end it, and between them, for
+each speed v_i of an increasing grid, the least cost subject to speed >= v_i, started
+from the optimum of v_(i-1) (warm start along the front) and from the best feasible grid
+point. A speed no gait reaches under the constraints is left out of the front.
+"""
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.params import Params
+from .grid import grid_search
+from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
+from .problem import Constraints, problem
+
+#: Speeds of the front, cheapest to fastest included, by default.
+N_SPEEDS = 6
+
+#: The columns of Front.table() besides the varied parameters, and their units.
+COLUMNS = {"speed_min": "m/s", "speed": "m/s", "cost_of_transport": "",
+           "specific_resistance": "", "total_cost_of_transport": "", "mean_power": "W",
+           "u_peak": "N", "lambda2_min": "N"}
+
+
+@dataclass(frozen=True)
+class Front:
+    """The Pareto front: ``optima`` of least cost at each ``speeds_min`` (increasing), the
+    ``cheapest`` and ``fastest`` gaits, and the speeds no gait reached (``missed``)."""
+
+    optima: tuple[Optimum, ...]
+    speeds_min: tuple[float, ...]
+    cheapest: Optimum
+    fastest: Optimum
+    missed: tuple[float, ...]
+
+    def table(self) -> np.ndarray:
+        """One row per point of the front: COLUMNS and the varied parameters."""
+        names = list(self.cheapest.x)
+        dtype = [(c, float) for c in [*COLUMNS, *names]]
+        rows = [(v, *(getattr(o.efficiency, c) for c in list(COLUMNS)[1:]),
+                 *(o.x[n] for n in names)) for v, o in zip(self.speeds_min, self.optima)]
+        return np.array(rows, dtype=dtype)
+
+
+def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[float] = N_SPEEDS,
+           constraints: Constraints | Mapping[str, float] | None = None,
+           gait: int | tuple[int, int] = (1, 1), base: Params | None = None,
+           grid: int | Sequence[int] = GRID, workers: int | None = None, executor=None,
+           progress: bool = False) -> Front:
+    """Least cost of transport against speed over ``vary``.
+
+    Parameters
+    ----------
+    vary, constraints, gait, base, grid, workers, executor, progress
+        As design.optimize (``constraints`` must not bound the speed: the front does).
+    speeds : int or sequence of float, optional
+        The number of speeds from the cheapest gait's to the fastest's (>= 2), or the
+        speeds themselves [m/s]; default N_SPEEDS.
+
+    Returns
+    -------
+    Front
+
+    Raises
+    ------
+    ValueError
+        As design.optimize, or ``speeds`` < 2.
+    NoFeasibleDesign
+        No gait meets the constraints anywhere.
+    """
+    cost = problem("cost_of_transport", vary, constraints, gait,
+                   Params() if base is None else base)
+    found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
+                        executor=executor, progress=progress)
+    run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
+           "executor": executor, "progress": progress}
+    limits = cost.constraints.record()
+    cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
+    fastest = optimize("speed", vary, constraints=limits, **run)
+    if isinstance(speeds, (int, np.integer)):
+        if speeds < 2:
+            raise ValueError(f"speeds = {speeds!r}: must be >= 2 (or the speeds themselves)")
+        levels = [float(v) for v in
+                  np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))]
+    else:
+        levels = sorted(float(v) for v in speeds)
+    optima, reached, missed = [], [], []
+    previous = cheapest
+    for v in levels:
+        try:
+            previous = optimize("cost_of_transport", vary,
+                                constraints={**limits, "speed_min": v}, starts=2,
+                                warm=previous, **run)
+        except NoFeasibleDesign:
+            missed.append(v)
+            continue
+        optima.append(previous)
+        reached.append(v)
+    return Front(tuple(optima), tuple(reached), cheapest, fastest, tuple(missed))

@@ -1,0 +1,220 @@
+"""A design problem as data: the objective, the varied parameters and their bounds, the
+constraints, written g >= 0, and the scaling the optimiser works in.
+
+The quantities of a gait are its Efficiency (crw_sym.core.efficiency) and two more:
+``multiplier``, the largest modulus of its Floquet multipliers, and ``travel``,
+L_c_max - L_c_min [m], the rail it uses. Each constraint bounds one of them
+(CONSTRAINTS); the objective is one of OBJECTIVES.
+"""
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ..core.params import RANGES, Params
+from ..util import checks
+
+#: The objectives: the Efficiency quantity, the sense, its unit.
+OBJECTIVES = {"speed": ("maximise", "m/s"), "cost_of_transport": ("minimise", ""),
+              "specific_resistance": ("minimise", ""),
+              "total_cost_of_transport": ("minimise", "")}
+
+#: The constraints: name -> (quantity, +1 for quantity >= limit or -1 for <=, the limit's
+#: field of Constraints, unit); g = sign (quantity - limit) >= 0.
+CONSTRAINTS = {"stability": ("multiplier", -1, "rho", ""),
+               "lambda2": ("lambda2_min", +1, "lambda2_margin", "N"),
+               "force": ("u_peak", -1, "u_max", "N"),
+               "rail": ("travel", -1, "rail", "m"),
+               "speed": ("speed", +1, "speed_min", "m/s"),
+               "cost": ("cost_of_transport", -1, "cost_max", "")}
+
+#: A scaled constraint within ACTIVE of zero binds (about the trust region's least size,
+#: design.BOX_MIN); a point is feasible down to -FEASIBLE.
+ACTIVE = 1e-3
+FEASIBLE = 1e-7
+
+
+@dataclass(frozen=True)
+class Constraints:
+    """The limits of a design, each off at its default but the stability.
+
+    Parameters
+    ----------
+    rho : float
+        Largest |Floquet multiplier| allowed, > 0 (1: stable; less: a margin). Default 1.
+    lambda2_margin : float
+        Least rear-tip ground reaction lambda2 over the gait [N]; default 0.
+    u_max : float
+        Largest |u| over the gait [N], > 0; default inf (no limit).
+    rail : float
+        Largest travel L_c_max - L_c_min of the wobbling mass [m], > 0; default inf.
+    speed_min : float
+        Least speed [m/s], >= 0; default 0.
+    cost_max : float
+        Largest cost of transport, > 0; default inf.
+    """
+
+    rho: float = 1.0
+    lambda2_margin: float = 0.0
+    u_max: float = math.inf
+    rail: float = math.inf
+    speed_min: float = 0.0
+    cost_max: float = math.inf
+
+    def __post_init__(self):
+        for name, low, low_open, finite in (("rho", 0.0, True, True),
+                                            ("lambda2_margin", -math.inf, False, True),
+                                            ("u_max", 0.0, True, False),
+                                            ("rail", 0.0, True, False),
+                                            ("speed_min", 0.0, False, True),
+                                            ("cost_max", 0.0, True, False)):
+            object.__setattr__(self, name, checks.real(name, getattr(self, name), low,
+                                                       low_open=low_open, finite=finite))
+
+    def on(self) -> tuple[str, ...]:
+        """The constraints in force (CONSTRAINTS): stability and lambda2 always, the
+        others when their limit is finite and not zero."""
+        return tuple(name for name, (_, _, limit, _) in CONSTRAINTS.items()
+                     if name in ("stability", "lambda2")
+                     or math.isfinite(getattr(self, limit)) and getattr(self, limit) != 0)
+
+    def record(self) -> dict[str, float]:
+        """The limits in force as a dict (JSON-safe: no inf)."""
+        return {CONSTRAINTS[name][2]: getattr(self, CONSTRAINTS[name][2]) for name in self.on()}
+
+
+def constraints_from(value: "Constraints | Mapping[str, float] | None") -> Constraints:
+    """``value`` as Constraints: a Constraints, a dict of its fields, or None."""
+    if value is None or isinstance(value, Constraints):
+        return value or Constraints()
+    allowed = [f.name for f in fields(Constraints)]
+    for name in value:
+        if name not in allowed:
+            raise ValueError(f"constraints: {name!r} = {value[name]!r}: unknown constraint; "
+                             f"must be one of {', '.join(allowed)}")
+    return Constraints(**value)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """An objective over bounded parameters, under Constraints (see ``problem``)."""
+
+    objective: str
+    bounds: tuple[tuple[str, tuple[float, float]], ...]
+    constraints: Constraints
+    gait: tuple[int, ...]
+    base: Params
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(name for name, _ in self.bounds)
+
+    @property
+    def autonomous(self) -> bool:
+        """An n-step autonomous gait (free period), not an n:m forced one."""
+        return len(self.gait) == 1
+
+    def _low_span(self):
+        low = np.array([b[0] for _, b in self.bounds])
+        return low, np.array([b[1] for _, b in self.bounds]) - low
+
+    def scaled(self, x) -> np.ndarray:
+        low, span = self._low_span()
+        return (np.asarray(x, dtype=float) - low) / span
+
+    def unscaled(self, s) -> np.ndarray:
+        low, span = self._low_span()
+        return low + np.asarray(s, dtype=float) * span
+
+    def x_dict(self, x) -> dict[str, float]:
+        return {name: float(v) for name, v in zip(self.names, x)}
+
+    def value(self, quantities) -> float:
+        return float(quantities[self.objective])
+
+    def minimised(self, quantities) -> float:
+        """The objective as minimised: -speed, or the cost itself."""
+        sense = -1.0 if OBJECTIVES[self.objective][0] == "maximise" else 1.0
+        return sense * self.value(quantities)
+
+    def g(self, quantities) -> dict[str, float]:
+        """Each constraint in force, g = sign (quantity - limit) >= 0, in its unit."""
+        out = {}
+        for name in self.constraints.on():
+            quantity, sign, limit, _ = CONSTRAINTS[name]
+            out[name] = sign * (float(quantities[quantity]) - getattr(self.constraints, limit))
+        return out
+
+    def scale(self, name) -> float:
+        """The size a constraint is divided by for the optimiser: its limit, or 1."""
+        limit = abs(getattr(self.constraints, CONSTRAINTS[name][2]))
+        return limit if math.isfinite(limit) and limit > 0 else 1.0
+
+    def violation(self, quantities) -> float:
+        """The sum of the scaled constraints' shortfalls (0 when feasible)."""
+        return sum(max(0.0, -v / self.scale(n)) for n, v in self.g(quantities).items())
+
+    def feasible(self, quantities) -> bool:
+        return all(v / self.scale(n) >= -FEASIBLE for n, v in self.g(quantities).items())
+
+    def scaled_objective(self, point, size: float) -> tuple[float, np.ndarray]:
+        """The minimised objective over ``size`` (its size at the start, so that SLSQP's
+        tolerance is relative) and its gradient in the scaled variables."""
+        _, span = self._low_span()
+        sense = -1.0 if OBJECTIVES[self.objective][0] == "maximise" else 1.0
+        return (sense * self.value(point.quantities) / size,
+                sense * point.gradients[self.objective] * span / size)
+
+    def scaled_constraints(self, point) -> tuple[np.ndarray, np.ndarray]:
+        """The constraints in force over their scales, and their Jacobian in the scaled
+        variables."""
+        _, span = self._low_span()
+        names = self.constraints.on()
+        g = self.g(point.quantities)
+        values = np.array([g[n] / self.scale(n) for n in names])
+        rows = [CONSTRAINTS[n][1] * point.gradients[CONSTRAINTS[n][0]] * span / self.scale(n)
+                for n in names]
+        return values, np.array(rows).reshape(len(names), len(self.names))
+
+    def all_constraints(self, point) -> dict[str, float]:
+        """g of every constraint in force and of every bound, in their units."""
+        out = self.g(point.quantities)
+        for (name, (low, high)), v in zip(self.bounds, point.x):
+            out[f"bound:{name}:low"], out[f"bound:{name}:high"] = v - low, high - v
+        return out
+
+
+def problem(objective: str, vary: Mapping[str, tuple[float, float]],
+            constraints: "Constraints | Mapping[str, float] | None",
+            gait: "int | tuple[int, int]", base: Params) -> Problem:
+    """A Problem, every argument checked (optimize's Raises)."""
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective = {objective!r}: unknown; must be one of "
+                         f"{', '.join(OBJECTIVES)}")
+    if not isinstance(base, Params):
+        raise TypeError(f"base must be a crw_sym.Params, got {type(base).__name__}")
+    if not vary:
+        raise ValueError("vary = {}: name at least one parameter to vary")
+    bounds = []
+    for name, pair in vary.items():
+        if name not in RANGES:
+            raise ValueError(f"vary: {name!r}: unknown parameter; must be one of "
+                             f"{', '.join(RANGES)}")
+        low, high, unit, low_open = RANGES[name]
+        lo, hi = (checks.real(f"vary[{name!r}]", v, low, high, unit=unit, low_open=low_open)
+                  for v in pair)
+        if not hi > lo:
+            raise ValueError(f"vary[{name!r}] = ({lo!r}, {hi!r}): low must be < high")
+        bounds.append((name, (lo, hi)))
+    return Problem(objective, tuple(bounds), constraints_from(constraints), gait_spec(gait),
+                   base)
+
+
+def gait_spec(gait: "int | tuple[int, int]") -> tuple[int, ...]:
+    """(n, m) of a forced gait or (n,) of an autonomous one, checked."""
+    spec = (gait,) if isinstance(gait, (int, np.integer)) else tuple(gait)
+    if len(spec) not in (1, 2):
+        raise ValueError(f"gait = {gait!r}: must be (n, m) (tracking drive) or n "
+                         "(autonomous drives)")
+    return tuple(checks.integer(name, v, 1) for name, v in zip(("n", "m"), spec))

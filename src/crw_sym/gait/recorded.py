@@ -1,0 +1,105 @@
+"""One run of a procedure (A2-A3, B2-B3): a transient, then recorded steps, as plain data.
+
+The definition every workflow shares: the sweep engine stores these records, basins,
+tongues and hysteresis label their runs with ``outcome``, the summary reads them back.
+Its layout, field by field with its type, is core.schema.RUN_FIELDS: the store's schema,
+``Store.add`` and ``run_point`` all read it.
+"""
+import json
+import math
+from typing import Any
+
+from ..core.descriptors import STEP_FIELDS, classify, describe, rotation_number, walking_speed
+from ..core.efficiency import steps_efficiency
+from ..core.params import Params
+from ..core.schema import (
+    CONFIRMATION_FIELDS,
+    EFFICIENCY_FIELDS,
+    OPTIONAL_FIELDS,
+    POINT_FIELDS,
+    RUN_FIELDS,
+)
+from ..core.simulate import Run, simulate
+from .lyapunov import largest_exponent
+
+#: Kernel status of a run that recorded all its steps, as the store names it.
+STATUS = {"step_limit": "walking", "walking": "too_slow"}
+
+#: Longest a recorded step may take [s] before the run is called too slow.
+MAX_STEP_TIME = 10.0
+
+
+def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
+                 x0=None, t0: float = 0.0) -> Run:
+    """The simulation of procedure A2-A3 / B2-B3.
+
+    Parameters
+    ----------
+    params : Params
+        The run's parameters.
+    t_transient : float
+        Seconds walked before recording [s].
+    n_steps : int
+        Steps recorded after the transient, each within MAX_STEP_TIME.
+    rtol : float
+        Integrator tolerance (relative and absolute).
+    x0 : sequence of 4 floats, optional
+        Start (theta1, L_c, theta1_d, L_c_d) [rad, m, rad/s, m/s]; default Eq (27).
+    t0 : float
+        Time of the start [s] (the forcing phase is 2 pi f_c t0).
+
+    Returns
+    -------
+    Run
+        Status "step_limit" when all ``n_steps`` were recorded.
+    """
+    return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
+                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+
+
+def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
+              x0=None, t0: float = 0.0, *, lyapunov_steps: int = 0) -> dict:
+    """recorded_run as plain data.
+
+    Parameters are those of ``recorded_run``, and
+
+    lyapunov_steps : int, optional
+        Impacts over which the largest Lyapunov exponent of an unlocked walking run is
+        measured from its last recorded impact (lyapunov.largest_exponent); 0, the
+        default: none is.
+
+    Returns
+    -------
+    dict
+        The fields of RUN_FIELDS but the point and CONFIRMATION_FIELDS, each of its type
+        (None for a missing one of OPTIONAL_FIELDS), and ``steps``: one tuple of
+        STEP_FIELDS per recorded step.
+    """
+    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
+    d = describe(run)
+    ent = classify(d["t_impact"], params.f_c)
+    status = STATUS.get(run.status, run.status)
+    exponent = math.nan, math.nan, ""
+    if lyapunov_steps and status == "walking" and ent.kind == "unlocked":
+        e = largest_exponent(params, run.z_after_impact(), lyapunov_steps, rtol=rtol)
+        exponent = e.value, e.error, e.kind
+    raw: dict[str, Any] = {"params": json.dumps(params.record(), sort_keys=True),
+           "status": status, "t_final": run.t_final,
+           "entrainment": ent.kind, "n": ent.n, "m": ent.m, "steps_total": run.n_steps,
+           "nfev": run.nfev,
+           "rotation": ent.n / ent.m if ent.m else rotation_number(d["t_impact"], params.f_c),
+           "walking_speed": walking_speed(d, params), "lyapunov": exponent[0],
+           "lyapunov_error": exponent[1], "gait": exponent[2]}
+    efficiency = steps_efficiency(run) if len(run.steps) else None
+    raw.update({f: getattr(efficiency, f) if efficiency else math.nan for f in EFFICIENCY_FIELDS})
+    record = {f: None if f in OPTIONAL_FIELDS and math.isnan(raw[f]) else kind(raw[f])
+              for f, kind in RUN_FIELDS.items()
+              if f not in POINT_FIELDS and f not in CONFIRMATION_FIELDS}
+    record["steps"] = [tuple(int(d[f][k]) if f == "n_tc" else float(d[f][k])
+                             for f in STEP_FIELDS) for k in range(len(run.steps))]
+    return record
+
+
+def outcome(record: dict) -> str:
+    """A run's record as one label: its entrainment if it walked, else its status."""
+    return record["entrainment"] if record["status"] == "walking" else record["status"]

@@ -1,0 +1,331 @@
+"""Parameter sensitivities of a gait: dz*/dp and the gradients of its efficiency and
+constraint quantities.
+
+The kernel (crw_sensitivity, src/crw_sym/_c/sensitivity.c) integrates n steps of the
+general path from the gait's z* with the forward variational equations in z0 and in
+every continuous kernel parameter, the saltation at every impact (the guard and the
+post-impact posture of Eq 21 depend on phi) and the works' quadratures; the derivatives
+of the flow, the impact and the actuator's power are derived in derive/sensitivity.py.
+From there:
+
+- dz*/dp by the implicit function theorem on F(z, p) = P^n(z, p) - z - (0, 0, 0, T) = 0,
+  T = m / f_c the gait's period (the t component's gauge is the impact phase, so
+  dF/df_c carries m / f_c^2); for an autonomous gait (the spring-damper, the phase reset)
+  on G(y, p) = Q^n(y, p) - y = 0 in y = (L_c, theta1_d, L_c_d) with t = 0, and its free
+  period T = t_n with dT/dp from the time row;
+- the works W = int P, W+ = int max(P, 0), W_abs = int |P| of P = u L_c_d over the
+  period, and every per-gait quantity of the shared definitions built from them; the
+  total cost of transport is sin(phi) plus the cost of transport, gravity's work over a
+  period being M g d sin(phi);
+- the extrema (u_peak, lambda2_min, L_c_min, L_c_max) by the envelope theorem at the
+  kernel's located time t* (the step records' t_u_peak, ...): dY/dp = dy/dx(t*)
+  dx/dp(t*) + dy/dp, with dx/dp(t*) = dx/dz0 dz*/dp + dx/dp|z0; at an impact (the step's
+  first instant, or its last) the time's own derivative dt_i/dp enters as well, and for
+  the phase reset, whose drive's time is t - t_r, so does -dt_r/dp of the step's start.
+
+Parameters are Params fields; a kernel parameter derived from several fields (m_w =
+2 m1 + m3, Section 2.1) is differentiated through its fields (DERIVED).
+"""
+from dataclasses import dataclass, fields, replace
+from typing import Any
+
+import numpy as np
+
+from ..core import kernel
+from ..core.descriptors import step_length
+from ..core.params import Params
+from ..core.simulate import simulate
+from .orbits import LONGEST_STEP, Gait, find_gait
+
+#: Kernel parameters that are functions of several Params fields: their derivative in
+#: each (m_w = 2 m1 + m3, Section 2.1).
+DERIVED = {"m_w": {"m1": 2.0, "m3": 1.0}}
+
+
+def _fields_of(kernel_names: tuple[str, ...]) -> tuple[str, ...]:
+    """The Params fields, in Params' order, that are the kernel parameters ``kernel_names``
+    or enter one of them (DERIVED)."""
+    return tuple(f.name for f in fields(Params)
+                 if f.name in kernel_names
+                 or any(f.name in DERIVED.get(q, {}) for q in kernel_names))
+
+
+#: Every continuous Params field of the dynamics: the parameters gait_sensitivity accepts.
+PARAMETERS: tuple[str, ...] = _fields_of(kernel.SENSITIVITY_PARAMETERS)
+#: Per drive, the continuous Params fields its dynamics read (kernel.SENSITIVITY_READS,
+#: derived): gait_sensitivity's default parameters. A parameter of PARAMETERS that the
+#: drive does not read has zero gradients.
+DRIVE_PARAMETERS: dict[str, tuple[str, ...]] = {
+    drive: _fields_of(names) for drive, names in kernel.SENSITIVITY_READS.items()}
+#: The per-gait quantities with gradients (the shared definitions of issue 14).
+QUANTITIES = ("speed", "period", "work", "work_positive", "work_absolute", "mean_power",
+              "cost_of_transport", "specific_resistance", "total_cost_of_transport",
+              "u_peak", "lambda2_min", "L_c_min", "L_c_max")
+#: The extrema: (the step record's field of its located time, +1 for a maximum or -1 for
+#: a minimum, the kernel's quantity (kernel.drive_derivatives) or None for L_c itself,
+#: |y| if True).
+EXTREMA = {"u_peak": ("t_u_peak", +1, "force", True),
+           "lambda2_min": ("t_lambda2_min", -1, "lambda2", False),
+           "L_c_min": ("t_L_c_min", -1, None, False), "L_c_max": ("t_L_c_max", +1, None, False)}
+#: Tolerances of the sensitivity run and of the locating run.
+TOL = 1e-12
+
+
+@dataclass(frozen=True)
+class Extremum:
+    """Where an extremum of the gait lies: the step (0 .. n-1), "interior" (at the
+    kernel's located time t), "start" (just after the step's first impact) or "end"
+    (just before its last), and its time t [s]."""
+
+    step: int
+    where: str
+    t: float
+
+
+def _chain(names: tuple[str, ...]) -> np.ndarray:
+    """d(kernel parameter)/d(field), (CRW_NS x k): the kernel's sensitivity parameters
+    in the order of its columns, the fields ``names``."""
+    C = np.zeros((len(kernel.SENSITIVITY_PARAMETERS), len(names)))
+    for i, p in enumerate(kernel.SENSITIVITY_PARAMETERS):
+        for j, name in enumerate(names):
+            C[i, j] = DERIVED.get(p, {}).get(name, 1.0 if p == name else 0.0)
+    return C
+
+
+def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremum]:
+    """Where each extremum of EXTREMA lies in the gait: the kernel's located times of the
+    step records (t_u_peak, t_lambda2_min, t_L_c_min, t_L_c_max) of one simulate() run
+    over the gait's n steps, in the step of the best value; "start" when the time is the
+    step's first instant (just after its impact), "end" when it is the impact ending it.
+
+    Parameters
+    ----------
+    gait : Gait
+        A gait of find_gait().
+    exact_tracking : bool, optional
+        The path of the run (simulate's); default True, the fast one.
+
+    Returns
+    -------
+    dict of str to Extremum
+        For each name of EXTREMA.
+    """
+    x0, t0 = gait.params.state_after_impact(gait.z)
+    span = gait.n * LONGEST_STEP if gait.duration is not None else gait.period
+    run = simulate(gait.params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
+                   max_steps=gait.n, exact_tracking=exact_tracking)
+    steps = run.steps[:gait.n]
+    located = {}
+    for name, (field, sense, _, _) in EXTREMA.items():
+        k = int(np.argmax(sense * steps[name]))
+        t, first, last = (float(steps[k][f]) for f in (field, "t_start", "t_impact"))
+        where = "start" if t == first else "end" if t >= last - 1e-12 else "interior"
+        located[name] = Extremum(k, where, t)
+    return located
+
+
+def _derivatives(p: Any, drive: str, name: str, x: np.ndarray,
+                 tau: float) -> tuple[float, np.ndarray, float, np.ndarray]:
+    """y, dy/dx, dy/dt (explicit), dy/dp (kernel parameters) of the extremum's quantity at
+    the drive's time tau."""
+    _, _, quantity, absolute = EXTREMA[name]
+    if quantity is None:                      # L_c itself
+        return float(x[1]), np.eye(4)[1], 0.0, np.zeros(len(kernel.SENSITIVITY_PARAMETERS))
+    d = kernel.drive_derivatives(p, drive, quantity, x, tau)
+    sign = np.sign(d[0]) if absolute else 1.0
+    return float(sign * d[0]), sign * d[1:5], float(sign * d[5]), sign * d[6:]
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """A gait's sensitivities to its parameters, as gait_sensitivity() returns them.
+
+    Attributes
+    ----------
+    gait : Gait
+    parameters : tuple of str
+        The Params fields differentiated by (k of them), the columns of every array.
+    dz_dp : ndarray (4, k)
+        dz*/dp of the gait's z* = (L_c [m], theta1_d [rad/s], L_c_d [m/s], t [s]); for an
+        autonomous gait (orbits.AUTONOMOUS) the t row is 0, the gauge t = 0 of its z*.
+    values : dict of str to float
+        Each quantity of QUANTITIES at the gait (SI units).
+    gradients : dict of str to ndarray (k,)
+        d(quantity)/d(parameter) for each of QUANTITIES.
+    extrema : dict of str to Extremum
+        Where each extremum lies.
+    exact_tracking : bool
+        The path the gait is re-solved on by multiplier_gradient().
+    """
+
+    gait: Gait
+    parameters: tuple[str, ...]
+    dz_dp: np.ndarray
+    values: dict[str, float]
+    gradients: dict[str, np.ndarray]
+    extrema: dict[str, Extremum]
+    exact_tracking: bool
+
+    def gradient(self, name: str) -> np.ndarray:
+        """d(name)/d(parameters), (k,), for a name of QUANTITIES.
+
+        Raises
+        ------
+        KeyError
+            If ``name`` is not one of QUANTITIES.
+        """
+        if name not in self.gradients:
+            raise KeyError(f"{name!r}: not a gait quantity; one of {', '.join(QUANTITIES)}")
+        return self.gradients[name]
+
+    def multiplier_gradient(self, relative_step: float = 1e-3) -> np.ndarray:
+        """d|mu_max|/d(parameters), (k,): the largest Floquet multiplier modulus's
+        gradient. It needs second derivatives of the return map, so it is taken by
+        central differences of the exact Jacobian (the variational equations) at gaits
+        re-solved by Newton at p +- h, h = relative_step max(|p|, 1e-2), each seeded
+        from z* +- dz*/dp h."""
+        out = np.zeros(len(self.parameters))
+        for j, name in enumerate(self.parameters):
+            value = getattr(self.gait.params, name)
+            h = relative_step * max(abs(value), 1e-2)
+            moduli = []
+            for sign in (1, -1):
+                params = replace(self.gait.params, **{name: value + sign * h})
+                seed = self.gait.z + sign * h * self.dz_dp[:, j]
+                gait = find_gait(params, self.gait.n, self.gait.m, seed,
+                                 exact_tracking=self.exact_tracking)
+                moduli.append(np.abs(gait.multipliers[0]))
+            out[j] = (moduli[0] - moduli[1]) / (2 * h)
+        return out
+
+
+def _quotient(values: dict[str, float], grads: dict[str, np.ndarray], top: str,
+              bottom: tuple[str, ...]) -> tuple[float, np.ndarray]:
+    """top / prod(bottom) and its gradient (logarithmic derivative)."""
+    value = values[top] / np.prod([values[b] for b in bottom])
+    grad = value * (grads[top] / values[top] - sum(grads[b] / values[b] for b in bottom))
+    return float(value), grad
+
+
+def _fixed_point(s: Any, gait: Gait, names: tuple[str, ...],
+                 C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """dz*/dp (4 x k) and dT/dp (k) by the implicit function theorem. An n:m gait:
+    F(z, p) = P^n(z, p) - z - (0, 0, 0, T) = 0, T = m / f_c. An autonomous gait: G(y, p) =
+    Q^n(y, p) - y = 0 in y = (L_c, theta1_d, L_c_d) from t = 0 (its 3 x 3 block), its t
+    row 0, and T = t_n, so dT/dp = dt_n/dy dy*/dp + dt_n/dp."""
+    dF_dp = s.dz[:, 4:] @ C
+    if gait.duration is None:
+        dT = np.array([-gait.m / gait.params.f_c ** 2 if name == "f_c" else 0.0
+                       for name in names])
+        dF_dp[3] -= dT
+        return -np.linalg.solve(s.dz[:, :4] - np.eye(4), dF_dp), dT
+    dy_dp = -np.linalg.solve(s.dz[:3, :3] - np.eye(3), dF_dp[:3])
+    return np.vstack([dy_dp, np.zeros(len(names))]), s.dz[3, :3] @ dy_dp + dF_dp[3]
+
+
+def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None = None, *,
+                     exact_tracking: bool = True) -> Sensitivity:
+    """The sensitivities of a gait to its parameters: an n:m gait of the tracking drive
+    (Eqs 24-26), or an autonomous n-step gait (the spring-damper, the phase reset) of free
+    period.
+
+    Parameters
+    ----------
+    gait : Gait
+        A gait of find_gait().
+    parameters : sequence of str, optional
+        Params fields (of PARAMETERS); default those the gait's drive reads,
+        DRIVE_PARAMETERS[gait.params.drive]. A field the drive does not read has zero
+        gradients.
+    exact_tracking : bool, optional
+        The path the gait was found on, for locating its extrema and re-solving it
+        (the sensitivities themselves are integrated on the general path). Default True.
+
+    Returns
+    -------
+    Sensitivity
+
+    Raises
+    ------
+    ValueError
+        If a name of ``parameters`` is not one of PARAMETERS.
+    RuntimeError
+        If the sensitivity run does not complete the gait's n steps.
+    """
+    params, n = gait.params, gait.n
+    drive = params.drive
+    names = DRIVE_PARAMETERS[drive] if parameters is None else tuple(parameters)
+    unknown = [name for name in names if name not in PARAMETERS]
+    if unknown:
+        raise ValueError(f"parameters {unknown}: not continuous parameters of the dynamics; "
+                         f"choose from {', '.join(PARAMETERS)}")
+    p = params.kernel_array()
+    C = _chain(names)
+    extrema = locate_extrema(gait, exact_tracking)
+    interior = sorted({e.t for e in extrema.values() if e.where == "interior"})
+    s = kernel.sensitivity(p, drive, gait.z, n, TOL, TOL, LONGEST_STEP,
+                           np.array(interior, dtype=float))
+    if s.status != "walking":
+        raise RuntimeError(f"sensitivity run from z = {list(gait.z)}: {s.status} after "
+                           f"{s.n_done} of {n} impacts")
+    dz_dp, dT = _fixed_point(s, gait, names, C)
+    total = np.vstack([dz_dp, C])           # d(z0, kernel p)/d(fields), (NC x k)
+
+    values: dict[str, float] = {"period": gait.period}
+    grads: dict[str, np.ndarray] = {"period": dT}
+    for i, name in enumerate(("work", "work_positive", "work_absolute")):
+        values[name] = float(s.works[i])
+        grads[name] = s.dworks[i] @ total
+    kp = kernel.SENSITIVITY_PARAMETERS
+    values["distance"] = n * step_length(params)      # linear in L (alpha fixed)
+    grads["distance"] = np.array([values["distance"] / params.L if name == "L" else 0.0
+                                  for name in names])
+    values["weight"] = (params.m_w + params.m_c) * params.g
+    grads["weight"] = params.g * (C[kp.index("m_w")] + C[kp.index("m_c")]) \
+        + (params.m_w + params.m_c) * C[kp.index("g")]
+    values["speed"] = values["distance"] / values["period"]
+    grads["speed"] = values["speed"] * (grads["distance"] / values["distance"]
+                                        - grads["period"] / values["period"])
+    values["mean_power"], grads["mean_power"] = _quotient(values, grads, "work_absolute",
+                                                          ("period",))
+    for name, top in (("cost_of_transport", "work_positive"),
+                      ("specific_resistance", "work_absolute")):
+        values[name], grads[name] = _quotient(values, grads, top, ("weight", "distance"))
+    # Over a period gravity's work is M g d sin(phi): the walker comes back to the same
+    # posture d further down the slope.
+    values["total_cost_of_transport"] = np.sin(params.phi) + values["cost_of_transport"]
+    grads["total_cost_of_transport"] = np.cos(params.phi) * C[kp.index("phi")] \
+        + grads["cost_of_transport"]
+
+    x_plus0, t0 = params.state_after_impact(gait.z)
+    posture = kernel.guard_derivatives(p)[4 + len(kp):]
+    nc = 4 + len(kp)
+    start0 = np.zeros((4, nc))              # the gait's first state, d/d(z0, p)
+    start0[1:, :3] = np.eye(3)
+    start0[0, 4:] = posture
+    resets = drive in kernel.SENSITIVITY_RESETS
+    for name, e in extrema.items():
+        # the step's start (its drive's time 0 if the drive resets) and its d/d(z0, p)
+        t_r, dt_r = (t0, np.eye(nc)[3]) if e.step == 0 else \
+            (s.t_impact[e.step - 1], s.dt_impact[e.step - 1])
+        if not resets:
+            t_r, dt_r = 0.0, np.zeros(nc)
+        if e.where == "interior":
+            j = interior.index(e.t)
+            x, t, dx, dt = s.x_samples[j], e.t, s.dx_samples[j], np.zeros(nc)
+        elif e.where == "start" and e.step == 0:
+            x, t, dx, dt = x_plus0, t0, start0, np.eye(nc)[3]
+        elif e.where == "start":
+            k = e.step - 1
+            x, t, dx, dt = s.x_plus[k], s.t_impact[k], s.dx_plus[k], s.dt_impact[k]
+        else:
+            k = e.step
+            x, t, dx, dt = s.x_minus[k], s.t_impact[k], s.dx_minus[k], s.dt_impact[k]
+        y, y_x, y_t, y_p = _derivatives(p, drive, name, x, t - t_r)
+        # envelope: inside a step t* does not move, but the drive's time t* - t_r may
+        moved = y_x @ dx + y_t * (dt - dt_r)
+        values[name] = y
+        grads[name] = moved @ total + y_p @ C
+    gradients = {q: np.asarray(grads[q], dtype=float) for q in QUANTITIES}
+    return Sensitivity(gait, names, dz_dp, {q: float(values[q]) for q in QUANTITIES},
+                       gradients, extrema, exact_tracking)

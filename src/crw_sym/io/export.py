@@ -1,0 +1,129 @@
+"""Tidy CSV from a store: one row per recorded step, with its run's parameters and status,
+and beside it a JSON sidecar (CSV.json) saying what every column is.
+
+Columns: the run's m_c, f_c, phi and every other parameter that varies in the
+store, its status, time of the end (t_final: the failure time for a failed
+run), entrainment (kind, n, m), rotation number, walking speed, Lyapunov exponent with
+its error and verdict (gait), the confirmation of its outcome (sensitive,
+confirmed_outcome, confirmed_rtol), then the step's index k and the descriptors of
+STEP_FIELDS. A run without recorded steps (it failed during the transient)
+keeps one row with empty descriptor fields; a missing value is an empty cell.
+Floats are written with repr, so the file is byte-identical for identical stores
+and reads back to the same doubles. A text cell that a spreadsheet would read as
+a formula (it begins with =, +, -, @, a tab or a carriage return) is prefixed
+with a quote; numbers are never altered. The files are written atomically and
+never over the store they read (files.atomic_output).
+
+The sidecar holds the unit and type of every column (``columns``), what every run
+of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
+recorded steps and fixed parameters), the ``code_version`` that made the store and
+the ``command`` that wrote the CSV.
+"""
+import csv
+import json
+import shlex
+import sys
+from pathlib import Path
+
+from ..core.descriptors import N_PSI, STEP_FIELDS
+from ..core.params import LIMITS, RANGES
+from ..util.files import atomic_output
+
+RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walking_speed",
+               "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
+               "confirmed_rtol")
+FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+#: Unit of every column that is not a parameter ("" for a count or a label), and its
+#: type ("real", "integer" or "text"); a parameter's unit is that of Params.RANGES.
+UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "text"),
+         "n": ("", "integer"), "m": ("", "integer"), "k": ("", "integer"),
+         "t_start": ("s", "real"), "t_impact": ("s", "real"), "T": ("s", "real"),
+         "f_w": ("Hz", "real"), "t_w": ("s", "real"), "n_tc": ("", "integer"),
+         **{f"psi_{i + 1}": ("rad", "real") for i in range(N_PSI)},
+         "speed": ("m/s", "real"), "lambda2_min": ("N", "real"),
+         "t_w_vertical": ("s", "real"),
+         **{f"psi_vertical_{i + 1}": ("rad", "real") for i in range(N_PSI)},
+         "rotation": ("steps per forcing period", "real"), "walking_speed": ("m/s", "real"),
+         "lyapunov": ("1/step", "real"), "lyapunov_error": ("1/step", "real"),
+         "gait": ("", "text"), "sensitive": ("", "integer"), "confirmed_outcome": ("", "text"),
+         "confirmed_rtol": ("", "real"), "cost_of_transport": ("", "real"),
+         "specific_resistance": ("", "real"), "u_peak": ("N", "real"), "L_c_min": ("m", "real"),
+         "L_c_max": ("m", "real"),
+         "legs": ("", "integer"), "drive": ("", "text"),
+         **{name: (unit, "real") for name, unit in LIMITS.items()},
+         **{name: (r[2], "real") for name, r in RANGES.items()}}
+
+
+def _cell(value):
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str) and value.startswith(FORMULA_START):
+        return "'" + value
+    return str(value)
+
+
+def table(store) -> tuple[list[str], list[list]]:
+    """The rows of the CSV of ``store`` as values (None where missing), and its header."""
+    runs = store.runs()
+    params = [json.loads(r["params"]) for r in runs]
+    names = list(params[0]) if params else []
+    varied = [n for n in names if len({p[n] for p in params}) > 1]
+    shown = ["m_c", "f_c", "phi"] + [n for n in varied if n not in ("m_c", "f_c", "phi")]
+    steps = {}
+    for s in store.steps():
+        steps.setdefault((s["m_c"], s["value"]), []).append(s)
+    rows = []
+    for run, p in zip(runs, params):
+        head = [p[n] for n in shown] + [run[c] for c in RUN_COLUMNS]
+        recorded = steps.get((run["m_c"], run["value"]), [])
+        rows += [head + [s["k"]] + [s[c] for c in STEP_FIELDS] for s in recorded]
+        if not recorded:
+            rows.append(head + [None] * (1 + len(STEP_FIELDS)))
+    return [*shown, *RUN_COLUMNS, "k", *STEP_FIELDS], rows
+
+
+def sidecar_path(path) -> Path:
+    """The sidecar of the CSV at ``path``: ``path`` with .json appended."""
+    return Path(f"{path}.json")
+
+
+def write_csv(store, path, command: str | None = None) -> int:
+    """Write ``store`` to ``path`` as CSV, and its sidecar (``sidecar_path``).
+
+    Parameters
+    ----------
+    store : crw_sym.io.store.Store
+        An open store.
+    path : path-like
+        The CSV file; written under a temporary name and renamed into place.
+    command : str, optional
+        The command that writes it, for the sidecar (default: this process's command
+        line).
+
+    Returns
+    -------
+    int
+        The number of rows written (header excluded).
+
+    Raises
+    ------
+    crw_sym.util.files.OutputError
+        ``path`` or its sidecar is the store itself, another SQLite store, or a folder.
+    """
+    header, rows = table(store)
+    with atomic_output(path, [store.path], name="csv") as tmp, \
+            open(tmp, "w", newline="") as f:
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(header)
+        out.writerows([_cell(v) for v in row] for row in rows)
+    sidecar = {"csv": Path(path).name,
+               "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
+                           for name in header],
+               "fixed": store.identity, "code_version": store.code_version,
+               "command": shlex.join(sys.argv) if command is None else command}
+    with atomic_output(sidecar_path(path), [store.path], name="csv sidecar") as tmp:
+        tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+    return len(rows)

@@ -1,0 +1,2 @@
+"""docs/results.md written from the stores and the design answers (crw report).
+"""

@@ -1,0 +1,4 @@
+"""The installed distribution's version, written once, in pyproject.toml."""
+from importlib.metadata import version
+
+VERSION: str = version("crw-sym")
