@@ -9,7 +9,8 @@ import sys
 import pytest
 
 import crw_sym
-from crw_sym.cli.parser import _parser, main
+from crw_sym.cli import main
+from crw_sym.cli.parser import _parser
 
 A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
@@ -166,12 +167,12 @@ def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, 
 
 
 def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):
-    from crw_sym.cli import parser
+    from crw_sym.cli import commands
 
     def broken(args):
         raise IndexError("a bug")
 
-    monkeypatch.setitem(parser.COMMANDS, "simulate", broken)
+    monkeypatch.setitem(commands.COMMANDS, "simulate", broken)
     status, _, err = status_and_output(["simulate"], capsys)
     assert status == 1 and "IndexError" in err and "Traceback" in err
     assert "this is a bug in crw-sym; please report it" in err

@@ -27,7 +27,7 @@ def executor(cluster):
 
 
 def test_crw_sweep_runs_on_a_scheduler_address(tmp_path, cluster):
-    from crw_sym.cli.parser import main
+    from crw_sym.cli import main
     grid = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
             "--transient", "20", "--steps", "5", "--masses", "1.0", "--quiet", "--no-figures"]
     main(["sweep", *grid, "--out", str(tmp_path / "local")])

@@ -64,7 +64,7 @@ def test_section_4_3s_ranges_for_the_lightest_mass_are_reproduced(sweep_stores):
 
 @pytest.mark.workflow
 def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
-    from crw_sym.cli.parser import main
+    from crw_sym.cli import main
     doc = tmp_path / "results.md"
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
     assert doc.read_text() == document(summaries(sweep_stores))

@@ -4,7 +4,7 @@ the data."""
 import numpy as np
 import pytest
 
-from crw_sym.cli.parser import main
+from crw_sym.cli import main
 from crw_sym.plot import gaits, paper
 from crw_sym.sweep import model_series
 

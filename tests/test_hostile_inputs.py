@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, simulate
-from crw_sym.cli.parser import main
+from crw_sym.cli import main
 
 
 def cli(argv, capsys):

@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from crw_sym import Params, simulate
-from crw_sym.cli.parser import main
+from crw_sym.cli import main
 from crw_sym.core.params import LEGS, LIMITS, RANGES
 from crw_sym.io.store import Store
 from crw_sym.sweep.engine import confirm

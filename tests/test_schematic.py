@@ -75,7 +75,7 @@ def test_a_fall_is_shown_up_to_where_the_run_ends():
 
 
 def test_crw_animate_films_a_case_with_set_on_top(tmp_path, capsys):
-    from crw_sym.cli.parser import main
+    from crw_sym.cli import main
     assert main(["animate", "--case", "1to1", "--set", "m_c=0.5", "--shown", "0.4", "--fps",
                  "5", "--dpi", "30", "--snapshots", "2", "--out", str(tmp_path)]) == 0
     assert "1to1.gif" in capsys.readouterr().out

@@ -136,7 +136,7 @@ def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
 def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
     """`crw simulate` and `crw orbit` with --out save what they computed, as the other
     commands do."""
-    from crw_sym.cli.parser import main
+    from crw_sym.cli import main
     from crw_sym.core.descriptors import describe
     from crw_sym.core.simulate import simulate
     assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--out", str(tmp_path)]) == 0

@@ -2,6 +2,6 @@
 ``options`` reads the shared arguments, ``reports`` writes what the commands print and
 ``pipeline`` runs a sweep's steps in order (stores, CSV, summaries, figures).
 """
-from .parser import main
+from .commands import main
 
 __all__ = ["main"]

@@ -1,6 +1,6 @@
 """``python -m crw_sym.cli``: the ``crw`` command."""
 import sys
 
-from .parser import main
+from .commands import main
 
 sys.exit(main())

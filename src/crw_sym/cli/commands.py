@@ -4,9 +4,18 @@ it computed, and print the result.
 Results go to stdout: the text of crw_sym.cli.reports or, with ``--json``, one JSON
 document (crw_sym.io.jsonable) and the text on stderr. Messages and progress bars go to
 stderr, none with ``--quiet``.
+
+Every expected failure (a bad value, a failed run, a damaged store, a full disk, a lost
+scheduler) ends in one line on stderr of at most MESSAGE_LENGTH characters, naming the
+file, option or status, and exit status 1 (the whole message and its traceback with
+``-v``); a usage error exits 2 (argparse's). A traceback is shown only for a genuine bug,
+with a line asking to report it. Every option's value is checked (crw_sym.cli.options)
+before any work or output starts.
 """
+import os
 import shlex
 import sys
+import traceback
 from dataclasses import fields
 
 from ..core.params import Params
@@ -14,14 +23,22 @@ from ..core.simulate import simulate
 from ..design import export, optimizer
 from ..design.front import pareto
 from ..gait import basins, continuation, hysteresis, tongues
-from ..gait.orbits import find_gait
+from ..gait.orbits import GaitError, find_gait
 from ..io import jsonable, results
 from ..io.export import sidecar_path, write_csv
-from ..io.store import Store
+from ..io.store import Store, StoreError
 from ..sweep import procedures
-from ..util.executors import scheduler
-from ..util.files import check_output
-from . import pipeline, reports
+from ..util.executors import SchedulerError, scheduler
+from ..util.files import OutputError, check_output
+from . import options, parser, pipeline, reports
+
+#: The longest error line; a longer message is cut there, whole with ``-v``.
+MESSAGE_LENGTH = 200
+
+
+class Failed(RuntimeError):
+    """A command that computed its result, and the result is a failure (a run that fell):
+    printed, then exit status 1."""
 
 
 def _params(args):
@@ -259,3 +276,44 @@ COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit":
             "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
             "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto,
             "questions": cmd_questions}
+
+
+#: The failures a user can meet, each one line and exit status 1.
+EXPECTED = (ValueError, OSError, StoreError, GaitError, SchedulerError, OutputError, Failed)
+
+
+def _line(command, error, verbose):
+    """The one line of an expected failure, cut to MESSAGE_LENGTH unless ``verbose``."""
+    text = f"crw {command}: {error}".replace("\n", " ")
+    if verbose or len(text) <= MESSAGE_LENGTH:
+        return text
+    return text[:MESSAGE_LENGTH - 24].rstrip() + "... (-v: the whole message)"
+
+
+def main(argv=None) -> int:
+    """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
+    args = parser.parse(sys.argv[1:] if argv is None else list(argv))
+    if args.command in parser.DRAWING:
+        import matplotlib
+        matplotlib.use("Agg")
+    try:
+        options.check(args)
+        COMMANDS[args.command](args)
+    except BrokenPipeError:
+        # The reader of stdout left (`crw sweep | head`): stop quietly, as a pipe would.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except KeyboardInterrupt:
+        print(f"crw {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except EXPECTED as e:
+        if args.verbose:
+            traceback.print_exc()
+        print(_line(args.command, e, args.verbose), file=sys.stderr)
+        return 1
+    except Exception:           # noqa: BLE001 - anything else is a bug: say so, with its trace
+        traceback.print_exc()
+        print(f"crw {args.command}: this is a bug in crw-sym; please report it with the "
+              "command line and the traceback above", file=sys.stderr)
+        return 1
+    return 0

@@ -1,33 +1,17 @@
-"""The `crw` command line: it parses, crw_sym.cli.commands wires, the modules do the work.
-
-Every expected failure (a bad value, a failed run, a store that is not this sweep's)
-ends in one line on stderr and exit status 1, a usage error in status 2 (argparse's);
-a traceback is shown only for a genuine bug, with a line asking to report it (and,
-with ``-v``, for an expected failure too). Every option's value is checked
-(crw_sym.cli.options) before any work or output starts.
-"""
+"""The `crw` command line: it only parses (crw_sym.cli.values reads the values as typed);
+crw_sym.cli.commands wires, the modules do the work."""
 import argparse
-import os
-import sys
-import traceback
-from dataclasses import fields
 from pathlib import Path
 
 from ..core.descriptors import MID_STANCE
-from ..core.params import RANGES, Params
 from ..design import front, optimizer
 from ..design.problem import OBJECTIVES
 from ..gait import basins, continuation, hysteresis, tongues
-from ..gait.orbits import GaitError
-from ..io.store import StoreError
 from ..sweep import engine, procedures
-from ..util.executors import CONNECT_TIMEOUT, SchedulerError
-from ..util.files import OutputError
+from ..util.executors import CONNECT_TIMEOUT
 from ..util.version import VERSION as __version__
-from . import options
-from .commands import COMMANDS
-
-PARAM_NAMES = tuple(f.name for f in fields(Params))
+from . import values
+from .values import PARAM_NAMES
 
 #: Seconds `crw simulate` runs by default: procedure A's transient and about 20 steps,
 #: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
@@ -36,31 +20,6 @@ T_END = 120.0
 #: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
 DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate", "optimize",
            "pareto")
-
-
-def _assignment(text):
-    name, sep, value = text.partition("=")
-    if not sep or name not in PARAM_NAMES:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: expected NAME=VALUE with NAME one of {', '.join(PARAM_NAMES)}")
-    try:
-        return name, value if name == "drive" else int(value) if name == "legs" else float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: {value!r} is not a number") from None
-
-
-def _positive_int(text):
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be an integer >= 1")
-    return value
-
-
-def _question(text):
-    value = int(text)
-    if not 1 <= value <= 5:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a question of issue 14, 1 to 5")
-    return value
 
 
 def _common():
@@ -89,18 +48,18 @@ def _command(sub, name, help, description=None, *, gait=False, pdf=True, json=Fa
 
 
 def _add_set(parser):
-    parser.add_argument("--set", type=_assignment, action="append", default=[],
+    parser.add_argument("--set", type=values.assignment, action="append", default=[],
                         metavar="NAME=VALUE",
                         help=f"override a parameter ({', '.join(PARAM_NAMES)})")
 
 
 def _add_gait(parser):
-    parser.add_argument("--n", type=_positive_int, default=1, help="steps per period (1)")
-    parser.add_argument("--m", type=_positive_int, default=1, help="forcing periods (1)")
+    parser.add_argument("--n", type=values.positive_int, default=1, help="steps per period (1)")
+    parser.add_argument("--m", type=values.positive_int, default=1, help="forcing periods (1)")
 
 
 def _add_executor(parser):
-    parser.add_argument("--workers", type=_positive_int,
+    parser.add_argument("--workers", type=values.positive_int,
                         help="threads to run on (default: every core)")
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="a dask.distributed scheduler to run on (pip install "
@@ -129,39 +88,15 @@ def _add_psi(parser):
                         "default) or floor (theta1 = phi, farthest from the floor: its text)")
 
 
-def _interval(text):
-    """NAME=LOW:HIGH of --vary, NAME a parameter with a range (Params.RANGES)."""
-    name, sep, span = text.partition("=")
-    low, colon, high = span.partition(":")
-    if not sep or not colon or name not in RANGES:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: expected NAME=LOW:HIGH with NAME one of {', '.join(RANGES)}")
-    try:
-        return name, (float(low), float(high))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: {span!r} is not LOW:HIGH") from None
-
-
-def _gait_spec(text):
-    """N:M (the tracking drive's n:m gait) or N (an autonomous n-step gait)."""
-    try:
-        spec = tuple(int(v) for v in text.split(":"))
-    except ValueError:
-        spec = ()
-    if len(spec) not in (1, 2) or min(spec) < 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected N:M or N, integers >= 1")
-    return spec if len(spec) == 2 else spec[0]
-
-
 def _add_design(parser):
     """The options of optimizer.optimize and front.pareto beside --set and --out."""
-    parser.add_argument("--vary", type=_interval, action="append", required=True,
+    parser.add_argument("--vary", type=values.interval, action="append", required=True,
                         metavar="NAME=LOW:HIGH",
                         help="a parameter to vary and its bounds (repeat for more)")
-    parser.add_argument("--gait", type=_gait_spec, default=(1, 1), metavar="N:M",
+    parser.add_argument("--gait", type=values.gait_spec, default=(1, 1), metavar="N:M",
                         help="the tracking drive's n:m gait, or N steps of an autonomous "
                         "drive (1:1)")
-    parser.add_argument("--grid", type=_positive_int, nargs="+", default=[optimizer.GRID],
+    parser.add_argument("--grid", type=values.positive_int, nargs="+", default=[optimizer.GRID],
                         metavar="K", help="points of the coarse search per varied parameter, "
                         f"one for all or one each ({optimizer.GRID})")
     for option, what in (("rho", "largest Floquet multiplier modulus (default 1)"),
@@ -178,7 +113,7 @@ def _add_design(parser):
 
 
 def _add_max_points(parser, what):
-    parser.add_argument("--max-points", type=_positive_int, default=continuation.MAX_POINTS,
+    parser.add_argument("--max-points", type=values.positive_int, default=continuation.MAX_POINTS,
                         help=f"points of {what} at most (%(default)s)")
 
 
@@ -204,7 +139,7 @@ def _parser():
         sw.add_argument(f"--{option}", type=float, help=f"{what} of the varied parameter")
     sw.add_argument("--transient", type=float,
                     help=f"seconds before recording (default {a.t_transient:g})")
-    sw.add_argument("--steps", type=_positive_int,
+    sw.add_argument("--steps", type=values.positive_int,
                     help=f"recorded steps per run (default {a.n_steps})")
     sw.add_argument("--rtol", type=float, default=engine.RTOL,
                     help="integrator tolerance (%(default)g)")
@@ -245,11 +180,11 @@ def _parser():
                         description="Each question (crw_sym.design.questions) answered by the "
                         "optimiser and the Pareto front with fixed settings; the tables "
                         "saved as JSON for `crw report --answers`.")
-    qu.add_argument("questions", nargs="*", type=_question, metavar="N",
+    qu.add_argument("questions", nargs="*", type=values.question, metavar="N",
                     help="the questions to answer, 1 to 5 (default all)")
     qu.add_argument("--answers", type=Path, default=Path("docs") / "questions.json",
                     help="the JSON file to write (default docs/questions.json)")
-    qu.add_argument("--workers", type=_positive_int, default=None,
+    qu.add_argument("--workers", type=values.positive_int, default=None,
                     help="threads to run on (default: every core)")
 
     an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
@@ -258,10 +193,10 @@ def _parser():
                     "(a failure point of Fig 9), before --set")
     an.add_argument("--t-end", type=float, help="end of the run [s] (the case's, or 10)")
     an.add_argument("--shown", type=float, help="seconds shown, up to the end (the case's)")
-    an.add_argument("--fps", type=_positive_int, default=25, help="frames per second (25)")
+    an.add_argument("--fps", type=values.positive_int, default=25, help="frames per second (25)")
     an.add_argument("--speed", type=float, default=1.0, help="run seconds per film second (1)")
-    an.add_argument("--dpi", type=_positive_int, default=80, help="the film's dpi (80)")
-    an.add_argument("--snapshots", type=_positive_int, default=6, help="panels of the strip")
+    an.add_argument("--dpi", type=values.positive_int, default=80, help="the film's dpi (80)")
+    an.add_argument("--snapshots", type=values.positive_int, default=6, help="panels of the strip")
 
     _command(sub, "orbit", "find an n:m gait by Newton's method; its multipliers",
              "An n:m entrained gait (n steps in m forcing periods) as a fixed point of the "
@@ -290,7 +225,7 @@ def _parser():
                     help="range of the second parameter, LO < HI, containing its value")
     to.add_argument("--f-c-range", type=float, nargs=2, default=list(tongues.F_C_RANGE),
                     metavar=("LO", "HI"), help="range of f_c, LO < HI (%(default)s Hz)")
-    to.add_argument("--grid", type=_positive_int, nargs=2, default=list(tongues.GRID),
+    to.add_argument("--grid", type=values.positive_int, nargs=2, default=list(tongues.GRID),
                     metavar=("N_F_C", "N_SECOND"), help="brute-force grid (%(default)s)")
     _add_max_points(to, "the branch and of each half of a fold curve")
 
@@ -311,11 +246,11 @@ def _parser():
                   "labelled by where it ends.", json=True)
     ba.add_argument("--theta1-d", type=float, nargs=2, default=list(basins.THETA1_D_RANGE),
                     metavar=("LO", "HI"), help="range of theta1_d(0) [rad/s] (%(default)s)")
-    ba.add_argument("--grid", type=_positive_int, nargs=2, default=list(basins.GRID),
+    ba.add_argument("--grid", type=values.positive_int, nargs=2, default=list(basins.GRID),
                     metavar=("N_THETA", "N_PHASE"), help="grid size (%(default)s)")
     ba.add_argument("--transient", type=float, default=a.t_transient,
                     help="seconds before recording (%(default)g)")
-    ba.add_argument("--steps", type=_positive_int, default=a.n_steps,
+    ba.add_argument("--steps", type=values.positive_int, default=a.n_steps,
                     help="recorded steps per run (%(default)s)")
     _add_executor(ba)
 
@@ -332,7 +267,7 @@ def _parser():
                   "The epsilon-constraint method over a grid of speeds from the cheapest "
                   "gait's to the fastest's; writes OUT/pareto_....json, .csv (+ .csv.json) "
                   "and .png.", json=True)
-    pa.add_argument("--speeds", type=_positive_int, default=front.N_SPEEDS,
+    pa.add_argument("--speeds", type=values.positive_int, default=front.N_SPEEDS,
                     help="speeds of the front, both ends included (%(default)s)")
     _add_design(pa)
 
@@ -343,45 +278,19 @@ def _parser():
     si.add_argument("--t-end", type=float, default=T_END,
                     help="seconds to simulate (%(default)g: procedure A's transient, then "
                     "about 20 steps)")
-    si.add_argument("--last", type=_positive_int, default=5, help="steps to print (5)")
+    si.add_argument("--last", type=values.positive_int, default=5, help="steps to print (5)")
     si.add_argument("--rtol", type=float, default=1e-10,
                     help="integrator tolerance, relative and absolute (%(default)g)")
     return ap
 
 
-def main(argv=None) -> int:
-    """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
+def parse(argv):
+    """The parsed arguments of the `crw` command line ``argv`` (a usage error exits 2)."""
     parser = _parser()
-    argv = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(argv)
     args.argv = argv
     if (args.command == "sweep" and len(args.procedures) != 1
             and any(v is not None for v in (args.start, args.stop, args.step))):
         parser.error("--start/--stop/--step need exactly one procedure "
                      f"(got --procedures {' '.join(args.procedures)})")
-    if args.command in DRAWING:
-        import matplotlib
-        matplotlib.use("Agg")
-    expected = (ValueError, OSError, StoreError, GaitError, SchedulerError, OutputError)
-    try:
-        options.check(args)
-        COMMANDS[args.command](args)
-    except BrokenPipeError:
-        # The reader of stdout left (`crw sweep | head`): stop quietly, as a pipe would.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 1
-    except KeyboardInterrupt:
-        print(f"crw {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except expected as e:
-        if args.verbose:
-            traceback.print_exc()
-        print(f"crw {args.command}: {e}", file=sys.stderr)
-        return 1
-    except Exception:           # noqa: BLE001 - anything else is a bug: say so, with its trace
-        traceback.print_exc()
-        print(f"crw {args.command}: this is a bug in crw-sym; please report it with the "
-              "command line and the traceback above", file=sys.stderr)
-        return 1
-    return 0
-
+    return args

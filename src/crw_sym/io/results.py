@@ -19,7 +19,7 @@ import numpy as np
 from ..core.descriptors import STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
-from ..util.files import atomic_output
+from ..util.files import OutputError, atomic_output
 from .store import STORE_VERSION, StoreError, connect_read_only
 
 _SQL_TYPE = {"f": "REAL", "i": "INTEGER", "b": "INTEGER", "U": "TEXT", "O": "TEXT"}
@@ -62,19 +62,20 @@ def save(path, kind: str, params: Params, tables: dict, **settings) -> Path:
     ------
     ValueError
         Columns of one table of different lengths.
-    OSError
-        The file cannot be written.
     crw_sym.util.files.OutputError
-        ``path`` holds something other than a saved result (a sweep's store, a folder).
+        ``path`` holds something other than a saved result (a sweep's store, a folder),
+        or cannot be written (a full disk); the earlier file is then left whole.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if _is_result(path):
-        path.unlink()           # an earlier result is replaced; any other file is refused
-    with atomic_output(path, name="result") as tmp:
+    # An earlier result is replaced (by the rename, so a full disk or a kill leaves it
+    # whole); any other SQLite file is refused.
+    with atomic_output(path, name="result", replaces_sqlite=_is_result(path)) as tmp:
         db = sqlite3.connect(tmp)
         try:
             _write(db, kind, params, tables, settings)
+        except sqlite3.OperationalError as e:       # a full disk: name the file
+            raise OutputError(f"result = {str(path)!r}: cannot be written ({e})") from None
         finally:
             db.close()
     return path

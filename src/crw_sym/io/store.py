@@ -9,13 +9,18 @@ value), so a resumed or extended sweep computes only the points the store lacks.
 file the varied value's column is named after its parameter (f_c, phi: the identity's
 ``varied``); runs() and steps() give it as ``value``, as RUN_FIELDS names it.
 
-One writer at a time: a writer holds an exclusive lock on the file (flock, released
-by the system when the process ends, however it ends); a second writer waits for it.
+One writer at a time: a writer holds an exclusive lock on the file (util.locks: flock on
+POSIX, a byte range beyond the data on Windows; released by the system when the process
+ends, however it ends); a second writer waits for it.
+
+A store is checked when it is opened: ``PRAGMA quick_check`` always, the full
+``integrity_check`` where a sweep resumes it or it is exported (``verify="full"``). A
+damaged store, or one whose tables or meta are not a crw store's, is a StoreError naming
+the file and what is wrong, and nothing of it is read as data.
 While written the store is in WAL mode (readers go on reading); the writer leaves it in
 rollback-journal mode, one file with nothing beside it. Readers open the file read-only,
 so a store in a read-only folder can be read.
 """
-import fcntl
 import json
 import os
 import sqlite3
@@ -25,12 +30,14 @@ from urllib.parse import quote
 from ..core.descriptors import STEP_FIELDS
 from ..core.kernel import CODE_VERSION
 from ..core.schema import OPTIONAL_FIELDS, POINT_FIELDS, RUN_FIELDS
+from ..util import locks
 from ..util.version import VERSION as __version__
 
 #: What a store's code version is: the kernel's hash and the package version.
 STORE_VERSION = f"{CODE_VERSION}+{__version__}"
 
 _SQL_TYPE = {float: "REAL", str: "TEXT", int: "INTEGER"}
+_PRAGMAS = {"quick": "quick_check", "full": "integrity_check"}
 
 
 
@@ -77,7 +84,7 @@ class Store:
     """One sweep's results on disk; see the module docstring."""
 
     def __init__(self, path, identity: dict | None = None, code_version: str | None = None,
-                 *, on_wait=None):
+                 *, on_wait=None, verify: str = "quick"):
         """Open a store.
 
         Parameters
@@ -91,12 +98,16 @@ class Store:
             The version writing (STORE_VERSION); needed with ``identity``.
         on_wait : callable, optional
             Called once, with no argument, before waiting for another writer's lock.
+        verify : {"quick", "full"}
+            How an existing store's pages are checked: SQLite's quick_check, or its full
+            integrity_check (a resumed sweep always has the full one).
 
         Raises
         ------
         StoreError
-            No such store (reading), a folder or a file that is not a crw store, a store
-            of another sweep or code version, or a path that cannot be written.
+            No such store (reading), a folder or a file that is not a crw store, a
+            damaged store, a store of another sweep or code version, or a path that
+            cannot be written.
         """
         self.path = Path(path)
         self._lock, self._writing = None, False
@@ -106,7 +117,12 @@ class Store:
             if not self.path.is_file():
                 raise StoreError(f"store = {str(self.path)!r}: no such store")
             self._db = self._guard(lambda: connect_read_only(self.path), "cannot be read")
-            self._guard(self._check_is_store, "cannot be read")
+            try:
+                self._guard(lambda: self._verify(_PRAGMAS[verify]), "cannot be read")
+                self._guard(self._check_is_store, "cannot be read")
+            except BaseException:
+                self._db.close()
+                raise
             self._varied = self.identity["varied"]
             return
         self._varied = identity["varied"]
@@ -136,12 +152,15 @@ class Store:
             raise StoreError(f"store = {str(self.path)!r}: {what} ({e})") from None
 
     def _acquire(self, on_wait):
-        try:
-            fcntl.flock(self._lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            if on_wait:
-                on_wait()
-            fcntl.flock(self._lock, fcntl.LOCK_EX)
+        locks.lock(self._lock, on_wait)
+
+    def _verify(self, pragma):
+        """Refuse a store whose pages SQLite finds damaged (``pragma``: quick_check or
+        integrity_check)."""
+        found = [r[0] for r in self._db.execute(f"PRAGMA {pragma}").fetchmany(2)]
+        if found != ["ok"]:
+            raise StoreError(f"store = {str(self.path)!r}: is damaged ({pragma}: "
+                             f"{str(found[0])[:80]})")
 
     def _tables(self):
         return {r[0] for r in self._db.execute("SELECT name FROM sqlite_master")}
@@ -152,13 +171,26 @@ class Store:
         meta = dict(self._db.execute("SELECT name, value FROM meta")) if "meta" in tables else {}
         if not {"meta", "runs", "steps"} <= tables or not {"identity", "code_version"} <= set(meta):
             raise StoreError(f"store = {str(self.path)!r}: is not a crw store (tables "
-                             f"{sorted(tables)}){advice}")
+                             f"{sorted(tables)[:6]}){advice}")
+        try:
+            identity = json.loads(meta["identity"])
+        except ValueError:
+            identity = None
+        varied = identity.get("varied") if isinstance(identity, dict) else None
+        columns = {r[1] for r in self._db.execute("PRAGMA table_info(runs)")} | {
+            r[1] for r in self._db.execute("PRAGMA table_info(steps)")}
+        wanted = {_column(f, varied) for f in (*POINT_FIELDS, *STEP_FIELDS)}
+        if not isinstance(varied, str) or not wanted <= columns:
+            missing = sorted(wanted - columns)[:3] if isinstance(varied, str) else "varied"
+            raise StoreError(f"store = {str(self.path)!r}: is not a crw store (its identity "
+                             f"or columns are altered: {missing} missing){advice}")
 
     def _check_or_create(self, identity, code_version):
         wanted = {"identity": json.dumps(identity, sort_keys=True),
                   "code_version": code_version}
         existing = bool(self._tables())
         if existing:
+            self._verify("integrity_check")
             self._check_is_store("; use another output path")
             have = dict(self._db.execute("SELECT name, value FROM meta"))
             if have["code_version"] != code_version:
@@ -201,6 +233,11 @@ class Store:
         """The code version that made the store."""
         return self._meta("code_version")
 
+    @property
+    def stale(self) -> bool:
+        """True when another code version made the store: its runs would not be reproduced."""
+        return self.code_version != STORE_VERSION
+
     def _meta(self, name):
         return self._db.execute("SELECT value FROM meta WHERE name = ?", (name,)).fetchone()[0]
 
@@ -217,7 +254,8 @@ class Store:
 
     def done(self) -> set:
         """The (m_c, value) points already finished."""
-        return set(self._db.execute(f"SELECT {self._columns(POINT_FIELDS)} FROM runs"))
+        return self._guard(lambda: set(self._db.execute(
+            f"SELECT {self._columns(POINT_FIELDS)} FROM runs")), "cannot be read")
 
     def add(self, m_c: float, value: float, result: dict) -> None:
         """Commit one finished run and its steps, atomically.
@@ -232,25 +270,29 @@ class Store:
             Its record, from recorded.run_point.
         """
         run = (m_c, value, *(result[f] for f in RUN_FIELDS if f not in POINT_FIELDS))
-        with self._transaction():
-            self._db.execute(f"INSERT INTO runs VALUES ({', '.join('?' * len(RUN_FIELDS))})",
-                             run)
-            self._db.executemany(
-                f"INSERT INTO steps VALUES ({', '.join('?' * (3 + len(STEP_FIELDS)))})",
-                [(m_c, value, k, *row) for k, row in enumerate(result["steps"])])
+
+        def commit():
+            with self._transaction():
+                self._db.execute(
+                    f"INSERT INTO runs VALUES ({', '.join('?' * len(RUN_FIELDS))})", run)
+                self._db.executemany(
+                    f"INSERT INTO steps VALUES ({', '.join('?' * (3 + len(STEP_FIELDS)))})",
+                    [(m_c, value, k, *row) for k, row in enumerate(result["steps"])])
+        # A full disk rolls the run back: the store keeps every run before it.
+        self._guard(commit, "cannot be written")
 
     def runs(self) -> list[dict]:
         """Every finished run as a dict (RUN_FIELDS), ordered by m_c, then value."""
-        cur = self._db.execute(f"SELECT {self._columns(RUN_FIELDS)} FROM runs "
-                               "ORDER BY m_c, value")
-        return [dict(zip(RUN_FIELDS, row)) for row in cur]
+        return self._guard(lambda: [dict(zip(RUN_FIELDS, row)) for row in self._db.execute(
+            f"SELECT {self._columns(RUN_FIELDS)} FROM runs ORDER BY m_c, value")],
+            "cannot be read")
 
     def steps(self) -> list[dict]:
         """Every recorded step as a dict (m_c, value, k, STEP_FIELDS), in run order."""
         names = (*POINT_FIELDS, "k", *STEP_FIELDS)
-        cur = self._db.execute(f"SELECT {self._columns(names)} FROM steps "
-                               "ORDER BY m_c, value, k")
-        return [dict(zip(names, row)) for row in cur]
+        return self._guard(lambda: [dict(zip(names, row)) for row in self._db.execute(
+            f"SELECT {self._columns(names)} FROM steps ORDER BY m_c, value, k")],
+            "cannot be read")
 
     def close(self) -> None:
         """Close the database, then release the writer's lock. A writer leaves the store

@@ -5,8 +5,9 @@ a dask.distributed client's executor plugs in unchanged, since the tasks are
 module-level functions of plain data. Each run depends only on its own inputs, so the
 results are the same whatever the executor or the number of workers.
 """
+import asyncio
 import os
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
 
 
@@ -27,12 +28,24 @@ def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size
     futures = [pool.submit(task, items[i:i + size], *args) for i in range(0, len(items), size)]
     try:
         for future in as_completed(futures):
-            yield future.result()
+            yield _result(future, own)
     finally:
         for future in futures:
             future.cancel()
         if own:
             pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _result(future, local):
+    """A batch's result; a batch cancelled under it by a remote executor is its
+    scheduler lost (a local pool cancels only when the generator is closed)."""
+    try:
+        return future.result()
+    except CancelledError:
+        if local:
+            raise
+        raise SchedulerError("the dask scheduler was lost mid-run (its tasks were "
+                             "cancelled); what finished is kept: run again to resume") from None
 
 
 #: Seconds to wait for a dask.distributed scheduler to answer, by default.
@@ -59,7 +72,8 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
     Raises
     ------
     SchedulerError
-        dask.distributed is not installed, or no scheduler answers at ``address``.
+        dask.distributed is not installed, no scheduler answers at ``address``, or it
+        has no worker within ``timeout``.
     """
     if not address:
         yield None
@@ -76,6 +90,12 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
                              f"within --connect-timeout = {timeout:g} s ({e}); it must be the "
                              "address of a running scheduler, tcp://HOST:PORT") from None
     try:
+        try:
+            client.wait_for_workers(1, timeout=timeout)
+        except (OSError, TimeoutError, asyncio.TimeoutError):
+            raise SchedulerError(f"--scheduler = {address!r}: has no worker after "
+                                 f"--connect-timeout = {timeout:g} s; start one with "
+                                 f"`dask worker {address}`") from None
         yield client.get_executor()
     finally:
-        client.close()
+        client.close(timeout=timeout)
