@@ -79,7 +79,11 @@ def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):
     out = capsys.readouterr()
     run = json.loads(out.out)
     assert run["status"] == "walking" and out.err == ""
-    assert len(run["steps"]["T"]) == len(run["steps"]["psi_2"]) > 10
+    assert len(run["steps"]["T"]) == run["steps_shown"] == 5       # --last, by default
+    assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--json", "--json-steps",
+                 "-q"]) == 0
+    run = json.loads(capsys.readouterr().out)
+    assert len(run["steps"]["T"]) == len(run["steps"]["psi_2"]) == run["steps_total"] > 10
     assert None in run["steps"]["psi_2"]                    # NaN as null: standard JSON
 
 
@@ -139,8 +143,14 @@ def test_simulate_reports_the_entrainment(capsys):
 
 
 @pytest.mark.parametrize("argv, status, message", [
-    (["sweep", "--set", "mass=2"], 2, "expected NAME=VALUE with NAME one of"),
-    (["sweep", "--set", "A_m=big"], 2, "is not a number"),
+    (["sweep", "--set", "mass=2"], 2, "no parameter 'mass'"),
+    (["sweep", "--set", "f_cc=3"], 2, "no parameter 'f_cc'; did you mean f_c?"),
+    (["sweep", "--set", "A_m=big"], 2, "A_m must be a number, not 'big'"),
+    (["simulate", "--set", "legs=2.5"], 2, "legs must be an integer (a count of legs)"),
+    (["simulate", "--set", "phi=0.03"], 1, "crw simulate: the run failed: fell_backward"),
+    (["simulate", "--set", "u_max=30"], 1, "crw simulate: the run failed: force_limit"),
+    (["orbit", "--set", "drive=spring", "--set", "k=300", "--set", "c=3", "--m", "3"], 1,
+     "--m = 3: the spring drive is autonomous"),
     (["sweep", "--procedures", "A", "B", "--step", "0.1"], 2, "need exactly one procedure"),
     (["sweep", "--procedures", "Q"], 2, "invalid choice: 'Q'"),
     (["sweep", "--procedures", "A", "--step", "-1"], 1, "--step = -1.0: must lie in (0, inf)"),
@@ -164,6 +174,8 @@ def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, 
                                       else argv, capsys)
     assert got == status and message in err, err
     assert "Traceback" not in err and "please report" not in err
+    last = err.strip().splitlines()[-1]
+    assert len(last) <= 200, last                           # details behind -v
 
 
 def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):

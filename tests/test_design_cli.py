@@ -41,7 +41,7 @@ def test_a_store_where_an_output_goes_is_refused_before_anything_is_written(tmp_
 
 
 @pytest.mark.parametrize("argv, status, message", [
-    (["optimize", "--vary", "f_cc=2:3"], 2, "expected NAME=LOW:HIGH with NAME one of"),
+    (["optimize", "--vary", "f_cc=2:3"], 2, "'f_cc=2:3': no parameter 'f_cc'; did you mean f_c?"),
     (["optimize", "--vary", "f_c=2"], 2, "expected NAME=LOW:HIGH"),
     (["optimize", "--vary", "f_c=2:3", "--gait", "1:0"], 2, "expected N:M or N"),
     (["optimize", "--vary", "f_c=3:2"], 1, "vary['f_c'] = (3.0, 2.0): low must be < high"),

@@ -76,8 +76,10 @@ def test_newton_converges_quadratically_and_the_gait_repeats(gait_3hz):
 
 def test_newton_reports_failure_where_there_is_no_gait():
     """m_c = 0.1 kg, f_c = 2.0 Hz lies outside the 1:1 window: no 1:1 gait to find."""
-    with pytest.raises(GaitError, match=r"Newton for the 1:1 gait .* \|F\| history"):
+    with pytest.raises(GaitError, match=r"Newton for the 1:1 gait at f_c = 2 Hz, m_c = 0.1 kg "
+                       r"failed after \d+ evaluations \(\|F\| .*\)") as e:
         find_gait(Params(f_c=2.0, m_c=0.1))
+    assert len(str(e.value)) < 200 and "np.float64" not in str(e.value)
 
 
 def distance_after(gait, z0, periods):

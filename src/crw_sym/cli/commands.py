@@ -23,14 +23,18 @@ from ..core.simulate import simulate
 from ..design import export, optimizer
 from ..design.front import pareto
 from ..gait import basins, continuation, hysteresis, tongues
-from ..gait.orbits import GaitError, find_gait
+from ..gait.orbits import AUTONOMOUS, GaitError, find_gait
 from ..io import jsonable, results
 from ..io.export import sidecar_path, write_csv
 from ..io.store import Store, StoreError
 from ..sweep import procedures
 from ..util.executors import SchedulerError, scheduler
-from ..util.files import OutputError, check_output
+from ..util.files import OutputError, check_output, published_together
 from . import options, parser, pipeline, reports
+
+#: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
+DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate", "optimize",
+           "pareto")
 
 #: The longest error line; a longer message is cut there, whole with ``-v``.
 MESSAGE_LENGTH = 200
@@ -47,7 +51,13 @@ def _params(args):
 
 
 def _gait(args):
-    return find_gait(_params(args), args.n, args.m)
+    """The --n:--m gait of --set; an autonomous drive's gait has n steps of a free period,
+    so an --m it would ignore is refused."""
+    params = _params(args)
+    if params.drive in AUTONOMOUS and args.m != 1:
+        raise ValueError(f"--m = {args.m}: the {params.drive} drive is autonomous: its gait "
+                         "is n steps of a free period, not n:m; give --n only")
+    return find_gait(params, args.n, args.m)
 
 
 def _message(args, text):
@@ -82,9 +92,13 @@ def cmd_sweep(args):
 
 
 def cmd_export(args):
-    with Store(args.store) as store:
-        out = args.output or args.store.with_suffix(".csv")
-        rows = write_csv(store, out, command=_command_line(args))
+    out = args.output or args.store.with_suffix(".csv")
+    if results.is_result(args.store):
+        rows = results.write_result_csv(results.load(args.store, verify="full"), args.store,
+                                        out, command=_command_line(args))
+    else:
+        with Store(args.store, verify="full") as store:
+            rows = write_csv(store, out, command=_command_line(args))
     print(f"{rows} rows written to {out} (units and provenance in {out}.json)")
 
 
@@ -100,8 +114,11 @@ def cmd_plot(args):
 
 def cmd_simulate(args):
     run = simulate(_params(args), args.t_end, rtol=args.rtol, atol=args.rtol)
-    _saved(args, reports.run_report(run, args.last), jsonable.run(run), lambda: results.save_run(
+    document = jsonable.run(run, None if args.json_steps else args.last)
+    _saved(args, reports.run_report(run, args.last), document, lambda: results.save_run(
         run, args.out / f"{results.run_stem(run.params)}.sqlite", args.t_end))
+    if not run.success:
+        raise Failed(f"the run failed: {run.status} at t = {run.t_final:.6g} s")
 
 
 def cmd_orbit(args):
@@ -238,11 +255,12 @@ def _outputs(args, stem):
 
 
 def _written(args, paths, document, write_csv, figure, text):
-    """Write the design command's files (``_outputs``) and print the result."""
-    args.out.mkdir(parents=True, exist_ok=True)
-    export.write_json(paths["json"], document)
-    write_csv(paths["csv"])
-    figure(paths["png"], pdf=args.pdf)
+    """Write the design command's files (``_outputs``) as one unit (files.published_together:
+    never the new JSON beside the old figure) and print the result."""
+    with published_together(args.out) as stage:
+        export.write_json(stage / paths["json"].name, document)
+        write_csv(stage / paths["csv"].name)
+        figure(stage / paths["png"].name, pdf=args.pdf)
     _result(args, f"{text}\nwritten to {paths['json']}, {paths['csv']} and {paths['png']}",
             {**document, "files": {k: str(v) for k, v in paths.items()}})
 
@@ -287,13 +305,14 @@ def _line(command, error, verbose):
     text = f"crw {command}: {error}".replace("\n", " ")
     if verbose or len(text) <= MESSAGE_LENGTH:
         return text
-    return text[:MESSAGE_LENGTH - 24].rstrip() + "... (-v: the whole message)"
+    tail = "... (-v: the whole message)"
+    return text[:MESSAGE_LENGTH - len(tail)].rstrip() + tail
 
 
 def main(argv=None) -> int:
     """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
     args = parser.parse(sys.argv[1:] if argv is None else list(argv))
-    if args.command in parser.DRAWING:
+    if args.command in DRAWING:
         import matplotlib
         matplotlib.use("Agg")
     try:

@@ -17,11 +17,6 @@ from .values import PARAM_NAMES
 #: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
 T_END = 120.0
 
-#: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
-DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate", "optimize",
-           "pareto")
-
-
 def _common():
     """The options every command has: -q, -v."""
     common = argparse.ArgumentParser(add_help=False)
@@ -32,14 +27,15 @@ def _common():
     return common
 
 
-def _command(sub, name, help, description=None, *, gait=False, pdf=True, json=False):
-    """A subcommand with -q/-v, --set and --out; --n/--m with ``gait``, --pdf with ``pdf``
-    (it draws figures), --json with ``json``."""
+def _command(sub, name, help, description=None, *, gait=False, pdf=True, json=False,
+             folder=None):
+    """A subcommand with -q/-v, --set and --out (by default out/``folder``); --n/--m with
+    ``gait``, --pdf with ``pdf`` (it draws figures), --json with ``json``."""
     parser = sub.add_parser(name, help=help, description=description, parents=[_common()])
     _add_set(parser)
     if gait:
         _add_gait(parser)
-    _add_out(parser, pdf)
+    _add_out(parser, pdf, folder)
     if json:
         parser.add_argument("--json", action="store_true",
                             help="print the result as one JSON document on stdout (the "
@@ -70,11 +66,12 @@ def _add_executor(parser):
                         help="seconds to wait for the scheduler to answer (%(default)g)")
 
 
-def _add_out(parser, pdf=True):
-    """--out: a folder the command always saves into (out) if it draws figures (``pdf``),
-    else one it saves into only when given."""
-    parser.add_argument("--out", type=Path, default=Path("out") if pdf else None,
-                        help="output folder of the saved data and figures (default out)"
+def _add_out(parser, pdf=True, folder=None):
+    """--out: a folder the command always saves into (out, or out/``folder`` beside the
+    sweep's stores) if it draws figures (``pdf``), else one it saves into only when given."""
+    default = Path("out", *[folder] if folder else [])
+    parser.add_argument("--out", type=Path, default=default if pdf else None,
+                        help=f"output folder of the saved data and figures (default {default})"
                         if pdf else "save the result in this folder too (default: print only)")
     if pdf:
         parser.add_argument("--pdf", action="store_true",
@@ -188,7 +185,8 @@ def _parser():
                     help="threads to run on (default: every core)")
 
     an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
-                  "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")
+                  "a still strip", "One of the paper's cases (--case), or Table 1 with --set.",
+                  folder="films")
     an.add_argument("--case", help="1to1 (f_c = 3 Hz), 1to2 (the gait of Fig 8) or fall "
                     "(a failure point of Fig 9), before --set")
     an.add_argument("--t-end", type=float, help="end of the run [s] (the case's, or 10)")
@@ -205,7 +203,7 @@ def _parser():
 
     co = _command(sub, "continue", "continue a gait in one parameter: folds, period doublings, "
                   "tori", "Pseudo-arclength continuation of the n:m gait found as by "
-                  "`crw orbit`.", gait=True, json=True)
+                  "`crw orbit`.", gait=True, json=True, folder="branches")
     co.add_argument("--parameter", default="f_c", choices=continuation.CONTINUABLE,
                     help="the parameter continued in (%(default)s)")
     co.add_argument("--stop", type=float, required=True,
@@ -218,7 +216,7 @@ def _parser():
     to = _command(sub, "tongue", "edges of n:m entrainment in (f_c, phi) or (f_c, A_m)",
                   "Finds the n:m gait, continues it in f_c to its folds, follows each fold in "
                   "two parameters, and draws the curves over a brute-force grid.", gait=True,
-                  json=True)
+                  json=True, folder="tongues")
     to.add_argument("--second", default=tongues.SECOND[0], choices=tongues.SECOND,
                     help="the parameter beside f_c (%(default)s)")
     to.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
@@ -231,7 +229,8 @@ def _parser():
 
     hy = _command(sub, "hysteresis", "quasi-static sweep up and down, the state carried from "
                   "value to value", "Each value starts from the last impact of the previous "
-                  "one; the two passes differ where attractors coexist.", json=True)
+                  "one; the two passes differ where attractors coexist.", json=True,
+                  folder="hysteresis")
     hy.add_argument("--parameter", default=hysteresis.SWEPT[0], choices=hysteresis.SWEPT,
                     help="the parameter swept (%(default)s)")
     hy.add_argument("--range", type=float, nargs=2, required=True, metavar=("LO", "HI"),
@@ -243,7 +242,7 @@ def _parser():
 
     ba = _command(sub, "basin", "basin of attraction over theta1_d(0) and the forcing phase",
                   "Runs from a grid of starts (the impact posture, the mass on L_d), each "
-                  "labelled by where it ends.", json=True)
+                  "labelled by where it ends.", json=True, folder="basins")
     ba.add_argument("--theta1-d", type=float, nargs=2, default=list(basins.THETA1_D_RANGE),
                     metavar=("LO", "HI"), help="range of theta1_d(0) [rad/s] (%(default)s)")
     ba.add_argument("--grid", type=values.positive_int, nargs=2, default=list(basins.GRID),
@@ -258,7 +257,7 @@ def _parser():
                   "Finds the gait over a coarse grid of --vary, runs SLSQP with exact "
                   "gradients from the best feasible points, and reports the optimum, the "
                   "active constraints with their Lagrange multipliers and its reach; writes "
-                  "OUT/optimum_....json, .csv (+ .csv.json) and .png.", json=True)
+                  "OUT/optimum_....json, .csv (+ .csv.json) and .png.", json=True, folder="optima")
     op.add_argument("--objective", default="speed", choices=list(OBJECTIVES),
                     help="the quantity maximised (speed) or minimised (a cost) (%(default)s)")
     _add_design(op)
@@ -266,19 +265,21 @@ def _parser():
     pa = _command(sub, "pareto", "least cost of transport against speed: the Pareto front",
                   "The epsilon-constraint method over a grid of speeds from the cheapest "
                   "gait's to the fastest's; writes OUT/pareto_....json, .csv (+ .csv.json) "
-                  "and .png.", json=True)
+                  "and .png.", json=True, folder="fronts")
     pa.add_argument("--speeds", type=values.positive_int, default=front.N_SPEEDS,
                     help="speeds of the front, both ends included (%(default)s)")
     _add_design(pa)
 
     si = _command(sub, "simulate", "one run: status, steps and entrainment",
                   "One run from Eq (27); with --out, its steps saved as OUT/run_....sqlite.",
-                  pdf=False,
-                  json=True)
+                  pdf=False, json=True)
     si.add_argument("--t-end", type=float, default=T_END,
                     help="seconds to simulate (%(default)g: procedure A's transient, then "
                     "about 20 steps)")
-    si.add_argument("--last", type=values.positive_int, default=5, help="steps to print (5)")
+    si.add_argument("--last", type=values.positive_int, default=5,
+                    help="steps to print, and to give with --json (5)")
+    si.add_argument("--json-steps", action="store_true",
+                    help="with --json, every recorded step instead of the last ones")
     si.add_argument("--rtol", type=float, default=1e-10,
                     help="integrator tolerance, relative and absolute (%(default)g)")
     return ap

@@ -93,8 +93,8 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     if out.status != "walking":
         reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
                   else out.status)
-        raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
-                        "impacts")
+        raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in z)}): {reason} "
+                        f"after {out.n_done} of {n} impacts")
     return (out.z, out.jacobian) if jacobian else out.z
 
 
@@ -343,7 +343,13 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
             u, r, J = u + du, r_new, J_new
     except (GaitError, np.linalg.LinAlgError) as e:
         kind = f"autonomous {n}-step" if autonomous else f"{n}:{m}"
-        raise GaitError(f"Newton for the {kind} gait at {params} failed after "
-                        f"{len(history)} evaluations: {e}; |F| history {history}") from None
-    raise GaitError(f"Newton for the {n}:{m} gait did not converge in {max_iter} iterations; "
-                    f"|F| history {history}")
+        raise GaitError(f"Newton for the {kind} gait at f_c = {params.f_c:g} Hz, m_c = "
+                        f"{params.m_c:g} kg failed after {len(history)} evaluations "
+                        f"(|F| {_norms(history)}): {e}") from None
+    raise GaitError(f"Newton for the {n}:{m} gait did not converge in {max_iter} iterations "
+                    f"(|F| {_norms(history)})")
+
+
+def _norms(history):
+    """The last residual norms of a Newton history, briefly."""
+    return ", ".join(f"{float(r):.1e}" for r in history[-3:])

@@ -7,6 +7,7 @@ standard JSON (``dumps`` refuses anything else).
 """
 import json
 import math
+from dataclasses import fields
 
 import numpy as np
 
@@ -37,21 +38,30 @@ def dumps(document) -> str:
     return json.dumps(plain(document), allow_nan=False, sort_keys=True)
 
 
-def run(r) -> dict:
-    """A simulate.Run: its parameters, status, end, entrainment of the last 20 steps and
-    every recorded step's descriptors (STEP_FIELDS, as descriptors.describe)."""
+def params(p) -> dict:
+    """Every parameter of a Params, the drive and the machine limits included (a limit
+    that is off, inf, as null)."""
+    return {f.name: getattr(p, f.name) for f in fields(p)}
+
+
+def run(r, last: int | None = None) -> dict:
+    """A simulate.Run: its parameters (every one), status, end, entrainment of the last 20
+    steps and the descriptors (STEP_FIELDS, as descriptors.describe) of its last ``last``
+    recorded steps (default: every one), with ``steps_shown`` saying how many."""
     d = describe(r)
     ent = classify(d["t_impact"][-20:], r.params.f_c)
-    return {"params": r.params.record(), "status": r.status, "t_final": r.t_final,
-            "steps_total": r.n_steps, "entrainment": {"kind": ent.kind, "n": ent.n, "m": ent.m},
-            "steps": {name: d[name] for name in STEP_FIELDS}}
+    shown = len(d["t_impact"]) if last is None else min(last, len(d["t_impact"]))
+    return {"params": params(r.params), "status": r.status, "message": r.message,
+            "t_final": r.t_final, "steps_total": r.n_steps, "steps_shown": shown,
+            "entrainment": {"kind": ent.kind, "n": ent.n, "m": ent.m},
+            "steps": {name: d[name][len(d[name]) - shown:] for name in STEP_FIELDS}}
 
 
 def gait(g) -> dict:
     """An orbits.Gait: z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], period [s], f_w
     [Hz], speed [m/s], psi [rad], the Floquet multipliers as [re, im], stability and
     Newton's residuals."""
-    return {"params": g.params.record(), "n": g.n, "m": g.m, "z": dict(zip(Z_NAMES, g.z)),
+    return {"params": params(g.params), "n": g.n, "m": g.m, "z": dict(zip(Z_NAMES, g.z)),
             "period": g.period, "f_w": g.f_w, "speed": g.speed, "psi": g.psi(),
             "multipliers": g.multipliers, "stable": g.stable, "residuals": g.residuals}
 
@@ -85,5 +95,5 @@ def hysteresis(up, down, parameter) -> dict:
 def basin(b) -> dict:
     """A basins.Basin: the grid (theta1_d [rad/s], phase [rad]), the label of every start
     (labels[i][j] at theta1_d[i], phase[j]) and the share of each label."""
-    return {"params": b.params.record(), "theta1_d": b.theta1_d, "phase": b.phase,
+    return {"params": params(b.params), "theta1_d": b.theta1_d, "phase": b.phase,
             "labels": b.labels, "fractions": b.fractions()}

@@ -9,6 +9,7 @@ A file is written whole under a temporary name and renamed into place
 (files.atomic_output), so a reader never sees half of one; it replaces an earlier saved
 result, never a sweep's store or any other file.
 """
+import csv
 import json
 import sqlite3
 from dataclasses import dataclass
@@ -20,6 +21,7 @@ from ..core.descriptors import STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..util.files import OutputError, atomic_output
+from . import export
 from .store import STORE_VERSION, StoreError, connect_read_only
 
 _SQL_TYPE = {"f": "REAL", "i": "INTEGER", "b": "INTEGER", "U": "TEXT", "O": "TEXT"}
@@ -70,7 +72,7 @@ def save(path, kind: str, params: Params, tables: dict, **settings) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     # An earlier result is replaced (by the rename, so a full disk or a kill leaves it
     # whole); any other SQLite file is refused.
-    with atomic_output(path, name="result", replaces_sqlite=_is_result(path)) as tmp:
+    with atomic_output(path, name="result", replaces_sqlite=is_result(path)) as tmp:
         db = sqlite3.connect(tmp)
         try:
             _write(db, kind, params, tables, settings)
@@ -108,7 +110,8 @@ def _column(values, kind):
     return np.array(values, dtype=int if kind == "INTEGER" else str)
 
 
-def _is_result(path):
+def is_result(path) -> bool:
+    """True when ``path`` is a file that ``load`` reads as a saved result."""
     try:
         load(path)
     except StoreError:
@@ -116,19 +119,34 @@ def _is_result(path):
     return True
 
 
-def load(path) -> Saved:
+def load(path, verify: str = "quick") -> Saved:
     """Read a file written by ``save``.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    verify : {"quick", "full"}
+        SQLite's quick_check of its pages, or the full integrity_check.
 
     Raises
     ------
     StoreError
-        No such file, or a file that is not a saved result.
+        No such file, a damaged file, or a file that is not a saved result.
     """
     path = Path(path)
     if not path.is_file():
         raise StoreError(f"result = {str(path)!r}: no such file")
-    db = connect_read_only(path)
     try:
+        db = connect_read_only(path)
+    except sqlite3.Error as e:
+        raise StoreError(f"result = {str(path)!r}: cannot be read ({e})") from None
+    try:
+        pragma = {"quick": "quick_check", "full": "integrity_check"}[verify]
+        found = [r[0] for r in db.execute(f"PRAGMA {pragma}").fetchmany(2)]
+        if found != ["ok"]:
+            raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: "
+                             f"{str(found[0])[:80]})")
         meta = dict(db.execute("SELECT name, value FROM meta"))
         names = [r[0] for r in db.execute(
             "SELECT name FROM sqlite_master WHERE type = 'table' AND name != 'meta'")]
@@ -140,10 +158,32 @@ def load(path) -> Saved:
                              for k, (name, kind) in enumerate(types)}
         return Saved(meta["kind"], meta["code_version"], Params(**json.loads(meta["params"])),
                      json.loads(meta["settings"]), tables)
-    except (sqlite3.Error, KeyError) as e:
-        raise StoreError(f"result = {str(path)!r}: is not a saved result ({e})") from None
+    except (sqlite3.Error, KeyError, TypeError, ValueError) as e:
+        raise StoreError(f"result = {str(path)!r}: is not a saved result "
+                         f"({str(e)[:80]})") from None
     finally:
         db.close()
+
+
+def write_result_csv(saved: Saved, source, path, command: str) -> int:
+    """Write a saved result as tidy CSV at ``path`` (`crw export`): one row per row of
+    each of its tables, the column ``table`` naming it, then the union of their columns
+    (empty where a table has none); beside it (export.sidecar_path) the kind, base
+    parameters, settings, code version and command. Returns the rows written."""
+    header = ["table", *dict.fromkeys(n for t in saved.tables.values() for n in t)]
+    rows = [[table, *(columns[n][k].item() if n in columns else None for n in header[1:])]
+            for table, columns in saved.tables.items()
+            for k in range(len(next(iter(columns.values()), ())))]
+    with atomic_output(path, [source], name="csv") as tmp, open(tmp, "w", newline="") as f:
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(header)
+        out.writerows([export._cell(v) for v in row] for row in rows)
+    sidecar = {"csv": Path(path).name, "kind": saved.kind, "code_version": saved.code_version,
+               "params": saved.params.record(), "settings": saved.settings, "command": command,
+               "columns": [{"name": n, "unit": export.UNITS.get(n, ("",))[0]} for n in header]}
+    with atomic_output(export.sidecar_path(path), [source], name="csv sidecar") as tmp:
+        tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+    return len(rows)
 
 
 # The saved forms of the two commands without a workflow module of their own: one run

@@ -237,12 +237,14 @@ def basin_stem(params):
 
 
 def branch_figure(branches, gait, parameter, out, pdf=False):
-    """The branches continued from ``gait`` over procedure A's f_w and psi (out/A.sqlite,
-    where ``parameter`` is f_c and the store exists); returns the file written."""
+    """The branches continued from ``gait`` over procedure A's f_w and psi (A.sqlite in
+    ``out`` or, for out/branches, its parent; where ``parameter`` is f_c and the store
+    exists); returns the file written."""
     from ..io.store import Store
     from .gaits import bifurcation
     path = out / f"{branch_stem(parameter, gait.params, gait.n, gait.m)}.png"
-    sweep_path = out / "A.sqlite"
+    sweep_path = next((f / "A.sqlite" for f in (out, out.parent) if (f / "A.sqlite").is_file()),
+                      out / "A.sqlite")
     sweep = Store(sweep_path) if parameter == "f_c" and sweep_path.is_file() else None
     try:
         bifurcation(branches, gait.params, path, sweep=sweep, pdf=pdf,
