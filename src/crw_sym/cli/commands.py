@@ -194,7 +194,13 @@ def cmd_basin(args):
 
 def cmd_report(args):
     from ..report.findings import write_report
-    print(f"written: {write_report(args.out, args.doc, args.answers)}")
+    answers = args.answers
+    if answers is None and parser.ANSWERS.is_file():
+        answers = parser.ANSWERS          # never a document without its design section
+    elif answers is None:
+        _message(args, f"no design section: no answers at {parser.ANSWERS} (`crw questions` "
+                 "computes them; --answers reads others)")
+    print(f"written: {write_report(args.out, args.doc, answers)}")
 
 
 def cmd_questions(args):
@@ -204,8 +210,12 @@ def cmd_questions(args):
     def told(number, seconds):
         if not args.quiet:
             print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
+    # The questions not asked keep their earlier answers where the same code computed them.
+    earlier = answers.load_answers(args.answers) if args.answers.is_file() else None
+    keep = {} if earlier is None or answers.is_stale(earlier) else earlier["tables"]
     found = answers.answers(args.questions or tuple(questions.QUESTIONS),
                             workers=args.workers, progress=told)
+    found["tables"] = {**keep, **found["tables"]}
     print(f"written: {answers.save_answers(found, args.answers)}")
 
 

@@ -13,6 +13,9 @@ from ..util.version import VERSION as __version__
 from . import values
 from .values import PARAM_NAMES
 
+#: The saved answers of `crw questions` that `crw report` reads by default.
+ANSWERS = Path("docs") / "questions.json"
+
 #: Seconds `crw simulate` runs by default: procedure A's transient and about 20 steps,
 #: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
 T_END = 120.0
@@ -170,7 +173,7 @@ def _parser():
                     help="the document to write (default docs/results.md)")
     rp.add_argument("--answers", type=Path, default=None,
                     help="the saved answers of `crw questions` to add as the design "
-                    "section (default: none)")
+                    f"section (default {ANSWERS}, where it exists)")
 
     qu = sub.add_parser("questions", help="answer the design questions of issue 14",
                         parents=[_common()],
@@ -179,7 +182,7 @@ def _parser():
                         "saved as JSON for `crw report --answers`.")
     qu.add_argument("questions", nargs="*", type=values.question, metavar="N",
                     help="the questions to answer, 1 to 5 (default all)")
-    qu.add_argument("--answers", type=Path, default=Path("docs") / "questions.json",
+    qu.add_argument("--answers", type=Path, default=ANSWERS,
                     help="the JSON file to write (default docs/questions.json)")
     qu.add_argument("--workers", type=values.positive_int, default=None,
                     help="threads to run on (default: every core)")

@@ -83,10 +83,38 @@ def save_answers(found: dict, path) -> Path:
 
 
 def load_answers(path) -> dict:
-    """Answers saved by save_answers (as_saved)."""
-    found = json.loads(Path(path).read_text())
-    found["tables"] = {int(k): v for k, v in found["tables"].items()}
+    """Answers saved by save_answers (as_saved).
+
+    Raises
+    ------
+    ValueError
+        Naming the file: no such file, not JSON, or not answers (a fingerprint and
+        tables of rows, numbered by question).
+    """
+    name = f"answers = {str(path)!r}"
+    try:
+        found = json.loads(Path(path).read_text())
+    except OSError as e:
+        raise ValueError(f"{name}: cannot be read ({e.strerror})") from None
+    except ValueError as e:     # bad JSON, or bytes that are not text
+        raise ValueError(f"{name}: is not JSON ({str(e)[:60]})") from None
+    tables = found.get("tables") if isinstance(found, dict) else None
+    try:
+        if not isinstance(found.get("fingerprint"), str) or not isinstance(tables, dict):
+            raise ValueError("no fingerprint and tables")
+        found["tables"] = {int(k): v for k, v in tables.items()}
+        if not all(n in QUESTIONS and isinstance(rows, list)
+                   and all(isinstance(r, dict) for r in rows)
+                   for n, rows in found["tables"].items()):
+            raise ValueError("a table is not a list of rows of a question 1 to 5")
+    except (AttributeError, ValueError) as e:
+        raise ValueError(f"{name}: is not the answers of `crw questions` ({e})") from None
     return found
+
+
+def is_stale(found: dict) -> bool:
+    """True when other code than this computed the answers ``found``."""
+    return found["fingerprint"] != answers_fingerprint()
 
 
 def design_report(found: dict) -> str:
@@ -102,6 +130,14 @@ def design_report(found: dict) -> str:
              "fell_backward: theta1 returns through phi - alpha); `from Eq (27)` whether "
              "the run from Eq (27) settles on the gait, `basin` the share of a fixed "
              "sample of perturbed starts that does."]
+    if is_stale(found):
+        parts.append(f"**Stale:** these answers were computed by other code (fingerprint "
+                     f"{found['fingerprint']}; this code's is {answers_fingerprint()}): run "
+                     "`make design` to compute them again.")
+    missing = sorted(set(QUESTIONS) - set(found["tables"]))
+    if missing:
+        parts.append(f"Not answered in these answers: question {', '.join(map(str, missing))} "
+                     f"(`crw questions {' '.join(map(str, missing))}` computes them).")
     for number, rows in sorted(found["tables"].items()):
         title, ask = QUESTIONS[number]
         parts += [f"### {number}. {title}", " ".join((ask.__doc__ or "").split()),

@@ -10,7 +10,7 @@ document; tests/test_docs.py fails when the committed one no longer matches.
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..io.store import Store
+from ..io.store import STORE_VERSION, Store
 from ..sweep.summary import mass_summary
 from ..util.files import atomic_output, check_output
 
@@ -248,6 +248,26 @@ def document(s, answers=None, figures=()):
     return "\n".join(lines) + "\n"
 
 
+def stores(out):
+    """The stores of procedures A, B and P in the folder ``out``."""
+    return [Path(out) / f"{name}.sqlite" for name in PROCEDURES]
+
+
+def marked_stale(text, out):
+    """``text`` with a line after its title naming the stores in ``out`` that another code
+    version made (their runs would not be reproduced by this code)."""
+    stale = []
+    for path in stores(out):
+        with Store(path) as store:
+            if store.stale:
+                stale.append(f"{path.name} ({store.code_version})")
+    if not stale:
+        return text
+    title, _, rest = text.partition("\n")
+    return (f"{title}\n\n**Stale:** made by another code version than this one "
+            f"({STORE_VERSION}): {', '.join(stale)}; run `make sweep` again.\n{rest}")
+
+
 def write_report(out, path, answers=None):
     """Write docs/results.md (``path``) from the stores in ``out`` and, when given, the
     saved answers of the design questions at ``answers`` (a path) with their figures
@@ -255,14 +275,15 @@ def write_report(out, path, answers=None):
     every output can be read and written."""
     from ..design.answers import load_answers
     from ..plot.answers import draw, names
-    s = summaries(out)
     found = None if answers is None else load_answers(answers)
     figures = [] if found is None else names(found)
+    inputs = [*([answers] if answers else []), *stores(out)]
     for target in [path, *[Path(path).parent / name for name in figures]]:
-        check_output(target, name="report")
+        check_output(target, inputs, name="report")
+    s = summaries(out)
     if found is not None:
         draw(found, Path(path).parent)
-    text = document(s, found, figures)
+    text = marked_stale(document(s, found, figures), out)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
     return Path(path)

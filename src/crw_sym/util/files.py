@@ -73,7 +73,7 @@ def check_output(path, inputs=(), *, name="output", replaces_sqlite=False):
     ------
     OutputError
         ``path`` is one of ``inputs``, is an SQLite store, is a folder, or its folder
-        does not exist.
+        does not exist or cannot be written.
     """
     path = Path(path)
     for source in inputs:
@@ -88,6 +88,9 @@ def check_output(path, inputs=(), *, name="output", replaces_sqlite=False):
     if not path.parent.is_dir():
         raise OutputError(f"{name} = {str(path)!r}: its folder {str(path.parent)!r} "
                           "does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise OutputError(f"{name} = {str(path)!r}: its folder {str(path.parent)!r} "
+                          "cannot be written")
 
 
 def unwritable(name, path, error):
