@@ -236,8 +236,15 @@ def _limits(args):
 
 
 def _design(args):
-    """The arguments of optimizer.optimize and front.pareto from the options."""
-    return {"constraints": _limits(args), "gait": args.gait, "base": _params(args),
+    """The arguments of optimizer.optimize and front.pareto from the options; --gait N:M of
+    an autonomous drive is its N-step gait (M it would ignore is refused)."""
+    base, gait = _params(args), args.gait
+    if base.drive in AUTONOMOUS and isinstance(gait, tuple):
+        if gait[1] != 1:
+            raise ValueError(f"--gait = {gait[0]}:{gait[1]}: the {base.drive} drive is "
+                             f"autonomous: its gait is N steps of a free period; give --gait N")
+        gait = gait[0]
+    return {"constraints": _limits(args), "gait": gait, "base": base,
             "grid": args.grid if len(args.grid) > 1 else args.grid[0],
             "workers": args.workers, "progress": not args.quiet}
 

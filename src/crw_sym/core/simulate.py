@@ -1,4 +1,5 @@
 """One run of the hybrid walker: simulate() and its result, Run (through crw_sym.core.kernel)."""
+import itertools
 import os
 from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor
@@ -142,7 +143,23 @@ def _start(params: Params, x0: ArrayLike, t0: float, mode: str) -> np.ndarray:
 
 def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
     """t_samples as finite, non-decreasing times within [t0, t_end], sized before the
-    samples' array is made."""
+    samples' array is made, and before any array of them: an iterable without a length
+    (a generator) is read only up to the limit."""
+    most = checks.limit("bytes") // (8 * len(kernel.SAMPLE_COLUMNS))
+    if isinstance(t_samples, np.ndarray):
+        size = t_samples.size
+    elif hasattr(t_samples, "__len__"):
+        size = len(t_samples)
+    elif hasattr(t_samples, "__iter__"):
+        try:
+            t_samples = np.fromiter(itertools.islice(t_samples, most + 1), dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError("t_samples: must be a 1-D array of times [s]") from None
+        size = len(t_samples)
+    else:
+        size = 1
+    checks.within_limit("t_samples", size * 8 * len(kernel.SAMPLE_COLUMNS), "bytes",
+                        f"{size} samples of {len(kernel.SAMPLE_COLUMNS)} columns")
     ts = np.asarray(t_samples)
     if ts.ndim != 1 or not np.issubdtype(ts.dtype, np.number) or np.iscomplexobj(ts):
         raise ValueError("t_samples: must be a 1-D array of times [s]")

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import Params
+from ..util import checks
 from .grid import grid_search
 from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem
@@ -67,12 +68,21 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     Raises
     ------
     ValueError
-        As design.optimize, or ``speeds`` < 2.
+        As design.optimize, or ``speeds`` < 2, or more speeds than
+        checks.limit("points").
     NoFeasibleDesign
         No gait meets the constraints anywhere.
     """
     cost = problem("cost_of_transport", vary, constraints, gait,
                    Params() if base is None else base)
+    # Sized and checked before the first grid point, as every argument.
+    if isinstance(speeds, Sequence) and not isinstance(speeds, str):
+        n_speeds = len(speeds)
+        for k, v in enumerate(speeds[:checks.limit("points")]):
+            checks.real(f"speeds[{k}]", v, 0.0, unit="m/s")
+    else:
+        n_speeds = checks.integer("speeds", speeds, 2)
+    checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
                         executor=executor, progress=progress)
     run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
@@ -81,8 +91,6 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
     fastest = optimize("speed", vary, constraints=limits, **run)
     if isinstance(speeds, (int, np.integer)):
-        if speeds < 2:
-            raise ValueError(f"speeds = {speeds!r}: must be >= 2 (or the speeds themselves)")
         levels = [float(v) for v in
                   np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))]
     else:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.simulate import simulate
-from ..gait.orbits import Gait
+from ..gait.orbits import AUTONOMOUS, Gait
 
 #: Seconds a run from Eq (27) or from a perturbed start walks before it is compared: at
 #: least T_SETTLE, and long enough for the gait's slowest multiplier mu to shrink a
@@ -82,6 +82,7 @@ def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float
 
 def reach(gait: Gait, period: float, autonomous: bool) -> Reach:
     """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share."""
+    autonomous = autonomous or gait.params.drive in AUTONOMOUS   # an n:m asked of one: no 1/f_c
     forcing = None if autonomous else 1.0 / gait.params.f_c
     orbit = impact_states(gait, period, not autonomous)
     rng = np.random.default_rng(BASIN_SEED)

@@ -230,8 +230,8 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
     if not 0 < h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
-    if int(max_points) < 2:
-        raise ValueError(f"max_points = {max_points!r}: must be >= 2")
+    checks.integer("max_points", max_points, 2)
+    checks.within_limit(f"max_points = {max_points}", max_points, "points", "the branch")
     checks.real("stop", stop)
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
