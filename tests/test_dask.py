@@ -54,3 +54,52 @@ def test_a_basin_on_a_dask_cluster_equals_the_local_basin(executor):
     np.testing.assert_array_equal(local.impact_phase, remote.impact_phase)
     kinds = set(local.labels.ravel())
     assert "fell_backward" in kinds and any(":" in k for k in kinds)     # both outcomes
+
+
+SWEEP = ["sweep", "-q", "--no-figures", "--procedures", "A", "--start", "2.0", "--stop", "3.4",
+         "--step", "0.05", "--transient", "20", "--steps", "5", "--masses", "1.0"]
+
+
+def test_a_scheduler_without_workers_times_out_with_a_message(tmp_path, capsys):
+    from crw_sym.cli import main
+    with distributed.LocalCluster(n_workers=0, processes=False,
+                                  dashboard_address=None) as empty:
+        status = main([*SWEEP, "--out", str(tmp_path), "--scheduler", empty.scheduler_address,
+                       "--connect-timeout", "1"])
+    line = capsys.readouterr().err.strip().splitlines()[-1]
+    assert status == 1 and "has no worker after --connect-timeout = 1 s" in line
+    assert len(line) <= 200 and not (tmp_path / "A.sqlite").exists()
+
+
+def test_a_scheduler_lost_mid_sweep_ends_in_one_line_and_the_sweep_resumes(tmp_path):
+    """The cluster closed under a running `crw sweep --scheduler`: exit 1, one line, and
+    the store, whole, resumes locally to what a local sweep gives."""
+    import subprocess
+    import sys
+    import time
+
+    from crw_sym.cli import main
+    store = tmp_path / "A.sqlite"
+    cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
+    try:
+        sweep = subprocess.Popen([sys.executable, "-m", "crw_sym.cli", *SWEEP, "--workers", "1",
+                                  "--out", str(tmp_path), "--scheduler",
+                                  cluster.scheduler_address, "--connect-timeout", "3"],
+                                 stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline and sweep.poll() is None:
+            if store.exists():
+                with Store(store) as s:
+                    if s.runs():
+                        break
+            time.sleep(0.2)
+    finally:
+        cluster.close()
+    err = sweep.communicate(timeout=30)[1].strip().splitlines()
+    assert sweep.returncode == 1, err
+    assert "scheduler" in err[-1] and len(err[-1]) <= 200 and "Traceback" not in "".join(err)
+    assert main([*SWEEP, "--out", str(tmp_path)]) == 0
+    main([*SWEEP, "--out", str(tmp_path / "local")])
+    with Store(store, verify="full") as a, Store(tmp_path / "local" / "A.sqlite") as b:
+        assert a.runs() == b.runs()

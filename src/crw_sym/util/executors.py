@@ -6,6 +6,7 @@ module-level functions of plain data. Each run depends only on its own inputs, s
 results are the same whatever the executor or the number of workers.
 """
 import asyncio
+import logging
 import os
 from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -89,6 +90,11 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
         raise SchedulerError(f"--scheduler = {address!r}: no scheduler reached at it "
                              f"within --connect-timeout = {timeout:g} s ({e}); it must be the "
                              "address of a running scheduler, tcp://HOST:PORT") from None
+    # A lost scheduler is said in one line (SchedulerError), not in dask's pages of logged
+    # tracebacks of the reconnection.
+    log = logging.getLogger("distributed")
+    level = log.level
+    log.setLevel(logging.CRITICAL)
     try:
         try:
             client.wait_for_workers(1, timeout=timeout)
@@ -99,3 +105,4 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
         yield client.get_executor()
     finally:
         client.close(timeout=timeout)
+        log.setLevel(level)

@@ -1,0 +1,290 @@
+"""Faults from outside: a full disk, damaged and foreign stores and answers, results of
+several files interrupted half way, a kill that leaves temporary files. Each ends in one
+line naming the file and what is wrong, exit status 1, and leaves what was there whole."""
+import json
+import os
+import shutil
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from crw_sym.cli import main
+from crw_sym.io import results
+from crw_sym.io.store import Store, StoreError
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import procedure
+from crw_sym.util import files
+
+SMALL = procedure("A", start=2.9, stop=3.1, step=0.1, t_transient=5.0, n_steps=3)
+
+
+def status_and_error(argv, capsys):
+    """main(argv)'s exit status and the last line it printed on stderr."""
+    status = main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    return status, err[-1] if err else ""
+
+
+def one_line(line, *words):
+    """An expected failure: one line of at most 200 characters, no traceback, saying
+    ``words``."""
+    assert len(line) <= 200 and "Traceback" not in line and "bug" not in line, line
+    assert all(w in line for w in words), line
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 1 MB tmpfs (root only; skipped where it cannot be mounted), unmounted after."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs",
+                                            str(disk)], capture_output=True).returncode:
+        pytest.skip("no tmpfs can be mounted here (needs root)")
+    yield disk
+    subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+def fill(disk):
+    """Fill ``disk`` to the last byte."""
+    for name, chunk in (("filler", 4096), ("filler2", 1)):
+        try:
+            with open(disk / name, "wb", buffering=0) as f:
+                while True:
+                    f.write(b"\0" * chunk)
+        except OSError:
+            pass
+
+
+def test_a_full_disk_leaves_the_earlier_result_whole_and_says_which_file(small_disk, capsys):
+    """`crw orbit --out` once, the disk filled, then the same again: the first file stays."""
+    argv = ["orbit", "-q", "--set", "f_c=3", "--out", str(small_disk)]
+    assert main(argv) == 0
+    capsys.readouterr()
+    saved = next(small_disk.glob("gait_*.sqlite"))
+    before = saved.read_bytes()
+    fill(small_disk)
+    status, line = status_and_error(argv, capsys)
+    assert status == 1
+    one_line(line, str(saved), "cannot be written")
+    assert saved.read_bytes() == before and results.load(saved).kind == "gait"
+    assert not list(small_disk.glob(".*tmp*"))
+
+
+def test_a_full_disk_mid_sweep_ends_in_one_line_and_the_store_resumes(small_disk, tmp_path,
+                                                                      capsys):
+    store = small_disk / "A.sqlite"
+    run_sweep(SMALL, store, masses=(1.0,), progress=False)
+    fill(small_disk)
+    argv = ["sweep", "-q", "--no-figures", "--procedures", "A", "--start", "2.9", "--stop",
+            "3.3", "--step", "0.1", "--transient", "5", "--steps", "3", "--masses", "1.0",
+            "0.5", "--out", str(small_disk)]
+    status, line = status_and_error(argv, capsys)
+    assert status == 1
+    one_line(line, "A.sqlite")
+    with Store(store, verify="full") as s:
+        assert len(s.runs()) >= 3                   # every run committed before is kept
+    (small_disk / "filler").unlink()
+    assert main(argv) == 0                          # and the sweep resumes
+    with Store(store, verify="full") as s:
+        assert len(s.runs()) == 10
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    path = tmp_path_factory.mktemp("stores") / "A.sqlite"
+    run_sweep(SMALL, path, masses=(0.5, 1.0), progress=False)
+    return path
+
+
+def damaged(store, tmp_path):
+    """A copy of ``store`` with 8 bytes flipped where the integrity check finds them."""
+    size = store.stat().st_size
+    for back in range(300, size, 512):
+        copy = tmp_path / "A.sqlite"
+        shutil.copy(store, copy)
+        with open(copy, "r+b") as f:
+            f.seek(size - back)
+            chunk = f.read(8)
+            f.seek(size - back)
+            f.write(bytes(b ^ 0xFF for b in chunk))
+        with sqlite3.connect(copy) as db:
+            try:
+                if db.execute("PRAGMA integrity_check").fetchone()[0] != "ok":
+                    return copy
+            except sqlite3.DatabaseError:
+                return copy
+    pytest.fail("no offset damages the store")
+
+
+def test_a_damaged_store_is_refused_by_export_and_a_resumed_sweep(store, tmp_path, capsys):
+    copy = damaged(store, tmp_path)
+    before = copy.read_bytes()
+    status, line = status_and_error(["export", str(copy), "-o", str(tmp_path / "A.csv")],
+                                    capsys)
+    assert status == 1
+    one_line(line, str(copy), "damaged")
+    assert not (tmp_path / "A.csv").exists()
+    with pytest.raises(StoreError, match="damaged"):
+        run_sweep(SMALL, copy, masses=(0.5, 1.0, 2.0), progress=False)
+    assert copy.read_bytes() == before
+
+
+@pytest.mark.parametrize("offset", [1024, 2048 + 100, 4096 + 8])
+def test_a_damaged_page_anywhere_is_one_line_in_every_reader(store, tmp_path, offset, capsys):
+    copy = tmp_path / "A.sqlite"
+    shutil.copy(store, copy)
+    with open(copy, "r+b") as f:
+        f.seek(min(offset, store.stat().st_size - 16))
+        f.write(os.urandom(16))
+    for argv in (["export", str(copy)], ["plot", "--out", str(tmp_path)],
+                 ["report", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md")]):
+        status, line = status_and_error(argv, capsys)
+        assert status in (0, 1), line               # a flip SQLite cannot see reads as is
+        if status == 1:
+            one_line(line)
+
+
+def altered(store, tmp_path, statement):
+    copy = tmp_path / "A.sqlite"
+    shutil.copy(store, copy)
+    with sqlite3.connect(copy) as db:
+        db.execute(statement)
+    db.close()
+    return copy
+
+
+@pytest.mark.parametrize("statement, words", [
+    ("ALTER TABLE steps RENAME COLUMN psi_1 TO psi_one", "psi_1"),
+    ("UPDATE meta SET value = '[1, 2]' WHERE name = 'identity'", "varied"),
+    ("UPDATE meta SET value = 'not json' WHERE name = 'identity'", "varied"),
+    ("DROP TABLE steps", "not a crw store"),
+])
+def test_an_altered_store_is_not_a_crw_store(store, tmp_path, statement, words, capsys):
+    copy = altered(store, tmp_path, statement)
+    status, line = status_and_error(["export", str(copy)], capsys)
+    assert status == 1
+    one_line(line, str(copy), words)
+
+
+@pytest.mark.parametrize("text, words", [
+    ("[1, 2]", "not the answers"),
+    ('{"fingerprint": "x"}', "not the answers"),
+    ('{"fingerprint": "x", "tables": {"3": "rows"}}', "not the answers"),
+    ('{"fingerprint": "x", "tables": {"9": []}}', "not the answers"),
+    ('{"fingerprint": "x", "tables": {"3": ["a"]}}', "not the answers"),
+    ('{"fingerprint": ', "is not JSON"),
+    ("\udcff", "is not JSON"),
+])
+def test_foreign_answers_are_one_line_naming_the_file(store, tmp_path, text, words, capsys):
+    answers = tmp_path / "q.json"
+    answers.write_bytes(text.encode("utf-8", "surrogateescape"))
+    status, line = status_and_error(["report", "--out", str(store.parent), "--doc",
+                                     str(tmp_path / "r.md"), "--answers", str(answers)],
+                                    capsys)
+    assert status == 1
+    one_line(line, str(answers), words)
+    assert not (tmp_path / "r.md").exists()
+
+
+def test_the_report_never_writes_over_its_answers(store, tmp_path, capsys):
+    answers = tmp_path / "q.json"
+    answers.write_text('{"fingerprint": "x", "tables": {}}')
+    status, line = status_and_error(["report", "--out", str(store.parent), "--doc",
+                                     str(answers), "--answers", str(answers)], capsys)
+    assert status == 1
+    one_line(line, "is the input")
+    assert answers.read_text() == '{"fingerprint": "x", "tables": {}}'
+
+
+def test_stale_answers_and_missing_questions_are_marked_in_the_design_section():
+    from crw_sym.design.answers import design_report
+    text = design_report({"fingerprint": "0123", "tables": {3: [{"a": 1.0}]}})
+    assert "**Stale:** these answers were computed by other code (fingerprint 0123" in text
+    assert "Not answered in these answers: question 1, 2, 4, 5" in text
+
+
+def test_a_store_of_another_code_version_is_marked_stale_in_the_report(store, tmp_path):
+    from crw_sym.report.findings import marked_stale
+    for name in ("A", "B", "P"):
+        shutil.copy(store, tmp_path / f"{name}.sqlite")
+    assert marked_stale("# T\nbody", tmp_path) == "# T\nbody"
+    with sqlite3.connect(tmp_path / "B.sqlite") as db:
+        db.execute("UPDATE meta SET value = 'old+0.0' WHERE name = 'code_version'")
+    db.close()
+    text = marked_stale("# T\nbody", tmp_path)
+    assert text.startswith("# T\n\n**Stale:**") and "B.sqlite (old+0.0)" in text
+    assert "A.sqlite" not in text
+
+
+def test_the_files_of_a_design_command_are_published_as_one_unit(tmp_path, monkeypatch):
+    """An interruption while the files are written leaves every old one, none new."""
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("r.json", "r.csv", "r.png"):
+        (out / name).write_text("old")
+    with pytest.raises(KeyboardInterrupt), files.published_together(out) as stage:
+        (stage / "r.json").write_text("new")
+        (stage / "r.csv").write_text("new")
+        raise KeyboardInterrupt                     # before the figure
+    assert sorted(p.read_text() for p in out.iterdir()) == ["old"] * 3
+    with files.published_together(out) as stage:
+        for name in ("r.json", "r.csv", "r.png"):
+            (stage / name).write_text("new")
+    assert sorted(p.read_text() for p in out.iterdir()) == ["new"] * 3
+
+
+def dead_pid():
+    """The id of a process that has ended."""
+    p = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                       capture_output=True, text=True, check=True)
+    return int(p.stdout)
+
+
+def test_a_killed_run_s_leftovers_are_finished_or_removed_by_the_next(tmp_path):
+    pid = dead_pid()
+    sealed = tmp_path / f"{files.STAGE_PREFIX}{pid}-abc123"
+    sealed.mkdir()
+    (sealed / "r.json").write_text("new")
+    (sealed / files.SEAL).touch()
+    unsealed = tmp_path / f"{files.STAGE_PREFIX}{pid}-def456"
+    unsealed.mkdir()
+    (unsealed / "r.csv").write_text("half")
+    (tmp_path / "r.csv").write_text("old")
+    (tmp_path / f".optimum_speed_f_c.{pid}.x1y2z3ab.tmp.png").write_text("half")
+    live = tmp_path / f".optimum_speed_f_c.{os.getpid()}.x1y2z3ab.tmp.png"
+    live.write_text("being written")
+    with files.atomic_output(tmp_path / "other.txt") as tmp:
+        tmp.write_text("x")
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == sorted(["r.json", "r.csv", "other.txt", live.name])
+    assert (tmp_path / "r.json").read_text() == "new" and (tmp_path / "r.csv").read_text() == "old"
+
+
+def test_a_saved_result_is_replaced_by_rename_and_other_sqlite_files_are_refused(store,
+                                                                                  tmp_path):
+    from crw_sym import Params
+    path = tmp_path / "r.sqlite"
+    results.save(path, "run", Params(), {"t": {"x": [1.0]}})
+    inode = path.stat().st_ino
+    results.save(path, "run", Params(), {"t": {"x": [2.0]}})
+    assert path.stat().st_ino != inode               # a new file renamed over the old
+    assert results.load(path).tables["t"]["x"].tolist() == [2.0]
+    shutil.copy(store, tmp_path / "s.sqlite")
+    with pytest.raises(files.OutputError, match="SQLite store"):
+        results.save(tmp_path / "s.sqlite", "run", Params(), {"t": {"x": [1.0]}})
+
+
+def test_export_reads_every_store_crw_writes(tmp_path, capsys):
+    """A branch of `crw continue` as CSV, with its sidecar."""
+    assert main(["continue", "-q", "--set", "f_c=3", "--stop", "3.05", "--max-points", "4",
+                 "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    branch = next(tmp_path.glob("branch_*.sqlite"))
+    assert main(["export", str(branch), "-o", str(tmp_path / "b.csv")]) == 0
+    lines = (tmp_path / "b.csv").read_text().splitlines()
+    assert lines[0].startswith("table,value,") and len(lines) >= 3
+    side = json.loads(Path(f"{tmp_path / 'b.csv'}.json").read_text())
+    assert side["kind"] == "branch" and side["params"]["f_c"] == 3.0
