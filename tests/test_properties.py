@@ -141,3 +141,80 @@ def test_any_set_option_is_one_line_and_a_documented_status(capsys, case):
     assert "Traceback" not in err
     if status:
         assert len([line for line in err.splitlines() if line.startswith("crw")]) == 1, err
+
+
+class _Reached(Exception):
+    """The design API reached its first grid point: every argument had passed."""
+
+
+def _first_grid_point(*_, **__):
+    raise _Reached
+
+
+@pytest.fixture
+def no_grid(monkeypatch):
+    """The design API with its grid search replaced by a marker, so that a property sees
+    only the argument checks (which must all come before it)."""
+    from crw_sym.design import front, optimizer
+    monkeypatch.setattr(optimizer, "grid_search", _first_grid_point)
+    monkeypatch.setattr(front, "grid_search", _first_grid_point)
+
+
+ANYTHING = st.one_of(st.none(), st.booleans(), st.integers(-10**9, 10**9),
+                     st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=4),
+                     st.lists(st.floats(-10, 10), max_size=3))
+
+
+@settings(max_examples=80, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.dictionaries(st.sampled_from([*RANGES, "mass"]),
+                       st.tuples(st.floats(allow_nan=True), st.floats(allow_nan=True)),
+                       max_size=2),
+       st.one_of(st.integers(-3, 10**9), st.lists(st.integers(-3, 10**4), max_size=3), ANYTHING),
+       st.one_of(st.tuples(st.integers(-2, 4), st.integers(-2, 4)), st.integers(-2, 4),
+                 ANYTHING),
+       st.dictionaries(st.sampled_from(["u_max", "rho", "rail", "speed_min", "cost_max",
+                                        "lambda2_margin", "force"]), ANYTHING, max_size=2))
+def test_any_design_argument_is_checked_before_the_first_grid_point(no_grid, vary, grid,
+                                                                   gait, constraints):
+    """optimize: every argument refused by name (ValueError, TypeError) or all accepted
+    (the grid search is reached); never another exception, never work first."""
+    from crw_sym import design
+    try:
+        design.optimize("speed", vary, grid=grid, gait=gait, constraints=constraints)
+    except (ValueError, TypeError) as e:
+        assert len(str(e)) < 300
+    except _Reached:
+        pass
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.one_of(st.integers(-3, 10**12), st.lists(st.floats(allow_nan=True), max_size=4),
+                 ANYTHING))
+def test_any_pareto_speeds_are_sized_before_the_first_grid_point(no_grid, speeds):
+    from crw_sym import design
+    try:
+        design.pareto({"f_c": (1.0, 3.0)}, speeds=speeds, grid=3)
+    except (ValueError, TypeError) as e:
+        assert len(str(e)) < 300
+    except _Reached:
+        pass
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.one_of(st.integers(10**6 + 1, 10**12), st.integers(-5, 1), st.floats(0, 10),
+                 st.booleans()))
+def test_continue_gait_holds_max_points_to_the_limit_before_any_step(max_points):
+    from crw_sym import continue_gait
+    from crw_sym.gait.orbits import Gait
+    with pytest.raises((ValueError, TypeError), match="max_points"):
+        continue_gait(Gait.__new__(Gait), "f_c", stop=4.0, max_points=max_points)
+
+
+def test_the_marker_is_reached_by_valid_design_arguments(no_grid):
+    from crw_sym import design
+    with pytest.raises(_Reached):
+        design.optimize("speed", {"f_c": (1.0, 3.0)}, grid=3)
+    with pytest.raises(_Reached):
+        design.pareto({"f_c": (1.0, 3.0)}, speeds=4, grid=3)
