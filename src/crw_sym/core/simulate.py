@@ -1,7 +1,7 @@
 """One run of the hybrid walker: simulate() and its result, Run (through crw_sym.core.kernel)."""
 import itertools
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Sized
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, fields
 from typing import Any
@@ -148,9 +148,9 @@ def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
     most = checks.limit("bytes") // (8 * len(kernel.SAMPLE_COLUMNS))
     if isinstance(t_samples, np.ndarray):
         size = t_samples.size
-    elif hasattr(t_samples, "__len__"):
+    elif isinstance(t_samples, Sized):
         size = len(t_samples)
-    elif hasattr(t_samples, "__iter__"):
+    elif isinstance(t_samples, Iterable):
         try:
             t_samples = np.fromiter(itertools.islice(t_samples, most + 1), dtype=float)
         except (TypeError, ValueError):

@@ -350,6 +350,6 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
                     f"(|F| {_norms(history)})")
 
 
-def _norms(history):
+def _norms(history: list) -> str:
     """The last residual norms of a Newton history, briefly."""
     return ", ".join(f"{float(r):.1e}" for r in history[-3:])
