@@ -288,3 +288,58 @@ def test_export_reads_every_store_crw_writes(tmp_path, capsys):
     assert lines[0].startswith("table,value,") and len(lines) >= 3
     side = json.loads(Path(f"{tmp_path / 'b.csv'}.json").read_text())
     assert side["kind"] == "branch" and side["params"]["f_c"] == 3.0
+
+
+def test_a_value_altered_inside_a_store_is_refused_by_its_digest(store, tmp_path, capsys):
+    """An edit SQLite's checks cannot see (the store stays well-formed)."""
+    copy = altered(store, tmp_path, "UPDATE steps SET speed = speed + 1e-9 WHERE k = 1")
+    status, line = status_and_error(["export", str(copy)], capsys)
+    assert status == 1
+    one_line(line, str(copy), "is altered: the run at m_c, f_c = (", "does not match")
+
+
+def test_a_value_altered_inside_a_saved_result_is_refused_by_its_digest(tmp_path):
+    from crw_sym import Params
+    path = results.save(tmp_path / "r.sqlite", "run", Params(), {"t": {"x": [1.0, 2.0]}})
+    with sqlite3.connect(path) as db:
+        db.execute("UPDATE t SET x = 3.0 WHERE x = 2.0")
+    db.close()
+    with pytest.raises(StoreError, match="is altered"):
+        results.load(path)
+
+
+@pytest.mark.parametrize("kind", ["store", "result"])
+def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
+    """8 bytes flipped at offsets all through the file: either refused (one StoreError)
+    or read back exactly as before (the flip fell in free space)."""
+    from crw_sym import Params
+
+    if kind == "store":
+        source = store
+
+        def read(path):
+            with Store(path, verify="full") as s:
+                return repr((s.runs(), s.steps()))
+    else:
+        source = results.save(tmp_path / "r.sqlite", "run", Params(f_c=3.0),
+                              {"t": {"x": [0.1 * k for k in range(300)], "label": ["a"] * 300}})
+
+        def read(path):
+            saved = results.load(path, verify="full")
+            return repr((saved.params, saved.settings,
+                         {t: {c: v.tolist() for c, v in cols.items()}
+                          for t, cols in saved.tables.items()}))
+    good = read(source)
+    copy = tmp_path / "flipped.sqlite"
+    size = source.stat().st_size
+    for offset in range(0, size - 8, 61):
+        shutil.copy(source, copy)
+        with open(copy, "r+b") as f:
+            f.seek(offset)
+            chunk = f.read(8)
+            f.seek(offset)
+            f.write(bytes(b ^ 0xFF for b in chunk))
+        try:
+            assert read(copy) == good, offset
+        except StoreError as e:
+            assert len(str(e)) < 200 and str(copy) in str(e)

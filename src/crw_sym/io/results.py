@@ -3,13 +3,15 @@ hysteresis): one SQLite file each, versioned like a sweep's store.
 
 A file has a ``meta`` table (name, value) holding its ``kind`` ("branch", "tongue",
 "basin", "hysteresis"), the ``code_version`` that computed it (store.STORE_VERSION),
-the base ``params`` as JSON and the workflow's ``settings`` as JSON; and one table per
+the base ``params`` as JSON, the workflow's ``settings`` as JSON and the ``digest`` of
+everything else (a flipped byte, or an edit, is refused on reading); and one table per
 group of equally long columns, each column of one type (REAL, INTEGER or TEXT).
 A file is written whole under a temporary name and renamed into place
 (files.atomic_output), so a reader never sees half of one; it replaces an earlier saved
 result, never a sweep's store or any other file.
 """
 import csv
+import hashlib
 import json
 import sqlite3
 from dataclasses import dataclass
@@ -101,6 +103,19 @@ def _write(db, kind, params, tables, settings):
                                    for name, a in arrays.items()) + ")")
             db.executemany(f"INSERT INTO {table} VALUES ({', '.join('?' * len(arrays))})",
                            zip(*(a.tolist() for a in arrays.values())))
+        db.execute("INSERT INTO meta VALUES ('digest', ?)", (_digest(db),))
+
+
+def _digest(db):
+    """A hash of everything in the file but itself, as SQLite gives it back: a flipped
+    byte in a value, which no PRAGMA check sees, changes it."""
+    h = hashlib.sha256()
+    for (table,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' "
+                               "ORDER BY name").fetchall():
+        rows = db.execute("SELECT * FROM meta WHERE name != 'digest' ORDER BY name"
+                          if table == "meta" else f"SELECT * FROM {table} ORDER BY rowid")
+        h.update(repr((table, rows.fetchall())).encode())
+    return h.hexdigest()
 
 
 def _column(values, kind):
@@ -111,12 +126,19 @@ def _column(values, kind):
 
 
 def is_result(path) -> bool:
-    """True when ``path`` is a file that ``load`` reads as a saved result."""
+    """True when ``path`` is an SQLite file that says it is a saved result (its meta names
+    a kind and a code version), whole or not: ``load`` then says what is wrong with it."""
     try:
-        load(path)
-    except StoreError:
+        db = connect_read_only(Path(path))
+    except sqlite3.Error:
         return False
-    return True
+    try:
+        names = {r[0] for r in db.execute("SELECT name FROM meta")}
+    except sqlite3.Error:
+        return False
+    finally:
+        db.close()
+    return {"kind", "code_version"} <= names and not {"identity"} & names
 
 
 def load(path, verify: str = "quick") -> Saved:
@@ -148,6 +170,12 @@ def load(path, verify: str = "quick") -> Saved:
             raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: "
                              f"{str(found[0])[:80]})")
         meta = dict(db.execute("SELECT name, value FROM meta"))
+        if "digest" not in meta:
+            raise StoreError(f"result = {str(path)!r}: has no digest (made before 0.1.0's "
+                             "results had one, or not by crw): compute it again")
+        if meta["digest"] != _digest(db):
+            raise StoreError(f"result = {str(path)!r}: is altered (its contents do not match "
+                             "the digest written with them)")
         names = [r[0] for r in db.execute(
             "SELECT name FROM sqlite_master WHERE type = 'table' AND name != 'meta'")]
         tables = {}

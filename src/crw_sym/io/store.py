@@ -14,13 +14,16 @@ POSIX, a byte range beyond the data on Windows; released by the system when the 
 ends, however it ends); a second writer waits for it.
 
 A store is checked when it is opened: ``PRAGMA quick_check`` always, the full
-``integrity_check`` where a sweep resumes it or it is exported (``verify="full"``). A
+``integrity_check`` and each run's digest (a hash of its row and its steps, written with
+them: a flipped byte inside a value, which SQLite's checks do not see) where a sweep
+resumes it or it is exported (``verify="full"``). A
 damaged store, or one whose tables or meta are not a crw store's, is a StoreError naming
 the file and what is wrong, and nothing of it is read as data.
 While written the store is in WAL mode (readers go on reading); the writer leaves it in
 rollback-journal mode, one file with nothing beside it. Readers open the file read-only,
 so a store in a read-only folder can be read.
 """
+import hashlib
 import json
 import os
 import sqlite3
@@ -62,6 +65,8 @@ CREATE TABLE IF NOT EXISTS meta (name TEXT PRIMARY KEY, value TEXT NOT NULL) WIT
 CREATE TABLE IF NOT EXISTS runs ({runs}, PRIMARY KEY ({point})) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS steps ({step_point}, k INTEGER NOT NULL, {steps},
     PRIMARY KEY ({point}, k)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS digests ({step_point}, digest TEXT NOT NULL,
+    PRIMARY KEY ({point})) WITHOUT ROWID;
 """
 
 
@@ -120,10 +125,12 @@ class Store:
             try:
                 self._guard(lambda: self._verify(_PRAGMAS[verify]), "cannot be read")
                 self._guard(self._check_is_store, "cannot be read")
+                self._varied = self.identity["varied"]
+                if verify == "full":
+                    self._guard(self._check_digests, "cannot be read")
             except BaseException:
                 self._db.close()
                 raise
-            self._varied = self.identity["varied"]
             return
         self._varied = identity["varied"]
         try:
@@ -145,11 +152,38 @@ class Store:
             raise
 
     def _guard(self, action, what):
-        """``action()``, its SQLite errors as a StoreError saying ``what`` failed."""
+        """``action()``, its SQLite errors as a StoreError saying ``what`` failed (text
+        that is not UTF-8 is a damaged page too)."""
         try:
             return action()
-        except sqlite3.Error as e:
-            raise StoreError(f"store = {str(self.path)!r}: {what} ({e})") from None
+        except (sqlite3.Error, UnicodeDecodeError) as e:
+            raise StoreError(f"store = {str(self.path)!r}: {what} ({str(e)[:80]})") from None
+
+    def _digest(self, point):
+        """A hash of the run at ``point`` and its steps, as SQLite gives them back."""
+        where = " AND ".join(f"{_column(f, self._varied)} = ?" for f in POINT_FIELDS)
+        rows = [self._db.execute(f"SELECT * FROM {table} WHERE {where}{order}", point)
+                .fetchall() for table, order in (("runs", ""), ("steps", " ORDER BY k"))]
+        return hashlib.sha256(repr(rows).encode()).hexdigest()
+
+    def _check_digests(self):
+        """Refuse a store whose runs do not match the digests written with them (a flipped
+        byte inside a value, which no PRAGMA check sees). Every run has one in a store
+        made with digests (meta ``digests``); an older one's earlier runs have none."""
+        if "digests" not in self._tables():
+            return
+        point = ", ".join(_column(f, self._varied) for f in POINT_FIELDS)
+        digests = dict(((a, b), d) for a, b, d in self._db.execute(
+            f"SELECT {point}, digest FROM digests"))
+        every = self._db.execute("SELECT 1 FROM meta WHERE name = 'digests'").fetchone()
+        for key in self._db.execute(f"SELECT {point} FROM runs").fetchall():
+            if key in digests or every:
+                if digests.pop(key, None) != self._digest(key):
+                    raise StoreError(f"store = {str(self.path)!r}: is altered: the run at "
+                                     f"{point} = {key} does not match its digest")
+        if digests:
+            raise StoreError(f"store = {str(self.path)!r}: is altered: a digest without its "
+                             f"run at {point} = {next(iter(digests))}")
 
     def _acquire(self, on_wait):
         locks.lock(self._lock, on_wait)
@@ -192,6 +226,7 @@ class Store:
         if existing:
             self._verify("integrity_check")
             self._check_is_store("; use another output path")
+            self._check_digests()
             have = dict(self._db.execute("SELECT name, value FROM meta"))
             if have["code_version"] != code_version:
                 raise StoreError(
@@ -203,12 +238,13 @@ class Store:
                     f"store = {str(self.path)!r} holds another sweep: {have['identity']} "
                     f"(this sweep: {wanted['identity']}); use another output path")
         self._db.execute("PRAGMA journal_mode=WAL")     # while written: readers go on reading
-        if not existing:
-            with self._transaction():
-                for statement in schema(self._varied).split(";"):
-                    if statement.strip():
-                        self._db.execute(statement)
-                self._db.executemany("INSERT INTO meta VALUES (?, ?)", wanted.items())
+        with self._transaction():
+            for statement in schema(self._varied).split(";"):     # IF NOT EXISTS: digests
+                if statement.strip():                              # join an older store
+                    self._db.execute(statement)
+            if not existing:
+                self._db.executemany("INSERT INTO meta VALUES (?, ?)",
+                                     [*wanted.items(), ("digests", "every run")])
         self._db.execute("PRAGMA synchronous=NORMAL")
 
     def _transaction(self):
@@ -278,6 +314,8 @@ class Store:
                 self._db.executemany(
                     f"INSERT INTO steps VALUES ({', '.join('?' * (3 + len(STEP_FIELDS)))})",
                     [(m_c, value, k, *row) for k, row in enumerate(result["steps"])])
+                self._db.execute("INSERT INTO digests VALUES (?, ?, ?)",
+                                 (m_c, value, self._digest((m_c, value))))
         # A full disk rolls the run back: the store keeps every run before it.
         self._guard(commit, "cannot be written")
 
