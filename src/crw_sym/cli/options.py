@@ -32,8 +32,10 @@ RANGES = {
     "theta1_d": (0.0, math.inf, "rad/s", True),
 }
 
-#: Integer options (argparse dest): their least value.
-INTEGERS = {"switch": 0}
+#: Integer options (argparse dest): their least and largest values (a film's frame of
+#: 1,200 dpi is already 16k pixels wide; a strip of 60 panels 3 m long).
+INTEGERS = {"switch": (0, math.inf), "dpi": (10, 1200), "snapshots": (1, 60),
+            "fps": (1, 240)}
 
 #: Real options read as tolerances (checks.tolerance).
 TOLERANCES = ("rtol",)
@@ -76,7 +78,7 @@ def check(args) -> None:
         elif dest in TOLERANCES:
             checks.tolerance(option(dest), value)
         elif dest in INTEGERS:
-            checks.integer(option(dest), value, INTEGERS[dest])
+            checks.integer(option(dest), value, *INTEGERS[dest])
         elif dest in POINTS:
             sizes = value if isinstance(value, list) else [value]
             checks.within_limit(f"{option(dest)} = {' '.join(map(str, sizes))}",

@@ -46,7 +46,8 @@ def _result(future, local):
         if local:
             raise
         raise SchedulerError("the dask scheduler was lost mid-run (its tasks were "
-                             "cancelled); what finished is kept: run again to resume") from None
+                             "cancelled); a sweep keeps what finished: run it again to "
+                             "resume") from None
 
 
 #: Seconds to wait for a dask.distributed scheduler to answer, by default.
@@ -92,9 +93,10 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
                              "address of a running scheduler, tcp://HOST:PORT") from None
     # A lost scheduler is said in one line (SchedulerError), not in dask's pages of logged
     # tracebacks of the reconnection.
-    log = logging.getLogger("distributed")
-    level = log.level
-    log.setLevel(logging.CRITICAL)
+    # (dask configures a level of its own for each of its loggers: only disabling reaches
+    # them all.)
+    previous = logging.root.manager.disable
+    logging.disable(logging.CRITICAL)
     try:
         try:
             client.wait_for_workers(1, timeout=timeout)
@@ -105,4 +107,4 @@ def scheduler(address: str | None, timeout: float = CONNECT_TIMEOUT):
         yield client.get_executor()
     finally:
         client.close(timeout=timeout)
-        log.setLevel(level)
+        logging.disable(previous)

@@ -148,6 +148,8 @@ def published_together(folder):
         yield stage
         (stage / SEAL).touch()
         _move_in(stage)
+    except OutputError as e:          # name the file where it was going, not the stage
+        raise OutputError(str(e).replace(str(stage), str(folder))) from None
     except OSError as e:
         raise unwritable("--out", folder, e) from None
     finally:
