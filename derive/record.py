@@ -12,6 +12,8 @@ from pathlib import Path
 import sympy as sp
 
 PATH = Path(__file__).resolve().parent.parent / "generated" / "expressions.json"
+#: Level ground's record (derive/level_ground.py), apart from the kernel's code version.
+LEVEL_PATH = PATH.parent / "level_ground.json"
 
 
 def dumps(entries):
@@ -25,5 +27,6 @@ def load(path=PATH):
     """Read the record back: ``{name: (equation, sympy expression or Matrix)}``."""
     raw = json.loads(Path(path).read_text())
     ns = {name: getattr(sp, name) for name in dir(sp) if not name.startswith("_")}
+    ns["ExprCondPair"] = sp.functions.elementary.piecewise.ExprCondPair   # Piecewise's parts
     return {name: (item["equation"], eval(item["srepr"], ns))  # noqa: S307 (own file)
             for name, item in raw.items()}

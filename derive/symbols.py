@@ -30,6 +30,9 @@ t = sp.Symbol("t", **_REAL)
 # tau is the time since the last impact (or the start).
 k, c = sp.symbols("k c", nonnegative=True)
 L_0, phase_0, tau = sp.symbols("L_0 phase_0 tau", **_REAL)
+# Beyond the paper, level ground (derive/level_ground.py): the upward speed of the wobbling
+# mass relative to the body just before an impact, L_c_d- = -V_up.
+V_up = sp.Symbol("V_up", **_REAL)
 
 # Generalised coordinates, velocities and accelerations, Eq (1).
 Q_NAMES = ("x1", "z1", "theta1", "x2", "z2", "theta2", "x3", "z3", "theta3", "L_c")
@@ -48,4 +51,5 @@ x_reduced = sp.Matrix([theta1, L_c, theta1_d, L_c_d])
 
 BY_NAME = {s.name: s for s in (
     m1, m2, m3, m_c, m_w, L, L3, g, I1, I2, alpha, phi, beta, A_m, f_c, K_D,
-    K_P, L_rail, u_max, u, t, k, c, L_0, phase_0, tau, L_d, L_d_d, L_d_dd, v, *q, *q_d, *q_dd)}
+    K_P, L_rail, u_max, u, t, k, c, L_0, phase_0, tau, V_up, L_d, L_d_d, L_d_dd, v, *q, *q_d,
+    *q_dd)}

@@ -1,9 +1,10 @@
 """The map of the tests.
 
 - tests/support/: the independent oracles the tests hold the code against:
-  paper_printed.py (the paper's equations typed by hand from the print) and
-  reference.py (a scipy simulator built from them). Importable here as
-  ``paper_printed`` and ``reference``.
+  paper_printed.py (the paper's equations typed by hand from the print),
+  reference.py (a scipy simulator built from them) and push_off.py (a push-off drive on
+  level ground run on them). Importable here as ``paper_printed``, ``reference`` and
+  ``push_off``.
 - test_paper_equations, test_derivation, test_generated, test_full_model: derive/ and
   generated/ against the print, a second derivation route and sympy.
 - test_dop853, test_taylor, test_kernel, test_reference, test_exact_tracking,
@@ -15,7 +16,9 @@
   the step record against the dense samples; test_efficiency: a gait's and a run's
   efficiency (crw_sym.efficiency) and the sweep's records of it; test_drives: the
   spring-damper and phase-reset drives, each with an exact check; test_autonomous: their
-  gaits of free period, the return map's block structure, the multipliers.
+  gaits of free period, the return map's block structure, the multipliers;
+  test_level_ground: level ground's impact loss and work split against the kernel, the
+  bound's building blocks against simulated steps, a push-off gait the bound must admit.
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
 - test_design, test_design_cli: the design optimiser on problems with known answers
