@@ -701,7 +701,9 @@ def report_section(claims, nums):
               "largest). Walking needs a theta1_d- with vault >= 0 and returned >= loss; the "
               "least loss is the loss at the least theta1_d- that vaults. Every term grows "
               "with the stroke, so the walkable strokes are those above a least stroke s_min. "
-              f"theta1_d- is scanned over (0, {_g(THETA1_D_MAX)}] rad/s in {N_SCAN} points.", ""]
+              f"theta1_d- is scanned over (0, {_g(THETA1_D_MAX)}] rad/s in {N_SCAN} points. "
+              "crw_sym.design.level evaluates the same chain without sympy "
+              "(level_ground_bound, level_ground_region).", ""]
     lines += ["### The rough estimate, derived", ""]
     for walker, w in nums["walkers"].items():
         lines.append(

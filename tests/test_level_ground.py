@@ -11,8 +11,10 @@ import push_off
 import pytest
 import sympy as sp
 
-from crw_sym import Params, kernel, simulate
-from crw_sym.params import PROTOTYPE
+from crw_sym import Params, simulate
+from crw_sym.core import kernel
+from crw_sym.core.params import PROTOTYPE
+from crw_sym.design import level
 from derive import level_ground as lg
 from derive import symbols as S
 from derive.record import LEVEL_PATH, load
@@ -271,3 +273,58 @@ def test_the_bound_rules_out_level_walking_below_its_least_stroke():
                                      (plain, math.inf, 57.2e-3)):
         assert not lg.verdict(evaluate, lg._values("Table 1", 0.99 * s_min, u_limit))["walk"]
         assert lg.verdict(evaluate, lg._values("Table 1", 1.01 * s_min, u_limit))["walk"]
+
+
+# --- The package's numbers ---------------------------------------------------------------------
+
+def test_the_packages_chain_is_the_records_term_for_term():
+    rng = random.Random(5)
+    order = list(lg.bound_chain())
+    for push, prefix in ((True, "bound"), (False, "bound_without_push_off")):
+        recorded = lg.Evaluator({n: RECORD[f"{prefix}.{n}"] for n in order})
+        for _ in range(12):
+            legs = rng.choice([6, 8, 12])
+            values = {"m_w": rng.uniform(1, 6), "m_c": rng.uniform(0.1, 6),
+                      "L": rng.uniform(0.1, 1), "g": 9.81, "alpha": math.pi / legs,
+                      "L_rail": rng.uniform(1e-3, 1),
+                      "u_max": rng.choice([math.inf, rng.uniform(5, 300)])}
+            th = np.linspace(0.05, 30, 301)
+            ours = level.chain(*(values[n] for n in ("m_w", "m_c", "L", "g", "alpha", "L_rail",
+                                                     "u_max")), th, push_off=push)
+            theirs = recorded(values, th)
+            for name in order:
+                np.testing.assert_allclose(ours[name], theirs[name], rtol=1e-12, atol=1e-15,
+                                           err_msg=name)
+
+
+def test_level_ground_bound_gives_the_derivations_verdicts():
+    table1 = level.level_ground_bound(Params(L_rail=0.06))
+    assert table1["walks"] and table1["least_stroke"] == pytest.approx(2.27e-3, rel=5e-3)
+    forced = level.level_ground_bound(Params(), 0.06, 58.0)
+    assert forced["walks"] and forced["least_stroke"] == pytest.approx(6.47e-3, rel=5e-3)
+    plain = level.level_ground_bound(Params(), 0.05, push_off=False)
+    assert not plain["walks"] and plain["least_stroke"] == pytest.approx(57.2e-3, rel=5e-3)
+    ev = lg.Evaluator(lg.bound_chain())
+    ours = level.level_ground_bound(PROTOTYPE, 0.07, 58.0)
+    theirs = lg.verdict(ev, lg._values("prototype", 0.07, 58.0))
+    for name in ("theta1_d_min", "least_loss", "returned", "best_margin"):
+        assert ours[name] == pytest.approx(theirs[name], rel=1e-9), name
+    assert level.level_ground_bound(Params())["walks"]          # no end stops: not ruled out
+
+
+def test_the_region_is_everything_above_the_least_stroke():
+    region = level.level_ground_region([0.1, 0.25, 0.5], [0.01, 0.05, 0.2, 0.5, 1.0],
+                                       u_max=58.0)
+    least = region["least_stroke_over_L"][:, None]
+    assert np.array_equal(region["walks"], region["stroke_over_L"] >= least)
+    assert region["least_stroke_over_L"] == pytest.approx([0.135, 0.0432, 0.0228], rel=5e-3)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: level.level_ground_bound(Params(), -0.1),
+    lambda: level.level_ground_bound(Params(), 0.05, 0.0),
+    lambda: level.level_ground_region([1.2], [0.1]),
+    lambda: level.level_ground_region([0.2], [-0.1])])
+def test_bad_limits_name_themselves(call):
+    with pytest.raises(ValueError):
+        call()
