@@ -100,9 +100,10 @@ def store(tmp_path_factory):
 
 
 def damaged(store, tmp_path):
-    """A copy of ``store`` with 8 bytes flipped where the integrity check finds them."""
+    """A copy of ``store`` with 8 bytes flipped, from 300 B before its end (issue 20's
+    case) back to the first offset where the flip changes what the store holds."""
     size = store.stat().st_size
-    for back in range(300, size, 512):
+    for back in range(300, size, 97):
         copy = tmp_path / "A.sqlite"
         shutil.copy(store, copy)
         with open(copy, "r+b") as f:
@@ -110,12 +111,10 @@ def damaged(store, tmp_path):
             chunk = f.read(8)
             f.seek(size - back)
             f.write(bytes(b ^ 0xFF for b in chunk))
-        with sqlite3.connect(copy) as db:
-            try:
-                if db.execute("PRAGMA integrity_check").fetchone()[0] != "ok":
-                    return copy
-            except sqlite3.DatabaseError:
-                return copy
+        try:
+            Store(copy, verify="full").close()
+        except StoreError:
+            return copy
     pytest.fail("no offset damages the store")
 
 
@@ -125,9 +124,10 @@ def test_a_damaged_store_is_refused_by_export_and_a_resumed_sweep(store, tmp_pat
     status, line = status_and_error(["export", str(copy), "-o", str(tmp_path / "A.csv")],
                                     capsys)
     assert status == 1
-    one_line(line, str(copy), "damaged")
+    one_line(line, str(copy))
+    assert "damaged" in line or "altered" in line or "malformed" in line, line
     assert not (tmp_path / "A.csv").exists()
-    with pytest.raises(StoreError, match="damaged"):
+    with pytest.raises(StoreError, match="damaged|altered|malformed"):
         run_sweep(SMALL, copy, masses=(0.5, 1.0, 2.0), progress=False)
     assert copy.read_bytes() == before
 
@@ -343,3 +343,20 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
             assert read(copy) == good, offset
         except StoreError as e:
             assert len(str(e)) < 200 and str(copy) in str(e)
+
+
+def test_crw_report_reads_the_saved_answers_by_default_and_says_when_there_are_none(
+        tmp_path, monkeypatch, capsys):
+    """The README's `crw report --out out` never drops the design section silently."""
+    from crw_sym.report import findings
+    given = []
+    monkeypatch.setattr(findings, "write_report",
+                        lambda out, doc, answers: given.append(answers) or Path(doc))
+    monkeypatch.chdir(tmp_path)
+    assert main(["report", "--out", "out"]) == 0
+    assert given == [None] and "no design section: no answers at docs/questions.json" in \
+        capsys.readouterr().err
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "questions.json").write_text("{}")
+    assert main(["report", "--out", "out"]) == 0
+    assert given[-1] == Path("docs") / "questions.json"
