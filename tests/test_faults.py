@@ -360,3 +360,26 @@ def test_crw_report_reads_the_saved_answers_by_default_and_says_when_there_are_n
     (tmp_path / "docs" / "questions.json").write_text("{}")
     assert main(["report", "--out", "out"]) == 0
     assert given[-1] == Path("docs") / "questions.json"
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["simulate", "--t-end", "1", "--out", "{file}"], "is a file, not a folder"),
+    (["continue", "--set", "f_c=3", "--stop", "3.1", "--out", "{file}"], "is a file"),
+    (["optimize", "--vary", "f_c=2:3", "--out", "/proc"], "'/proc': cannot be written"),
+    (["questions", "3", "--answers", "/proc/q.json"], "'/proc': cannot be written"),
+    (["report", "--answers", "/dev/zero", "--doc", "{file}.md"], "'/dev/zero': is not a file"),
+    (["animate", "--shown", "-1"], "--shown = -1.0: must lie in (0, inf) s"),
+    (["animate", "--dpi", "100000"], "--dpi = 100000: must be an integer in [10, 1200]"),
+    (["animate", "--snapshots", "100000000"], "--snapshots = 100000000: must be an integer"),
+])
+def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tmp_path,
+                                                                 capsys):
+    """Each of these was a traceback, a hang, or a refusal after minutes of work."""
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    argv = [a.replace("{file}", str(afile)) for a in argv]
+    if "--out" not in argv and argv[0] == "animate":
+        argv += ["--out", str(tmp_path / "films")]
+    status, line = status_and_error([*argv, "-q"], capsys)
+    assert status == 1
+    one_line(line, words)

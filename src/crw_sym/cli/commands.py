@@ -28,6 +28,7 @@ from ..io import jsonable, results
 from ..io.export import sidecar_path, write_csv
 from ..io.store import Store, StoreError
 from ..sweep import procedures
+from ..util import files
 from ..util.executors import SchedulerError, scheduler
 from ..util.files import OutputError, check_output, published_together
 from . import options, parser, pipeline, reports
@@ -206,6 +207,7 @@ def cmd_report(args):
 def cmd_questions(args):
     from ..design import answers, questions
     check_output(args.answers, name="answers")
+    files.check_writable(args.answers.parent, "answers")     # minutes of work come first
 
     def told(number, seconds):
         if not args.quiet:

@@ -8,7 +8,7 @@ of the grids the options ask for are held against checks.limit("points").
 """
 import math
 
-from ..util import checks
+from ..util import checks, files
 
 #: Real options (argparse dest): (low, high, unit, low end excluded). Any real option
 #: not named here must be finite.
@@ -22,6 +22,8 @@ REAL = {
     "rail": (0.0, math.inf, "m", True),
     "speed_min": (0.0, math.inf, "m/s", False),
     "cost_max": (0.0, math.inf, "", True),
+    "shown": (0.0, math.inf, "s", True),
+    "speed": (0.0, math.inf, "", True),
 }
 
 #: Options given as LO HI (argparse dest): (low, high, unit, low end excluded); HI must
@@ -68,12 +70,17 @@ def check(args) -> None:
     Raises
     ------
     ValueError
-        Naming the option, its value and its range.
+        Naming the option, its value and its range; or an --out that is a file, or a
+        folder that cannot be written (files.OutputError).
     """
     for dest, value in vars(args).items():
         if value is None or isinstance(value, bool):
             continue
-        if dest in RANGES:
+        if dest == "out" and value.exists():
+            if not value.is_dir():
+                raise ValueError(f"--out = {str(value)!r}: is a file, not a folder")
+            files.check_writable(value, "--out")
+        elif dest in RANGES:
             _pair(dest, value)
         elif dest in TOLERANCES:
             checks.tolerance(option(dest), value)

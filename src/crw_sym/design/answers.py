@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..core import kernel
 from ..io.jsonable import plain
+from ..util import checks
 from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
 from .questions import QUESTIONS
@@ -92,6 +93,10 @@ def load_answers(path) -> dict:
         tables of rows, numbered by question).
     """
     name = f"answers = {str(path)!r}"
+    if Path(path).exists() and not Path(path).is_file():      # a folder, /dev/zero
+        raise ValueError(f"{name}: is not a file")
+    if Path(path).is_file():
+        checks.within_limit(name, Path(path).stat().st_size, "bytes", "reading it")
     try:
         found = json.loads(Path(path).read_text())
     except OSError as e:

@@ -93,6 +93,25 @@ def check_output(path, inputs=(), *, name="output", replaces_sqlite=False):
                           "cannot be written")
 
 
+def check_writable(folder, name="output") -> None:
+    """Refuse, before any work, a folder in which no file can be made (a read-only mount,
+    /proc, a folder of another user): one is made there and removed.
+
+    Raises
+    ------
+    OutputError
+        Naming ``folder`` and why.
+    """
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".probe.{os.getpid()}.", suffix=".tmp",
+                                     dir=folder)
+    except OSError as e:
+        raise OutputError(f"{name} = {str(folder)!r}: cannot be written "
+                          f"({e.strerror or e})") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
 def unwritable(name, path, error):
     """The OutputError of a write to ``path`` that failed with the OSError ``error`` (a
     full disk's ENOSPC names no file: this names it)."""
