@@ -383,3 +383,12 @@ def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tm
     status, line = status_and_error([*argv, "-q"], capsys)
     assert status == 1
     one_line(line, words)
+
+
+def test_a_store_of_another_code_version_is_exported_marked_stale(store, tmp_path, capsys):
+    copy = altered(store, tmp_path, "UPDATE meta SET value = 'old+0.0' WHERE name = "
+                   "'code_version'")
+    assert main(["export", str(copy), "-o", str(tmp_path / "A.csv")]) == 0
+    assert "made by another code version" in capsys.readouterr().err
+    side = json.loads(Path(f"{tmp_path / 'A.csv'}.json").read_text())
+    assert side["stale"] is True and side["code_version"] == "old+0.0"

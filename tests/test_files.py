@@ -103,7 +103,7 @@ def test_beside_every_csv_a_sidecar_gives_units_parameters_version_and_command(s
     assert (units["f_w"], units["psi_1"], units["speed"], units["lambda2_min"]) == \
         ("Hz", "rad", "m/s", "N")
     assert side["fixed"] == identity and side["fixed"]["params"]["phi"] == 0.07
-    assert side["code_version"] == STORE_VERSION
+    assert side["code_version"] == STORE_VERSION and side["stale"] is False
     assert side["command"] == "crw export A.sqlite -o A.csv" and side["csv"] == "A.csv"
 
 

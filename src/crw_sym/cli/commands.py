@@ -95,11 +95,16 @@ def cmd_sweep(args):
 def cmd_export(args):
     out = args.output or args.store.with_suffix(".csv")
     if results.is_result(args.store):
-        rows = results.write_result_csv(results.load(args.store, verify="full"), args.store,
-                                        out, command=_command_line(args))
+        saved = results.load(args.store, verify="full")
+        rows = results.write_result_csv(saved, args.store, out, command=_command_line(args))
+        stale = saved.code_version != results.STORE_VERSION
     else:
         with Store(args.store, verify="full") as store:
             rows = write_csv(store, out, command=_command_line(args))
+            stale = store.stale
+    if stale:
+        _message(args, f"note: {args.store} was made by another code version (stale in "
+                 f"{out}.json)")
     print(f"{rows} rows written to {out} (units and provenance in {out}.json)")
 
 

@@ -16,8 +16,8 @@ never over the store they read (files.atomic_output).
 
 The sidecar holds the unit and type of every column (``columns``), what every run
 of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
-recorded steps and fixed parameters), the ``code_version`` that made the store and
-the ``command`` that wrote the CSV.
+recorded steps and fixed parameters), the ``code_version`` that made the store, whether
+that is another code version than this (``stale``) and the ``command`` that wrote the CSV.
 """
 import csv
 import json
@@ -123,6 +123,7 @@ def write_csv(store, path, command: str | None = None) -> int:
                "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
                            for name in header],
                "fixed": store.identity, "code_version": store.code_version,
+               "stale": store.stale,
                "command": shlex.join(sys.argv) if command is None else command}
     with atomic_output(sidecar_path(path), [store.path], name="csv sidecar") as tmp:
         tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")

@@ -197,7 +197,8 @@ def write_result_csv(saved: Saved, source, path, command: str) -> int:
     """Write a saved result as tidy CSV at ``path`` (`crw export`): one row per row of
     each of its tables, the column ``table`` naming it, then the union of their columns
     (empty where a table has none); beside it (export.sidecar_path) the kind, base
-    parameters, settings, code version and command. Returns the rows written."""
+    parameters, settings, code version (``stale`` where it is not this one's) and
+    command. Returns the rows written."""
     header = ["table", *dict.fromkeys(n for t in saved.tables.values() for n in t)]
     rows = [[table, *(columns[n][k].item() if n in columns else None for n in header[1:])]
             for table, columns in saved.tables.items()
@@ -207,6 +208,7 @@ def write_result_csv(saved: Saved, source, path, command: str) -> int:
         out.writerow(header)
         out.writerows([export._cell(v) for v in row] for row in rows)
     sidecar = {"csv": Path(path).name, "kind": saved.kind, "code_version": saved.code_version,
+               "stale": saved.code_version != STORE_VERSION,
                "params": saved.params.record(), "settings": saved.settings, "command": command,
                "columns": [{"name": n, "unit": export.UNITS.get(n, ("",))[0]} for n in header]}
     with atomic_output(export.sidecar_path(path), [source], name="csv sidecar") as tmp:
