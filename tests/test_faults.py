@@ -392,3 +392,26 @@ def test_a_store_of_another_code_version_is_exported_marked_stale(store, tmp_pat
     assert "made by another code version" in capsys.readouterr().err
     side = json.loads(Path(f"{tmp_path / 'A.csv'}.json").read_text())
     assert side["stale"] is True and side["code_version"] == "old+0.0"
+
+
+@pytest.mark.parametrize("command", [["optimize"], ["pareto", "--speeds", "2"]])
+def test_an_autonomous_drive_s_design_has_no_division_by_f_c(command, tmp_path, capsys):
+    """f_c is 0 for the spring drive: the reach once divided by it (ZeroDivisionError)."""
+    spring = ["--set", "drive=spring", "--set", "k=300", "--set", "c=3", "--vary", "k=100:500",
+              "--grid", "3", "-q", "--out", str(tmp_path)]
+    assert main([*command, *spring, "--gait", "1:1"]) == 0
+    status, line = status_and_error([*command, *spring, "--gait", "1:2"], capsys)
+    assert status == 1
+    one_line(line, "--gait = 1:2: the spring drive is autonomous")
+
+
+def test_samples_of_any_iterable_are_sized_before_they_are_made():
+    import time
+
+    from crw_sym import Params, simulate
+    start = time.perf_counter()
+    with pytest.raises(ValueError, match="t_samples: 100000000 samples"):
+        simulate(Params(f_c=3.0), 10.0, t_samples=range(10**8))
+    assert time.perf_counter() - start < 1.0
+    run = simulate(Params(f_c=3.0), 1.0, t_samples=(0.1 * k for k in range(10)))
+    assert run.samples.shape[0] == 10
