@@ -253,14 +253,20 @@ def stores(out):
     return [Path(out) / f"{name}.sqlite" for name in PROCEDURES]
 
 
-def marked_stale(text, out):
-    """``text`` with a line after its title naming the stores in ``out`` that another code
-    version made (their runs would not be reproduced by this code)."""
+def stale_stores(out):
+    """The stores in ``out`` that another code version made (their runs would not be
+    reproduced by this code), as "NAME (version)"; each store's integrity and digests
+    checked in full first (a document is never written from damaged data)."""
     stale = []
     for path in stores(out):
-        with Store(path) as store:
+        with Store(path, verify="full") as store:
             if store.stale:
                 stale.append(f"{path.name} ({store.code_version})")
+    return stale
+
+
+def marked_stale(text, stale):
+    """``text`` with a line after its title naming the ``stale`` stores (stale_stores)."""
     if not stale:
         return text
     title, _, rest = text.partition("\n")
@@ -280,10 +286,11 @@ def write_report(out, path, answers=None):
     inputs = [*([answers] if answers else []), *stores(out)]
     for target in [path, *[Path(path).parent / name for name in figures]]:
         check_output(target, inputs, name="report")
+    stale = stale_stores(out)
     s = summaries(out)
     if found is not None:
         draw(found, Path(path).parent)
-    text = marked_stale(document(s, found, figures), out)
+    text = marked_stale(document(s, found, figures), stale)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
     return Path(path)
