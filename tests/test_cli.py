@@ -256,3 +256,17 @@ def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, c
     assert "set aside as" in capsys.readouterr().out
     assert (tmp_path / "A.0000000000000000+0.0.0.sqlite").read_bytes() == before
     assert len(Store(path).runs()) == 6
+
+
+@pytest.mark.parametrize("argv, folder", [
+    (["continue", "--stop", "3"], "out/branches"), (["tongue", "--range", "0", "1"], "out/tongues"),
+    (["hysteresis", "--range", "2", "3"], "out/hysteresis"), (["basin"], "out/basins"),
+    (["optimize", "--vary", "f_c=2:3"], "out/optima"), (["pareto", "--vary", "f_c=2:3"],
+                                                       "out/fronts"),
+    (["animate"], "out/films"), (["sweep"], "out"), (["orbit"], None), (["simulate"], None),
+])
+def test_each_command_beside_the_sweep_writes_under_its_own_folder(argv, folder):
+    """Issue 19: not among the sweep's stores in out/ (orbit and simulate: only with --out)."""
+    from pathlib import Path
+    out = _parser().parse_args(argv).out
+    assert out == (None if folder is None else Path(folder))
