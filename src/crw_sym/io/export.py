@@ -11,8 +11,8 @@ keeps one row with empty descriptor fields; a missing value is an empty cell.
 Floats are written with repr, so the file is byte-identical for identical stores
 and reads back to the same doubles. A text cell that a spreadsheet would read as
 a formula (it begins with =, +, -, @, a tab or a carriage return) is prefixed
-with a quote; numbers are never altered. The files are written atomically and
-never over the store they read (files.atomic_output).
+with a quote; numbers are never altered. The CSV and its sidecar are published together
+(files.published_together), never over the store they read.
 
 The sidecar holds the unit and type of every column (``columns``), what every run
 of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
@@ -27,7 +27,8 @@ from pathlib import Path
 
 from ..core.descriptors import N_PSI, STEP_FIELDS
 from ..core.params import LIMITS, RANGES
-from ..util.files import atomic_output
+from ..util import files
+from ..util.files import atomic_output, check_output
 
 RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walking_speed",
                "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
@@ -113,18 +114,29 @@ def write_csv(store, path, command: str | None = None) -> int:
     crw_sym.util.files.OutputError
         ``path`` or its sidecar is the store itself, another SQLite store, or a folder.
     """
+    path = Path(path)
+    for target, name in ((path, "csv"), (sidecar_path(path), "csv sidecar")):
+        check_output(target, [store.path], name=name)
     header, rows = table(store)
-    with atomic_output(path, [store.path], name="csv") as tmp, \
-            open(tmp, "w", newline="") as f:
-        out = csv.writer(f, lineterminator="\n")
-        out.writerow(header)
-        out.writerows([_cell(v) for v in row] for row in rows)
     sidecar = {"csv": Path(path).name,
                "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
                            for name in header],
                "fixed": store.identity, "code_version": store.code_version,
                "stale": store.stale,
                "command": shlex.join(sys.argv) if command is None else command}
-    with atomic_output(sidecar_path(path), [store.path], name="csv sidecar") as tmp:
-        tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+    write_pair(path, header, rows, sidecar)
     return len(rows)
+
+
+def write_pair(path, header, rows, sidecar) -> None:
+    """The CSV at ``path`` and its ``sidecar`` (JSON at sidecar_path), published together
+    (files.published_together): never a CSV beside another CSV's sidecar."""
+    path = Path(path)
+    with files.published_together(path.parent) as stage:
+        with atomic_output(stage / path.name, name="csv") as tmp, \
+                open(tmp, "w", newline="") as f:
+            out = csv.writer(f, lineterminator="\n")
+            out.writerow(header)
+            out.writerows([_cell(v) for v in row] for row in rows)
+        with atomic_output(sidecar_path(stage / path.name), name="csv sidecar") as tmp:
+            tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")

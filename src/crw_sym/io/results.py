@@ -10,7 +10,6 @@ A file is written whole under a temporary name and renamed into place
 (files.atomic_output), so a reader never sees half of one; it replaces an earlier saved
 result, never a sweep's store or any other file.
 """
-import csv
 import hashlib
 import json
 import sqlite3
@@ -22,7 +21,7 @@ import numpy as np
 from ..core.descriptors import STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
-from ..util.files import OutputError, atomic_output
+from ..util.files import OutputError, atomic_output, check_output
 from . import export
 from .store import STORE_VERSION, StoreError, connect_read_only
 
@@ -203,16 +202,13 @@ def write_result_csv(saved: Saved, source, path, command: str) -> int:
     rows = [[table, *(columns[n][k].item() if n in columns else None for n in header[1:])]
             for table, columns in saved.tables.items()
             for k in range(len(next(iter(columns.values()), ())))]
-    with atomic_output(path, [source], name="csv") as tmp, open(tmp, "w", newline="") as f:
-        out = csv.writer(f, lineterminator="\n")
-        out.writerow(header)
-        out.writerows([export._cell(v) for v in row] for row in rows)
+    for target, name in ((path, "csv"), (export.sidecar_path(path), "csv sidecar")):
+        check_output(target, [source], name=name)
     sidecar = {"csv": Path(path).name, "kind": saved.kind, "code_version": saved.code_version,
                "stale": saved.code_version != STORE_VERSION,
                "params": saved.params.record(), "settings": saved.settings, "command": command,
                "columns": [{"name": n, "unit": export.UNITS.get(n, ("",))[0]} for n in header]}
-    with atomic_output(export.sidecar_path(path), [source], name="csv sidecar") as tmp:
-        tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+    export.write_pair(path, header, rows, sidecar)
     return len(rows)
 
 
