@@ -169,6 +169,9 @@ def load(path, verify: str = "quick") -> Saved:
             raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: "
                              f"{str(found[0])[:80]})")
         meta = dict(db.execute("SELECT name, value FROM meta"))
+        if not {"kind", "code_version"} <= set(meta):
+            raise StoreError(f"result = {str(path)!r}: is not a saved result (its meta names "
+                             "no kind and code version)")
         if "digest" not in meta:
             raise StoreError(f"result = {str(path)!r}: has no digest (made before 0.1.0's "
                              "results had one, or not by crw): compute it again")
