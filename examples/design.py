@@ -11,7 +11,7 @@ e = gait_efficiency(gait)
 print(f"speed {e.speed:.4f} m/s, cost of transport {e.cost_of_transport:.4f}, "
       f"peak |u| {e.u_peak:.2f} N, lambda2_min {e.lambda2_min:.2f} N")
 s = gait_sensitivity(gait, ("f_c", "A_m"))
-print("d(peak |u|)/d(f_c, A_m) =", s.gradient("u_peak"), "N/Hz, N/m")
+print("d(peak |u|)/dp [N per unit of p]:", s.gradient("u_peak"))
 
 best = design.optimize("speed", {"f_c": (2.0, 3.2)}, constraints={"u_max": 56.0}, grid=4)
 print(f"fastest under 56 N: {best.value:.4f} m/s at f_c = {best.x['f_c']:.4f} Hz; binds: "

@@ -78,8 +78,8 @@ def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):
     out = capsys.readouterr()
     run = json.loads(out.out)
     assert run["status"] == "walking" and out.err == ""
-    assert len(run["steps"]["T"]) == len(run["steps"]["psi_2"]) > 10
-    assert None in run["steps"]["psi_2"]                    # NaN as null: standard JSON
+    assert len(run["steps"]["T"]) == len(run["steps"]["psi_vertical_2"]) > 10
+    assert None in run["steps"]["psi_vertical_2"]                    # NaN as null: standard JSON
 
 
 def test_the_gait_commands_print_their_results_and_files_as_json(tmp_path, capsys):

@@ -1,6 +1,7 @@
 """Gait descriptors (Section 4.1) and the entrainment classification, on constructed
 step records with known answers and on the model."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -8,11 +9,16 @@ import pytest
 from crw_sym import Params
 from crw_sym.core.descriptors import (
     MAX_ORDER,
+    PSI_READING,
+    PSI_WINDOW,
+    STEP_FIELDS,
     classify,
     describe,
+    psi_field,
     rotation_number,
     step_length,
     walking_speed,
+    wrap_psi,
 )
 from crw_sym.core.kernel import STEP_DTYPE
 from crw_sym.core.simulate import Run
@@ -40,8 +46,8 @@ def test_one_to_one_steps_give_T_f_w_psi_and_speed():
     d = describe(run)
     np.testing.assert_allclose(d["T"], 0.4)
     np.testing.assert_allclose(d["f_w"], 2.5)
-    np.testing.assert_allclose(d["psi_1"], 2 * math.pi * (0.1 - 0.2) / 0.4)   # -pi/2
-    assert np.all(np.isnan(d["psi_2"])) and np.all(d["n_tc"] == 1)
+    np.testing.assert_allclose(d["psi_floor_1"], 2 * math.pi * (0.1 - 0.2) / 0.4)   # -pi/2
+    assert np.all(np.isnan(d["psi_floor_2"])) and np.all(d["n_tc"] == 1)
     np.testing.assert_allclose(d["speed"], 2 * 0.15 * math.sin(math.pi / 8) / 0.4)
     assert step_length(Params()) == pytest.approx(2 * 0.15 * math.sin(math.pi / 8))
     assert classify(d["t_impact"], f_c).kind == "1:1"
@@ -54,8 +60,8 @@ def test_one_to_two_steps_have_two_phases_either_side_of_t_w():
     T = 2 / f_c
     run = constructed_run(t, t[:-1] + T / 2, [[tk + 0.2 * T, tk + 0.7 * T] for tk in t[:-1]])
     d = describe(run)
-    np.testing.assert_allclose(d["psi_1"], 2 * math.pi * (0.2 - 0.5))
-    np.testing.assert_allclose(d["psi_2"], 2 * math.pi * (0.7 - 0.5))
+    np.testing.assert_allclose(d["psi_floor_1"], 2 * math.pi * (0.2 - 0.5))
+    np.testing.assert_allclose(d["psi_floor_2"], 2 * math.pi * (0.7 - 0.5))
     ent = classify(d["t_impact"], f_c)
     assert (ent.kind, ent.n, ent.m) == ("1:2", 1, 2)
 
@@ -67,10 +73,29 @@ def test_psi_under_each_reading_of_mid_stance_is_measured_from_its_own_t_w():
     run = constructed_run(t, t[:-1] + 0.2, [[tk + 0.25] for tk in t[:-1]],
                           t_w_vertical=t[:-1] + 0.15)
     d = describe(run)
-    np.testing.assert_allclose(d["psi_1"], 2 * math.pi * 0.05 / 0.4)
+    np.testing.assert_allclose(d["psi_floor_1"], 2 * math.pi * 0.05 / 0.4)
     np.testing.assert_allclose(d["psi_vertical_1"], 2 * math.pi * 0.10 / 0.4)
     np.testing.assert_array_equal(d["t_w_vertical"], t[:-1] + 0.15)
     assert np.all(np.isnan(d["psi_vertical_2"]))
+
+
+def test_psi_is_wrapped_to_one_window_and_named_by_its_reading():
+    """A minimum of L_c late in the step after an early t_w is the same phase as one a
+    little before t_w: psi lies in [-pi, pi) under both readings; no field is a bare
+    psi_i."""
+    t = np.arange(6) * 0.4
+    run = constructed_run(t, t[:-1] + 0.02, [[tk + 0.38] for tk in t[:-1]],
+                          t_w_vertical=t[:-1] + 0.01)
+    d = describe(run)
+    np.testing.assert_allclose(d["psi_floor_1"], 2 * math.pi * (0.36 / 0.4 - 1))
+    np.testing.assert_allclose(d["psi_vertical_1"], 2 * math.pi * (0.37 / 0.4 - 1))
+    assert not any(re.fullmatch(r"psi_\d", name) for name in STEP_FIELDS)
+    assert psi_field(1) == f"psi_{PSI_READING}_1" == "psi_vertical_1"
+    np.testing.assert_allclose(wrap_psi([math.pi, -math.pi, 3 * math.pi / 2]),
+                               [-math.pi, -math.pi, -math.pi / 2])
+    assert PSI_WINDOW == (-math.pi, math.pi)
+    with pytest.raises(ValueError, match="reading"):
+        psi_field(1, "text")
 
 
 def test_walking_speed_is_distance_over_time_not_the_mean_of_step_speeds():

@@ -100,7 +100,7 @@ def test_beside_every_csv_a_sidecar_gives_units_parameters_version_and_command(s
     assert [c["name"] for c in side["columns"]] == header
     units = {c["name"]: c["unit"] for c in side["columns"]}
     assert (units["f_c"], units["phi"], units["m_c"], units["t_final"]) == ("Hz", "rad", "kg", "s")
-    assert (units["f_w"], units["psi_1"], units["speed"], units["lambda2_min"]) == \
+    assert (units["f_w"], units["psi_vertical_1"], units["speed"], units["lambda2_min"]) == \
         ("Hz", "rad", "m/s", "N")
     assert side["fixed"] == identity and side["fixed"]["params"]["phi"] == 0.07
     assert side["code_version"] == STORE_VERSION
@@ -131,7 +131,7 @@ def test_read_sweep_gives_a_dataframe_with_pandas(store_path):
     frame = read_sweep(store_path)
     array = read_sweep(store_path, as_frame=False)
     assert list(frame.columns) == list(array.dtype.names)
-    np.testing.assert_array_equal(frame["psi_1"].to_numpy(), array["psi_1"])
+    np.testing.assert_array_equal(frame["psi_vertical_1"].to_numpy(), array["psi_vertical_1"])
     assert str(frame["k"].dtype) == "Int64"
     np.testing.assert_array_equal(frame["k"].to_numpy(float, na_value=np.nan), array["k"])
 

@@ -147,7 +147,8 @@ def test_a_run_and_a_gait_are_saved_in_the_one_format(tmp_path, capsys):
     assert (run.kind, run.code_version, run.settings["status"]) == ("run", STORE_VERSION,
                                                                     "walking")
     np.testing.assert_array_equal(run.tables["steps"]["T"], expected["T"])
-    np.testing.assert_array_equal(run.tables["steps"]["psi_2"], expected["psi_2"])  # NaN kept
+    np.testing.assert_array_equal(run.tables["steps"]["psi_vertical_2"],  # NaN kept
+                                  expected["psi_vertical_2"])
     gait = load(tmp_path / "gait_1to1_fc3_mc1.sqlite")
     g = find_gait(Params(f_c=3.0))
     assert gait.settings == {"n": 1, "m": 1, "stable": True}

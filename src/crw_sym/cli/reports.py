@@ -1,19 +1,22 @@
 """What the commands print: plain text from the results of the workflows."""
-from ..core.descriptors import classify, describe
+from ..core.descriptors import MID_STANCE_MEANING, PSI_READING, classify, describe, psi_field
 from ..gait.hysteresis import differences
 
 
 def run_report(run, last):
     """One run (simulate.Run): its status, entrainment, and its ``last`` steps as a table."""
     d = describe(run)
+    psi = [psi_field(i) for i in (1, 2)]
     lines = [(f"{run.params}\nstatus: {run.status} at t = {run.t_final:.6f} s after "
               f"{len(run.steps)} steps; entrainment of the last 20: "
               f"{classify(d['t_impact'][-20:], run.params.f_c).kind}"),
-             (f"{'t_impact':>12} {'T':>9} {'f_w':>7} {'psi_1':>8} {'psi_2':>8} {'speed':>7} "
+             (f"psi [rad] in [-pi, pi), t_w under the {PSI_READING} reading "
+              f"({MID_STANCE_MEANING[PSI_READING]})"),
+             (f"{'t_impact':>12} {'T':>9} {'f_w':>7} {psi[0]:>14} {psi[1]:>14} {'speed':>7} "
               f"{'lambda2_min':>11}")]
     for k in range(max(0, len(run.steps) - last), len(run.steps)):
         lines.append(f"{d['t_impact'][k]:12.6f} {d['T'][k]:9.6f} {d['f_w'][k]:7.4f} "
-                     f"{d['psi_1'][k]:8.4f} {d['psi_2'][k]:8.4f} {d['speed'][k]:7.4f} "
+                     f"{d[psi[0]][k]:14.4f} {d[psi[1]][k]:14.4f} {d['speed'][k]:7.4f} "
                      f"{d['lambda2_min'][k]:11.4f}")
     return "\n".join(lines)
 
@@ -29,7 +32,7 @@ def gait_report(g):
         f"{g.params}\n{g.n}:{g.m} gait, Newton |F| {', '.join(f'{r:.1e}' for r in g.residuals)}",
         f"z = (L_c, theta1_d, L_c_d, t) = ({', '.join(f'{v:.12g}' for v in g.z)})",
         (f"period {g.period:.9f} s, f_w {g.f_w:.6f} Hz, speed {g.speed:.6f} m/s, "
-         f"psi {', '.join(f'{v:.6f}' for v in g.psi())} rad"),
+         f"psi_{PSI_READING} {', '.join(f'{v:.6f}' for v in g.psi())} rad"),
         f"Floquet multipliers: {multipliers(g.multipliers)}",
         "stable" if g.stable else "unstable"])
 

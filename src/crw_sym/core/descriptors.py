@@ -1,12 +1,15 @@
 """Gait descriptors of Section 4.1, per recorded step, and the entrainment of a run.
 
 A step runs from one impact to the next. Its period is T, its frequency
-f_w = 1/T (the cadence). Mid-stance t_w has two readings (derive/mid_stance.py): the
-text's, the body CoM farthest from the floor (theta1 = phi, ``t_w``), and the one that
-reproduces the paper's Figs 7 and 11, the body CoM highest in the vertical (theta1 = 0,
-``t_w_vertical``). Every minimum t_c of L_c in the step gives a phase difference
-psi = 2 pi (t_c - t_w) / T under each, in time order (the paper's circle and cross of
-Fig 7 in 1:2 entrainment): ``psi_i`` from t_w, ``psi_vertical_i`` from t_w_vertical.
+f_w = 1/T (the cadence). Mid-stance t_w has two readings (derive/mid_stance.py), each
+named by where the body CoM is then: ``vertical``, highest in the vertical (theta1 = 0,
+``t_w_vertical``), the reading that reproduces the paper's Figs 7 and 11 and the default
+everywhere (PSI_READING: the API, the command line, the figures); and ``floor``, farthest
+from the floor (theta1 = phi, ``t_w_floor``), the text's literal wording. Every minimum
+t_c of L_c in the step gives a phase difference psi = 2 pi (t_c - t_w) / T under each, in
+time order (the paper's circle and cross of Fig 7 in 1:2 entrainment), wrapped to
+PSI_WINDOW, [-pi, pi): ``psi_vertical_i`` and ``psi_floor_i``. No psi goes without the
+name of its reading.
 """
 import math
 from dataclasses import dataclass
@@ -19,17 +22,44 @@ if TYPE_CHECKING:
     from .params import Params
     from .simulate import Run
 
-#: Phase differences kept per step (psi_1 .. psi_4; 1:1 has one, 1:2 two).
+#: Phase differences kept per step and reading (psi_vertical_1 .. psi_vertical_4; 1:1
+#: has one, 1:2 two).
 N_PSI = 4
 
-#: The two readings of mid-stance (derive/mid_stance.py): the step record's field of
-#: each and the prefix of its phase differences.
-MID_STANCE = {"floor": ("t_w", "psi"), "vertical": ("t_w_vertical", "psi_vertical")}
+#: The two readings of mid-stance (derive/mid_stance.py) and the kernel step record's
+#: field of each: vertical, theta1 = 0; floor, theta1 = phi.
+MID_STANCE = {"vertical": "t_w_vertical", "floor": "t_w"}
+
+#: Each reading in words, for whatever prints a psi.
+MID_STANCE_MEANING = {"vertical": "theta1 = 0, the body CoM highest",
+                      "floor": "theta1 = phi, the body CoM farthest from the floor"}
+
+#: The reading of mid-stance every psi is given in unless one is asked for: the one that
+#: reproduces the paper's Figs 7 and 11.
+PSI_READING = "vertical"
+
+#: The window every psi is wrapped to [rad].
+PSI_WINDOW = (-math.pi, math.pi)
+
+
+def psi_field(i: int, reading: str = PSI_READING) -> str:
+    """The name of the phase difference of the ``i``-th minimum of L_c (1-based) under
+    the mid-stance ``reading`` (MID_STANCE): ``psi_vertical_1``, ``psi_floor_2``..."""
+    if reading not in MID_STANCE:
+        raise ValueError(f"reading = {reading!r}: must be one of {', '.join(MID_STANCE)}")
+    return f"psi_{reading}_{i}"
+
+
+def wrap_psi(psi: ArrayLike) -> np.ndarray:
+    """``psi`` [rad] wrapped to PSI_WINDOW, [-pi, pi)."""
+    return (np.asarray(psi, dtype=float) + math.pi) % (2 * math.pi) - math.pi
+
 
 #: One recorded step's descriptors, in the order of the store and the CSV.
-STEP_FIELDS = ("t_start", "t_impact", "T", "f_w", "t_w", "n_tc",
-               *(f"psi_{i + 1}" for i in range(N_PSI)), "speed", "lambda2_min",
-               "t_w_vertical", *(f"psi_vertical_{i + 1}" for i in range(N_PSI)))
+STEP_FIELDS = ("t_start", "t_impact", "T", "f_w", "n_tc",
+               *(f"t_w_{reading}" for reading in MID_STANCE),
+               *(psi_field(i + 1, reading) for reading in MID_STANCE for i in range(N_PSI)),
+               "speed", "lambda2_min")
 
 #: Largest n and m of an n:m entrainment that classify tries.
 MAX_ORDER = 12
@@ -52,23 +82,23 @@ def describe(run: "Run") -> dict[str, np.ndarray]:
     Returns
     -------
     dict of str to ndarray
-        Keyed by STEP_FIELDS: t_start, t_impact, t_w, t_w_vertical [s]; T [s]; f_w
-        [Hz]; n_tc, the minima of L_c in the step; psi_1..psi_4 and
-        psi_vertical_1..psi_vertical_4 [rad], from t_w and t_w_vertical (NaN where the
-        step has fewer than i minima); speed [m/s], the step's length over T;
-        lambda2_min [N].
+        Keyed by STEP_FIELDS: t_start, t_impact, t_w_vertical, t_w_floor [s]; T [s];
+        f_w [Hz]; n_tc, the minima of L_c in the step; psi_vertical_1..psi_vertical_4
+        and psi_floor_1..psi_floor_4 [rad] in [-pi, pi), from t_w_vertical and
+        t_w_floor (NaN where the step has fewer than i minima); speed [m/s], the step's
+        length over T; lambda2_min [N].
     """
     s = run.steps
     T = s["t_impact"] - s["t_start"]
     out = {"t_start": s["t_start"], "t_impact": s["t_impact"], "T": T, "f_w": 1.0 / T,
            "n_tc": s["n_tc"].astype(np.int64)}
-    for t_w, prefix in MID_STANCE.values():
-        out[t_w] = s[t_w]
+    for reading, t_w in MID_STANCE.items():
+        out[f"t_w_{reading}"] = s[t_w]
         for i in range(N_PSI):
             has = s["n_tc"] > i
             psi = np.full(len(s), np.nan)
-            psi[has] = 2 * np.pi * (s["t_c"][has, i] - s[t_w][has]) / T[has]
-            out[f"{prefix}_{i + 1}"] = psi
+            psi[has] = wrap_psi(2 * np.pi * (s["t_c"][has, i] - s[t_w][has]) / T[has])
+            out[psi_field(i + 1, reading)] = psi
     out["speed"] = step_length(run.params) / T
     out["lambda2_min"] = s["lambda2_min"]
     return out

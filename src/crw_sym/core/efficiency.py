@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..util.reprs import brief_repr
 from .descriptors import step_length
 from .params import Params
 from .simulate import Run
@@ -59,6 +60,8 @@ class Efficiency:
     L_c_min, L_c_max : float
         The wobbling mass's travel along its rail over the steps [m].
     """
+
+    __repr__ = brief_repr
 
     n_steps: int
     period: float

@@ -87,8 +87,8 @@ class Run(kernel.KernelRun):
         return classify(self.steps["t_impact"], self.params.f_c)
 
     def describe(self) -> dict[str, np.ndarray]:
-        """descriptors.describe: T, f_w, t_w, psi_1..psi_4, speed, ... of every recorded
-        step (Section 4.1)."""
+        """descriptors.describe: T, f_w, t_w_vertical, psi_vertical_1..4 (and the floor
+        reading's), speed, ... of every recorded step (Section 4.1)."""
         return describe(self)
 
     @property

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import Params
+from ..util.reprs import brief_repr
 from .grid import grid_search
 from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem
@@ -29,6 +30,8 @@ COLUMNS = {"speed_min": "m/s", "speed": "m/s", "cost_of_transport": "",
 class Front:
     """The Pareto front: ``optima`` of least cost at each ``speeds_min`` (increasing), the
     ``cheapest`` and ``fastest`` gaits, and the speeds no gait reached (``missed``)."""
+
+    __repr__ = brief_repr
 
     optima: tuple[Optimum, ...]
     speeds_min: tuple[float, ...]

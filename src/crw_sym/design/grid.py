@@ -24,6 +24,7 @@ from ..gait.sensitivity import gait_sensitivity
 from ..util import checks
 from ..util.executors import run_batches
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 
 
 @dataclass(frozen=True)
@@ -33,6 +34,8 @@ class Point:
     quantities (Efficiency's and ``multiplier``, ``travel``), their gradients in x and
     dz/dx of the gait (4 x len(x)) (both None unless asked for) and why no gait was
     found."""
+
+    __repr__ = brief_repr
 
     x: np.ndarray
     params: Params
@@ -48,6 +51,8 @@ class Point:
 class Grid:
     """The coarse search: the varied ``names``, the ``axes`` (one array per name) and
     the ``points`` in row-major order of the axes."""
+
+    __repr__ = brief_repr
 
     names: tuple[str, ...]
     axes: tuple[np.ndarray, ...]

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import RANGES
+from ..util.reprs import brief_repr
 from .problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
 
 #: A gradient of the objective (per span of the bounds) below FLAT times the objective
@@ -24,6 +25,8 @@ class KKT:
     """The active constraints, their multipliers and units, and the share of the
     objective's gradient they leave unexplained, |grad f - sum lambda_i grad g_i| /
     |grad f| (0 where grad f is below FLAT times |f|: an optimum inside the bounds)."""
+
+    __repr__ = brief_repr
 
     active: tuple[str, ...]
     multipliers: dict[str, float]

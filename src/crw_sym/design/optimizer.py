@@ -23,6 +23,7 @@ from ..core.params import Params
 from ..gait.orbits import Gait, GaitError
 from ..util.executors import run_batches
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 from . import edge, kkt, reach
 from .grid import Grid, Point, evaluate, grid_search
 from .problem import Constraints, Problem, problem
@@ -70,6 +71,8 @@ class NoFeasibleDesign(GaitError):
 class Local:
     """One local optimisation: where it started and ended, its objective and whether
     the end meets every constraint."""
+
+    __repr__ = brief_repr
 
     start: dict[str, float]
     x: dict[str, float]
@@ -127,6 +130,8 @@ class Optimum:
     problem : Problem
         The problem solved (objective, bounds, constraints, gait, base).
     """
+
+    __repr__ = brief_repr
 
     objective: str
     value: float

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..core.simulate import simulate
 from ..gait.orbits import Gait
+from ..util.reprs import brief_repr
 
 #: Seconds a run from Eq (27) or from a perturbed start walks before it is compared: at
 #: least T_SETTLE, and long enough for the gait's slowest multiplier mu to shrink a
@@ -34,6 +35,8 @@ BASIN_SPREAD = (0.005, 0.1, 0.05, 0.1)
 @dataclass(frozen=True)
 class Reach:
     """From Eq (27): settles on the gait or not; the share of the basin sample that does."""
+
+    __repr__ = brief_repr
 
     from_eq27: bool
     basin_fraction: float

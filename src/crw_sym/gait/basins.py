@@ -28,6 +28,7 @@ from ..io.results import save
 from ..util import checks
 from ..util.executors import run_batches
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 from .orbits import AUTONOMOUS
 from .recorded import outcome, run_point
 
@@ -75,6 +76,8 @@ def run_starts(starts, params_dict, t_transient, n_steps, rtol):
 
 @dataclass(frozen=True)
 class Basin:
+    __repr__ = brief_repr
+
     params: Params
     theta1_d: np.ndarray
     phase: np.ndarray

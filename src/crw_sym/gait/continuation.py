@@ -27,6 +27,7 @@ from ..core.schema import Z_NAMES
 from ..io.results import save
 from ..util import checks
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 from .orbits import (
     AUTONOMOUS,
     Gait,
@@ -54,6 +55,8 @@ class BranchPoint:
     psi of Section 4.1 at the gait's first minimum of L_c [rad] once with_phases has
     computed it (NaN before, and where the gait has no minimum of L_c)."""
 
+    __repr__ = brief_repr
+
     value: float
     z: np.ndarray
     multipliers: np.ndarray
@@ -68,6 +71,8 @@ class BranchPoint:
 @dataclass
 class Branch:
     """The points of one continued n:m gait, in the order they were found."""
+
+    __repr__ = brief_repr
 
     parameter: str
     n: int
@@ -359,6 +364,8 @@ class Continued:
     """One branch of ``continue_with_doublings``: the gait it starts from, how many
     doublings deep it is, the branch, and why a switch at one of its period doublings
     found no doubled gait."""
+
+    __repr__ = brief_repr
 
     start: Gait
     depth: int

@@ -17,6 +17,7 @@ from ..core.descriptors import classify, describe
 from ..core.params import Params
 from ..io.results import save
 from ..util import checks
+from ..util.reprs import brief_repr
 from .recorded import recorded_run
 
 #: Parameters a quasi-static sweep may vary.
@@ -30,6 +31,8 @@ T_TRANSIENT = 30.0
 @dataclass(frozen=True)
 class Pass:
     """One direction of a quasi-static sweep: per value, the label and the mean f_w."""
+
+    __repr__ = brief_repr
 
     values: np.ndarray
     labels: tuple

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..core.params import Params
+from ..util.reprs import brief_repr
 from .orbits import GaitError, return_map
 
 #: Impacts per Jacobian (its growth stays far from overflow at any exponent seen).
@@ -64,6 +65,8 @@ class Exponent:
     steps : int
         Impacts measured (of the last measurement, BURN_IN not counted).
     """
+
+    __repr__ = brief_repr
 
     value: float
     error: float

@@ -19,10 +19,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..core import kernel
-from ..core.descriptors import N_PSI, step_length
+from ..core.descriptors import N_PSI, PSI_READING, psi_field, step_length
 from ..core.params import Params
 from ..core.simulate import drive_mode, simulate
 from ..util import checks
+from ..util.reprs import brief_repr
 
 #: Longest step, impact to impact, that the return map integrates before it gives up [s]
 #: (not sweep.MAX_STEP_TIME, the time budget per recorded step of a sweep run).
@@ -157,6 +158,8 @@ class Gait:
         n:m gait, whose period is m / f_c.
     """
 
+    __repr__ = brief_repr
+
     params: Params
     n: int
     m: int
@@ -188,13 +191,17 @@ class Gait:
         """Every Floquet multiplier inside the unit circle."""
         return bool(np.max(np.abs(self.multipliers)) < 1.0)
 
-    def psi(self) -> list[float]:
-        """The phase differences of Section 4.1 over the gait's n steps [rad] (phases())."""
-        return phases(self.params, self.z, self.n, self.m)
+    def psi(self, reading: str = PSI_READING) -> list[float]:
+        """The phase differences of Section 4.1 over the gait's n steps [rad], in
+        [-pi, pi), under the mid-stance ``reading`` (descriptors.MID_STANCE; default
+        "vertical", the figures'): phases()."""
+        return phases(self.params, self.z, self.n, self.m, reading)
 
 
-def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
-    """psi of Section 4.1 [rad] for every minimum of L_c in the n steps of the n:m gait
+def phases(params: Params, z: ArrayLike, n: int, m: int,
+           reading: str = PSI_READING) -> list[float]:
+    """psi of Section 4.1 [rad], in [-pi, pi), under the mid-stance ``reading``
+    (descriptors.MID_STANCE) for every minimum of L_c in the n steps of the n:m gait
     through z, step by step, by simulating one period m / f_c from z (general path); its n
     steps for an autonomous gait (AUTONOMOUS), whose m is not used."""
     x0, t0 = params.state_after_impact(np.asarray(z, dtype=float))
@@ -202,7 +209,7 @@ def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
     run = simulate(params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
                    atol=1e-12, max_steps=n, exact_tracking=False)
     d = run.describe()
-    return [float(d[f"psi_{i + 1}"][k]) for k in range(len(run.steps))
+    return [float(d[psi_field(i + 1, reading)][k]) for k in range(len(run.steps))
             for i in range(min(d["n_tc"][k], N_PSI))]
 
 

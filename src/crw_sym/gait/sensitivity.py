@@ -35,6 +35,7 @@ from ..core import kernel
 from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
+from ..util.reprs import brief_repr
 from .orbits import LONGEST_STEP, Gait, find_gait
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
@@ -158,6 +159,8 @@ class Sensitivity:
         The path the gait is re-solved on by multiplier_gradient().
     """
 
+    __repr__ = brief_repr
+
     gait: Gait
     parameters: tuple[str, ...]
     dz_dp: np.ndarray
@@ -166,8 +169,10 @@ class Sensitivity:
     extrema: dict[str, Extremum]
     exact_tracking: bool
 
-    def gradient(self, name: str) -> np.ndarray:
-        """d(name)/d(parameters), (k,), for a name of QUANTITIES.
+    def gradient(self, name: str) -> dict[str, float]:
+        """d(name)/d(p) for a name of QUANTITIES, keyed by parameter (``parameters``), in
+        the quantity's unit per the parameter's (Params.RANGES); ``gradients[name]`` is
+        the same as an array in the order of ``parameters``.
 
         Raises
         ------
@@ -176,7 +181,7 @@ class Sensitivity:
         """
         if name not in self.gradients:
             raise KeyError(f"{name!r}: not a gait quantity; one of {', '.join(QUANTITIES)}")
-        return self.gradients[name]
+        return dict(zip(self.parameters, map(float, self.gradients[name])))
 
     def multiplier_gradient(self, relative_step: float = 1e-3) -> np.ndarray:
         """d|mu_max|/d(parameters), (k,): the largest Floquet multiplier modulus's

@@ -20,6 +20,7 @@ from ..io.results import save
 from ..util import checks
 from ..util.executors import run_batches
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 from .continuation import MAX_POINTS, continue_gait, correct, progress_bar, tangent
 from .orbits import Gait, GaitError, gait_residual, reduce_time
 from .recorded import outcome, run_point
@@ -36,6 +37,8 @@ GRID = (31, 21)
 @dataclass
 class FoldCurve:
     """Points (f_c, q) of one fold curve, with z at each."""
+
+    __repr__ = brief_repr
 
     second: str
     f_c: list
@@ -198,6 +201,8 @@ def brute_force(params: Params, second: str, f_c, q, *, t_transient: float = 100
 class Tongue:
     """The edges of n:m entrainment in (f_c, ``second``): the gait they were found from,
     the fold curves, and the brute-force labels[i, j] at (f_c[i], q[j])."""
+
+    __repr__ = brief_repr
 
     gait: Gait
     second: str

@@ -25,7 +25,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from ..core.descriptors import N_PSI, STEP_FIELDS
+from ..core.descriptors import MID_STANCE, N_PSI, STEP_FIELDS, psi_field
 from ..core.params import LIMITS, RANGES
 from ..util.files import atomic_output
 
@@ -39,11 +39,11 @@ FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "text"),
          "n": ("", "integer"), "m": ("", "integer"), "k": ("", "integer"),
          "t_start": ("s", "real"), "t_impact": ("s", "real"), "T": ("s", "real"),
-         "f_w": ("Hz", "real"), "t_w": ("s", "real"), "n_tc": ("", "integer"),
-         **{f"psi_{i + 1}": ("rad", "real") for i in range(N_PSI)},
+         "f_w": ("Hz", "real"), "n_tc": ("", "integer"),
+         **{f"t_w_{reading}": ("s", "real") for reading in MID_STANCE},
+         **{psi_field(i + 1, reading): ("rad", "real")
+            for reading in MID_STANCE for i in range(N_PSI)},
          "speed": ("m/s", "real"), "lambda2_min": ("N", "real"),
-         "t_w_vertical": ("s", "real"),
-         **{f"psi_vertical_{i + 1}": ("rad", "real") for i in range(N_PSI)},
          "rotation": ("steps per forcing period", "real"), "walking_speed": ("m/s", "real"),
          "lyapunov": ("1/step", "real"), "lyapunov_error": ("1/step", "real"),
          "gait": ("", "text"), "sensitive": ("", "integer"), "confirmed_outcome": ("", "text"),

@@ -2,12 +2,12 @@
 
 The store holds the sweep's identity (the procedure's shared parameters, see
 Procedure.identity) and the code version (STORE_VERSION: CODE_VERSION, a hash of
-generated/ and the kernel's C, with the package version). A sweep reopening the store
-with another identity or code version is refused before anything is written, and so is
-any file that is not a crw store. Runs are keyed by their point (m_c and the varied
-value), so a resumed or extended sweep computes only the points the store lacks. In the
-file the varied value's column is named after its parameter (f_c, phi: the identity's
-``varied``); runs() and steps() give it as ``value``, as RUN_FIELDS names it.
+generated/ and the kernel's C, with the package version and the tables' layout). A sweep
+reopening the store with another identity or code version is refused before anything is
+written, and so is any file that is not a crw store. Runs are keyed by their point (m_c
+and the varied value), so a resumed or extended sweep computes only the points the store
+lacks. In the file the varied value's column is named after its parameter (f_c, phi: the
+identity's ``varied``); runs() and steps() give it as ``value``, as RUN_FIELDS names it.
 
 One writer at a time: a writer holds an exclusive lock on the file (flock, released
 by the system when the process ends, however it ends); a second writer waits for it.
@@ -27,8 +27,12 @@ from ..core.kernel import CODE_VERSION
 from ..core.schema import OPTIONAL_FIELDS, POINT_FIELDS, RUN_FIELDS
 from ..util.version import VERSION as __version__
 
-#: What a store's code version is: the kernel's hash and the package version.
-STORE_VERSION = f"{CODE_VERSION}+{__version__}"
+#: The layout of the tables, raised whenever their columns change (2: psi named by its
+#: reading of mid-stance, psi_vertical_i and psi_floor_i, and wrapped to [-pi, pi)).
+STORE_LAYOUT = 2
+
+#: What a store's code version is: the kernel's hash, the package version and the layout.
+STORE_VERSION = f"{CODE_VERSION}+{__version__}+layout{STORE_LAYOUT}"
 
 _SQL_TYPE = {float: "REAL", str: "TEXT", int: "INTEGER"}
 

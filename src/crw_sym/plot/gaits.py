@@ -5,7 +5,7 @@ Every function takes an optional ``fig=`` (or ``ax=``) to draw into, writes ``pa
 (and its PDF with ``pdf``) when given, and returns the figure."""
 import numpy as np
 
-from ..core.descriptors import MID_STANCE
+from ..core.descriptors import PSI_READING, PSI_WINDOW, psi_field
 from .drawing import legend_below, new_figure, save
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
@@ -134,13 +134,13 @@ PSI_LABEL = {"vertical": r"$\psi$ [rad], $t_w$: $\theta_1 = 0$ (CoM highest)",
              "floor": r"$\psi$ [rad], $t_w$: $\theta_1 = \phi$ (farthest from floor)"}
 
 
-def phase(store, path=None, *, title, pdf=False, fig=None, psi="vertical"):
+def phase(store, path=None, *, title, pdf=False, fig=None, psi=PSI_READING):
     """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
     minimum of a step as a circle, the second as a cross (Fig 7's two phases); the runs
     of sensitive outcome marked. ``psi`` is the reading of mid-stance t_w
     (descriptors.MID_STANCE): "vertical" (theta1 = 0, the default: it reproduces the
-    paper's figures) or "floor" (theta1 = phi, the text's definition)."""
-    prefix = MID_STANCE[psi][1]
+    paper's figures) or "floor" (theta1 = phi, the text's definition); the axis spans
+    descriptors.PSI_WINDOW."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
@@ -148,11 +148,12 @@ def phase(store, path=None, *, title, pdf=False, fig=None, psi="vertical"):
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         if cols:
             sel = cols["m_c"] == m_c
-            ax.plot(cols["value"][sel], cols[f"{prefix}_1"][sel], "o", mfc="none", ms=3,
+            ax.plot(cols["value"][sel], cols[psi_field(1, psi)][sel], "o", mfc="none", ms=3,
                     mew=0.6, color="C0", label=r"$\psi$ of $t_{c1}$")
-            ax.plot(cols["value"][sel], cols[f"{prefix}_2"][sel], "x", ms=3, mew=0.6,
+            ax.plot(cols["value"][sel], cols[psi_field(2, psi)][sel], "x", ms=3, mew=0.6,
                     color="C3", label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
+        ax.set_ylim(*PSI_WINDOW)
         _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, PSI_LABEL[psi], varied)
     return _finish(fig, axes, runs, path, pdf)
@@ -213,7 +214,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
         cols, _ = _columns(sweep)
         if cols:
             sel = cols["m_c"] == base.m_c
-            for ax, name in ((axes[1], "f_w"), (axes[2], "psi_1")):
+            for ax, name in ((axes[1], "f_w"), (axes[2], psi_field(1))):
                 ax.plot(cols["value"][sel], cols[name][sel], "o", mfc="none", ms=3, mew=0.5,
                         color="0.6", label="brute-force sweep")
     marks = {"fold": "s", "period_doubling": "D", "neimark_sacker": "*"}

@@ -6,6 +6,7 @@ import hashlib
 
 import numpy as np
 
+from ..core.descriptors import PSI_READING
 from ..sweep import model_series
 from . import redraw
 from .drawing import legend_below, new_figure, save
@@ -93,6 +94,10 @@ def fig5(table, runs, path=None, *, pdf=False, fig=None):
     return _written(fig, path, pdf)
 
 
+#: Fig 8's mid-stance, in the reading of Fig 7 (descriptors.PSI_READING).
+T_W_LABEL = {"vertical": r"$t_w$ ($\theta_1 = 0$)",
+             "floor": r"$t_w$ ($\theta_1 = \phi$)"}[PSI_READING]
+
 #: Fig 8's markers of the two minima of L_c: as Fig 7's circle and cross.
 TC_STYLE = {"t_c1": ("o", ":", "C0"), "t_c2": ("x", "-.", "C3")}
 
@@ -108,7 +113,7 @@ def fig8(table, marks, path=None, *, pdf=False, fig=None):
     a2.plot(table["t"], table["L_c"], color="k", lw=1)
     a2.set_ylabel(r"$L_c$ [m]")
     for i, ax in enumerate((a1, a2)):
-        ax.axvline(when["t_w"], color="0.4", ls="--", lw=0.8, label="$t_w$")
+        ax.axvline(when["t_w"], color="0.4", ls="--", lw=0.8, label=T_W_LABEL)
         for name, (_, style, color) in TC_STYLE.items():
             if name in when:
                 ax.axvline(when[name], color=color, ls=style, lw=0.8)

@@ -7,9 +7,11 @@ with their section, and each is set against the model's number with a verdict:
 gives it within one grid step, "differs" otherwise. `crw report` writes the
 document; tests/test_docs.py fails when the committed one no longer matches.
 """
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..core.descriptors import MID_STANCE, psi_field
 from ..io.store import Store
 from ..sweep.summary import mass_summary
 from ..util.files import atomic_output, check_output
@@ -35,10 +37,12 @@ def summaries(out):
 def _psi_crossings(runs, steps, m_c):
     """Where psi of the first minimum of L_c, averaged over each 1:1 run, first changes
     sign along the grid, under each reading of mid-stance: {"floor": value or None,
-    "vertical": ...} (linear interpolation between the two runs either side)."""
+    "vertical": ...} (linear interpolation between the two runs either side; a jump of
+    more than pi is psi wrapping at the edge of [-pi, pi), not a crossing)."""
     locked = {r["value"] for r in runs if r["m_c"] == m_c and r["entrainment"] == "1:1"}
     out = {}
-    for reading, column in (("floor", "psi_1"), ("vertical", "psi_vertical_1")):
+    for reading in MID_STANCE:
+        column = psi_field(1, reading)
         mean = {}
         for s in steps:
             if s["m_c"] == m_c and s["value"] in locked and s[column] is not None:
@@ -46,7 +50,8 @@ def _psi_crossings(runs, steps, m_c):
         xs = sorted(mean)
         ys = [sum(mean[x]) / len(mean[x]) for x in xs]
         out[reading] = next((x0 + (x1 - x0) * y0 / (y0 - y1) for x0, x1, y0, y1 in
-                             zip(xs, xs[1:], ys, ys[1:]) if (y0 < 0) != (y1 < 0)), None)
+                             zip(xs, xs[1:], ys, ys[1:])
+                             if (y0 < 0) != (y1 < 0) and abs(y1 - y0) < math.pi), None)
         out[f"{reading}_range"] = (min(ys), max(ys)) if ys else None
     return out
 
@@ -177,7 +182,7 @@ def _points(spans, step):
 def _psi_section(s):
     lines = ["## psi: the text's reading of mid-stance and the figures'", "",
              "Section 4.1 takes t_w where the body's CoM is farthest from the floor "
-             "(theta1 = phi, `psi_1`); Figs 7 and 11 are drawn here with t_w where it is "
+             "(theta1 = phi, `psi_floor_1`); Figs 7 and 11 are drawn here with t_w where it is "
              "highest in the vertical (theta1 = 0, `psi_vertical_1`), the reading that "
              "gives the sign pattern the text describes for them (psi > 0 below the natural "
              "frequency, negative above). Both are derived in derive/mid_stance.py. Mean psi "

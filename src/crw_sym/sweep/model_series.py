@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core import kernel
+from ..core.descriptors import MID_STANCE, PSI_READING
 from ..core.params import Params
 from ..core.simulate import simulate
 from ..io import results
@@ -65,7 +66,8 @@ def fig5_runs(t_end=20.0):
 
 def fig8_step(n=400):
     """Fig 8: one steady step of the 1:2 gait (FIG8): theta1 and L_c at n times inside
-    it (from its start), and the step's t_w, t_c1, t_c2 and T.
+    it (from its start), and the step's t_w (the reading of Fig 7,
+    descriptors.PSI_READING), t_c1, t_c2 and T.
 
     Raises
     ------
@@ -80,7 +82,7 @@ def fig8_step(n=400):
     t0, t1 = step["t_start"], step["t_impact"]
     t = np.linspace(t0, t1, n + 2)[1:-1]                     # inside the stance
     dense = simulate(p, t1, t_samples=t)
-    marks = {"t_w": step["t_w"] - t0, "T": t1 - t0}
+    marks = {"t_w": step[MID_STANCE[PSI_READING]] - t0, "T": t1 - t0}
     marks.update({f"t_c{i + 1}": tc - t0 for i, tc in enumerate(step["t_c"][:step["n_tc"]])})
     return ({"t": t - t0, "theta1": dense.sample("theta1"), "L_c": dense.sample("L_c")},
             {"name": np.array(list(marks)), "time": np.array(list(marks.values()))})
