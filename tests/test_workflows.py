@@ -167,4 +167,5 @@ def test_a_branchs_psi_is_computed_once_and_saved_with_it(tmp_path):
         want = phases(Params(f_c=q.value, m_c=0.1), q.z, 1, 1)[0]
         assert q.psi == want
     saved = load(save_branch(branch, p, tmp_path / "b.sqlite"))
-    np.testing.assert_array_equal(saved.tables["points"]["psi"], [q.psi for q in branch.points])
+    np.testing.assert_array_equal(saved.tables["points"]["psi_vertical"],
+                                  [q.psi for q in branch.points])

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.descriptors import PSI_READING
 from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..io.results import save
@@ -52,7 +53,8 @@ CONTINUABLE = ("f_c", "phi", "m_c", "A_m", "k", "c", "L_0", "phase_0")
 class BranchPoint:
     """One corrected point: the parameter value, z, the multipliers, its type
     ("regular", "fold", "period_doubling", "neimark_sacker", or "end: <reason>"), and
-    psi of Section 4.1 at the gait's first minimum of L_c [rad] once with_phases has
+    psi of Section 4.1 at the gait's first minimum of L_c [rad] in [-pi, pi) under
+    the vertical reading of mid-stance (descriptors.PSI_READING) once with_phases has
     computed it (NaN before, and where the gait has no minimum of L_c)."""
 
     __repr__ = brief_repr
@@ -339,8 +341,8 @@ def with_phases(branch: Branch, base: Params) -> Branch:
 def save_branch(branch: Branch, base: Params, path) -> Path:
     """Write ``branch`` (continued from the parameters ``base``) as a saved result
     (results.save, kind "branch"): table ``points``, one row per point with its parameter
-    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability, psi [rad]
-    (with_phases) and the Floquet multipliers (mu<k>_re, mu<k>_im).
+    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability, psi_vertical
+    [rad] (with_phases) and the Floquet multipliers (mu<k>_re, mu<k>_im).
 
     Returns
     -------
@@ -351,7 +353,7 @@ def save_branch(branch: Branch, base: Params, path) -> Path:
     columns = {"value": [q.value for q in points],
                **{name: [q.z[k] for q in points] for k, name in enumerate(Z_NAMES)},
                "kind": [q.kind for q in points], "stable": [q.stable for q in points],
-               "psi": [q.psi for q in points]}
+               f"psi_{PSI_READING}": [q.psi for q in points]}
     for k in range(len(points[0].multipliers) if points else 0):
         columns[f"mu{k}_re"] = [q.multipliers[k].real for q in points]
         columns[f"mu{k}_im"] = [q.multipliers[k].imag for q in points]

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..core.descriptors import STEP_FIELDS, classify, describe
+from ..core.descriptors import PSI_READING, STEP_FIELDS, classify, describe
 from ..core.schema import Z_NAMES
 
 
@@ -49,10 +49,12 @@ def run(r) -> dict:
 
 def gait(g) -> dict:
     """An orbits.Gait: z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], period [s], f_w
-    [Hz], speed [m/s], psi [rad], the Floquet multipliers as [re, im], stability and
-    Newton's residuals."""
+    [Hz], speed [m/s], psi_vertical [rad] (descriptors.PSI_READING), the Floquet
+    multipliers as [re, im], stability and Newton's
+    residuals."""
     return {"params": g.params.record(), "n": g.n, "m": g.m, "z": dict(zip(Z_NAMES, g.z)),
-            "period": g.period, "f_w": g.f_w, "speed": g.speed, "psi": g.psi(),
+            "period": g.period, "f_w": g.f_w, "speed": g.speed,
+            f"psi_{PSI_READING}": g.psi(),
             "multipliers": g.multipliers, "stable": g.stable, "residuals": g.residuals}
 
 

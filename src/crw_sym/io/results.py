@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.descriptors import STEP_FIELDS, describe
+from ..core.descriptors import PSI_READING, STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..util.files import atomic_output
@@ -178,5 +178,5 @@ def save_gait(gait, path) -> Path:
         "z": {**{name: [v] for name, v in zip(Z_NAMES, gait.z)}, "period": [gait.period],
               "f_w": [gait.f_w], "speed": [gait.speed]},
         "multipliers": {"re": mu.real, "im": mu.imag},
-        "psi": {"psi": np.asarray(gait.psi(), float)}}, n=gait.n, m=gait.m,
+        "psi": {f"psi_{PSI_READING}": np.asarray(gait.psi(), float)}}, n=gait.n, m=gait.m,
         stable=bool(gait.stable))
