@@ -6,6 +6,9 @@ BIN := $(VENV)/bin
 SOURCES := pyproject.toml setup.py build_ext.py $(wildcard generated/*) \
 	$(wildcard src/crw_sym/_c/*.c src/crw_sym/_c/*.h)
 RUNTIME := $(VENV)/.installed-runtime
+# The folder of the sweep's stores and figures (tests/test_readme.py runs `make sweep` into
+# a folder of its own with OUT=...).
+OUT ?= out
 TESTING := $(VENV)/.installed-test
 C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c generated/crw_sensitivity.c
 
@@ -52,7 +55,7 @@ derive: $(TESTING)
 # (PNG at 300 dpi and PDF).
 # Stores of an older code version are renamed aside, not reused and not deleted.
 sweep: $(RUNTIME)
-	$(BIN)/crw sweep --out out --set-aside-stale --pdf
+	$(BIN)/crw sweep --out $(OUT) --set-aside-stale --pdf
 
 # The design questions of issue 14 answered (minutes): docs/questions.json.
 design: $(RUNTIME)
@@ -61,11 +64,11 @@ design: $(RUNTIME)
 # docs/results.md from the stores of `make sweep` and the answers of `make design`
 # (tests/test_docs.py holds it).
 report: sweep
-	$(BIN)/crw report --out out --doc docs/results.md --answers docs/questions.json
+	$(BIN)/crw report --out $(OUT) --doc docs/results.md --answers docs/questions.json
 
 # Redraw every figure from the stores in out/ without recomputing.
 figures: $(RUNTIME)
-	$(BIN)/crw plot --out out --pdf
+	$(BIN)/crw plot --out $(OUT) --pdf
 
 # heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
 # Prints the tables and writes them to docs/performance.md (machine, commit, date);

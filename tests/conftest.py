@@ -21,8 +21,9 @@
 - test_design, test_design_cli: the design optimiser on problems with known answers
   (the active limit, its KKT multiplier against a finite difference), its determinism
   and its refusals; `crw optimize` and `crw pareto` end to end (marker ``workflow``).
-- test_cli, test_workflows, test_dask, test_docs, test_examples: the command line, the
-  workflows, the generated docs and the examples end to end (marker ``workflow``);
+- test_cli, test_workflows, test_dask, test_docs, test_examples, test_readme: the command
+  line, the workflows, the generated docs, the examples and every line of the README end
+  to end (marker ``workflow``); test_reprs: the result objects' reprs;
   test_hostile_inputs, test_properties, test_files, test_progress: bad input, random
   input, outputs that are never destroyed.
 
@@ -36,9 +37,24 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).with_name("support")))
 
+
+@pytest.fixture(scope="session")
+def sweep_stores(tmp_path_factory):
+    """The stores of `make sweep` (procedures A, B and P on their defaults), computed once
+    for the tests of the documents and of the README."""
+    from crw_sym.report.findings import PROCEDURES
+    from crw_sym.sweep.engine import run_sweep
+    from crw_sym.sweep.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
+    out = tmp_path_factory.mktemp("sweep")
+    for name in PROCEDURES:
+        run_sweep(procedure(name), out / f"{name}.sqlite", masses=DEFAULT_MASSES[name],
+                  base=DEFAULT_BASE[name], progress=False)
+    return out
+
 #: Modules whose every test is a command-line workflow end to end, and single tests that
 #: run the command line in processes of their own.
-WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues", "test_design_cli"}
+WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues", "test_design_cli",
+                    "test_readme"}
 WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once",
                   "test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly"}
 #: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.

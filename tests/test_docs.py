@@ -5,21 +5,9 @@ import pytest
 
 from crw_sym.design import answers
 from crw_sym.plot import answers as answer_figures
-from crw_sym.report.findings import PROCEDURES, document, summaries
-from crw_sym.sweep.engine import run_sweep
-from crw_sym.sweep.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
+from crw_sym.report.findings import document, summaries
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
-
-
-@pytest.fixture(scope="module")
-def sweep_stores(tmp_path_factory):
-    """The stores of `make sweep` (procedures A, B and P on their defaults)."""
-    out = tmp_path_factory.mktemp("sweep")
-    for name in PROCEDURES:
-        run_sweep(procedure(name), out / f"{name}.sqlite", masses=DEFAULT_MASSES[name],
-                  base=DEFAULT_BASE[name], progress=False)
-    return out
 
 
 ANSWERS = DOCS / "questions.json"

@@ -124,7 +124,8 @@ def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
 
 def test_the_model_series_are_computed_once_per_code_version_and_module(tmp_path, monkeypatch):
     calls = []
-    monkeypatch.setattr(model_series, "compute", lambda: calls.append(1) or {"x": {"y": [1.0]}})
+    monkeypatch.setattr(model_series, "compute",
+                        lambda base: calls.append(1) or {"x": {"y": [1.0]}})
     assert model_series.load_or_compute(tmp_path)[1] is True
     tables, computed = model_series.load_or_compute(tmp_path)
     assert not computed and list(tables["x"]["y"]) == [1.0] and len(calls) == 1

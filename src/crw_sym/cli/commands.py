@@ -159,8 +159,11 @@ def cmd_basin(args):
 
 
 def cmd_report(args):
-    from ..report.findings import write_report
+    from ..report.findings import find_answers, write_report
+    _, left_out = find_answers(args.doc, args.answers)
     print(f"written: {write_report(args.out, args.doc, args.answers)}")
+    if left_out:
+        print(left_out)
 
 
 def cmd_questions(args):

@@ -238,7 +238,8 @@ def _parser():
                     help="the document to write (default docs/results.md)")
     rp.add_argument("--answers", type=Path, default=None,
                     help="the saved answers of `crw questions` to add as the design "
-                    "section (default: none)")
+                    "section (default: questions.json beside --doc where it exists; "
+                    "without it the design section is left out, and the report says so)")
 
     qu = sub.add_parser("questions", help="answer the design questions of issue 14",
                         parents=[_common()],

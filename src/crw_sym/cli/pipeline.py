@@ -5,6 +5,7 @@ import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
+from ..core.descriptors import PSI_READING
 from ..core.params import Params
 from ..io.export import write_csv
 from ..io.store import Store, set_aside_if_stale
@@ -18,7 +19,7 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
                      rtol: float = engine.RTOL, workers: int | None = None, executor=None,
                      progress: bool = True, set_aside_stale: bool = False,
                      figures: bool = True, pdf: bool = False,
-                     psi: str = "vertical") -> Iterator[str]:
+                     psi: str = PSI_READING) -> Iterator[str]:
     """`crw sweep`: each job run into ``out/NAME.sqlite`` and exported to ``out/NAME.csv``,
     its summary per m_c, then every figure; yields the report, line by line.
 

@@ -48,8 +48,11 @@ def _panels(masses, title, fig=None, below=False):
 
 
 def _finish(fig, axes, runs, path, pdf):
-    """The x range of every panel the procedure's whole grid (as the paper's axes),
-    one legend below the panels, the files written; returns ``fig``."""
+    """The x range of every panel the procedure's whole grid (as the paper's axes), a
+    lone panel without its letter, one legend below the panels, the files written;
+    returns ``fig``."""
+    if len(axes) == 1:
+        axes[0].set_title(axes[0].get_title().removeprefix("(a) "))
     values = [r["value"] for r in runs]
     if values:
         lo, hi = min(values), max(values)
@@ -83,15 +86,29 @@ GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"col
               "converging": {"color": "C2", "mfc": "none"}}
 
 
+#: The Lyapunov panels are linear within this of 0 [1/step], logarithmic beyond.
+LYAPUNOV_LINEAR = 0.01
+
+
 def _lyapunov_panel(ax, below, runs, m_c, varied):
     """In ``below``, the panel under ``ax``: the largest Lyapunov exponent of the return
-    map along each unlocked run, with its error (lyapunov.py), by its verdict."""
+    map along each unlocked run, with its error (lyapunov.py), by its verdict; on a
+    symmetric log scale, linear within LYAPUNOV_LINEAR of 0, so that one chaotic run
+    does not flatten the rest; a note where no run of the mass is unlocked."""
+    unlocked = 0
     for kind, style in GAIT_STYLE.items():
         mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
+        unlocked += len(mine)
         if mine:
             below.errorbar([r["value"] for r in mine], [r["lyapunov"] for r in mine],
                            yerr=[r["lyapunov_error"] for r in mine], fmt="o", ms=3, lw=0.6,
                            label=f"Lyapunov exponent: {kind}", **style)
+    if unlocked:
+        below.set_yscale("symlog", linthresh=LYAPUNOV_LINEAR)
+    else:
+        below.text(0.5, 0.5, "no unlocked run: every run locked or failed", ha="center",
+                   va="center", transform=below.transAxes, fontsize=8, color="0.3")
+        below.set_yticks([0.0])
     below.axhline(0, color="k", lw=0.5)
     below.set_ylabel("Lyapunov exp.\n[1/step]", fontsize=8)
     below.set_xlabel(LABEL.get(varied, varied))
@@ -159,6 +176,12 @@ def phase(store, path=None, *, title, pdf=False, fig=None, psi=PSI_READING):
     return _finish(fig, axes, runs, path, pdf)
 
 
+#: Fig 9's failures: the run's status (the word the command line prints), its marker (the
+#: paper's), colour and legend.
+FAILURES = (("fell_backward", "x", "C0", "fell backward"),
+            ("lift_off", "^", "C3", r"lift off ($\lambda_2 \leq 0$)"))
+
+
 def failures(store, path=None, *, title, pdf=False, fig=None):
     """Fig 9: the cause of every unsteady gait against the varied parameter, at the
     time it happened: x falling backward, filled triangle lift-off (lambda2 <= 0), as the
@@ -170,12 +193,11 @@ def failures(store, path=None, *, title, pdf=False, fig=None):
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         mine = [r for r in runs if r["m_c"] == m_c]
         counts = []
-        for status, marker, color, label in (("fell_backward", "x", "C0", "falling backward"),
-                                             ("lift_off", "^", "C3", r"negative $\lambda_2$")):
+        for status, marker, color, label in FAILURES:
             x = [r["value"] for r in mine if r["status"] == status]
             y = [r["t_final"] for r in mine if r["status"] == status]
             ax.plot(x, y, marker, color=color, ms=4, label=label)
-            counts.append(f"{len(x)} {'x' if marker == 'x' else '▲'}")
+            counts.append(f"{len(x)} {status.replace('_', ' ')}")
         _decorate(ax, i, m_c, "time of failure [s]", varied, f": {', '.join(counts)}")
     return _finish(fig, axes, runs, path, pdf)
 

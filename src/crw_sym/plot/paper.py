@@ -2,11 +2,13 @@
 Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8, drawn from
 what model_series computed once. Every figure is drawn only when its inputs changed
 (redraw.py)."""
+import dataclasses
 import hashlib
 
 import numpy as np
 
 from ..core.descriptors import PSI_READING
+from ..core.params import PROTOTYPE, Params
 from ..sweep import model_series
 from . import redraw
 from .drawing import legend_below, new_figure, save
@@ -17,6 +19,19 @@ PANELS = "abcdefghijklmnopqrstuvwxyz"
 def _letter(ax, i):
     """The paper's panel letter, "(a)", at the panel's upper left, outside the data."""
     ax.set_title(f"({PANELS[i]})", loc="left", fontsize=10, fontweight="bold")
+
+
+def setting(params, *, shown=("f_c", "m_c")):
+    """The parameters of a model figure in words: the ``shown`` ones with their units,
+    then "Table 1" and whatever else differs from it ("Table 1, A_m = 0.04")."""
+    table_1 = model_series.TABLE_1
+    named = {"f_c": ("$f_c$", "Hz"), "m_c": ("$m_c$", "kg"), "phi": (r"$\phi$", "rad")}
+    words = [f"{named[n][0]} = {getattr(params, n):g} {named[n][1]}" for n in shown]
+    other = [f"{f.name} = {getattr(params, f.name):g}" if isinstance(getattr(params, f.name),
+             float) else f"{f.name} = {getattr(params, f.name)}"
+             for f in dataclasses.fields(params)
+             if f.name not in shown and getattr(params, f.name) != getattr(table_1, f.name)]
+    return ", ".join(words + ["Table 1" + (" with " + ", ".join(other) if other else "")])
 
 
 def _written(fig, path, pdf):
@@ -60,9 +75,9 @@ ROWS = {"theta1": r"$\theta_1$ [rad]", "L_c": r"$L_c$ [m]", "e": r"$L_d - L_c$ [
         "L_c_d": r"$\dot L_c$ [m/s]", "u": r"$u$ [N]", "lambda2": r"$\lambda_2$ [N]"}
 
 
-def time_series(table, f_c, path=None, *, number, pdf=False, fig=None):
+def time_series(table, params, path=None, *, number, pdf=False, fig=None):
     """Figs 3 and 4 (``number``): (a) theta1, (b) L_c, (c) the tracking error, (d) L_c-dot,
-    (e) u, (f) lambda2 against t at f_c, from model_series.series's ``table``."""
+    (e) u, (f) lambda2 against t at ``params``, from model_series.series's ``table``."""
     fig = fig or new_figure(7, 11)
     axes = fig.subplots(len(ROWS), 1, sharex=True)
     for i, (ax, (name, label)) in enumerate(zip(axes, ROWS.items())):
@@ -71,13 +86,13 @@ def time_series(table, f_c, path=None, *, number, pdf=False, fig=None):
         ax.grid(alpha=0.3)
         _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"Fig {number}: simulation at $f_c$ = {f_c:g} Hz (Table 1, Eq 27 start)")
+    fig.suptitle(f"Fig {number}: from Eq (27)'s start, {setting(params)}")
     return _written(fig, path, pdf)
 
 
-def fig5(table, runs, path=None, *, pdf=False, fig=None):
-    """Fig 5: theta1 against t at the three f_c of model_series.F_C_FIG5, panels (a)-(c),
-    each titled with how its run ended."""
+def fig5(table, runs, params=model_series.TABLE_1, path=None, *, pdf=False, fig=None):
+    """Fig 5: theta1 against t at the three f_c of model_series.F_C_FIG5 (``params``
+    otherwise), panels (a)-(c), each titled with how its run ended."""
     fig = fig or new_figure(7, 7.5)
     axes = fig.subplots(len(runs["f_c"]), 1, sharex=True, sharey=True)
     for i, (ax, f_c, status, t_final) in enumerate(zip(axes, runs["f_c"], runs["status"],
@@ -90,7 +105,7 @@ def fig5(table, runs, path=None, *, pdf=False, fig=None):
         ax.grid(alpha=0.3)
         _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle("Fig 5: three consecutive values of $f_c$")
+    fig.suptitle(f"Fig 5: three consecutive values of $f_c$; {setting(params, shown=('m_c',))}")
     return _written(fig, path, pdf)
 
 
@@ -102,7 +117,7 @@ T_W_LABEL = {"vertical": r"$t_w$ ($\theta_1 = 0$)",
 TC_STYLE = {"t_c1": ("o", ":", "C0"), "t_c2": ("x", "-.", "C3")}
 
 
-def fig8(table, marks, path=None, *, pdf=False, fig=None):
+def fig8(table, marks, params=None, path=None, *, pdf=False, fig=None):
     """Fig 8: one steady step of theta1 and L_c (model_series.fig8_step), with t_w and the
     minima of L_c marked: t_c1 by a circle, t_c2 by a cross (Fig 7's two phases)."""
     when = dict(zip(marks["name"], marks["time"]))
@@ -125,33 +140,36 @@ def fig8(table, marks, path=None, *, pdf=False, fig=None):
                     color=color, ms=8, mfc="none", mew=1.5,
                     label=f"$t_{{c{name[-1]}}}$ (minimum of $L_c$)")
     a2.set_xlabel("time within the step [s]")
-    p = model_series.FIG8
-    fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s ($f_c$ = {p['f_c']} Hz, "
-                 f"$m_c$ = {p['m_c']} kg, $\\phi$ = 0.07 rad)")
+    p = params or Params(m_c=model_series.FIG8["m_c"], f_c=model_series.FIG8["f_c"])
+    fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s "
+                 f"({setting(p, shown=('f_c', 'm_c', 'phi'))})")
     legend_below(fig, [a1, a2], ncol=3)
     return _written(fig, path, pdf)
 
 
-def draw_model_figures(out, pdf=False):
-    """Figs 1, 2, 3, 4, 5 and 8 into the folder ``out``, each only if its inputs changed
-    (the tables from model_series.load_or_compute); returns the file names drawn now."""
+def draw_model_figures(out, pdf=False, base=model_series.TABLE_1):
+    """Figs 1, 2, 3, 4, 5 and 8 into the folder ``out`` at the parameters ``base`` (but
+    for each figure's f_c and m_c), each only if its inputs changed (the tables from
+    model_series.load_or_compute); returns the file names drawn now."""
     from . import schematic
-    tables, _ = model_series.load_or_compute(out)
+    tables, _ = model_series.load_or_compute(out, base)
+    fig8_params = dataclasses.replace(base, m_c=model_series.FIG8["m_c"],
+                                      f_c=model_series.FIG8["f_c"])
     jobs = {
         "fig1_model.png": (lambda p: schematic.fig1(p, pdf=pdf), ()),
         "fig2_R.png": (lambda p: fig2(tables["fig2"], p, pdf=pdf), ("fig2",)),
-        "fig3.png": (lambda p: time_series(tables["fig3"], model_series.F_C_SERIES["fig3"], p,
-                                           number=3, pdf=pdf), ("fig3",)),
-        "fig4.png": (lambda p: time_series(tables["fig4"], model_series.F_C_SERIES["fig4"], p,
-                                           number=4, pdf=pdf), ("fig4",)),
-        "fig5.png": (lambda p: fig5(tables["fig5"], tables["fig5_runs"], p, pdf=pdf),
+        **{f"{name}.png": (lambda p, name=name, f_c=f_c: time_series(
+            tables[name], dataclasses.replace(base, f_c=f_c), p, number=int(name[-1]),
+            pdf=pdf), (name,)) for name, f_c in model_series.F_C_SERIES.items()},
+        "fig5.png": (lambda p: fig5(tables["fig5"], tables["fig5_runs"], base, p, pdf=pdf),
                      ("fig5", "fig5_runs")),
-        "fig8.png": (lambda p: fig8(tables["fig8"], tables["fig8_marks"], p, pdf=pdf),
-                     ("fig8", "fig8_marks")),
+        "fig8.png": (lambda p: fig8(tables["fig8"], tables["fig8_marks"], fig8_params, p,
+                                    pdf=pdf), ("fig8", "fig8_marks")),
     }
     drawn = []
     for file, (draw, inputs) in jobs.items():
-        key = redraw.digest(file, pdf, [_table_digest(tables[n]) for n in inputs])
+        key = redraw.digest(file, pdf, base.record(),
+                            [_table_digest(tables[n]) for n in inputs])
         if not redraw.fresh(out / file, key, pdf):
             draw(out / file)
             redraw.mark(out / file, key)
@@ -179,11 +197,12 @@ STORE_FIGURES = (
     ("B", "phase", "fig11_psi_vs_phi", r"Fig 11: $\psi$ against $\phi$ (procedure B)"),
     ("B", "failures", "failures_vs_phi", r"cause of unsteady gait against $\phi$ (procedure B)"),
     ("P", "speed", "fig13_prototype_speed",
-     "prototype (Table 2, 3.9 deg): simulated walking speed, cf. Fig 13"),
+     f"prototype (Table 2, $\\phi$ = {PROTOTYPE.phi:.4f} rad): simulated walking speed, "
+     "cf. Fig 13"),
 )
 
 
-def draw_store_figures(out, pdf=False, procedures=None, psi="vertical"):
+def draw_store_figures(out, pdf=False, procedures=None, psi=PSI_READING):
     """Every figure of STORE_FIGURES whose store ``out/NAME.sqlite`` exists (of
     ``procedures`` only, if given) into ``out``, each only if its store's content, its
     title or the drawing code changed; Figs 7 and 11 with psi of the reading ``psi``
@@ -207,13 +226,28 @@ def draw_store_figures(out, pdf=False, procedures=None, psi="vertical"):
     return written
 
 
-def draw_everything(out, pdf=False, procedures=None, psi="vertical"):
-    """The store figures (draw_store_figures), then Figs 1, 2, 3, 4, 5 and 8
-    (draw_model_figures) into the folder ``out``; returns the file names drawn now.
-    Raises FileNotFoundError if there is no folder ``out``."""
+def model_base(out):
+    """The parameters of the model figures: procedure A's (Table 1 at phi = 0.07 rad with
+    the sweep's --set), from the identity of ``out``/A.sqlite; None without that store."""
+    from ..io.store import Store
+    path = out / "A.sqlite"
+    if not path.is_file():
+        return None
+    with Store(path) as store:
+        return Params(**store.identity["params"])
+
+
+def draw_everything(out, pdf=False, procedures=None, psi=PSI_READING):
+    """The store figures (draw_store_figures) of ``procedures`` (default all), then, with
+    procedure A among them and its store in ``out``, Figs 1, 2, 3, 4, 5 and 8 at its
+    parameters (draw_model_figures, model_base) into the folder ``out``: a sweep of B
+    alone draws B's figures alone. Returns the file names drawn now. Raises
+    FileNotFoundError if there is no folder ``out``."""
     if not out.is_dir():
         raise FileNotFoundError(f"out = {str(out)!r}: no such folder (run `crw sweep` first)")
-    return draw_store_figures(out, pdf, procedures, psi) + draw_model_figures(out, pdf)
+    drawn = draw_store_figures(out, pdf, procedures, psi)
+    base = model_base(out) if procedures is None or "A" in procedures else None
+    return drawn + ([] if base is None else draw_model_figures(out, pdf, base))
 
 
 # File names of the other commands' outputs: each writes STEM.sqlite (results.save) and

@@ -253,14 +253,39 @@ def document(s, answers=None, figures=()):
     return "\n".join(lines) + "\n"
 
 
+#: Where the saved answers of the design questions are looked for beside the document.
+ANSWERS = "questions.json"
+
+
+def find_answers(path, answers=None):
+    """The answers to put in the document at ``path``: ``answers`` when given, else
+    ANSWERS beside the document (docs/questions.json) where it exists, so that a report
+    never drops the design section of the one it rewrites; and, when there are none, a
+    sentence saying what is left out and why (else "").
+
+    Returns
+    -------
+    (Path or None, str)
+    """
+    if answers is not None:
+        return Path(answers), ""
+    beside = Path(path).with_name(ANSWERS)
+    if beside.exists():
+        return beside, ""
+    return None, (f"left out: the design section, as there is no {beside} "
+                  "(`make design` or `crw questions` writes it)")
+
+
 def write_report(out, path, answers=None):
-    """Write docs/results.md (``path``) from the stores in ``out`` and, when given, the
-    saved answers of the design questions at ``answers`` (a path) with their figures
-    beside it; returns the path. Nothing is written unless the stores, the answers and
-    every output can be read and written."""
+    """Write docs/results.md (``path``) from the stores in ``out`` and the saved answers
+    of the design questions at ``answers`` (a path; default find_answers: ANSWERS beside
+    the document where it exists) with their figures beside it; returns the path.
+    Nothing is written unless the stores, the answers and every output can be read and
+    written."""
     from ..design.answers import load_answers
     from ..plot.answers import draw, names
     s = summaries(out)
+    answers, _ = find_answers(path, answers)
     found = None if answers is None else load_answers(answers)
     figures = [] if found is None else names(found)
     for target in [path, *[Path(path).parent / name for name in figures]]:

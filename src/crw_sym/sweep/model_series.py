@@ -1,7 +1,10 @@
 """What Figs 2, 3, 4, 5 and 8 show, computed once: Eq (22)'s R over its grid and the
 runs of Section 3 sampled densely, saved in one results file (crw_sym.io.results, kind
-"model_series") beside the sweep's stores. The figures only read it; it is computed
-again only when the code version or this module changes."""
+"model_series") beside the sweep's stores. The runs are of procedure A's parameters (Table
+1 at phi = 0.07 rad, with the sweep's --set: ``base``) at the paper's f_c and m_c. The
+figures only read it; it is computed again only when the code version, this module or
+``base`` changes."""
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +27,8 @@ F_C_FIG5 = (1.85, 1.90, 1.95)
 #: Fig 8: one steady step after this transient, at m_c = 0.1 kg and f_c = 3.5 Hz.
 FIG8 = {"m_c": 0.1, "f_c": 3.5, "t_transient": 100.0}
 SERIES = ("theta1", "L_c", "e", "L_c_d", "u", "lambda2")
+#: Table 1, the parameters of the model series unless a sweep sets others.
+TABLE_1 = Params()
 
 
 def R(alpha, beta):
@@ -45,18 +50,19 @@ def sampled(params, t_end, t0=0.0):
     return simulate(params, t_end, t_samples=np.arange(t0, t_end + SAMPLE_DT / 2, SAMPLE_DT))
 
 
-def series(f_c, t_end=10.0):
+def series(f_c, t_end=10.0, base=TABLE_1):
     """Figs 3 and 4: t, theta1, L_c, the tracking error e, L_c-dot, u and lambda2 at f_c
-    (Table 1 otherwise), and the run."""
-    run = sampled(Params(f_c=f_c), t_end)
+    (``base`` otherwise: Table 1 by default), and the run."""
+    run = sampled(replace(base, f_c=f_c), t_end)
     return {"t": run.sample("t"), **{n: run.sample(n) for n in SERIES}}, run
 
 
-def fig5_runs(t_end=20.0):
-    """Fig 5: theta1 at each f_c of F_C_FIG5 (one long table), and each run's outcome."""
+def fig5_runs(t_end=20.0, base=TABLE_1):
+    """Fig 5: theta1 at each f_c of F_C_FIG5 (one long table; ``base`` otherwise), and
+    each run's outcome."""
     rows, outcomes = [], []
     for f_c in F_C_FIG5:
-        run = sampled(Params(f_c=f_c), t_end)
+        run = sampled(replace(base, f_c=f_c), t_end)
         rows.append((np.full(run.samples.shape[0], f_c), run.sample("t"), run.sample("theta1")))
         outcomes.append((f_c, run.status, run.t_final))
     f, t, th = (np.concatenate(c) for c in zip(*rows))
@@ -64,8 +70,9 @@ def fig5_runs(t_end=20.0):
             {k: np.array(v) for k, v in zip(("f_c", "status", "t_final"), zip(*outcomes))})
 
 
-def fig8_step(n=400):
-    """Fig 8: one steady step of the 1:2 gait (FIG8): theta1 and L_c at n times inside
+def fig8_step(n=400, base=TABLE_1):
+    """Fig 8: one steady step of the 1:2 gait (FIG8; ``base`` otherwise): theta1 and L_c
+    at n times inside
     it (from its start), and the step's t_w (the reading of Fig 7,
     descriptors.PSI_READING), t_c1, t_c2 and T.
 
@@ -74,7 +81,7 @@ def fig8_step(n=400):
     RuntimeError
         The run does not walk to the end of the transient.
     """
-    p = Params(m_c=FIG8["m_c"], f_c=FIG8["f_c"])
+    p = replace(base, m_c=FIG8["m_c"], f_c=FIG8["f_c"])
     run = simulate(p, FIG8["t_transient"] + 2.0)
     if run.status != "walking" or len(run.steps) < 2:
         raise RuntimeError(f"Fig 8: the run did not walk ({run.status} at {run.t_final:.2f} s)")
@@ -88,13 +95,14 @@ def fig8_step(n=400):
             {"name": np.array(list(marks)), "time": np.array(list(marks.values()))})
 
 
-def compute():
-    """Every table of the file: fig2, fig3, fig4, fig5, fig5_runs, fig8, fig8_marks."""
+def compute(base=TABLE_1):
+    """Every table of the file: fig2, fig3, fig4, fig5, fig5_runs, fig8, fig8_marks, the
+    runs at ``base`` but for their f_c and m_c."""
     tables = {"fig2": r_grid()}
     for name, f_c in F_C_SERIES.items():
-        tables[name] = series(f_c)[0]
-    tables["fig5"], tables["fig5_runs"] = fig5_runs()
-    tables["fig8"], tables["fig8_marks"] = fig8_step()
+        tables[name] = series(f_c, base=base)[0]
+    tables["fig5"], tables["fig5_runs"] = fig5_runs(base=base)
+    tables["fig8"], tables["fig8_marks"] = fig8_step(base=base)
     return tables
 
 
@@ -103,17 +111,18 @@ def _source():
     return code_digest((__name__,))[:16]
 
 
-def load_or_compute(out):
-    """The saved tables of ``out``/FILE when this code version and this module made them,
-    else computed and saved there; returns (tables, whether they were computed now)."""
+def load_or_compute(out, base=TABLE_1):
+    """The saved tables of ``out``/FILE when this code version and this module made them
+    at ``base``, else computed and saved there; returns (tables, whether they were
+    computed now)."""
     path = Path(out) / FILE
     try:
         saved = results.load(path)
-        if (saved.code_version, saved.kind, saved.settings.get("source")) == (
-                STORE_VERSION, "model_series", _source()):
+        if (saved.code_version, saved.kind, saved.settings.get("source"), saved.params) == (
+                STORE_VERSION, "model_series", _source(), base):
             return saved.tables, False
     except StoreError:
         pass
-    tables = compute()
-    results.save(path, "model_series", Params(), tables, source=_source())
+    tables = compute(base)
+    results.save(path, "model_series", base, tables, source=_source())
     return tables, True
