@@ -253,7 +253,7 @@ def _parser():
     qu.add_argument("--workers", type=_positive_int, default=None,
                     help="threads to run on (default: every core)")
 
-    an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4 (with ffmpeg), "
+    an = _command(sub, "animate", "a run drawn to scale over time: GIF, MP4, "
                   "a still strip", "One of the paper's cases (--case), or Table 1 with --set.")
     an.add_argument("--case", help="1to1 (f_c = 3 Hz), 1to2 (the gait of Fig 8) or fall "
                     "(a failure point of Fig 9), before --set")

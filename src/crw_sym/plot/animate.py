@@ -1,11 +1,13 @@
 """`crw animate`: a run drawn to scale over time (the wheels rolling and exchanging legs,
 the wobbling mass moving on its rail, the slope, a trace of the body's CoM and of
-lambda2), written as GIF and, where ffmpeg is on PATH, MP4; and a still strip of
-snapshots for papers. The paper's cases are CASES."""
+lambda2), written as GIF and MP4 (by the ffmpeg that imageio-ffmpeg ships, a dependency;
+else one on PATH); and a still strip of snapshots for papers. The paper's cases are
+CASES."""
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
+import matplotlib
 import numpy as np
 from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -86,9 +88,25 @@ def _figure(params, f, dpi):
     return fig, top, bottom
 
 
+def ffmpeg():
+    """The ffmpeg executable MP4 is written with: imageio-ffmpeg's own, else the one on
+    PATH; None without either."""
+    try:
+        import imageio_ffmpeg
+        return imageio_ffmpeg.get_ffmpeg_exe()
+    except (ImportError, RuntimeError):
+        return shutil.which("ffmpeg")
+
+
 def film(params, f, path, *, fps=25, dpi=80, title=""):
-    """The frames ``f`` as a film at ``path`` (GIF by PillowWriter, MP4 by ffmpeg, by its
-    suffix), written atomically; returns ``path``."""
+    """The frames ``f`` as a film at ``path`` (GIF by PillowWriter, MP4 (H.264) by
+    ffmpeg(), by its suffix), written atomically; returns ``path``.
+
+    Raises
+    ------
+    RuntimeError
+        MP4 asked for without an ffmpeg.
+    """
     fig, top, bottom = _figure(params, f, dpi)
     walker = Walker(top, params)
     trace = top.plot([], [], "-", color="C0", lw=0.8, label="body CoM")[0]
@@ -114,15 +132,23 @@ def film(params, f, path, *, fps=25, dpi=80, title=""):
 
     anim = FuncAnimation(fig, draw, frames=len(f.t), blit=False)
     path = Path(path)
-    writer = FFMpegWriter(fps=fps) if path.suffix == ".mp4" else PillowWriter(fps=fps)
-    with atomic_output(path, name="animation") as tmp:
+    settings = {}
+    if path.suffix == ".mp4":
+        if ffmpeg() is None:
+            raise RuntimeError(f"{path}: MP4 needs ffmpeg (pip install imageio-ffmpeg)")
+        settings["animation.ffmpeg_path"] = ffmpeg()
+        writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
+    else:
+        writer = PillowWriter(fps=fps)
+    with matplotlib.rc_context(settings), atomic_output(path, name="animation") as tmp:
         anim.save(tmp, writer=writer, dpi=dpi)
     return path
 
 
 def strip(params, f, path, *, snapshots=6, pdf=False, title=""):
     """A still strip: the walker at ``snapshots`` evenly spaced frames of ``f``, side by
-    side on one scale; returns the figure (written to ``path`` with its PDF if asked)."""
+    side on one scale, titled ``title`` and how the run ended; returns the figure
+    (written to ``path`` with its PDF if asked)."""
     fig = new_figure(2.2 * snapshots, 2.0)
     axes = fig.subplots(1, snapshots)
     for ax, i in zip(np.atleast_1d(axes), np.linspace(0, len(f.t) - 1, snapshots).astype(int)):
@@ -135,7 +161,7 @@ def strip(params, f, path, *, snapshots=6, pdf=False, title=""):
         ax.set_aspect("equal")
         ax.set_title(f"t = {f.t[i]:.2f} s", fontsize=9)
         ax.set_axis_off()
-    fig.suptitle(title or f"{f.status.replace('_', ' ')}, the run ends at {f.t_final:.2f} s")
+    fig.suptitle(f"{title}{f.status.replace('_', ' ')}, the run ends at {f.t_final:.2f} s")
     save(fig, path, pdf)
     return fig
 
@@ -143,8 +169,9 @@ def strip(params, f, path, *, snapshots=6, pdf=False, title=""):
 def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0, dpi=80,
             snapshots=6, mp4=None, pdf=False):
     """`crw animate`: the run of ``params`` to ``t_end`` [s] (its last ``shown`` seconds,
-    default all) as ``out/STEM.gif``, ``out/STEM.mp4`` (``mp4``: default where ffmpeg is
-    on PATH) and the still strip ``out/STEM_strip.png``.
+    default all) as ``out/STEM.gif``, ``out/STEM.mp4`` (``mp4``: default where ffmpeg()
+    finds one) and the still strip ``out/STEM_strip.png``, each titled with STEM, f_c and
+    m_c.
 
     Parameters
     ----------
@@ -171,7 +198,7 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     snapshots : int
         Panels of the still strip.
     mp4 : bool, optional
-        Also write MP4 (default: when ffmpeg is on PATH).
+        Also write MP4 (default: when ffmpeg() finds one).
     pdf : bool
         Also write the strip as PDF.
 
@@ -186,11 +213,11 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     f = frames(params, t_end, t_end if shown is None else shown, fps=fps, speed=speed)
-    title = f"$f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg: "
+    title = f"{stem}: $f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg: "
     written = [film(params, f, out / f"{stem}.gif", fps=fps, dpi=dpi, title=title)]
-    if mp4 or (mp4 is None and shutil.which("ffmpeg")):
+    if mp4 or (mp4 is None and ffmpeg()):
         written.append(film(params, f, out / f"{stem}.mp4", fps=fps, dpi=dpi, title=title))
-    strip(params, f, out / f"{stem}_strip.png", snapshots=snapshots, pdf=pdf)
+    strip(params, f, out / f"{stem}_strip.png", snapshots=snapshots, pdf=pdf, title=title)
     written.append(out / f"{stem}_strip.png")
     return written
 
