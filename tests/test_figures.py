@@ -131,3 +131,53 @@ def test_the_model_series_are_computed_once_per_code_version_and_module(tmp_path
     assert not computed and list(tables["x"]["y"]) == [1.0] and len(calls) == 1
     monkeypatch.setattr(model_series, "_source", lambda: "another module")
     assert model_series.load_or_compute(tmp_path)[1] is True and len(calls) == 2
+
+
+def _empty_panels(fig):
+    """The visible panels that show nothing: no data line (reference lines drawn in axes
+    coordinates do not count), collection, image or note."""
+    def data(ax):
+        lines = [ln for ln in ax.lines if ln.get_transform() == ax.transData
+                 and np.isfinite(np.asarray(ln.get_ydata(), float)).any()]
+        return lines or ax.collections or ax.images or ax.texts or ax.patches
+    return [ax.get_title() or ax.get_ylabel() for ax in fig.axes
+            if ax.get_visible() and not data(ax)]
+
+
+def test_no_panel_of_any_figure_is_empty(drawn):
+    """Every panel of every figure shows data or says why it has none (a Lyapunov panel
+    of a mass without unlocked runs, a failure panel without failures)."""
+    from crw_sym.io import results
+    from crw_sym.io.store import Store
+    from crw_sym.plot import schematic
+    figures = {}
+    with Store(drawn / "A.sqlite") as store:
+        for _, kind, file, title in paper.STORE_FIGURES:
+            figures[file] = getattr(gaits, kind)(store, title=title)
+    t = results.load(drawn / model_series.FILE).tables
+    base = paper.model_base(drawn)
+    figures |= {"fig1": schematic.fig1(), "fig2": paper.fig2(t["fig2"]),
+                "fig3": paper.time_series(t["fig3"], base, number=3),
+                "fig4": paper.time_series(t["fig4"], base, number=4),
+                "fig5": paper.fig5(t["fig5"], t["fig5_runs"], base),
+                "fig8": paper.fig8(t["fig8"], t["fig8_marks"])}
+    empty = {name: _empty_panels(fig) for name, fig in figures.items()}
+    assert not any(empty.values()), empty
+
+
+def test_a_subset_sweep_draws_its_procedures_figures_only_and_the_model_honours_set(
+        tmp_path):
+    """`crw sweep --procedures B --set A_m=...` draws B's figures and no model figure;
+    a sweep of A draws the model figures at A's parameters, --set included."""
+    small_b = ["--procedures", "B", "--start", "0.1", "--stop", "0.101", "--steps", "3",
+               "--masses", "0.3", "--set", "A_m=0.04", "--quiet", "--out", str(tmp_path)]
+    assert main(["sweep", *small_b]) == 0
+    drawn = {p.stem for p in tmp_path.glob("*.png")}
+    assert drawn == {f for name, _, f, _ in paper.STORE_FIGURES if name == "B"}
+    assert not (tmp_path / model_series.FILE).exists()
+    a = tmp_path / "a"
+    assert main(["sweep", *A_SMALL[:10], "--masses", "0.1", "--set", "A_m=0.04", "--out",
+                 str(a)]) == 0
+    from crw_sym.io import results
+    assert results.load(a / model_series.FILE).params.A_m == 0.04
+    assert paper.model_base(a).A_m == 0.04

@@ -3,6 +3,8 @@ walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13).
 
 Every function takes an optional ``fig=`` (or ``ax=``) to draw into, writes ``path``
 (and its PDF with ``pdf``) when given, and returns the figure."""
+import math
+
 import numpy as np
 
 from ..core.descriptors import PSI_READING, PSI_WINDOW, psi_field
@@ -86,6 +88,18 @@ GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"col
               "converging": {"color": "C2", "mfc": "none"}}
 
 
+def _note(ax, text):
+    """A panel with nothing to draw says why, in its middle."""
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, fontsize=8,
+            color="0.3")
+
+
+def _say_if_no_steps(ax, cols, m_c):
+    """A mass whose every run failed before it recorded a step: its panel says so."""
+    if not cols or not np.any(cols["m_c"] == m_c):
+        _note(ax, "no recorded step: every run of this mass failed")
+
+
 #: The Lyapunov panels are linear within this of 0 [1/step], logarithmic beyond.
 LYAPUNOV_LINEAR = 0.01
 
@@ -95,19 +109,20 @@ def _lyapunov_panel(ax, below, runs, m_c, varied):
     map along each unlocked run, with its error (lyapunov.py), by its verdict; on a
     symmetric log scale, linear within LYAPUNOV_LINEAR of 0, so that one chaotic run
     does not flatten the rest; a note where no run of the mass is unlocked."""
-    unlocked = 0
+    reach = []
     for kind, style in GAIT_STYLE.items():
         mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
-        unlocked += len(mine)
+        reach += [abs(r["lyapunov"]) + r["lyapunov_error"] for r in mine]
         if mine:
             below.errorbar([r["value"] for r in mine], [r["lyapunov"] for r in mine],
                            yerr=[r["lyapunov_error"] for r in mine], fmt="o", ms=3, lw=0.6,
                            label=f"Lyapunov exponent: {kind}", **style)
-    if unlocked:
+    if reach:                      # symmetric, out to the decade above the farthest bar
+        lim = 10.0 ** math.ceil(math.log10(max(LYAPUNOV_LINEAR, *reach)))
         below.set_yscale("symlog", linthresh=LYAPUNOV_LINEAR)
+        below.set_ylim(-lim, lim)
     else:
-        below.text(0.5, 0.5, "no unlocked run: every run locked or failed", ha="center",
-                   va="center", transform=below.transAxes, fontsize=8, color="0.3")
+        _note(below, "no unlocked run: every run locked or failed")
         below.set_yticks([0.0])
     below.axhline(0, color="k", lw=0.5)
     below.set_ylabel("Lyapunov exp.\n[1/step]", fontsize=8)
@@ -128,6 +143,7 @@ def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
     fig, axes, lower = _panels(masses, title, fig, below=lyapunov)
     f_c_fixed = store.identity["params"].get("f_c")
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         sel = cols["m_c"] == m_c if cols else np.zeros(0, bool)
         if cols:
             ax.plot(cols["value"][sel], cols["f_w"][sel], ".", ms=2.5, color="C0",
@@ -163,6 +179,7 @@ def phase(store, path=None, *, title, pdf=False, fig=None, psi=PSI_READING):
     masses = _masses(runs)
     fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         if cols:
             sel = cols["m_c"] == m_c
             ax.plot(cols["value"][sel], cols[psi_field(1, psi)][sel], "o", mfc="none", ms=3,
@@ -170,7 +187,9 @@ def phase(store, path=None, *, title, pdf=False, fig=None, psi=PSI_READING):
             ax.plot(cols["value"][sel], cols[psi_field(2, psi)][sel], "x", ms=3, mew=0.6,
                     color="C3", label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
-        ax.set_ylim(*PSI_WINDOW)
+        ax.set_ylim(PSI_WINDOW[0] - 0.15, PSI_WINDOW[1] + 0.15)
+        ax.set_yticks(np.linspace(*PSI_WINDOW, 5), [r"$-\pi$", r"$-\pi/2$", "0", r"$\pi/2$",
+                                                    r"$\pi$"])
         _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, PSI_LABEL[psi], varied)
     return _finish(fig, axes, runs, path, pdf)
@@ -198,6 +217,8 @@ def failures(store, path=None, *, title, pdf=False, fig=None):
             y = [r["t_final"] for r in mine if r["status"] == status]
             ax.plot(x, y, marker, color=color, ms=4, label=label)
             counts.append(f"{len(x)} {status.replace('_', ' ')}")
+        if not any(r["status"] in dict.fromkeys(f[0] for f in FAILURES) for r in mine):
+            _note(ax, "no failure: every run walked")
         _decorate(ax, i, m_c, "time of failure [s]", varied, f": {', '.join(counts)}")
     return _finish(fig, axes, runs, path, pdf)
 
@@ -211,6 +232,7 @@ def speed(store, path=None, *, title, pdf=False, fig=None):
     masses = _masses(runs)
     fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         xs = np.array([r["value"] for r in runs if r["m_c"] == m_c])
         if cols:
             sel = cols["m_c"] == m_c

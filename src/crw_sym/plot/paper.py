@@ -141,9 +141,18 @@ def fig8(table, marks, params=None, path=None, *, pdf=False, fig=None):
                     label=f"$t_{{c{name[-1]}}}$ (minimum of $L_c$)")
     a2.set_xlabel("time within the step [s]")
     p = params or Params(m_c=model_series.FIG8["m_c"], f_c=model_series.FIG8["f_c"])
-    fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s "
-                 f"({setting(p, shown=('f_c', 'm_c', 'phi'))})")
+    fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s\n"
+                 f"{setting(p, shown=('f_c', 'm_c', 'phi'))}")
     legend_below(fig, [a1, a2], ncol=3)
+    return _written(fig, path, pdf)
+
+
+def note_figure(text, path=None, *, pdf=False):
+    """A figure that could not be drawn at the parameters asked for, saying why."""
+    fig = new_figure(7, 2)
+    ax = fig.add_subplot()
+    ax.text(0.5, 0.5, text, ha="center", va="center", wrap=True)
+    ax.set_axis_off()
     return _written(fig, path, pdf)
 
 
@@ -164,7 +173,9 @@ def draw_model_figures(out, pdf=False, base=model_series.TABLE_1):
         "fig5.png": (lambda p: fig5(tables["fig5"], tables["fig5_runs"], base, p, pdf=pdf),
                      ("fig5", "fig5_runs")),
         "fig8.png": (lambda p: fig8(tables["fig8"], tables["fig8_marks"], fig8_params, p,
-                                    pdf=pdf), ("fig8", "fig8_marks")),
+                                    pdf=pdf), ("fig8", "fig8_marks")) if "fig8" in tables
+        else (lambda p: note_figure(str(tables["fig8_failed"]["message"][0]), p, pdf=pdf),
+              ("fig8_failed",)),
     }
     drawn = []
     for file, (draw, inputs) in jobs.items():

@@ -7,11 +7,13 @@ with their section, and each is set against the model's number with a verdict:
 gives it within one grid step, "differs" otherwise. `crw report` writes the
 document; tests/test_docs.py fails when the committed one no longer matches.
 """
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..core.descriptors import MID_STANCE, psi_field
+from ..core.params import PROTOTYPE
 from ..io.store import Store
 from ..sweep.summary import mass_summary
 from ..util.files import atomic_output, check_output
@@ -81,18 +83,34 @@ def _failures(failures):
                      sorted(failures.items(), key=lambda kv: -kv[1]))
 
 
+def ratio(kind):
+    """An n:m label in words where n and m share a factor: "4:8 (a 1:2 lock of period 4
+    steps)"; else the label itself."""
+    n, m = (int(x) for x in kind.split(":"))
+    g = math.gcd(n, m)
+    return kind if g == 1 else f"{kind} (a {n // g}:{m // g} lock of period {n} steps)"
+
+
+#: The locks a procedure's table gives a column each; the others share one.
+MAIN_LOCKS = ("1:1", "1:2")
+
+
 def _table(name, by_mass):
+    """A procedure's table: m_c, runs, the natural f_w (where the grid starts unforced),
+    the windows of 1:1 and 1:2, every other lock in one column, the failures: at most
+    7 columns (the windows of every lock are in the JSON beside the document)."""
     varied, unit = PROCEDURES[name]
-    kinds = sorted({k for s in by_mass.values() for k in s["entrainment"]},
-                   key=lambda k: tuple(int(x) for x in k.split(":")))
-    head = ["m_c [kg]", "runs", "natural f_w [Hz]", *(f"{k} at {varied}" for k in kinds),
-            "failures"]
+    natural = any(s["natural_f_w"] is not None for s in by_mass.values())
+    head = ["m_c [kg]", "runs", *(["natural f_w [Hz]"] if natural else []),
+            *(f"{k} at {varied}" for k in MAIN_LOCKS), "other locks", "failures"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for m_c, s in by_mass.items():
-        natural = "-" if s["natural_f_w"] is None else f"{s['natural_f_w']:.3f}"
-        cells = [f"{m_c:g}", str(s["n_runs"]), natural,
-                 *(_spans(s["entrainment"].get(k, []), unit) for k in kinds),
-                 _failures(s["failures"])]
+        others = "; ".join(f"{ratio(k)} at {_spans(v, unit)}"
+                           for k, v in s["entrainment"].items() if k not in MAIN_LOCKS)
+        cells = [f"{m_c:g}", str(s["n_runs"]),
+                 *([f"{s['natural_f_w']:.3f}"] if natural else []),
+                 *(_spans(s["entrainment"].get(k, []), unit) for k in MAIN_LOCKS),
+                 others or "none", _failures(s["failures"])]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
@@ -174,6 +192,87 @@ def claims(s):
     return out
 
 
+#: What each claim of claims() is about, in its order.
+TOPICS = ("the natural frequency (about 1.87 Hz)", "the onset of 1:1 (about 1.75 Hz)",
+          "the natural frequency rising with m_c", "the end of the lightest mass's 1:1",
+          "1:2 above 3 Hz", "procedure B's 1:2 window", "procedure B's 1:1 window",
+          "procedure B's 1:1 window widening with m_c")
+
+
+def _summary(s, answers):
+    """The document's opening prose: what the paper claims, what the model reproduces,
+    what differs and why, what lies beyond the paper; every number from ``s``."""
+    found = claims(s)
+    by = {v: [t for t, c in zip(TOPICS, found) if c.verdict == v]
+          for v in ("reproduced", "close", "differs")}
+    A, panel_c = s["A"], 1.0 if 1.0 in s["A"] else sorted(s["A"])[len(s["A"]) // 2]
+    natural = A[panel_c]["natural_f_w"]
+    onset = _first(A[panel_c]["entrainment"].get("1:1", []))
+    lines = ["## Summary", "",
+             "**What the paper claims.** Driven by a wobbling mass moving up and down at "
+             "f_c, the walker entrains to it: its cadence f_w locks to f_c (1:1) from about "
+             "1.75 Hz, just below its own natural frequency of about 1.87 Hz, and to f_c / 2 "
+             "(1:2) above 3 Hz for the lightest mass; on slopes (procedure B) 1:2 and then 1:1 "
+             "appear as phi grows, and the 1:1 window widens with the mass; the phase "
+             "difference psi changes sign as f_c passes the natural frequency (Section 4).",
+             "",
+             f"**What the model reproduces.** Of the paper's {len(found)} checkable claims "
+             f"(the table below) the model reproduces {len(by['reproduced'])}: "
+             f"{', '.join(by['reproduced']) or 'none'}; {len(by['close'])} within one grid "
+             f"step: {', '.join(by['close']) or 'none'}.",
+             ""]
+    why = (f"The model's natural frequency at m_c = {panel_c:g} kg is {natural:.3f} Hz, "
+           f"{100 * (1 - natural / 1.87):.0f}% below the paper's 1.87 Hz, and the onset of "
+           f"1:1 moves down with it ({onset[0]:g} Hz against 1.75 Hz): the walker's own "
+           "frequency differs, not the entrainment. The model integrates the equations as "
+           "derived; generated/DERIVATION.md shows where the printed ones are wrong."
+           if natural is not None and onset else "")
+    lines += [f"**What differs, and why.** {len(by['differs'])} claims differ: "
+              f"{', '.join(by['differs']) or 'none'}. {why} Under the text's reading of "
+              "mid-stance (theta1 = phi) psi never changes sign in procedure A; under the "
+              "vertical one (theta1 = 0) it does, as Figs 7 and 11 show, so the figures use "
+              "it (the psi section).", ""]
+    unlocked = sum(sum(o["gaits"].values()) for o in s["outcomes"].values())
+    sensitive = sum(len(o["sensitive"]) for o in s["outcomes"].values())
+    extra = sorted({k for m in A.values() for k in m["entrainment"] if k not in MAIN_LOCKS},
+                   key=lambda k: tuple(int(x) for x in k.split(":")))
+    lines += [f"**Beyond the paper.** {unlocked} unlocked runs told apart by the Lyapunov "
+              f"exponent of the return map (quasi-periodic or chaotic); {sensitive} runs "
+              "whose outcome depends on the integration tolerance, found by running every "
+              "point again 100x tighter; locks the paper does not report in procedure A ("
+              f"{', '.join(extra) or 'none'}); the prototype's simulated f_c sweep "
+              "(procedure P); psi under both readings of mid-stance"
+              + ("; and the design questions, answered in the last section." if answers
+                 is not None else "; and, with `make design`, the design questions."), ""]
+    return lines
+
+
+def _terms(s):
+    """The words the tables use."""
+    kinds = sorted({k for name in PROCEDURES for m in s[name].values()
+                    for k in m["entrainment"] if ratio(k) != k},
+                   key=lambda k: tuple(int(x) for x in k.split(":")))
+    shared = ("; " + ", ".join(ratio(k) for k in kinds)) if kinds else ""
+    return ["## Terms", "",
+            "- f_w: the cadence, 1 / T of a step [Hz]; the natural f_w is the walker's "
+            "own, unforced (f_c = 0).",
+            "- n:m entrainment (a lock): every n consecutive steps span exactly m forcing "
+            "periods, so f_w = (n/m) f_c on average. Where n and m share a factor the gait "
+            f"repeats every n steps but locks at the reduced ratio{shared}.",
+            "- unlocked: forced, but no n:m with n, m <= 12 fits the recorded steps; such a "
+            "run's largest Lyapunov exponent says what it is: quasi-periodic (zero within "
+            "its error), chaotic (positive), converging (negative: still falling onto a "
+            "periodic gait of higher order, or not yet locked), fails (the walker failed "
+            "while it was measured: a chaotic transient).",
+            "- failures: runs that did not record their 20 steps, by cause: fell backward "
+            "(did not pass mid-stance) or lift off (the contact force lambda2 reached 0).",
+            "- sensitive: a run whose outcome changes at a 100x tighter tolerance; it is "
+            "run tighter until two tolerances agree (its confirmed outcome), or undecided.",
+            "- psi: 2 pi (t_c - t_w) / T [rad] in [-pi, pi), t_c a minimum of L_c, t_w "
+            "mid-stance under one of two readings: vertical (theta1 = 0, `psi_vertical_i`, "
+            "the figures' and the default) or floor (theta1 = phi, `psi_floor_i`)."]
+
+
 def _points(spans, step):
     for a, b in spans:
         yield from range(int(round((b - a) / step)) + 1)
@@ -210,7 +309,7 @@ def _outcomes_section(s):
              "until two successive tolerances agree; a point where they disagree is "
              "sensitive. Unlocked runs get the largest Lyapunov exponent of the return map "
              "(lyapunov.py): quasi-periodic where it is zero within its error, chaotic where "
-             "it is positive.", "",
+             "it is positive (converging and fails: Terms).", "",
              "| procedure | runs | sensitive (m_c, value: confirmed outcome) | unlocked runs "
              "by their exponent |", "|---|---|---|---|"]
     for name, o in s["outcomes"].items():
@@ -228,8 +327,12 @@ def document(s, answers=None, figures=()):
              "",
              "Generated by `crw report` (`make report`) from the stores of `make sweep`; do "
              "not edit. Procedures A (phi = 0.07 rad, f_c from 0 to 5 Hz), B (f_c = 3.5 Hz, "
-             "phi from 0.06 to 0.18 rad) and P (the prototype of Table 2 on 3.9 deg), 100 s "
-             "of transient then 20 recorded steps per run, rtol 1e-9.",
+             "phi from 0.06 to 0.18 rad) and P (the prototype of Table 2 on phi = "
+             f"{PROTOTYPE.phi:.4f} rad), 100 s of transient then 20 recorded steps per run, "
+             "rtol 1e-9. Every window of every lock is in results.json beside this file.",
+             "",
+             *_summary(s, answers),
+             *_terms(s),
              "",
              "## The paper's claims",
              "",
@@ -243,9 +346,7 @@ def document(s, answers=None, figures=()):
     for name in PROCEDURES:
         lines += ["", f"## {titles[name]}", "", _table(name, s[name])]
     lines += ["", *_psi_section(s), "", *_outcomes_section(s)]
-    lines += ["", "n:m: every n consecutive recorded steps span m forcing periods; "
-              "\"unlocked\" runs are left out of the windows; failures count every run that "
-              "did not record its 20 steps."]
+    lines += ["", "Windows list the grid values of each lock; unlocked runs are in none."]
     if answers is not None:
         from ..design.answers import design_report
         lines += ["", design_report(answers).rstrip("\n")]
@@ -295,4 +396,16 @@ def write_report(out, path, answers=None):
     text = document(s, found, figures)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
+    with atomic_output(Path(path).with_suffix(".json"), name="report") as tmp:
+        Path(tmp).write_text(json.dumps(tables(s), indent=1) + "\n")
     return Path(path)
+
+
+def tables(s):
+    """Everything the document's tables shorten, as JSON: per procedure and m_c (as
+    text), the natural f_w [Hz], every lock's windows of the varied value, the failures
+    by cause and the run count; the outcomes of the tolerance check."""
+    return {"procedures": {name: {"varied": PROCEDURES[name][0], "unit": PROCEDURES[name][1],
+                                  "masses": {f"{m:g}": v for m, v in s[name].items()}}
+                           for name in PROCEDURES},
+            "outcomes": s["outcomes"]}

@@ -97,12 +97,16 @@ def fig8_step(n=400, base=TABLE_1):
 
 def compute(base=TABLE_1):
     """Every table of the file: fig2, fig3, fig4, fig5, fig5_runs, fig8, fig8_marks, the
-    runs at ``base`` but for their f_c and m_c."""
+    runs at ``base`` but for their f_c and m_c; where Fig 8's run does not walk at
+    ``base``, fig8_failed (its message) instead of fig8 and fig8_marks."""
     tables = {"fig2": r_grid()}
     for name, f_c in F_C_SERIES.items():
         tables[name] = series(f_c, base=base)[0]
     tables["fig5"], tables["fig5_runs"] = fig5_runs(base=base)
-    tables["fig8"], tables["fig8_marks"] = fig8_step(base=base)
+    try:
+        tables["fig8"], tables["fig8_marks"] = fig8_step(base=base)
+    except RuntimeError as e:
+        tables["fig8_failed"] = {"message": np.array([str(e)])}
     return tables
 
 
