@@ -12,7 +12,7 @@ OUT ?= out
 TESTING := $(VENV)/.installed-test
 C_FILES := $(wildcard src/crw_sym/_c/*.c) generated/crw_model.c generated/crw_sensitivity.c
 
-.PHONY: test check lint derive sweep design report figures bench clean
+.PHONY: test check lint derive sweep design report figures bench docs clean
 
 $(VENV)/.created:
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -29,8 +29,24 @@ $(TESTING): $(RUNTIME)
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $@
 
-# Everything: the derivation, the kernel, the workflows (under 10 minutes on 2 cores).
-test: $(TESTING)
+# And the docs extra (sphinx, numpydoc, sphinx-gallery, myst-parser): what `make docs` needs.
+DOCUMENTING := $(VENV)/.installed-docs
+$(DOCUMENTING): $(TESTING)
+	$(BIN)/python -m pip install --quiet -e '.[docs]'
+	touch $@
+
+# Debian's chromium, for tests/test_site.py (the site in a headless browser), where apt-get
+# works (CI runs as root); elsewhere that test skips and says why.
+CHROMIUM := $(VENV)/.chromium
+$(CHROMIUM):
+	command -v chromium >/dev/null || (apt-get update -qq && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) || \
+		echo "chromium not installable here: tests/test_site.py will skip"
+	touch $@
+
+# Everything: the derivation, the kernel, the workflows, the README, the documentation
+# site in a browser (under 10 minutes on 2 cores).
+test: $(DOCUMENTING) $(CHROMIUM)
 	$(BIN)/python -m pytest -q
 
 # The fast tier: everything but the regeneration of generated/, the long derivation
@@ -78,5 +94,11 @@ bench: $(TESTING)
 	$(BIN)/python -m pip install --quiet -e '.[bench]' || echo "bench: heyoka not installable, skipped"
 	$(BIN)/python benchmarks/bench_kernel.py
 
+# The documentation site into docs/_build/html: the API reference from the docstrings, the
+# gallery of examples/ (run now), the markdown documents; every warning is an error.
+docs: $(DOCUMENTING)
+	$(BIN)/python -m sphinx -W --keep-going -q -b html docs docs/_build/html
+
 clean:
-	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache
+	rm -rf $(VENV) build *.egg-info src/*.egg-info .pytest_cache docs/_build docs/generated \
+		docs/auto_examples

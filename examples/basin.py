@@ -1,5 +1,11 @@
-"""A small basin of attraction at f_c = 1.9 Hz (Table 1): where runs from a grid of
+"""
+A basin of attraction
+=====================
+
+A small basin of attraction at f_c = 1.9 Hz (Table 1): where runs from a grid of
 theta1_d(0) and forcing phases end, walking 1:1 or falling backward.
+
+::
 
     python examples/basin.py
 """

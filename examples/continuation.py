@@ -1,5 +1,11 @@
-"""The 1:1 gait of m_c = 0.1 kg followed in f_c by pseudo-arclength continuation: the
+"""
+A gait followed in f_c
+======================
+
+The 1:1 gait of m_c = 0.1 kg followed in f_c by pseudo-arclength continuation: the
 window of Fig 7 (a) is bounded by two folds (saddle-node bifurcations).
+
+::
 
     python examples/continuation.py
 """

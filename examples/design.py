@@ -1,6 +1,12 @@
-"""The design method: a gait's efficiency and its exact sensitivities, then the fastest 1:1
+"""
+The design method
+=================
+
+The design method: a gait's efficiency and its exact sensitivities, then the fastest 1:1
 gait whose actuator never pushes harder than 56 N, with what binds and what one more newton
 of force would buy; last, a passive spring-damper wobbling mass's gait for comparison.
+
+::
 
     python examples/design.py
 """

@@ -1,5 +1,11 @@
-"""The 1:2 gait of Fig 8 (m_c = 0.1 kg, f_c = 3.5 Hz) as a fixed point of the return map,
+"""
+A gait and its Floquet multipliers
+==================================
+
+The 1:2 gait of Fig 8 (m_c = 0.1 kg, f_c = 3.5 Hz) as a fixed point of the return map,
 by Newton's method, and its Floquet multipliers: stable when all lie inside the unit circle.
+
+::
 
     python examples/gait_and_floquet.py
 """

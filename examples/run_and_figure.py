@@ -1,5 +1,11 @@
-"""One run of Table 1's walker at f_c = 3 Hz (Section 3, Fig 4) and a figure of it:
+"""
+One run and its figure
+======================
+
+One run of Table 1's walker at f_c = 3 Hz (Section 3, Fig 4) and a figure of it:
 theta1 and L_c against time, with the impacts marked.
+
+::
 
     python examples/run_and_figure.py [OUT_FOLDER]
 """

@@ -1,5 +1,11 @@
-"""A custom sweep (procedure A over a few f_c for m_c = 0.3 kg), its store read back as a
-table (a pandas DataFrame with the [pandas] extra, else a numpy structured array).
+"""
+A custom sweep as a table
+=========================
+
+A custom sweep (procedure A over a few f_c for m_c = 1 kg), its store read back as a
+table (a pandas DataFrame).
+
+::
 
     python examples/sweep_to_dataframe.py [OUT_FOLDER]
 """
@@ -15,10 +21,5 @@ out.mkdir(exist_ok=True)
 grid = procedure("A", start=2.2, stop=3.0, step=0.2, t_transient=100.0, n_steps=10)
 computed = run_sweep(grid, out / "A_custom.sqlite", masses=(1.0,), progress=False)
 print(f"{computed} runs computed into {out / 'A_custom.sqlite'}")
-try:
-    table = read_sweep(out / "A_custom.sqlite")
-    print(table.groupby("f_c")["f_w"].mean())
-except ImportError as missing:         # no pandas: the same table as a numpy array
-    print(missing)
-    table = read_sweep(out / "A_custom.sqlite", as_frame=False)
-    print(table.dtype.names, len(table))
+table = read_sweep(out / "A_custom.sqlite")
+print(table.groupby("f_c")["f_w"].mean())

@@ -56,7 +56,8 @@ def test_crw_report_writes_the_document(sweep_stores, tmp_path, capsys):
     doc = tmp_path / "results.md"
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc)]) == 0
     assert doc.read_text() == document(summaries(sweep_stores))
-    assert "written" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "written" in printed and "left out: the design section" in printed
     assert main(["report", "--out", str(sweep_stores), "--doc", str(doc), "--answers",
                  str(ANSWERS)]) == 0
     found = answers.load_answers(ANSWERS)
@@ -78,3 +79,41 @@ def test_performance_md_is_what_make_bench_writes():
     for field in ("- date: ", "- commit: ", "- machine: ", "- software: "):
         assert field in text
     assert wanted and re.findall(r"^## (.+)$", text, flags=re.MULTILINE) == wanted
+
+
+@pytest.mark.workflow
+def test_results_md_opens_with_prose_and_its_tables_fit_a_page(sweep_stores):
+    """A summary in prose before any table; tables of at most 10 columns, none of them
+    all "-"; no issue numbers in the document's own headings; ratios with a shared factor
+    explained."""
+    text = document(summaries(sweep_stores))
+    lines = text.splitlines()
+    first_table = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    assert lines.index("## Summary") < first_table
+    assert all(w in text for w in ("What the paper claims", "What the model reproduces",
+                                   "What differs, and why", "Beyond the paper"))
+    rows = [[c.strip() for c in line.strip("|").split("|")] for line in lines
+            if line.startswith("|") and not line.startswith("|---")]
+    assert max(len(r) for r in rows) <= 10
+    tables, current = [], []
+    for line in lines + [""]:
+        if line.startswith("|") and not line.startswith("|---"):
+            current.append([c.strip() for c in line.strip("|").split("|")])
+        elif current and not line.startswith("|"):
+            tables.append(current)
+            current = []
+    for table in tables:
+        for column in zip(*table[1:]):
+            assert set(column) != {"-"}, table[0]
+    assert not any(line.startswith("#") and "issue" in line for line in lines)
+    assert "4:8 (a 1:2 lock of period 4 steps)" in text or "4:8" not in text
+
+
+def test_crw_report_reads_the_answers_beside_the_document_by_default(tmp_path):
+    from crw_sym.report.findings import find_answers
+    doc = tmp_path / "results.md"
+    assert find_answers(doc) == (None, find_answers(doc)[1]) and "left out" in \
+        find_answers(doc)[1]
+    (tmp_path / "questions.json").write_text("{}")
+    assert find_answers(doc) == (tmp_path / "questions.json", "")
+    assert find_answers(doc, ANSWERS) == (ANSWERS, "")

@@ -33,3 +33,12 @@ def test_the_notebook_runs(tmp_path, monkeypatch):
 
 def np_all_inside(multipliers):
     return all(abs(mu) < 1 for mu in multipliers)
+
+
+def test_the_notebook_is_kept_with_its_outputs():
+    """Every code cell of the notebook carries the outputs of its last run (`jupyter
+    execute --inplace examples/notebook.ipynb`, with the [notebook] extra)."""
+    notebook = json.loads((EXAMPLES / "notebook.ipynb").read_text())
+    code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
+    assert code and all(c["outputs"] and c["execution_count"] for c in code)
+    assert any(o.get("data", {}).get("image/png") for c in code for o in c["outputs"])

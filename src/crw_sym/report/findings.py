@@ -227,11 +227,13 @@ def _summary(s, answers):
            "frequency differs, not the entrainment. The model integrates the equations as "
            "derived; generated/DERIVATION.md shows where the printed ones are wrong."
            if natural is not None and onset else "")
+    crossings = {r: sum(c[r] is not None for c in s["psi"]["A"].values()) for r in MID_STANCE}
     lines += [f"**What differs, and why.** {len(by['differs'])} claims differ: "
-              f"{', '.join(by['differs']) or 'none'}. {why} Under the text's reading of "
-              "mid-stance (theta1 = phi) psi never changes sign in procedure A; under the "
-              "vertical one (theta1 = 0) it does, as Figs 7 and 11 show, so the figures use "
-              "it (the psi section).", ""]
+              f"{', '.join(by['differs']) or 'none'}. {why} Along procedure A, psi changes "
+              f"sign as the text says for {crossings['floor']} of {len(s['psi']['A'])} masses "
+              "under its reading of mid-stance (theta1 = phi) and for "
+              f"{crossings['vertical']} under the vertical one (theta1 = 0), the one that "
+              "reproduces Figs 7 and 11: the figures use it (the psi section).", ""]
     unlocked = sum(sum(o["gaits"].values()) for o in s["outcomes"].values())
     sensitive = sum(len(o["sensitive"]) for o in s["outcomes"].values())
     extra = sorted({k for m in A.values() for k in m["entrainment"] if k not in MAIN_LOCKS},
