@@ -36,6 +36,34 @@ def _version(package):
         return "not installed"
 
 
+#: What each section of benchmarks/bench_kernel.py measures, and how it relates to the
+#: times `make sweep` prints ("sweep X s, with figures Y s").
+GUIDE = {
+    "Workload W": "one 120 s run from Python, the CPU time of the call alone. Every run of "
+                  "`make sweep` is of this kind (100 s of transient, then 20 recorded steps), "
+                  "so W is the unit its times are made of.",
+    "A batch of W": "simulate_many over 100 such runs, in one process, with no store: what "
+                    "the sweep's workers do between two commits.",
+    "Where W's time goes": "W in a C driver with no Python, split into the kernel's parts.",
+    "Sweep": "procedures A and B (888 runs), each integrated once at rtol 1e-9 on every "
+             "core in one process, and nothing else. `make sweep`'s X is more: the process "
+             "starting and importing, procedure P, every run confirmed at a 100x tighter "
+             "tolerance (tighter still where the two disagree), the Lyapunov exponent of "
+             "every unlocked run, one store commit per run and the CSV export; its Y adds "
+             "the 14 figures at 300 dpi with their PDFs, most of a first run's time. A second "
+             "`make sweep` computes and draws nothing and prints seconds of checking only.",
+    "Gaits": "each operation alone, in one process, beside the brute force it replaces; "
+             "`make sweep` runs none of them.",
+    "Design": "one evaluation of what the optimiser asks at a gait, and one optimisation; "
+              "`make design` runs many such optimisations, `make sweep` none.",
+}
+
+
+def guide():
+    """The list of what each section measures (GUIDE), for the header."""
+    return "\n".join(f"- {title}: {text}" for title, text in GUIDE.items())
+
+
 def header():
     """Machine, commit and date of this measurement."""
     commit = _git("rev-parse", "--short=12", "HEAD") or "unknown"
@@ -50,6 +78,10 @@ def header():
         ("Written by `make bench` (benchmarks/bench_kernel.py); do not edit. Times are medians "
         "over repeats, the rows of one table measured in interleaved rounds, so that a busy "
         "machine slows them alike; ratios are taken against the strongest peer row only."),
+        "",
+        "What each section measures, and how it relates to what `make sweep` prints:",
+        "",
+        guide(),
         "",
         f"- date: {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC",
         f"- commit: {commit}{dirty}",

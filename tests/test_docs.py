@@ -81,6 +81,20 @@ def test_performance_md_is_what_make_bench_writes():
     assert wanted and re.findall(r"^## (.+)$", text, flags=re.MULTILINE) == wanted
 
 
+def test_performance_md_says_what_every_section_measures_beside_make_sweep():
+    """benchmarks/bench_report.py's header explains every section bench_kernel.py
+    writes, and how the sweep's time relates to the two times `make sweep` prints."""
+    import re
+    import sys
+    sys.path.insert(0, str(DOCS.parent / "benchmarks"))
+    import bench_report
+    bench = (DOCS.parent / "benchmarks" / "bench_kernel.py").read_text()
+    wanted = re.findall(r'^\s+section\("([^"]+)"', bench, flags=re.MULTILINE)
+    assert list(bench_report.GUIDE) == wanted
+    assert "make sweep" in bench_report.GUIDE["Sweep"] and "figures" in bench_report.GUIDE["Sweep"]
+    assert bench_report.guide() in bench_report.header()
+
+
 @pytest.mark.workflow
 def test_results_md_opens_with_prose_and_its_tables_fit_a_page(sweep_stores):
     """A summary in prose before any table; tables of at most 10 columns, none of them
