@@ -278,7 +278,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
                     ax.plot(q.value, yv, marks[q.kind], color="C3", ms=6)
     for kind, marker in marks.items():
         axes[0].plot([], [], marker, color="C3", label=kind.replace("_", " "))
-    for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", r"$\psi$ [rad]")):
+    for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", PSI_LABEL[PSI_READING])):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.tick_params(labelbottom=True)
