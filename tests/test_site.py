@@ -22,14 +22,25 @@ def _chromium():
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
+def _sources():
+    """The files the site is built from: docs/ (but what the build writes), examples/,
+    the package's modules."""
+    built = {"_build", "generated", "auto_examples"}
+    docs = [p for p in (ROOT / "docs").rglob("*") if p.is_file()
+            and not built & set(p.relative_to(ROOT / "docs").parts)]
+    return docs + list((ROOT / "examples").iterdir()) + list((ROOT / "src").rglob("*.py"))
+
+
 @pytest.fixture(scope="module")
 def site():
-    """The built site: docs/_build/html as `make docs` leaves it, built now if absent."""
+    """The built site: docs/_build/html as `make docs` leaves it, built again (as `make
+    docs` does, warnings as errors) if absent or older than any of its sources."""
     pytest.importorskip("sphinx", reason="the [docs] extra is not installed (make docs)")
     pytest.importorskip("sphinx_gallery", reason="the [docs] extra is not installed")
-    if not (SITE / "index.html").exists():
-        subprocess.run([sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", "docs",
-                        str(SITE)], cwd=ROOT, check=True, timeout=900)
+    index = SITE / "index.html"
+    if not index.exists() or max(p.stat().st_mtime for p in _sources()) > index.stat().st_mtime:
+        subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b",
+                        "html", "docs", str(SITE)], cwd=ROOT, check=True, timeout=900)
     return SITE
 
 
