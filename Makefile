@@ -73,7 +73,7 @@ derive: $(TESTING)
 sweep: $(RUNTIME)
 	$(BIN)/crw sweep --out $(OUT) --set-aside-stale --pdf
 
-# The design questions of issue 14 answered (minutes): docs/questions.json.
+# The five design questions answered (minutes): docs/questions.json, which `crw report` reads.
 design: $(RUNTIME)
 	$(BIN)/crw questions --answers docs/questions.json
 
