@@ -9,6 +9,7 @@ document; tests/test_docs.py fails when the committed one no longer matches.
 """
 import json
 import math
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -321,6 +322,23 @@ def _outcomes_section(s):
     return lines
 
 
+#: The width prose is wrapped to [characters]; table rows keep one line each.
+WIDTH = 100
+
+
+def _wrapped(lines):
+    """Prose and list items wrapped to WIDTH (a list item's lines indented under it);
+    headings, table rows and images as they are."""
+    out = []
+    for line in lines:
+        if len(line) <= WIDTH or line.startswith(("|", "#", "!")):
+            out.append(line)
+        else:
+            indent = "  " if line.startswith("- ") else ""
+            out += textwrap.wrap(line, WIDTH, subsequent_indent=indent, break_on_hyphens=False)
+    return out
+
+
 def document(s, answers=None, figures=()):
     """The text of docs/results.md from the summaries ``s``, and the answers of the design
     questions (answers.load_answers) when given, with links to ``figures`` (names
@@ -349,6 +367,7 @@ def document(s, answers=None, figures=()):
         lines += ["", f"## {titles[name]}", "", _table(name, s[name])]
     lines += ["", *_psi_section(s), "", *_outcomes_section(s)]
     lines += ["", "Windows list the grid values of each lock; unlocked runs are in none."]
+    lines = _wrapped(lines)
     if answers is not None:
         from ..design.answers import design_report
         lines += ["", design_report(answers).rstrip("\n")]
