@@ -38,7 +38,7 @@ $(DOCUMENTING): $(TESTING)
 # Debian's chromium, for tests/test_site.py (the site in a headless browser), where apt-get
 # works (CI runs as root); elsewhere that test skips and says why.
 CHROMIUM := $(VENV)/.chromium
-$(CHROMIUM):
+$(CHROMIUM): $(VENV)/.created
 	command -v chromium >/dev/null || (apt-get update -qq && \
 		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium) || \
 		echo "chromium not installable here: tests/test_site.py will skip"
