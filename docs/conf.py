@@ -12,6 +12,7 @@ import crw_sym
 
 project = "crw-sym"
 author = "the crw-sym authors"
+copyright = f"{author}, BSD-3-Clause"
 release = version = crw_sym.__version__
 extensions = ["sphinx.ext.autodoc", "sphinx.ext.autosummary", "sphinx.ext.mathjax",
               "numpydoc", "myst_parser", "sphinx_gallery.gen_gallery"]
