@@ -1,16 +1,14 @@
 """`crw animate`: a run drawn to scale over time (the wheels rolling and exchanging legs,
 the wobbling mass moving on its rail, the slope, a trace of the body's CoM and of
-lambda2), written as GIF and MP4 (by the ffmpeg that imageio-ffmpeg ships, a dependency;
-else one on PATH); and a still strip of snapshots for papers. The paper's cases are
-CASES."""
-import shutil
+lambda2), its frames rendered once and written as GIF (Pillow) and MP4 (by the ffmpeg
+that imageio-ffmpeg ships, a dependency); and a still strip of snapshots for papers. The
+paper's cases are CASES."""
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
 import numpy as np
-from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
+from PIL import Image
 
 from ..core.params import Params
 from ..core.simulate import simulate
@@ -89,34 +87,24 @@ def _figure(params, f, dpi):
 
 
 def ffmpeg():
-    """The ffmpeg executable MP4 is written with: imageio-ffmpeg's own, else the one on
-    PATH; None without either."""
-    try:
-        import imageio_ffmpeg
-        return imageio_ffmpeg.get_ffmpeg_exe()
-    except (ImportError, RuntimeError):
-        return shutil.which("ffmpeg")
+    """The ffmpeg executable MP4 is written with: the one imageio-ffmpeg ships (or the
+    one its IMAGEIO_FFMPEG_EXE names)."""
+    import imageio_ffmpeg
+    return imageio_ffmpeg.get_ffmpeg_exe()
 
 
-def film(params, f, path, *, fps=25, dpi=80, title=""):
-    """The frames ``f`` as a film at ``path`` (GIF by PillowWriter, MP4 (H.264) by
-    ffmpeg(), by its suffix), written atomically; returns ``path``.
-
-    Raises
-    ------
-    RuntimeError
-        MP4 asked for without an ffmpeg.
-    """
+def render(params, f, *, dpi=80, title=""):
+    """Every frame of ``f`` drawn once, at ``dpi``: a list of RGB arrays (height, width,
+    3) of even height and width (what H.264 in yuv420p needs), for films of any format."""
     fig, top, bottom = _figure(params, f, dpi)
     walker = Walker(top, params)
     trace = top.plot([], [], "-", color="C0", lw=0.8, label="body CoM")[0]
     lam = bottom.plot([], [], "-", color="C3", lw=1)[0]
     now = bottom.plot([], [], "o", color="C3", ms=4)[0]
     head = top.set_title("")
-    com = []
-
-    def draw(i):
-        artists, pts = walker.update(f.theta1[i], f.L_c[i], f.origin[i])
+    com, frames = [], []
+    for i in range(len(f.t)):
+        _, pts = walker.update(f.theta1[i], f.L_c[i], f.origin[i])
         com.append(pts["body CoM"])
         trace.set_data(*np.array(com).T)
         centre = pts["body CoM"]
@@ -125,23 +113,34 @@ def film(params, f, path, *, fps=25, dpi=80, title=""):
         k = np.searchsorted(f.t_trace, f.t[i], side="right")
         lam.set_data(f.t_trace[:k], f.lambda2[:k])
         now.set_data(f.t_trace[k - 1:k], f.lambda2[k - 1:k])
-        head.set_text(f"{title}t = {f.t[i]:.2f} s" + (f" ({f.status.replace('_', ' ')} at "
-                                                      f"{f.t_final:.2f} s)"
-                                                      if i == len(f.t) - 1 else ""))
-        return [*artists, trace, lam, now, head]
+        end = f" ({f.status.replace('_', ' ')} at {f.t_final:.2f} s)" if i == len(f.t) - 1 \
+            else ""
+        head.set_text(f"{title}t = {f.t[i]:.2f} s{end}")
+        fig.canvas.draw()
+        rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        frames.append(rgb[:rgb.shape[0] // 2 * 2, :rgb.shape[1] // 2 * 2].copy())
+    return frames
 
-    anim = FuncAnimation(fig, draw, frames=len(f.t), blit=False)
+
+def film(frames, path, *, fps=25):
+    """The rendered ``frames`` (render()) as a film at ``path``, by its suffix: GIF
+    (Pillow) or MP4 (H.264 by ffmpeg()), written atomically; returns ``path``."""
     path = Path(path)
-    settings = {}
-    if path.suffix == ".mp4":
-        if ffmpeg() is None:
-            raise RuntimeError(f"{path}: MP4 needs ffmpeg (pip install imageio-ffmpeg)")
-        settings["animation.ffmpeg_path"] = ffmpeg()
-        writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"])
-    else:
-        writer = PillowWriter(fps=fps)
-    with matplotlib.rc_context(settings), atomic_output(path, name="animation") as tmp:
-        anim.save(tmp, writer=writer, dpi=dpi)
+    with atomic_output(path, name="animation") as tmp:
+        if path.suffix == ".mp4":
+            import imageio_ffmpeg
+            height, width = frames[0].shape[:2]
+            writer = imageio_ffmpeg.write_frames(str(tmp), (width, height), fps=fps,
+                                                 codec="libx264", pix_fmt_out="yuv420p",
+                                                 macro_block_size=1, ffmpeg_log_level="error")
+            writer.send(None)
+            for frame in frames:
+                writer.send(np.ascontiguousarray(frame))
+            writer.close()
+        else:
+            first, *rest = (Image.fromarray(frame) for frame in frames)
+            first.save(tmp, format="GIF", save_all=True, append_images=rest,
+                       duration=round(1000 / fps), loop=0)
     return path
 
 
@@ -167,10 +166,10 @@ def strip(params, f, path, *, snapshots=6, pdf=False, title=""):
 
 
 def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0, dpi=80,
-            snapshots=6, mp4=None, pdf=False):
+            snapshots=6, mp4=True, pdf=False):
     """`crw animate`: the run of ``params`` to ``t_end`` [s] (its last ``shown`` seconds,
-    default all) as ``out/STEM.gif``, ``out/STEM.mp4`` (``mp4``: default where ffmpeg()
-    finds one) and the still strip ``out/STEM_strip.png``, each titled with STEM, f_c and
+    default all) as ``out/STEM.gif``, ``out/STEM.mp4`` (with ``mp4``, the default) and the
+    still strip ``out/STEM_strip.png``, each titled with STEM, f_c and
     m_c.
 
     Parameters
@@ -198,7 +197,7 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     snapshots : int
         Panels of the still strip.
     mp4 : bool, optional
-        Also write MP4 (default: when ffmpeg() finds one).
+        Also write MP4 (default True).
     pdf : bool
         Also write the strip as PDF.
 
@@ -214,9 +213,10 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     out.mkdir(parents=True, exist_ok=True)
     f = frames(params, t_end, t_end if shown is None else shown, fps=fps, speed=speed)
     title = f"{stem}: $f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg: "
-    written = [film(params, f, out / f"{stem}.gif", fps=fps, dpi=dpi, title=title)]
-    if mp4 or (mp4 is None and ffmpeg()):
-        written.append(film(params, f, out / f"{stem}.mp4", fps=fps, dpi=dpi, title=title))
+    drawn = render(params, f, dpi=dpi, title=title)
+    written = [film(drawn, out / f"{stem}.gif", fps=fps)]
+    if mp4:
+        written.append(film(drawn, out / f"{stem}.mp4", fps=fps))
     strip(params, f, out / f"{stem}_strip.png", snapshots=snapshots, pdf=pdf, title=title)
     written.append(out / f"{stem}_strip.png")
     return written
