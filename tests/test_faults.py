@@ -161,7 +161,7 @@ def altered(store, tmp_path, statement):
 
 
 @pytest.mark.parametrize("statement, words", [
-    ("ALTER TABLE steps RENAME COLUMN psi_1 TO psi_one", "psi_1"),
+    ("ALTER TABLE steps RENAME COLUMN psi_vertical_1 TO psi_one", "psi_vertical_1"),
     ("UPDATE meta SET value = '[1, 2]' WHERE name = 'identity'", "varied"),
     ("UPDATE meta SET value = 'not json' WHERE name = 'identity'", "varied"),
     ("DROP TABLE steps", "not a crw store"),
@@ -347,23 +347,6 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
             assert read(copy) == good, offset
         except StoreError as e:
             assert len(str(e)) < 200 and str(copy) in str(e)
-
-
-def test_crw_report_reads_the_saved_answers_by_default_and_says_when_there_are_none(
-        tmp_path, monkeypatch, capsys):
-    """The README's `crw report --out out` never drops the design section silently."""
-    from crw_sym.report import findings
-    given = []
-    monkeypatch.setattr(findings, "write_report",
-                        lambda out, doc, answers: given.append(answers) or Path(doc))
-    monkeypatch.chdir(tmp_path)
-    assert main(["report", "--out", "out"]) == 0
-    assert given == [None] and "no design section: no answers at docs/questions.json" in \
-        capsys.readouterr().err
-    (tmp_path / "docs").mkdir()
-    (tmp_path / "docs" / "questions.json").write_text("{}")
-    assert main(["report", "--out", "out"]) == 0
-    assert given[-1] == Path("docs") / "questions.json"
 
 
 @pytest.mark.parametrize("argv, words", [

@@ -199,14 +199,11 @@ def cmd_basin(args):
 
 
 def cmd_report(args):
-    from ..report.findings import write_report
-    answers = args.answers
-    if answers is None and parser.ANSWERS.is_file():
-        answers = parser.ANSWERS          # never a document without its design section
-    elif answers is None:
-        _message(args, f"no design section: no answers at {parser.ANSWERS} (`crw questions` "
-                 "computes them; --answers reads others)")
-    print(f"written: {write_report(args.out, args.doc, answers)}")
+    from ..report.findings import find_answers, write_report
+    _, left_out = find_answers(args.doc, args.answers)
+    print(f"written: {write_report(args.out, args.doc, args.answers)}")
+    if left_out:
+        print(left_out)
 
 
 def cmd_questions(args):
