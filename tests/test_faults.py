@@ -412,3 +412,18 @@ def test_the_report_is_never_written_from_an_altered_store(store, tmp_path, caps
                                      str(tmp_path / "r.md")], capsys)
     assert status == 1 and not (tmp_path / "r.md").exists()
     one_line(line, str(copy), "is altered")
+
+
+def test_crw_questions_keeps_the_answers_it_is_not_asked_for(tmp_path, monkeypatch):
+    """`crw questions 3` once dropped questions 1, 2, 4 and 5 from the file it rewrote."""
+    from crw_sym.design import answers
+    path = tmp_path / "q.json"
+    fresh = answers.answers_fingerprint()
+    answers.save_answers({"fingerprint": fresh, "tables": {1: [{"a": 1.0}]}}, path)
+    monkeypatch.setattr(answers, "answers", lambda numbers, **_: {
+        "fingerprint": fresh, "tables": {n: [{"b": 2.0}] for n in numbers}})
+    assert main(["questions", "3", "--answers", str(path), "-q"]) == 0
+    assert sorted(answers.load_answers(path)["tables"]) == [1, 3]
+    answers.save_answers({"fingerprint": "stale", "tables": {1: [{"a": 1.0}]}}, path)
+    assert main(["questions", "3", "--answers", str(path), "-q"]) == 0
+    assert sorted(answers.load_answers(path)["tables"]) == [3]     # other code's: dropped
