@@ -28,7 +28,8 @@
   line, the workflows, the generated docs, the examples and every line of the README end
   to end (marker ``workflow``); test_reprs: the result objects' reprs;
   test_hostile_inputs, test_properties, test_files, test_progress: bad input, random
-  input, outputs that are never destroyed.
+  input, outputs that are never destroyed; test_faults, test_locks: faults from outside
+  (a full tmpfs, byte flips, altered stores and answers, kills) and the store's lock.
 
 Tiers: ``make check`` leaves out the markers ``slow`` (regenerating generated/, the
 long derivation checks) and ``workflow``; ``make test`` runs everything.
