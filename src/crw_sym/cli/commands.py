@@ -4,9 +4,18 @@ it computed, and print the result.
 Results go to stdout: the text of crw_sym.cli.reports or, with ``--json``, one JSON
 document (crw_sym.io.jsonable) and the text on stderr. Messages and progress bars go to
 stderr, none with ``--quiet``.
+
+Every expected failure (a bad value, a failed run, a damaged store, a full disk, a lost
+scheduler) ends in one line on stderr of at most MESSAGE_LENGTH characters, naming the
+file, option or status, and exit status 1 (the whole message and its traceback with
+``-v``); a usage error exits 2 (argparse's). A traceback is shown only for a genuine bug,
+with a line asking to report it. Every option's value is checked (crw_sym.cli.options)
+before any work or output starts.
 """
+import os
 import shlex
 import sys
+import traceback
 from dataclasses import fields
 
 from ..core.params import Params
@@ -14,14 +23,27 @@ from ..core.simulate import simulate
 from ..design import export, optimizer
 from ..design.front import pareto
 from ..gait import basins, continuation, hysteresis, tongues
-from ..gait.orbits import find_gait
+from ..gait.orbits import AUTONOMOUS, GaitError, find_gait
 from ..io import jsonable, results
 from ..io.export import sidecar_path, write_csv
-from ..io.store import Store
+from ..io.store import Store, StoreError
 from ..sweep import procedures
-from ..util.executors import scheduler
-from ..util.files import check_output
-from . import pipeline, reports
+from ..util import files
+from ..util.executors import SchedulerError, scheduler
+from ..util.files import OutputError, check_output, published_together
+from . import options, parser, pipeline, reports
+
+#: The commands that draw figures (to files: matplotlib's Agg backend, no display needed).
+DRAWING = ("sweep", "plot", "continue", "tongue", "hysteresis", "basin", "animate", "optimize",
+           "pareto")
+
+#: The longest error line; a longer message is cut there, whole with ``-v``.
+MESSAGE_LENGTH = 200
+
+
+class Failed(RuntimeError):
+    """A command that computed its result, and the result is a failure (a run that fell):
+    printed, then exit status 1."""
 
 
 def _params(args):
@@ -30,7 +52,13 @@ def _params(args):
 
 
 def _gait(args):
-    return find_gait(_params(args), args.n, args.m)
+    """The --n:--m gait of --set; an autonomous drive's gait has n steps of a free period,
+    so an --m it would ignore is refused."""
+    params = _params(args)
+    if params.drive in AUTONOMOUS and args.m != 1:
+        raise ValueError(f"--m = {args.m}: the {params.drive} drive is autonomous: its gait "
+                         "is n steps of a free period, not n:m; give --n only")
+    return find_gait(params, args.n, args.m)
 
 
 def _message(args, text):
@@ -65,9 +93,18 @@ def cmd_sweep(args):
 
 
 def cmd_export(args):
-    with Store(args.store) as store:
-        out = args.output or args.store.with_suffix(".csv")
-        rows = write_csv(store, out, command=_command_line(args))
+    out = args.output or args.store.with_suffix(".csv")
+    if results.is_result(args.store):
+        saved = results.load(args.store, verify="full")
+        rows = results.write_result_csv(saved, args.store, out, command=_command_line(args))
+        stale = saved.code_version != results.STORE_VERSION
+    else:
+        with Store(args.store, verify="full") as store:
+            rows = write_csv(store, out, command=_command_line(args))
+            stale = store.stale
+    if stale:
+        _message(args, f"note: {args.store} was made by another code version (stale in "
+                 f"{out}.json)")
     print(f"{rows} rows written to {out} (units and provenance in {out}.json)")
 
 
@@ -83,8 +120,11 @@ def cmd_plot(args):
 
 def cmd_simulate(args):
     run = simulate(_params(args), args.t_end, rtol=args.rtol, atol=args.rtol)
-    _saved(args, reports.run_report(run, args.last), jsonable.run(run), lambda: results.save_run(
+    document = jsonable.run(run, None if args.json_steps else args.last)
+    _saved(args, reports.run_report(run, args.last), document, lambda: results.save_run(
         run, args.out / f"{results.run_stem(run.params)}.sqlite", args.t_end))
+    if not run.success:
+        raise Failed(f"the run failed: {run.status} at t = {run.t_final:.6g} s")
 
 
 def cmd_orbit(args):
@@ -169,12 +209,17 @@ def cmd_report(args):
 def cmd_questions(args):
     from ..design import answers, questions
     check_output(args.answers, name="answers")
+    files.check_writable(args.answers.parent, "answers")     # minutes of work come first
 
     def told(number, seconds):
         if not args.quiet:
             print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
+    # The questions not asked keep their earlier answers where the same code computed them.
+    earlier = answers.load_answers(args.answers) if args.answers.is_file() else None
+    keep = {} if earlier is None or answers.is_stale(earlier) else earlier["tables"]
     found = answers.answers(args.questions or tuple(questions.QUESTIONS),
                             workers=args.workers, progress=told)
+    found["tables"] = {**keep, **found["tables"]}
     print(f"written: {answers.save_answers(found, args.answers)}")
 
 
@@ -195,8 +240,15 @@ def _limits(args):
 
 
 def _design(args):
-    """The arguments of optimizer.optimize and front.pareto from the options."""
-    return {"constraints": _limits(args), "gait": args.gait, "base": _params(args),
+    """The arguments of optimizer.optimize and front.pareto from the options; --gait N:M of
+    an autonomous drive is its N-step gait (M it would ignore is refused)."""
+    base, gait = _params(args), args.gait
+    if base.drive in AUTONOMOUS and isinstance(gait, tuple):
+        if gait[1] != 1:
+            raise ValueError(f"--gait = {gait[0]}:{gait[1]}: the {base.drive} drive is "
+                             f"autonomous: its gait is N steps of a free period; give --gait N")
+        gait = gait[0]
+    return {"constraints": _limits(args), "gait": gait, "base": base,
             "grid": args.grid if len(args.grid) > 1 else args.grid[0],
             "workers": args.workers, "progress": not args.quiet}
 
@@ -224,11 +276,12 @@ def _outputs(args, stem):
 
 
 def _written(args, paths, document, write_csv, figure, text):
-    """Write the design command's files (``_outputs``) and print the result."""
-    args.out.mkdir(parents=True, exist_ok=True)
-    export.write_json(paths["json"], document)
-    write_csv(paths["csv"])
-    figure(paths["png"], pdf=args.pdf)
+    """Write the design command's files (``_outputs``) as one unit (files.published_together:
+    never the new JSON beside the old figure) and print the result."""
+    with published_together(args.out) as stage:
+        export.write_json(stage / paths["json"].name, document)
+        write_csv(stage / paths["csv"].name)
+        figure(stage / paths["png"].name, pdf=args.pdf)
     _result(args, f"{text}\nwritten to {paths['json']}, {paths['csv']} and {paths['png']}",
             {**document, "files": {k: str(v) for k, v in paths.items()}})
 
@@ -262,3 +315,45 @@ COMMANDS = {"sweep": cmd_sweep, "export": cmd_export, "plot": cmd_plot, "orbit":
             "basin": cmd_basin, "simulate": cmd_simulate, "animate": cmd_animate,
             "report": cmd_report, "optimize": cmd_optimize, "pareto": cmd_pareto,
             "questions": cmd_questions}
+
+
+#: The failures a user can meet, each one line and exit status 1.
+EXPECTED = (ValueError, OSError, StoreError, GaitError, SchedulerError, OutputError, Failed)
+
+
+def _line(command, error, verbose):
+    """The one line of an expected failure, cut to MESSAGE_LENGTH unless ``verbose``."""
+    text = f"crw {command}: {error}".replace("\n", " ")
+    if verbose or len(text) <= MESSAGE_LENGTH:
+        return text
+    tail = "... (-v: the whole message)"
+    return text[:MESSAGE_LENGTH - len(tail)].rstrip() + tail
+
+
+def main(argv=None) -> int:
+    """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
+    args = parser.parse(sys.argv[1:] if argv is None else list(argv))
+    if args.command in DRAWING:
+        import matplotlib
+        matplotlib.use("Agg")
+    try:
+        options.check(args)
+        COMMANDS[args.command](args)
+    except BrokenPipeError:
+        # The reader of stdout left (`crw sweep | head`): stop quietly, as a pipe would.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except KeyboardInterrupt:
+        print(f"crw {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except EXPECTED as e:
+        if args.verbose:
+            traceback.print_exc()
+        print(_line(args.command, e, args.verbose), file=sys.stderr)
+        return 1
+    except Exception:           # noqa: BLE001 - anything else is a bug: say so, with its trace
+        traceback.print_exc()
+        print(f"crw {args.command}: this is a bug in crw-sym; please report it with the "
+              "command line and the traceback above", file=sys.stderr)
+        return 1
+    return 0

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..core.descriptors import MID_STANCE, psi_field
 from ..core.params import PROTOTYPE
-from ..io.store import Store
+from ..io.store import STORE_VERSION, Store
 from ..sweep.summary import mass_summary
 from ..util.files import atomic_output, check_output
 
@@ -375,6 +375,32 @@ def document(s, answers=None, figures=()):
     return "\n".join(lines) + "\n"
 
 
+def stores(out):
+    """The stores of procedures A, B and P in the folder ``out``."""
+    return [Path(out) / f"{name}.sqlite" for name in PROCEDURES]
+
+
+def stale_stores(out):
+    """The stores in ``out`` that another code version made (their runs would not be
+    reproduced by this code), as "NAME (version)"; each store's integrity and digests
+    checked in full first (a document is never written from damaged data)."""
+    stale = []
+    for path in stores(out):
+        with Store(path, verify="full") as store:
+            if store.stale:
+                stale.append(f"{path.name} ({store.code_version})")
+    return stale
+
+
+def marked_stale(text, stale):
+    """``text`` with a line after its title naming the ``stale`` stores (stale_stores)."""
+    if not stale:
+        return text
+    title, _, rest = text.partition("\n")
+    return (f"{title}\n\n**Stale:** made by another code version than this one "
+            f"({STORE_VERSION}): {', '.join(stale)}; run `make sweep` again.\n{rest}")
+
+
 #: Where the saved answers of the design questions are looked for beside the document.
 ANSWERS = "questions.json"
 
@@ -406,15 +432,18 @@ def write_report(out, path, answers=None):
     written."""
     from ..design.answers import load_answers
     from ..plot.answers import draw, names
-    s = summaries(out)
     answers, _ = find_answers(path, answers)
     found = None if answers is None else load_answers(answers)
     figures = [] if found is None else names(found)
-    for target in [path, *[Path(path).parent / name for name in figures]]:
-        check_output(target, name="report")
+    inputs = [*([answers] if answers else []), *stores(out)]
+    for target in [path, Path(path).with_suffix(".json"),
+                   *[Path(path).parent / name for name in figures]]:
+        check_output(target, inputs, name="report")
+    stale = stale_stores(out)
+    s = summaries(out)
     if found is not None:
         draw(found, Path(path).parent)
-    text = document(s, found, figures)
+    text = marked_stale(document(s, found, figures), stale)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
     with atomic_output(Path(path).with_suffix(".json"), name="report") as tmp:
