@@ -96,7 +96,7 @@ def write_optimum_csv(path, o, command=None) -> int:
     for q in o.grid.points:
         found = q.gait is not None
         rows.append(["grid", *map(float, q.x), int(found),
-                     int(found and prob.feasible(q.quantities)),
+                     int(found and prob.feasible(q)),
                      *(q.quantities.get(k) for k in QUANTITIES)])
     best = {**{k: getattr(o.efficiency, k, None) for k in QUANTITIES},
             "multiplier": float(max(abs(o.gait.multipliers)))}

@@ -60,19 +60,36 @@ class Grid:
 
 def quantities(gait: Gait, efficiency: Efficiency) -> dict[str, float]:
     """The Efficiency's per-gait quantities, with ``multiplier`` (the largest Floquet
-    modulus) and ``travel`` (L_c_max - L_c_min [m])."""
+    modulus), ``flip_torus`` (the largest modulus but of the real positive multipliers,
+    which the fold guards: the stability that a flip (-1) or a torus (a complex pair on
+    the unit circle) ends), ``fold_test`` (D = prod (1 - mu_i), Sensitivity.fold_test:
+    > 0 on the stable side of the gait's fold) and ``travel`` (L_c_max - L_c_min [m])."""
     out = {name: float(getattr(efficiency, name)) for name in efficiency.__dataclass_fields__}
-    out["multiplier"] = float(np.max(np.abs(gait.multipliers)))
+    mu = gait.multipliers
+    out["multiplier"] = float(np.max(np.abs(mu)))
+    out["flip_torus"] = float(np.max(np.abs(mu[~_real_positive(mu)]), initial=0.0))
+    out["fold_test"] = float(np.real(np.prod(1.0 - mu)))
     out["travel"] = out["L_c_max"] - out["L_c_min"]
     return out
 
 
+def _real_positive(mu: np.ndarray) -> np.ndarray:
+    """The multipliers that are real (to rounding) and positive: those a fold moves."""
+    return (np.abs(np.imag(mu)) <= 1e-12 * np.maximum(np.abs(mu), 1.0)) & (np.real(mu) > 0)
+
+
 def gradients(gait: Gait, names: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """The gradients in the parameters ``names`` of every quantity (``quantities``), and
-    dz/dp of the gait (4 x len(names))."""
+    dz/dp of the gait (4 x len(names)); those of the multipliers by eigenvalue
+    perturbation of the exact Jacobians (Sensitivity.multiplier_gradients)."""
     s = gait_sensitivity(gait, names)
     out = {name: np.asarray(v, dtype=float) for name, v in s.gradients.items()}
-    out["multiplier"] = s.multiplier_gradient()
+    mu, dmu = s.multiplier_gradients()
+    modulus = np.real(np.conj(mu)[:, None] * dmu) / np.abs(mu)[:, None]
+    out["multiplier"] = modulus[0]
+    others = np.flatnonzero(~_real_positive(mu))
+    out["flip_torus"] = modulus[others[0]] if others.size else np.zeros(len(names))
+    out["fold_test"] = s.fold_test()[1]
     out["travel"] = out["L_c_max"] - out["L_c_min"]
     return out, np.asarray(s.dz_dp, dtype=float)
 

@@ -46,13 +46,13 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
 
     span = prob.unscaled(np.ones(len(prob.names))) - prob.unscaled(np.zeros(len(prob.names)))
     s = prob.scaled(point.x)
-    g = prob.g(point.quantities)
+    g = prob.g(point)
     columns, active, units = [], [], {}
     top = OBJECTIVES[prob.objective][1]
     for name in prob.constraints.on():
         if abs(g[name]) / prob.scale(name) <= ACTIVE or name in binding:
-            quantity, sign, _, unit = CONSTRAINTS[name]
-            columns.append(sign * point.gradients[quantity] * span)
+            unit = CONSTRAINTS[name][3]
+            columns.append(prob.gradient(name, point) * span)
             active.append(name)
             units[name] = per(top, unit)
     for j, name in enumerate(prob.names):

@@ -237,10 +237,10 @@ def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Po
     if int(starts) < 1:
         raise ValueError(f"starts = {starts!r}: must be >= 1")
     points = [q for q in found.points if q.gait is not None]
-    feasible = [q for q in points if prob.feasible(q.quantities)]
+    feasible = [q for q in points if prob.feasible(q)]
     if feasible:
         return sorted(feasible, key=lambda q: prob.minimised(q.quantities))[:starts]
-    return sorted(points, key=lambda q: prob.violation(q.quantities))[:starts]
+    return sorted(points, key=lambda q: prob.violation(q))[:starts]
 
 
 def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
@@ -261,12 +261,12 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
     ordered = [ends[i] for i in range(len(starts))]
     good = [(local, point) for local, point in ordered if local.feasible]
     if not good:
-        closest = min(starts, key=lambda q: prob.violation(q.quantities))
+        closest = min(starts, key=lambda q: prob.violation(q))
         raise NoFeasibleDesign(
             f"no feasible gait: {len(starts)} local optimisations from the grid over "
             f"{dict(prob.bounds)} end outside the constraints {prob.constraints.record()}; "
             f"closest grid point {prob.x_dict(closest.x)} violates by "
-            f"{prob.violation(closest.quantities):.3g} (scaled)", found, closest)
+            f"{prob.violation(closest):.3g} (scaled)", found, closest)
     local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
     return _optimum(prob, best, tuple(lo for lo, _ in ordered), found)
 
@@ -313,7 +313,7 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
             message = str(result.message)
             break
         r = min(2 * r, 0.5)
-    feasible = prob.feasible(here.quantities)
+    feasible = prob.feasible(here)
     return Local(prob.x_dict(start.x), prob.x_dict(here.x), prob.value(here.quantities),
                  feasible, iterations, message), here
 
@@ -331,10 +331,10 @@ def _better(prob: Problem, new: Point, old: Point) -> bool:
     or nearer feasibility than an infeasible ``old``."""
     if new.gait is None:
         return False
-    if prob.feasible(old.quantities):
-        return prob.feasible(new.quantities) and \
+    if prob.feasible(old):
+        return prob.feasible(new) and \
             prob.minimised(new.quantities) < prob.minimised(old.quantities)
-    return prob.violation(new.quantities) < prob.violation(old.quantities)
+    return prob.violation(new) < prob.violation(old)
 
 
 class _Track:

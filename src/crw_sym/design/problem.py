@@ -1,10 +1,21 @@
 """A design problem as data: the objective, the varied parameters and their bounds, the
 constraints, written g >= 0, and the scaling the optimiser works in.
 
-The quantities of a gait are its Efficiency (crw_sym.core.efficiency) and two more:
-``multiplier``, the largest modulus of its Floquet multipliers, and ``travel``,
-L_c_max - L_c_min [m], the rail it uses. Each constraint bounds one of them
-(CONSTRAINTS); the objective is one of OBJECTIVES.
+The quantities of a gait are its Efficiency (crw_sym.core.efficiency) and those of
+design.grid.quantities: the Floquet multipliers' largest modulus, the fold's test
+function and the rail it uses. Each constraint bounds one of them (CONSTRAINTS); the
+objective is one of OBJECTIVES.
+
+The gait's existence is a constraint like the others. An n:m gait (or an autonomous one)
+ends in a fold, where a real multiplier reaches +1 and the stable gait meets an unstable
+one; beyond it there is no gait. Its test function D = prod (1 - mu_i) (positive on the
+stable side) falls as the square root of the distance to the fold, so D / (2 |grad D|)
+is that distance to first order, with the fold's unit normal as its gradient: the
+constraint ``fold``, g = that distance (in shares of the varied ranges) minus the margin
+asked for, is smooth up to the fold, where SLSQP and the KKT conditions can see it.
+The stability constraint then watches the other multipliers (a flip through -1, a
+torus: a complex pair on the unit circle) when rho >= 1; with a margin rho < 1 every
+multiplier.
 """
 import math
 from collections.abc import Mapping
@@ -23,6 +34,7 @@ OBJECTIVES = {"speed": ("maximise", "m/s"), "cost_of_transport": ("minimise", ""
 #: The constraints: name -> (quantity, +1 for quantity >= limit or -1 for <=, the limit's
 #: field of Constraints, unit); g = sign (quantity - limit) >= 0.
 CONSTRAINTS = {"stability": ("multiplier", -1, "rho", ""),
+               "fold": ("fold_distance", +1, "fold_margin", "range"),
                "lambda2": ("lambda2_min", +1, "lambda2_margin", "N"),
                "force": ("u_peak", -1, "u_max", "N"),
                "rail": ("travel", -1, "rail", "m"),
@@ -53,9 +65,13 @@ class Constraints:
         Least speed [m/s], >= 0; default 0.
     cost_max : float
         Largest cost of transport, > 0; default inf.
+    fold_margin : float
+        Least distance to the gait's fold, in shares of the varied parameters' ranges
+        (the scaled variables), >= 0; default 0 (the gait exists).
     """
 
     rho: float = 1.0
+    fold_margin: float = 0.0
     lambda2_margin: float = 0.0
     u_max: float = math.inf
     rail: float = math.inf
@@ -64,6 +80,7 @@ class Constraints:
 
     def __post_init__(self):
         for name, low, low_open, finite in (("rho", 0.0, True, True),
+                                            ("fold_margin", 0.0, False, True),
                                             ("lambda2_margin", -math.inf, False, True),
                                             ("u_max", 0.0, True, False),
                                             ("rail", 0.0, True, False),
@@ -73,10 +90,10 @@ class Constraints:
                                                        low_open=low_open, finite=finite))
 
     def on(self) -> tuple[str, ...]:
-        """The constraints in force (CONSTRAINTS): stability and lambda2 always, the
-        others when their limit is finite and not zero."""
+        """The constraints in force (CONSTRAINTS): stability, the fold and lambda2
+        always, the others when their limit is finite and not zero."""
         return tuple(name for name, (_, _, limit, _) in CONSTRAINTS.items()
-                     if name in ("stability", "lambda2")
+                     if name in ("stability", "fold", "lambda2")
                      or math.isfinite(getattr(self, limit)) and getattr(self, limit) != 0)
 
     def record(self) -> dict[str, float]:
@@ -138,25 +155,65 @@ class Problem:
         sense = -1.0 if OBJECTIVES[self.objective][0] == "maximise" else 1.0
         return sense * self.value(quantities)
 
-    def g(self, quantities) -> dict[str, float]:
-        """Each constraint in force, g = sign (quantity - limit) >= 0, in its unit."""
+    def quantity(self, name: str) -> str:
+        """The quantity the constraint ``name`` bounds: for the stability with rho >= 1,
+        ``flip_torus`` (a real multiplier reaching +1 is the fold's)."""
+        if name == "stability" and self.constraints.rho >= 1.0:
+            return "flip_torus"
+        return CONSTRAINTS[name][0]
+
+    def _fold(self, point) -> tuple[float, np.ndarray]:
+        """The distance to the fold in the scaled variables, D / (2 |grad_s D|), and its
+        gradient in x, the unit normal grad_s D / |grad_s D| over the spans; without
+        gradients (a grid point) +-1 by the sign of D: the side of the fold."""
+        D = float(point.quantities["fold_test"])
+        if point.gradients is None:
+            return (1.0 if D > 0 else -1.0), np.zeros(len(self.names))
+        _, span = self._low_span()
+        slope = point.gradients["fold_test"] * span
+        size = float(np.linalg.norm(slope))
+        if size == 0.0:         # D flat in every varied parameter: no fold in reach
+            return (1.0 if D > 0 else -1.0), np.zeros(len(self.names))
+        return D / (2 * size), point.gradients["fold_test"] / size
+
+    def _value_gradient(self, name: str, point) -> tuple[float, np.ndarray | None]:
+        """The quantity of the constraint ``name`` at ``point`` and its gradient in x
+        (None without gradients)."""
+        if name == "fold":
+            value, grad = self._fold(point)
+            return value, grad if point.gradients is not None else None
+        quantity = self.quantity(name)
+        grads = point.gradients
+        return float(point.quantities[quantity]), None if grads is None else grads[quantity]
+
+    def g(self, point) -> dict[str, float]:
+        """Each constraint in force at ``point`` (a design.grid.Point), g = sign
+        (quantity - limit) >= 0, in its unit."""
         out = {}
         for name in self.constraints.on():
-            quantity, sign, limit, _ = CONSTRAINTS[name]
-            out[name] = sign * (float(quantities[quantity]) - getattr(self.constraints, limit))
+            _, sign, limit, _ = CONSTRAINTS[name]
+            out[name] = sign * (self._value_gradient(name, point)[0]
+                                - getattr(self.constraints, limit))
         return out
 
     def scale(self, name) -> float:
         """The size a constraint is divided by for the optimiser: its limit, or 1."""
         limit = abs(getattr(self.constraints, CONSTRAINTS[name][2]))
-        return limit if math.isfinite(limit) and limit > 0 else 1.0
+        return limit if math.isfinite(limit) and limit > 0 and name != "fold" else 1.0
 
-    def violation(self, quantities) -> float:
+    def violation(self, point) -> float:
         """The sum of the scaled constraints' shortfalls (0 when feasible)."""
-        return sum(max(0.0, -v / self.scale(n)) for n, v in self.g(quantities).items())
+        return sum(max(0.0, -v / self.scale(n)) for n, v in self.g(point).items())
 
-    def feasible(self, quantities) -> bool:
-        return all(v / self.scale(n) >= -FEASIBLE for n, v in self.g(quantities).items())
+    def feasible(self, point) -> bool:
+        return all(v / self.scale(n) >= -FEASIBLE for n, v in self.g(point).items())
+
+    def gradient(self, name: str, point) -> np.ndarray:
+        """dg/dx of the constraint ``name`` at ``point`` (with gradients), in its unit
+        per the parameters' units."""
+        grad = self._value_gradient(name, point)[1]
+        assert grad is not None, "a point with gradients"
+        return CONSTRAINTS[name][1] * grad
 
     def scaled_objective(self, point, size: float) -> tuple[float, np.ndarray]:
         """The minimised objective over ``size`` (its size at the start, so that SLSQP's
@@ -171,15 +228,14 @@ class Problem:
         variables."""
         _, span = self._low_span()
         names = self.constraints.on()
-        g = self.g(point.quantities)
+        g = self.g(point)
         values = np.array([g[n] / self.scale(n) for n in names])
-        rows = [CONSTRAINTS[n][1] * point.gradients[CONSTRAINTS[n][0]] * span / self.scale(n)
-                for n in names]
+        rows = [self.gradient(n, point) * span / self.scale(n) for n in names]
         return values, np.array(rows).reshape(len(names), len(self.names))
 
     def all_constraints(self, point) -> dict[str, float]:
         """g of every constraint in force and of every bound, in their units."""
-        out = self.g(point.quantities)
+        out = self.g(point)
         for (name, (low, high)), v in zip(self.bounds, point.x):
             out[f"bound:{name}:low"], out[f"bound:{name}:high"] = v - low, high - v
         return out

@@ -27,6 +27,7 @@ Parameters are Params fields; a kernel parameter derived from several fields (m_
 2 m1 + m3, Section 2.1) is differentiated through its fields (DERIVED).
 """
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -35,7 +36,7 @@ from ..core import kernel
 from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
-from .orbits import LONGEST_STEP, Gait, find_gait
+from .orbits import LONGEST_STEP, Gait, autonomous_residual, gait_residual
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
 #: each (m_w = 2 m1 + m3, Section 2.1).
@@ -155,7 +156,7 @@ class Sensitivity:
     extrema : dict of str to Extremum
         Where each extremum lies.
     exact_tracking : bool
-        The path the gait is re-solved on by multiplier_gradient().
+        The path of the exact Jacobians of jacobian_derivatives().
     """
 
     gait: Gait
@@ -178,25 +179,87 @@ class Sensitivity:
             raise KeyError(f"{name!r}: not a gait quantity; one of {', '.join(QUANTITIES)}")
         return self.gradients[name]
 
-    def multiplier_gradient(self, relative_step: float = 1e-3) -> np.ndarray:
-        """d|mu_max|/d(parameters), (k,): the largest Floquet multiplier modulus's
-        gradient. It needs second derivatives of the return map, so it is taken by
-        central differences of the exact Jacobian (the variational equations) at gaits
-        re-solved by Newton at p +- h, h = relative_step max(|p|, 1e-2), each seeded
-        from z* +- dz*/dp h."""
-        out = np.zeros(len(self.parameters))
+    @cached_property
+    def jacobians(self) -> tuple[np.ndarray, np.ndarray]:
+        """jacobian_derivatives() at its default step, computed once."""
+        return self.jacobian_derivatives()
+
+    def jacobian_derivatives(self, relative_step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+        """The gait's return-map Jacobian A = dP^n/dz (4 x 4; dQ^n/dy, 3 x 3, for an
+        autonomous gait) and its total derivative along the branch in each parameter,
+        dA/dp_j = A_z dz*/dp_j + A_p_j, (k, d, d).
+
+        The variational equations give A exactly at any (z, p); its derivative along
+        the branch direction (dz*/dp_j, e_j) is the central difference of exact
+        Jacobians over a step scaled so that the state moves by about ``relative_step``
+        of max(|p_j|, 1e-2) times the direction's length (dz*/dp grows as 1/(1 - mu)
+        towards a fold, so a fixed step would cross it). A step that would leave
+        Params.RANGES is taken one-sided, on the side that stays inside."""
+        gait = self.gait
+        autonomous = gait.duration is not None
+        d = 3 if autonomous else 4
+
+        def A(z, params):
+            if autonomous:
+                return autonomous_residual(params, z[:3], gait.n,
+                                           exact_tracking=self.exact_tracking)[1]
+            return gait_residual(params, z, gait.n, gait.m,
+                                 exact_tracking=self.exact_tracking)[1]
+
+        A0 = A(gait.z, gait.params)
+        out = np.zeros((len(self.parameters), d, d))
         for j, name in enumerate(self.parameters):
-            value = getattr(self.gait.params, name)
-            h = relative_step * max(abs(value), 1e-2)
-            moduli = []
-            for sign in (1, -1):
-                params = replace(self.gait.params, **{name: value + sign * h})
-                seed = self.gait.z + sign * h * self.dz_dp[:, j]
-                gait = find_gait(params, self.gait.n, self.gait.m, seed,
-                                 exact_tracking=self.exact_tracking)
-                moduli.append(np.abs(gait.multipliers[0]))
-            out[j] = (moduli[0] - moduli[1]) / (2 * h)
-        return out
+            value = getattr(gait.params, name)
+            size = max(abs(value), 1e-2)
+            dz = self.dz_dp[:, j] * size
+            h = relative_step / max(1.0, float(np.linalg.norm(dz[:d])))
+            sides = []
+            for sign in (1.0, -1.0):
+                try:
+                    params = replace(gait.params, **{name: value + sign * h * size})
+                except ValueError:          # outside Params.RANGES: one-sided
+                    continue
+                sides.append((sign, A(gait.z + sign * h * dz, params)))
+            if len(sides) == 2:
+                out[j] = (sides[0][1] - sides[1][1]) / (2 * h * size)
+            else:
+                sign, Ah = sides[0]
+                out[j] = sign * (Ah - A0) / (h * size)
+        return A0, out
+
+    def multiplier_gradients(self) -> tuple[np.ndarray, np.ndarray]:
+        """The Floquet multipliers mu_i (the gait's, largest modulus first) and
+        dmu_i/dp (complex, (d, k)) by first-order eigenvalue perturbation,
+        dmu_i = w_i^H dA v_i / (w_i^H v_i), with v_i, w_i the right and left eigenvectors
+        of A and dA of jacobian_derivatives."""
+        A, dA = self.jacobians
+        mu, V = np.linalg.eig(A)
+        order = np.argsort(-np.abs(mu))
+        mu, V = mu[order], V[:, order]
+        W = np.linalg.inv(V).conj().T             # rows of V^-1: the left eigenvectors
+        out = np.array([[W[:, i].conj() @ dA[j] @ V[:, i] / (W[:, i].conj() @ V[:, i])
+                         for j in range(len(self.parameters))] for i in range(len(mu))])
+        return mu, out
+
+    def multiplier_gradient(self) -> np.ndarray:
+        """d|mu_max|/d(parameters), (k,): the largest Floquet multiplier modulus's
+        gradient, d|mu| = Re(conj(mu) dmu) / |mu| (multiplier_gradients)."""
+        mu, dmu = self.multiplier_gradients()
+        return np.real(np.conj(mu[0]) * dmu[0]) / abs(mu[0])
+
+    def fold_test(self) -> tuple[float, np.ndarray]:
+        """The fold's test function D = (-1)^d det(A - I) = prod_i (1 - mu_i) and its
+        gradient dD/dp = D tr((A - I)^-1 dA/dp), (k,). D > 0 on a stable gait and
+        vanishes where a multiplier reaches +1, the fold (saddle-node) at which the
+        gait ceases to exist; D changes sign across it, onto the unstable branch. Near
+        the fold D ~ sqrt(distance), so D / (2 |grad D|) is the distance to it to first
+        order (design.problem)."""
+        A, dA = self.jacobians
+        M = np.eye(len(A)) - A
+        D = float(np.linalg.det(M))
+        # D tr(M^-1 dM) = tr(adj(M) dM): finite at the fold, where M^-1 is not
+        adj = D * np.linalg.inv(M)
+        return D, np.array([-float(np.trace(adj @ dA[j])) for j in range(len(dA))])
 
 
 def _quotient(values: dict[str, float], grads: dict[str, np.ndarray], top: str,

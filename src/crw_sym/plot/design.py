@@ -50,7 +50,7 @@ def plane(names) -> tuple[str, ...]:
 def _kind(prob, q) -> str:
     if q.gait is None:
         return "no gait"
-    return "feasible" if prob.feasible(q.quantities) else "gait, infeasible"
+    return "feasible" if prob.feasible(q) else "gait, infeasible"
 
 
 def _search(ax, optimum):
