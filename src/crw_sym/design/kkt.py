@@ -7,11 +7,13 @@ the problem (which leave them unchanged). f is the objective as minimised (-spee
 cost), so lambda_i is the objective's improvement per unit the limit i is relaxed: m/s per
 N of force limit, for instance.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.params import RANGES
+from . import fold
 from .problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
 
 #: A gradient of the objective (per span of the bounds) below FLAT times the objective
@@ -49,10 +51,16 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
     g = prob.g(point)
     columns, active, units = [], [], {}
     top = OBJECTIVES[prob.objective][1]
+    on_fold = fold.on_fold(prob, point)
+    seams = []
     for name in prob.constraints.on():
         if abs(g[name]) / prob.scale(name) <= ACTIVE or name in binding:
             unit = CONSTRAINTS[name][3]
-            columns.append(prob.gradient(name, point) * span)
+            column = prob.gradient(name, point) * span
+            if on_fold and name != "fold" and fold.singular(prob, point, name):
+                column = fold.tangential(column, fold.normal(prob, point))
+                seams.append(name)
+            columns.append(column)
             active.append(name)
             units[name] = per(top, unit)
     for j, name in enumerate(prob.names):
@@ -72,5 +80,7 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
     A = np.array(columns).T
     lam, _ = nnls(A, b)
     unexplained = float(np.linalg.norm(A @ lam - b))
-    return KKT(tuple(active), {n: float(v) for n, v in zip(active, lam)}, units,
-               0.0 if flat else unexplained / size)
+    found = {n: float(v) for n, v in zip(active, lam)}
+    if any(found[n] > 0 for n in seams):
+        found["fold"] = math.inf
+    return KKT(tuple(active), found, units, 0.0 if flat else unexplained / size)

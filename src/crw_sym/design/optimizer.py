@@ -23,7 +23,7 @@ from ..core.params import Params
 from ..gait.orbits import Gait, GaitError
 from ..util.executors import run_batches
 from ..util.progress import Progress
-from . import edge, kkt, reach
+from . import edge, fold, kkt, reach
 from .grid import Grid, Point, evaluate, grid_search
 from .problem import Constraints, Problem, problem
 
@@ -268,6 +268,7 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
             f"closest grid point {prob.x_dict(closest.x)} violates by "
             f"{prob.violation(closest):.3g} (scaled)", found, closest)
     local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
+    best = fold.polish(prob, best)
     return _optimum(prob, best, tuple(lo for lo, _ in ordered), found)
 
 
