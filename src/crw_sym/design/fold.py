@@ -1,30 +1,36 @@
 """An optimum on the gait's fold, located exactly.
 
-Along a branch of gaits every quantity that depends on the gait's state z (the force, lambda2,
-the rail, a cost, the other multipliers) varies as the square root of the distance d to the
-fold, so its gradient in the parameters grows as 1 / sqrt(d) along the fold's normal n: at
-the fold the contour of such a constraint touches the fold curve, and the two constraints'
-gradients are parallel there. SLSQP converges slowly along such a seam, so an optimum it
-leaves near the fold is finished here on the fold itself, the (k - 1)-dimensional set of the
-parameters where D = prod (1 - mu_i) = 0 (problem): each iterate is projected onto the fold
-along its normal (Newton on the first-order distance D / (2 |grad D|), which converges with
-order 3/2), and then moved within the fold's tangent plane, where the quantities' gradients
-are those of their values on the fold (the normal part removed): by Newton onto the active
-constraints at a vertex, or by the secant method onto the objective's stationary point
-along a fold curve (two varied parameters, no other constraint binding).
+Along a branch of gaits every quantity that depends on the gait's state z (the force,
+lambda2, the rail, a cost, the other multipliers) varies as the square root of the distance
+d to the fold, so its gradient in the parameters grows as 1 / sqrt(d) along the fold's
+normal n: at the fold the contour of such a constraint touches the fold curve, and the two
+constraints' gradients are parallel there. SLSQP converges slowly into such a seam, so an
+optimum it leaves near the fold is finished here on the fold itself, the (k - 1)-dimensional
+set of the parameters where D = prod (1 - mu_i) = 0 (problem): each point is projected onto
+the fold along its normal (Newton on the first-order distance D / (2 |grad D|), of order
+3/2), and SLSQP runs again in the fold's tangent plane, where the quantities' gradients are
+those of their values on the fold (the normal part removed).
 """
 import numpy as np
 
 from .grid import Point, evaluate
-from .problem import ACTIVE, Problem
+from .problem import ACTIVE, FEASIBLE, Problem
 
-#: The distance to the fold (scaled) at which a point lies on it, and the tangential step
-#: (scaled) below which the iteration has converged: 1e-8 of the parameters' ranges and
-#: better.
+#: The distance to the fold (scaled) at which a point lies on it, and the tangential move
+#: (scaled) below which the search on the fold has converged: 1e-8 of the parameters'
+#: ranges and better.
 TOL = 1e-11
-#: Iterations of the tangential Newton (or secant) at most, and of each projection.
-ITERATIONS = 30
+#: Newton steps of a projection onto the fold at most.
 PROJECTIONS = 40
+#: The shares of the first-order step a projection tries, longest first: the first-order
+#: distance errs by a share of order sqrt(d), so a full step may cross the fold.
+SHARES = (1.0, 1 - 1e-4, 1 - 1e-3, 1 - 1e-2, 0.9, 0.5)
+#: How far inside the fold (scaled) a tangential move lands before its projection, the
+#: next tried when one crosses the fold (by its curvature, or the normal's error).
+INSIDE = (1e-9, 1e-7, 1e-5, 1e-3)
+#: Rounds of SLSQP on the fold at most, and the half-width of each one's box (scaled).
+ROUNDS = 6
+BOX = 0.02
 #: A constraint whose gradient's normal part exceeds SINGULAR times its tangential part is
 #: one of the quantities of z, singular at the fold (its contour touches the fold curve).
 SINGULAR = 1e3
@@ -41,6 +47,26 @@ def normal(prob: Problem, point: Point) -> np.ndarray:
 def tangential(v: np.ndarray, n: np.ndarray) -> np.ndarray:
     """v less its part along the unit normal n."""
     return v - (v @ n) * n
+
+
+def tangent_basis(n: np.ndarray) -> np.ndarray:
+    """An orthonormal basis (k x (k - 1)) of the plane orthogonal to the unit vector n."""
+    return np.linalg.svd(n[None, :])[2][1:].T
+
+
+def on_fold(prob: Problem, point: Point) -> bool:
+    """The fold binds at ``point``: its distance (scaled) within ACTIVE, no margin asked."""
+    return point.gradients is not None and prob.constraints.fold_margin == 0 \
+        and abs(prob.g(point)["fold"]) <= ACTIVE
+
+
+def singular(prob: Problem, point: Point, name: str) -> bool:
+    """The constraint ``name`` (not the fold) depends on the gait's state, so that at the
+    fold its gradient's normal part dominates (SINGULAR): its contour touches the fold."""
+    _, span = prob._low_span()
+    n = normal(prob, point)
+    grad = prob.gradient(name, point) * span
+    return abs(grad @ n) > SINGULAR * float(np.linalg.norm(tangential(grad, n)))
 
 
 class _Walker:
@@ -66,101 +92,160 @@ class _Walker:
 
 
 def project(walker: _Walker, point: Point) -> Point:
-    """``point`` moved onto the fold along its normal, to within TOL (scaled); a step that
-    crosses the fold (no gait, or the unstable branch) is halved."""
+    """``point`` moved onto the fold along its normal, to within TOL (scaled), by Newton
+    on the first-order distance, each step the longest of SHARES that keeps a gait."""
     prob = walker.prob
     for _ in range(PROJECTIONS):
-        d = prob.g(point)["fold"] + prob.constraints.fold_margin
+        d = prob.g(point)["fold"]
         if abs(d) <= TOL:
-            return point
-        step = d
-        while True:
-            moved = walker.at(prob.scaled(point.x) - step * normal(prob, point))
+            break
+        s, n = prob.scaled(point.x), normal(prob, point)
+        for share in SHARES:
+            moved = walker.at(s - share * d * n)
             if moved is not None:
                 point = moved
                 break
-            step /= 2
-            if step < TOL:
-                return point
+        else:
+            break
     return point
 
 
-def _rows(prob: Problem, point: Point, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The active constraints but the fold, and the active bounds, as (values, rows) in the
-    scaled variables, their gradients' normal parts removed."""
-    _, span = prob._low_span()
-    values, rows = [], []
-    g = prob.g(point)
-    for name in prob.constraints.on():
-        if name != "fold" and abs(g[name]) / prob.scale(name) <= ACTIVE:
-            values.append(g[name] / prob.scale(name))
-            rows.append(tangential(prob.gradient(name, point) * span / prob.scale(name), n))
-    s = prob.scaled(point.x)
-    for j in range(len(s)):
-        for at, sign in ((s[j], 1.0), (1.0 - s[j], -1.0)):
-            if at <= ACTIVE:
-                values.append(at)
-                rows.append(tangential(sign * np.eye(len(s))[j], n))
-    return np.array(values), np.array(rows).reshape(len(rows), len(s))
+class _OnFold:
+    """The problem on the fold near ``here`` for SLSQP: the point s0 + T a (T a basis of
+    the fold's tangent plane there) projected onto the fold, the objective and every
+    constraint but the fold (bounds included) with their gradients along the fold in the
+    tangential coordinates a."""
 
+    def __init__(self, prob: Problem, walker: _Walker, here: Point):
+        self.prob, self.walker, self.here = prob, walker, here
+        self.s0 = prob.scaled(here.x)
+        self.n = normal(prob, here)
+        self.T = tangent_basis(self.n)
+        self.cache: dict[bytes, Point | None] = {}
+        self.names = [n for n in prob.constraints.on() if n != "fold"]
 
-def objective_slope(prob: Problem, point: Point) -> np.ndarray:
-    """The gradient of the minimised objective in the scaled variables."""
-    return prob.scaled_objective(point, 1.0)[1]
+    def point(self, a) -> Point | None:
+        key = np.asarray(a, dtype=float).tobytes()
+        if not np.any(a):
+            return self.here
+        if key not in self.cache:
+            # a hair inside, so that the fold's curvature (and the normal's error, of the
+            # order of the Jacobians' differences) does not carry the point across it
+            q = None
+            for inside in INSIDE:
+                q = self.walker.at(self.s0 + self.T @ a + inside * self.n)
+                if q is not None:
+                    break
+            self.cache[key] = None if q is None else project(self.walker, q)
+        return self.cache[key]
 
+    def objective(self, a):
+        q = self.point(a) or self.here
+        value, grad = self.prob.scaled_objective(q, 1.0)
+        return value, tangential(grad, normal(self.prob, q)) @ self.T
 
-def on_fold(prob: Problem, point: Point) -> bool:
-    """The fold binds at ``point``."""
-    return point.gradients is not None and abs(prob.g(point)["fold"]) <= ACTIVE
+    def _constraints(self, a):
+        prob, q = self.prob, self.point(a)
+        k = len(prob.names)
+        if q is None:           # no gait: every constraint negative, pointing back
+            size = float(np.linalg.norm(a)) or 1e-12
+            m = len(self.names) + 2 * k
+            return np.full(m, -size), np.tile(-np.asarray(a) / size, (m, 1))
+        _, span = prob._low_span()
+        n = normal(prob, q)
+        g = prob.g(q)
+        d = g["fold"]
+        values, rows = [], []
+        for name in self.names:
+            grad = prob.gradient(name, q) * span / prob.scale(name)
+            # g = g_fold + c sqrt(d) near the fold, grad g . n = c / (2 sqrt(d)): its value
+            # on the fold itself, which the projection's last 1e-12 would otherwise blur
+            values.append(g[name] / prob.scale(name) - 2 * d * float(grad @ n))
+            rows.append(tangential(grad, n))
+        s = prob.scaled(q.x)
+        for j in range(k):
+            values += [s[j], 1.0 - s[j]]
+            rows += [tangential(np.eye(k)[j], n), tangential(-np.eye(k)[j], n)]
+        return np.array(values), np.array(rows) @ self.T
+
+    def constraints(self, a):
+        return self._constraints(a)[0]
+
+    def jacobian(self, a):
+        return self._constraints(a)[1]
 
 
 def polish(prob: Problem, point: Point) -> Point:
-    """The optimum near ``point`` (an end of SLSQP with its gradients) finished on the fold:
-    ``point`` itself when the fold does not bind there, or when the active set leaves more
-    freedom along the fold than the secant method handles (more than one direction)."""
-    if not on_fold(prob, point) or prob.constraints.fold_margin > 0:
+    """The optimum near ``point`` (an end of SLSQP with its gradients) finished on the
+    fold: SLSQP over the fold's tangent plane, each point projected onto the fold,
+    restarted about its end (the plane turns with the fold) until the end moves less
+    than TOL; ``point`` itself when the fold does not bind there or nothing better is
+    found."""
+    if not on_fold(prob, point):
         return point
+    from scipy.optimize import minimize  # type: ignore[import-untyped]
+
     walker = _Walker(prob, point)
-    k = len(prob.names)
-    here = project(walker, point)
-    previous: tuple[float, float] | None = None      # (position, slope) along the tangent
-    for _ in range(ITERATIONS):
-        n = normal(prob, here)
-        values, rows = _rows(prob, here, n)
-        s = prob.scaled(here.x)
-        if len(rows) >= k - 1 and len(rows) > 0:    # a vertex on the fold
-            step = -np.linalg.lstsq(rows, values, rcond=None)[0]
-        elif k == 2 and len(rows) == 0:                # along the fold curve
-            t = np.array([-n[1], n[0]])
-            slope = float(objective_slope(prob, here) @ t)
-            a = float(s @ t)
-            if previous is None or previous[1] == slope:
-                da = -np.sign(slope) * 1e-4
-            else:
-                da = -slope * (a - previous[0]) / (slope - previous[1])
-            previous = (a, slope)
-            step = da * t
-        else:
-            return here
-        size = float(np.linalg.norm(step))
-        moved = None
-        while moved is None and size > TOL:
-            moved = walker.at(s + step)
-            if moved is None:
-                step, size = step / 2, size / 2
-        if moved is None:
-            return here
-        here = project(walker, moved)
-        if size <= TOL:
+    here = vertex(prob, walker, project(walker, point))
+    k = len(prob.names) - 1
+    for _ in range(ROUNDS if k else 0):
+        on = _OnFold(prob, walker, here)
+        result = minimize(on.objective, np.zeros(k), jac=True, method="SLSQP",
+                          bounds=[(-BOX, BOX)] * k,
+                          constraints=[{"type": "ineq", "fun": on.constraints,
+                                        "jac": on.jacobian}],
+                          options={"maxiter": 40, "ftol": 1e-15})
+        end = on.point(result.x)
+        if end is None or not _better(prob, end, here):
             break
-    return here if prob.feasible(here) or not prob.feasible(point) else point
+        here = end
+        if float(np.linalg.norm(result.x)) <= TOL:
+            break
+    here = vertex(prob, walker, here)
+    return here if _better(prob, here, point, or_equal=True) else point
 
 
-def singular(prob: Problem, point: Point, name: str) -> bool:
-    """The constraint ``name`` (not the fold) depends on the gait's state, so that at the
-    fold its gradient's normal part dominates (SINGULAR): its contour touches the fold."""
-    _, span = prob._low_span()
-    n = normal(prob, point)
-    grad = prob.gradient(name, point) * span
-    return abs(grad @ n) > SINGULAR * float(np.linalg.norm(tangential(grad, n)))
+def vertex(prob: Problem, walker: _Walker, here: Point) -> Point:
+    """``here`` moved onto its active constraints by Newton in the fold's tangent plane
+    when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
+    constraints only to its tolerance."""
+    for _ in range(VERTEX):
+        on = _OnFold(prob, walker, here)
+        values, rows = on._constraints(np.zeros(len(prob.names) - 1))
+        active = np.abs(values) <= ACTIVE
+        if active.sum() != len(prob.names) - 1 or np.all(np.abs(values[active]) <= TOL):
+            break
+        try:
+            a = -np.linalg.solve(rows[active], values[active])
+        except np.linalg.LinAlgError:
+            break
+        # a grazing (lambda2 reaching 0, the rail's end) ends the gait just beyond its
+        # constraint too, so a full step may overshoot into no gait
+        end = next((q for q in map(on.point, (share * a for share in SHARES)) if q), None)
+        if end is None:
+            break
+        here = end
+    return here
 
+
+#: Newton steps onto a vertex of the fold at most.
+VERTEX = 5
+
+
+def feasible(prob: Problem, point: Point) -> bool:
+    """``point`` (on the fold) meets every constraint on the fold: a quantity of the gait's
+    state at its value on the fold, g - 2 d (grad g . n), as _OnFold takes it (a point
+    1e-12 inside the fold can exceed a force limit by 1e-4 N that the fold meets)."""
+    if point.gradients is None or prob.g(point)["fold"] < -FEASIBLE:
+        return False
+    on = _OnFold(prob, _Walker(prob, point), point)
+    return bool(np.all(on.constraints(np.zeros(len(prob.names) - 1)) >= -FEASIBLE))
+
+
+def _better(prob: Problem, new: Point, old: Point, or_equal: bool = False) -> bool:
+    """``new`` is feasible on the fold (or ``old`` is not) and lower (or as low, to
+    rounding)."""
+    if feasible(prob, old) and not feasible(prob, new):
+        return False
+    a, b = prob.minimised(new.quantities), prob.minimised(old.quantities)
+    return a <= b + 1e-12 * abs(b) if or_equal else a < b

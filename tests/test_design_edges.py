@@ -1,0 +1,61 @@
+"""The gait's existence as a constraint of the design method (issue 21): the fastest 1:1
+gait of Table 1's walker over (f_c, A_m) ends on the gait's fold, where a Floquet
+multiplier reaches +1; the optimum found there is a KKT point with the fold active, it
+lies on the fold that tongues.follow_fold's extended system locates, and its multipliers
+are the envelope theorem's (central differences of the optimal value in the limit)."""
+import numpy as np
+import pytest
+
+from crw_sym import design
+from crw_sym.core.params import Params
+from crw_sym.gait.continuation import correct
+from crw_sym.gait.orbits import reduce_time
+from crw_sym.gait.tongues import _Fold
+
+VARY = {"f_c": (1.5, 6.0), "A_m": (0.005, 0.05)}
+
+
+@pytest.fixture(scope="module")
+def at_58():
+    """The fastest gait under peak |u| <= 58 N (the issue's example)."""
+    return design.optimize("speed", VARY, constraints={"u_max": 58.0}, workers=2)
+
+
+def again(optimum, **constraints):
+    """The same problem under other limits, started from ``optimum`` over its grid."""
+    return design.optimize("speed", VARY, constraints=constraints, grid=optimum.grid,
+                           starts=1, warm=optimum, workers=2)
+
+
+def test_the_force_limited_optimum_is_a_kkt_point_on_the_fold(at_58):
+    """The fold and the force limit both bind, and together they explain the objective's
+    gradient (KKT residual below 1e-6); the fold's distance is below 1e-10 of the ranges.
+    The force varies as the square root of that distance, so it meets 58 N only to about
+    1e-4 N."""
+    assert set(at_58.active) == {"fold", "force"}
+    assert at_58.kkt_residual < 1e-6
+    assert abs(at_58.constraints["fold"]) < 1e-10
+    assert abs(at_58.constraints["force"]) < 1e-3
+    assert abs(at_58.gait.multipliers[0] - 1.0) < 1e-3
+
+
+def test_the_optimum_lies_on_follow_fold_s_fold(at_58):
+    """follow_fold's extended system (the gait condition and det(dP/dz - I) = 0, in
+    (z, f_c, A_m)), corrected from the optimum with A_m held, puts the fold at the
+    optimum's f_c to 1e-8 Hz."""
+    params = at_58.params
+    system = _Fold(params, "A_m", 1, 1, 1e-12, 1.0)
+    u0 = np.r_[reduce_time(params, at_58.gait.z), params.f_c, params.A_m]
+    u, _, _ = correct(system.G, u0, np.eye(6)[5], 1e-12)
+    assert u[5] == pytest.approx(params.A_m, abs=1e-14)
+    assert u[4] == pytest.approx(params.f_c, abs=1e-8)
+
+
+def test_the_force_multiplier_is_the_envelope_theorem_s(at_58):
+    """d(speed)/d(u_max) at 58 N: the force multiplier against the central difference
+    of the optimal speed at 57.9 and 58.1 N, to 5% (about 0.021 m/s per N; the fold's
+    own multiplier is unbounded, as the force's contour touches the fold)."""
+    low, high = again(at_58, u_max=57.9), again(at_58, u_max=58.1)
+    envelope = (high.value - low.value) / 0.2
+    assert at_58.multipliers["force"] == pytest.approx(envelope, rel=0.05)
+    assert at_58.multipliers["fold"] == np.inf
