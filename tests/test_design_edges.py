@@ -59,3 +59,35 @@ def test_the_force_multiplier_is_the_envelope_theorem_s(at_58):
     envelope = (high.value - low.value) / 0.2
     assert at_58.multipliers["force"] == pytest.approx(envelope, rel=0.05)
     assert at_58.multipliers["fold"] == np.inf
+
+
+def envelope(objective, vary, name, limit, step, grid=4):
+    """The multiplier of the constraint on ``name`` at ``limit`` and the central difference
+    of the optimal value over limit +- step (each started from the optimum at ``limit``),
+    as the objective improves per unit the limit is relaxed."""
+    at = design.optimize(objective, vary, constraints={name: limit}, grid=grid, workers=2)
+    low, high = (design.optimize(objective, vary, constraints={name: limit + d},
+                                 grid=at.grid, starts=1, warm=at, workers=2)
+                 for d in (-step, step))
+    sense = 1.0 if objective == "speed" else -1.0
+    relaxed = {"fold_margin": -1, "lambda2_margin": -1, "speed_min": -1}.get(name, 1)
+    return at, sense * relaxed * (high.value - low.value) / (2 * step)
+
+
+@pytest.mark.parametrize("objective, vary, name, limit, step, constraint", [
+    ("speed", {"f_c": (3.0, 6.0), "A_m": (0.015, 0.026)}, "fold_margin", 1e-4, 1e-4, "fold"),
+    ("speed", {"f_c": (3.0, 6.0), "A_m": (0.015, 0.035)}, "lambda2_margin", 0.1, 0.05,
+     "lambda2"),
+    ("cost_of_transport", {"f_c": (3.0, 6.0), "A_m": (0.015, 0.035)}, "speed_min", 0.5, 0.01,
+     "speed"),
+    ("speed", {"f_c": (3.0, 6.0), "A_m": (0.015, 0.035)}, "cost_max", 0.1, 0.002, "cost")])
+def test_each_multiplier_is_the_envelope_theorem_s(objective, vary, name, limit, step,
+                                                    constraint):
+    """The multiplier of the fold's margin (with the A_m bound: m/s per share of the
+    ranges), of lambda2's margin (on the fold), of the least speed (cost per m/s) and of
+    the largest cost (m/s per unit) against the central difference of the optimal value
+    in that limit, to 5%; each optimum a KKT point (residual below 1e-6)."""
+    at, difference = envelope(objective, vary, name, limit, step)
+    assert constraint in at.active
+    assert at.kkt_residual < 1e-6
+    assert at.multipliers[constraint] == pytest.approx(difference, rel=0.05)
