@@ -15,7 +15,7 @@ from ..core.params import RANGES
 from ..io import jsonable
 from ..io.export import _cell, sidecar_path
 from ..util.files import atomic_output
-from . import edge
+from . import edge, kkt
 from .front import COLUMNS
 from .problem import OBJECTIVES
 
@@ -130,7 +130,7 @@ def optimum_report(o) -> str:
              f"transport {e.cost_of_transport:.4g}, specific resistance "
              f"{e.specific_resistance:.4g}, peak |u| {e.u_peak:.4g} N, lambda2_min "
              f"{e.lambda2_min:.4g} N, |multiplier| {max(abs(o.gait.multipliers)):.4g}",
-             "active: " + (", ".join(f"{n} ({o.multipliers[n]:.4g} {o.multiplier_units[n]})"
+             "active: " + ("; ".join(kkt.binding(n, o.multipliers[n], o.multiplier_units[n])
                                      for n in o.active) or "none")
              + f"; KKT residual {o.kkt_residual:.2g}"
              + (f"; {edge.describe(o.edge)}" if o.at_edge else ""),

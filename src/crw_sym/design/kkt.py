@@ -33,6 +33,23 @@ class KKT:
     residual: float
 
 
+#: What each constraint's binding means, for the reports.
+MEANINGS = {"fold": "the gait's fold (a Floquet multiplier at +1: beyond, no gait)",
+            "stability": "stability (|mu| at rho: a flip at -1 or a torus)",
+            "lambda2": "lambda2 at its margin (lift-off at 0)", "force": "the force limit",
+            "rail": "the rail", "speed": "the least speed", "cost": "the largest cost"}
+
+
+def binding(name: str, multiplier: float, unit: str) -> str:
+    """An active constraint as the reports show it: its meaning and multiplier, "the
+    gait's fold (...; unbounded: ...)" where the multiplier is infinite."""
+    meaning = MEANINGS.get(name, name.replace("bound:", "the bound ").replace(":", " "))
+    if not math.isfinite(multiplier):
+        return (f"{meaning}; multiplier unbounded: a state constraint meets it there, so the "
+                "value falls as the square root of a margin")
+    return f"{meaning}: {multiplier:.3g} {unit}"
+
+
 def per(top: str, bottom: str) -> str:
     """The unit top / bottom in words: "m/s per N", "per N", "m/s"."""
     if not bottom:

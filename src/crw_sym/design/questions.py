@@ -27,7 +27,7 @@ import numpy as np
 from ..core.descriptors import describe, walking_speed
 from ..core.params import PROTOTYPE, Params
 from ..core.simulate import simulate
-from . import edge, optimizer
+from . import edge, kkt, optimizer
 from .front import pareto
 from .grid import grid_search
 from .problem import problem
@@ -81,7 +81,7 @@ def _row(o, **head) -> dict:
             "total cost of transport": e.total_cost_of_transport,
             "peak |u| [N]": e.u_peak, "lambda2_min [N]": e.lambda2_min,
             "|multiplier|": max(abs(o.gait.multipliers)), "KKT residual": o.kkt_residual,
-            "binds": ", ".join([f"{n} ({o.multipliers[n]:.3g} {o.multiplier_units[n]})"
+            "binds": "; ".join([kkt.binding(n, o.multipliers[n], o.multiplier_units[n])
                                 for n in o.active]
                                + [edge.describe(o.edge)] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
