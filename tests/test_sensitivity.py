@@ -316,13 +316,37 @@ def test_dz_dp_and_every_gradient_of_a_gait_are_central_differences(which, reque
 
 
 def test_the_multiplier_s_gradient_is_the_same_on_the_general_path(gait_1to2):
-    """d|mu_max|/dp by central differences of the exact Jacobian: the fast path's against
-    the general path's re-solved gaits (their multipliers agree to about 1e-10, divided
-    by steps of 1e-3 of each parameter)."""
+    """d|mu_max|/dp by eigenvalue perturbation of the exact Jacobian's derivative along
+    the branch: the fast path's against the general path's, to 1e-4."""
     sens = gait_sensitivity(gait_1to2, ["f_c", "A_m", "K_D"])
     general = replace(sens, exact_tracking=False)
     np.testing.assert_allclose(sens.multiplier_gradient(), general.multiplier_gradient(),
                                rtol=1e-4)
+
+
+def test_the_multipliers_and_the_fold_test_s_gradients_are_those_of_re_solved_gaits(
+        gait_1to2):
+    """dmu_i/dp and the fold's test function D = prod(1 - mu_i) with its gradient, against
+    central differences of gaits re-solved by Newton at p +- h (h = 1e-5 of each), to
+    1e-5 of the largest."""
+    names = ("f_c", "A_m", "K_D")
+    sens = gait_sensitivity(gait_1to2, names)
+    mu, dmu = sens.multiplier_gradients()
+    D, dD = sens.fold_test()
+    assert D == pytest.approx(np.real(np.prod(1 - gait_1to2.multipliers)), rel=1e-9)
+    for j, name in enumerate(names):
+        value = getattr(gait_1to2.params, name)
+        h = 1e-5 * abs(value)
+        ends = [find_gait(replace(gait_1to2.params, **{name: value + sign * h}), 1, 2,
+                          seed=gait_1to2.z + sign * h * sens.dz_dp[:, j])
+                for sign in (1, -1)]
+        fd = (np.sort_complex(ends[0].multipliers)
+              - np.sort_complex(ends[1].multipliers)) / (2 * h)
+        exact = dmu[np.lexsort((mu.imag, mu.real)), j]      # sort_complex's order
+        assert np.max(np.abs(fd - exact)) <= 1e-5 * np.max(np.abs(fd)) + 1e-9, name
+        fd_D = (np.real(np.prod(1 - ends[0].multipliers))
+                - np.real(np.prod(1 - ends[1].multipliers))) / (2 * h)
+        assert dD[j] == pytest.approx(fd_D, rel=1e-5, abs=1e-9), name
 
 
 @pytest.mark.parametrize("which", list(GAITS))

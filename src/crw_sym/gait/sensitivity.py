@@ -184,7 +184,7 @@ class Sensitivity:
         """jacobian_derivatives() at its default step, computed once."""
         return self.jacobian_derivatives()
 
-    def jacobian_derivatives(self, relative_step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian_derivatives(self, relative_step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
         """The gait's return-map Jacobian A = dP^n/dz (4 x 4; dQ^n/dy, 3 x 3, for an
         autonomous gait) and its total derivative along the branch in each parameter,
         dA/dp_j = A_z dz*/dp_j + A_p_j, (k, d, d).
