@@ -240,6 +240,24 @@ def cmd_optimize(args):
              lambda path: export.write_optimum_csv(path, o, _command_line(args)),
              lambda path, pdf: optimum_figure(o, path, pdf=pdf),
              export.optimum_report(o))
+    if args.startup:
+        _startup(args, o, export.stem("startup", args.objective, vary))
+
+
+def _startup(args, o, stem):
+    """The start-up schedule of the optimum ``o``, its run checked, as OUT/STEM.json and
+    .png."""
+    from ..design.startup import startup
+    from ..plot.design import startup_figure
+    schedule = startup(o)
+    runs = schedule.simulate()
+    settled = schedule.settled(runs) if runs[-1].status == "walking" else None
+    path = args.out / f"{stem}.json"
+    export.write_json(path, {**schedule.record(), "settled_distance": settled})
+    startup_figure(schedule, runs, path.with_suffix(".png"), pdf=args.pdf)
+    where = "not reached" if settled is None else f"ends {settled:.2g} from the gait"
+    _message(args, f"start-up: {len(schedule.params)} stages, {sum(schedule.durations):.0f} "
+             f"s, {where}; written to {path} and {path.with_suffix('.png')}")
 
 
 def cmd_pareto(args):

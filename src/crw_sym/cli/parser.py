@@ -171,7 +171,9 @@ def _add_design(parser):
                          ("rail", "largest travel of the wobbling mass, L_c max - min [m] "
                           "(default none)"),
                          ("speed-min", "least walking speed [m/s] (default none)"),
-                         ("cost-max", "largest cost of transport (default none)")):
+                         ("cost-max", "largest cost of transport (default none)"),
+                         ("fold-margin", "least distance to the gait's fold, in shares of "
+                          "the varied ranges (default 0: the gait exists)")):
         parser.add_argument(f"--{option}", type=float, metavar="VALUE",
                             help=f"constraint: the {what}")
     _add_executor(parser)
@@ -326,6 +328,9 @@ def _parser():
                   "OUT/optimum_....json, .csv (+ .csv.json) and .png.", json=True)
     op.add_argument("--objective", default="speed", choices=list(OBJECTIVES),
                     help="the quantity maximised (speed) or minimised (a cost) (%(default)s)")
+    op.add_argument("--startup", action="store_true",
+                    help="also the start-up schedule from Eq (27) onto the optimum "
+                    "(design.startup): OUT/startup_....json and .png")
     _add_design(op)
 
     pa = _command(sub, "pareto", "least cost of transport against speed: the Pareto front",

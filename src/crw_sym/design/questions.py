@@ -17,6 +17,13 @@ them and renders them as markdown for docs/results.md.
 
 Every question keeps Table 1's stability and lambda2 >= 0; each takes seconds to a minute
 on 2 cores. ``workers`` changes only the time, never the answer.
+
+Questions 1, 3 and 4 answer twice: the nominal optimum, which mostly lies on the gait's
+fold (beyond it there is no gait, and on it the gait is only neutrally stable), and a
+robust one (ROBUST): kept a distance of 5% of each varied range from the fold, with every
+Floquet multiplier at most 0.9 in modulus. Its basin share over reach's fixed sample of
+perturbed starts is checked against ROBUST_BASIN; a share counts starts, so it has no
+gradient and is a check, not a constraint of the optimiser.
 """
 import itertools
 import math
@@ -31,6 +38,11 @@ from . import edge, kkt, optimizer
 from .front import pareto
 from .grid import grid_search
 from .problem import problem
+
+#: The robust designs' margins (problem.Constraints): the distance to the fold in shares of
+#: the varied ranges, the largest |Floquet multiplier|; and the least basin share checked.
+ROBUST = {"fold_margin": 0.05, "rho": 0.9}
+ROBUST_BASIN = 0.5
 
 #: Question 1: the force limits [N], the two searches and their grids.
 Q1_LIMITS = (40.0, 45.0, 50.0, 54.0, 58.0, 62.0, 66.0, 70.0, 80.0)
@@ -85,7 +97,8 @@ def _row(o, **head) -> dict:
                                 for n in o.active]
                                + [edge.describe(o.edge)] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
-            "basin": o.basin_fraction}
+            "basin": o.basin_fraction,
+            "basin >= 0.5": "yes" if o.basin_fraction >= ROBUST_BASIN else "no"}
 
 
 def _none(err: optimizer.NoFeasibleDesign, **head) -> dict:
@@ -102,17 +115,23 @@ def _none(err: optimizer.NoFeasibleDesign, **head) -> dict:
 
 def _fastest_under(limits, vary, grid, base, workers=None) -> list[dict]:
     """The fastest gait under each force limit, over one coarse search, each limit started
-    also from the optimum of the one below (so that a looser limit is never slower)."""
+    also from the optimum of the one below (so that a looser limit is never slower):
+    nominal, then robust (ROBUST)."""
     prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
-    rows, previous = [], None
-    for u in sorted(limits):
-        try:
-            previous = optimizer.optimize("speed", vary, constraints={"u_max": u}, base=base,
-                                       grid=found, warm=previous, workers=workers)
-            rows.append(_row(previous, **{"u_max [N]": u}))
-        except optimizer.NoFeasibleDesign as err:
-            rows.append(_none(err, **{"u_max [N]": u}))
+    rows = []
+    for design, margins in (("nominal", {}), ("robust", ROBUST)):
+        previous = None
+        for u in sorted(limits):
+            head = {"design": design, "u_max [N]": u}
+            try:
+                previous = optimizer.optimize("speed", vary,
+                                              constraints={"u_max": u, **margins},
+                                              base=base, grid=found, warm=previous,
+                                              workers=workers)
+                rows.append(_row(previous, **head))
+            except optimizer.NoFeasibleDesign as err:
+                rows.append(_none(err, **head))
     return rows
 
 
@@ -176,8 +195,10 @@ def question3(workers=None) -> list[dict]:
     except optimizer.NoFeasibleDesign as err:
         passive = None
         rows.append(_none(err, drive="spring-damper", best="fastest"))
-    o = optimizer.optimize("speed", Q1_VARY, grid=Q1_GRID, workers=workers)
-    rows.append(_row(o, drive="tracking", best="fastest"))
+    for design, margins in (("nominal", {}), ("robust", ROBUST)):
+        o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=Q1_GRID,
+                               workers=workers)
+        rows.append(_row(o, drive="tracking", best=f"fastest ({design})"))
     if passive is not None:
         v = passive.efficiency.speed
         try:

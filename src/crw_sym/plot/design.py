@@ -124,3 +124,32 @@ def front_figure(front, path=None, *, pdf=False, fig=None):
     if path is not None:
         save(fig, path, pdf)
     return fig
+
+
+def startup_figure(schedule, runs, path, pdf: bool = False):
+    """The start-up schedule (design.startup) and its run: each varied parameter held
+    stage by stage, over its optimal value, against the time since the start [s] (top),
+    and theta1_d just after each impact [rad/s] with the optimal gait's (bottom)."""
+    fig = new_figure(8, 5.6)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    varied = [name for name in LABEL
+              if len({getattr(p, name) for p in schedule.params}) > 1]
+    start = 0.0
+    for run, params, duration in zip(runs, schedule.params, schedule.durations):
+        for name in varied:
+            top.plot([start, start + duration],
+                     [getattr(params, name) / getattr(schedule.params[-1], name)] * 2,
+                     color=f"C{varied.index(name)}")
+        t = start + run.steps["t_impact"] - run.steps["t_start"][0] if len(run.steps) else []
+        bottom.plot(t, run.steps["theta1_d_plus"], ".", ms=2, color="tab:blue")
+        start += duration
+    for name in varied:
+        top.plot([], [], color=f"C{varied.index(name)}", label=LABEL[name])
+    top.set_ylabel("over its optimal value")
+    bottom.axhline(schedule.gaits[-1].z[1], color="tab:red", lw=0.8,
+                   label="the optimal gait")
+    bottom.set_xlabel("time since the start [s]")
+    bottom.set_ylabel(r"$\dot\theta_1^+$ [rad/s]")
+    legend_below(fig, [top, bottom])
+    save(fig, path, pdf)
+    return fig
