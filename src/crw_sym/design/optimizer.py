@@ -360,6 +360,11 @@ class _Track:
                          sensitivity=True)
             if q.gait is not None and not on_branch(q.gait.z, last.gait.z, step):
                 q = replace(q, gait=None, error="Newton left the branch of the last gait")
+            elif q.gait is not None and q.quantities["fold_test"] <= 0 \
+                    < last.quantities["fold_test"]:
+                # across the fold onto the unstable gait of the same branch: near the fold
+                # the two lie within the branch test's reach of each other
+                q = replace(q, gait=None, error="Newton crossed the fold to the unstable gait")
             if q.gait is not None:
                 self.last = q
             self.cache[key] = q

@@ -206,7 +206,10 @@ class Problem:
         return sum(max(0.0, -v / self.scale(n)) for n, v in self.g(point).items())
 
     def feasible(self, point) -> bool:
-        return all(v / self.scale(n) >= -FEASIBLE for n, v in self.g(point).items())
+        """Every constraint met to FEASIBLE, and the gait on the fold's stable side (D > 0:
+        a gait just across it is the unstable one of the same branch)."""
+        return point.quantities["fold_test"] > 0 and \
+            all(v / self.scale(n) >= -FEASIBLE for n, v in self.g(point).items())
 
     def gradient(self, name: str, point) -> np.ndarray:
         """dg/dx of the constraint ``name`` at ``point`` (with gradients), in its unit

@@ -70,6 +70,10 @@ EXTREMA = {"u_peak": ("t_u_peak", +1, "force", True),
            "L_c_min": ("t_L_c_min", -1, None, False), "L_c_max": ("t_L_c_max", +1, None, False)}
 #: Tolerances of the sensitivity run and of the locating run.
 TOL = 1e-12
+#: The relative step of the Jacobian's differences along the branch, by path
+#: (exact_tracking): the fast path's Jacobians are closed forms, exact to about 1e-13; the
+#: general path's carry the integrator's error, about 1e-10, and need a longer step.
+JACOBIAN_STEP = {True: 1e-6, False: 1e-4}
 
 
 @dataclass(frozen=True)
@@ -181,10 +185,10 @@ class Sensitivity:
 
     @cached_property
     def jacobians(self) -> tuple[np.ndarray, np.ndarray]:
-        """jacobian_derivatives() at its default step, computed once."""
-        return self.jacobian_derivatives()
+        """jacobian_derivatives() at the step of its path (JACOBIAN_STEP), computed once."""
+        return self.jacobian_derivatives(JACOBIAN_STEP[self.exact_tracking])
 
-    def jacobian_derivatives(self, relative_step: float = 1e-4) -> tuple[np.ndarray, np.ndarray]:
+    def jacobian_derivatives(self, relative_step: float) -> tuple[np.ndarray, np.ndarray]:
         """The gait's return-map Jacobian A = dP^n/dz (4 x 4; dQ^n/dy, 3 x 3, for an
         autonomous gait) and its total derivative along the branch in each parameter,
         dA/dp_j = A_z dz*/dp_j + A_p_j, (k, d, d).
