@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from crw_sym import design
-from crw_sym.core.params import Params
 from crw_sym.gait.continuation import correct
 from crw_sym.gait.orbits import reduce_time
 from crw_sym.gait.tongues import _Fold

@@ -4,13 +4,16 @@ docs/results.md's design section. Only the questions' code decides the numbers
 (SOURCES); this module only carries and shows them.
 """
 import json
+import re
 import time
 from pathlib import Path
 
 from ..core import kernel
+from ..core.params import RANGES
 from ..io.jsonable import plain
 from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
+from . import questions
 from .questions import QUESTIONS
 
 
@@ -24,6 +27,30 @@ def _cell(value) -> str:
     if isinstance(value, float):
         return f"{value:.4g}"
     return str(value)
+
+
+#: The columns the markdown tables leave to the JSON (docs/questions.json keeps them all),
+#: so that a table stays readable: about ten columns.
+JSON_ONLY = ("total cost of transport", "lambda2_min [N]", "|multiplier|", "from Eq (27)",
+             "basin >= 0.5")
+
+
+def readable(rows: list[dict]) -> list[dict]:
+    """``rows`` as the markdown shows them: the varied parameters' values in one column
+    "at", and the JSON_ONLY columns left out."""
+    out = []
+    for r in rows:
+        at = ", ".join(f"{k} {v:.4g}" for k, v in r.items()
+                       if k in RANGES and isinstance(v, float))
+        row = {}
+        for k, v in r.items():
+            if k in JSON_ONLY or (k in RANGES and isinstance(v, float)):
+                if k in RANGES and "at" not in row and at:
+                    row["at"] = at
+                continue
+            row[k] = v
+        out.append(row)
+    return out
 
 
 def markdown_table(rows: list[dict]) -> str:
@@ -41,6 +68,7 @@ def markdown_table(rows: list[dict]) -> str:
 #: (answers_fingerprint), wherever the module's file lives; a change of its docstrings
 #: or comments alone does not.
 SOURCES = ("crw_sym.design.questions", "crw_sym.design.optimizer", "crw_sym.design.edge",
+           "crw_sym.design.fold",
            "crw_sym.design.grid", "crw_sym.design.kkt", "crw_sym.design.problem",
            "crw_sym.design.reach", "crw_sym.design.front", "crw_sym.core.efficiency",
            "crw_sym.gait.efficiency", "crw_sym.gait.sensitivity", "crw_sym.gait.orbits",
@@ -89,21 +117,107 @@ def load_answers(path) -> dict:
     return found
 
 
+def expanded(text: str) -> str:
+    """``text`` with every constant of crw_sym.design.questions it names (Q1_LIMITS,
+    ROBUST, ...) replaced by its value."""
+    def value(match):
+        found = getattr(questions, match.group(0), None)
+        return match.group(0) if found is None else _constant(found)
+    return re.sub(r"\b(?:Q\d_[A-Z_]+|ROBUST(?:_BASIN)?|T_NATURAL)\b", value, text)
+
+
+def _constant(value) -> str:
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_constant(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, tuple):
+        return "(" + ", ".join(_constant(v) for v in value) + ")"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _fastest(rows, **match):
+    """The fastest row of ``rows`` whose cells equal ``match``, or None."""
+    found = [r for r in rows if r.get("speed [m/s]") is not None
+             and all(r.get(k) == v for k, v in match.items())]
+    return max(found, key=lambda r: r["speed [m/s]"], default=None)
+
+
+def _binds(row) -> str:
+    return str(row.get("binds", "")).split(";")[0].split(":")[0]
+
+
+def summary(found: dict) -> str:
+    """The findings in prose, from the answers ``found``: the fastest and the cheapest
+    designs, what binds them, what robustness costs, and level ground."""
+    tables = found["tables"]
+    lines = []
+    rows1 = [r for r in tables.get(1, []) if r.get("varied") == "f_c, A_m"]
+    nominal, robust = _fastest(rows1, design="nominal"), _fastest(rows1, design="robust")
+    if nominal is not None:
+        lines.append(
+            f"The fastest 1:1 gait of Table 1's walker walks at {nominal['speed [m/s]']:.3f} "
+            f"m/s (force limit {nominal['u_max [N]']:g} N, f_c {nominal['f_c']:.3f} Hz, "
+            f"A_m {nominal['A_m'] * 1000:.2f} mm). Like most nominal optima it lies on the "
+            "gait's fold: a Floquet multiplier reaches +1 there and beyond it the 1:1 gait "
+            "no longer exists (a walker started beyond it falls backward or lifts off, "
+            "which is what happens after the gait has gone, not why). Where a force limit "
+            "or lambda2 >= 0 meets the fold, that limit's multiplier is what one more unit "
+            "buys moving along the fold, and the fold's own is unbounded.")
+        binding = sorted({_binds(r) for r in tables.get(1, []) if r.get("speed [m/s]")})
+        lines.append("What binds the question-1 optima: " + "; ".join(binding) + ".")
+    if nominal is not None and robust is not None:
+        lines.append(
+            f"Kept {questions.ROBUST['fold_margin']:.0%} of each range from the fold with "
+            f"every |multiplier| <= {questions.ROBUST['rho']:g}, the fastest gait walks at "
+            f"{robust['speed [m/s]']:.3f} m/s (limit {robust['u_max [N]']:g} N): "
+            f"robustness costs {nominal['speed [m/s]'] - robust['speed [m/s]']:.3f} m/s; "
+            f"its basin share is {robust.get('basin', 0):.2f} against "
+            f"{nominal.get('basin', 0):.2f}.")
+    cheapest = next((r for r in tables.get(2, []) if r.get("speed [m/s]") is not None
+                     and str(r.get("point", "")).startswith("least cost")), None)
+    if cheapest is not None:
+        lines.append(
+            f"The cheapest gait at the natural speed ({cheapest['speed_min']:.3f} m/s) has a "
+            f"cost of transport of {cheapest['cost of transport']:.4f}, bound by "
+            f"{_binds(cheapest) or 'nothing'}.")
+    spring = next((r for r in tables.get(3, []) if r.get("drive") == "spring-damper"
+                   and r.get("speed [m/s]") is not None), None)
+    tracking = _fastest(tables.get(3, []), drive="tracking")
+    if spring is not None and tracking is not None:
+        lines.append(
+            f"The fastest spring-damper walks at {spring['speed [m/s]']:.3f} m/s for "
+            f"gravity's cost alone; the tracking drive reaches {tracking['speed [m/s]']:.3f} "
+            "m/s with the same mass.")
+    level = tables.get(5, [])
+    if level:
+        lines.append("Level ground (question 5): " + str(level[0].get("binds") or
+                     f"{level[0].get('speed [m/s]')} m/s") + ".")
+    return " ".join(lines)
+
+
 def design_report(found: dict) -> str:
-    """The answers ``found`` (answers() or load_answers()) as markdown: a section per
-    question, its settings (the function's docstring) and its table."""
-    parts = ["## The design questions (issue 14)",
+    """The answers ``found`` (answers() or load_answers()) as markdown: a summary of the
+    findings, then a section per question, its settings (the function's docstring, its
+    constants expanded) and its table (readable; every column is in the JSON)."""
+    parts = ["## The design questions (issue 14)", summary(found),
              "Computed by `crw questions` (`make design`: crw_sym.design.questions, with the "
              f"settings each names; answers fingerprint {found['fingerprint']}). `binds` "
              "lists the active constraints with their Lagrange multipliers (what one more "
-             "unit of the limit buys); \"the gait's edge\" marks an optimum that the active "
-             "constraints do not explain, where the gait ceases to exist, with the status "
-             "that ends a walker started on it just beyond (lift_off: lambda2 reaches zero; "
-             "fell_backward: theta1 returns through phi - alpha); `from Eq (27)` whether "
-             "the run from Eq (27) settles on the gait, `basin` the share of a fixed "
-             "sample of perturbed starts that does."]
+             "unit of the limit buys, in the objective's unit per the limit's). The "
+             "gait's fold is the edge of the gait's existence, where a Floquet multiplier "
+             "reaches +1 and the stable gait meets the unstable one; its multiplier is per share "
+             "of the varied ranges, and \"unbounded\" where a force limit or lambda2 meets "
+             "the fold (such a quantity of the gait's state varies as the square root of "
+             "the distance to the fold, so the optimal value falls as the square root of "
+             "a margin to it; the other limit's multiplier is then what it buys along the "
+             "fold). \"the gait's edge\" "
+             "marks an optimum whose KKT residual the active constraints leave above 1e-3, "
+             "with the status that ends a walker started just beyond it (lift_off: lambda2 "
+             "reaches zero; fell_backward: theta1 returns through phi - alpha). `at` gives "
+             "the varied parameters, `basin` the share of a fixed sample of perturbed "
+             "starts that settles on the gait; whether the run from Eq (27) does, the "
+             "multipliers' moduli and the other columns are in docs/questions.json."]
     for number, rows in sorted(found["tables"].items()):
         title, ask = QUESTIONS[number]
-        parts += [f"### {number}. {title}", " ".join((ask.__doc__ or "").split()),
-                  markdown_table(rows)]
+        parts += [f"### {number}. {title}", expanded(" ".join((ask.__doc__ or "").split())),
+                  markdown_table(readable(rows))]
     return "\n\n".join(parts) + "\n"

@@ -34,19 +34,18 @@ class KKT:
 
 
 #: What each constraint's binding means, for the reports.
-MEANINGS = {"fold": "the gait's fold (a Floquet multiplier at +1: beyond, no gait)",
-            "stability": "stability (|mu| at rho: a flip at -1 or a torus)",
-            "lambda2": "lambda2 at its margin (lift-off at 0)", "force": "the force limit",
+MEANINGS = {"fold": "the gait's fold", "stability": "stability (|mu| at rho)",
+            "lambda2": "lambda2 (lift-off at 0)", "force": "the force limit",
             "rail": "the rail", "speed": "the least speed", "cost": "the largest cost"}
 
 
 def binding(name: str, multiplier: float, unit: str) -> str:
-    """An active constraint as the reports show it: its meaning and multiplier, "the
-    gait's fold (...; unbounded: ...)" where the multiplier is infinite."""
+    """An active constraint as the reports show it: its meaning and multiplier ("the
+    gait's fold: unbounded" where a state constraint meets the fold, so that the value
+    falls as the square root of a margin to it)."""
     meaning = MEANINGS.get(name, name.replace("bound:", "the bound ").replace(":", " "))
     if not math.isfinite(multiplier):
-        return (f"{meaning}; multiplier unbounded: a state constraint meets it there, so the "
-                "value falls as the square root of a margin")
+        return f"{meaning}: unbounded"
     return f"{meaning}: {multiplier:.3g} {unit}"
 
 

@@ -132,7 +132,7 @@ def _ramp(prob, start, optimum) -> Startup | None:
         seed = gaits[-1].z.copy()
         seed[3] *= gaits[-1].params.f_c / here.f_c
         try:
-            gaits.append(find_gait(here, *prob.gait, seed=seed))
+            gaits.append(find_gait(here, prob.gait[0], prob.gait[1], seed=seed))
         except GaitError:
             return None
         params.append(here)
