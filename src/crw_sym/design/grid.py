@@ -145,14 +145,17 @@ def axes_of(bounds: Sequence[tuple[str, tuple[float, float]]],
 
 def grid_search(base: Params, bounds: Sequence[tuple[str, tuple[float, float]]],
                 gait: tuple[int, ...], grid: int | Sequence[int], *,
-                workers: int | None = None, executor=None, progress: bool = False) -> Grid:
+                workers: int | None = None, executor=None,
+                progress: "bool | Progress" = False) -> Grid:
     """The gait at every point of the grid over ``bounds`` ((name, (low, high)) pairs):
-    seeded from Eq (27) on the executor, then the misses from their neighbours."""
+    seeded from Eq (27) on the executor, then the misses from their neighbours;
+    ``progress`` a bar of its own (True) or one to update (a Progress)."""
     names = tuple(name for name, _ in bounds)
     axes = axes_of(bounds, grid)
     shape = tuple(len(a) for a in axes)
     xs = [np.array(x) for x in itertools.product(*axes)]
-    bar = Progress(len(xs), "design grid", unit="gaits") if progress else None
+    bar = progress if isinstance(progress, Progress) else \
+        Progress(len(xs), "design grid", unit="gaits") if progress else None
     points: list[Point | None] = [None] * len(xs)
     for done in run_batches(_evaluate_batch, list(enumerate(xs)), (base, names, gait),
                             workers=workers, executor=executor):

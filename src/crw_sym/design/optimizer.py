@@ -24,7 +24,7 @@ from ..gait.orbits import Gait, GaitError
 from ..util.executors import run_batches
 from ..util.progress import Progress
 from . import edge, fold, kkt, reach
-from .grid import Grid, Point, evaluate, grid_search
+from .grid import Grid, Point, axes_of, evaluate, grid_search
 from .problem import Constraints, Problem, problem
 
 #: Grid points of the coarse search per varied parameter, by default.
@@ -210,16 +210,23 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         No point of the search meets the constraints (with the closest one).
     """
     prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
+    bar: "bool | Progress" = progress
+    if progress is True:            # one bar over the grid's gaits and the local searches
+        points = 0 if isinstance(grid, Grid) else int(np.prod([len(a) for a in axes_of(
+            prob.bounds, GRID if grid is None else grid)]))
+        bar = Progress(points + int(starts) + (warm is not None), "optimize", unit="steps")
     found = grid if isinstance(grid, Grid) else grid_search(
         prob.base, prob.bounds, prob.gait, grid, workers=workers, executor=executor,
-        progress=progress)
+        progress=bar)
     spans = tuple((float(a[0]), float(a[-1])) for a in found.axes)
     if found.names != prob.names or spans != tuple(b for _, b in prob.bounds):
         raise ValueError(f"grid: searched over {dict(zip(found.names, spans))}, not vary = "
                          f"{dict(prob.bounds)}")
     first = [] if warm is None else warm_start(prob, warm)
-    return solve(prob, found, first + starting_points(prob, found, starts), workers=workers,
-                 executor=executor, progress=progress)
+    chosen = first + starting_points(prob, found, starts)
+    if isinstance(bar, Progress) and progress is True:
+        bar.update(int(starts) + len(first) - len(chosen))     # starts the grid lacks
+    return solve(prob, found, chosen, workers=workers, executor=executor, progress=bar)
 
 
 def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:
@@ -244,14 +251,15 @@ def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Po
 
 
 def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
-          executor=None, progress: bool = False) -> Optimum:
+          executor=None, progress: "bool | Progress" = False) -> Optimum:
     """SLSQP from each of ``starts`` (on the executor, one task each), the best feasible
     end (ties by the order of ``starts``) with its KKT multipliers and reach. Raises
     NoFeasibleDesign when no end is feasible."""
     if not starts:
         raise NoFeasibleDesign(f"no gait found at any of the {len(found.points)} grid points "
                                f"over {dict(prob.bounds)}", found, None)
-    bar = Progress(len(starts), "local optima", unit="starts") if progress else None
+    bar = progress if isinstance(progress, Progress) else \
+        Progress(len(starts), "local optima", unit="starts") if progress else None
     ends: dict[int, tuple[Local, Point]] = {}
     for done in run_batches(_local_batch, list(enumerate(starts)), (prob,), workers=workers,
                             executor=executor, batch_size=1):
