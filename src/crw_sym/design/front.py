@@ -12,8 +12,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import Params
-from .grid import grid_search
-from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
+from ..util.progress import Progress
+from .grid import axes_of, grid_search
+from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem
 
 #: Speeds of the front, cheapest to fastest included, by default.
@@ -73,10 +74,15 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     """
     cost = problem("cost_of_transport", vary, constraints, gait,
                    Params() if base is None else base)
+    bar: bool | Progress = progress
+    if progress is True:            # one bar: the grid, both ends, each speed's two starts
+        levels_n = int(speeds) if isinstance(speeds, (int, np.integer)) else len(speeds)
+        points = int(np.prod([len(a) for a in axes_of(cost.bounds, grid)]))
+        bar = Progress(points + 2 * STARTS + 3 * levels_n, "pareto", unit="steps")
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
-                        executor=executor, progress=progress)
+                        executor=executor, progress=bar)
     run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
-           "executor": executor, "progress": progress}
+           "executor": executor, "progress": bar}
     limits = cost.constraints.record()
     cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
     fastest = optimize("speed", vary, constraints=limits, **run)

@@ -210,7 +210,7 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         No point of the search meets the constraints (with the closest one).
     """
     prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
-    bar: "bool | Progress" = progress
+    bar: bool | Progress = progress
     if progress is True:            # one bar over the grid's gaits and the local searches
         points = 0 if isinstance(grid, Grid) else int(np.prod([len(a) for a in axes_of(
             prob.bounds, GRID if grid is None else grid)]))
@@ -224,7 +224,7 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
                          f"{dict(prob.bounds)}")
     first = [] if warm is None else warm_start(prob, warm)
     chosen = first + starting_points(prob, found, starts)
-    if isinstance(bar, Progress) and progress is True:
+    if isinstance(bar, Progress):
         bar.update(int(starts) + len(first) - len(chosen))     # starts the grid lacks
     return solve(prob, found, chosen, workers=workers, executor=executor, progress=bar)
 
