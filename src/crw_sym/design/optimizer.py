@@ -277,7 +277,7 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
             f"{prob.violation(closest):.3g} (scaled)", found, closest)
     local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
     best = fold.polish(prob, best)
-    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found)
+    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found, workers)
 
 
 def _local_batch(batch, prob: Problem) -> dict[int, tuple[Local, Point]]:
@@ -410,13 +410,14 @@ def on_branch(z, z_last, step) -> bool:
     return miss <= BRANCH * float(np.linalg.norm(step[:3])) + BRANCH_FLOOR
 
 
-def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid) -> Optimum:
+def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid,
+             workers: int | None = None) -> Optimum:
     assert best.gait is not None and best.efficiency is not None   # a feasible end
     conditions = kkt.multipliers(prob, best)
     status = edge.edge_status(prob, best) if conditions.residual > EDGE else ""
     if status == "lift_off":      # lambda2 reaches zero just beyond: its margin binds
         conditions = kkt.multipliers(prob, best, binding=("lambda2",))
-    reached = reach.reach(best.gait, best.efficiency.period, prob.autonomous)
+    reached = reach.reach(best.gait, best.efficiency.period, prob.autonomous, workers)
     return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
                    best.params, best.gait, best.efficiency, prob.all_constraints(best),
                    conditions.active, conditions.multipliers, conditions.units,

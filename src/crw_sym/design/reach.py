@@ -8,6 +8,8 @@ perturbed by uniform draws of a fixed seed within BASIN_SPREAD, so it is the sam
 every time.
 """
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -80,15 +82,18 @@ def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float
     return bool(min(distance(z, o, forcing_period) for o in orbit) < SETTLED)
 
 
-def reach(gait: Gait, period: float, autonomous: bool) -> Reach:
-    """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share."""
+def reach(gait: Gait, period: float, autonomous: bool, workers: int | None = None) -> Reach:
+    """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share, the
+    runs on ``workers`` threads (default every core; the kernel releases the GIL, and
+    each run is independent, so the answer does not depend on it)."""
     forcing = None if autonomous else 1.0 / gait.params.f_c
     orbit = impact_states(gait, period, not autonomous)
     rng = np.random.default_rng(BASIN_SEED)
     scale = np.array(BASIN_SPREAD) * np.array([1.0, abs(gait.z[1]), 1.0, period])
     t_settle = settle_time(gait, period)
-    hits = 0
-    for delta in rng.uniform(-1.0, 1.0, (N_BASIN, 4)) * scale:
-        x0, t0 = gait.params.state_after_impact(gait.z + delta)
-        hits += settles(gait, orbit, forcing, t_settle, x0, t0)
-    return Reach(settles(gait, orbit, forcing, t_settle), hits / N_BASIN)
+    starts = [(None, 0.0)] + [gait.params.state_after_impact(gait.z + delta)
+                              for delta in rng.uniform(-1.0, 1.0, (N_BASIN, 4)) * scale]
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        found = list(pool.map(lambda start: settles(gait, orbit, forcing, t_settle, *start),
+                              starts))
+    return Reach(found[0], sum(found[1:]) / N_BASIN)
