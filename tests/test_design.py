@@ -96,7 +96,10 @@ def test_a_question_table_renders_as_markdown_with_every_column_in_order():
 
 
 def test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit():
+    """Nominal and robust alike, a looser force limit is never slower."""
     rows = questions.question4()
-    speeds = [r["speed [m/s]"] or 0.0 for r in rows]
-    assert [r["u_max [N]"] for r in rows] == list(questions.Q4_LIMITS)
-    assert all(b >= a - 1e-9 for a, b in zip(speeds, speeds[1:])), speeds
+    for design in ("nominal", "robust"):
+        these = [r for r in rows if r["design"] == design]
+        speeds = [r["speed [m/s]"] or 0.0 for r in these]
+        assert [r["u_max [N]"] for r in these] == list(questions.Q4_LIMITS)
+        assert all(b >= a - 1e-9 for a, b in zip(speeds, speeds[1:])), (design, speeds)

@@ -121,7 +121,9 @@ def test_saved_answers_read_back_as_they_were_computed(tmp_path):
     back = answers.load_answers(path)
     assert back == answers.as_saved(found)
     assert list(back["tables"][4][1]) == ["u_max [N]", "speed [m/s]", "f_c"]
-    assert "| u_max [N] | speed [m/s] | binds | f_c |" in answers.design_report(back)
+    # the varied parameters shown in one column, "at"
+    assert "| u_max [N] | speed [m/s] | binds | at |" in answers.design_report(back)
+    assert "| 70 | 0.3043 | - | f_c 2.651 |" in answers.design_report(back)
 
 
 def test_a_bar_in_a_column_name_does_not_split_the_markdown_cell():

@@ -168,10 +168,17 @@ def summary(found: dict) -> str:
         lines.append(
             f"Kept {questions.ROBUST['fold_margin']:.0%} of each range from the fold with "
             f"every |multiplier| <= {questions.ROBUST['rho']:g}, the fastest gait walks at "
-            f"{robust['speed [m/s]']:.3f} m/s (limit {robust['u_max [N]']:g} N): "
-            f"robustness costs {nominal['speed [m/s]'] - robust['speed [m/s]']:.3f} m/s; "
-            f"its basin share is {robust.get('basin', 0):.2f} against "
-            f"{nominal.get('basin', 0):.2f}.")
+            f"{robust['speed [m/s]']:.3f} m/s (limit {robust['u_max [N]']:g} N).")
+        for u in sorted({r["u_max [N]"] for r in rows1}):
+            pair = [_fastest(rows1, design=d, **{"u_max [N]": u}) for d in ("nominal", "robust")]
+            if None not in pair and pair[1].get("basin", 0) >= questions.ROBUST_BASIN:
+                lines.append(
+                    f"Under {u:g} N robustness costs "
+                    f"{pair[0]['speed [m/s]'] - pair[1]['speed [m/s]']:.3f} m/s "
+                    f"({pair[1]['speed [m/s]']:.3f} against {pair[0]['speed [m/s]']:.3f}), "
+                    f"and buys a basin share of {pair[1]['basin']:.2f} against "
+                    f"{pair[0].get('basin') or 0:.2f}.")
+                break
     cheapest = next((r for r in tables.get(2, []) if r.get("speed [m/s]") is not None
                      and str(r.get("point", "")).startswith("least cost")), None)
     if cheapest is not None:
