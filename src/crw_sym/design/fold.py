@@ -66,7 +66,7 @@ def singular(prob: Problem, point: Point, name: str) -> bool:
     _, span = prob._low_span()
     n = normal(prob, point)
     grad = prob.gradient(name, point) * span
-    return abs(grad @ n) > SINGULAR * float(np.linalg.norm(tangential(grad, n)))
+    return bool(abs(grad @ n) > SINGULAR * float(np.linalg.norm(tangential(grad, n))))
 
 
 class _Walker:

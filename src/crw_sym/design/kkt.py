@@ -49,6 +49,12 @@ def binding(name: str, multiplier: float, unit: str) -> str:
     return f"{meaning}: {multiplier:.3g} {unit}"
 
 
+def _singular(v: np.ndarray, n: np.ndarray) -> bool:
+    """v (a gradient in the scaled variables) is dominated by its part along the fold's
+    normal n: a quantity of the gait's state at the fold (fold.SINGULAR)."""
+    return abs(v @ n) > fold.SINGULAR * float(np.linalg.norm(fold.tangential(v, n)))
+
+
 def per(top: str, bottom: str) -> str:
     """The unit top / bottom in words: "m/s per N", "per N", "m/s"."""
     if not bottom:
@@ -97,6 +103,7 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
     lam, _ = nnls(A, b)
     unexplained = float(np.linalg.norm(A @ lam - b))
     found = {n: float(v) for n, v in zip(active, lam)}
-    if any(found[n] > 0 for n in seams):
+    if on_fold and "fold" in found and (any(found[n] > 0 for n in seams) or _singular(
+            b, fold.normal(prob, point))):
         found["fold"] = math.inf
     return KKT(tuple(active), found, units, 0.0 if flat else unexplained / size)
