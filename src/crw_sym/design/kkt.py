@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import RANGES
+from ..util.reprs import brief_repr
 from . import fold
 from .problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
 
@@ -26,6 +27,8 @@ class KKT:
     """The active constraints, their multipliers and units, and the share of the
     objective's gradient they leave unexplained, |grad f - sum lambda_i grad g_i| /
     |grad f| (0 where grad f is below FLAT times |f|: an optimum inside the bounds)."""
+
+    __repr__ = brief_repr
 
     active: tuple[str, ...]
     multipliers: dict[str, float]

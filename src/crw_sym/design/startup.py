@@ -18,6 +18,7 @@ import numpy as np
 from ..core.params import Params
 from ..core.simulate import Run, simulate
 from ..gait.orbits import GaitError, find_gait
+from ..util.reprs import brief_repr
 from . import reach
 
 #: Stages of the ramp from the start design to the optimum, and the gait periods each
@@ -43,6 +44,8 @@ class Startup:
     gaits : tuple of Gait
         The gait at each stage, continued along the path.
     """
+
+    __repr__ = brief_repr
 
     params: tuple[Params, ...]
     durations: tuple[float, ...]

@@ -36,6 +36,7 @@ from ..core import kernel
 from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
+from ..util.reprs import brief_repr
 from .orbits import LONGEST_STEP, Gait, autonomous_residual, gait_residual
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
@@ -163,6 +164,8 @@ class Sensitivity:
         The path of the exact Jacobians of jacobian_derivatives().
     """
 
+    __repr__ = brief_repr
+
     gait: Gait
     parameters: tuple[str, ...]
     dz_dp: np.ndarray
@@ -171,8 +174,10 @@ class Sensitivity:
     extrema: dict[str, Extremum]
     exact_tracking: bool
 
-    def gradient(self, name: str) -> np.ndarray:
-        """d(name)/d(parameters), (k,), for a name of QUANTITIES.
+    def gradient(self, name: str) -> dict[str, float]:
+        """d(name)/d(p) for a name of QUANTITIES, keyed by parameter (``parameters``), in
+        the quantity's unit per the parameter's (Params.RANGES); ``gradients[name]`` is
+        the same as an array in the order of ``parameters``.
 
         Raises
         ------
@@ -181,7 +186,7 @@ class Sensitivity:
         """
         if name not in self.gradients:
             raise KeyError(f"{name!r}: not a gait quantity; one of {', '.join(QUANTITIES)}")
-        return self.gradients[name]
+        return dict(zip(self.parameters, map(float, self.gradients[name])))
 
     @cached_property
     def jacobians(self) -> tuple[np.ndarray, np.ndarray]:

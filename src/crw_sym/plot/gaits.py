@@ -3,9 +3,11 @@ walking speed vs f_c, and the prototype's speed (P, the counterpart of Fig 13).
 
 Every function takes an optional ``fig=`` (or ``ax=``) to draw into, writes ``path``
 (and its PDF with ``pdf``) when given, and returns the figure."""
+import math
+
 import numpy as np
 
-from ..core.descriptors import MID_STANCE
+from ..core.descriptors import PSI_READING, PSI_WINDOW, psi_field
 from .drawing import legend_below, new_figure, save
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
@@ -48,8 +50,11 @@ def _panels(masses, title, fig=None, below=False):
 
 
 def _finish(fig, axes, runs, path, pdf):
-    """The x range of every panel the procedure's whole grid (as the paper's axes),
-    one legend below the panels, the files written; returns ``fig``."""
+    """The x range of every panel the procedure's whole grid (as the paper's axes), a
+    lone panel without its letter, one legend below the panels, the files written;
+    returns ``fig``."""
+    if len(axes) == 1:
+        axes[0].set_title(axes[0].get_title().removeprefix("(a) "))
     values = [r["value"] for r in runs]
     if values:
         lo, hi = min(values), max(values)
@@ -83,15 +88,42 @@ GAIT_STYLE = {"quasi-periodic": {"color": "C0", "mfc": "none"}, "chaotic": {"col
               "converging": {"color": "C2", "mfc": "none"}}
 
 
+def _note(ax, text):
+    """A panel with nothing to draw says why, in its middle."""
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, fontsize=8,
+            color="0.3")
+
+
+def _say_if_no_steps(ax, cols, m_c):
+    """A mass whose every run failed before it recorded a step: its panel says so."""
+    if not cols or not np.any(cols["m_c"] == m_c):
+        _note(ax, "no recorded step: every run of this mass failed")
+
+
+#: The Lyapunov panels are linear within this of 0 [1/step], logarithmic beyond.
+LYAPUNOV_LINEAR = 0.01
+
+
 def _lyapunov_panel(ax, below, runs, m_c, varied):
     """In ``below``, the panel under ``ax``: the largest Lyapunov exponent of the return
-    map along each unlocked run, with its error (lyapunov.py), by its verdict."""
+    map along each unlocked run, with its error (lyapunov.py), by its verdict; on a
+    symmetric log scale, linear within LYAPUNOV_LINEAR of 0, so that one chaotic run
+    does not flatten the rest; a note where no run of the mass is unlocked."""
+    reach = []
     for kind, style in GAIT_STYLE.items():
         mine = [r for r in runs if r["m_c"] == m_c and r["gait"] == kind]
+        reach += [abs(r["lyapunov"]) + r["lyapunov_error"] for r in mine]
         if mine:
             below.errorbar([r["value"] for r in mine], [r["lyapunov"] for r in mine],
                            yerr=[r["lyapunov_error"] for r in mine], fmt="o", ms=3, lw=0.6,
                            label=f"Lyapunov exponent: {kind}", **style)
+    if reach:                      # symmetric, out to the decade above the farthest bar
+        lim = 10.0 ** math.ceil(math.log10(max(LYAPUNOV_LINEAR, *reach)))
+        below.set_yscale("symlog", linthresh=LYAPUNOV_LINEAR)
+        below.set_ylim(-lim, lim)
+    else:
+        _note(below, "no unlocked run: every run locked or failed")
+        below.set_yticks([0.0])
     below.axhline(0, color="k", lw=0.5)
     below.set_ylabel("Lyapunov exp.\n[1/step]", fontsize=8)
     below.set_xlabel(LABEL.get(varied, varied))
@@ -111,6 +143,7 @@ def frequency(store, path=None, *, title, pdf=False, fig=None, lyapunov=True):
     fig, axes, lower = _panels(masses, title, fig, below=lyapunov)
     f_c_fixed = store.identity["params"].get("f_c")
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         sel = cols["m_c"] == m_c if cols else np.zeros(0, bool)
         if cols:
             ax.plot(cols["value"][sel], cols["f_w"][sel], ".", ms=2.5, color="C0",
@@ -134,28 +167,38 @@ PSI_LABEL = {"vertical": r"$\psi$ [rad], $t_w$: $\theta_1 = 0$ (CoM highest)",
              "floor": r"$\psi$ [rad], $t_w$: $\theta_1 = \phi$ (farthest from floor)"}
 
 
-def phase(store, path=None, *, title, pdf=False, fig=None, psi="vertical"):
+def phase(store, path=None, *, title, pdf=False, fig=None, psi=PSI_READING):
     """Figs 7 and 11: psi of every minimum of L_c in every recorded step: the first
     minimum of a step as a circle, the second as a cross (Fig 7's two phases); the runs
     of sensitive outcome marked. ``psi`` is the reading of mid-stance t_w
     (descriptors.MID_STANCE): "vertical" (theta1 = 0, the default: it reproduces the
-    paper's figures) or "floor" (theta1 = phi, the text's definition)."""
-    prefix = MID_STANCE[psi][1]
+    paper's figures) or "floor" (theta1 = phi, the text's definition); the axis spans
+    descriptors.PSI_WINDOW."""
     cols, runs = _columns(store)
     varied = store.identity["varied"]
     masses = _masses(runs)
     fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         if cols:
             sel = cols["m_c"] == m_c
-            ax.plot(cols["value"][sel], cols[f"{prefix}_1"][sel], "o", mfc="none", ms=3,
+            ax.plot(cols["value"][sel], cols[psi_field(1, psi)][sel], "o", mfc="none", ms=3,
                     mew=0.6, color="C0", label=r"$\psi$ of $t_{c1}$")
-            ax.plot(cols["value"][sel], cols[f"{prefix}_2"][sel], "x", ms=3, mew=0.6,
+            ax.plot(cols["value"][sel], cols[psi_field(2, psi)][sel], "x", ms=3, mew=0.6,
                     color="C3", label=r"$\psi$ of $t_{c2}$")
         ax.axhline(0, color="k", lw=0.5)
+        ax.set_ylim(PSI_WINDOW[0] - 0.15, PSI_WINDOW[1] + 0.15)
+        ax.set_yticks(np.linspace(*PSI_WINDOW, 5), [r"$-\pi$", r"$-\pi/2$", "0", r"$\pi/2$",
+                                                    r"$\pi$"])
         _sensitive(ax, runs, m_c)
         _decorate(ax, i, m_c, PSI_LABEL[psi], varied)
     return _finish(fig, axes, runs, path, pdf)
+
+
+#: Fig 9's failures: the run's status (the word the command line prints), its marker (the
+#: paper's), colour and legend.
+FAILURES = (("fell_backward", "x", "C0", "fell backward"),
+            ("lift_off", "^", "C3", r"lift off ($\lambda_2 \leq 0$)"))
 
 
 def failures(store, path=None, *, title, pdf=False, fig=None):
@@ -169,12 +212,13 @@ def failures(store, path=None, *, title, pdf=False, fig=None):
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
         mine = [r for r in runs if r["m_c"] == m_c]
         counts = []
-        for status, marker, color, label in (("fell_backward", "x", "C0", "falling backward"),
-                                             ("lift_off", "^", "C3", r"negative $\lambda_2$")):
+        for status, marker, color, label in FAILURES:
             x = [r["value"] for r in mine if r["status"] == status]
             y = [r["t_final"] for r in mine if r["status"] == status]
             ax.plot(x, y, marker, color=color, ms=4, label=label)
-            counts.append(f"{len(x)} {'x' if marker == 'x' else '▲'}")
+            counts.append(f"{len(x)} {status.replace('_', ' ')}")
+        if not any(r["status"] in dict.fromkeys(f[0] for f in FAILURES) for r in mine):
+            _note(ax, "no failure: every run walked")
         _decorate(ax, i, m_c, "time of failure [s]", varied, f": {', '.join(counts)}")
     return _finish(fig, axes, runs, path, pdf)
 
@@ -188,6 +232,7 @@ def speed(store, path=None, *, title, pdf=False, fig=None):
     masses = _masses(runs)
     fig, axes, _ = _panels(masses, title, fig)
     for i, (ax, m_c) in enumerate(zip(axes, masses)):
+        _say_if_no_steps(ax, cols, m_c)
         xs = np.array([r["value"] for r in runs if r["m_c"] == m_c])
         if cols:
             sel = cols["m_c"] == m_c
@@ -213,7 +258,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
         cols, _ = _columns(sweep)
         if cols:
             sel = cols["m_c"] == base.m_c
-            for ax, name in ((axes[1], "f_w"), (axes[2], "psi_1")):
+            for ax, name in ((axes[1], "f_w"), (axes[2], psi_field(1))):
                 ax.plot(cols["value"][sel], cols[name][sel], "o", mfc="none", ms=3, mew=0.5,
                         color="0.6", label="brute-force sweep")
     marks = {"fold": "s", "period_doubling": "D", "neimark_sacker": "*"}
@@ -233,7 +278,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
                     ax.plot(q.value, yv, marks[q.kind], color="C3", ms=6)
     for kind, marker in marks.items():
         axes[0].plot([], [], marker, color="C3", label=kind.replace("_", " "))
-    for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", r"$\psi$ [rad]")):
+    for ax, label in zip(axes, (r"$\dot\theta_1^+$ [rad/s]", "$f_w$ [Hz]", PSI_LABEL[PSI_READING])):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.tick_params(labelbottom=True)
