@@ -55,9 +55,11 @@ def tangent_basis(n: np.ndarray) -> np.ndarray:
 
 
 def on_fold(prob: Problem, point: Point) -> bool:
-    """The fold binds at ``point``: its distance (scaled) within ACTIVE, no margin asked."""
+    """The fold binds at ``point``: its distance (scaled) within ACTIVE, no margin asked,
+    and no stability margin rho < 1 (which keeps every multiplier, the fold's included,
+    off +1: near a steep fold |mu| = rho can lie within ACTIVE of it)."""
     return point.gradients is not None and prob.constraints.fold_margin == 0 \
-        and abs(prob.g(point)["fold"]) <= ACTIVE
+        and prob.constraints.rho >= 1.0 and abs(prob.g(point)["fold"]) <= ACTIVE
 
 
 def singular(prob: Problem, point: Point, name: str) -> bool:
@@ -243,9 +245,8 @@ def feasible(prob: Problem, point: Point) -> bool:
 
 
 def _better(prob: Problem, new: Point, old: Point, or_equal: bool = False) -> bool:
-    """``new`` is feasible on the fold (or ``old`` is not) and lower (or as low, to
-    rounding)."""
-    if feasible(prob, old) and not feasible(prob, new):
+    """``new`` is feasible on the fold and lower than ``old`` (or as low, to rounding)."""
+    if not feasible(prob, new):
         return False
     a, b = prob.minimised(new.quantities), prob.minimised(old.quantities)
     return a <= b + 1e-12 * abs(b) if or_equal else a < b
