@@ -13,9 +13,10 @@ import numpy as np
 
 from ..core.params import Params
 from ..util import checks
+from ..util.progress import Progress
 from ..util.reprs import brief_repr
-from .grid import grid_search
-from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
+from .grid import axes_of, grid_search
+from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem
 
 #: Speeds of the front, cheapest to fastest included, by default.
@@ -86,10 +87,15 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     else:
         n_speeds = checks.integer("speeds", speeds, 2)
     checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
+    bar: bool | Progress = progress
+    if progress is True:            # one bar: the grid, both ends, each speed's two starts
+        levels_n = n_speeds
+        points = int(np.prod([len(a) for a in axes_of(cost.bounds, grid)]))
+        bar = Progress(points + 2 * STARTS + 3 * levels_n, "pareto", unit="steps")
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
-                        executor=executor, progress=progress)
+                        executor=executor, progress=bar)
     run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
-           "executor": executor, "progress": progress}
+           "executor": executor, "progress": bar}
     limits = cost.constraints.record()
     cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
     fastest = optimize("speed", vary, constraints=limits, **run)

@@ -7,12 +7,14 @@ the problem (which leave them unchanged). f is the objective as minimised (-spee
 cost), so lambda_i is the objective's improvement per unit the limit i is relaxed: m/s per
 N of force limit, for instance.
 """
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.params import RANGES
 from ..util.reprs import brief_repr
+from . import fold
 from .problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
 
 #: A gradient of the objective (per span of the bounds) below FLAT times the objective
@@ -34,6 +36,28 @@ class KKT:
     residual: float
 
 
+#: What each constraint's binding means, for the reports.
+MEANINGS = {"fold": "the gait's fold", "stability": "stability (|mu| at rho)",
+            "lambda2": "lambda2 (lift-off at 0)", "force": "the force limit",
+            "rail": "the rail", "speed": "the least speed", "cost": "the largest cost"}
+
+
+def binding(name: str, multiplier: float, unit: str) -> str:
+    """An active constraint as the reports show it: its meaning and multiplier ("the
+    gait's fold: unbounded" where a state constraint meets the fold, so that the value
+    falls as the square root of a margin to it)."""
+    meaning = MEANINGS.get(name, name.replace("bound:", "the bound ").replace(":", " "))
+    if not math.isfinite(multiplier):
+        return f"{meaning}: unbounded"
+    return f"{meaning}: {multiplier:.3g} {unit}"
+
+
+def _singular(v: np.ndarray, n: np.ndarray) -> bool:
+    """v (a gradient in the scaled variables) is dominated by its part along the fold's
+    normal n: a quantity of the gait's state at the fold (fold.SINGULAR)."""
+    return abs(v @ n) > fold.SINGULAR * float(np.linalg.norm(fold.tangential(v, n)))
+
+
 def per(top: str, bottom: str) -> str:
     """The unit top / bottom in words: "m/s per N", "per N", "m/s"."""
     if not bottom:
@@ -49,13 +73,19 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
 
     span = prob.unscaled(np.ones(len(prob.names))) - prob.unscaled(np.zeros(len(prob.names)))
     s = prob.scaled(point.x)
-    g = prob.g(point.quantities)
+    g = prob.g(point)
     columns, active, units = [], [], {}
     top = OBJECTIVES[prob.objective][1]
+    on_fold = fold.on_fold(prob, point)
+    seams = []
     for name in prob.constraints.on():
         if abs(g[name]) / prob.scale(name) <= ACTIVE or name in binding:
-            quantity, sign, _, unit = CONSTRAINTS[name]
-            columns.append(sign * point.gradients[quantity] * span)
+            unit = CONSTRAINTS[name][3]
+            column = prob.gradient(name, point) * span
+            if on_fold and name != "fold" and fold.singular(prob, point, name):
+                column = fold.tangential(column, fold.normal(prob, point))
+                seams.append(name)
+            columns.append(column)
             active.append(name)
             units[name] = per(top, unit)
     for j, name in enumerate(prob.names):
@@ -75,5 +105,8 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
     A = np.array(columns).T
     lam, _ = nnls(A, b)
     unexplained = float(np.linalg.norm(A @ lam - b))
-    return KKT(tuple(active), {n: float(v) for n, v in zip(active, lam)}, units,
-               0.0 if flat else unexplained / size)
+    found = {n: float(v) for n, v in zip(active, lam)}
+    if on_fold and "fold" in found and (any(found[n] > 0 for n in seams) or _singular(
+            b, fold.normal(prob, point))):
+        found["fold"] = math.inf
+    return KKT(tuple(active), found, units, 0.0 if flat else unexplained / size)
