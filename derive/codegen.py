@@ -21,7 +21,13 @@ from .symbols import (
     L_d_d,
     L_d_dd,
     L_rail,
+    a1,
+    a2,
+    a3,
     alpha,
+    b1,
+    b2,
+    b3,
     c,
     f_c,
     g,
@@ -36,7 +42,8 @@ from .symbols import (
 )
 
 #: Layout of the parameter array p[] shared by every generated function.
-PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max, k, c, L_0, phase_0)
+PARAMS = (m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max, k, c, L_0, phase_0,
+          a1, a2, a3, b1, b2, b3)
 #: Layout of the state array x[] (the reduced state of Eq 10).
 STATE = tuple(x_reduced)
 #: Layout of the desired-trajectory array Ld[] (Eq 26 and derivatives).
@@ -128,6 +135,17 @@ def emit(entries):
          "drive): L_d and its first two derivatives at tau, the time since the last impact.",
          [("tau", None), ("p", PARAMS)],
          list(zip(["L_d", "L_d_d", "L_d_dd"], e["L_d_phase_reset"]))),
+        ("crw_desired_fourier", "The Fourier drive: L_d = L_0 + sum_k a_k cos(2 pi k f_c tau) "
+         "+ b_k sin(2 pi k f_c tau), k = 1..3, and its first three derivatives at tau, the "
+         "time since the last impact.", [("tau", None), ("p", PARAMS)],
+         list(zip(["L_d", "L_d_d", "L_d_dd"], e["L_d_fourier"]))
+         + [("L_d_ddd", e["L_d_fourier_jerk"])]),
+        ("crw_jerk_gains", "Eqs (24)-(26): the coefficients of L_d's jerk in du/dt and in "
+         "dlambda2/dt under the tracking, for an L_d off Eq (26)'s ODE (the Fourier drive): "
+         "each rate of crw_control_rate, crw_lambda2_zero_dynamics gains its gain times "
+         "L_d_ddd + (2 pi f_c)^2 L_d_d.",
+         [("x", STATE), ("Ld", DESIRED), ("p", PARAMS)],
+         list(zip(["du/dL_d_ddd", "dlambda2/dL_d_ddd"], e["jerk_gains"]))),
         ("crw_spring", "The spring-damper drive: u = -k (L_c - L_0) - c L_c_d and its "
          "gradient.", [("x", STATE), ("p", PARAMS)],
          list(zip(["u", "du/dL_c", "du/dL_c_d"], e["u_spring"]))),

@@ -13,6 +13,8 @@ from .symbols import (
     K_P,
     L3,
     L_0,
+    FOURIER_A,
+    FOURIER_B,
     A_m,
     L,
     L_c,
@@ -20,6 +22,7 @@ from .symbols import (
     L_d,
     L_d_d,
     L_d_dd,
+    L_d_ddd,
     c,
     f_c,
     g,
@@ -68,6 +71,52 @@ def desired_phase_reset():
     if sp.simplify(out[2] + (2 * sp.pi * f_c) ** 2 * out[0]) != 0:
         raise AssertionError("the phase reset's L_d is not on Eq (26)'s ODE")
     return out
+
+
+def desired_fourier():
+    """The Fourier drive: a general periodic waveform in the time since the last impact,
+    L_d = L_0 + sum_k (a_k cos(2 pi k f_c tau) + b_k sin(2 pi k f_c tau)), k = 1..3,
+    restarted at every impact like the phase reset, and its first three derivatives (the
+    third, the jerk, enters the rate of Eq 25's v). The phase reset is its special case
+    L_0 = a2 = a3 = b2 = b3 = 0, a1 = A_m sin(phase_0), b1 = A_m cos(phase_0) (checked)."""
+    L_d_tau = L_0 + sum(a * sp.cos(2 * sp.pi * (i + 1) * f_c * tau)
+                        + b * sp.sin(2 * sp.pi * (i + 1) * f_c * tau)
+                        for i, (a, b) in enumerate(zip(FOURIER_A, FOURIER_B)))
+    out = [sp.diff(L_d_tau, tau, n) for n in range(4)]
+    special = {L_0: 0, FOURIER_A[0]: A_m * sp.sin(phase_0), FOURIER_B[0]: A_m * sp.cos(phase_0),
+               **{s: 0 for s in FOURIER_A[1:] + FOURIER_B[1:]}}
+    if any(sp.simplify(sp.expand_trig(a.subs(special) - b)) != 0
+           for a, b in zip(out, desired_phase_reset())):
+        raise AssertionError("the Fourier drive does not contain the phase reset")
+    return out
+
+
+def jerk_gains(A, B, theta1_dd):
+    """What the rates of u and of lambda2 under the tracking owe to L_d's jerk beyond the
+    sinusoid's: control_rate and rate_under_tracking(lambda2) take L_d-dddot =
+    -(2 pi f_c)^2 L_d-dot (Eq 26's); for another waveform each rate gains its coefficient of
+    L_d-dddot (d/dv of u = (v - B)/A and of lambda2's compact form) times the excess jerk
+    L_d-dddot + (2 pi f_c)^2 L_d-dot. Checked: each rate, with the jerk as a symbol, is
+    linear in it with exactly this coefficient."""
+    lam = lambda2_zero_dynamics_compact()
+    gains = []
+    for expr in ((v - B) / A, lam):
+        gain = sp.diff(expr, v).subs(v, outer_loop())
+        general = _rate_with_jerk(expr, theta1_dd)
+        sinusoid = rate_under_tracking(expr, theta1_dd)
+        excess = L_d_ddd + (2 * sp.pi * f_c) ** 2 * L_d_d
+        if sp.simplify(general - sinusoid - gain * excess) != 0:
+            raise AssertionError("a rate under tracking is not linear in L_d's jerk")
+        gains.append(gain)
+    return gains
+
+
+def _rate_with_jerk(expr, theta1_dd):
+    """rate_under_tracking with L_d-dddot left as the symbol L_d_ddd."""
+    rate_v = K_D * (L_d_dd - outer_loop()) + K_P * (L_d_d - L_c_d) + L_d_ddd
+    rate = (sp.diff(expr, theta1) * theta1_d + sp.diff(expr, theta1_d) * theta1_dd
+            + sp.diff(expr, L_c) * L_c_d + sp.diff(expr, v) * rate_v)
+    return rate.subs(v, outer_loop())
 
 
 def spring():

@@ -257,6 +257,10 @@ def _control(entries, verdicts, pts):
     entries["v_d"] = ("25-26", control.outer_loop_rate())
     entries["u_control_rate"] = ("24-26", control.control_rate(A, B, compact))
     entries["L_d_phase_reset"] = ("26", sp.Matrix(control.desired_phase_reset()))
+    fourier = control.desired_fourier()
+    entries["L_d_fourier"] = ("26", sp.Matrix(fourier[:3]))
+    entries["L_d_fourier_jerk"] = ("26", fourier[3])
+    entries["jerk_gains"] = ("24-26", sp.Matrix(control.jerk_gains(A, B, compact)))
     entries["u_spring"] = ("1", sp.Matrix(control.spring()))
     entries["spring_potential"] = ("1", control.spring_potential())
     verdicts.append(Verdict(
@@ -264,6 +268,12 @@ def _control(entries, verdicts, pts):
         "not in the paper: Eq (26) restarted at every impact, L_d = A_m sin(2 pi f_c tau + "
         "phase_0), tau the time since it; Eq (26) at tau = t, phase_0 = 0, and on its ODE "
         "L_d'' = -(2 pi f_c)^2 L_d, so Eqs (24)-(25) and v's rate hold unchanged (checked)"))
+    verdicts.append(Verdict(
+        "26", "L_d_fourier", None, entries["L_d_fourier"][1][0], True,
+        "not in the paper: a general periodic L_d restarted at every impact, L_0 plus three "
+        "harmonics of f_c in tau, the time since it (the phase reset its special case, "
+        "checked); u and lambda2's rates under tracking gain jerk_gains times L_d's jerk "
+        "beyond Eq (26)'s -(2 pi f_c)^2 L_d-dot (checked linear in it)"))
     verdicts.append(Verdict(
         "1", "u_spring", None, entries["u_spring"][1][0], True,
         "not in the paper: the passive wobbling mass (ref [10]), a spring and damper in the "

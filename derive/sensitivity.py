@@ -4,8 +4,8 @@ variational equations and the saltation need, emitted as C (generated/crw_sensit
 Between impacts the state x = (theta1, L_c, theta1_d, L_c_d) obeys x' = f(x, t, p) under
 each drive of DRIVES: the closed loop of Eq (10) with u of Eqs (24)-(25) and L_d of Eq (26)
 written out in t (so that df/dp carries L_d's own dependence on A_m and f_c); Eq (10) with
-the spring-damper's u; or the closed loop tracking the phase reset's L_d, written out in
-the time since the last impact (its t). The sensitivities Y = dx/d(z0, p) obey
+the spring-damper's u; or the closed loop tracking the phase reset's or the Fourier drive's
+L_d, written out in the time since the last impact (its t). The sensitivities Y = dx/d(z0, p) obey
 Y' = df/dx Y + df/dt dt/d(z0, p) + [0 | df/dp], df/dt the explicit derivative: for the
 phase reset the drive's time t - t_r moves with the last impact's t_r. At an impact,
 the guard theta1 - theta1_impact(p) (Eq 21) fixes dt_i, and the reset of Eqs (16), (20),
@@ -30,6 +30,8 @@ from .symbols import (
     L3,
     L_0,
     A_m,
+    FOURIER_A,
+    FOURIER_B,
     L,
     L_c_d,
     L_d,
@@ -81,7 +83,9 @@ DRIVES = (Drive("tracking", "closed_loop", "u_control", ("L_d", "L_d_d", "L_d_dd
                 (A_m, f_c, K_P, K_D)),
           Drive("spring", "flow", "u_spring", (), False, (k, c, L_0)),
           Drive("phase_reset", "closed_loop", "u_control", ("L_d_phase_reset",), True,
-                (A_m, f_c, K_P, K_D, phase_0)))
+                (A_m, f_c, K_P, K_D, phase_0)),
+          Drive("fourier", "closed_loop", "u_control", ("L_d_fourier",), True,
+                (f_c, K_P, K_D, L_0, *FOURIER_A, *FOURIER_B)))
 #: The walker's own parameters, which every drive's dynamics read.
 WALKER = (m_w, m_c, L, L3, g, phi)
 #: The functions emitted per drive (crw_sens_<drive>_<quantity>), in crw_sens_drive_t.

@@ -30,6 +30,12 @@ t = sp.Symbol("t", **_REAL)
 # tau is the time since the last impact (or the start).
 k, c = sp.symbols("k c", nonnegative=True)
 L_0, phase_0, tau = sp.symbols("L_0 phase_0 tau", **_REAL)
+# Beyond the paper, the Fourier drive: L_d a general periodic waveform in tau, L_0 plus
+# K = 3 harmonics of the fundamental frequency f_c (cosine a_k, sine b_k), restarted at
+# every impact; L_d_ddd is its third derivative (the jerk), which Eq (25)'s rate reads.
+a1, a2, a3, b1, b2, b3 = sp.symbols("a1 a2 a3 b1 b2 b3", **_REAL)
+FOURIER_A, FOURIER_B = (a1, a2, a3), (b1, b2, b3)
+L_d_ddd = sp.Symbol("L_d_ddd", **_REAL)
 # Beyond the paper, level ground (derive/level_ground.py): the upward speed of the wobbling
 # mass relative to the body just before an impact, L_c_d- = -V_up.
 V_up = sp.Symbol("V_up", **_REAL)
@@ -51,5 +57,6 @@ x_reduced = sp.Matrix([theta1, L_c, theta1_d, L_c_d])
 
 BY_NAME = {s.name: s for s in (
     m1, m2, m3, m_c, m_w, L, L3, g, I1, I2, alpha, phi, beta, A_m, f_c, K_D,
-    K_P, L_rail, u_max, u, t, k, c, L_0, phase_0, tau, V_up, L_d, L_d_d, L_d_dd, v, *q, *q_d,
+    K_P, L_rail, u_max, u, t, k, c, L_0, phase_0, tau, V_up, L_d, L_d_d, L_d_dd, v,
+    a1, a2, a3, b1, b2, b3, L_d_ddd, *q, *q_d,
     *q_dd)}

@@ -176,6 +176,62 @@ void crw_desired_phase_reset(double tau, const double *p, double *out)
     out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*w2;  /* L_d_dd */
 }
 
+void crw_desired_fourier(double tau, const double *p, double *out)
+{
+    const double f_c = p[8];
+    const double L_0 = p[15];
+    const double a1 = p[17];
+    const double a2 = p[18];
+    const double a3 = p[19];
+    const double b1 = p[20];
+    const double b2 = p[21];
+    const double b3 = p[22];
+    const double w0 = M_PI*f_c;
+    const double w1 = tau*w0;
+    const double w2 = 4*w1;
+    const double w3 = cos(w2);
+    const double w4 = a2*w3;
+    const double w5 = 6*w1;
+    const double w6 = cos(w5);
+    const double w7 = a3*w6;
+    const double w8 = sin(w2);
+    const double w9 = b2*w8;
+    const double w10 = sin(w5);
+    const double w11 = b3*w10;
+    const double w12 = 2*w1;
+    const double w13 = cos(w12);
+    const double w14 = sin(w12);
+    const double w15 = a1*w13 + b1*w14;
+    const double w16 = a1*w14;
+    const double w17 = a2*w8;
+    const double w18 = a3*w10;
+    out[0] = L_0 + w11 + w15 + w4 + w7 + w9;  /* L_d */
+    out[1] = 2*M_PI*b1*f_c*w13 + 4*M_PI*b2*f_c*w3 + 6*M_PI*b3*f_c*w6 - 2*w0*w16 - 4*w0*w17 - 6*w0*w18;  /* L_d_d */
+    out[2] = -4*pow(M_PI, 2)*pow(f_c, 2)*(9*w11 + w15 + 4*w4 + 9*w7 + 4*w9);  /* L_d_dd */
+    out[3] = 8*pow(M_PI, 3)*pow(f_c, 3)*(-b1*w13 - 8*b2*w3 - 27*b3*w6 + w16 + 8*w17 + 27*w18);  /* L_d_ddd */
+}
+
+void crw_jerk_gains(const double *x, const double *Ld, const double *p, double *out)
+{
+    const double theta1 = x[0];
+    const double L_c = x[1];
+    const double m_w = p[0];
+    const double m_c = p[1];
+    const double L3 = p[3];
+    const double phi = p[5];
+    (void)Ld;
+    const double w0 = cos(phi);
+    const double w1 = m_c*pow(w0, 2);
+    const double w2 = cos(theta1);
+    const double w3 = pow(w2, 2);
+    const double w4 = m_c + m_w;
+    const double w5 = m_c/w4;
+    const double w6 = phi - theta1;
+    const double w7 = cos(w6);
+    out[0] = w5*(2*m_c*w0*w2*sin(phi)*sin(theta1) - m_c*w3 + 2*w1*w3 - w1 + w4);  /* du/dL_d_ddd */
+    out[1] = -1.0/2.0*w2*w5*w7*(L3*w4 + L_c*m_c*sin(w6)/w7)/L3;  /* dlambda2/dL_d_ddd */
+}
+
 void crw_spring(const double *x, const double *p, double *out)
 {
     const double L_c = x[1];
@@ -1061,4 +1117,4 @@ void crw_outer_loop_basis(const double *p, double *VB)
     }
 }
 
-const char *const crw_param_names[17] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max", "k", "c", "L_0", "phase_0"};
+const char *const crw_param_names[23] = {"m_w", "m_c", "L", "L3", "g", "phi", "alpha", "A_m", "f_c", "K_P", "K_D", "L_rail", "u_max", "k", "c", "L_0", "phase_0", "a1", "a2", "a3", "b1", "b2", "b3"};

@@ -24,6 +24,12 @@
  *   [14] c
  *   [15] L_0
  *   [16] phase_0
+ *   [17] a1
+ *   [18] a2
+ *   [19] a3
+ *   [20] b1
+ *   [21] b2
+ *   [22] b3
  * Ld[] the desired trajectory of L_c and its derivatives, Eq (26):
  *   [0] L_d
  *   [1] L_d_d
@@ -33,7 +39,7 @@
 #ifndef CRW_MODEL_H
 #define CRW_MODEL_H
 #define CRW_NX 4
-#define CRW_NP 17
+#define CRW_NP 23
 #define CRW_TAYLOR_MAX 40
 #define CRW_P_M_W 0
 #define CRW_P_M_C 1
@@ -52,6 +58,12 @@
 #define CRW_P_C 14
 #define CRW_P_L_0 15
 #define CRW_P_PHASE_0 16
+#define CRW_P_A1 17
+#define CRW_P_A2 18
+#define CRW_P_A3 19
+#define CRW_P_B1 20
+#define CRW_P_B2 21
+#define CRW_P_B3 22
 
 /* 1/k for k = 1..42, correctly rounded ([0] = 0). */
 extern const double crw_taylor_recip[43];
@@ -101,6 +113,20 @@ void crw_desired(double t, const double *p, double *out);
  *   out[2]: L_d_dd
  */
 void crw_desired_phase_reset(double tau, const double *p, double *out);
+
+/* The Fourier drive: L_d = L_0 + sum_k a_k cos(2 pi k f_c tau) + b_k sin(2 pi k f_c tau), k = 1..3, and its first three derivatives at tau, the time since the last impact.
+ *   out[0]: L_d
+ *   out[1]: L_d_d
+ *   out[2]: L_d_dd
+ *   out[3]: L_d_ddd
+ */
+void crw_desired_fourier(double tau, const double *p, double *out);
+
+/* Eqs (24)-(26): the coefficients of L_d's jerk in du/dt and in dlambda2/dt under the tracking, for an L_d off Eq (26)'s ODE (the Fourier drive): each rate of crw_control_rate, crw_lambda2_zero_dynamics gains its gain times L_d_ddd + (2 pi f_c)^2 L_d_d.
+ *   out[0]: du/dL_d_ddd
+ *   out[1]: dlambda2/dL_d_ddd
+ */
+void crw_jerk_gains(const double *x, const double *Ld, const double *p, double *out);
 
 /* The spring-damper drive: u = -k (L_c - L_0) - c L_c_d and its gradient.
  *   out[0]: u
@@ -299,6 +325,6 @@ void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int
 void crw_outer_loop_basis(const double *p, double *VB);
 
 /* The names of p[]'s entries, in its order. */
-extern const char *const crw_param_names[17];
+extern const char *const crw_param_names[23];
 
 #endif /* CRW_MODEL_H */

@@ -121,6 +121,9 @@ def _expected(rec):
         "crw_spring": _flat(r["u_spring"]),
         "crw_lambda2_du": [r["lambda2_du"]],
         "crw_desired_phase_reset": [e.subs(tau, t) for e in r["L_d_phase_reset"]],  # t is tau
+        "crw_desired_fourier": [e.subs(tau, t) for e in
+                                [*r["L_d_fourier"], r["L_d_fourier_jerk"]]],
+        "crw_jerk_gains": _flat(r["jerk_gains"]),
     }
 
 
@@ -142,7 +145,8 @@ def test_generated_c_agrees_with_sympy_at_random_states(harness):
                   rng.uniform(0.05, 0.5), 9.81, phi, alpha, rng.uniform(0.01, 0.05),
                   rng.uniform(0, 5), rng.uniform(100, 5000), rng.uniform(10, 200),
                   rng.uniform(0.02, 0.2), rng.uniform(10, 500), rng.uniform(0, 1000),
-                  rng.uniform(0, 10), rng.uniform(-0.02, 0.02), rng.uniform(-3, 3)]
+                  rng.uniform(0, 10), rng.uniform(-0.02, 0.02), rng.uniform(-3, 3),
+                  *(rng.uniform(-0.02, 0.02) for _ in range(6))]
         out = subprocess.run([str(harness)], input=" ".join(repr(v) for v in values),
                              capture_output=True, text=True, check=True).stdout
         for line in out.splitlines():

@@ -78,6 +78,7 @@ static const double *compact_lambda2(event_point_t *pt)
 {
     if (!pt->have_lambda2) {
         crw_lambda2_zero_dynamics(pt->x, pt->Ld, pt->c->p, pt->lambda2);
+        pt->lambda2[1] = plant_jerk_corrected(pt->c, pt->x, pt->Ld, 1, pt->lambda2[1]);
         pt->have_lambda2 = 1;
     }
     return pt->lambda2;
@@ -358,7 +359,7 @@ void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double 
     flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
     saltation_step(Phi, c->f0, fm, D, J);
-    if (c->mode == CRW_MODE_PHASE_RESET) {
+    if (plant_resets(c)) {
         /* The flow depends on t only through t - t_r, and t_r is the step's start: a
          * later start shifts the whole step in time (dx+/dt0 = 0, dt_i/dt0 = 1), where
          * saltation_step's -Phi f0 assumes a forcing fixed in absolute time. */

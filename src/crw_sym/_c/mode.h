@@ -11,9 +11,12 @@ enum crw_mode {
                                    dynamics (taylor.c); nfev counts series */
     CRW_MODE_SPRING = 3,        /* u = -k (L_c - L_0) - c L_c_d, a spring and damper in the rail
                                    (the passive wobbling mass); the general path */
-    CRW_MODE_PHASE_RESET = 4    /* u of Eqs (24)-(25) tracking L_d = A_m sin(2 pi f_c (t - t_r)
+    CRW_MODE_PHASE_RESET = 4,   /* u of Eqs (24)-(25) tracking L_d = A_m sin(2 pi f_c (t - t_r)
                                    + phase_0), restarted (t_r) at every impact and at the start;
                                    the general path */
+    CRW_MODE_FOURIER = 5        /* u of Eqs (24)-(25) tracking L_d = L_0 + sum_k a_k cos(2 pi k
+                                   f_c tau) + b_k sin(2 pi k f_c tau), k = 1..3, tau = t - t_r,
+                                   restarted as the phase reset is; the general path */
 };
 
 #endif /* CRW_MODE_H */

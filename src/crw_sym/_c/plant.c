@@ -67,7 +67,21 @@ static void tracking_error_fundamental(const plant_t *c, double t, double *E)
 int plant_forced(const plant_t *c)
 {
     return c->mode == CRW_MODE_TRACKING || c->mode == CRW_MODE_TRACKING_EXACT
-           || c->mode == CRW_MODE_PHASE_RESET;
+           || c->mode == CRW_MODE_PHASE_RESET || c->mode == CRW_MODE_FOURIER;
+}
+
+int plant_resets(const plant_t *c)
+{
+    return c->mode == CRW_MODE_PHASE_RESET || c->mode == CRW_MODE_FOURIER;
+}
+
+double plant_jerk_corrected(const plant_t *c, const double *x, const double *Ld, int which,
+                            double rate)
+{
+    double gains[2];
+    if (c->mode != CRW_MODE_FOURIER) return rate;
+    crw_jerk_gains(x, Ld, c->p, gains);
+    return rate + gains[which] * c->jerk_m;
 }
 
 /* L_d (Eq 26, or restarted at t_r by the phase reset) with its derivatives and, on the
@@ -77,8 +91,17 @@ static void forcing(plant_t *c, double t, double *Ld, double *e, double *e_d)
 {
     if (t != c->t_m) {
         c->t_m = t;
-        if (c->mode == CRW_MODE_PHASE_RESET) crw_desired_phase_reset(t - c->t_r, c->p, c->Ld_m);
-        else crw_desired(t, c->p, c->Ld_m);
+        if (c->mode == CRW_MODE_PHASE_RESET) {
+            crw_desired_phase_reset(t - c->t_r, c->p, c->Ld_m);
+        } else if (c->mode == CRW_MODE_FOURIER) {
+            double d[4];
+            const double omega = 6.283185307179586 * c->p[CRW_P_F_C];   /* 2 pi f_c */
+            crw_desired_fourier(t - c->t_r, c->p, d);
+            memcpy(c->Ld_m, d, sizeof c->Ld_m);
+            c->jerk_m = d[3] + omega * omega * d[1];
+        } else {
+            crw_desired(t, c->p, c->Ld_m);
+        }
         if (c->mode == CRW_MODE_TRACKING_EXACT) tracking_error(c, t, &c->e_m, &c->e_d_m);
     }
     memcpy(Ld, c->Ld_m, sizeof c->Ld_m);
@@ -134,7 +157,7 @@ double actuator_and_rate(const double *x, const double *Ld, const plant_t *c, do
     double u[3], dx[4];
     if (plant_forced(c)) {
         crw_control_rate(x, Ld, c->p, u);
-        *rate = u[1];
+        *rate = plant_jerk_corrected(c, x, Ld, 0, u[1]);
         return u[0];
     }
     unforced(x, c, u);
@@ -177,7 +200,7 @@ static void variations(const double *x, const double *Ld, const plant_t *c, cons
 
 int plant_anchor(plant_t *c, double t, const double *x, double *y)
 {
-    if (c->mode == CRW_MODE_PHASE_RESET) {      /* L_d restarts here */
+    if (plant_resets(c)) {                      /* L_d restarts here */
         c->t_r = t;
         c->t_m = NAN;
     }

@@ -17,8 +17,10 @@ typedef struct {
     const double *p;
     int mode;                           /* a crw_mode (mode.h) */
     double t_a, e_a, e_d_a;
-    double t_r;                         /* the phase reset's last restart (CRW_MODE_PHASE_RESET) */
+    double t_r;                         /* the last restart of a resetting drive (plant_resets) */
     double t_m, Ld_m[3], e_m, e_d_m;    /* memo: L_d and e at t_m (the last time asked) */
+    double jerk_m;                      /* memo: L_d's jerk beyond Eq (26)'s, L_d_ddd + (2 pi
+                                           f_c)^2 L_d_d at t_m (CRW_MODE_FOURIER; else 0) */
     double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
     double V[TAYLOR_NMAX];              /* v's Taylor coefficients at the last series' start */
     int variational;                    /* Phi = dx/dx0 too: in y (general path), or tv */
@@ -34,8 +36,18 @@ void plant_init(plant_t *c, const double *p, int mode, double t0, int variationa
  * and L_d with its derivatives (Eq 26) when a controller runs. */
 void expand(plant_t *c, double t, const double *y, double *x, double *Ld);
 
-/* Whether a controller tracks an L_d (the tracking modes and the phase reset). */
+/* Whether a controller tracks an L_d (the tracking modes, the phase reset, the Fourier drive). */
 int plant_forced(const plant_t *c);
+
+/* Whether the drive's L_d restarts at every impact (the phase reset, the Fourier drive): its
+ * flow depends on t only through the time since the last impact. */
+int plant_resets(const plant_t *c);
+
+/* The rate of a quantity under the tracking, generated with Eq (26)'s jerk, corrected for
+ * L_d's own (the Fourier drive): rate + gain * jerk excess at the memo's time; which = 0 for
+ * u (crw_control_rate), 1 for lambda2 (crw_lambda2_zero_dynamics). */
+double plant_jerk_corrected(const plant_t *c, const double *x, const double *Ld, int which,
+                            double rate);
 
 /* L_d with its derivatives at t when a controller tracks one (Eq 26, or the phase reset's
  * from its last restart); Ld is left alone otherwise. */

@@ -19,7 +19,7 @@ CODE_VERSION: str = ffi.string(lib.crw_code_version()).decode()
 
 #: Index in p[] of each parameter of crw_model.h, by its name in the kernel
 #: (crw_param_names: m_w, m_c, L, L3, g, phi, alpha, A_m, f_c, K_P, K_D, L_rail, u_max, k,
-#: c, L_0, phase_0).
+#: c, L_0, phase_0, a1, a2, a3, b1, b2, b3).
 PARAMETER_INDEX: dict[str, int] = {ffi.string(lib.crw_param_names[i]).decode(): i
                                    for i in range(lib.CRW_NP)}
 
@@ -28,7 +28,7 @@ STATUS: dict[int, str] = {code: ffi.string(lib.crw_status_name(code)).decode()
                           for code in range(lib.CRW_N_STATUS)}
 
 #: What drives the wobbling mass (mode.h, enum crw_mode), by name: "passive",
-#: "tracking", "tracking_exact", "spring", "phase_reset".
+#: "tracking", "tracking_exact", "spring", "phase_reset", "fourier".
 MODE: dict[str, int] = {name.removeprefix("CRW_MODE_").lower(): code
                         for code, name in ffi.typeof("enum crw_mode").elements.items()}
 
@@ -193,7 +193,7 @@ def desired(p: Any, t: float) -> np.ndarray:
 def lambda2(p: Any, x: np.ndarray, t: float, mode: str) -> float:
     """crw_lambda2: the rear tip's vertical ground reaction lambda2 [N] (Section 2.1) at
     state x and time t [s], as a run in ``mode`` (a name of MODE) starts there: u of Eqs
-    (24)-(26) (crw_control; for "phase_reset" L_d restarted at t), the spring-damper's
+    (24)-(26) (crw_control; for "phase_reset" and "fourier" L_d restarted at t), the spring-damper's
     (crw_spring), or u = 0 for "passive"."""
     xs, u, out = _doubles(x), ffi.new("double[3]"), ffi.new("double *")
     if mode == "spring":
@@ -202,6 +202,10 @@ def lambda2(p: Any, x: np.ndarray, t: float, mode: str) -> float:
         Ld = ffi.new("double[3]")
         if mode == "phase_reset":
             lib.crw_desired_phase_reset(0.0, p, Ld)
+        elif mode == "fourier":
+            Ld4 = ffi.new("double[4]")
+            lib.crw_desired_fourier(0.0, p, Ld4)
+            Ld[0:3] = Ld4[0:3]
         else:
             lib.crw_desired(t, p, Ld)
         lib.crw_control(xs, Ld, p, u)

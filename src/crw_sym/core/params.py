@@ -52,16 +52,24 @@ class Params:
         24-26, the default), "spring" (a spring and damper in the rail, u = -k (L_c - L_0)
         - c L_c_d: the passive wobbling mass) or "phase_reset" (Eqs 24-25 tracking L_d =
         A_m sin(2 pi f_c (t - t_impact) + phase_0), restarted at every impact and at the
-        start). The spring and the phase reset run on the general path; their gaits are
-        autonomous (free period).
+        start) or "fourier" (Eqs 24-25 tracking a general periodic L_d in the time since
+        the last impact tau, L_0 + sum_k a_k cos(2 pi k f_c tau) + b_k sin(2 pi k f_c tau),
+        k = 1..3, restarted as the phase reset is). The spring, the phase reset and the
+        Fourier drive run on the general path; their gaits are autonomous (free period).
     k : float
         The spring's stiffness [N/m] (drive "spring"); default 0.
     c : float
         The damper's coefficient [N s/m] (drive "spring"); default 0.
     L_0 : float
-        The spring's rest position along the rail [m] (drive "spring"); default 0.
+        The spring's rest position along the rail [m] (drive "spring"), or the mean of
+        L_d [m] (drive "fourier"); default 0.
     phase_0 : float
         The phase of L_d just after every impact [rad] (drive "phase_reset"); default 0.
+    a1, a2, a3 : float
+        The cosine coefficients of L_d's harmonics k = 1, 2, 3 [m] (drive "fourier"), at
+        the frequencies k f_c; default 0.
+    b1, b2, b3 : float
+        The sine coefficients of the same harmonics [m] (drive "fourier"); default 0.
 
     Raises
     ------
@@ -92,6 +100,12 @@ class Params:
     c: float = 0.0
     L_0: float = 0.0
     phase_0: float = 0.0
+    a1: float = 0.0
+    a2: float = 0.0
+    a3: float = 0.0
+    b1: float = 0.0
+    b2: float = 0.0
+    b3: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -177,6 +191,8 @@ class Params:
         return self.state_after_impact(self.on_desired(4.0, 0.0))[0]
 
 
+#: The Fourier drive's coefficients (Params.a1 ... b3): cosine, then sine, k = 1..3.
+FOURIER = ("a1", "a2", "a3", "b1", "b2", "b3")
 #: The physical range of every real parameter: (low, high, unit, low end excluded).
 #: Wide enough for any walker of this kind (a toy or a human-sized machine), narrow
 #: enough that the integrators' time and length scales stay meaningful; the
@@ -193,11 +209,13 @@ RANGES = {
     "f_c": (0.0, 100.0, "Hz", False),
     "k": (0.0, 1e6, "N/m", False), "c": (0.0, 1e4, "N s/m", False),
     "L_0": (-1.0, 1.0, "m", False), "phase_0": (-2 * math.pi, 2 * math.pi, "rad", False),
+    **{name: (-1.0, 1.0, "m", False) for name in FOURIER},
 }
 #: What can drive the wobbling mass (Params.drive).
-DRIVES = ("tracking", "spring", "phase_reset")
+DRIVES = ("tracking", "spring", "phase_reset", "fourier")
 #: The drive and its parameters at their defaults, which Params.record() leaves out.
-DRIVE_DEFAULTS = {"drive": "tracking", "k": 0.0, "c": 0.0, "L_0": 0.0, "phase_0": 0.0}
+DRIVE_DEFAULTS = {"drive": "tracking", "k": 0.0, "c": 0.0, "L_0": 0.0, "phase_0": 0.0,
+                  **{name: 0.0 for name in FOURIER}}
 #: The machine's limits (beyond the paper): (0, inf], inf meaning no limit, in [m], [N].
 LIMITS = {"L_rail": "m", "u_max": "N"}
 

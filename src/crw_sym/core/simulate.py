@@ -165,7 +165,7 @@ def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
 def drive_mode(params: Params, control: bool = True, exact_tracking: bool = True) -> str:
     """The kernel's mode (kernel.MODE) for ``params.drive``: "passive" without control;
     for "tracking", "tracking_exact" (the fast path) or "tracking" (the general path) as
-    ``exact_tracking`` says; "spring" and "phase_reset" run on the general path."""
+    ``exact_tracking`` says; "spring", "phase_reset" and "fourier" run on the general path."""
     if not control:
         return "passive"
     if params.drive == "tracking":
@@ -209,8 +209,8 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
         For ``params.drive`` "tracking" only: True (the fast path, default) takes L_c in
         closed form, since the tracking error obeys e'' + K_D e' + K_P e = 0 between
         impacts, and integrates only theta1 by Taylor series of the zero dynamics; False
-        integrates Eq (10) whole with DOP853 (the general path). The "spring" and
-        "phase_reset" drives always run on the general path (drive_mode).
+        integrates Eq (10) whole with DOP853 (the general path). The "spring",
+        "phase_reset" and "fourier" drives always run on the general path (drive_mode).
     t_samples : array_like of float, optional
         Increasing times within [t0, t_end] [s] at which to sample the state densely
         (Run.samples, Run.sample()).

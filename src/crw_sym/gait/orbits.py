@@ -125,7 +125,7 @@ def volume_contraction(params: Params, n: int, m: int) -> float:
 
 #: The drives whose gaits are autonomous: the flow does not depend on the time (the spring)
 #: or only on the time since the last impact (the phase reset), so the period is free.
-AUTONOMOUS = ("spring", "phase_reset")
+AUTONOMOUS = ("spring", "phase_reset", "fourier")
 
 
 @dataclass(frozen=True)
