@@ -9,12 +9,12 @@ error e = L_d - L_c obeys e'' + K_D e' + K_P e = 0 between impacts.
 import sympy as sp
 
 from .symbols import (
+    FOURIER_A,
+    FOURIER_B,
     K_D,
     K_P,
     L3,
     L_0,
-    FOURIER_A,
-    FOURIER_B,
     A_m,
     L,
     L_c,

@@ -25,13 +25,13 @@ import sympy as sp
 
 from . import codegen, control
 from .symbols import (
+    FOURIER_A,
+    FOURIER_B,
     K_D,
     K_P,
     L3,
     L_0,
     A_m,
-    FOURIER_A,
-    FOURIER_B,
     L,
     L_c_d,
     L_d,

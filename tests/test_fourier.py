@@ -185,3 +185,18 @@ def test_the_sensitivities_over_two_steps_are_central_differences(gait):
         scale = np.abs(np.concatenate([s.z, s.works])) / max(value, 1e-2)
         assert np.all(np.abs(got - want) <= 1e-5 * np.maximum(np.abs(want), scale)), \
             (c, got, want)
+
+
+def test_question_5_s_level_ground_answer_is_saved_with_its_walker_and_start(tmp_path):
+    from crw_sym.design import answers
+    from crw_sym.design.questions import level_ground
+    found = {"fingerprint": "x", "tables": {}, "level_ground": level_ground()}
+    back = answers.load_answers(answers.save_answers(found, tmp_path / "q.json"))
+    a = back["level_ground"]
+    assert Params(**a["params"]) == LEVEL_WALKER
+    assert a["t0"] == 0.0 and a["steps"] == 2 and a["stable"] and a["bound"]["walks"]
+    assert a["speed"] == pytest.approx(0.33358, abs=1e-4)
+    assert max(a["multiplier_moduli"]) == pytest.approx(0.54595, abs=1e-4)
+    assert 0.0 <= a["basin_fraction"] <= 1.0 and a["lambda2_min"] > 0.0
+    run = simulate(Params(**a["params"]), a["t0"] + 5.0, x0=a["x0"], t0=a["t0"])
+    assert run.status == "walking"

@@ -11,7 +11,7 @@ from ..core import kernel
 from ..io.jsonable import plain
 from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
-from .questions import QUESTIONS
+from .questions import QUESTIONS, level_ground
 
 
 def _escape(text: str) -> str:
@@ -45,7 +45,7 @@ SOURCES = ("crw_sym.design.questions", "crw_sym.design.optimizer", "crw_sym.desi
            "crw_sym.design.reach", "crw_sym.design.front", "crw_sym.core.efficiency",
            "crw_sym.gait.efficiency", "crw_sym.gait.sensitivity", "crw_sym.gait.orbits",
            "crw_sym.core.simulate", "crw_sym.core.params", "crw_sym.core.descriptors",
-           "crw_sym.gait.continuation")
+           "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level")
 
 
 def answers_fingerprint() -> str:
@@ -56,7 +56,9 @@ def answers_fingerprint() -> str:
 
 def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     """The tables of ``questions`` (numbers of QUESTIONS), computed now:
-    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}. ``progress(number,
+    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}, and with question 5
+    its level-ground answer under "level_ground" (questions.level_ground: the gait's
+    Params.record(), x0, t0, period, speed, multipliers, basin, the bound). ``progress(number,
     seconds)`` is called after each question."""
     tables = {}
     for number in questions:
@@ -64,7 +66,10 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
         tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
         if progress is not None:
             progress(int(number), time.perf_counter() - start)
-    return {"fingerprint": answers_fingerprint(), "tables": tables}
+    found = {"fingerprint": answers_fingerprint(), "tables": tables}
+    if 5 in {int(n) for n in questions}:
+        found["level_ground"] = level_ground(workers=workers)
+    return found
 
 
 def as_saved(found: dict) -> dict:

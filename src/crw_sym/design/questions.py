@@ -12,8 +12,11 @@ them and renders them as markdown for docs/results.md.
    (m_c -> 0: Q3_PLAIN kg, the mass held still).
 4. The prototype of Table 2 (phi = 3.9 deg): the f_c and A_m of the fastest gait under each
    force limit of Q4_LIMITS.
-5. Level ground, phi = 0, with the phase-reset drive: the fastest stable gait over
-   (f_c, A_m, phase_0), or, if there is none, the searched region and the closest point.
+5. Level ground, phi = 0: the gait of the Fourier drive (design.level_gait: L_d three
+   harmonics in the time since the last impact) with its multipliers, limits and basin, and
+   the bound of derive/level_ground.py for the same walker; then, as before, the fastest
+   stable gait of the phase-reset drive over (f_c, A_m, phase_0), or, if there is none, the
+   searched region and the closest point.
 
 Every question keeps Table 1's stability and lambda2 >= 0; each takes seconds to a minute
 on 2 cores. ``workers`` changes only the time, never the answer.
@@ -30,6 +33,7 @@ from ..core.simulate import simulate
 from . import edge, optimizer
 from .front import pareto
 from .grid import grid_search
+from .level_gait import level_ground_answer
 from .problem import problem
 
 #: Question 1: the force limits [N], the two searches and their grids.
@@ -228,18 +232,48 @@ def walks(level: Params) -> list[dict]:
                   else -r["steps walked"])
 
 
+def level_ground(workers=None) -> dict:
+    """Question 5's level-ground answer, as docs/questions.json keeps it under
+    ``level_ground`` (design.level_gait.level_ground_answer: the gait's walker, x0, t0,
+    period, speed, multipliers, limits, basin, and the bound)."""
+    return level_ground_answer()
+
+
+def _level_rows(answer: dict) -> list[dict]:
+    """The level-ground answer as question 5's first rows: the gait, then the bound."""
+    p = answer["params"]
+    coefficients = ", ".join(f"{k} {p[k]:.4g}" for k in ("L_0", "a1", "a2", "a3", "b1", "b2",
+                                                          "b3"))
+    bound = answer["bound"]
+    return [{"searched": f"Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} [m]; "
+                         f"L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
+             "speed [m/s]": answer["speed"], "period [s]": answer["period"],
+             "steps": answer["steps"],
+             "|multipliers|": ", ".join(f"{m:.3g}" for m in answer["multiplier_moduli"]),
+             "lambda2_min [N]": answer["lambda2_min"], "u_peak [N]": answer["u_peak"],
+             "from Eq (27)": "yes" if answer.get("from_eq27") else "no",
+             "basin share": answer.get("basin_fraction")},
+            {"searched": "bound of derive/level_ground.py for this walker",
+             "binds": ("not ruled out" if bound["walks"] else "ruled out")
+             + f": returned {bound.get('returned', math.nan):.3g} J against the least loss "
+               f"{bound.get('least_loss', math.nan):.3g} J of a step that vaults; least stroke "
+               f"{bound['least_stroke']:.3g} m"}]
+
+
 def question5(workers=None) -> list[dict]:
-    """The fastest stable gait on level ground with the phase-reset drive over Q5_VARY
+    """The level-ground gait of the Fourier drive and the bound (level_ground), then the
+    fastest stable gait on level ground with the phase-reset drive over Q5_VARY
     (the optimiser from its grid Q5_GRID), or, if there is none, the evidence: the walk
     search (walks) over the same region, its count and its Q5_CLOSEST longest walks."""
+    rows = _level_rows(level_ground(workers))
     level = Params(phi=0.0, drive="phase_reset")
     searched = ", ".join(f"{k} in [{lo:.3g}, {hi:.3g}]" for k, (lo, hi) in Q5_VARY.items())
     try:
         o = optimizer.optimize("speed", Q5_VARY, gait=1, base=level, grid=Q5_GRID,
                             workers=workers)
-        return [_row(o, searched=searched)]
+        return [*rows, _row(o, searched=f"phase reset: {searched}")]
     except optimizer.NoFeasibleDesign as err:
-        rows = [_none(err, searched=searched)]
+        rows.append(_none(err, searched=f"phase reset: {searched}"))
     found = walks(level)
     walking = sum(r["ends"] == "walking" for r in found)
     rows.append({"searched": f"walk search: {len(found)} starts ({Q5_WALK:g} s each, "
@@ -260,5 +294,6 @@ QUESTIONS = {
         question3),
     4: ("The prototype of Table 2 (phi = 3.9 deg): f_c and A_m of the fastest gait by force "
         "limit", question4),
-    5: ("Level ground (phi = 0) with the phase-reset drive", question5),
+    5: ("Level ground (phi = 0): the Fourier drive's gait, the bound, the phase reset",
+        question5),
 }
