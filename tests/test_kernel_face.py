@@ -66,12 +66,13 @@ def test_every_status_of_the_kernel_has_a_distinct_name_and_a_message():
 def test_the_parameter_array_holds_each_parameter_at_its_index():
     p = Params(m1=0.7, m3=1.1, m_c=0.3, L=0.2, L3=0.25, phi=0.05, A_m=0.02, K_D=90.0,
                K_P=2000.0, g=9.8, legs=6, f_c=2.5, L_rail=0.4, k=30.0, c=0.5, L_0=0.01,
-               phase_0=0.3)
+               phase_0=0.3, a1=0.001, a2=0.002, a3=0.003, b1=-0.001, b2=-0.002, b3=-0.003)
     a = p.kernel_array()
     assert sorted(kernel.PARAMETER_INDEX.values()) == list(range(len(a)))
     want = {"m_w": 2 * 0.7 + 1.1, "m_c": 0.3, "L": 0.2, "L3": 0.25, "g": 9.8, "phi": 0.05,
             "alpha": math.pi / 6, "A_m": 0.02, "f_c": 2.5, "K_P": 2000.0, "K_D": 90.0,
-            "L_rail": 0.4, "u_max": math.inf, "k": 30.0, "c": 0.5, "L_0": 0.01, "phase_0": 0.3}
+            "L_rail": 0.4, "u_max": math.inf, "k": 30.0, "c": 0.5, "L_0": 0.01, "phase_0": 0.3,
+            "a1": 0.001, "a2": 0.002, "a3": 0.003, "b1": -0.001, "b2": -0.002, "b3": -0.003}
     assert {name: a[i] for name, i in kernel.PARAMETER_INDEX.items()} == want
 
 
