@@ -7,9 +7,14 @@ with their section, and each is set against the model's number with a verdict:
 gives it within one grid step, "differs" otherwise. `crw report` writes the
 document; tests/test_docs.py fails when the committed one no longer matches.
 """
+import json
+import math
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..core.descriptors import MID_STANCE, psi_field
+from ..core.params import PROTOTYPE
 from ..io.store import Store
 from ..sweep.summary import mass_summary
 from ..util.files import atomic_output, check_output
@@ -35,10 +40,12 @@ def summaries(out):
 def _psi_crossings(runs, steps, m_c):
     """Where psi of the first minimum of L_c, averaged over each 1:1 run, first changes
     sign along the grid, under each reading of mid-stance: {"floor": value or None,
-    "vertical": ...} (linear interpolation between the two runs either side)."""
+    "vertical": ...} (linear interpolation between the two runs either side; a jump of
+    more than pi is psi wrapping at the edge of [-pi, pi), not a crossing)."""
     locked = {r["value"] for r in runs if r["m_c"] == m_c and r["entrainment"] == "1:1"}
     out = {}
-    for reading, column in (("floor", "psi_1"), ("vertical", "psi_vertical_1")):
+    for reading in MID_STANCE:
+        column = psi_field(1, reading)
         mean = {}
         for s in steps:
             if s["m_c"] == m_c and s["value"] in locked and s[column] is not None:
@@ -46,7 +53,8 @@ def _psi_crossings(runs, steps, m_c):
         xs = sorted(mean)
         ys = [sum(mean[x]) / len(mean[x]) for x in xs]
         out[reading] = next((x0 + (x1 - x0) * y0 / (y0 - y1) for x0, x1, y0, y1 in
-                             zip(xs, xs[1:], ys, ys[1:]) if (y0 < 0) != (y1 < 0)), None)
+                             zip(xs, xs[1:], ys, ys[1:])
+                             if (y0 < 0) != (y1 < 0) and abs(y1 - y0) < math.pi), None)
         out[f"{reading}_range"] = (min(ys), max(ys)) if ys else None
     return out
 
@@ -76,18 +84,34 @@ def _failures(failures):
                      sorted(failures.items(), key=lambda kv: -kv[1]))
 
 
+def ratio(kind):
+    """An n:m label in words where n and m share a factor: "4:8 (a 1:2 lock of period 4
+    steps)"; else the label itself."""
+    n, m = (int(x) for x in kind.split(":"))
+    g = math.gcd(n, m)
+    return kind if g == 1 else f"{kind} (a {n // g}:{m // g} lock of period {n} steps)"
+
+
+#: The locks a procedure's table gives a column each; the others share one.
+MAIN_LOCKS = ("1:1", "1:2")
+
+
 def _table(name, by_mass):
+    """A procedure's table: m_c, runs, the natural f_w (where the grid starts unforced),
+    the windows of 1:1 and 1:2, every other lock in one column, the failures: at most
+    7 columns (the windows of every lock are in the JSON beside the document)."""
     varied, unit = PROCEDURES[name]
-    kinds = sorted({k for s in by_mass.values() for k in s["entrainment"]},
-                   key=lambda k: tuple(int(x) for x in k.split(":")))
-    head = ["m_c [kg]", "runs", "natural f_w [Hz]", *(f"{k} at {varied}" for k in kinds),
-            "failures"]
+    natural = any(s["natural_f_w"] is not None for s in by_mass.values())
+    head = ["m_c [kg]", "runs", *(["natural f_w [Hz]"] if natural else []),
+            *(f"{k} at {varied}" for k in MAIN_LOCKS), "other locks", "failures"]
     rows = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for m_c, s in by_mass.items():
-        natural = "-" if s["natural_f_w"] is None else f"{s['natural_f_w']:.3f}"
-        cells = [f"{m_c:g}", str(s["n_runs"]), natural,
-                 *(_spans(s["entrainment"].get(k, []), unit) for k in kinds),
-                 _failures(s["failures"])]
+        others = "; ".join(f"{ratio(k)} at {_spans(v, unit)}"
+                           for k, v in s["entrainment"].items() if k not in MAIN_LOCKS)
+        cells = [f"{m_c:g}", str(s["n_runs"]),
+                 *([f"{s['natural_f_w']:.3f}"] if natural else []),
+                 *(_spans(s["entrainment"].get(k, []), unit) for k in MAIN_LOCKS),
+                 others or "none", _failures(s["failures"])]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
@@ -169,6 +193,89 @@ def claims(s):
     return out
 
 
+#: What each claim of claims() is about, in its order.
+TOPICS = ("the natural frequency (about 1.87 Hz)", "the onset of 1:1 (about 1.75 Hz)",
+          "the natural frequency rising with m_c", "the end of the lightest mass's 1:1",
+          "1:2 above 3 Hz", "procedure B's 1:2 window", "procedure B's 1:1 window",
+          "procedure B's 1:1 window widening with m_c")
+
+
+def _summary(s, answers):
+    """The document's opening prose: what the paper claims, what the model reproduces,
+    what differs and why, what lies beyond the paper; every number from ``s``."""
+    found = claims(s)
+    by = {v: [t for t, c in zip(TOPICS, found) if c.verdict == v]
+          for v in ("reproduced", "close", "differs")}
+    A, panel_c = s["A"], 1.0 if 1.0 in s["A"] else sorted(s["A"])[len(s["A"]) // 2]
+    natural = A[panel_c]["natural_f_w"]
+    onset = _first(A[panel_c]["entrainment"].get("1:1", []))
+    lines = ["## Summary", "",
+             "**What the paper claims.** Driven by a wobbling mass moving up and down at "
+             "f_c, the walker entrains to it: its cadence f_w locks to f_c (1:1) from about "
+             "1.75 Hz, just below its own natural frequency of about 1.87 Hz, and to f_c / 2 "
+             "(1:2) above 3 Hz for the lightest mass; on slopes (procedure B) 1:2 and then 1:1 "
+             "appear as phi grows, and the 1:1 window widens with the mass; the phase "
+             "difference psi changes sign as f_c passes the natural frequency (Section 4).",
+             "",
+             f"**What the model reproduces.** Of the paper's {len(found)} checkable claims "
+             f"(the table below) the model reproduces {len(by['reproduced'])}: "
+             f"{', '.join(by['reproduced']) or 'none'}; {len(by['close'])} within one grid "
+             f"step: {', '.join(by['close']) or 'none'}.",
+             ""]
+    why = (f"The model's natural frequency at m_c = {panel_c:g} kg is {natural:.3f} Hz, "
+           f"{100 * (1 - natural / 1.87):.0f}% below the paper's 1.87 Hz, and the onset of "
+           f"1:1 moves down with it ({onset[0]:g} Hz against 1.75 Hz): the walker's own "
+           "frequency differs, not the entrainment. The model integrates the equations as "
+           "derived; generated/DERIVATION.md shows where the printed ones are wrong."
+           if natural is not None and onset else "")
+    crossings = {r: sum(c[r] is not None for c in s["psi"]["A"].values()) for r in MID_STANCE}
+    lines += [f"**What differs, and why.** {len(by['differs'])} claims differ: "
+              f"{', '.join(by['differs']) or 'none'}. {why} Along procedure A, psi changes "
+              f"sign as the text says for {crossings['floor']} of {len(s['psi']['A'])} masses "
+              "under its reading of mid-stance (theta1 = phi) and for "
+              f"{crossings['vertical']} under the vertical one (theta1 = 0), the one that "
+              "reproduces Figs 7 and 11: the figures use it (the psi section).", ""]
+    unlocked = sum(sum(o["gaits"].values()) for o in s["outcomes"].values())
+    sensitive = sum(len(o["sensitive"]) for o in s["outcomes"].values())
+    extra = sorted({k for m in A.values() for k in m["entrainment"] if k not in MAIN_LOCKS},
+                   key=lambda k: tuple(int(x) for x in k.split(":")))
+    lines += [f"**Beyond the paper.** {unlocked} unlocked runs told apart by the Lyapunov "
+              f"exponent of the return map (quasi-periodic or chaotic); {sensitive} runs "
+              "whose outcome depends on the integration tolerance, found by running every "
+              "point again 100x tighter; locks the paper does not report in procedure A ("
+              f"{', '.join(extra) or 'none'}); the prototype's simulated f_c sweep "
+              "(procedure P); psi under both readings of mid-stance"
+              + ("; and the design questions, answered in the last section." if answers
+                 is not None else "; and, with `make design`, the design questions."), ""]
+    return lines
+
+
+def _terms(s):
+    """The words the tables use."""
+    kinds = sorted({k for name in PROCEDURES for m in s[name].values()
+                    for k in m["entrainment"] if ratio(k) != k},
+                   key=lambda k: tuple(int(x) for x in k.split(":")))
+    shared = ("; " + ", ".join(ratio(k) for k in kinds)) if kinds else ""
+    return ["## Terms", "",
+            "- f_w: the cadence, 1 / T of a step [Hz]; the natural f_w is the walker's "
+            "own, unforced (f_c = 0).",
+            "- n:m entrainment (a lock): every n consecutive steps span exactly m forcing "
+            "periods, so f_w = (n/m) f_c on average. Where n and m share a factor the gait "
+            f"repeats every n steps but locks at the reduced ratio{shared}.",
+            "- unlocked: forced, but no n:m with n, m <= 12 fits the recorded steps; such a "
+            "run's largest Lyapunov exponent says what it is: quasi-periodic (zero within "
+            "its error), chaotic (positive), converging (negative: still falling onto a "
+            "periodic gait of higher order, or not yet locked), fails (the walker failed "
+            "while it was measured: a chaotic transient).",
+            "- failures: runs that did not record their 20 steps, by cause: fell backward "
+            "(did not pass mid-stance) or lift off (the contact force lambda2 reached 0).",
+            "- sensitive: a run whose outcome changes at a 100x tighter tolerance; it is "
+            "run tighter until two tolerances agree (its confirmed outcome), or undecided.",
+            "- psi: 2 pi (t_c - t_w) / T [rad] in [-pi, pi), t_c a minimum of L_c, t_w "
+            "mid-stance under one of two readings: vertical (theta1 = 0, `psi_vertical_i`, "
+            "the figures' and the default) or floor (theta1 = phi, `psi_floor_i`)."]
+
+
 def _points(spans, step):
     for a, b in spans:
         yield from range(int(round((b - a) / step)) + 1)
@@ -177,7 +284,7 @@ def _points(spans, step):
 def _psi_section(s):
     lines = ["## psi: the text's reading of mid-stance and the figures'", "",
              "Section 4.1 takes t_w where the body's CoM is farthest from the floor "
-             "(theta1 = phi, `psi_1`); Figs 7 and 11 are drawn here with t_w where it is "
+             "(theta1 = phi, `psi_floor_1`); Figs 7 and 11 are drawn here with t_w where it is "
              "highest in the vertical (theta1 = 0, `psi_vertical_1`), the reading that "
              "gives the sign pattern the text describes for them (psi > 0 below the natural "
              "frequency, negative above). Both are derived in derive/mid_stance.py. Mean psi "
@@ -205,7 +312,7 @@ def _outcomes_section(s):
              "until two successive tolerances agree; a point where they disagree is "
              "sensitive. Unlocked runs get the largest Lyapunov exponent of the return map "
              "(lyapunov.py): quasi-periodic where it is zero within its error, chaotic where "
-             "it is positive.", "",
+             "it is positive (converging and fails: Terms).", "",
              "| procedure | runs | sensitive (m_c, value: confirmed outcome) | unlocked runs "
              "by their exponent |", "|---|---|---|---|"]
     for name, o in s["outcomes"].items():
@@ -213,6 +320,23 @@ def _outcomes_section(s):
         gaits = ", ".join(f"{n} {k}" for k, n in sorted(o["gaits"].items())) or "none"
         lines.append(f"| {name} | {o['runs']} | {len(o['sensitive'])} ({sens}) | {gaits} |")
     return lines
+
+
+#: The width prose is wrapped to [characters]; table rows keep one line each.
+WIDTH = 100
+
+
+def _wrapped(lines):
+    """Prose and list items wrapped to WIDTH (a list item's lines indented under it);
+    headings, table rows and images as they are."""
+    out = []
+    for line in lines:
+        if len(line) <= WIDTH or line.startswith(("|", "#", "!")):
+            out.append(line)
+        else:
+            indent = "  " if line.startswith("- ") else ""
+            out += textwrap.wrap(line, WIDTH, subsequent_indent=indent, break_on_hyphens=False)
+    return out
 
 
 def document(s, answers=None, figures=()):
@@ -223,8 +347,12 @@ def document(s, answers=None, figures=()):
              "",
              "Generated by `crw report` (`make report`) from the stores of `make sweep`; do "
              "not edit. Procedures A (phi = 0.07 rad, f_c from 0 to 5 Hz), B (f_c = 3.5 Hz, "
-             "phi from 0.06 to 0.18 rad) and P (the prototype of Table 2 on 3.9 deg), 100 s "
-             "of transient then 20 recorded steps per run, rtol 1e-9.",
+             "phi from 0.06 to 0.18 rad) and P (the prototype of Table 2 on phi = "
+             f"{PROTOTYPE.phi:.4f} rad), 100 s of transient then 20 recorded steps per run, "
+             "rtol 1e-9. Every window of every lock is in results.json beside this file.",
+             "",
+             *_summary(s, answers),
+             *_terms(s),
              "",
              "## The paper's claims",
              "",
@@ -238,9 +366,8 @@ def document(s, answers=None, figures=()):
     for name in PROCEDURES:
         lines += ["", f"## {titles[name]}", "", _table(name, s[name])]
     lines += ["", *_psi_section(s), "", *_outcomes_section(s)]
-    lines += ["", "n:m: every n consecutive recorded steps span m forcing periods; "
-              "\"unlocked\" runs are left out of the windows; failures count every run that "
-              "did not record its 20 steps."]
+    lines += ["", "Windows list the grid values of each lock; unlocked runs are in none."]
+    lines = _wrapped(lines)
     if answers is not None:
         from ..design.answers import design_report
         lines += ["", design_report(answers).rstrip("\n")]
@@ -248,14 +375,39 @@ def document(s, answers=None, figures=()):
     return "\n".join(lines) + "\n"
 
 
+#: Where the saved answers of the design questions are looked for beside the document.
+ANSWERS = "questions.json"
+
+
+def find_answers(path, answers=None):
+    """The answers to put in the document at ``path``: ``answers`` when given, else
+    ANSWERS beside the document (docs/questions.json) where it exists, so that a report
+    never drops the design section of the one it rewrites; and, when there are none, a
+    sentence saying what is left out and why (else "").
+
+    Returns
+    -------
+    (Path or None, str)
+    """
+    if answers is not None:
+        return Path(answers), ""
+    beside = Path(path).with_name(ANSWERS)
+    if beside.exists():
+        return beside, ""
+    return None, (f"left out: the design section, as there is no {beside} "
+                  "(`make design` or `crw questions` writes it)")
+
+
 def write_report(out, path, answers=None):
-    """Write docs/results.md (``path``) from the stores in ``out`` and, when given, the
-    saved answers of the design questions at ``answers`` (a path) with their figures
-    beside it; returns the path. Nothing is written unless the stores, the answers and
-    every output can be read and written."""
+    """Write docs/results.md (``path``) from the stores in ``out`` and the saved answers
+    of the design questions at ``answers`` (a path; default find_answers: ANSWERS beside
+    the document where it exists) with their figures beside it; returns the path.
+    Nothing is written unless the stores, the answers and every output can be read and
+    written."""
     from ..design.answers import load_answers
     from ..plot.answers import draw, names
     s = summaries(out)
+    answers, _ = find_answers(path, answers)
     found = None if answers is None else load_answers(answers)
     figures = [] if found is None else names(found)
     for target in [path, *[Path(path).parent / name for name in figures]]:
@@ -265,4 +417,16 @@ def write_report(out, path, answers=None):
     text = document(s, found, figures)
     with atomic_output(path, name="report") as tmp:
         Path(tmp).write_text(text)
+    with atomic_output(Path(path).with_suffix(".json"), name="report") as tmp:
+        Path(tmp).write_text(json.dumps(tables(s), indent=1) + "\n")
     return Path(path)
+
+
+def tables(s):
+    """Everything the document's tables shorten, as JSON: per procedure and m_c (as
+    text), the natural f_w [Hz], every lock's windows of the varied value, the failures
+    by cause and the run count; the outcomes of the tolerance check."""
+    return {"procedures": {name: {"varied": PROCEDURES[name][0], "unit": PROCEDURES[name][1],
+                                  "masses": {f"{m:g}": v for m, v in s[name].items()}}
+                           for name in PROCEDURES},
+            "outcomes": s["outcomes"]}
