@@ -11,7 +11,12 @@ import pytest
 
 from crw_sym import Params, simulate
 from crw_sym.core import kernel
-from crw_sym.design.level_gait import LEVEL_WALKER, level_gait, limits_over_period
+from crw_sym.design.level_gait import (
+    LEVEL_FASTEST,
+    LEVEL_WALKER,
+    level_gait,
+    limits_over_period,
+)
 from crw_sym.design.reach import impact_states
 from crw_sym.gait.orbits import LONGEST_STEP
 
@@ -193,10 +198,18 @@ def test_question_5_s_level_ground_answer_is_saved_with_its_walker_and_start(tmp
     found = {"fingerprint": "x", "tables": {}, "level_ground": level_ground()}
     back = answers.load_answers(answers.save_answers(found, tmp_path / "q.json"))
     a = back["level_ground"]
-    assert Params(**a["params"]) == LEVEL_WALKER
+    assert Params(**a["params"]) == LEVEL_FASTEST
+    assert Params(**a["found"]["params"]) == LEVEL_WALKER
     assert a["t0"] == 0.0 and a["steps"] == 2 and a["stable"] and a["bound"]["walks"]
-    assert a["speed"] == pytest.approx(0.33358, abs=1e-4)
-    assert max(a["multiplier_moduli"]) == pytest.approx(0.54595, abs=1e-4)
-    assert 0.0 <= a["basin_fraction"] <= 1.0 and a["lambda2_min"] > 0.0
-    run = simulate(Params(**a["params"]), a["t0"] + 5.0, x0=a["x0"], t0=a["t0"])
-    assert run.status == "walking"
+    assert a["speed"] == pytest.approx(0.39244, abs=1e-4)
+    assert a["found"]["speed"] == pytest.approx(0.33358, abs=1e-4)
+    # the margins it was optimised under hold (the multiplier's and lambda2's bind)
+    m = a["margins"]
+    assert max(a["multiplier_moduli"]) <= m["rho"] + 1e-6
+    assert a["lambda2_min"] >= m["lambda2_min"] - 1e-6 and a["u_peak"] <= m["u_peak"]
+    assert max(-a["L_c_min"], a["L_c_max"]) <= m["L_c"]
+    assert 0.0 <= a["basin_fraction"] <= 1.0
+    for answer in (a, a["found"]):
+        run = simulate(Params(**answer["params"]), answer["t0"] + 30.0, x0=answer["x0"],
+                       t0=answer["t0"])
+        assert run.status == "walking" and len(run.steps) > 80

@@ -13,9 +13,20 @@ not part of the package), then by Newton on the autonomous return map (find_gait
 
 The gait is a 2-step one (its two steps alternate, 0.341 s and 0.348 s): the 1-step gait
 of the same walker exists beside it but is unstable (a multiplier near -1.11, past a flip
-from which the 2-step gait branches). :func:`level_ground_answer` re-solves it, checks its
-machine limits over a period (lambda2 > 0, |u| <= u_max, the mass within its rail), and
-reports it with its multipliers, basin share (design.reach) and the bound's numbers.
+from which the 2-step gait branches).
+
+LEVEL_FASTEST is that gait optimised for speed over the drive's eight numbers (f_c, L_0 and
+the six coefficients) under the margins of LEVEL_MARGINS (|multiplier| <= 0.9, lambda2 >=
+0.25 N, |u| <= 60 N, |L_c| <= 0.029 m): Nelder-Mead on the speed with those margins as
+penalties, each point's gait by Newton from its neighbour's, four restarts, the last of
+which gained 0.8% (0.3547, 0.3688, 0.3894, 0.3924 m/s); the multiplier and lambda2 margins
+bind at its end. It is a local optimum of a penalised search, not a KKT point: the
+optimiser of design.optimize seeds every point from Eq (27), from which this walker does
+not reach its gait.
+
+:func:`level_ground_answer` re-solves a gait, checks its machine limits over a period
+(lambda2 > 0, |u| <= u_max, the mass within its rail), and reports it with its
+multipliers, basin share (design.reach) and the bound's numbers.
 """
 from typing import Any
 
@@ -38,6 +49,18 @@ LEVEL_WALKER = Params(
 #: t [s]) just after an impact, Newton's seed (to 1e-12 already).
 LEVEL_STEPS = 2
 LEVEL_SEED = (-0.007641424492977034, 3.1316930254718995, -0.5850911586726698, 0.0)
+
+#: The fastest level-ground gait found from it under LEVEL_MARGINS (see the module's
+#: docstring), its walker and seed (2 steps).
+LEVEL_FASTEST = Params(
+    phi=0.0, drive="fourier", L_rail=0.06, u_max=65.0, f_c=2.0418740572944816,
+    L_0=-0.009871396019650166, a1=-0.00673064272149125, a2=0.0072093176694033425,
+    a3=-0.01539144179568016, b1=0.015948546945313308, b2=-0.002228785600101676,
+    b3=-0.01146990522155373)
+FASTEST_SEED = (-0.0040442291207319, 3.372470477452133, -0.6320288266753149, 0.0)
+#: The margins of the speed optimisation: the largest |multiplier|, the least lambda2 [N],
+#: the peak |u| [N], the largest |L_c| [m].
+LEVEL_MARGINS = {"rho": 0.9, "lambda2_min": 0.25, "u_peak": 60.0, "L_c": 0.029}
 
 
 def level_gait(params: Params = LEVEL_WALKER, seed=LEVEL_SEED, n: int = LEVEL_STEPS,
@@ -62,18 +85,21 @@ def limits_over_period(gait: Gait) -> dict[str, float]:
             "work": float(s["work"].sum()), "impact_loss": float(s["impact_loss"].sum())}
 
 
-def level_ground_answer(params: Params = LEVEL_WALKER, basin: bool = True) -> dict[str, Any]:
-    """The level-ground answer of question 5: the gait's walker (Params.record()), its start
-    (x0, t0, just after an impact), steps, period [s], speed [m/s], multipliers (modulus
-    and complex parts), its limits over a period (limits_over_period), whether Eq (27)
-    reaches it and its basin share (design.reach; with ``basin``), and the bound of
-    derive/level_ground.py for the same walker (level_ground_bound: not ruled out)."""
-    gait = level_gait(params)
+def level_ground_answer(params: Params = LEVEL_FASTEST, seed=FASTEST_SEED,
+                        basin: bool = True, found: bool = True) -> dict[str, Any]:
+    """The level-ground answer of question 5: the gait's walker (Params.record(); default
+    the fastest, LEVEL_FASTEST), its start (x0, t0, just after an impact), steps, period
+    [s], speed [m/s], multipliers (modulus and complex parts), its limits over a period
+    (limits_over_period), whether Eq (27) reaches it and its basin share (design.reach;
+    with ``basin``), the bound of derive/level_ground.py for the same walker
+    (level_ground_bound: not ruled out), the margins it was optimised under, and with
+    ``found`` the same answer for the gait first found (LEVEL_WALKER) under "found"."""
+    gait = level_gait(params, seed)
     x0, t0 = params.state_after_impact(gait.z)
     limits = limits_over_period(gait)
     bound = level_ground_bound(params)
     out: dict[str, Any] = {
-        "found": True, "drive": params.drive, "params": params.record(),
+        "drive": params.drive, "params": params.record(),
         "x0": [float(v) for v in x0], "t0": float(t0), "steps": gait.n,
         "period": float(gait.period), "speed": float(gait.speed),
         "multipliers": [[float(m.real), float(m.imag)] for m in gait.multipliers],
@@ -88,4 +114,7 @@ def level_ground_answer(params: Params = LEVEL_WALKER, basin: bool = True) -> di
         r = reach(gait, gait.period, autonomous=True)
         out["from_eq27"] = r.from_eq27
         out["basin_fraction"] = r.basin_fraction
+    if found:
+        out["margins"] = dict(LEVEL_MARGINS)
+        out["found"] = level_ground_answer(LEVEL_WALKER, LEVEL_SEED, basin, found=False)
     return out

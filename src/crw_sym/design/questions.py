@@ -240,24 +240,32 @@ def level_ground(workers=None) -> dict:
 
 
 def _level_rows(answer: dict) -> list[dict]:
-    """The level-ground answer as question 5's first rows: the gait, then the bound."""
-    p = answer["params"]
-    coefficients = ", ".join(f"{k} {p[k]:.4g}" for k in ("L_0", "a1", "a2", "a3", "b1", "b2",
-                                                          "b3"))
+    """The level-ground answer as question 5's first rows: the fastest gait, the gait first
+    found, then the bound."""
+    def gait_row(a: dict, what: str) -> dict:
+        p = a["params"]
+        coefficients = ", ".join(f"{k} {p[k]:.4g}" for k in ("L_0", "a1", "a2", "a3", "b1",
+                                                              "b2", "b3"))
+        return {"searched": f"{what}: Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} "
+                            f"[m]; L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
+                "speed [m/s]": a["speed"], "period [s]": a["period"], "steps": a["steps"],
+                "|multipliers|": ", ".join(f"{m:.3g}" for m in a["multiplier_moduli"]),
+                "lambda2_min [N]": a["lambda2_min"], "u_peak [N]": a["u_peak"],
+                "from Eq (27)": "yes" if a.get("from_eq27") else "no",
+                "basin share": a.get("basin_fraction")}
+    margins = answer.get("margins", {})
+    rows = [gait_row(answer, "fastest under |mu| <= {rho:g}, lambda2 >= {lambda2_min:g} N, "
+                             "|u| <= {u_peak:g} N, |L_c| <= {L_c:g} m".format(**margins)
+                     if margins else "level-ground gait")]
+    if "found" in answer:
+        rows.append(gait_row(answer["found"], "first found"))
     bound = answer["bound"]
-    return [{"searched": f"Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} [m]; "
-                         f"L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
-             "speed [m/s]": answer["speed"], "period [s]": answer["period"],
-             "steps": answer["steps"],
-             "|multipliers|": ", ".join(f"{m:.3g}" for m in answer["multiplier_moduli"]),
-             "lambda2_min [N]": answer["lambda2_min"], "u_peak [N]": answer["u_peak"],
-             "from Eq (27)": "yes" if answer.get("from_eq27") else "no",
-             "basin share": answer.get("basin_fraction")},
-            {"searched": "bound of derive/level_ground.py for this walker",
-             "binds": ("not ruled out" if bound["walks"] else "ruled out")
-             + f": returned {bound.get('returned', math.nan):.3g} J against the least loss "
-               f"{bound.get('least_loss', math.nan):.3g} J of a step that vaults; least stroke "
-               f"{bound['least_stroke']:.3g} m"}]
+    rows.append({"searched": "bound of derive/level_ground.py for this walker",
+                 "binds": ("not ruled out" if bound["walks"] else "ruled out")
+                 + f": returned {bound.get('returned', math.nan):.3g} J against the least "
+                   f"loss {bound.get('least_loss', math.nan):.3g} J of a step that vaults; "
+                   f"least stroke {bound['least_stroke']:.3g} m"})
+    return rows
 
 
 def question5(workers=None) -> list[dict]:
