@@ -209,6 +209,7 @@ def test_question_5_s_level_ground_answer_is_saved_with_its_walker_and_start(tmp
     assert a["lambda2_min"] >= m["lambda2_min"] - 1e-6 and a["u_peak"] <= m["u_peak"]
     assert max(-a["L_c_min"], a["L_c_max"]) <= m["L_c"]
     assert 0.0 <= a["basin_fraction"] <= 1.0
+    assert a["found"]["start_up"]["settles"]
     for answer in (a, a["found"]):
         run = simulate(Params(**answer["params"]), answer["t0"] + 30.0, x0=answer["x0"],
                        t0=answer["t0"])

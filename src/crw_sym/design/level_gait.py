@@ -32,11 +32,12 @@ from typing import Any
 
 import numpy as np
 
+from ..core import kernel
 from ..core.params import Params
 from ..core.simulate import simulate
 from ..gait.orbits import Gait, find_gait
 from .level import level_ground_bound
-from .reach import reach
+from .reach import impact_states, reach, settles
 
 #: Table 1's walker on level ground with a 0.06 m rail (|L_c| <= 0.03 m, the stroke Table
 #: 1's A_m = 0.03 m drives over) and a 65 N actuator, under the Fourier drive.
@@ -49,6 +50,12 @@ LEVEL_WALKER = Params(
 #: t [s]) just after an impact, Newton's seed (to 1e-12 already).
 LEVEL_STEPS = 2
 LEVEL_SEED = (-0.007641424492977034, 3.1316930254718995, -0.5850911586726698, 0.0)
+
+#: A start that reaches LEVEL_WALKER's gait: the impact posture at t = 0 with the mass on
+#: L_d and L_d-dot at tau = 0 and theta1_d [rad/s] just after the impact (the search's run).
+START_THETA1_D = 4.386737564358368
+#: Seconds a start walks before it is compared with the gait.
+T_START = 100.0
 
 #: The fastest level-ground gait found from it under LEVEL_MARGINS (see the module's
 #: docstring), its walker and seed (2 steps).
@@ -68,6 +75,23 @@ def level_gait(params: Params = LEVEL_WALKER, seed=LEVEL_SEED, n: int = LEVEL_ST
     """The level-ground gait of ``params`` (default LEVEL_WALKER's), by find_gait from
     ``seed`` (autonomous: free period)."""
     return find_gait(params, n=n, seed=np.asarray(seed, dtype=float), tol=tol)
+
+
+def on_L_d(params: Params, theta1_d: float) -> np.ndarray:
+    """The state just after an impact at t = 0 with the wobbling mass on the Fourier drive's
+    L_d and L_d-dot at tau = 0 and ``theta1_d`` [rad/s]: (theta1, L_c, theta1_d, L_c_d)."""
+    out = kernel.ffi.new("double[4]")
+    kernel.lib.crw_desired_fourier(0.0, params.kernel_array(), out)
+    return np.array([params.theta1_plus, out[0], theta1_d, out[1]])
+
+
+def start_up(gait: Gait, theta1_d: float = START_THETA1_D) -> dict[str, Any]:
+    """Whether a run from on_L_d(theta1_d) settles on ``gait`` within T_START seconds
+    (design.reach's test: within SETTLED of one of its impact states)."""
+    x0 = on_L_d(gait.params, theta1_d)
+    orbit = impact_states(gait, gait.period, fast=False)
+    return {"x0": [float(v) for v in x0], "t0": 0.0, "walked [s]": T_START,
+            "settles": settles(gait, orbit, None, T_START, x0, 0.0)}
 
 
 def limits_over_period(gait: Gait) -> dict[str, float]:
@@ -93,7 +117,8 @@ def level_ground_answer(params: Params = LEVEL_FASTEST, seed=FASTEST_SEED,
     (limits_over_period), whether Eq (27) reaches it and its basin share (design.reach;
     with ``basin``), the bound of derive/level_ground.py for the same walker
     (level_ground_bound: not ruled out), the margins it was optimised under, and with
-    ``found`` the same answer for the gait first found (LEVEL_WALKER) under "found"."""
+    ``found`` the same answer for the gait first found (LEVEL_WALKER) under "found", with
+    a start that reaches it (start_up)."""
     gait = level_gait(params, seed)
     x0, t0 = params.state_after_impact(gait.z)
     limits = limits_over_period(gait)
@@ -117,4 +142,5 @@ def level_ground_answer(params: Params = LEVEL_FASTEST, seed=FASTEST_SEED,
     if found:
         out["margins"] = dict(LEVEL_MARGINS)
         out["found"] = level_ground_answer(LEVEL_WALKER, LEVEL_SEED, basin, found=False)
+        out["found"]["start_up"] = start_up(level_gait())
     return out

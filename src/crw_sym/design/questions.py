@@ -252,7 +252,10 @@ def _level_rows(answer: dict) -> list[dict]:
                 "|multipliers|": ", ".join(f"{m:.3g}" for m in a["multiplier_moduli"]),
                 "lambda2_min [N]": a["lambda2_min"], "u_peak [N]": a["u_peak"],
                 "from Eq (27)": "yes" if a.get("from_eq27") else "no",
-                "basin share": a.get("basin_fraction")}
+                "basin share": a.get("basin_fraction"),
+                "start-up": (f"reached from theta1_d {a['start_up']['x0'][2]:.4g} rad/s, the "
+                             "mass on L_d" if a["start_up"]["settles"] else "not reached")
+                if "start_up" in a else "-"}
     margins = answer.get("margins", {})
     rows = [gait_row(answer, "fastest under |mu| <= {rho:g}, lambda2 >= {lambda2_min:g} N, "
                              "|u| <= {u_peak:g} N, |L_c| <= {L_c:g} m".format(**margins)
