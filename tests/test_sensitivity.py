@@ -47,6 +47,8 @@ def doubles(values):
 # The already-generated model (generated/crw_model.h), as functions of (x, t, p[]) under
 # each drive, t the drive's time (the time since the last impact for the phase reset).
 def desired(t, p, drive):
+    if drive == "fourier":
+        return call(lib.crw_desired_fourier, t, doubles(p), size=4)[:3]
     function = lib.crw_desired_phase_reset if drive == "phase_reset" else lib.crw_desired
     return call(function, t, doubles(p), size=3)
 

@@ -248,14 +248,14 @@ def _level_rows(answer: dict) -> list[dict]:
                                                               "b2", "b3"))
         return {"searched": f"{what}: Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} "
                             f"[m]; L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
-                "speed [m/s]": a["speed"], "period [s]": a["period"], "steps": a["steps"],
+                "speed [m/s]": a["speed"],
+                "period [s]": f"{a['period']:.4g} ({a['steps']} steps)",
                 "|multipliers|": ", ".join(f"{m:.3g}" for m in a["multiplier_moduli"]),
                 "lambda2_min [N]": a["lambda2_min"], "u_peak [N]": a["u_peak"],
-                "from Eq (27)": "yes" if a.get("from_eq27") else "no",
                 "basin share": a.get("basin_fraction"),
-                "start-up": (f"reached from theta1_d {a['start_up']['x0'][2]:.4g} rad/s, the "
-                             "mass on L_d" if a["start_up"]["settles"] else "not reached")
-                if "start_up" in a else "-"}
+                "start": ("from Eq (27)" if a.get("from_eq27") else "not from Eq (27)")
+                + (f"; from theta1_d {a['start_up']['x0'][2]:.4g} rad/s, the mass on L_d"
+                   if a.get("start_up", {}).get("settles") else "")}
     margins = answer.get("margins", {})
     rows = [gait_row(answer, "fastest under |mu| <= {rho:g}, lambda2 >= {lambda2_min:g} N, "
                              "|u| <= {u_peak:g} N, |L_c| <= {L_c:g} m".format(**margins)
@@ -292,7 +292,10 @@ def question5(workers=None) -> list[dict]:
                  "binds": f"{walking} walk on to the end; the longest other walk "
                  f"{max((r['steps walked'] for r in found if r['ends'] != 'walking'), default=0)}"
                  " steps"})
-    rows += [{"searched": f"closest approach {i + 1}", **r}
+    rows += [{"searched": f"phase reset's closest approach {i + 1}",
+              "binds": ", ".join(f"{k} {r[k]:.4g}" for k in Q5_VARY)
+              + f": from theta1_d {r['theta1_d at the start [rad/s]']:g} rad/s, "
+                f"{r['steps walked']} steps, {r['ends']} after {r['time walked [s]']:.4g} s"}
              for i, r in enumerate(found[:Q5_CLOSEST])]
     return rows
 
