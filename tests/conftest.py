@@ -18,7 +18,9 @@
   spring-damper and phase-reset drives, each with an exact check; test_autonomous: their
   gaits of free period, the return map's block structure, the multipliers;
   test_level_ground: level ground's impact loss and work split against the kernel, the
-  bound's building blocks against simulated steps, a push-off gait the bound must admit.
+  bound's building blocks against simulated steps, a push-off gait the bound must admit;
+  test_fourier: the Fourier drive (its L_d and u against the formula, the phase reset as
+  its special case, its sensitivities) and its level-ground gaits (design.level_gait).
 - test_descriptors, test_orbits, test_basins, test_sweep, test_tongues,
   test_hysteresis, test_figures: the paper's procedures and what they show.
 - test_design, test_design_cli: the design optimiser on problems with known answers
