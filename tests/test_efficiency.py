@@ -60,6 +60,35 @@ def test_a_run_without_a_recorded_step_has_no_efficiency():
         steps_efficiency(run)
 
 
+#: The step record's fields that the kernel's tally fills (tally.h), NaN where not tallied.
+TALLIED = ("work", "work_positive", "work_absolute", "gravity_work", "impact_loss", "u_peak",
+           "t_u_peak", "L_c_min", "t_L_c_min", "L_c_max", "t_L_c_max")
+#: A walker on each path and drive: (params, exact_tracking).
+TALLY_WALKERS = {"fast path": (Params(f_c=2.5), True), "general path": (Params(f_c=2.5), False),
+                 "spring-damper": (Params(drive="spring", k=300.0, c=3.0), False)}
+
+
+@pytest.mark.parametrize("walker", TALLY_WALKERS)
+def test_the_recorded_steps_tally_as_in_a_run_that_tallies_every_step(walker):
+    """The tally is paid only for the recorded steps (t_start >= t_record): skipping it in
+    the transient changes no number of theirs, and a run not asking for it differs only
+    in the tallied fields, NaN."""
+    params, exact = TALLY_WALKERS[walker]
+    every = simulate(params, 8.0, exact_tracking=exact, efficiency=True).steps
+    late = simulate(params, 8.0, exact_tracking=exact, efficiency=True, t_record=5.0).steps
+    plain = simulate(params, 8.0, exact_tracking=exact)
+    assert len(late) >= 5 and np.all(np.isfinite(every["work"]))
+    same = every[every["t_start"] >= 5.0]
+    for name in every.dtype.names:
+        np.testing.assert_array_equal(late[name], same[name], err_msg=name)
+        if name in TALLIED:
+            assert np.all(np.isnan(plain.steps[name])), name
+        else:
+            np.testing.assert_array_equal(plain.steps[name], every[name], err_msg=name)
+    with pytest.raises(ValueError, match="efficiency=True"):
+        steps_efficiency(plain)
+
+
 def test_a_sweep_run_records_the_efficiency_of_its_recorded_steps():
     params = Params(f_c=2.5)
     record = run_point(params, 10.0, 5, 1e-10)

@@ -32,7 +32,7 @@ def start_of(walker):
 def run_of(walker, exact_tracking=True, duration=4.0, **options):
     params, (x0, t0) = WALKERS[walker], start_of(walker)
     return simulate(params, t0 + duration, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
-                    exact_tracking=exact_tracking, **options)
+                    exact_tracking=exact_tracking, efficiency=True, **options)
 
 
 def kinetic(params, x):
@@ -75,7 +75,7 @@ def test_the_step_record_holds_the_integrals_and_extrema_of_the_dense_samples(pa
     params = Params(f_c=2.5)
     t = np.linspace(0.0, 3.0, 300_001)
     run = simulate(params, 3.0, rtol=1e-12, atol=1e-12, t_samples=t,
-                   exact_tracking=PATHS[path])
+                   exact_tracking=PATHS[path], efficiency=True)
     u, L_c, L_c_d, lam = (run.sample(n) for n in ("u", "L_c", "L_c_d", "lambda2"))
     P = u * L_c_d
     for s in run.steps:
@@ -99,7 +99,8 @@ def test_the_step_record_holds_the_integrals_and_extrema_of_the_dense_samples(pa
 @pytest.mark.parametrize("path", PATHS)
 def test_the_located_extrema_are_the_values_at_their_times(path):
     params = Params(f_c=2.5)
-    steps = simulate(params, 3.0, rtol=1e-12, atol=1e-12, exact_tracking=PATHS[path]).steps
+    steps = simulate(params, 3.0, rtol=1e-12, atol=1e-12, exact_tracking=PATHS[path],
+                     efficiency=True).steps
     for time, column, value in (("t_L_c_min", "L_c", "L_c_min"), ("t_L_c_max", "L_c", "L_c_max"),
                                 ("t_lambda2_min", "lambda2", "lambda2_min"),
                                 ("t_u_peak", "u", "u_peak")):

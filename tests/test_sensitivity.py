@@ -339,7 +339,7 @@ def test_the_gait_s_quantities_are_the_kernel_s_and_gravity_s_share_is_sin_phi(w
     assert efficiency.total_cost_of_transport == pytest.approx(
         np.sin(gait.params.phi) + efficiency.cost_of_transport, rel=1e-10)
     run = simulate(gait.params, gait.period * 1.5, x0=gait.params.state_after_impact(gait.z)[0],
-                   t0=gait.z[3], rtol=1e-12, atol=1e-12, max_steps=gait.n)
+                   t0=gait.z[3], rtol=1e-12, atol=1e-12, max_steps=gait.n, efficiency=True)
     steps = run.steps[:gait.n]
     for name, e in locate_extrema(gait).items():
         field = {"u_peak": "t_u_peak", "lambda2_min": "t_lambda2_min", "L_c_min": "t_L_c_min",

@@ -89,10 +89,13 @@ def of_steps(params: Params, steps: np.ndarray) -> Efficiency:
     Raises
     ------
     ValueError
-        If there is no step.
+        If there is no step, or the steps' efficiency was not tallied (NaN: a run of
+        simulate() without ``efficiency=True``).
     """
     if len(steps) == 0:
         raise ValueError("no step to measure the efficiency of")
+    if np.isnan(steps["work"]).any():
+        raise ValueError("the steps' efficiency was not tallied: simulate(..., efficiency=True)")
     n = len(steps)
     T = float(np.sum(steps["t_impact"] - steps["t_start"]))
     d = n * step_length(params)
@@ -115,7 +118,7 @@ def steps_efficiency(run: Run) -> Efficiency:
     Parameters
     ----------
     run : Run
-        What simulate() returned; its recorded steps are summed.
+        What simulate(..., efficiency=True) returned; its recorded steps are summed.
 
     Returns
     -------
@@ -125,7 +128,7 @@ def steps_efficiency(run: Run) -> Efficiency:
     Raises
     ------
     ValueError
-        If the run recorded no step.
+        If the run recorded no step, or was made without ``efficiency=True``.
     """
     return of_steps(run.params, run.steps)
 
@@ -151,7 +154,7 @@ def gait_efficiency(gait: "Gait") -> Efficiency:
     """
     x0, t0 = gait.params.state_after_impact(gait.z)
     run = simulate(gait.params, t0 + 1.5 * gait.period, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
-                   max_steps=gait.n, exact_tracking=gait.exact_tracking)
+                   max_steps=gait.n, exact_tracking=gait.exact_tracking, efficiency=True)
     if len(run.steps) != gait.n:
         raise ValueError(f"the gait's {gait.n} steps from z = {gait.z} were not made: "
                          f"{run.status} after {len(run.steps)}")

@@ -91,7 +91,8 @@ class KernelRun:
 
 
 def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: float,
-        rtol: float, atol: float, max_steps: int, t_samples: np.ndarray | None) -> KernelRun:
+        rtol: float, atol: float, max_steps: int, t_samples: np.ndarray | None, *,
+        tally: bool = False) -> KernelRun:
     """crw_run (hybrid.h): one run from (t0, x0) to t_end or a failure.
 
     Parameters
@@ -110,6 +111,8 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
         Room for records: the run stops ("step_limit") once this many are recorded.
     t_samples : contiguous float64 array, or None
         Increasing times of dense output [s].
+    tally : bool, optional
+        Whether the recorded steps' efficiency is tallied (tally.h); default False: NaN.
 
     Returns
     -------
@@ -122,8 +125,8 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
     steps = ffi.new("crw_step_t[]", max_steps)
     out = ffi.new("crw_run_t *")
     options = ffi.new("crw_options_t *", {
-        "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record, "rtol": rtol,
-        "atol": atol, "max_steps": max_steps, "t_max_step": np.inf,
+        "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record, "tally": tally,
+        "rtol": rtol, "atol": atol, "max_steps": max_steps, "t_max_step": np.inf,
         "t_samples": ffi.from_buffer("double[]", ts), "n_samples": ts.size})
     lib.crw_run(p, _doubles(x0), options, steps, ffi.from_buffer("double[]", samples), ffi.NULL,
                 out)

@@ -79,10 +79,12 @@ def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
     Returns
     -------
     Run
-        Status "step_limit" when all ``n_steps`` were recorded.
+        Status "step_limit" when all ``n_steps`` were recorded; their efficiency tallied
+        (the transient's steps are not).
     """
     return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
-                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol)
+                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol,
+                    efficiency=True)
 
 
 def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,

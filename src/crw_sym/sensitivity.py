@@ -113,7 +113,7 @@ def locate_extrema(gait: Gait, exact_tracking: bool = True) -> dict[str, Extremu
     x0, t0 = gait.params.state_after_impact(gait.z)
     span = gait.n * LONGEST_STEP if gait.duration is not None else gait.period
     run = simulate(gait.params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=TOL, atol=TOL,
-                   max_steps=gait.n, exact_tracking=exact_tracking)
+                   max_steps=gait.n, exact_tracking=exact_tracking, efficiency=True)
     steps = run.steps[:gait.n]
     located = {}
     for name, (field, sense, _, _) in EXTREMA.items():

@@ -48,7 +48,8 @@ class Run(kernel.KernelRun):
         [rad/s], ``L_c_d_minus``, ``L_c_d_plus`` [m/s] and ``L_c_impact`` [m] at the
         impact; ``t_w`` mid-stance (theta1 = phi) [s]; ``t_c[:n_tc]`` the minima of L_c
         [s]; ``lambda2_min`` the smallest ground reaction in the step [N] at
-        ``t_lambda2_min`` [s]; its efficiency (crw_sym.efficiency, derive/energy.py):
+        ``t_lambda2_min`` [s]; its efficiency (crw_sym.efficiency, derive/energy.py), NaN
+        unless simulate() was asked for it (``efficiency=True``):
         ``work``, ``work_positive``, ``work_absolute`` the integrals of P = u L_c_d, of
         max(P, 0) and of |P| [J], ``gravity_work`` gravity's work over the flow and
         ``impact_loss`` the kinetic energy the impact takes [J]; ``u_peak`` the largest |u|
@@ -175,7 +176,8 @@ def drive_mode(params: Params, control: bool = True, exact_tracking: bool = True
 def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
              rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
              t_record: float | None = None, control: bool = True,
-             exact_tracking: bool = True, t_samples: ArrayLike | None = None) -> Run:
+             exact_tracking: bool = True, t_samples: ArrayLike | None = None,
+             efficiency: bool = False) -> Run:
     """Integrate the hybrid walker from Eq (27) (or ``x0``) at ``t0`` until ``t_end`` or
     a failure.
 
@@ -213,6 +215,13 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     t_samples : array_like of float, optional
         Increasing times within [t0, t_end] [s] at which to sample the state densely
         (Run.samples, Run.sample()).
+    efficiency : bool, optional
+        True tallies each recorded step's efficiency in the kernel (Run.steps' ``work``
+        to ``t_L_c_max``, crw_sym.efficiency): the works split at the located zeros of
+        the power, the impact loss, the located extrema of u and L_c. Default False:
+        those fields are NaN, and the run does not pay for them (on the general path,
+        where the tally reads the dense output of every step, it also makes fewer
+        right-hand side evaluations, nfev).
 
     Returns
     -------
@@ -224,7 +233,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     ------
     TypeError
         If ``params`` is not a Params, a number is not a real number, max_steps is not
-        an integer, or control or exact_tracking is not a bool.
+        an integer, or control, exact_tracking or efficiency is not a bool.
     ValueError
         Naming the argument, its value and its range: t_end not finite or <= t0, a
         tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
@@ -240,6 +249,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
     control = checks.flag("control", control)
     exact_tracking = checks.flag("exact_tracking", exact_tracking)
+    efficiency = checks.flag("efficiency", efficiency)
     max_steps = checks.integer("max_steps", max_steps, 1)
     checks.within_limit("max_steps", max_steps * kernel.STEP_DTYPE.itemsize, "bytes",
                         f"room for {max_steps} step records")
@@ -253,7 +263,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
     while True:
         run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
-                         room, ts)
+                         room, ts, tally=efficiency)
         if run.status != "step_limit" or room == int(max_steps):
             break
         room = int(max_steps)

@@ -34,10 +34,11 @@ static double max_step(const double *p)
     return p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
 }
 
-/* A new step from t, with the events' values there and its tally begun; the first
- * terminal event already past zero, or -1. */
+/* A new step from t, with the events' values there and its tally begun if it will be
+ * recorded and the tally is asked for; the first terminal event already past zero, or
+ * -1. */
 static int begin_step(crw_step_t *step, double t, const double *x, const double *Ld,
-                      plant_t *c, events_t *ev, tally_t *ty)
+                      const crw_options_t *o, plant_t *c, events_t *ev, tally_t *ty)
 {
     memset(step, 0, sizeof *step);
     step->t_start = t;
@@ -45,6 +46,7 @@ static int begin_step(crw_step_t *step, double t, const double *x, const double 
     const int first = events_restart(ev, x, Ld, c);
     step->lambda2_min = ev->g[EV_LIFT];
     step->t_lambda2_min = t;
+    ty->on = o->tally && t >= o->t_record;      /* as end_step records it */
     tally_begin(ty, step, t, x, Ld, c);
     return first;
 }
@@ -100,7 +102,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
     st_init(&s, &ctx, o->t0, x0, o->rtol, o->atol);
     expand(&ctx, o->t0, st_y(&s), x, Ld);
     events_init(&ev, x, Ld, &ctx);
-    int first = begin_step(&cur, o->t0, x, Ld, &ctx, &ev, &ty);
+    int first = begin_step(&cur, o->t0, x, Ld, o, &ctx, &ev, &ty);
     run->status = CRW_T_END;
     if (first >= 0) {
         run->status = crw_events[first].ends;
@@ -149,7 +151,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
         memcpy(x, xp, sizeof x);
         st_reset(&s, &ctx, t_cut, xp);
         plant_desired(&ctx, t_cut, Ld);     /* the phase reset's L_d restarted */
-        first = begin_step(&cur, t_cut, x, Ld, &ctx, &ev, &ty);
+        first = begin_step(&cur, t_cut, x, Ld, o, &ctx, &ev, &ty);
         if (first >= 0) {               /* a limit passed at the reset itself */
             run->status = crw_events[first].ends;
             t_fail = t_cut;

@@ -2,7 +2,7 @@
  * closed by Eqs 24-26) and events (events.h: the impact and its reset, Eqs 16, 20,
  * 21; falling backward, lift-off, the rail's ends, the force limit; the markers t_w
  * (under both readings) and t_c of Section 4.1), and fills step records, with each
- * step's efficiency (tally.h). */
+ * recorded step's efficiency (tally.h) when asked. */
 #ifndef CRW_HYBRID_H
 #define CRW_HYBRID_H
 
@@ -19,9 +19,9 @@ typedef struct {                /* one step: from an impact to the next */
     double t_c[CRW_MAX_TC];     /* minima of L_c (L_c_d = 0 upward) within the step */
     int n_tc;
     double lambda2_min;         /* smallest lambda2 in the step (its minima are located) */
-    /* The efficiency (tally.h, derive/energy.py) [J]: the actuator's work, integral of
-     * P = u L_c_d, of max(P, 0) and of |P|; gravity's work over the flow; the impact loss
-     * T(x-) - T(x+). */
+    /* The efficiency (tally.h, derive/energy.py), NaN in a step not tallied (see
+     * crw_options_t.tally) [J]: the actuator's work, integral of P = u L_c_d, of
+     * max(P, 0) and of |P|; gravity's work over the flow; the impact loss T(x-) - T(x+). */
     double work, work_positive, work_absolute, gravity_work, impact_loss;
     double u_peak, t_u_peak;    /* the largest |u| [N] (the first instant included), located */
     double L_c_min, t_L_c_min, L_c_max, t_L_c_max;      /* the rail travel [m], located */
@@ -41,6 +41,7 @@ typedef struct {
     int mode;                   /* a crw_mode (mode.h) */
     double t0, t_end;           /* [s] the run's start and end */
     double t_record;            /* the steps that start at or after it are recorded */
+    int tally;                  /* nonzero: the recorded steps' efficiency is tallied */
     double rtol, atol;
     long max_steps;             /* CRW_STEP_LIMIT once so many steps are recorded */
     double t_max_step;          /* [s] CRW_STEP_TIME for a step longer; INFINITY: none */
@@ -50,7 +51,9 @@ typedef struct {
 
 /* Integrate from (o->t0, x0) with parameters p (layout of crw_model.h). Records the
  * completed steps that start at or after o->t_record into steps[] (which may be NULL:
- * the steps are then counted, not stored); writes the state at the times
+ * the steps are then counted, not stored), their efficiency tallied when o->tally is
+ * nonzero (its root finding is a large share of a run's cost, which a step nobody reads,
+ * a transient's, need not pay); writes the state at the times
  * o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
  * end of the run are left untouched; at an impact instant the pre-impact state is
  * given). When jac is not NULL (either path: Eq 10's on the general one, the zero

@@ -158,9 +158,22 @@ static void travel(crw_step_t *step, double t, double L_c)
     }
 }
 
+/* The fields of a step not tallied: not computed. */
+static void untallied(crw_step_t *step)
+{
+    step->work = step->work_positive = step->work_absolute = NAN;
+    step->gravity_work = step->impact_loss = NAN;
+    step->u_peak = step->t_u_peak = NAN;
+    step->L_c_min = step->t_L_c_min = step->L_c_max = step->t_L_c_max = NAN;
+}
+
 void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
                  const plant_t *c)
 {
+    if (!ty->on) {
+        untallied(step);
+        return;
+    }
     double TV[2];
     crw_energy_parts(x, c->p, TV);
     ty->V0 = TV[1];
@@ -205,6 +218,7 @@ static void add_work(crw_step_t *step, double W)
 void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
                 const double *x, const double *Ld)
 {
+    if (!ty->on) return;
     double u_d_b;
     const double u_b = actuator_and_rate(x, Ld, c, &u_d_b);
     along_t a = { .s = s, .c = c, .Ld = { 0.0, 0.0, 0.0 } };
@@ -256,6 +270,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
 void tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
                   const plant_t *c)
 {
+    if (!ty->on) return;
     double minus[2], plus[2];
     crw_energy_parts(x, c->p, minus);
     crw_energy_parts(xp, c->p, plus);

@@ -1,4 +1,5 @@
-/* The efficiency of each step, tallied along the flow (derive/energy.py): the
+/* The efficiency of each step asked for (hybrid.h: a recorded step, when
+ * crw_options_t.tally is set), tallied along the flow (derive/energy.py): the
  * actuator's work W = integral of P = u L_c-dot, its positive part and its absolute
  * value (P split at its located zeros, the zeros of u and of L_c-dot), gravity's work
  * V(start) - V(impact), the impact loss T(x-) - T(x+), the peak |u| (its extrema
@@ -14,12 +15,14 @@
 #include "stepper.h"
 
 typedef struct {
+    int on;                     /* whether the step is tallied: its fields NaN if not */
     double t, x[4], u, u_d;     /* at the end of the last span */
     double V0;                  /* the potential at the step's start */
     double E_mark;              /* E at the last zero of P (the fast path's quadrature) */
 } tally_t;
 
-/* A step starts at (t, x, L_d): its first instant counts for the peak and the extrema. */
+/* A step starts at (t, x, L_d): its first instant counts for the peak and the extrema;
+ * with ty->on zero, its efficiency is NaN, and tally_span and tally_impact leave it so. */
 void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
                  const plant_t *c);
 
