@@ -74,6 +74,11 @@ def _doubles(values: Any) -> Any:
     return ffi.new("double[]", [float(v) for v in values])
 
 
+#: cffi's allocator without clearing: the room for step records (hundreds of kB for a long
+#: run) is read only where the kernel wrote a record.
+_uncleared = ffi.new_allocator(should_clear_after_alloc=False)
+
+
 @dataclass(frozen=True)
 class KernelRun:
     """What crw_run returns: the status name (STATUS), the time and state where the run
@@ -122,7 +127,7 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
     """
     ts = np.zeros(0) if t_samples is None else t_samples
     samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
-    steps = ffi.new("crw_step_t[]", max_steps)
+    steps = _uncleared("crw_step_t[]", max_steps)
     out = ffi.new("crw_run_t *")
     options = ffi.new("crw_options_t *", {
         "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record, "tally": tally,
@@ -130,8 +135,9 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
         "t_samples": ffi.from_buffer("double[]", ts), "n_samples": ts.size})
     lib.crw_run(p, _doubles(x0), options, steps, ffi.from_buffer("double[]", samples), ffi.NULL,
                 out)
+    # Copied as bytes: numpy copies a record type with padding field by field.
     records = np.frombuffer(ffi.buffer(steps, out.n_recorded * STEP_DTYPE.itemsize),
-                            dtype=STEP_DTYPE).copy()
+                            dtype=np.uint8).copy().view(STEP_DTYPE)
     return KernelRun(STATUS[out.status], out.t_final, np.array(list(out.x_final)), records,
                      out.n_steps, out.nfev, None if t_samples is None else samples)
 

@@ -9,7 +9,7 @@
 /* The Bernstein coefficients b[0..m] on [0, h] of the first m + 1 terms: with
  * c_k = a_k h^k / C(m, k), b_i = sum_{k<=i} C(i, k) c_k, the binomial transform of c
  * (m (m + 1) / 2 additions in Pascal's triangle). */
-static void bernstein(const double *a, int m, double h, double *b)
+static inline void bernstein(const double *a, int m, double h, double *b)
 {
     double hk = 1.0, inverse = 1.0;              /* h^k, 1 / C(m, k) */
     for (int k = 0; k <= m; k++) {
@@ -17,14 +17,23 @@ static void bernstein(const double *a, int m, double h, double *b)
         hk *= h;
         if (k < m) inverse *= (k + 1) * crw_taylor_recip[m - k];
     }
-    for (int j = 1; j <= m; j++)
-        for (int i = m; i >= j; i--) b[i] += b[i - 1];
+    /* Each row from the last, left to right, the left neighbour's old value carried along:
+     * the same additions as b[i] += b[i - 1] from the right, whose vectorised loads would
+     * wait on the stores just before them. */
+    for (int j = 1; j <= m; j++) {
+        double left = b[j - 1];
+        for (int i = j; i <= m; i++) {
+            const double here = b[i];
+            b[i] = here + left;
+            left = here;
+        }
+    }
 }
 
 /* p keeps its sign on [0, h] if the Bernstein coefficients of its first m + 1 terms
  * (their range's hull) all lie beyond the bound sum_{k>m} |a_k| h^k of the rest (a
  * sufficient condition only). */
-static int sign_kept(const double *a, int n, double h, int m)
+static inline int sign_kept(const double *a, int n, double h, int m)
 {
     double b[41], rest = 0.0, hk = h;
     for (int k = 1; k <= m; k++) hk *= h;
@@ -40,7 +49,9 @@ static int sign_kept(const double *a, int n, double h, int m)
 
 int poly_no_zero(const double *a, int n, double h)
 {
-    return sign_kept(a, n, h, 0) || sign_kept(a, n, h, n < LOW_DEGREE ? n : LOW_DEGREE);
+    if (sign_kept(a, n, h, 0)) return 1;
+    /* LOW_DEGREE written as the constant it is, so that the common test's loops unroll */
+    return n < LOW_DEGREE ? sign_kept(a, n, h, n) : sign_kept(a, n, h, LOW_DEGREE);
 }
 
 /* Sign variations of the Bernstein coefficients on [0, h]. */
