@@ -67,12 +67,13 @@ report: sweep
 figures: $(RUNTIME)
 	$(BIN)/crw plot --out out --pdf
 
-# heyoka is a benchmark-only extra: the bench runs without it if it cannot be installed.
+# heyoka, the peer the kernel is measured against, is the benchmark-only extra, from a wheel
+# only (pyproject's pin): without it the bench fails, never runs without its peer rows.
 # Prints the tables and writes them to docs/performance.md (machine, commit, date);
 # perf and valgrind, where they work, add W's flat profile and instruction counts.
 # A few minutes on 2 cores.
 bench: $(TESTING)
-	$(BIN)/python -m pip install --quiet -e '.[bench]' || echo "bench: heyoka not installable, skipped"
+	$(BIN)/python -m pip install --quiet --only-binary heyoka -e '.[bench]'
 	$(BIN)/python benchmarks/bench_kernel.py
 
 clean:

@@ -41,8 +41,8 @@ try:
     import heyoka_hybrid as H
     import heyoka_lean
     import heyoka_record
-except ImportError:
-    H = None
+except ImportError as exc:      # W is a comparison: without its peer rows, no bench at all
+    raise SystemExit(f"bench: {exc}; make bench installs the pinned wheel") from exc
 
 T_W = 120.0                                   # W's length [s]
 TARGET = 1e-10                                # the issue's impact-time error after 100 s [s]
@@ -104,7 +104,7 @@ def references():
     """name -> W's impact times from the tight runs."""
     p = Params(f_c=3.0)
     refs = {"kernel, tol 1e-14": simulate(p, T_W, rtol=1e-14, atol=1e-14).steps["t_impact"]}
-    if H and H.long_double_is_wider():
+    if H.long_double_is_wider():
         ld = H.run(heyoka_lean.formulation(), 3.0, T_W, 1e-18, long_double=True)
         refs["heyoka lean, long double, tol 1e-18"] = np.asarray(ld["impact_times"], dtype=float)
     return refs
@@ -140,14 +140,14 @@ def _heyoka_w(fns, ref, err_k):
 
 
 def _w_rows(cpu, refs, kernel, labels, scipy_run):
-    """The rows of W's table, and the strongest peer's time (or None)."""
+    """The rows of W's table, and the strongest peer's time."""
     t_k, run_k = cpu[kernel]
     peers = {label: cpu[key] for label, key in labels.items()}
-    best = min(peers, key=lambda n: peers[n][0]) if peers else None
-    t_best = peers[best][0] if best else None
+    best = min(peers, key=lambda n: peers[n][0])
+    t_best = peers[best][0]
 
     def ratio(seconds):
-        return f"{seconds / t_best:.2f}" if t_best else "-"
+        return f"{seconds / t_best:.2f}"
 
     rows = [[f"kernel, fast path (Taylor), tol {kernel[1]:g}", f"{run_k.nfev} Taylor steps",
              _ms(t_k), errors(run_k.steps["t_impact"], refs), ratio(t_k)]]
@@ -169,15 +169,13 @@ def _w_rows(cpu, refs, kernel, labels, scipy_run):
 def _w_scan(cpu, refs):
     """Accuracy against time at every tolerance, kernel and heyoka lean."""
     name, ref = list(refs.items())[-1]
-    head, scan = ["tol", "kernel fast path", "error"], []
-    if H:
-        head += ["heyoka lean", "error", "heyoka order"]
+    head = ["tol", "kernel fast path", "error", "heyoka lean", "error", "heyoka order"]
+    scan = []
     for tol in TOLS:
         t, r = cpu[("kernel", tol)]
         cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
-        if H:
-            t, r = cpu[("heyoka", tol)]
-            cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
+        t, r = cpu[("heyoka", tol)]
+        cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
         scan.append(cells)
     return f"Accuracy against time (errors against {name}):\n\n" + _table(head, scan)
 
@@ -193,9 +191,8 @@ def workload_w(rounds):
     fns = {("kernel", tol): partial(simulate, p, T_W, rtol=tol, atol=tol) for tol in TOLS}
     fns[("general", TARGET)] = partial(simulate, p, T_W, rtol=TARGET, atol=TARGET,
                                        exact_tracking=False)
-    tol_h, labels, discrepancy = (_heyoka_w(fns, ref, after_100(kern[tol_k].steps["t_impact"],
-                                                                ref))
-                                  if H else (None, {}, None))
+    tol_h, labels, discrepancy = _heyoka_w(fns, ref, after_100(kern[tol_k].steps["t_impact"],
+                                                               ref))
     res = race(fns, rounds)
     t0 = time.process_time()
     sci = simulate_reference(dict(TABLE1, f_c=3.0), T_W, rtol=TARGET, atol=TARGET)
@@ -215,15 +212,12 @@ def workload_w(rounds):
              f"{ref_names}."), "",
             _table(["W", "work", "CPU time", f"error vs {ref_names}", "time / strongest peer"],
                    rows)]
-    if t_best:
-        text += ["", (f"The kernel runs W in {t_k / t_best:.2f} of the strongest peer's time "
-                      f"({t_best / t_k:.1f}x faster). The lean equations agree with the "
-                      f"record's to {discrepancy:.1e} (relative, at 50 random states)."
-                      + (f" The two references agree to {after_100(*refs.values()):.1e} s."
-                         if len(refs) == 2 else "")),
-                 "", HEYOKA_SETUP]
-    else:
-        text += ["", "heyoka is not installed (pip install heyoka): no peer rows."]
+    text += ["", (f"The kernel runs W in {t_k / t_best:.2f} of the strongest peer's time "
+                  f"({t_best / t_k:.1f}x faster). The lean equations agree with the "
+                  f"record's to {discrepancy:.1e} (relative, at 50 random states)."
+                  + (f" The two references agree to {after_100(*refs.values()):.1e} s."
+                     if len(refs) == 2 else "")),
+             "", HEYOKA_SETUP]
     return "\n".join([*text, "", _w_scan(cpu, refs)]), tol_k, tol_h
 
 
@@ -239,26 +233,24 @@ def workload_batch(tol_k, tol_h, rounds):
     fns = {f"kernel, fast path, tol {tol_k:g}, {w} thread(s)":
            (lambda w=w: simulate_many(batch, T_W, workers=w, rtol=tol_k, atol=tol_k,
                                       max_steps=2000)) for w in (1, 2)}
-    if H:
-        lean = heyoka_lean.formulation()
-        H.compile_w(lean, tol_h, batch=True)
-        fns.update({
-            f"heyoka lean, tol {tol_h:g}, batch mode ({H.hy.recommended_simd_size()} SIMD lanes), "
-            "1 thread": lambda: H.batch(lean, BATCH_FC, T_W, tol_h),
-            f"heyoka lean, tol {tol_h:g}, scalar, 1 thread":
-                lambda: [H.run(lean, f, T_W, tol_h) for f in BATCH_FC],
-            f"heyoka lean, tol {tol_h:g}, ensemble_propagate_until, 2 threads":
-                lambda: H.ensemble(lean, BATCH_FC, T_W, tol_h, workers=2)})
+    lean = heyoka_lean.formulation()
+    H.compile_w(lean, tol_h, batch=True)
+    fns.update({
+        f"heyoka lean, tol {tol_h:g}, batch mode ({H.hy.recommended_simd_size()} SIMD lanes), "
+        "1 thread": lambda: H.batch(lean, BATCH_FC, T_W, tol_h),
+        f"heyoka lean, tol {tol_h:g}, scalar, 1 thread":
+            lambda: [H.run(lean, f, T_W, tol_h) for f in BATCH_FC],
+        f"heyoka lean, tol {tol_h:g}, ensemble_propagate_until, 2 threads":
+            lambda: H.ensemble(lean, BATCH_FC, T_W, tol_h, workers=2)})
     res = race(fns, rounds)
-    peers = [n for n in res if n.startswith("heyoka")]
-    best = min(peers, key=lambda n: res[n][1]) if peers else None
+    best = min((n for n in res if n.startswith("heyoka")), key=lambda n: res[n][1])
     kernel_runs = res[next(iter(res))][2]
     rows = []
     for name, (t, c, out) in res.items():
         label = f"**{name}** (strongest peer)" if name == best else name
         agree = "" if name.startswith("kernel") else f"{_agree(kernel_runs, out)} / 100"
         rows.append([label, _ms(t), _ms(c), f"{1e3 * c / len(BATCH_FC):.2f} ms", agree,
-                     f"{c / res[best][1]:.2f}" if best else "-"])
+                     f"{c / res[best][1]:.2f}"])
     return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall): "
                        "wall time, and the CPU time of all threads, which other load on the "
                        "machine does not inflate; the strongest peer is the heyoka row of least "
@@ -422,7 +414,7 @@ def main():
 
     text, tol_k, tol_h = workload_w(args.rounds)
     section("Workload W", text)
-    section("A batch of W", workload_batch(tol_k, tol_h or tol_k, max(3, args.rounds // 4)))
+    section("A batch of W", workload_batch(tol_k, tol_h, max(3, args.rounds // 4)))
     section("Where W's time goes", workload_profile(tol_k))
     section("Sweep", workload_sweep(args.slice))
     section("Gaits", workload_orbits())
