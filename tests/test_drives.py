@@ -32,7 +32,7 @@ def test_an_undamped_spring_conserves_energy_until_the_first_impact():
 def test_the_spring_walks_and_its_damper_only_takes_energy():
     params = Params(drive="spring", k=300.0, c=3.0)
     x0 = params.initial_state()
-    run = simulate(params, 20.0, rtol=1e-12, atol=1e-12)
+    run = simulate(params, 20.0, rtol=1e-12, atol=1e-12, efficiency=True)
     assert run.status == "walking" and len(run.steps) > 20
     s = run.steps
     # Per step the actuator's work is the spring's potential given back less the damper's

@@ -48,7 +48,7 @@ SLOPED = {"Table 1, f_c = 2.5 Hz": Params(f_c=2.5),
 @pytest.mark.parametrize("walker", SLOPED)
 def test_every_impact_loses_what_the_closed_form_says_whatever_the_masss_speed(walker):
     params = SLOPED[walker]
-    s = simulate(params, 4.0, rtol=1e-12, atol=1e-12).steps
+    s = simulate(params, 4.0, rtol=1e-12, atol=1e-12, efficiency=True).steps
     assert len(s) >= 4 and np.ptp(s["L_c_d_minus"]) > 0.1     # the mass's speed varies
     loss = function(RECORD["bound.loss"], params)(0.0, 0.0, s["theta1_d_minus"], 0.0)
     np.testing.assert_allclose(s["impact_loss"], loss, rtol=1e-12)
@@ -113,7 +113,8 @@ def level_run(walker):
     x0 = params.initial_state()
     x0[2] = theta1_d
     t = np.arange(0.0, 2.0, DT)
-    run = simulate(params, 2.0, x0=x0, rtol=1e-12, atol=1e-12, exact_tracking=False, t_samples=t)
+    run = simulate(params, 2.0, x0=x0, rtol=1e-12, atol=1e-12, exact_tracking=False, t_samples=t,
+                   efficiency=True)
     assert run.n_steps >= 2
     return params, x0, run
 
