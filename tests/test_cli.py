@@ -9,7 +9,8 @@ import sys
 import pytest
 
 import crw_sym
-from crw_sym.cli.parser import _parser, main
+from crw_sym.cli import main
+from crw_sym.cli.parser import _parser
 
 A_SMALL = ["--procedures", "A", "--start", "2.9", "--stop", "3.1", "--step", "0.1",
            "--steps", "5", "--masses", "0.1", "1.0", "--quiet"]
@@ -78,8 +79,12 @@ def test_json_is_the_whole_of_stdout_and_the_text_goes_to_stderr(capsys):
     out = capsys.readouterr()
     run = json.loads(out.out)
     assert run["status"] == "walking" and out.err == ""
-    assert len(run["steps"]["T"]) == len(run["steps"]["psi_2"]) > 10
-    assert None in run["steps"]["psi_2"]                    # NaN as null: standard JSON
+    assert len(run["steps"]["T"]) == run["steps_shown"] == 5       # --last, by default
+    assert main(["simulate", "--set", "f_c=3.0", "--t-end", "10", "--json", "--json-steps",
+                 "-q"]) == 0
+    run = json.loads(capsys.readouterr().out)
+    assert len(run["steps"]["T"]) == len(run["steps"]["psi_vertical_2"]) == run["steps_total"] > 10
+    assert None in run["steps"]["psi_vertical_2"]                    # NaN as null: standard JSON
 
 
 def test_the_gait_commands_print_their_results_and_files_as_json(tmp_path, capsys):
@@ -138,8 +143,14 @@ def test_simulate_reports_the_entrainment(capsys):
 
 
 @pytest.mark.parametrize("argv, status, message", [
-    (["sweep", "--set", "mass=2"], 2, "expected NAME=VALUE with NAME one of"),
-    (["sweep", "--set", "A_m=big"], 2, "is not a number"),
+    (["sweep", "--set", "mass=2"], 2, "no parameter 'mass'"),
+    (["sweep", "--set", "f_cc=3"], 2, "no parameter 'f_cc'; did you mean f_c?"),
+    (["sweep", "--set", "A_m=big"], 2, "A_m must be a number, not 'big'"),
+    (["simulate", "--set", "legs=2.5"], 2, "legs must be an integer (a count of legs)"),
+    (["simulate", "--set", "phi=0.03"], 1, "crw simulate: the run failed: fell_backward"),
+    (["simulate", "--set", "u_max=30"], 1, "crw simulate: the run failed: force_limit"),
+    (["orbit", "--set", "drive=spring", "--set", "k=300", "--set", "c=3", "--m", "3"], 1,
+     "--m = 3: the spring drive is autonomous"),
     (["sweep", "--procedures", "A", "B", "--step", "0.1"], 2, "need exactly one procedure"),
     (["sweep", "--procedures", "Q"], 2, "invalid choice: 'Q'"),
     (["sweep", "--procedures", "A", "--step", "-1"], 1, "--step = -1.0: must lie in (0, inf)"),
@@ -163,15 +174,17 @@ def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, 
                                       else argv, capsys)
     assert got == status and message in err, err
     assert "Traceback" not in err and "please report" not in err
+    last = err.strip().splitlines()[-1]
+    assert len(last) <= 200, last                           # details behind -v
 
 
 def test_a_bug_shows_its_traceback_and_asks_to_be_reported(monkeypatch, capsys):
-    from crw_sym.cli import parser
+    from crw_sym.cli import commands
 
     def broken(args):
         raise IndexError("a bug")
 
-    monkeypatch.setitem(parser.COMMANDS, "simulate", broken)
+    monkeypatch.setitem(commands.COMMANDS, "simulate", broken)
     status, _, err = status_and_output(["simulate"], capsys)
     assert status == 1 and "IndexError" in err and "Traceback" in err
     assert "this is a bug in crw-sym; please report it" in err
@@ -243,3 +256,17 @@ def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, c
     assert "set aside as" in capsys.readouterr().out
     assert (tmp_path / "A.0000000000000000+0.0.0.sqlite").read_bytes() == before
     assert len(Store(path).runs()) == 6
+
+
+@pytest.mark.parametrize("argv, folder", [
+    (["continue", "--stop", "3"], "out/branches"), (["tongue", "--range", "0", "1"], "out/tongues"),
+    (["hysteresis", "--range", "2", "3"], "out/hysteresis"), (["basin"], "out/basins"),
+    (["optimize", "--vary", "f_c=2:3"], "out/optima"), (["pareto", "--vary", "f_c=2:3"],
+                                                       "out/fronts"),
+    (["animate"], "out/films"), (["sweep"], "out"), (["orbit"], None), (["simulate"], None),
+])
+def test_each_command_beside_the_sweep_writes_under_its_own_folder(argv, folder):
+    """Issue 19: not among the sweep's stores in out/ (orbit and simulate: only with --out)."""
+    from pathlib import Path
+    out = _parser().parse_args(argv).out
+    assert out == (None if folder is None else Path(folder))

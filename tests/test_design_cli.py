@@ -41,7 +41,7 @@ def test_a_store_where_an_output_goes_is_refused_before_anything_is_written(tmp_
 
 
 @pytest.mark.parametrize("argv, status, message", [
-    (["optimize", "--vary", "f_cc=2:3"], 2, "expected NAME=LOW:HIGH with NAME one of"),
+    (["optimize", "--vary", "f_cc=2:3"], 2, "'f_cc=2:3': no parameter 'f_cc'; did you mean f_c?"),
     (["optimize", "--vary", "f_c=2"], 2, "expected NAME=LOW:HIGH"),
     (["optimize", "--vary", "f_c=2:3", "--gait", "1:0"], 2, "expected N:M or N"),
     (["optimize", "--vary", "f_c=3:2"], 1, "vary['f_c'] = (3.0, 2.0): low must be < high"),
@@ -121,7 +121,9 @@ def test_saved_answers_read_back_as_they_were_computed(tmp_path):
     back = answers.load_answers(path)
     assert back == answers.as_saved(found)
     assert list(back["tables"][4][1]) == ["u_max [N]", "speed [m/s]", "f_c"]
-    assert "| u_max [N] | speed [m/s] | binds | f_c |" in answers.design_report(back)
+    # the varied parameters shown in one column, "at"
+    assert "| u_max [N] | speed [m/s] | binds | at |" in answers.design_report(back)
+    assert "| 70 | 0.3043 | - | f_c 2.651 |" in answers.design_report(back)
 
 
 def test_a_bar_in_a_column_name_does_not_split_the_markdown_cell():

@@ -8,7 +8,7 @@ of the grids the options ask for are held against checks.limit("points").
 """
 import math
 
-from ..util import checks
+from ..util import checks, files
 
 #: Real options (argparse dest): (low, high, unit, low end excluded). Any real option
 #: not named here must be finite.
@@ -22,6 +22,8 @@ REAL = {
     "rail": (0.0, math.inf, "m", True),
     "speed_min": (0.0, math.inf, "m/s", False),
     "cost_max": (0.0, math.inf, "", True),
+    "shown": (0.0, math.inf, "s", True),
+    "speed": (0.0, math.inf, "", True),
 }
 
 #: Options given as LO HI (argparse dest): (low, high, unit, low end excluded); HI must
@@ -32,8 +34,10 @@ RANGES = {
     "theta1_d": (0.0, math.inf, "rad/s", True),
 }
 
-#: Integer options (argparse dest): their least value.
-INTEGERS = {"switch": 0}
+#: Integer options (argparse dest): their least and largest values (a film's frame of
+#: 1,200 dpi is already 16k pixels wide; a strip of 60 panels 3 m long).
+INTEGERS = {"switch": (0, math.inf), "dpi": (10, 1200), "snapshots": (1, 60),
+            "fps": (1, 240)}
 
 #: Real options read as tolerances (checks.tolerance).
 TOLERANCES = ("rtol",)
@@ -66,17 +70,22 @@ def check(args) -> None:
     Raises
     ------
     ValueError
-        Naming the option, its value and its range.
+        Naming the option, its value and its range; or an --out that is a file, or a
+        folder that cannot be written (files.OutputError).
     """
     for dest, value in vars(args).items():
         if value is None or isinstance(value, bool):
             continue
-        if dest in RANGES:
+        if dest == "out" and value.exists():
+            if not value.is_dir():
+                raise ValueError(f"--out = {str(value)!r}: is a file, not a folder")
+            files.check_writable(value, "--out")
+        elif dest in RANGES:
             _pair(dest, value)
         elif dest in TOLERANCES:
             checks.tolerance(option(dest), value)
         elif dest in INTEGERS:
-            checks.integer(option(dest), value, INTEGERS[dest])
+            checks.integer(option(dest), value, *INTEGERS[dest])
         elif dest in POINTS:
             sizes = value if isinstance(value, list) else [value]
             checks.within_limit(f"{option(dest)} = {' '.join(map(str, sizes))}",

@@ -12,8 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.params import Params
-from .grid import grid_search
-from .optimizer import GRID, NoFeasibleDesign, Optimum, optimize
+from ..util import checks
+from ..util.progress import Progress
+from ..util.reprs import brief_repr
+from .grid import axes_of, grid_search
+from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem
 
 #: Speeds of the front, cheapest to fastest included, by default.
@@ -29,6 +32,8 @@ COLUMNS = {"speed_min": "m/s", "speed": "m/s", "cost_of_transport": "",
 class Front:
     """The Pareto front: ``optima`` of least cost at each ``speeds_min`` (increasing), the
     ``cheapest`` and ``fastest`` gaits, and the speeds no gait reached (``missed``)."""
+
+    __repr__ = brief_repr
 
     optima: tuple[Optimum, ...]
     speeds_min: tuple[float, ...]
@@ -67,22 +72,34 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     Raises
     ------
     ValueError
-        As design.optimize, or ``speeds`` < 2.
+        As design.optimize, or ``speeds`` < 2, or more speeds than
+        checks.limit("points").
     NoFeasibleDesign
         No gait meets the constraints anywhere.
     """
     cost = problem("cost_of_transport", vary, constraints, gait,
                    Params() if base is None else base)
+    # Sized and checked before the first grid point, as every argument.
+    if isinstance(speeds, Sequence) and not isinstance(speeds, str):
+        n_speeds = len(speeds)
+        for k, v in enumerate(speeds[:checks.limit("points")]):
+            checks.real(f"speeds[{k}]", v, 0.0, unit="m/s")
+    else:
+        n_speeds = checks.integer("speeds", speeds, 2)
+    checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
+    bar: bool | Progress = progress
+    if progress is True:            # one bar: the grid, both ends, each speed's two starts
+        levels_n = n_speeds
+        points = int(np.prod([len(a) for a in axes_of(cost.bounds, grid)]))
+        bar = Progress(points + 2 * STARTS + 3 * levels_n, "pareto", unit="steps")
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
-                        executor=executor, progress=progress)
+                        executor=executor, progress=bar)
     run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,
-           "executor": executor, "progress": progress}
+           "executor": executor, "progress": bar}
     limits = cost.constraints.record()
     cheapest = optimize("cost_of_transport", vary, constraints=limits, **run)
     fastest = optimize("speed", vary, constraints=limits, **run)
     if isinstance(speeds, (int, np.integer)):
-        if speeds < 2:
-            raise ValueError(f"speeds = {speeds!r}: must be >= 2 (or the speeds themselves)")
         levels = [float(v) for v in
                   np.linspace(cheapest.efficiency.speed, fastest.value, int(speeds))]
     else:

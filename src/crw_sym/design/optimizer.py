@@ -23,8 +23,9 @@ from ..core.params import Params
 from ..gait.orbits import Gait, GaitError
 from ..util.executors import run_batches
 from ..util.progress import Progress
-from . import edge, kkt, reach
-from .grid import Grid, Point, evaluate, grid_search
+from ..util.reprs import brief_repr
+from . import edge, fold, kkt, reach
+from .grid import Grid, Point, axes_of, evaluate, grid_search
 from .problem import Constraints, Problem, problem
 
 #: Grid points of the coarse search per varied parameter, by default.
@@ -70,6 +71,8 @@ class NoFeasibleDesign(GaitError):
 class Local:
     """One local optimisation: where it started and ended, its objective and whether
     the end meets every constraint."""
+
+    __repr__ = brief_repr
 
     start: dict[str, float]
     x: dict[str, float]
@@ -127,6 +130,8 @@ class Optimum:
     problem : Problem
         The problem solved (objective, bounds, constraints, gait, base).
     """
+
+    __repr__ = brief_repr
 
     objective: str
     value: float
@@ -210,16 +215,23 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         No point of the search meets the constraints (with the closest one).
     """
     prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
+    bar: bool | Progress = progress
+    if progress is True:            # one bar over the grid's gaits and the local searches
+        points = 0 if isinstance(grid, Grid) else int(np.prod([len(a) for a in axes_of(
+            prob.bounds, GRID if grid is None else grid)]))
+        bar = Progress(points + int(starts) + (warm is not None), "optimize", unit="steps")
     found = grid if isinstance(grid, Grid) else grid_search(
         prob.base, prob.bounds, prob.gait, grid, workers=workers, executor=executor,
-        progress=progress)
+        progress=bar)
     spans = tuple((float(a[0]), float(a[-1])) for a in found.axes)
     if found.names != prob.names or spans != tuple(b for _, b in prob.bounds):
         raise ValueError(f"grid: searched over {dict(zip(found.names, spans))}, not vary = "
                          f"{dict(prob.bounds)}")
     first = [] if warm is None else warm_start(prob, warm)
-    return solve(prob, found, first + starting_points(prob, found, starts), workers=workers,
-                 executor=executor, progress=progress)
+    chosen = first + starting_points(prob, found, starts)
+    if isinstance(bar, Progress):
+        bar.update(int(starts) + len(first) - len(chosen))     # starts the grid lacks
+    return solve(prob, found, chosen, workers=workers, executor=executor, progress=bar)
 
 
 def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:
@@ -237,21 +249,22 @@ def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Po
     if int(starts) < 1:
         raise ValueError(f"starts = {starts!r}: must be >= 1")
     points = [q for q in found.points if q.gait is not None]
-    feasible = [q for q in points if prob.feasible(q.quantities)]
+    feasible = [q for q in points if prob.feasible(q)]
     if feasible:
         return sorted(feasible, key=lambda q: prob.minimised(q.quantities))[:starts]
-    return sorted(points, key=lambda q: prob.violation(q.quantities))[:starts]
+    return sorted(points, key=lambda q: prob.violation(q))[:starts]
 
 
 def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
-          executor=None, progress: bool = False) -> Optimum:
+          executor=None, progress: "bool | Progress" = False) -> Optimum:
     """SLSQP from each of ``starts`` (on the executor, one task each), the best feasible
     end (ties by the order of ``starts``) with its KKT multipliers and reach. Raises
     NoFeasibleDesign when no end is feasible."""
     if not starts:
         raise NoFeasibleDesign(f"no gait found at any of the {len(found.points)} grid points "
                                f"over {dict(prob.bounds)}", found, None)
-    bar = Progress(len(starts), "local optima", unit="starts") if progress else None
+    bar = progress if isinstance(progress, Progress) else \
+        Progress(len(starts), "local optima", unit="starts") if progress else None
     ends: dict[int, tuple[Local, Point]] = {}
     for done in run_batches(_local_batch, list(enumerate(starts)), (prob,), workers=workers,
                             executor=executor, batch_size=1):
@@ -261,14 +274,15 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
     ordered = [ends[i] for i in range(len(starts))]
     good = [(local, point) for local, point in ordered if local.feasible]
     if not good:
-        closest = min(starts, key=lambda q: prob.violation(q.quantities))
+        closest = min(starts, key=lambda q: prob.violation(q))
         raise NoFeasibleDesign(
             f"no feasible gait: {len(starts)} local optimisations from the grid over "
             f"{dict(prob.bounds)} end outside the constraints {prob.constraints.record()}; "
             f"closest grid point {prob.x_dict(closest.x)} violates by "
-            f"{prob.violation(closest.quantities):.3g} (scaled)", found, closest)
+            f"{prob.violation(closest):.3g} (scaled)", found, closest)
     local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
-    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found)
+    best = fold.polish(prob, best)
+    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found, workers)
 
 
 def _local_batch(batch, prob: Problem) -> dict[int, tuple[Local, Point]]:
@@ -313,7 +327,7 @@ def local(prob: Problem, start: Point) -> tuple[Local, Point]:
             message = str(result.message)
             break
         r = min(2 * r, 0.5)
-    feasible = prob.feasible(here.quantities)
+    feasible = prob.feasible(here)
     return Local(prob.x_dict(start.x), prob.x_dict(here.x), prob.value(here.quantities),
                  feasible, iterations, message), here
 
@@ -331,10 +345,10 @@ def _better(prob: Problem, new: Point, old: Point) -> bool:
     or nearer feasibility than an infeasible ``old``."""
     if new.gait is None:
         return False
-    if prob.feasible(old.quantities):
-        return prob.feasible(new.quantities) and \
+    if prob.feasible(old):
+        return prob.feasible(new) and \
             prob.minimised(new.quantities) < prob.minimised(old.quantities)
-    return prob.violation(new.quantities) < prob.violation(old.quantities)
+    return prob.violation(new) < prob.violation(old)
 
 
 class _Track:
@@ -359,6 +373,11 @@ class _Track:
                          sensitivity=True)
             if q.gait is not None and not on_branch(q.gait.z, last.gait.z, step):
                 q = replace(q, gait=None, error="Newton left the branch of the last gait")
+            elif q.gait is not None and q.quantities["fold_test"] <= 0 \
+                    < last.quantities["fold_test"]:
+                # across the fold onto the unstable gait of the same branch: near the fold
+                # the two lie within the branch test's reach of each other
+                q = replace(q, gait=None, error="Newton crossed the fold to the unstable gait")
             if q.gait is not None:
                 self.last = q
             self.cache[key] = q
@@ -396,13 +415,14 @@ def on_branch(z, z_last, step) -> bool:
     return miss <= BRANCH * float(np.linalg.norm(step[:3])) + BRANCH_FLOOR
 
 
-def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid) -> Optimum:
+def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid,
+             workers: int | None = None) -> Optimum:
     assert best.gait is not None and best.efficiency is not None   # a feasible end
     conditions = kkt.multipliers(prob, best)
     status = edge.edge_status(prob, best) if conditions.residual > EDGE else ""
     if status == "lift_off":      # lambda2 reaches zero just beyond: its margin binds
         conditions = kkt.multipliers(prob, best, binding=("lambda2",))
-    reached = reach.reach(best.gait, best.efficiency.period, prob.autonomous)
+    reached = reach.reach(best.gait, best.efficiency.period, prob.autonomous, workers)
     return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
                    best.params, best.gait, best.efficiency, prob.all_constraints(best),
                    conditions.active, conditions.multipliers, conditions.units,

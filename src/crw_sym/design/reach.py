@@ -8,12 +8,15 @@ perturbed by uniform draws of a fixed seed within BASIN_SPREAD, so it is the sam
 every time.
 """
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.simulate import simulate
-from ..gait.orbits import Gait
+from ..gait.orbits import AUTONOMOUS, Gait
+from ..util.reprs import brief_repr
 
 #: Seconds a run from Eq (27) or from a perturbed start walks before it is compared: at
 #: least T_SETTLE, and long enough for the gait's slowest multiplier mu to shrink a
@@ -34,6 +37,8 @@ BASIN_SPREAD = (0.005, 0.1, 0.05, 0.1)
 @dataclass(frozen=True)
 class Reach:
     """From Eq (27): settles on the gait or not; the share of the basin sample that does."""
+
+    __repr__ = brief_repr
 
     from_eq27: bool
     basin_fraction: float
@@ -80,15 +85,19 @@ def settles(gait: Gait, orbit: list[np.ndarray], forcing_period, t_settle: float
     return bool(min(distance(z, o, forcing_period) for o in orbit) < SETTLED)
 
 
-def reach(gait: Gait, period: float, autonomous: bool) -> Reach:
-    """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share."""
+def reach(gait: Gait, period: float, autonomous: bool, workers: int | None = None) -> Reach:
+    """Whether Eq (27) reaches ``gait`` (period ``period`` [s]) and its basin share, the
+    runs on ``workers`` threads (default every core; the kernel releases the GIL, and
+    each run is independent, so the answer does not depend on it)."""
+    autonomous = autonomous or gait.params.drive in AUTONOMOUS   # an n:m asked of one: no 1/f_c
     forcing = None if autonomous else 1.0 / gait.params.f_c
     orbit = impact_states(gait, period, not autonomous)
     rng = np.random.default_rng(BASIN_SEED)
     scale = np.array(BASIN_SPREAD) * np.array([1.0, abs(gait.z[1]), 1.0, period])
     t_settle = settle_time(gait, period)
-    hits = 0
-    for delta in rng.uniform(-1.0, 1.0, (N_BASIN, 4)) * scale:
-        x0, t0 = gait.params.state_after_impact(gait.z + delta)
-        hits += settles(gait, orbit, forcing, t_settle, x0, t0)
-    return Reach(settles(gait, orbit, forcing, t_settle), hits / N_BASIN)
+    starts = [(None, 0.0)] + [gait.params.state_after_impact(gait.z + delta)
+                              for delta in rng.uniform(-1.0, 1.0, (N_BASIN, 4)) * scale]
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        found = list(pool.map(lambda start: settles(gait, orbit, forcing, t_settle, *start),
+                              starts))
+    return Reach(found[0], sum(found[1:]) / N_BASIN)

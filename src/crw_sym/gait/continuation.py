@@ -22,11 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.descriptors import PSI_READING
 from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..io.results import save
 from ..util import checks
 from ..util.progress import Progress
+from ..util.reprs import brief_repr
 from .orbits import (
     AUTONOMOUS,
     Gait,
@@ -51,8 +53,11 @@ CONTINUABLE = ("f_c", "phi", "m_c", "A_m", "k", "c", "L_0", "phase_0")
 class BranchPoint:
     """One corrected point: the parameter value, z, the multipliers, its type
     ("regular", "fold", "period_doubling", "neimark_sacker", or "end: <reason>"), and
-    psi of Section 4.1 at the gait's first minimum of L_c [rad] once with_phases has
+    psi of Section 4.1 at the gait's first minimum of L_c [rad] in [-pi, pi) under
+    the vertical reading of mid-stance (descriptors.PSI_READING) once with_phases has
     computed it (NaN before, and where the gait has no minimum of L_c)."""
+
+    __repr__ = brief_repr
 
     value: float
     z: np.ndarray
@@ -68,6 +73,8 @@ class BranchPoint:
 @dataclass
 class Branch:
     """The points of one continued n:m gait, in the order they were found."""
+
+    __repr__ = brief_repr
 
     parameter: str
     n: int
@@ -230,8 +237,8 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
     if not 0 < h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
-    if int(max_points) < 2:
-        raise ValueError(f"max_points = {max_points!r}: must be >= 2")
+    checks.integer("max_points", max_points, 2)
+    checks.within_limit(f"max_points = {max_points}", max_points, "points", "the branch")
     checks.real("stop", stop)
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
@@ -334,8 +341,8 @@ def with_phases(branch: Branch, base: Params) -> Branch:
 def save_branch(branch: Branch, base: Params, path) -> Path:
     """Write ``branch`` (continued from the parameters ``base``) as a saved result
     (results.save, kind "branch"): table ``points``, one row per point with its parameter
-    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability, psi [rad]
-    (with_phases) and the Floquet multipliers (mu<k>_re, mu<k>_im).
+    value, z = (L_c, theta1_d, L_c_d, t) [m, rad/s, m/s, s], type, stability, psi_vertical
+    [rad] (with_phases) and the Floquet multipliers (mu<k>_re, mu<k>_im).
 
     Returns
     -------
@@ -346,7 +353,7 @@ def save_branch(branch: Branch, base: Params, path) -> Path:
     columns = {"value": [q.value for q in points],
                **{name: [q.z[k] for q in points] for k, name in enumerate(Z_NAMES)},
                "kind": [q.kind for q in points], "stable": [q.stable for q in points],
-               "psi": [q.psi for q in points]}
+               f"psi_{PSI_READING}": [q.psi for q in points]}
     for k in range(len(points[0].multipliers) if points else 0):
         columns[f"mu{k}_re"] = [q.multipliers[k].real for q in points]
         columns[f"mu{k}_im"] = [q.multipliers[k].imag for q in points]
@@ -359,6 +366,8 @@ class Continued:
     """One branch of ``continue_with_doublings``: the gait it starts from, how many
     doublings deep it is, the branch, and why a switch at one of its period doublings
     found no doubled gait."""
+
+    __repr__ = brief_repr
 
     start: Gait
     depth: int

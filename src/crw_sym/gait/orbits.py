@@ -19,10 +19,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..core import kernel
-from ..core.descriptors import N_PSI, step_length
+from ..core.descriptors import N_PSI, PSI_READING, psi_field, step_length
 from ..core.params import Params
 from ..core.simulate import drive_mode, simulate
 from ..util import checks
+from ..util.reprs import brief_repr
 
 #: Longest step, impact to impact, that the return map integrates before it gives up [s]
 #: (not sweep.MAX_STEP_TIME, the time budget per recorded step of a sweep run).
@@ -93,8 +94,8 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     if out.status != "walking":
         reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
                   else out.status)
-        raise GaitError(f"return map from z = {list(z)}: {reason} after {out.n_done} of {n} "
-                        "impacts")
+        raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in z)}): {reason} "
+                        f"after {out.n_done} of {n} impacts")
     return (out.z, out.jacobian) if jacobian else out.z
 
 
@@ -157,6 +158,8 @@ class Gait:
         n:m gait, whose period is m / f_c.
     """
 
+    __repr__ = brief_repr
+
     params: Params
     n: int
     m: int
@@ -188,13 +191,17 @@ class Gait:
         """Every Floquet multiplier inside the unit circle."""
         return bool(np.max(np.abs(self.multipliers)) < 1.0)
 
-    def psi(self) -> list[float]:
-        """The phase differences of Section 4.1 over the gait's n steps [rad] (phases())."""
-        return phases(self.params, self.z, self.n, self.m)
+    def psi(self, reading: str = PSI_READING) -> list[float]:
+        """The phase differences of Section 4.1 over the gait's n steps [rad], in
+        [-pi, pi), under the mid-stance ``reading`` (descriptors.MID_STANCE; default
+        "vertical", the figures'): phases()."""
+        return phases(self.params, self.z, self.n, self.m, reading)
 
 
-def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
-    """psi of Section 4.1 [rad] for every minimum of L_c in the n steps of the n:m gait
+def phases(params: Params, z: ArrayLike, n: int, m: int,
+           reading: str = PSI_READING) -> list[float]:
+    """psi of Section 4.1 [rad], in [-pi, pi), under the mid-stance ``reading``
+    (descriptors.MID_STANCE) for every minimum of L_c in the n steps of the n:m gait
     through z, step by step, by simulating one period m / f_c from z (general path); its n
     steps for an autonomous gait (AUTONOMOUS), whose m is not used."""
     x0, t0 = params.state_after_impact(np.asarray(z, dtype=float))
@@ -202,7 +209,7 @@ def phases(params: Params, z: ArrayLike, n: int, m: int) -> list[float]:
     run = simulate(params, t0 + span * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
                    atol=1e-12, max_steps=n, exact_tracking=False)
     d = run.describe()
-    return [float(d[f"psi_{i + 1}"][k]) for k in range(len(run.steps))
+    return [float(d[psi_field(i + 1, reading)][k]) for k in range(len(run.steps))
             for i in range(min(d["n_tc"][k], N_PSI))]
 
 
@@ -343,7 +350,13 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
             u, r, J = u + du, r_new, J_new
     except (GaitError, np.linalg.LinAlgError) as e:
         kind = f"autonomous {n}-step" if autonomous else f"{n}:{m}"
-        raise GaitError(f"Newton for the {kind} gait at {params} failed after "
-                        f"{len(history)} evaluations: {e}; |F| history {history}") from None
-    raise GaitError(f"Newton for the {n}:{m} gait did not converge in {max_iter} iterations; "
-                    f"|F| history {history}")
+        raise GaitError(f"Newton for the {kind} gait at f_c = {params.f_c:g} Hz, m_c = "
+                        f"{params.m_c:g} kg failed after {len(history)} evaluations "
+                        f"(|F| {_norms(history)}): {e}") from None
+    raise GaitError(f"Newton for the {n}:{m} gait did not converge in {max_iter} iterations "
+                    f"(|F| {_norms(history)})")
+
+
+def _norms(history: list) -> str:
+    """The last residual norms of a Newton history, briefly."""
+    return ", ".join(f"{float(r):.1e}" for r in history[-3:])

@@ -3,12 +3,14 @@ hysteresis): one SQLite file each, versioned like a sweep's store.
 
 A file has a ``meta`` table (name, value) holding its ``kind`` ("branch", "tongue",
 "basin", "hysteresis"), the ``code_version`` that computed it (store.STORE_VERSION),
-the base ``params`` as JSON and the workflow's ``settings`` as JSON; and one table per
+the base ``params`` as JSON, the workflow's ``settings`` as JSON and the ``digest`` of
+everything else (a flipped byte, or an edit, is refused on reading); and one table per
 group of equally long columns, each column of one type (REAL, INTEGER or TEXT).
 A file is written whole under a temporary name and renamed into place
 (files.atomic_output), so a reader never sees half of one; it replaces an earlier saved
 result, never a sweep's store or any other file.
 """
+import hashlib
 import json
 import sqlite3
 from dataclasses import dataclass
@@ -16,10 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.descriptors import STEP_FIELDS, describe
+from ..core.descriptors import PSI_READING, STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
-from ..util.files import atomic_output
+from ..util.files import OutputError, atomic_output, check_output
+from . import export
 from .store import STORE_VERSION, StoreError, connect_read_only
 
 _SQL_TYPE = {"f": "REAL", "i": "INTEGER", "b": "INTEGER", "U": "TEXT", "O": "TEXT"}
@@ -62,19 +65,20 @@ def save(path, kind: str, params: Params, tables: dict, **settings) -> Path:
     ------
     ValueError
         Columns of one table of different lengths.
-    OSError
-        The file cannot be written.
     crw_sym.util.files.OutputError
-        ``path`` holds something other than a saved result (a sweep's store, a folder).
+        ``path`` holds something other than a saved result (a sweep's store, a folder),
+        or cannot be written (a full disk); the earlier file is then left whole.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if _is_result(path):
-        path.unlink()           # an earlier result is replaced; any other file is refused
-    with atomic_output(path, name="result") as tmp:
+    # An earlier result is replaced (by the rename, so a full disk or a kill leaves it
+    # whole); any other SQLite file is refused.
+    with atomic_output(path, name="result", replaces_sqlite=is_result(path)) as tmp:
         db = sqlite3.connect(tmp)
         try:
             _write(db, kind, params, tables, settings)
+        except sqlite3.OperationalError as e:       # a full disk: name the file
+            raise OutputError(f"result = {str(path)!r}: cannot be written ({e})") from None
         finally:
             db.close()
     return path
@@ -98,6 +102,19 @@ def _write(db, kind, params, tables, settings):
                                    for name, a in arrays.items()) + ")")
             db.executemany(f"INSERT INTO {table} VALUES ({', '.join('?' * len(arrays))})",
                            zip(*(a.tolist() for a in arrays.values())))
+        db.execute("INSERT INTO meta VALUES ('digest', ?)", (_digest(db),))
+
+
+def _digest(db):
+    """A hash of everything in the file but itself, as SQLite gives it back: a flipped
+    byte in a value, which no PRAGMA check sees, changes it."""
+    h = hashlib.sha256()
+    for (table,) in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' "
+                               "ORDER BY name").fetchall():
+        rows = db.execute("SELECT * FROM meta WHERE name != 'digest' ORDER BY name"
+                          if table == "meta" else f"SELECT * FROM {table} ORDER BY rowid")
+        h.update(repr((table, rows.fetchall())).encode())
+    return h.hexdigest()
 
 
 def _column(values, kind):
@@ -107,28 +124,60 @@ def _column(values, kind):
     return np.array(values, dtype=int if kind == "INTEGER" else str)
 
 
-def _is_result(path):
+def is_result(path) -> bool:
+    """True when ``path`` is an SQLite file that says it is a saved result (its meta names
+    a kind and a code version), whole or not: ``load`` then says what is wrong with it."""
     try:
-        load(path)
-    except StoreError:
+        db = connect_read_only(Path(path))
+    except sqlite3.Error:
         return False
-    return True
+    try:
+        names = {r[0] for r in db.execute("SELECT name FROM meta")}
+    except sqlite3.Error:
+        return False
+    finally:
+        db.close()
+    return {"kind", "code_version"} <= names and not {"identity"} & names
 
 
-def load(path) -> Saved:
+def load(path, verify: str = "quick") -> Saved:
     """Read a file written by ``save``.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    verify : {"quick", "full"}
+        SQLite's quick_check of its pages, or the full integrity_check.
 
     Raises
     ------
     StoreError
-        No such file, or a file that is not a saved result.
+        No such file, a damaged file, or a file that is not a saved result.
     """
     path = Path(path)
     if not path.is_file():
         raise StoreError(f"result = {str(path)!r}: no such file")
-    db = connect_read_only(path)
     try:
+        db = connect_read_only(path)
+    except sqlite3.Error as e:
+        raise StoreError(f"result = {str(path)!r}: cannot be read ({e})") from None
+    try:
+        pragma = {"quick": "quick_check", "full": "integrity_check"}[verify]
+        found = [r[0] for r in db.execute(f"PRAGMA {pragma}").fetchmany(2)]
+        if found != ["ok"]:
+            raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: "
+                             f"{str(found[0])[:80]})")
         meta = dict(db.execute("SELECT name, value FROM meta"))
+        if not {"kind", "code_version"} <= set(meta):
+            raise StoreError(f"result = {str(path)!r}: is not a saved result (its meta names "
+                             "no kind and code version)")
+        if "digest" not in meta:
+            raise StoreError(f"result = {str(path)!r}: has no digest (made before 0.1.0's "
+                             "results had one, or not by crw): compute it again")
+        if meta["digest"] != _digest(db):
+            raise StoreError(f"result = {str(path)!r}: is altered (its contents do not match "
+                             "the digest written with them)")
         names = [r[0] for r in db.execute(
             "SELECT name FROM sqlite_master WHERE type = 'table' AND name != 'meta'")]
         tables = {}
@@ -139,10 +188,31 @@ def load(path) -> Saved:
                              for k, (name, kind) in enumerate(types)}
         return Saved(meta["kind"], meta["code_version"], Params(**json.loads(meta["params"])),
                      json.loads(meta["settings"]), tables)
-    except (sqlite3.Error, KeyError) as e:
-        raise StoreError(f"result = {str(path)!r}: is not a saved result ({e})") from None
+    except (sqlite3.Error, KeyError, TypeError, ValueError) as e:
+        raise StoreError(f"result = {str(path)!r}: is not a saved result "
+                         f"({str(e)[:80]})") from None
     finally:
         db.close()
+
+
+def write_result_csv(saved: Saved, source, path, command: str) -> int:
+    """Write a saved result as tidy CSV at ``path`` (`crw export`): one row per row of
+    each of its tables, the column ``table`` naming it, then the union of their columns
+    (empty where a table has none); beside it (export.sidecar_path) the kind, base
+    parameters, settings, code version (``stale`` where it is not this one's) and
+    command. Returns the rows written."""
+    header = ["table", *dict.fromkeys(n for t in saved.tables.values() for n in t)]
+    rows = [[table, *(columns[n][k].item() if n in columns else None for n in header[1:])]
+            for table, columns in saved.tables.items()
+            for k in range(len(next(iter(columns.values()), ())))]
+    for target, name in ((path, "csv"), (export.sidecar_path(path), "csv sidecar")):
+        check_output(target, [source], name=name)
+    sidecar = {"csv": Path(path).name, "kind": saved.kind, "code_version": saved.code_version,
+               "stale": saved.code_version != STORE_VERSION,
+               "params": saved.params.record(), "settings": saved.settings, "command": command,
+               "columns": [{"name": n, "unit": export.UNITS.get(n, ("",))[0]} for n in header]}
+    export.write_pair(path, header, rows, sidecar)
+    return len(rows)
 
 
 # The saved forms of the two commands without a workflow module of their own: one run
@@ -178,5 +248,5 @@ def save_gait(gait, path) -> Path:
         "z": {**{name: [v] for name, v in zip(Z_NAMES, gait.z)}, "period": [gait.period],
               "f_w": [gait.f_w], "speed": [gait.speed]},
         "multipliers": {"re": mu.real, "im": mu.imag},
-        "psi": {"psi": np.asarray(gait.psi(), float)}}, n=gait.n, m=gait.m,
+        "psi": {f"psi_{PSI_READING}": np.asarray(gait.psi(), float)}}, n=gait.n, m=gait.m,
         stable=bool(gait.stable))

@@ -1,0 +1,252 @@
+"""An optimum on the gait's fold, located exactly.
+
+Along a branch of gaits every quantity that depends on the gait's state z (the force,
+lambda2, the rail, a cost, the other multipliers) varies as the square root of the distance
+d to the fold, so its gradient in the parameters grows as 1 / sqrt(d) along the fold's
+normal n: at the fold the contour of such a constraint touches the fold curve, and the two
+constraints' gradients are parallel there. SLSQP converges slowly into such a seam, so an
+optimum it leaves near the fold is finished here on the fold itself, the (k - 1)-dimensional
+set of the parameters where D = prod (1 - mu_i) = 0 (problem): each point is projected onto
+the fold along its normal (Newton on the first-order distance D / (2 |grad D|), of order
+3/2), and SLSQP runs again in the fold's tangent plane, where the quantities' gradients are
+those of their values on the fold (the normal part removed).
+"""
+import numpy as np
+
+from .grid import Point, evaluate
+from .problem import ACTIVE, FEASIBLE, Problem
+
+#: The distance to the fold (scaled) at which a point lies on it, and the tangential move
+#: (scaled) below which the search on the fold has converged: 1e-8 of the parameters'
+#: ranges and better.
+TOL = 1e-11
+#: Newton steps of a projection onto the fold at most.
+PROJECTIONS = 40
+#: The shares of the first-order step a projection tries, longest first: the first-order
+#: distance errs by a share of order sqrt(d), so a full step may cross the fold.
+SHARES = (1.0, 1 - 1e-4, 1 - 1e-3, 1 - 1e-2, 0.9, 0.5)
+#: How far inside the fold (scaled) a tangential move lands before its projection, the
+#: next tried when one crosses the fold (by its curvature, or the normal's error).
+INSIDE = (1e-9, 1e-7, 1e-5, 1e-3)
+#: Rounds of SLSQP on the fold at most, and the half-width of each one's box (scaled).
+ROUNDS = 6
+BOX = 0.02
+#: A constraint whose gradient's normal part exceeds SINGULAR times its tangential part is
+#: one of the quantities of z, singular at the fold (its contour touches the fold curve).
+SINGULAR = 1e3
+
+
+def normal(prob: Problem, point: Point) -> np.ndarray:
+    """The fold's unit normal in the scaled variables, pointing into the gait's existence."""
+    _, span = prob._low_span()
+    assert point.gradients is not None
+    n = point.gradients["fold_test"] * span
+    return n / np.linalg.norm(n)
+
+
+def tangential(v: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """v less its part along the unit normal n."""
+    return v - (v @ n) * n
+
+
+def tangent_basis(n: np.ndarray) -> np.ndarray:
+    """An orthonormal basis (k x (k - 1)) of the plane orthogonal to the unit vector n."""
+    return np.linalg.svd(n[None, :])[2][1:].T
+
+
+def on_fold(prob: Problem, point: Point) -> bool:
+    """The fold binds at ``point``: its distance (scaled) within ACTIVE, no margin asked,
+    and no stability margin rho < 1 (which keeps every multiplier, the fold's included,
+    off +1: near a steep fold |mu| = rho can lie within ACTIVE of it)."""
+    return point.gradients is not None and prob.constraints.fold_margin == 0 \
+        and prob.constraints.rho >= 1.0 and abs(prob.g(point)["fold"]) <= ACTIVE
+
+
+def singular(prob: Problem, point: Point, name: str) -> bool:
+    """The constraint ``name`` (not the fold) depends on the gait's state, so that at the
+    fold its gradient's normal part dominates (SINGULAR): its contour touches the fold."""
+    _, span = prob._low_span()
+    n = normal(prob, point)
+    grad = prob.gradient(name, point) * span
+    return bool(abs(grad @ n) > SINGULAR * float(np.linalg.norm(tangential(grad, n))))
+
+
+class _Walker:
+    """Gaits at scaled points, each seeded by the last one found (its z moved along dz/dx),
+    kept only on the stable side of the fold (D > 0: Newton can land on the unstable
+    branch of the same n:m gait across the fold)."""
+
+    def __init__(self, prob: Problem, start: Point):
+        self.prob, self.last = prob, start
+
+    def at(self, s: np.ndarray) -> Point | None:
+        prob, last = self.prob, self.last
+        x = prob.unscaled(np.clip(s, 0.0, 1.0))
+        assert last.gait is not None and last.dz_dx is not None
+        seed = last.gait.z + last.dz_dx @ (x - last.x)
+        q = evaluate(prob.base, prob.names, x, prob.gait, seed, sensitivity=True)
+        if q.gait is None or q.quantities["fold_test"] <= 0:
+            q = evaluate(prob.base, prob.names, x, prob.gait, last.gait.z, sensitivity=True)
+        if q.gait is None or q.quantities["fold_test"] <= 0:
+            return None
+        self.last = q
+        return q
+
+
+def project(walker: _Walker, point: Point) -> Point:
+    """``point`` moved onto the fold along its normal, to within TOL (scaled), by Newton
+    on the first-order distance, each step the longest of SHARES that keeps a gait."""
+    prob = walker.prob
+    for _ in range(PROJECTIONS):
+        d = prob.g(point)["fold"]
+        if abs(d) <= TOL:
+            break
+        s, n = prob.scaled(point.x), normal(prob, point)
+        for share in SHARES:
+            moved = walker.at(s - share * d * n)
+            if moved is not None:
+                point = moved
+                break
+        else:
+            break
+    return point
+
+
+class _OnFold:
+    """The problem on the fold near ``here`` for SLSQP: the point s0 + T a (T a basis of
+    the fold's tangent plane there) projected onto the fold, the objective and every
+    constraint but the fold (bounds included) with their gradients along the fold in the
+    tangential coordinates a."""
+
+    def __init__(self, prob: Problem, walker: _Walker, here: Point):
+        self.prob, self.walker, self.here = prob, walker, here
+        self.s0 = prob.scaled(here.x)
+        self.n = normal(prob, here)
+        self.T = tangent_basis(self.n)
+        self.cache: dict[bytes, Point | None] = {}
+        self.names = [n for n in prob.constraints.on() if n != "fold"]
+
+    def point(self, a) -> Point | None:
+        key = np.asarray(a, dtype=float).tobytes()
+        if not np.any(a):
+            return self.here
+        if key not in self.cache:
+            # a hair inside, so that the fold's curvature (and the normal's error, of the
+            # order of the Jacobians' differences) does not carry the point across it
+            q = None
+            for inside in INSIDE:
+                q = self.walker.at(self.s0 + self.T @ a + inside * self.n)
+                if q is not None:
+                    break
+            self.cache[key] = None if q is None else project(self.walker, q)
+        return self.cache[key]
+
+    def objective(self, a):
+        q = self.point(a) or self.here
+        value, grad = self.prob.scaled_objective(q, 1.0)
+        return value, tangential(grad, normal(self.prob, q)) @ self.T
+
+    def _constraints(self, a):
+        prob, q = self.prob, self.point(a)
+        k = len(prob.names)
+        if q is None:           # no gait: every constraint negative, pointing back
+            size = float(np.linalg.norm(a)) or 1e-12
+            m = len(self.names) + 2 * k
+            return np.full(m, -size), np.tile(-np.asarray(a) / size, (m, 1))
+        _, span = prob._low_span()
+        n = normal(prob, q)
+        g = prob.g(q)
+        d = g["fold"]
+        values, rows = [], []
+        for name in self.names:
+            grad = prob.gradient(name, q) * span / prob.scale(name)
+            # g = g_fold + c sqrt(d) near the fold, grad g . n = c / (2 sqrt(d)): its value
+            # on the fold itself, which the projection's last 1e-12 would otherwise blur
+            values.append(g[name] / prob.scale(name) - 2 * d * float(grad @ n))
+            rows.append(tangential(grad, n))
+        s = prob.scaled(q.x)
+        for j in range(k):
+            values += [s[j], 1.0 - s[j]]
+            rows += [tangential(np.eye(k)[j], n), tangential(-np.eye(k)[j], n)]
+        return np.array(values), np.array(rows) @ self.T
+
+    def constraints(self, a):
+        return self._constraints(a)[0]
+
+    def jacobian(self, a):
+        return self._constraints(a)[1]
+
+
+def polish(prob: Problem, point: Point) -> Point:
+    """The optimum near ``point`` (an end of SLSQP with its gradients) finished on the
+    fold: SLSQP over the fold's tangent plane, each point projected onto the fold,
+    restarted about its end (the plane turns with the fold) until the end moves less
+    than TOL; ``point`` itself when the fold does not bind there or nothing better is
+    found."""
+    if not on_fold(prob, point):
+        return point
+    from scipy.optimize import minimize  # type: ignore[import-untyped]
+
+    walker = _Walker(prob, point)
+    here = vertex(prob, walker, project(walker, point))
+    k = len(prob.names) - 1
+    for _ in range(ROUNDS if k else 0):
+        on = _OnFold(prob, walker, here)
+        result = minimize(on.objective, np.zeros(k), jac=True, method="SLSQP",
+                          bounds=[(-BOX, BOX)] * k,
+                          constraints=[{"type": "ineq", "fun": on.constraints,
+                                        "jac": on.jacobian}],
+                          options={"maxiter": 40, "ftol": 1e-15})
+        end = on.point(result.x)
+        if end is None or not _better(prob, end, here):
+            break
+        here = end
+        if float(np.linalg.norm(result.x)) <= TOL:
+            break
+    here = vertex(prob, walker, here)
+    return here if _better(prob, here, point, or_equal=True) else point
+
+
+def vertex(prob: Problem, walker: _Walker, here: Point) -> Point:
+    """``here`` moved onto its active constraints by Newton in the fold's tangent plane
+    when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
+    constraints only to its tolerance."""
+    for _ in range(VERTEX):
+        on = _OnFold(prob, walker, here)
+        values, rows = on._constraints(np.zeros(len(prob.names) - 1))
+        active = np.abs(values) <= ACTIVE
+        if active.sum() != len(prob.names) - 1 or np.all(np.abs(values[active]) <= TOL):
+            break
+        try:
+            a = -np.linalg.solve(rows[active], values[active])
+        except np.linalg.LinAlgError:
+            break
+        # a grazing (lambda2 reaching 0, the rail's end) ends the gait just beyond its
+        # constraint too, so a full step may overshoot into no gait
+        end = next((q for q in map(on.point, (share * a for share in SHARES)) if q), None)
+        if end is None:
+            break
+        here = end
+    return here
+
+
+#: Newton steps onto a vertex of the fold at most.
+VERTEX = 5
+
+
+def feasible(prob: Problem, point: Point) -> bool:
+    """``point`` (on the fold) meets every constraint on the fold: a quantity of the gait's
+    state at its value on the fold, g - 2 d (grad g . n), as _OnFold takes it (a point
+    1e-12 inside the fold can exceed a force limit by 1e-4 N that the fold meets)."""
+    if point.gradients is None or prob.g(point)["fold"] < -FEASIBLE:
+        return False
+    on = _OnFold(prob, _Walker(prob, point), point)
+    return bool(np.all(on.constraints(np.zeros(len(prob.names) - 1)) >= -FEASIBLE))
+
+
+def _better(prob: Problem, new: Point, old: Point, or_equal: bool = False) -> bool:
+    """``new`` is feasible on the fold and lower than ``old`` (or as low, to rounding)."""
+    if not feasible(prob, new):
+        return False
+    a, b = prob.minimised(new.quantities), prob.minimised(old.quantities)
+    return a <= b + 1e-12 * abs(b) if or_equal else a < b
