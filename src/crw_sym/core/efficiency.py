@@ -88,10 +88,13 @@ def of_steps(params: Params, steps: np.ndarray) -> Efficiency:
     Raises
     ------
     ValueError
-        If there is no step.
+        If there is no step, or the steps' efficiency was not tallied (NaN: a run of
+        simulate() without ``efficiency=True``).
     """
     if len(steps) == 0:
         raise ValueError("no step to measure the efficiency of")
+    if np.isnan(steps["work"]).any():
+        raise ValueError("the steps' efficiency was not tallied: simulate(..., efficiency=True)")
     n = len(steps)
     T = float(np.sum(steps["t_impact"] - steps["t_start"]))
     d = n * step_length(params)
@@ -114,7 +117,7 @@ def steps_efficiency(run: Run) -> Efficiency:
     Parameters
     ----------
     run : Run
-        What simulate() returned; its recorded steps are summed.
+        What simulate(..., efficiency=True) returned; its recorded steps are summed.
 
     Returns
     -------
@@ -124,6 +127,6 @@ def steps_efficiency(run: Run) -> Efficiency:
     Raises
     ------
     ValueError
-        If the run recorded no step.
+        If the run recorded no step, or was made without ``efficiency=True``.
     """
     return of_steps(run.params, run.steps)

@@ -26,7 +26,7 @@ def gait_efficiency(gait: Gait) -> Efficiency:
     """
     x0, t0 = gait.params.state_after_impact(gait.z)
     run = simulate(gait.params, t0 + 1.5 * gait.period, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
-                   max_steps=gait.n, exact_tracking=gait.exact_tracking)
+                   max_steps=gait.n, exact_tracking=gait.exact_tracking, efficiency=True)
     if len(run.steps) != gait.n:
         raise ValueError(f"the gait's {gait.n} steps from z = {gait.z} were not made: "
                          f"{run.status} after {len(run.steps)}")
