@@ -87,9 +87,10 @@ def test_the_generated_L_d_and_its_jerk_are_the_formula():
 def test_the_phase_reset_is_its_special_case():
     phase_0, A_m, f_c = -1.0, 0.03, 2.5
     reset = simulate(Params(drive="phase_reset", f_c=f_c, phase_0=phase_0), 4.0,
-                     rtol=1e-12, atol=1e-12)
+                     rtol=1e-12, atol=1e-12, efficiency=True)
     fourier = simulate(Params(drive="fourier", f_c=f_c, a1=A_m * math.sin(phase_0),
-                              b1=A_m * math.cos(phase_0)), 4.0, rtol=1e-12, atol=1e-12)
+                              b1=A_m * math.cos(phase_0)), 4.0, rtol=1e-12, atol=1e-12,
+                       efficiency=True)
     assert reset.status == fourier.status and len(reset.steps) == len(fourier.steps) > 5
     for name in ("t_impact", "theta1_d_plus", "L_c_impact", "work", "u_peak", "lambda2_min"):
         np.testing.assert_allclose(fourier.steps[name], reset.steps[name], rtol=1e-9,
@@ -106,7 +107,7 @@ def test_the_located_peak_of_u_is_the_dense_samples_own(gait):
     (jerk_gains); without it the located peak would miss the sampled one."""
     x0, t0 = gait.params.state_after_impact(gait.z)
     end = t0 + gait.period * (1 + 1e-9)
-    s = simulate(gait.params, end, x0=x0, t0=t0, rtol=1e-12, atol=1e-12).steps
+    s = simulate(gait.params, end, x0=x0, t0=t0, rtol=1e-12, atol=1e-12, efficiency=True).steps
     for k in range(gait.n):
         assert s["t_start"][k] < s["t_u_peak"][k] < s["t_impact"][k]    # an interior peak
         t = np.linspace(s["t_u_peak"][k] - 1e-3, s["t_u_peak"][k] + 1e-3, 20001)
@@ -141,7 +142,7 @@ def test_level_ground_energy_balance(gait):
     params = gait.params
     x0, t0 = params.state_after_impact(gait.z)
     run = simulate(params, t0 + 6 * gait.period * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
-                   atol=1e-12)
+                   atol=1e-12, efficiency=True)
     s = run.steps
     assert len(s) >= 12
     p = params.kernel_array()
