@@ -106,7 +106,7 @@ def test_the_located_peak_of_u_is_the_dense_samples_own(gait):
     (jerk_gains); without it the located peak would miss the sampled one."""
     x0, t0 = gait.params.state_after_impact(gait.z)
     end = t0 + gait.period * (1 + 1e-9)
-    s = simulate(gait.params, end, x0=x0, t0=t0, rtol=1e-12, atol=1e-12).steps
+    s = simulate(gait.params, end, x0=x0, t0=t0, rtol=1e-12, atol=1e-12, efficiency=True).steps
     for k in range(gait.n):
         assert s["t_start"][k] < s["t_u_peak"][k] < s["t_impact"][k]    # an interior peak
         t = np.linspace(s["t_u_peak"][k] - 1e-3, s["t_u_peak"][k] + 1e-3, 20001)
@@ -141,7 +141,7 @@ def test_level_ground_energy_balance(gait):
     params = gait.params
     x0, t0 = params.state_after_impact(gait.z)
     run = simulate(params, t0 + 6 * gait.period * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
-                   atol=1e-12)
+                   atol=1e-12, efficiency=True)
     s = run.steps
     assert len(s) >= 12
     p = params.kernel_array()

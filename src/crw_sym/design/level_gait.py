@@ -100,7 +100,7 @@ def limits_over_period(gait: Gait) -> dict[str, float]:
     steps (the step records' extrema, located by the kernel)."""
     x0, t0 = gait.params.state_after_impact(gait.z)
     run = simulate(gait.params, t0 + gait.period * (1 + 1e-9), x0=x0, t0=t0, rtol=1e-12,
-                   atol=1e-12, max_steps=gait.n)
+                   atol=1e-12, max_steps=gait.n, efficiency=True)
     s = run.steps
     if len(s) != gait.n:
         raise RuntimeError(f"one period of the gait ended after {len(s)} steps: {run.status}")
