@@ -5,8 +5,10 @@ Each function writes ``path`` (and its PDF with ``pdf``) through drawing.save an
 the figure."""
 import numpy as np
 
+from ..core.params import RANGES
 from ..core.simulate import simulate
 from ..design import edge
+from ..design.problem import OBJECTIVES
 from .drawing import legend_below, new_figure, save
 
 #: The time series of the optimal gait: sample column, axis label.
@@ -84,7 +86,7 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     grid = fig.add_gridspec(2, 3)
     series = [fig.add_subplot(grid[r, c]) for r in range(2) for c in range(2)]
     for ax, (name, label) in zip(series, SERIES.items()):
-        ax.plot(s["t"], s[name], color="tab:blue", label=name if name == "L_c" else None)
+        ax.plot(s["t"], s[name], color="tab:blue", label=r"$L_c$" if name == "L_c" else None)
         if name == "L_c" and not optimum.problem.autonomous:     # Eq (26)'s L_d only
             ax.plot(s["t"], s["L_d"], "k--", lw=0.8, label=r"$L_d$")
             ax.legend(fontsize=8)
@@ -94,10 +96,11 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     search = fig.add_subplot(grid[:, 2])
     _search(search, optimum)
     legend_below(fig, [search], ncol=4)
-    x = ", ".join(f"{k} = {v:.4g}" for k, v in optimum.x.items())
+    x = ", ".join(f"{k} = {v:.4g} {RANGES[k][2]}".rstrip() for k, v in optimum.x.items())
     binds = [*optimum.active, *[edge.describe(optimum.edge)] * optimum.at_edge]
-    fig.suptitle(f"{optimum.objective} = {optimum.value:.4g} at {x}; binds: "
-                 f"{', '.join(binds) or 'none'}")
+    unit = OBJECTIVES[optimum.objective][1]
+    fig.suptitle(f"{optimum.objective.replace('_', ' ')} = {optimum.value:.4g} {unit}".rstrip()
+                 + f" at {x}; binds: {', '.join(binds) or 'none'}")
     if path is not None:
         save(fig, path, pdf)
     return fig
