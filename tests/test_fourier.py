@@ -87,9 +87,10 @@ def test_the_generated_L_d_and_its_jerk_are_the_formula():
 def test_the_phase_reset_is_its_special_case():
     phase_0, A_m, f_c = -1.0, 0.03, 2.5
     reset = simulate(Params(drive="phase_reset", f_c=f_c, phase_0=phase_0), 4.0,
-                     rtol=1e-12, atol=1e-12)
+                     rtol=1e-12, atol=1e-12, efficiency=True)
     fourier = simulate(Params(drive="fourier", f_c=f_c, a1=A_m * math.sin(phase_0),
-                              b1=A_m * math.cos(phase_0)), 4.0, rtol=1e-12, atol=1e-12)
+                              b1=A_m * math.cos(phase_0)), 4.0, rtol=1e-12, atol=1e-12,
+                       efficiency=True)
     assert reset.status == fourier.status and len(reset.steps) == len(fourier.steps) > 5
     for name in ("t_impact", "theta1_d_plus", "L_c_impact", "work", "u_peak", "lambda2_min"):
         np.testing.assert_allclose(fourier.steps[name], reset.steps[name], rtol=1e-9,
