@@ -2,6 +2,8 @@
 of the tracking drive walks one step per forcing period, so its speed is f_c times the
 step length and the fastest gait under a force limit lies where its peak |u| meets the
 limit; the KKT multiplier of that limit is the derivative of the optimum in the limit."""
+from pathlib import Path
+
 import pytest
 
 from crw_sym import Params
@@ -96,8 +98,12 @@ def test_a_question_table_renders_as_markdown_with_every_column_in_order():
 
 
 def test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit():
-    """Nominal and robust alike, a looser force limit is never slower."""
-    rows = questions.question4()
+    """Nominal and robust alike, a looser force limit is never slower: question 4 as saved
+    in docs/questions.json, which tests/test_docs.py holds to be what this code computes
+    (its fingerprint), so that the minutes of question 4 are not spent twice."""
+    saved = answers.load_answers(Path(__file__).resolve().parents[1] / "docs" / "questions.json")
+    assert saved["fingerprint"] == answers.answers_fingerprint()
+    rows = saved["tables"][4]
     for design in ("nominal", "robust"):
         these = [r for r in rows if r["design"] == design]
         speeds = [r["speed [m/s]"] or 0.0 for r in these]
