@@ -59,6 +59,11 @@ def test_a_basin_on_a_dask_cluster_equals_the_local_basin(executor):
 SWEEP = ["sweep", "-q", "--no-figures", "--procedures", "A", "--start", "2.0", "--stop", "3.4",
          "--step", "0.05", "--transient", "20", "--steps", "5", "--masses", "1.0"]
 
+#: A sweep long enough (700 runs of 55 s) that the cluster is lost while it is under way,
+#: however fast the kernel: the test stops the cluster at its first stored run.
+LONG_SWEEP = [*SWEEP[:SWEEP.index("--step")], "--step", "0.002", "--transient", "50",
+              *SWEEP[SWEEP.index("--steps"):]]
+
 
 def test_a_scheduler_without_workers_times_out_with_a_message(tmp_path, capsys):
     from crw_sym.cli import main
@@ -83,7 +88,8 @@ def test_a_scheduler_lost_mid_sweep_ends_in_one_line_and_the_sweep_resumes(tmp_p
     cluster = distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                                        dashboard_address=None)
     try:
-        sweep = subprocess.Popen([sys.executable, "-m", "crw_sym.cli", *SWEEP, "--workers", "1",
+        sweep = subprocess.Popen([sys.executable, "-m", "crw_sym.cli", *LONG_SWEEP,
+                                  "--workers", "1",
                                   "--out", str(tmp_path), "--scheduler",
                                   cluster.scheduler_address, "--connect-timeout", "3"],
                                  stderr=subprocess.PIPE, text=True)
@@ -99,7 +105,7 @@ def test_a_scheduler_lost_mid_sweep_ends_in_one_line_and_the_sweep_resumes(tmp_p
     err = sweep.communicate(timeout=30)[1].strip().splitlines()
     assert sweep.returncode == 1, err
     assert "scheduler" in err[-1] and len(err[-1]) <= 200 and "Traceback" not in "".join(err)
-    assert main([*SWEEP, "--out", str(tmp_path)]) == 0
-    main([*SWEEP, "--out", str(tmp_path / "local")])
+    assert main([*LONG_SWEEP, "--out", str(tmp_path)]) == 0
+    main([*LONG_SWEEP, "--out", str(tmp_path / "local")])
     with Store(store, verify="full") as a, Store(tmp_path / "local" / "A.sqlite") as b:
         assert a.runs() == b.runs()
