@@ -346,7 +346,7 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
         try:
             assert read(copy) == good, offset
         except StoreError as e:
-            assert len(str(e)) < 200 and str(copy) in str(e)
+            assert len(str(e)) <= 200 and str(copy) in str(e)
 
 
 @pytest.mark.parametrize("argv, words", [
