@@ -8,9 +8,15 @@ import importlib.metadata as metadata
 import pkgutil
 import re
 import sys
+import tempfile
+from pathlib import Path
 
 import crw_sym
+from crw_sym import read_sweep
 from crw_sym.core.kernel import CODE_VERSION
+from crw_sym.plot.animate import ffmpeg
+from crw_sym.sweep.engine import run_sweep
+from crw_sym.sweep.procedures import procedure
 
 # Every module of every subpackage; a __main__ runs the command, so it is not imported.
 modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")
@@ -22,6 +28,17 @@ best = crw_sym.optimize("speed", {"f_c": (2.0, 3.2)}, constraints={"u_max": 56.0
                         workers=1)
 if "force" not in best.active:
     sys.exit(f"package check: the small optimisation ended with {best.active}, not the force")
+
+# The lazily imported dependencies, each on the path that needs it: a small sweep read back
+# as a DataFrame (pandas), and the ffmpeg that imageio-ffmpeg ships for the MP4 films.
+with tempfile.TemporaryDirectory() as folder:
+    store = Path(folder) / "A.sqlite"
+    run_sweep(procedure("A", start=2.9, stop=3.0, step=0.1, t_transient=10.0, n_steps=3), store,
+              masses=(1.0,), progress=False)
+    if len(read_sweep(store).index) != 6:
+        sys.exit("package check: read_sweep of a 2-run, 3-step sweep is not 6 rows")
+if not Path(ffmpeg()).is_file():
+    sys.exit("package check: imageio-ffmpeg's ffmpeg is missing")
 
 declared = {re.match(r"[A-Za-z0-9_.-]+", r)[0].lower()
             for r in metadata.requires("crw-sym") if "extra ==" not in r}
