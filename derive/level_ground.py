@@ -1,5 +1,5 @@
 """Level ground (phi = 0): how much energy the wobbling mass can return in a step, set
-against the least impact loss of a step that vaults mid-stance (beyond the paper; issue 21).
+against the least impact loss of a step that vaults mid-stance (beyond the paper).
 
 On level ground gravity does no net work over a period, so a periodic gait needs the
 actuator's work per step (dE/dt = u L_c-dot, derive/energy.py) to equal the impact loss.
@@ -669,7 +669,7 @@ def math_inf():
 def report_section(claims, nums):
     """DERIVATION.md's section on level ground."""
     lines = ["## Level ground", "",
-             "derive/level_ground.py, beyond the paper (issue 21): can the wobbling mass alone "
+             "derive/level_ground.py, beyond the paper: can the wobbling mass alone "
              "keep the walker going on level ground (phi = 0)? Over a period gravity does no "
              "work, so the actuator's work per step must equal the impact loss.", "",
              "Proved exactly (zero remainder on the unit circle, from the record's entries):", ""]

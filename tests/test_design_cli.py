@@ -99,7 +99,7 @@ def test_a_parameter_varied_twice_is_refused(tmp_path, capsys):
 def test_crw_questions_refuses_a_question_that_is_not_one_of_the_five(capsys):
     status, _, err = run(["questions", "6"], capsys)
     assert status == 2
-    assert "'6': must be a question of issue 14, 1 to 5" in err
+    assert "'6': must be a design question, 1 to 5" in err
 
 
 def test_crw_report_refuses_missing_answers_in_one_line(tmp_path, capsys):

@@ -175,7 +175,7 @@ def _parser():
                     "section (default: questions.json beside --doc where it exists; "
                     "without it the design section is left out, and the report says so)")
 
-    qu = sub.add_parser("questions", help="answer the design questions of issue 14",
+    qu = sub.add_parser("questions", help="answer the five design questions",
                         parents=[_common()],
                         description="Each question (crw_sym.design.questions) answered by the "
                         "optimiser and the Pareto front with fixed settings; the tables "

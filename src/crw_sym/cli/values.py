@@ -47,7 +47,7 @@ def question(text):
     """The number of a design question, 1 to 5."""
     value = int(text)
     if not 1 <= value <= 5:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a question of issue 14, 1 to 5")
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a design question, 1 to 5")
     return value
 
 

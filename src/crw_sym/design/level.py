@@ -1,5 +1,5 @@
 """Level ground (phi = 0): the bound on whether the wobbling mass alone can keep the walker
-going, as numbers, without sympy (issue 21).
+going, as numbers, without sympy (beyond the paper).
 
 derive/level_ground.py derives the bound and proves its pieces; generated/DERIVATION.md
 ("Level ground") states it with its assumptions (a period-one gait walking forward with

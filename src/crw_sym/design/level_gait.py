@@ -1,4 +1,4 @@
-"""A gait of Table 1's walker on level ground (phi = 0) under the Fourier drive (issue 21).
+"""A gait of Table 1's walker on level ground (phi = 0) under the Fourier drive.
 
 derive/level_ground.py bounds the energy the wobbling mass can return in a step against the
 least impact loss of a step that vaults mid-stance; for Table 1's walker with a 0.06 m rail

@@ -1,4 +1,4 @@
-"""The design method the paper aims for (issue 14): the wobbling mass's parameters that
+"""The design method the paper aims for: the wobbling mass's parameters that
 make the best gait, under the machine's limits.
 
 ``optimize`` finds the gait (orbits.find_gait) over a coarse brute-force grid of the

@@ -1,4 +1,4 @@
-"""The questions of issue 14, each answered by optimizer.optimize or front.pareto with fixed
+"""The five design questions, each answered by optimizer.optimize or front.pareto with fixed
 settings (the constants below), as a small table (a list of dicts); crw_sym.design.answers saves
 them and renders them as markdown for docs/results.md.
 

@@ -59,7 +59,7 @@ PARAMETERS: tuple[str, ...] = _fields_of(kernel.SENSITIVITY_PARAMETERS)
 #: drive does not read has zero gradients.
 DRIVE_PARAMETERS: dict[str, tuple[str, ...]] = {
     drive: _fields_of(names) for drive, names in kernel.SENSITIVITY_READS.items()}
-#: The per-gait quantities with gradients (the shared definitions of issue 14).
+#: The per-gait quantities with gradients (the shared definitions).
 QUANTITIES = ("speed", "period", "work", "work_positive", "work_absolute", "mean_power",
               "cost_of_transport", "specific_resistance", "total_cost_of_transport",
               "u_peak", "lambda2_min", "L_c_min", "L_c_max")
