@@ -141,3 +141,30 @@ def test_read_sweep_without_pandas_says_how_to_get_it(store_path, monkeypatch):
     with pytest.raises(ImportError, match=r"pip install 'crw-sym\[pandas\]', or pass "
                                           "as_frame=False"):
         read_sweep(store_path)
+
+
+def test_a_new_store_appears_whole_never_as_an_empty_file(tmp_path, monkeypatch):
+    """A reader polling for a sweep's store (as `crw export` beside a running sweep does)
+    finds either no store or one with its schema and identity: never the empty file the
+    store is while its schema is written, which it would refuse as "not a crw store". A
+    writer killed before the store appeared leaves a temporary file the next one removes."""
+    path = tmp_path / "A.sqlite"
+    identity = {"test": True, "varied": "f_c"}
+    seen = []
+    real = Store._check_or_create
+
+    def spy(self, *args):
+        if path.exists():
+            with Store(path) as reader:             # what a reader finds at this moment
+                seen.append(reader.identity)
+        else:
+            seen.append(None)
+        return real(self, *args)
+
+    monkeypatch.setattr(Store, "_check_or_create", spy)
+    leftover = tmp_path / ".A.999999999.abc_1.tmp.sqlite"     # a dead writer's
+    leftover.write_bytes(b"")
+    Store(path, identity, "v").close()
+    assert seen[0] is None and seen[1:] == [identity]
+    assert not leftover.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["A.sqlite"]

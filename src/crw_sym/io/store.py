@@ -27,13 +27,14 @@ import hashlib
 import json
 import os
 import sqlite3
+import tempfile
 from pathlib import Path
 from urllib.parse import quote
 
 from ..core.descriptors import STEP_FIELDS
 from ..core.kernel import CODE_VERSION
 from ..core.schema import OPTIONAL_FIELDS, POINT_FIELDS, RUN_FIELDS
-from ..util import locks
+from ..util import files, locks
 from ..util.version import VERSION as __version__
 
 #: The layout of the tables, raised whenever their columns change (2: psi named by its
@@ -139,6 +140,7 @@ class Store:
         self._varied = identity["varied"]
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._guard(lambda: self._create_whole(identity, code_version), "cannot be written")
             self._lock = open(self.path, "ab")     # noqa: SIM115 - held while the store is open
         except OSError as e:
             raise StoreError(f"store = {str(self.path)!r}: cannot be opened for writing ({e})") \
@@ -154,6 +156,36 @@ class Store:
         except BaseException:
             self.close()
             raise
+
+    def _create_whole(self, identity, code_version):
+        """Make a new store appear whole: its schema and meta are written under a temporary
+        name (util.files's, so a writer killed meanwhile leaves a file the next output into
+        the folder removes) and linked into place, so that no reader ever finds the empty
+        file a store is while its schema is being written. Another writer that links
+        first wins; this one then opens its store as an existing one."""
+        if self.path.exists():
+            return
+        files.clean(self.path.parent)
+        fd, name = tempfile.mkstemp(prefix=f".{self.path.stem}.{os.getpid()}.",
+                                    suffix=".tmp.sqlite", dir=self.path.parent)
+        os.close(fd)
+        tmp = Path(name)
+        try:
+            self._db = sqlite3.connect(tmp, isolation_level=None)
+            try:
+                self._check_or_create(identity, code_version)
+            finally:
+                self._db.close()
+                self._db = None
+            try:
+                os.link(tmp, self.path)
+            except FileExistsError:
+                pass
+            except OSError:                 # a file system without hard links
+                if not self.path.exists():
+                    os.replace(tmp, self.path)
+        finally:
+            tmp.unlink(missing_ok=True)
 
     def _guard(self, action, what):
         """``action()``, its SQLite errors as a StoreError saying ``what`` failed (text
