@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from crw_sym import Params, read_sweep
+from crw_sym.core import quantities
 from crw_sym.core.descriptors import STEP_FIELDS
 from crw_sym.io import export
-from crw_sym.io.export import UNITS, sidecar_path, write_csv
+from crw_sym.io.export import sidecar_path, write_csv
 from crw_sym.io.store import STORE_VERSION, Store
 from crw_sym.sweep.engine import run_sweep
 from crw_sym.sweep.procedures import procedure
@@ -108,9 +109,14 @@ def test_beside_every_csv_a_sidecar_gives_units_parameters_version_and_command(s
 
 
 def test_every_column_a_csv_can_have_has_a_unit():
+    """Each column's unit and type are core.quantities': every parameter, run column and
+    step descriptor has them; the step's index k is an integer without a unit (the
+    spring's stiffness k [N/m] is a parameter of another name space)."""
     names = [f.name for f in fields(Params)] + list(export.RUN_COLUMNS) + ["k", *STEP_FIELDS]
-    assert set(names) <= set(UNITS)
-    assert {kind for _, kind in UNITS.values()} == {"real", "integer", "text"}
+    kinds = {quantities.kind(name) for name in names}
+    assert all(isinstance(quantities.unit(name), str) for name in names)
+    assert kinds == {"real", "integer", "text"}
+    assert (quantities.unit("k"), quantities.kind("k")) == ("", "integer")
 
 
 def test_read_sweep_is_the_csv_as_a_structured_array(store_path, tmp_path):

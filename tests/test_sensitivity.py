@@ -410,8 +410,8 @@ def test_the_structure_the_sensitivities_rely_on_is_proved_exactly():
 def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
     """The 1:1 gait is also the 2:2 gait through the same z*: over its two steps (an
     intermediate impact's saltation, extrema in the second step) dz*/dp, speed, cost of
-    transport, specific resistance, mean power and the extrema are the same, the period
-    and the works twice the 1:1 gait's, to 1e-7."""
+    transport, specific resistance, mean power and the extrema are the same, the period,
+    the distance and the works twice the 1:1 gait's, to 1e-7."""
     twice = find_gait(gait_1to1.params, n=2, m=2, seed=gait_1to1.z, tol=1e-13)
     one, two = gait_sensitivity(gait_1to1), gait_sensitivity(twice)
     assert any(e.step == 1 for e in two.extrema.values())
@@ -420,7 +420,8 @@ def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
     scale = np.abs(gait_1to1.z)[:, None] / values
     assert np.all(np.abs(two.dz_dp - one.dz_dp) <= 1e-7 * np.maximum(np.abs(one.dz_dp), scale))
     for q in QUANTITIES:
-        k = 2.0 if q in ("period", "work", "work_positive", "work_absolute") else 1.0
+        k = 2.0 if q in ("period", "distance", "work", "work_positive", "work_absolute",
+                         "gravity_work", "impact_loss") else 1.0
         assert two.values[q] == pytest.approx(k * one.values[q], rel=1e-9, abs=1e-12), q
         size = abs(two.values[q]) / values
         error = np.abs(two.gradients[q] - k * one.gradients[q])

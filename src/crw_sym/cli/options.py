@@ -8,29 +8,29 @@ of the grids the options ask for are held against checks.limit("points").
 """
 import math
 
+from ..design.problem import unit
 from ..util import checks, files
 
 #: Real options (argparse dest): (low, high, unit, low end excluded). Any real option
-#: not named here must be finite.
+#: not named here must be finite. A limit of the design's constraints has the unit of
+#: the quantity it bounds (design.problem.unit).
 REAL = {
     "transient": (0.0, math.inf, "s", False),
     "t_end": (0.0, math.inf, "s", True),
     "step": (0.0, math.inf, "", True),
     "connect_timeout": (0.0, math.inf, "s", True),
-    "rho": (0.0, math.inf, "", True),
-    "u_max": (0.0, math.inf, "N", True),
-    "rail": (0.0, math.inf, "m", True),
-    "speed_min": (0.0, math.inf, "m/s", False),
-    "cost_max": (0.0, math.inf, "", True),
+    **{limit: (0.0, math.inf, unit(limit), low_open)
+       for limit, low_open in (("rho", True), ("u_max", True), ("rail", True),
+                               ("speed_min", False), ("cost_max", True))},
     "shown": (0.0, math.inf, "s", True),
     "speed": (0.0, math.inf, "", True),
 }
 
 #: Options given as LO HI (argparse dest): (low, high, unit, low end excluded); HI must
-#: exceed LO.
+#: exceed LO. --f-c-range spans f_c, in its unit.
 RANGES = {
     "range": (-math.inf, math.inf, "", False),
-    "f_c_range": (0.0, 100.0, "Hz", False),
+    "f_c_range": (0.0, 100.0, unit("f_c"), False),
     "theta1_d": (0.0, math.inf, "rad/s", True),
 }
 

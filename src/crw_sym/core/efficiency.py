@@ -6,20 +6,17 @@ energy balance of derive/energy.py).
 Per step (impact to impact) the kernel integrates the actuator's power P = u L_c-dot on
 the wobbling mass: ``work`` = integral of P, ``work_positive`` of max(P, 0),
 ``work_absolute`` of |P| [J]; ``gravity_work`` is gravity's work over the flow and
-``impact_loss`` the kinetic energy the impact takes [J]. Over n steps of step length
-2 L sin(alpha) taking T seconds, with M = m_w + m_c:
-
-* ``mean_power`` = work_absolute / T [W];
-* ``cost_of_transport`` = work_positive / (M g d), d = n 2 L sin(alpha);
-* ``specific_resistance`` = mean_power / (M g v) = work_absolute / (M g d), v = d / T;
-* ``total_cost_of_transport`` = (gravity_work + work_positive) / (M g d): what the walk
-  costs with gravity's share, to compare passive and active drives.
+``impact_loss`` the kinetic energy the impact takes [J]. Their sums over n steps, the
+steps' duration T and distance d = n 2 L sin(alpha) are the bases of core.quantities,
+whose formulas make the rest (speed, mean power, cost of transport, specific resistance,
+total cost of transport).
 """
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..util.reprs import brief_repr
+from . import quantities
 from .descriptors import step_length
 from .params import Params
 from .simulate import Run
@@ -96,19 +93,16 @@ def of_steps(params: Params, steps: np.ndarray) -> Efficiency:
     if np.isnan(steps["work"]).any():
         raise ValueError("the steps' efficiency was not tallied: simulate(..., efficiency=True)")
     n = len(steps)
-    T = float(np.sum(steps["t_impact"] - steps["t_start"]))
-    d = n * step_length(params)
-    weight = (params.m_w + params.m_c) * params.g
     sums = {name: float(np.sum(steps[name])) for name in
             ("work", "work_positive", "work_absolute", "gravity_work", "impact_loss")}
-    return Efficiency(
-        n_steps=n, period=T, distance=d, speed=d / T, **sums,
-        mean_power=sums["work_absolute"] / T,
-        cost_of_transport=sums["work_positive"] / (weight * d),
-        specific_resistance=sums["work_absolute"] / (weight * d),
-        total_cost_of_transport=(sums["gravity_work"] + sums["work_positive"]) / (weight * d),
-        u_peak=float(np.max(steps["u_peak"])), lambda2_min=float(np.min(steps["lambda2_min"])),
-        L_c_min=float(np.min(steps["L_c_min"])), L_c_max=float(np.max(steps["L_c_max"])))
+    bases = {**sums, "period": float(np.sum(steps["t_impact"] - steps["t_start"])),
+             "distance": n * step_length(params), "m_w": params.m_w, "m_c": params.m_c,
+             "g": params.g,
+             "u_peak": float(np.max(steps["u_peak"])),
+             "lambda2_min": float(np.min(steps["lambda2_min"])),
+             "L_c_min": float(np.min(steps["L_c_min"])), "L_c_max": float(np.max(steps["L_c_max"]))}
+    values, _ = quantities.formed(bases)
+    return Efficiency(n_steps=n, **{name: values[name] for name in quantities.GAIT})
 
 
 def steps_efficiency(run: Run) -> Efficiency:

@@ -16,7 +16,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..core.simulate import simulate
-from .problem import OBJECTIVES, Problem
+from .problem import Problem
 
 #: The probes beyond the optimum, in the problem's scaled variables (design.BOX_MIN, the
 #: trust region's least size, and larger).
@@ -30,8 +30,7 @@ def direction(prob: Problem, point) -> np.ndarray:
     """The objective's improving direction in the scaled variables, the components that
     would leave the bounds removed; unit length (zero if none is left)."""
     span = prob.unscaled(np.ones(len(prob.names))) - prob.unscaled(np.zeros(len(prob.names)))
-    sense = 1.0 if OBJECTIVES[prob.objective][0] == "maximise" else -1.0
-    d = sense * point.gradients[prob.objective] * span
+    d = -prob.sense * point.gradients[prob.objective] * span
     s = prob.scaled(point.x)
     d[((s <= 0.0) & (d < 0)) | ((s >= 1.0) & (d > 0))] = 0.0
     size = float(np.linalg.norm(d))

@@ -11,21 +11,20 @@ import json
 import shlex
 import sys
 
+from ..core import quantities
 from ..core.params import RANGES
 from ..io import jsonable
 from ..io.export import _cell, sidecar_path
 from ..util.files import atomic_output
 from . import edge, kkt
-from .front import COLUMNS
-from .problem import OBJECTIVES
+from .problem import unit
 
-#: The quantities of a gait in the CSV of ``crw optimize``, and their units.
-QUANTITIES = {"speed": "m/s", "period": "s", "cost_of_transport": "",
-              "specific_resistance": "", "total_cost_of_transport": "", "mean_power": "W",
-              "work_positive": "J", "work_absolute": "J", "u_peak": "N", "lambda2_min": "N",
-              "L_c_min": "m", "L_c_max": "m", "multiplier": ""}
+#: The quantities of a gait in the CSV of ``crw optimize`` (units: core.quantities).
+QUANTITIES = ("speed", "period", "cost_of_transport", "specific_resistance",
+              "total_cost_of_transport", "mean_power", "work_positive", "work_absolute",
+              "u_peak", "lambda2_min", "L_c_min", "L_c_max", "multiplier")
 
-#: The columns that are not real numbers, and their type.
+#: The columns that are not quantities (no unit), and their type.
 TYPES = {"kind": "text", "found": "integer", "feasible": "integer"}
 
 
@@ -34,8 +33,8 @@ def optimum_document(o) -> dict:
     the active ones with their multipliers and units, the reach, the local optima."""
     prob = o.problem
     return {
-        "objective": o.objective, "sense": OBJECTIVES[o.objective][0],
-        "unit": OBJECTIVES[o.objective][1], "value": o.value, "x": o.x,
+        "objective": o.objective, "sense": quantities.sense(o.objective),
+        "unit": unit(o.objective), "value": o.value, "x": o.x,
         "bounds": dict(prob.bounds), "limits": prob.constraints.record(),
         "params": o.params.record(), "gait": {"spec": list(prob.gait), **jsonable.gait(o.gait)},
         "efficiency": {name: getattr(o.efficiency, name)
@@ -63,15 +62,16 @@ def write_json(path, document) -> None:
         tmp.write_text(jsonable.dumps(document) + "\n")
 
 
-def write_table(path, header, units, rows, fixed, command=None) -> int:
+def write_table(path, header, rows, fixed, command=None) -> int:
     """The CSV at ``path`` (cells as crw_sym.io.export writes them) and its sidecar: each
-    column's unit and type, the ``fixed`` settings and the command. Returns the rows."""
+    column's unit (problem.unit; none for TYPES') and type, the ``fixed`` settings and the
+    command. Returns the rows."""
     with atomic_output(path, name="csv") as tmp, open(tmp, "w", newline="") as f:
         out = csv.writer(f, lineterminator="\n")
         out.writerow(header)
         out.writerows([_cell(v) for v in row] for row in rows)
     sidecar = {"csv": path.name,
-               "columns": [{"name": n, "unit": units[n],
+               "columns": [{"name": n, "unit": "" if n in TYPES else unit(n),
                             "type": TYPES.get(n, "real")} for n in header],
                "fixed": fixed, "command": shlex.join(sys.argv) if command is None else command}
     with atomic_output(sidecar_path(path), name="csv sidecar") as tmp:
@@ -89,8 +89,6 @@ def write_optimum_csv(path, o, command=None) -> int:
     """The coarse search and the optimum of ``o`` as CSV, with its sidecar."""
     names = list(o.grid.names)
     header = ["kind", *names, "found", "feasible", *QUANTITIES]
-    units = {"kind": "", "found": "", "feasible": "", **QUANTITIES,
-             **{n: RANGES[n][2] for n in names}}
     prob = o.problem
     rows = []
     for q in o.grid.points:
@@ -101,15 +99,14 @@ def write_optimum_csv(path, o, command=None) -> int:
     best = {**{k: getattr(o.efficiency, k, None) for k in QUANTITIES},
             "multiplier": float(max(abs(o.gait.multipliers)))}
     rows.append(["optimum", *(o.x[n] for n in names), 1, 1, *(best[k] for k in QUANTITIES)])
-    return write_table(path, header, units, rows, _fixed(prob), command)
+    return write_table(path, header, rows, _fixed(prob), command)
 
 
 def write_front_csv(path, front, command=None) -> int:
     """The Pareto front's table (pareto.Front.table) as CSV, with its sidecar."""
     t = front.table()
     header = list(t.dtype.names)
-    units = {**COLUMNS, **{n: RANGES[n][2] for n in header if n in RANGES}}
-    return write_table(path, header, units, [list(map(float, r)) for r in t],
+    return write_table(path, header, [list(map(float, r)) for r in t],
                        _fixed(front.cheapest.problem), command)
 
 
@@ -122,9 +119,9 @@ def stem(kind: str, objective: str | None, vary) -> str:
 
 def optimum_report(o) -> str:
     """An Optimum in a few lines: the optimum, its costs, what binds and what it buys."""
-    unit = OBJECTIVES[o.objective][1]
     e = o.efficiency
-    lines = [f"{OBJECTIVES[o.objective][0]} {o.objective}: {o.value:.6g} {unit} at "
+    lines = [f"{quantities.sense(o.objective)} {o.objective}: {o.value:.6g} "
+             f"{unit(o.objective)} at "
              + ", ".join(f"{k} = {v:.6g} {RANGES[k][2]}" for k, v in o.x.items()),
              f"gait {':'.join(map(str, o.problem.gait))}: speed {e.speed:.4g} m/s, cost of "
              f"transport {e.cost_of_transport:.4g}, specific resistance "

@@ -22,10 +22,10 @@ from .problem import Constraints, problem
 #: Speeds of the front, cheapest to fastest included, by default.
 N_SPEEDS = 6
 
-#: The columns of Front.table() besides the varied parameters, and their units.
-COLUMNS = {"speed_min": "m/s", "speed": "m/s", "cost_of_transport": "",
-           "specific_resistance": "", "total_cost_of_transport": "", "mean_power": "W",
-           "u_peak": "N", "lambda2_min": "N"}
+#: The columns of Front.table() besides the varied parameters: the least speed asked,
+#: then the quantities of its optimum (units: problem.unit).
+COLUMNS = ("speed_min", "speed", "cost_of_transport", "specific_resistance",
+           "total_cost_of_transport", "mean_power", "u_peak", "lambda2_min")
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class Front:
         """One row per point of the front: COLUMNS and the varied parameters."""
         names = list(self.cheapest.x)
         dtype = [(c, float) for c in [*COLUMNS, *names]]
-        rows = [(v, *(getattr(o.efficiency, c) for c in list(COLUMNS)[1:]),
+        rows = [(v, *(getattr(o.efficiency, c) for c in COLUMNS[1:]),
                  *(o.x[n] for n in names)) for v, o in zip(self.speeds_min, self.optima)]
         return np.array(rows, dtype=dtype)
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..core import quantities as table
 from ..core.efficiency import Efficiency
 from ..core.params import Params
 from ..gait.efficiency import gait_efficiency
@@ -74,8 +75,7 @@ def quantities(gait: Gait, efficiency: Efficiency) -> dict[str, float]:
     out["multiplier"] = float(np.max(np.abs(mu)))
     out["flip_torus"] = float(np.max(np.abs(mu[~_real_positive(mu)]), initial=0.0))
     out["fold_test"] = float(np.real(np.prod(1.0 - mu)))
-    out["travel"] = out["L_c_max"] - out["L_c_min"]
-    return out
+    return table.formed(out)[0]             # the travel
 
 
 def _real_positive(mu: np.ndarray) -> np.ndarray:
@@ -95,7 +95,7 @@ def gradients(gait: Gait, names: tuple[str, ...]) -> tuple[dict[str, np.ndarray]
     others = np.flatnonzero(~_real_positive(mu))
     out["flip_torus"] = modulus[others[0]] if others.size else np.zeros(len(names))
     out["fold_test"] = s.fold_test()[1]
-    out["travel"] = out["L_c_max"] - out["L_c_min"]
+    _, out = table.formed(s.values, out)        # the travel
     return out, np.asarray(s.dz_dp, dtype=float)
 
 

@@ -12,10 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core import quantities
 from ..core.params import RANGES
 from ..util.reprs import brief_repr
 from . import fold
-from .problem import ACTIVE, CONSTRAINTS, OBJECTIVES, Problem
+from .problem import ACTIVE, CONSTRAINTS, Problem
 
 #: A gradient of the objective (per span of the bounds) below FLAT times the objective
 #: is none: the optimum is stationary.
@@ -75,12 +76,12 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
     s = prob.scaled(point.x)
     g = prob.g(point)
     columns, active, units = [], [], {}
-    top = OBJECTIVES[prob.objective][1]
+    top = quantities.unit(prob.objective)
     on_fold = fold.on_fold(prob, point)
     seams = []
     for name in prob.constraints.on():
         if abs(g[name]) / prob.scale(name) <= ACTIVE or name in binding:
-            unit = CONSTRAINTS[name][3]
+            unit = quantities.unit(CONSTRAINTS[name][0])
             column = prob.gradient(name, point) * span
             if on_fold and name != "fold" and fold.singular(prob, point, name):
                 column = fold.tangential(column, fold.normal(prob, point))
@@ -96,8 +97,7 @@ def multipliers(prob: Problem, point, binding: tuple[str, ...] = ()) -> KKT:
                 columns.append(column)
                 active.append(f"bound:{name}:{side}")
                 units[active[-1]] = per(top, RANGES[name][2])
-    sense = -1.0 if OBJECTIVES[prob.objective][0] == "maximise" else 1.0
-    b = sense * point.gradients[prob.objective] * span
+    b = prob.sense * point.gradients[prob.objective] * span
     size = float(np.linalg.norm(b))
     flat = size <= FLAT * abs(prob.value(point.quantities))
     if not columns:

@@ -23,23 +23,40 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from ..core import quantities as table
 from ..core.params import RANGES, Params
 from ..util import checks
 
-#: The objectives: the Efficiency quantity, the sense, its unit.
-OBJECTIVES = {"speed": ("maximise", "m/s"), "cost_of_transport": ("minimise", ""),
-              "specific_resistance": ("minimise", ""),
-              "total_cost_of_transport": ("minimise", "")}
+#: The objectives: the quantities with a sense (core.quantities: their senses and units).
+OBJECTIVES = tuple(name for name, q in table.QUANTITIES.items() if q.sense)
 
 #: The constraints: name -> (quantity, +1 for quantity >= limit or -1 for <=, the limit's
-#: field of Constraints, unit); g = sign (quantity - limit) >= 0.
-CONSTRAINTS = {"stability": ("multiplier", -1, "rho", ""),
-               "fold": ("fold_distance", +1, "fold_margin", "range"),
-               "lambda2": ("lambda2_min", +1, "lambda2_margin", "N"),
-               "force": ("u_peak", -1, "u_max", "N"),
-               "rail": ("travel", -1, "rail", "m"),
-               "speed": ("speed", +1, "speed_min", "m/s"),
-               "cost": ("cost_of_transport", -1, "cost_max", "")}
+#: field of Constraints); g = sign (quantity - limit) >= 0, in the quantity's unit.
+CONSTRAINTS = {"stability": ("multiplier", -1, "rho"),
+               "fold": ("fold_distance", +1, "fold_margin"),
+               "lambda2": ("lambda2_min", +1, "lambda2_margin"),
+               "force": ("u_peak", -1, "u_max"),
+               "rail": ("travel", -1, "rail"),
+               "speed": ("speed", +1, "speed_min"),
+               "cost": ("cost_of_transport", -1, "cost_max")}
+
+
+
+def unit(name: str) -> str:
+    """The unit of a parameter (Params.RANGES: a design varies parameters, and ``k`` is
+    the spring's stiffness, not a step's index), a quantity (core.quantities.unit) or a
+    limit of Constraints: that of the quantity it bounds (speed_min: m/s).
+
+    Raises
+    ------
+    KeyError
+        If ``name`` is none of these.
+    """
+    if name in RANGES:
+        return RANGES[name][2]
+    bounded = {limit: q for q, _, limit in CONSTRAINTS.values()}
+    return table.unit(bounded.get(name, name))
+
 
 #: A scaled constraint within ACTIVE of zero binds (about the trust region's least size,
 #: design.BOX_MIN); a point is feasible down to -FEASIBLE.
@@ -92,7 +109,7 @@ class Constraints:
     def on(self) -> tuple[str, ...]:
         """The constraints in force (CONSTRAINTS): stability, the fold and lambda2
         always, the others when their limit is finite and not zero."""
-        return tuple(name for name, (_, _, limit, _) in CONSTRAINTS.items()
+        return tuple(name for name, (_, _, limit) in CONSTRAINTS.items()
                      if name in ("stability", "fold", "lambda2")
                      or math.isfinite(getattr(self, limit)) and getattr(self, limit) != 0)
 
@@ -147,13 +164,17 @@ class Problem:
     def x_dict(self, x) -> dict[str, float]:
         return {name: float(v) for name, v in zip(self.names, x)}
 
+    @property
+    def sense(self) -> float:
+        """-1 for an objective to maximise (core.quantities.sense), +1 to minimise."""
+        return -1.0 if table.sense(self.objective) == "maximise" else 1.0
+
     def value(self, quantities) -> float:
         return float(quantities[self.objective])
 
     def minimised(self, quantities) -> float:
         """The objective as minimised: -speed, or the cost itself."""
-        sense = -1.0 if OBJECTIVES[self.objective][0] == "maximise" else 1.0
-        return sense * self.value(quantities)
+        return self.sense * self.value(quantities)
 
     def quantity(self, name: str) -> str:
         """The quantity the constraint ``name`` bounds: for the stability with rho >= 1,
@@ -191,7 +212,7 @@ class Problem:
         (quantity - limit) >= 0, in its unit."""
         out = {}
         for name in self.constraints.on():
-            _, sign, limit, _ = CONSTRAINTS[name]
+            _, sign, limit = CONSTRAINTS[name]
             out[name] = sign * (self._value_gradient(name, point)[0]
                                 - getattr(self.constraints, limit))
         return out
@@ -222,9 +243,8 @@ class Problem:
         """The minimised objective over ``size`` (its size at the start, so that SLSQP's
         tolerance is relative) and its gradient in the scaled variables."""
         _, span = self._low_span()
-        sense = -1.0 if OBJECTIVES[self.objective][0] == "maximise" else 1.0
-        return (sense * self.value(point.quantities) / size,
-                sense * point.gradients[self.objective] * span / size)
+        return (self.sense * self.value(point.quantities) / size,
+                self.sense * point.gradients[self.objective] * span / size)
 
     def scaled_constraints(self, point) -> tuple[np.ndarray, np.ndarray]:
         """The constraints in force over their scales, and their Jacobian in the scaled

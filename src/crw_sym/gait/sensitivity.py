@@ -14,9 +14,10 @@ From there:
   on G(y, p) = Q^n(y, p) - y = 0 in y = (L_c, theta1_d, L_c_d) with t = 0, and its free
   period T = t_n with dT/dp from the time row;
 - the works W = int P, W+ = int max(P, 0), W_abs = int |P| of P = u L_c_d over the
-  period, and every per-gait quantity of the shared definitions built from them; the
-  total cost of transport is sin(phi) plus the cost of transport, gravity's work over a
-  period being M g d sin(phi);
+  period, the period, the distance, the masses, g and sin(phi), and from these bases
+  every other per-gait quantity and its gradient by core.quantities' formulas, gravity's
+  work over a period being M g d sin(phi) and the impacts' loss W_g + W
+  (quantities.PERIODIC);
 - the extrema (u_peak, lambda2_min, L_c_min, L_c_max) by the envelope theorem at the
   kernel's located time t* (the step records' t_u_peak, ...): dY/dp = dy/dx(t*)
   dx/dp(t*) + dy/dp, with dx/dp(t*) = dx/dz0 dz*/dp + dx/dp|z0; at an impact (the step's
@@ -32,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from ..core import kernel
+from ..core import kernel, quantities
 from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
@@ -59,10 +60,8 @@ PARAMETERS: tuple[str, ...] = _fields_of(kernel.SENSITIVITY_PARAMETERS)
 #: drive does not read has zero gradients.
 DRIVE_PARAMETERS: dict[str, tuple[str, ...]] = {
     drive: _fields_of(names) for drive, names in kernel.SENSITIVITY_READS.items()}
-#: The per-gait quantities with gradients (the shared definitions).
-QUANTITIES = ("speed", "period", "work", "work_positive", "work_absolute", "mean_power",
-              "cost_of_transport", "specific_resistance", "total_cost_of_transport",
-              "u_peak", "lambda2_min", "L_c_min", "L_c_max")
+#: The per-gait quantities with gradients (core.quantities.GAIT).
+QUANTITIES = quantities.GAIT
 #: The extrema: (the step record's field of its located time, +1 for a maximum or -1 for
 #: a minimum, the kernel's quantity (kernel.drive_derivatives) or None for L_c itself,
 #: |y| if True).
@@ -271,14 +270,6 @@ class Sensitivity:
         return D, np.array([-float(np.trace(adj @ dA[j])) for j in range(len(dA))])
 
 
-def _quotient(values: dict[str, float], grads: dict[str, np.ndarray], top: str,
-              bottom: tuple[str, ...]) -> tuple[float, np.ndarray]:
-    """top / prod(bottom) and its gradient (logarithmic derivative)."""
-    value = values[top] / np.prod([values[b] for b in bottom])
-    grad = value * (grads[top] / values[top] - sum(grads[b] / values[b] for b in bottom))
-    return float(value), grad
-
-
 def _fixed_point(s: Any, gait: Gait, names: tuple[str, ...],
                  C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """dz*/dp (4 x k) and dT/dp (k) by the implicit function theorem. An n:m gait:
@@ -343,31 +334,21 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     dz_dp, dT = _fixed_point(s, gait, names, C)
     total = np.vstack([dz_dp, C])           # d(z0, kernel p)/d(fields), (NC x k)
 
-    values: dict[str, float] = {"period": gait.period}
-    grads: dict[str, np.ndarray] = {"period": dT}
+    # the bases of core.quantities, whose formulas make the rest (over a period:
+    # gravity's work and the impacts' losses too, quantities.PERIODIC)
+    kp = kernel.SENSITIVITY_PARAMETERS
+    values: dict[str, float] = {"period": gait.period, "distance": n * step_length(params),
+                                "m_w": params.m_w, "m_c": params.m_c, "g": params.g,
+                                "sin_phi": np.sin(params.phi)}
+    grads: dict[str, np.ndarray] = {
+        "period": dT,
+        "distance": np.array([values["distance"] / params.L if name == "L" else 0.0
+                              for name in names]),      # linear in L (alpha fixed)
+        **{name: C[kp.index(name)] for name in ("m_w", "m_c", "g")},
+        "sin_phi": np.cos(params.phi) * C[kp.index("phi")]}
     for i, name in enumerate(("work", "work_positive", "work_absolute")):
         values[name] = float(s.works[i])
         grads[name] = s.dworks[i] @ total
-    kp = kernel.SENSITIVITY_PARAMETERS
-    values["distance"] = n * step_length(params)      # linear in L (alpha fixed)
-    grads["distance"] = np.array([values["distance"] / params.L if name == "L" else 0.0
-                                  for name in names])
-    values["weight"] = (params.m_w + params.m_c) * params.g
-    grads["weight"] = params.g * (C[kp.index("m_w")] + C[kp.index("m_c")]) \
-        + (params.m_w + params.m_c) * C[kp.index("g")]
-    values["speed"] = values["distance"] / values["period"]
-    grads["speed"] = values["speed"] * (grads["distance"] / values["distance"]
-                                        - grads["period"] / values["period"])
-    values["mean_power"], grads["mean_power"] = _quotient(values, grads, "work_absolute",
-                                                          ("period",))
-    for name, top in (("cost_of_transport", "work_positive"),
-                      ("specific_resistance", "work_absolute")):
-        values[name], grads[name] = _quotient(values, grads, top, ("weight", "distance"))
-    # Over a period gravity's work is M g d sin(phi): the walker comes back to the same
-    # posture d further down the slope.
-    values["total_cost_of_transport"] = np.sin(params.phi) + values["cost_of_transport"]
-    grads["total_cost_of_transport"] = np.cos(params.phi) * C[kp.index("phi")] \
-        + grads["cost_of_transport"]
 
     x_plus0, t0 = params.state_after_impact(gait.z)
     posture = kernel.guard_derivatives(p)[4 + len(kp):]
@@ -398,6 +379,7 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
         moved = y_x @ dx + y_t * (dt - dt_r)
         values[name] = y
         grads[name] = moved @ total + y_p @ C
+    values, grads = quantities.formed(values, grads, periodic=True)
     gradients = {q: np.asarray(grads[q], dtype=float) for q in QUANTITIES}
     return Sensitivity(gait, names, dz_dp, {q: float(values[q]) for q in QUANTITIES},
                        gradients, extrema, exact_tracking)

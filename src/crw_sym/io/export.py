@@ -14,7 +14,7 @@ a formula (it begins with =, +, -, @, a tab or a carriage return) is prefixed
 with a quote; numbers are never altered. The CSV and its sidecar are published together
 (files.published_together), never over the store they read.
 
-The sidecar holds the unit and type of every column (``columns``), what every run
+The sidecar holds the unit and type of every column (``columns``, core.quantities'), what every run
 of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
 recorded steps and fixed parameters), the ``code_version`` that made the store, whether
 that is another code version than this (``stale``) and the ``command`` that wrote the CSV.
@@ -25,8 +25,8 @@ import shlex
 import sys
 from pathlib import Path
 
-from ..core.descriptors import MID_STANCE, N_PSI, STEP_FIELDS, psi_field
-from ..core.params import LIMITS, RANGES
+from ..core import quantities
+from ..core.descriptors import STEP_FIELDS
 from ..util import files
 from ..util.files import atomic_output, check_output
 
@@ -34,27 +34,6 @@ RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walkin
                "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
                "confirmed_rtol")
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
-
-#: Unit of every column that is not a parameter ("" for a count or a label), and its
-#: type ("real", "integer" or "text"); a parameter's unit is that of Params.RANGES.
-UNITS = {"status": ("", "text"), "t_final": ("s", "real"), "entrainment": ("", "text"),
-         "n": ("", "integer"), "m": ("", "integer"), "k": ("", "integer"),
-         "t_start": ("s", "real"), "t_impact": ("s", "real"), "T": ("s", "real"),
-         "f_w": ("Hz", "real"), "n_tc": ("", "integer"),
-         **{f"t_w_{reading}": ("s", "real") for reading in MID_STANCE},
-         **{psi_field(i + 1, reading): ("rad", "real")
-            for reading in MID_STANCE for i in range(N_PSI)},
-         "speed": ("m/s", "real"), "lambda2_min": ("N", "real"),
-         "rotation": ("steps per forcing period", "real"), "walking_speed": ("m/s", "real"),
-         "lyapunov": ("1/step", "real"), "lyapunov_error": ("1/step", "real"),
-         "gait": ("", "text"), "sensitive": ("", "integer"), "confirmed_outcome": ("", "text"),
-         "confirmed_rtol": ("", "real"), "cost_of_transport": ("", "real"),
-         "specific_resistance": ("", "real"), "u_peak": ("N", "real"), "L_c_min": ("m", "real"),
-         "L_c_max": ("m", "real"),
-         "legs": ("", "integer"), "drive": ("", "text"),
-         **{name: (unit, "real") for name, unit in LIMITS.items()},
-         **{name: (r[2], "real") for name, r in RANGES.items()}}
-
 
 def _cell(value):
     if value is None:
@@ -119,8 +98,8 @@ def write_csv(store, path, command: str | None = None) -> int:
         check_output(target, [store.path], name=name)
     header, rows = table(store)
     sidecar = {"csv": Path(path).name,
-               "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
-                           for name in header],
+               "columns": [{"name": name, "unit": quantities.unit(name),
+                            "type": quantities.kind(name)} for name in header],
                "fixed": store.identity, "code_version": store.code_version,
                "stale": store.stale,
                "command": shlex.join(sys.argv) if command is None else command}

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core import quantities
 from ..core.descriptors import PSI_READING, STEP_FIELDS, describe
 from ..core.params import Params
 from ..core.schema import Z_NAMES
@@ -210,7 +211,7 @@ def write_result_csv(saved: Saved, source, path, command: str) -> int:
     sidecar = {"csv": Path(path).name, "kind": saved.kind, "code_version": saved.code_version,
                "stale": saved.code_version != STORE_VERSION,
                "params": saved.params.record(), "settings": saved.settings, "command": command,
-               "columns": [{"name": n, "unit": export.UNITS.get(n, ("",))[0]} for n in header]}
+               "columns": [{"name": n, "unit": quantities.unit(n, "")} for n in header]}
     export.write_pair(path, header, rows, sidecar)
     return len(rows)
 

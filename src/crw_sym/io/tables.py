@@ -7,14 +7,15 @@ missing: float64 with NaN in the array, pandas' nullable Int64 in the DataFrame.
 """
 import numpy as np
 
-from .export import UNITS, table
+from ..core import quantities
+from .export import table
 
 #: Integer columns that a run failed during the transient leaves empty.
 STEP_INTEGERS = ("k", "n_tc")
 
 
 def _dtype(name):
-    kind = UNITS[name][1]
+    kind = quantities.kind(name)
     if kind == "text":
         return object
     return np.int64 if kind == "integer" and name not in STEP_INTEGERS else np.float64
@@ -35,7 +36,7 @@ def read_sweep(path, as_frame: bool = True):
     Returns
     -------
     pandas.DataFrame or numpy.ndarray
-        The columns' units are those of crw_sym.io.export.UNITS (and the CSV's sidecar).
+        The columns' units are those of crw_sym.core.quantities (and the CSV's sidecar).
 
     Raises
     ------

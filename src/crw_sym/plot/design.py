@@ -5,10 +5,10 @@ Each function writes ``path`` (and its PDF with ``pdf``) through drawing.save an
 the figure."""
 import numpy as np
 
+from ..core import quantities
 from ..core.params import RANGES
 from ..core.simulate import simulate
 from ..design import edge
-from ..design.problem import OBJECTIVES
 from .drawing import legend_below, new_figure, save
 
 #: The time series of the optimal gait: sample column, axis label.
@@ -98,7 +98,7 @@ def optimum_figure(optimum, path=None, *, pdf=False, fig=None):
     legend_below(fig, [search], ncol=4)
     x = ", ".join(f"{k} = {v:.4g} {RANGES[k][2]}".rstrip() for k, v in optimum.x.items())
     binds = [*optimum.active, *[edge.describe(optimum.edge)] * optimum.at_edge]
-    unit = OBJECTIVES[optimum.objective][1]
+    unit = quantities.unit(optimum.objective)
     fig.suptitle(f"{optimum.objective.replace('_', ' ')} = {optimum.value:.4g} {unit}".rstrip()
                  + f" at {x}; binds: {', '.join(binds) or 'none'}")
     if path is not None:
