@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from crw_sym.core import kernel
+from crw_sym.core.descriptors import step_length
 from crw_sym.core.params import Params
 from crw_sym.plot import animate, schematic
 
@@ -34,7 +35,7 @@ def test_both_stance_tips_lie_on_the_slope_and_the_landing_leg_touches_it_at_the
     at = _at(p, p.phi + p.alpha, 0.0)
     assert np.dot(at["fore tip"], normal) == pytest.approx(0, abs=1e-15)
     assert np.dot(at["landing tip"], normal) == pytest.approx(0, abs=1e-15)
-    assert np.dot(at["landing tip"], down) == pytest.approx(schematic.step_length(p))
+    assert np.dot(at["landing tip"], down) == pytest.approx(step_length(p))
     assert np.dot(_at(p, p.phi, 0.0)["landing tip"], normal) > 0     # in the air mid-stance
 
 
@@ -56,7 +57,7 @@ def test_a_film_has_one_frame_per_step_of_film_time_and_the_tip_moves_one_chord_
     f = animate.frames(p, 1.0, 1.0, fps=8, speed=0.5)
     assert len(f.t) == 16
     impacts = np.searchsorted(simulate_impacts(p, 1.0), f.t, side="right")
-    assert np.allclose(np.linalg.norm(f.origin, axis=1), impacts * schematic.step_length(p))
+    assert np.allclose(np.linalg.norm(f.origin, axis=1), impacts * step_length(p))
     files = animate.animate(p, 0.5, tmp_path, fps=8, dpi=30, snapshots=2, mp4=False)
     assert [x.name for x in files] == ["walker.gif", "walker_strip.png"]
     with Image.open(tmp_path / "walker.gif") as im:

@@ -10,11 +10,12 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
+from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
 from ..util.files import atomic_output
 from .drawing import new_figure, save
-from .schematic import Walker, draw_slope, slope_direction, step_length
+from .schematic import Walker, draw_slope, slope_direction
 
 #: The time step of the lambda2 trace [s].
 TRACE_DT = 2e-3

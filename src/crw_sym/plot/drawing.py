@@ -28,6 +28,14 @@ def legend_below(fig, axes, ncol=4):
                    fontsize=8, frameon=False)
 
 
+def drawn(fig, path=None, pdf=False):
+    """``fig``, saved first (``save``) when a ``path`` is given: what a figure function
+    returns."""
+    if path is not None:
+        save(fig, path, pdf)
+    return fig
+
+
 def save(fig, path, pdf=False):
     """``fig`` as PNG at DPI to ``path`` and, with ``pdf``, as PDF beside it; returns the
     paths written."""

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ..core.descriptors import PSI_READING, PSI_WINDOW, psi_field
-from .drawing import legend_below, new_figure, save
+from .drawing import drawn, legend_below, new_figure
 
 LABEL = {"f_c": r"$f_c$ [Hz]", "phi": r"$\phi$ [rad]", "A_m": r"$A_m$ [m]", "m_c": r"$m_c$ [kg]"}
 PANELS = "abcdefghijklmnopqrstuvwxyz"
@@ -60,7 +60,7 @@ def _finish(fig, axes, runs, path, pdf):
         lo, hi = min(values), max(values)
         axes[0].set_xlim(lo - 0.01 * (hi - lo), hi + 0.01 * (hi - lo))
     legend_below(fig, axes)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def _masses(runs):
@@ -285,7 +285,7 @@ def bifurcation(branches, base, path=None, *, sweep=None, title, pdf=False, fig=
     axes[-1].set_xlabel(LABEL.get(branches[0].parameter, branches[0].parameter))
     fig.suptitle(title)
     legend_below(fig, axes, ncol=3)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def _axes(ax, width, height):
@@ -295,12 +295,6 @@ def _axes(ax, width, height):
         return ax.figure, ax
     fig = new_figure(width, height)
     return fig, fig.subplots()
-
-
-def _written(fig, path, pdf):
-    if path is not None:
-        save(fig, path, pdf)
-    return fig
 
 
 def _categorical(ax, labels, x, y):
@@ -330,7 +324,7 @@ def basin_map(basin, path=None, *, title, pdf=False, ax=None):
     ax.set_xlabel(r"forcing phase $2\pi f_c t_0$ at the first impact [rad]")
     ax.set_ylabel(r"$\dot\theta_1(0)$ [rad/s]")
     fig.suptitle(title)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def tongue_map(curves, labels, f_c, q, second, path=None, *, title, pdf=False, ax=None):
@@ -347,7 +341,7 @@ def tongue_map(curves, labels, f_c, q, second, path=None, *, title, pdf=False, a
     ax.set_xlabel(LABEL["f_c"])
     ax.set_ylabel(LABEL.get(second, second))
     fig.suptitle(title)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def hysteresis_map(up, down, parameter, path=None, *, title, pdf=False, ax=None):
@@ -364,4 +358,4 @@ def hysteresis_map(up, down, parameter, path=None, *, title, pdf=False, ax=None)
     ax.grid(alpha=0.3)
     legend_below(fig, [ax], ncol=2)
     fig.suptitle(title)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)

@@ -11,7 +11,7 @@ from ..core.descriptors import PSI_READING
 from ..core.params import PROTOTYPE, Params
 from ..sweep import model_series
 from . import redraw
-from .drawing import legend_below, new_figure, save
+from .drawing import drawn, legend_below, new_figure
 
 PANELS = "abcdefghijklmnopqrstuvwxyz"
 
@@ -32,12 +32,6 @@ def setting(params, *, shown=("f_c", "m_c")):
              for f in dataclasses.fields(params)
              if f.name not in shown and getattr(params, f.name) != getattr(table_1, f.name)]
     return ", ".join(words + ["Table 1" + (" with " + ", ".join(other) if other else "")])
-
-
-def _written(fig, path, pdf):
-    if path is not None:
-        save(fig, path, pdf)
-    return fig
 
 
 def fig2(table, path=None, *, pdf=False, fig=None):
@@ -67,7 +61,7 @@ def fig2(table, path=None, *, pdf=False, fig=None):
     legend_below(fig, [a2], ncol=6)
     fig.suptitle(r"Fig 2: Eq (22), the ratio of angular velocities at impact "
                  r"(white: $\alpha = \pi/8$)")
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 #: Figs 3 and 4's panels (a)-(f): model_series.SERIES with their axis labels.
@@ -87,7 +81,7 @@ def time_series(table, params, path=None, *, number, pdf=False, fig=None):
         _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"Fig {number}: from Eq (27)'s start, {setting(params)}")
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def fig5(table, runs, params=model_series.TABLE_1, path=None, *, pdf=False, fig=None):
@@ -106,7 +100,7 @@ def fig5(table, runs, params=model_series.TABLE_1, path=None, *, pdf=False, fig=
         _letter(ax, i)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"Fig 5: three consecutive values of $f_c$; {setting(params, shown=('m_c',))}")
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 #: Fig 8's mid-stance, in the reading of Fig 7 (descriptors.PSI_READING).
@@ -144,7 +138,7 @@ def fig8(table, marks, params=None, path=None, *, pdf=False, fig=None):
     fig.suptitle(f"Fig 8: one steady step, T = {when['T']:.4f} s\n"
                  f"{setting(p, shown=('f_c', 'm_c', 'phi'))}")
     legend_below(fig, [a1, a2], ncol=3)
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def note_figure(text, path=None, *, pdf=False):
@@ -153,7 +147,7 @@ def note_figure(text, path=None, *, pdf=False):
     ax = fig.add_subplot()
     ax.text(0.5, 0.5, text, ha="center", va="center", wrap=True)
     ax.set_axis_off()
-    return _written(fig, path, pdf)
+    return drawn(fig, path, pdf)
 
 
 def draw_model_figures(out, pdf=False, base=model_series.TABLE_1):

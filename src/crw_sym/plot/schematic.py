@@ -16,12 +16,6 @@ def slope_direction(params):
     return np.array([math.cos(params.phi), -math.sin(params.phi)])
 
 
-def step_length(params):
-    """How far the stance tip moves down the slope at each impact: the chord between two
-    adjacent leg tips, 2 L sin(alpha) [m]."""
-    return 2 * params.L * math.sin(params.alpha)
-
-
 def rail_half_length(params):
     """Half the rail drawn: L_rail / 2, or twice the stroke A_m where the rail has no
     end stops (L_rail = inf)."""
