@@ -3,7 +3,7 @@
 same gradient of every quantity of a gait, the gradient also that of central differences
 of the tally over re-solved gaits; no other module keeps a table of units."""
 import ast
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -11,8 +11,9 @@ import pytest
 
 from crw_sym import Params, find_gait, gait_efficiency, gait_sensitivity, simulate
 from crw_sym.core import quantities
-from crw_sym.core.efficiency import steps_efficiency
+from crw_sym.core.efficiency import Efficiency, steps_efficiency
 from crw_sym.design import problem
+from crw_sym.gait.sensitivity import QUANTITIES
 
 SOURCE = Path(__file__).resolve().parent.parent / "src" / "crw_sym"
 
@@ -157,3 +158,8 @@ def test_no_module_but_core_quantities_keeps_a_table_of_quantities_units():
 def test_the_scan_finds_a_table_of_units():
     source = 'OBJECTIVES = {"speed": ("maximise", "m/s")}\nUNITS = {"u_peak": "N"}\n'
     assert [name for name, _ in _unit_tables(ast.parse(source))] == ["speed", "u_peak"]
+
+
+def test_the_efficiency_and_the_sensitivities_give_the_gait_quantities_of_the_table():
+    assert {f.name for f in fields(Efficiency)} == {"n_steps", *quantities.GAIT}
+    assert QUANTITIES == quantities.GAIT

@@ -24,7 +24,8 @@ from .simulate import Run
 
 @dataclass(frozen=True)
 class Efficiency:
-    """The efficiency of n steps (a gait's period, or a run's recorded steps).
+    """The efficiency of n steps (a gait's period, or a run's recorded steps): each field
+    the quantity of its name in core.quantities (quantities.GAIT and n_steps).
 
     Attributes
     ----------

@@ -17,7 +17,7 @@ from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .grid import axes_of, grid_search
 from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
-from .problem import Constraints, problem
+from .problem import Constraints, problem, unit
 
 #: Speeds of the front, cheapest to fastest included, by default.
 N_SPEEDS = 6
@@ -83,7 +83,7 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     if isinstance(speeds, Sequence) and not isinstance(speeds, str):
         n_speeds = len(speeds)
         for k, v in enumerate(speeds[:checks.limit("points")]):
-            checks.real(f"speeds[{k}]", v, 0.0, unit="m/s")
+            checks.real(f"speeds[{k}]", v, 0.0, unit=unit("speed"))
     else:
         n_speeds = checks.integer("speeds", speeds, 2)
     checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
