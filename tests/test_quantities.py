@@ -17,10 +17,12 @@ from crw_sym.gait.sensitivity import QUANTITIES
 
 SOURCE = Path(__file__).resolve().parent.parent / "src" / "crw_sym"
 
-#: A gait of each kind: Table 1's 1:1 gait at f_c = 2.5 Hz, and the spring-damper's
-#: autonomous gait of free period (k = 300 N/m, c = 3 N s/m).
+#: A gait of each kind: Table 1's 1:1 gait at f_c = 2.5 Hz, and the autonomous gaits of
+#: free period of the spring-damper (k = 300 N/m, c = 3 N s/m) and of the phase reset
+#: (f_c = 2.5 Hz, phase_0 = -1).
 GAITS = {"tracking 1:1": (Params(f_c=2.5), 1, 1),
-         "spring-damper": (Params(drive="spring", k=300.0, c=3.0), 1, None)}
+         "spring-damper": (Params(drive="spring", k=300.0, c=3.0), 1, None),
+         "phase reset": (Params(drive="phase_reset", f_c=2.5, phase_0=-1.0), 1, None)}
 
 
 def solved(params, n, m, seed=None):

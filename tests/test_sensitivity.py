@@ -301,7 +301,8 @@ def test_dz_dp_and_every_gradient_of_a_gait_are_central_differences(which, reque
     and the autonomous gaits of the spring-damper (k = 300 N/m, c = 3 N s/m) and of the
     phase reset (f_c = 2.5 Hz, phase_0 = -1): dz*/dp by the implicit function theorem
     (dy*/dp on the 3 x 3 block for an autonomous gait, its t held at 0), and speed, period
-    (dT/dp from the time row when it is free), the works, mean power, cost of transport,
+    (dT/dp from the time row when it is free), the distance, the works, gravity's work,
+    the impacts' loss, mean power, cost of transport,
     specific resistance, total cost of transport, u_peak, lambda2_min, L_c_min, L_c_max,
     for every parameter of the drive, to 1e-6. In the 1:2 gait the wobbling mass reaches
     L_c = A_m at both peaks of L_d within the step, equal to about 1e-12 m: L_c_max may

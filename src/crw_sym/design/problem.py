@@ -41,7 +41,6 @@ CONSTRAINTS = {"stability": ("multiplier", -1, "rho"),
                "cost": ("cost_of_transport", -1, "cost_max")}
 
 
-
 def unit(name: str) -> str:
     """The unit of a parameter (Params.RANGES: a design varies parameters, and ``k`` is
     the spring's stiffness, not a step's index), a quantity (core.quantities.unit) or a
