@@ -18,7 +18,7 @@ from typing import Literal, overload
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..core import kernel
+from ..core import kernel, quantities
 from ..core.descriptors import N_PSI, PSI_READING, psi_field, step_length
 from ..core.params import Params
 from ..core.simulate import drive_mode, simulate
@@ -183,8 +183,9 @@ class Gait:
 
     @property
     def speed(self) -> float:
-        """Mean walking speed, n step lengths per period [m/s]."""
-        return self.n * step_length(self.params) / self.period
+        """Mean walking speed, n step lengths per period [m/s] (core.quantities' speed)."""
+        bases = {"distance": self.n * step_length(self.params), "period": self.period}
+        return quantities.formed(bases)[0]["speed"]
 
     @property
     def stable(self) -> bool:
