@@ -13,11 +13,11 @@ export, front), the command line's options and the CSV sidecars (io.export) read
 units and senses here. A parameter's unit is Params.RANGES' (or LIMITS'); ``unit``
 answers for both.
 
-A formula is a sum of quantities times a product of them over another (Formula). On a periodic
-gait (the walker back in its posture d further down the slope, so that the potential of
-gravity has fallen by M g d sin(phi) and the kinetic energy is what it was, derive/
-energy.py's balance) gravity's work and the impacts' losses follow from the other bases:
-PERIODIC.
+A formula is a sum of quantities times a product of them over another (Formula). On a
+periodic gait (the walker back in its posture d further down the slope, so that the
+potential of gravity has fallen by M g d sin(phi) and the kinetic energy is what it was:
+derive/energy.py's balance) gravity's work and the impacts' losses follow from the other
+bases (PERIODIC).
 """
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -165,7 +165,8 @@ def quantity(name: str) -> Quantity:
         Naming ``name``, if it is not one of QUANTITIES.
     """
     if name not in QUANTITIES:
-        raise KeyError(f"{name!r}: not a quantity; one of {', '.join(QUANTITIES)}")
+        raise KeyError(f"{name!r}: not a quantity (crw_sym.core.quantities.QUANTITIES), "
+                       "nor a parameter")
     return QUANTITIES[name]
 
 
