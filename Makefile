@@ -44,15 +44,19 @@ $(CHROMIUM): $(VENV)/.created
 		echo "chromium not installable here: tests/test_site.py will skip"
 	touch $@
 
+# The tests run on every core (pytest-xdist), a test module's tests on one worker, so that
+# its module-scoped fixtures are computed once. PARALLEL= runs them in this process.
+PARALLEL ?= -n auto --dist loadfile
+
 # Everything: the derivation, the kernel, the workflows, the README, the documentation
 # site in a browser (under 10 minutes on 2 cores).
 test: $(DOCUMENTING) $(CHROMIUM)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(PARALLEL)
 
 # The fast tier: everything but the regeneration of generated/, the long derivation
 # checks and the command-line workflows (under a minute).
 check: $(TESTING)
-	$(BIN)/python -m pytest -q -m "not slow and not workflow"
+	$(BIN)/python -m pytest -q $(PARALLEL) -m "not slow and not workflow"
 
 # ruff over the Python, mypy over the public API's type hints ([tool.mypy] files), the C
 # compiler's warnings as errors over every C file.

@@ -345,8 +345,9 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
             f.write(bytes(b ^ 0xFF for b in chunk))
         try:
             assert read(copy) == good, offset
-        except StoreError as e:
-            assert len(str(e)) <= 200 and str(copy) in str(e)
+        except StoreError as e:       # one line, short but for the file's own name
+            assert "\n" not in str(e) and str(copy) in str(e)
+            assert len(str(e).replace(str(copy), "F")) <= 120, str(e)
 
 
 @pytest.mark.parametrize("argv, words", [

@@ -24,7 +24,7 @@ from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..util.files import OutputError, atomic_output, check_output
 from . import export
-from .store import STORE_VERSION, StoreError, connect_read_only
+from .store import STORE_VERSION, StoreError, connect_read_only, damage
 
 _SQL_TYPE = {"f": "REAL", "i": "INTEGER", "b": "INTEGER", "U": "TEXT", "O": "TEXT"}
 
@@ -165,10 +165,9 @@ def load(path, verify: str = "quick") -> Saved:
         raise StoreError(f"result = {str(path)!r}: cannot be read ({e})") from None
     try:
         pragma = {"quick": "quick_check", "full": "integrity_check"}[verify]
-        found = [r[0] for r in db.execute(f"PRAGMA {pragma}").fetchmany(2)]
-        if found != ["ok"]:
-            raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: "
-                             f"{str(found[0])[:80]})")
+        found = damage(db, pragma)
+        if found:
+            raise StoreError(f"result = {str(path)!r}: is damaged ({pragma}: {found})")
         meta = dict(db.execute("SELECT name, value FROM meta"))
         if not {"kind", "code_version"} <= set(meta):
             raise StoreError(f"result = {str(path)!r}: is not a saved result (its meta names "

@@ -55,6 +55,18 @@ def _column(name, varied):
     return varied if name == "value" else name
 
 
+def damage(db, pragma) -> str:
+    """SQLite's first finding of ``PRAGMA pragma`` (quick_check or integrity_check) on
+    ``db`` as one line of at most 60 characters (its "*** in database main ***" heading
+    left out); empty when the pages are whole."""
+    found = [str(r[0]) for r in db.execute(f"PRAGMA {pragma}").fetchmany(3)]
+    if found == ["ok"]:
+        return ""
+    lines = [line for f in found for line in f.splitlines()
+             if line.strip() and not line.startswith("***")]
+    return " ".join((lines or found)[0].split())[:60]
+
+
 def schema(varied: str) -> str:
     """The store's tables, for a sweep varying the parameter ``varied``."""
     point = ", ".join(_column(f, varied) for f in POINT_FIELDS)
@@ -227,10 +239,9 @@ class Store:
     def _verify(self, pragma):
         """Refuse a store whose pages SQLite finds damaged (``pragma``: quick_check or
         integrity_check)."""
-        found = [r[0] for r in self._db.execute(f"PRAGMA {pragma}").fetchmany(2)]
-        if found != ["ok"]:
-            raise StoreError(f"store = {str(self.path)!r}: is damaged ({pragma}: "
-                             f"{str(found[0])[:80]})")
+        found = damage(self._db, pragma)
+        if found:
+            raise StoreError(f"store = {str(self.path)!r}: is damaged ({pragma}: {found})")
 
     def _tables(self):
         return {r[0] for r in self._db.execute("SELECT name FROM sqlite_master")}
