@@ -22,11 +22,11 @@ def declarations(header):
 SOURCES = (GENERATED / "crw_model.c", C_DIR / "root.c", C_DIR / "dop853.c", C_DIR / "taylor.c",
            C_DIR / "taylor_var.c", C_DIR / "saltation.c", C_DIR / "bernstein.c", C_DIR / "plant.c",
            C_DIR / "stepper.c",
-           C_DIR / "events.c", C_DIR / "tally.c", C_DIR / "hybrid.c", C_DIR / "orbit.c",
-           GENERATED / "crw_sensitivity.c", C_DIR / "sensitivity.c")
+           C_DIR / "events.c", C_DIR / "tally.c", C_DIR / "hybrid.c",
+           GENERATED / "crw_sensitivity.c", C_DIR / "augment.c")
 #: The headers between the kernel and Python, in cffi's cdef.
 PUBLIC = (GENERATED / "crw_model.h", C_DIR / "mode.h", C_DIR / "status.h", C_DIR / "hybrid.h",
-          C_DIR / "orbit.h", GENERATED / "crw_sensitivity.h", C_DIR / "sensitivity.h")
+          GENERATED / "crw_sensitivity.h", C_DIR / "sensitivity.h")
 HASHED = sorted([GENERATED / "expressions.json", *GENERATED.glob("*.[ch]"), *C_DIR.glob("*.[ch]")])
 
 

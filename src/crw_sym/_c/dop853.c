@@ -277,12 +277,17 @@ static void dense_prepare(dop853_t *s)
 
 void dop853_dense(dop853_t *s, double tt, double *y_out)
 {
+    dop853_dense_first(s, tt, s->n, y_out);
+}
+
+void dop853_dense_first(dop853_t *s, double tt, int m, double *y_out)
+{
     if (!s->dense_ready)
         dense_prepare(s);
     const double x = (tt - s->t_old) / s->h_done, x1 = 1.0 - x;
     const double (*r)[DOP853_NMAX] = (const double (*)[DOP853_NMAX])s->rcont;
     /* Nested form of scipy's Dop853DenseOutput (Hairer's CONTD8). */
-    for (int i = 0; i < s->n; ++i)
+    for (int i = 0; i < m; ++i)
         y_out[i] = r[0][i] + x * (r[1][i] + x1 * (r[2][i] + x * (r[3][i] + x1 * (r[4][i]
                    + x * (r[5][i] + x1 * (r[6][i] + x * r[7][i]))))));
 }

@@ -13,7 +13,7 @@
 #define DOP853_H
 
 /* Largest state dimension supported: the 4 states with their 16 variations (the return
- * map), or with the sensitivities in z0 and every parameter and the work (sensitivity.c:
+ * map), or with the sensitivities in z0 and every parameter and the work (augment.h:
  * 5 (1 + CRW_SENS_NC), room for CRW_NS up to 20). */
 #define DOP853_NMAX 128
 
@@ -52,6 +52,9 @@ int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
  * interpolant (as scipy does, only for steps whose dense output is used); if
  * one of them is not finite, the output is NaN. */
 void dop853_dense(dop853_t *s, double tt, double *y_out);
+
+/* The same for the first m components only, into y_out[m]. */
+void dop853_dense_first(dop853_t *s, double tt, int m, double *y_out);
 
 /* Restart after a discontinuous reset of the state: s->t = t, s->y = y,
  * re-evaluate f, keep s->h as the next trial step (re-selected as in

@@ -1,30 +1,37 @@
 /* The hybrid integrator's run: DOP853 over Eq (10) whole (the general path) or the
  * Taylor series of the zero dynamics (the fast path), one integrator step at a time,
  * the events of events.h located in each step and never stepped over; the step
- * records and the samples. See hybrid.h. */
+ * records and the samples. The return map and the sensitivity run are runs of it. See
+ * hybrid.h and sensitivity.h. */
 #include <math.h>
 #include <string.h>
+#include "augment.h"
 #include "crw_model.h"
 #include "events.h"
 #include "hybrid.h"
 #include "mode.h"
 #include "plant.h"
+#include "sensitivity.h"
 #include "status.h"
 #include "stepper.h"
 #include "tally.h"
 
-static const char *const status_names[CRW_N_STATUS] = {
-    [CRW_T_END] = "walking", [CRW_FELL_BACKWARD] = "fell_backward",
-    [CRW_LIFT_OFF] = "lift_off", [CRW_STEP_LIMIT] = "step_limit",
-    [CRW_NONFINITE] = "non_finite", [CRW_UNDERFLOW] = "step_underflow",
-    [CRW_STEP_TIME] = "step_too_long", [CRW_RAIL_LIMIT] = "rail_limit",
-    [CRW_FORCE_LIMIT] = "force_limit",
+const crw_status_text_t crw_status_texts[CRW_N_STATUS] = {
+    [CRW_T_END] = { "walking", "reached t_end walking" },
+    [CRW_FELL_BACKWARD] = { "fell_backward",
+                            "fell backward: theta1 returned to phi - alpha before the next "
+                            "impact" },
+    [CRW_LIFT_OFF] = { "lift_off",
+                       "lifted off: the rear tip's ground reaction lambda2 reached zero" },
+    [CRW_STEP_LIMIT] = { "step_limit", "recorded max_steps steps before t_end" },
+    [CRW_NONFINITE] = { "non_finite", "a non-finite state appeared" },
+    [CRW_UNDERFLOW] = { "step_underflow", "the integrator's step size underflowed" },
+    [CRW_STEP_TIME] = { "step_too_long", "a step lasted longer than the longest allowed" },
+    [CRW_RAIL_LIMIT] = { "rail_limit",
+                         "the wobbling mass reached an end of its rail, |L_c| = L_rail / 2" },
+    [CRW_FORCE_LIMIT] = { "force_limit",
+                          "the control asked for more force than the actuator's u_max" },
 };
-
-const char *crw_status_name(int status)
-{
-    return status >= 0 && status < CRW_N_STATUS ? status_names[status] : NULL;
-}
 
 /* The longest step: L_c_d and lambda2 follow the forcing (period 1/f_c), whose
  * zeros are half a period apart; capping the step at a quarter period keeps two sign
@@ -56,10 +63,15 @@ static int finite4(const double *x)
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(x[3]);
 }
 
-/* One row of samples[]: the state by dense output, and what the figures show. */
+/* One row of samples[]: the state by dense output, and what the figures show; on the
+ * sensitivity run the state and its sensitivities. */
 static void sample(stepper_t *s, plant_t *c, double t, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 };
+    if (c->aug) {
+        crw_aug_sample(s, t, row);
+        return;
+    }
     row[0] = t;
     state_at(s, c, t, row + 1, Ld);
     row[5] = actuator(row + 1, Ld, c);
@@ -86,12 +98,16 @@ static void end_step(crw_step_t *step, double t_i, const double *x, const double
     }
 }
 
-void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step_t *steps,
-             double *samples, double *jac, crw_run_t *run)
+/* crw_run, on the sensitivity run's augmented plant when aug is not NULL. */
+static void run_hybrid(const double *p, const double *x0, const crw_options_t *o,
+                       crw_step_t *steps, double *samples, double *jac, crw_aug_t *aug,
+                       crw_run_t *run)
 {
     long js = 0;
     plant_t ctx;
     plant_init(&ctx, p, o->mode, o->t0, jac != NULL);
+    ctx.aug = aug;
+    const long width = aug ? CRW_SENS_NSAMPLE : CRW_NSAMPLE;
     stepper_t s;
     events_t ev;
     crw_step_t cur;
@@ -118,7 +134,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
         const double t_cut = first >= 0 ? ev.t[first] : t;
         for (; js < o->n_samples && o->t_samples[js] <= t_cut; js++)
             if (o->t_samples[js] >= t_old)
-                sample(&s, &ctx, o->t_samples[js], samples + CRW_NSAMPLE * js);
+                sample(&s, &ctx, o->t_samples[js], samples + width * js);
         /* Markers up to the first terminal event (each kind once per step). */
         for (int k = 0; k < N_EV; k++)
             if (crw_events[k].mark && ev.t[k] <= t_cut)
@@ -145,6 +161,7 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
         }
         double xp[4];
         impact_reset(&s, &ctx, t_cut, x, Ld, jac, xp);
+        if (aug) crw_aug_jump(aug, &s, &ctx, t_cut, x);
         tally_span(&ty, &cur, &s, &ctx, t_cut, x, Ld);     /* x on the guard, just before */
         tally_impact(&ty, &cur, x, xp, &ctx);
         end_step(&cur, t_cut, x, xp, o, steps, run);
@@ -165,4 +182,52 @@ void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step
     run->nfev = s.taylor ? s.tl.nseries : s.d.nfev;
     run->naccept = s.taylor ? s.tl.nsteps : s.d.naccept;
     run->nreject = s.taylor ? 0 : s.d.nreject;
+}
+
+void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step_t *steps,
+             double *samples, double *jac, crw_run_t *run)
+{
+    run_hybrid(p, x0, o, steps, samples, jac, NULL, run);
+}
+
+void crw_return_map(const double *p, int mode, const double *z0, int n, double rtol,
+                    double atol, double t_max_step, int with_jacobian, crw_map_t *out)
+{
+    double theta1[2];
+    crw_impact_posture(p, theta1);
+    const double x0[4] = { theta1[1], z0[0], z0[1], z0[2] };   /* just after an impact */
+    crw_run_t run;
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < 4; i++) out->jac[5 * i] = 1.0;
+    memcpy(out->z, z0, sizeof out->z);
+    const crw_options_t o = { .mode = mode, .t0 = z0[3], .t_end = INFINITY,
+                              .t_record = z0[3], .rtol = rtol, .atol = atol, .max_steps = n,
+                              .t_max_step = t_max_step };
+    run_hybrid(p, x0, &o, NULL, NULL, with_jacobian ? out->jac : NULL, NULL, &run);
+    out->status = run.status == CRW_STEP_LIMIT ? CRW_T_END : run.status;   /* all n made */
+    out->n_done = (int)run.n_steps;
+    if (out->n_done > 0) {
+        out->z[0] = run.last.L_c_impact;       /* continuous across the impact (Eq 21) */
+        out->z[1] = run.last.theta1_d_plus;
+        out->z[2] = run.last.L_c_d_plus;
+        out->z[3] = run.last.t_impact;
+    }
+    out->nfev = run.nfev;
+}
+
+void crw_sensitivity(const double *p, int mode, const double *z0, int n, double rtol,
+                     double atol, double t_max_step, const double *t_samples, long n_samples,
+                     double *samples, double *impacts, double *out, crw_run_t *run)
+{
+    crw_aug_t aug;
+    double x0[4];
+    crw_aug_begin(&aug, p, mode, z0, impacts, x0);
+    /* Every step tallied: the works are the sums of its pieces (augment.h). */
+    const crw_options_t o = { .mode = mode, .t0 = z0[3], .t_end = INFINITY,
+                              .t_record = z0[3], .tally = 1, .rtol = rtol, .atol = atol,
+                              .max_steps = n, .t_max_step = t_max_step,
+                              .t_samples = t_samples, .n_samples = n_samples };
+    run_hybrid(p, x0, &o, NULL, samples, NULL, &aug, run);
+    if (run->status == CRW_STEP_LIMIT) run->status = CRW_T_END;     /* all n made */
+    if (run->n_steps == n) crw_aug_finish(&aug, out);
 }

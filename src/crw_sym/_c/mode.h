@@ -1,4 +1,6 @@
-/* What drives the wobbling mass, and so what each integration path integrates. */
+/* What drives the wobbling mass, and so what each integration path integrates: the one
+ * drive enum of the kernel (the sensitivities' drive table, generated/crw_sensitivity.c,
+ * is indexed by it too). */
 #ifndef CRW_MODE_H
 #define CRW_MODE_H
 
@@ -14,9 +16,10 @@ enum crw_mode {
     CRW_MODE_PHASE_RESET = 4,   /* u of Eqs (24)-(25) tracking L_d = A_m sin(2 pi f_c (t - t_r)
                                    + phase_0), restarted (t_r) at every impact and at the start;
                                    the general path */
-    CRW_MODE_FOURIER = 5        /* u of Eqs (24)-(25) tracking L_d = L_0 + sum_k a_k cos(2 pi k
+    CRW_MODE_FOURIER = 5,       /* u of Eqs (24)-(25) tracking L_d = L_0 + sum_k a_k cos(2 pi k
                                    f_c tau) + b_k sin(2 pi k f_c tau), k = 1..3, tau = t - t_r,
                                    restarted as the phase reset is; the general path */
+    CRW_N_MODES = 6
 };
 
 #endif /* CRW_MODE_H */

@@ -1,6 +1,7 @@
 /* The plant on each integration path; see plant.h. */
 #include <math.h>
 #include <string.h>
+#include "augment.h"
 #include "crw_model.h"
 #include "mode.h"
 #include "plant.h"
@@ -204,6 +205,11 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
         c->t_r = t;
         c->t_m = NAN;
     }
+    if (c->aug) {                               /* the augmented state's next start */
+        memcpy(y, c->aug->y, CRW_AUG_NY * sizeof *y);
+        memcpy(y, x, 4 * sizeof *y);
+        return CRW_AUG_NY;
+    }
     if (c->mode != CRW_MODE_TRACKING_EXACT) {
         memcpy(y, x, 4 * sizeof *y);
         if (!c->variational) return 4;
@@ -228,11 +234,15 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
 }
 
 /* DOP853's right-hand side, on the general path: Eq (10) whole, and the variations
- * when the return map asks for them. */
+ * when the return map asks for them; or the sensitivity run's augmented field. */
 void plant_flow(double t, const double *y, double *dy, void *vc)
 {
     plant_t *c = (plant_t *)vc;
     double x[4], Ld[3];
+    if (c->aug) {
+        crw_aug_flow(c->aug, c, t, y, dy);
+        return;
+    }
     expand(c, t, y, x, Ld);
     flow4(x, Ld, c, dy);
     if (c->variational) variations(x, Ld, c, y + 4, dy + 4);

@@ -26,10 +26,12 @@ typedef struct {
     int variational;                    /* Phi = dx/dx0 too: in y (general path), or tv */
     double f0[4];                       /* x-dot at the step's start, for the saltation */
     taylor_var_t tv;                    /* the fast path's variations (taylor_var.h) */
+    struct crw_aug *aug;                /* the sensitivity run's augmented plant (augment.h),
+                                           or NULL: the general path integrates its y */
 } plant_t;
 
 /* The plant of a run from t0: parameters p, a crw_mode, the variational equations
- * alongside when variational is nonzero. */
+ * alongside when variational is nonzero (aug NULL: set by the sensitivity run). */
 void plant_init(plant_t *c, const double *p, int mode, double t0, int variational);
 
 /* The full state x = (theta1, L_c, theta1_d, L_c_d) at t from the integrator's own y,

@@ -1,4 +1,5 @@
-/* How a run ends. */
+/* How a run ends: the statuses, and the one table of their names and messages (hybrid.c),
+ * which core/kernel.py reads. */
 #ifndef CRW_STATUS_H
 #define CRW_STATUS_H
 
@@ -15,7 +16,8 @@ enum crw_status {
     CRW_N_STATUS = 9
 };
 
-/* The status's name ("walking", "fell_backward", ...), or NULL outside the enum. */
-const char *crw_status_name(int status);
+/* Each status's name ("walking", "fell_backward", ...) and what it means, by its code. */
+typedef struct { const char *name, *message; } crw_status_text_t;
+extern const crw_status_text_t crw_status_texts[CRW_N_STATUS];
 
 #endif /* CRW_STATUS_H */

@@ -54,7 +54,7 @@ int st_step(stepper_t *s, plant_t *c, double t_max)
 void st_dense(stepper_t *s, double tt, double *y)
 {
     if (s->taylor) taylor_dense(&s->tl, tt, y);
-    else dop853_dense(&s->d, tt, y);
+    else dop853_dense_first(&s->d, tt, 4, y);
 }
 
 /* Restart from (t, x) after an impact: the tracking error re-anchored there. */

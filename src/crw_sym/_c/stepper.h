@@ -15,7 +15,9 @@ typedef struct {
 } stepper_t;
 
 /* Start at (t0, x0); one step, never past t_max (0, or 1 for an underflow, 2 for a
- * non-finite state); y at tt within the last step; restart after an impact at
+ * non-finite state); y at tt within the last step (the state's own: theta1 and theta1_d
+ * on the fast path, x on the general one, its variations left out); restart after an
+ * impact at
  * (t, x); the full state and L_d at tt within the last step. */
 void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol);
 int st_step(stepper_t *s, plant_t *c, double t_max);

@@ -1,6 +1,7 @@
 /* The efficiency of each step; see tally.h. */
 #include <math.h>
 #include <string.h>
+#include "augment.h"
 #include "crw_model.h"
 #include "mode.h"
 #include "root.h"
@@ -19,6 +20,10 @@ static const double GL_W[4] = { 0.3626837833783620, 0.3137066458778873, 0.222381
  * to about 1e-12 J and 1e-7 N. */
 #define TOL_ZERO 1e-7
 #define TOL_PEAK 1e-6
+/* On the sensitivity run the derivative of a piece of |P| is D_b - D_a (augment.h), which an
+ * error dt in a zero's time moves by dP/d(z0, p) dt, to first order: the zeros are located
+ * to within Newton's last step there. */
+#define TOL_ZERO_AUGMENTED 1e-13
 /* Beyond its ends' values, the cubic of u's values and rates at the ends of a span h
  * reaches at most 4/27 h times the sum of the rates' sizes; the extremum of u is located
  * only where twice that much could pass the peak so far. */
@@ -109,12 +114,14 @@ static double hermite_zero(double t_a, double t_b, double f_a, double f_b, doubl
     return t_a + s * h;
 }
 
+static double tol_zero(const plant_t *c) { return c->aug ? TOL_ZERO_AUGMENTED : TOL_ZERO; }
+
 /* The zero of L_c-dot in [t_a, t_b] (values g_a, g_b there) and the state x there. */
 static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b, double g_b,
                          double *x)
 {
     if (!s->taylor) {
-        const double t = root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, TOL_ZERO);
+        const double t = root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, tol_zero(a->c));
         memcpy(x, a->x, 4 * sizeof *x);
         return t;
     }
@@ -188,9 +195,11 @@ void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const
 }
 
 /* The integral of P over [a, b], a piece where P keeps its sign (x at b): Gauss-Legendre
- * on the dense output, or on the fast path E(b) - E(a). */
+ * on the dense output, on the fast path E(b) - E(a), or on the sensitivity run the
+ * integrated W's increase, with its derivatives (augment.h). */
 static double piece(tally_t *ty, stepper_t *s, plant_t *c, double a, double b, const double *x)
 {
+    if (c->aug) return crw_aug_piece(c->aug, s, b);
     if (s->taylor) {
         const double E = energy(x, c), W = E - ty->E_mark;
         ty->E_mark = E;
@@ -229,7 +238,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
      * the two pieces it separates share it, so the work still adds up exactly. */
     if ((ty->u < 0.0) != (u_b < 0.0)) {
         const double guess = hermite_zero(ty->t, t_b, ty->u, u_b, ty->u_d, u_d_b);
-        cut[n] = root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, TOL_ZERO);
+        cut[n] = root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, tol_zero(c));
         memcpy(x_cut[n++], a.x, sizeof a.x);
     }
     if ((ty->x[3] < 0.0) != (x[3] < 0.0)) {

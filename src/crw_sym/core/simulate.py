@@ -17,18 +17,9 @@ from .params import Params
 #: Steps per second of simulated time that simulate() makes room for at first.
 STEPS_PER_SECOND = 20
 
-#: What each status of kernel.STATUS means, as Run.message says it.
-MESSAGES = {
-    "walking": "reached t_end walking",
-    "step_limit": "recorded max_steps steps before t_end",
-    "fell_backward": "fell backward: theta1 returned to phi - alpha before the next impact",
-    "lift_off": "lifted off: the rear tip's ground reaction lambda2 reached zero",
-    "non_finite": "a non-finite state appeared",
-    "step_underflow": "the integrator's step size underflowed",
-    "step_too_long": "a step lasted longer than the longest allowed",
-    "rail_limit": "the wobbling mass reached an end of its rail, |L_c| = L_rail / 2",
-    "force_limit": "the control asked for more force than the actuator's u_max",
-}
+#: What each status of kernel.STATUS means, as Run.message says it (the kernel's
+#: crw_status_texts, status.h).
+MESSAGES = kernel.STATUS_MESSAGE
 
 
 @dataclass(frozen=True, repr=False, eq=False)

@@ -3,7 +3,7 @@
 The return map P takes z = (L_c, theta1_d, L_c_d, t) just after an impact
 (theta1 = phi - alpha, Eq 21) to the same quantities just after the next
 impact; the compiled kernel integrates it with its Jacobian from the variational
-equations and the saltation at each impact (src/crw_sym/_c/orbit.c): on the fast
+equations and the saltation at each impact (src/crw_sym/_c/hybrid.c): on the fast
 path by default (theta1 and its sensitivities by the Taylor series of the zero
 dynamics, the tracking error in closed form), or on the general path (Eq 10 closed
 by Eqs 24-26, integrated whole), kept as the oracle. An n:m entrained gait, n steps in m
