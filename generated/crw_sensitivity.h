@@ -27,11 +27,6 @@
 #ifndef CRW_SENSITIVITY_H
 #define CRW_SENSITIVITY_H
 #define CRW_NS 20
-#define CRW_N_DRIVES 4
-#define CRW_DRIVE_TRACKING 0
-#define CRW_DRIVE_SPRING 1
-#define CRW_DRIVE_PHASE_RESET 2
-#define CRW_DRIVE_FOURIER 3
 
 /* Eq (10) under the drive: the field f, df/d(x, t) (row-major 4x5, t explicit) and df/dp (row-major 4 x CRW_NS), L_d written out in the drive's time t.
  *   out[0]: dtheta1/dt
@@ -980,12 +975,12 @@ void crw_sens_guard(const double *p, double *out);
 /* Index in p[] of each sensitivity parameter, in the order of the d/dp columns. */
 extern const int crw_sens_param_index[20];
 
-/* Each drive's functions above, by CRW_DRIVE_*, and its name; resets is 1 when the
- * drive's t is the time since the last impact (the phase reset), 0 when it is t;
- * reads[j] is 1 when its field or lambda2 depends on the parameter of column j. */
+/* Each drive's functions above, by its crw_mode (mode.h: the one drive enum; a mode
+ * without sensitivities has NULL functions); resets is 1 when the drive's t is the
+ * time since the last impact (the phase reset), 0 when it is t; reads[j] is 1 when
+ * its field or lambda2 depends on the parameter of column j. */
 typedef void (*crw_sens_fn)(const double *x, double t, const double *p, double *out);
 typedef struct { crw_sens_fn flow, power, force, lambda2; int resets; int reads[20]; } crw_sens_drive_t;
-extern const crw_sens_drive_t crw_sens_drives[4];
-extern const char *const crw_sens_drive_names[4];
+extern const crw_sens_drive_t crw_sens_drives[];
 
 #endif /* CRW_SENSITIVITY_H */
