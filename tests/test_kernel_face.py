@@ -1,6 +1,7 @@
 """crw_sym.core.kernel, the one face of the compiled kernel: the only importer of _kernel, with
 the layouts read from the kernel itself."""
 import ast
+import dataclasses
 import math
 import pathlib
 
@@ -10,6 +11,7 @@ import pytest
 import crw_sym
 from crw_sym import Params
 from crw_sym.core import kernel
+from crw_sym.core.params import DRIVES
 from crw_sym.core.simulate import MESSAGES
 
 PACKAGE = pathlib.Path(crw_sym.__file__).parent
@@ -57,10 +59,46 @@ def test_the_step_records_are_read_at_the_c_structs_own_offsets():
 
 
 def test_every_status_of_the_kernel_has_a_distinct_name_and_a_message():
+    """Each code of enum crw_status (status.h) has its row of crw_status_texts, which
+    STATUS and simulate.MESSAGES read."""
+    codes = {code for code, name in kernel.ffi.typeof("enum crw_status").elements.items()
+             if name != "CRW_N_STATUS"}
+    assert codes == set(kernel.STATUS) == set(range(kernel.lib.CRW_N_STATUS))
     names = list(kernel.STATUS.values())
     assert len(set(names)) == len(names) == len(MESSAGES)
-    assert set(names) == set(MESSAGES)
-    assert kernel.STATUS[0] == "walking"
+    assert set(names) == set(MESSAGES) and all(MESSAGES.values())
+    assert kernel.STATUS[kernel.lib.CRW_T_END] == "walking"
+    assert kernel.STATUS[kernel.lib.CRW_FELL_BACKWARD] == "fell_backward"
+
+
+def test_the_drives_are_one_enum_from_derive_to_params():
+    """derive/sensitivity.py's drives index the generated table by their crw_mode (mode.h):
+    each name is a mode of the same name, with its resets flag; Params.drive takes exactly
+    those names."""
+    from derive import sensitivity
+    assert kernel.SENSITIVITY_DRIVE == {d.name: kernel.MODE[d.name] for d in sensitivity.DRIVES}
+    assert kernel.SENSITIVITY_RESETS == {d.name for d in sensitivity.DRIVES if d.resets}
+    assert tuple(kernel.SENSITIVITY_DRIVE) == DRIVES
+    assert set(kernel.MODE.values()) == set(range(kernel.lib.CRW_N_MODES))
+    for name, code in kernel.MODE.items():
+        has = kernel.lib.crw_sens_drives[code].flow != kernel.ffi.NULL
+        assert has == (name in kernel.SENSITIVITY_DRIVE), name
+
+
+def test_the_sensitivity_layout_tiles_each_row_and_names_the_result_s_fields():
+    """crw_sens_fields (sensitivity.h): each array's fields, in offset order, cover its row
+    exactly once; KernelSensitivity's arrays are those fields, by name."""
+    names = []
+    for array, fields in kernel.SENSITIVITY_LAYOUT.items():
+        end = 0
+        for name, (offset, shape) in sorted(fields.items(), key=lambda f: f[1][0]):
+            assert offset == end, (array, name)
+            end += int(np.prod(shape))
+            names.append(name)
+        assert end == kernel.SENSITIVITY_ROW[array], array
+    arrays = {f.name for f in dataclasses.fields(kernel.KernelSensitivity)} - {
+        "status", "n_done", "t_final", "nfev"}
+    assert sorted(names) == sorted(arrays)
 
 
 def test_the_parameter_array_holds_each_parameter_at_its_index():

@@ -205,6 +205,36 @@ def test_the_sensitivity_run_is_the_return_map_with_its_jacobian(gait_1to1):
     np.testing.assert_allclose(s.dz[:, :4], J, rtol=0, atol=1e-8 * np.abs(J).max())
 
 
+def ended_by(gait, ending):
+    """Params and z0 from the 1:1 gait whose run ends mid-step by ``ending``: too slow to
+    pass mid-stance (a fall), or a rail shorter than the gait's travel."""
+    if ending == "fell_backward":
+        return gait.params, gait.z * np.array([1.0, 0.3, 1.0, 1.0])
+    x0, t0 = gait.params.state_after_impact(gait.z)
+    steps = simulate(gait.params, t0 + 1.5 * gait.period, x0=x0, t0=t0, rtol=1e-12,
+                     atol=1e-12, efficiency=True).steps
+    travel = max(-steps["L_c_min"].min(), steps["L_c_max"].max())
+    return replace(gait.params, L_rail=1.9 * travel), gait.z
+
+
+@pytest.mark.parametrize("ending", ["fell_backward", "rail_limit"])
+def test_the_sensitivity_run_ends_at_each_event_of_the_table_as_the_plain_run(gait_1to1,
+                                                                                 ending):
+    """The sensitivity run is crw_run's loop: an event of the table that ends the plain run
+    from z0 within its first step ends it too, with the same status and at the same time
+    (the same event located on a state integrated with its sensitivities)."""
+    params, z = ended_by(gait_1to1, ending)
+    p = params.kernel_array()
+    x0, t0 = params.state_after_impact(z)
+    plain = kernel.run(p, "tracking", x0, t0, np.inf, t0, 1e-12, 1e-12, 3, None)
+    s = kernel.sensitivity(p, "tracking", z, 3, 1e-12, 1e-12, LONGEST_STEP, np.zeros(0))
+    assert plain.status == s.status == ending
+    assert plain.n_steps == s.n_done == 0
+    assert plain.t_final > t0 + 0.05
+    assert s.t_final == pytest.approx(plain.t_final, abs=1e-12)
+    assert np.isnan(s.z).all() and np.isnan(s.t_impact).all()
+
+
 def test_the_work_is_the_change_of_energy_and_the_positive_and_absolute_works_quadratures(
         gait_1to1):
     """dE/dt = u L_c_d along the flow (derive/, E_rate): over one step's flow the work is

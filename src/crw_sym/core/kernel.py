@@ -36,7 +36,7 @@ STATUS_MESSAGE: dict[str, str] = {
 #: What drives the wobbling mass (mode.h, enum crw_mode), by name: "passive",
 #: "tracking", "tracking_exact", "spring", "phase_reset", "fourier".
 MODE: dict[str, int] = {name.removeprefix("CRW_MODE_").lower(): code
-                        for code, name in ffi.typeof("enum crw_mode").elements.items()
+                        for code, name in sorted(ffi.typeof("enum crw_mode").elements.items())
                         if code < lib.CRW_N_MODES}
 
 #: Columns of the dense samples (hybrid.h, CRW_NSAMPLE).

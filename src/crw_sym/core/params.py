@@ -211,8 +211,9 @@ RANGES = {
     "L_0": (-1.0, 1.0, "m", False), "phase_0": (-2 * math.pi, 2 * math.pi, "rad", False),
     **{name: (-1.0, 1.0, "m", False) for name in FOURIER},
 }
-#: What can drive the wobbling mass (Params.drive).
-DRIVES = ("tracking", "spring", "phase_reset", "fourier")
+#: What can drive the wobbling mass (Params.drive): the kernel's modes with sensitivities
+#: (mode.h; "tracking", "spring", "phase_reset", "fourier").
+DRIVES: tuple[str, ...] = tuple(kernel.SENSITIVITY_DRIVE)
 #: The drive and its parameters at their defaults, which Params.record() leaves out.
 DRIVE_DEFAULTS = {"drive": "tracking", "k": 0.0, "c": 0.0, "L_0": 0.0, "phase_0": 0.0,
                   **{name: 0.0 for name in FOURIER}}
