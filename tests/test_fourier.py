@@ -184,7 +184,9 @@ def test_the_sensitivities_over_two_steps_are_central_differences(gait):
         if c >= 4 and names[c - 4] not in read:
             continue
         value = abs(gait.z[c]) if c < 4 else abs(base[index[c - 4]])
-        h = 1e-3 * max(value, 1e-2) if c < 4 or names[c - 4] not in read or value > 0.05 \
+        # The gait's lambda2 comes close to zero: theta1_d or g 1e-3 lower lifts off (and
+        # the sensitivity run ends there, as the plain run does), 1e-4 lower does not.
+        h = 1e-4 * max(value, 1e-2) if c < 4 or names[c - 4] not in read or value > 0.05 \
             else 1e-5
         want = ((4 * (run(c, h / 2) - run(c, -h / 2)) / h) - (run(c, h) - run(c, -h)) / (2 * h)) / 3
         got = np.concatenate([s.dz[:, c], s.dworks[:, c]])
