@@ -6,8 +6,8 @@
  * runs crw_run on the fast path REPEATS times and prints "key value" lines: the
  * median CPU time of a run ("wall", as the package's callers see it, less the waits
  * that other load causes), and the run's counts (impacts, Taylor steps).
- * Built with -DPROFILE_EVENTS and linked with --wrap=taylor_step, --wrap=root_newton,
- * --wrap=root_brent and --wrap=crw_lambda2_zero_dynamics (cross-file calls, so the
+ * Built with -DPROFILE_EVENTS and linked with --wrap=crw_taylor_step, --wrap=crw_root_newton,
+ * --wrap=crw_root_brent and --wrap=crw_lambda2_zero_dynamics (cross-file calls, so the
  * kernel's own code is compiled exactly as in the package), it also times the series
  * steps and each event location by event index (on the time-stamp counter), and
  * counts the evaluations of lambda2 inside and outside the root finders, and the root

@@ -24,7 +24,7 @@ from crw_sym import Params, simulate
 ROOT = Path(__file__).resolve().parent.parent
 DRIVER = ROOT / "benchmarks" / "profile_w.c"
 EVENTS = ROOT / "src" / "crw_sym" / "_c" / "events.h"
-WRAPPED = ("taylor_step", "root_newton", "root_brent", "crw_lambda2_zero_dynamics")
+WRAPPED = ("crw_taylor_step", "crw_root_newton", "crw_root_brent", "crw_lambda2_zero_dynamics")
 
 
 def event_names():
@@ -93,9 +93,9 @@ def perf_flat(exe, params, t_end, tol, repeats, top=12):
 
 #: The kernel's functions whose inclusive instruction counts callgrind gives (each call
 #: included wherever it is made; nested ones overlap).
-GRIND = (("taylor_step", "Taylor steps"), ("crw_zero_dynamics_taylor", "the series itself"),
-         ("taylor_polynomial", "the Taylor polynomial's value (dense output, step ends)"),
-         ("root_newton", "Newton locations"), ("root_brent", "Brent locations"),
+GRIND = (("crw_taylor_step", "Taylor steps"), ("crw_zero_dynamics_taylor", "the series itself"),
+         ("crw_taylor_polynomial", "the Taylor polynomial's value (dense output, step ends)"),
+         ("crw_root_newton", "Newton locations"), ("crw_root_brent", "Brent locations"),
          ("crw_lambda2_zero_dynamics", "lambda2, everywhere"),
          ("crw_desired", "L_d of Eq 26, everywhere"))
 

@@ -35,12 +35,12 @@ typedef struct {
     long nfev, naccept, nreject;
     ...;
 } dop853_t;
-void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
+void crw_dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
                  const double *y0, double rtol, double atol, double h0);
-int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
-void dop853_dense(dop853_t *s, double tt, double *y_out);
-void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y);
-double dop853_root(dop853_t *s, dop853_event g, void *ctx,
+int crw_dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
+void crw_dop853_dense(dop853_t *s, double tt, double *y_out);
+void crw_dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y);
+double crw_dop853_root(dop853_t *s, dop853_event g, void *ctx,
                    double ta, double tb, double tol_t);
 
 void rhs_harmonic(double t, const double *y, double *dydt, void *ctx);
@@ -126,7 +126,7 @@ class Solver:
         self.rhs = self.ffi.addressof(self.lib, rhs)
         self.s = self.ffi.new("dop853_t *")
         self.n = len(y0)
-        self.lib.dop853_init(self.s, self.n, self.rhs, self.ffi.NULL, t0,
+        self.lib.crw_dop853_init(self.s, self.n, self.rhs, self.ffi.NULL, t0,
                              list(map(float, y0)), rtol, atol, h0)
 
     @property
@@ -134,19 +134,19 @@ class Solver:
         return np.array(self.ffi.unpack(self.s.y, self.n))
 
     def step(self, t_max):
-        return self.lib.dop853_step(self.s, self.rhs, self.ffi.NULL, t_max)
+        return self.lib.crw_dop853_step(self.s, self.rhs, self.ffi.NULL, t_max)
 
     def dense(self, t):
         out = self.ffi.new("double[]", self.n)
-        self.lib.dop853_dense(self.s, t, out)
+        self.lib.crw_dop853_dense(self.s, t, out)
         return np.array(self.ffi.unpack(out, self.n))
 
     def reset(self, t, y):
-        self.lib.dop853_reset(self.s, self.rhs, self.ffi.NULL, t, list(map(float, y)))
+        self.lib.crw_dop853_reset(self.s, self.rhs, self.ffi.NULL, t, list(map(float, y)))
 
     def root(self, event, ta, tb, tol_t):
         g = self.ffi.addressof(self.lib, event)
-        return self.lib.dop853_root(self.s, g, self.ffi.NULL, ta, tb, tol_t)
+        return self.lib.crw_dop853_root(self.s, g, self.ffi.NULL, ta, tb, tol_t)
 
     def integrate(self, t_end):
         """Step to t_end; return accepted times and states, including the start."""

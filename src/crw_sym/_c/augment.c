@@ -75,7 +75,8 @@ void crw_aug_begin(crw_aug_t *a, const double *p, int mode, const double *z0, do
     memcpy(x0, y, 4 * sizeof *x0);
 }
 
-double crw_aug_time(const crw_aug_t *a, const plant_t *c, double t)
+/* The drive's time at t on plant c: t - t_r for a drive that resets, else t. */
+static double drive_time(const crw_aug_t *a, const plant_t *c, double t)
 {
     return a->drive->resets ? t - c->t_r : t;
 }
@@ -83,7 +84,7 @@ double crw_aug_time(const crw_aug_t *a, const plant_t *c, double t)
 void crw_aug_flow(const crw_aug_t *a, const plant_t *c, double t, const double *y, double *dy)
 {
     double F[NF], Pw[NP];
-    const double tau = crw_aug_time(a, c, t);
+    const double tau = drive_time(a, c, t);
     a->drive->flow(y, tau, c->p, F);
     a->drive->power(y, tau, c->p, Pw);
     memcpy(dy, F, 4 * sizeof *dy);
@@ -104,11 +105,11 @@ void crw_aug_jump(crw_aug_t *a, stepper_t *s, const plant_t *c, double t_i, cons
     double *row = a->impacts + CRW_SENS_NIMPACT * a->n_impacts++;
     double *dt = row + CRW_SENS_IMPACT_DT, *dxm = row + CRW_SENS_IMPACT_DX_MINUS;
     double *dxp = row + CRW_SENS_IMPACT_DX_PLUS;
-    dop853_dense(&s->d, t_i, y);
+    crw_dop853_dense(&s->d, t_i, y);
     memcpy(y, x, 4 * sizeof *y);            /* on the guard exactly */
     const double *Y = y + CRW_AUG_Y;
     double *Q = y + CRW_AUG_Q;
-    const double tau_minus = crw_aug_time(a, c, t_i);
+    const double tau_minus = drive_time(a, c, t_i);
     a->drive->flow(x, tau_minus, p, Fm);
     const double P_minus = power_at(a, x, tau_minus, p);
     crw_sens_guard(p, G);
@@ -152,7 +153,7 @@ double crw_aug_piece(crw_aug_t *a, stepper_t *s, double t_b)
         J_b = s->d.y + CRW_AUG_W;
         D_b = s->d.y + CRW_AUG_Q;
     } else {
-        dop853_dense(&s->d, t_b, y);
+        crw_dop853_dense(&s->d, t_b, y);
     }
     const double W = *J_b - a->J_a;
     const double sign = W > 0.0 ? 1.0 : W < 0.0 ? -1.0 : 0.0;
@@ -173,7 +174,7 @@ double crw_aug_piece(crw_aug_t *a, stepper_t *s, double t_b)
 void crw_aug_sample(stepper_t *s, double t, double *row)
 {
     double y[DOP853_NMAX];
-    dop853_dense(&s->d, t, y);
+    crw_dop853_dense(&s->d, t, y);
     memcpy(row, y, CRW_SENS_NSAMPLE * sizeof *row);
 }
 

@@ -54,9 +54,6 @@ typedef struct crw_aug {
 void crw_aug_begin(crw_aug_t *a, const double *p, int mode, const double *z0, double *impacts,
                double *x0);
 
-/* The drive's time at t on plant c: t - t_r for a drive that resets, else t. */
-double crw_aug_time(const crw_aug_t *a, const plant_t *c, double t);
-
 /* The augmented right-hand side at (t, y) on plant c. */
 void crw_aug_flow(const crw_aug_t *a, const plant_t *c, double t, const double *y, double *dy);
 

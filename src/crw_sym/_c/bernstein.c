@@ -47,7 +47,7 @@ static inline int sign_kept(const double *a, int n, double h, int m)
     return above || below;
 }
 
-int poly_no_zero(const double *a, int n, double h)
+int crw_poly_no_zero(const double *a, int n, double h)
 {
     if (sign_kept(a, n, h, 0)) return 1;
     /* LOW_DEGREE written as the constant it is, so that the common test's loops unroll */
@@ -68,10 +68,10 @@ static int variations(const double *a, int n, double h)
     return count;
 }
 
-int poly_at_most_one_zero(const double *a, int n, double h)
+int crw_poly_at_most_one_zero(const double *a, int n, double h)
 {
     double d[40];
-    if (n < 2 || poly_no_zero(a, n, h)) return 1;
+    if (n < 2 || crw_poly_no_zero(a, n, h)) return 1;
     for (int k = 0; k < n; k++) d[k] = (k + 1) * a[k + 1];
-    return poly_no_zero(d, n - 1, h) || variations(a, n, h) <= 1;
+    return crw_poly_no_zero(d, n - 1, h) || variations(a, n, h) <= 1;
 }

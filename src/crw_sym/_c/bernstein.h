@@ -9,9 +9,9 @@
 
 /* 1 if p(tau) = sum_{k=0..n} a[k] tau^k surely has no zero in [0, h] (n <= 40); 0 if
  * it may have one. */
-int poly_no_zero(const double *a, int n, double h);
+int crw_poly_no_zero(const double *a, int n, double h);
 
 /* 1 if p(tau) has at most one zero in (0, h) (n <= 40). */
-int poly_at_most_one_zero(const double *a, int n, double h);
+int crw_poly_at_most_one_zero(const double *a, int n, double h);
 
 #endif /* BERNSTEIN_H */

@@ -164,7 +164,7 @@ static double error_norm(const dop853_t *s, double h)
     return h * e5sq / sqrt((e5sq + 0.01 * e3sq) * s->n);
 }
 
-void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
+void crw_dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
                  const double *y0, double rtol, double atol, double h0)
 {
     s->n = n;
@@ -186,7 +186,7 @@ void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
     s->h = h0 > 0.0 ? h0 : initial_step(s, f, ctx);
 }
 
-int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max)
+int crw_dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max)
 {
     const int n = s->n;
     const double t = s->t;
@@ -275,12 +275,12 @@ static void dense_prepare(dop853_t *s)
     s->dense_ready = 1;
 }
 
-void dop853_dense(dop853_t *s, double tt, double *y_out)
+void crw_dop853_dense(dop853_t *s, double tt, double *y_out)
 {
-    dop853_dense_first(s, tt, s->n, y_out);
+    crw_dop853_dense_first(s, tt, s->n, y_out);
 }
 
-void dop853_dense_first(dop853_t *s, double tt, int m, double *y_out)
+void crw_dop853_dense_first(dop853_t *s, double tt, int m, double *y_out)
 {
     if (!s->dense_ready)
         dense_prepare(s);
@@ -292,7 +292,7 @@ void dop853_dense_first(dop853_t *s, double tt, int m, double *y_out)
                    + x * (r[5][i] + x1 * (r[6][i] + x * r[7][i]))))));
 }
 
-void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y)
+void crw_dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y)
 {
     s->t = t;
     for (int i = 0; i < s->n; ++i)
@@ -310,12 +310,12 @@ static double along(double t, void *c)
 {
     along_t *a = (along_t *)c;
     double y[DOP853_NMAX];
-    dop853_dense(a->s, t, y);
+    crw_dop853_dense(a->s, t, y);
     return a->g(t, y, a->ctx);
 }
 
-double dop853_root(dop853_t *s, dop853_event g, void *ctx, double ta, double tb, double tol_t)
+double crw_dop853_root(dop853_t *s, dop853_event g, void *ctx, double ta, double tb, double tol_t)
 {
     along_t a = { s, g, ctx };
-    return root_brent(along, &a, ta, tb, along(ta, &a), along(tb, &a), tol_t);
+    return crw_root_brent(along, &a, ta, tb, along(ta, &a), along(tb, &a), tol_t);
 }

@@ -36,7 +36,7 @@ typedef struct {
 /* Initialise at (t0, y0). h0 <= 0 means: choose the initial step the way
  * scipy's select_initial_step does (with no bound on the interval or step).
  * Evaluates f(t0, y0). */
-void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
+void crw_dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
                  const double *y0, double rtol, double atol, double h0);
 
 /* Take ONE accepted step, never going past t_max (a step that would pass it is
@@ -45,29 +45,29 @@ void dop853_init(dop853_t *s, int n, dop853_rhs f, void *ctx, double t0,
  * as in scipy; also when t_max <= t), 2 if a non-finite value appeared (the
  * state is then left at the last accepted point). After success s->t, s->y,
  * s->f are the new point and the dense output covers [t_old, t]. */
-int dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
+int crw_dop853_step(dop853_t *s, dop853_rhs f, void *ctx, double t_max);
 
 /* Dense output of the last accepted step at tt in [t_old, t], into y_out[n].
  * The first call after a step evaluates the 3 extra stages of the
  * interpolant (as scipy does, only for steps whose dense output is used); if
  * one of them is not finite, the output is NaN. */
-void dop853_dense(dop853_t *s, double tt, double *y_out);
+void crw_dop853_dense(dop853_t *s, double tt, double *y_out);
 
 /* The same for the first m components only, into y_out[m]. */
-void dop853_dense_first(dop853_t *s, double tt, int m, double *y_out);
+void crw_dop853_dense_first(dop853_t *s, double tt, int m, double *y_out);
 
 /* Restart after a discontinuous reset of the state: s->t = t, s->y = y,
  * re-evaluate f, keep s->h as the next trial step (re-selected as in
- * dop853_init if it is not > 0). The dense output still describes the last
+ * crw_dop853_init if it is not > 0). The dense output still describes the last
  * accepted step. */
-void dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y);
+void crw_dop853_reset(dop853_t *s, dop853_rhs f, void *ctx, double t, const double *y);
 
 /* Root of a scalar event function g along the dense output of the last step,
  * bracketed in [ta, tb] (g(ta), g(tb) of opposite sign or one of them zero),
  * to within tol_t (absolute, in units of t; plus a few ulp of t), by Brent's
  * method. */
 typedef double (*dop853_event)(double t, const double *y, void *ctx);
-double dop853_root(dop853_t *s, dop853_event g, void *ctx,
+double crw_dop853_root(dop853_t *s, dop853_event g, void *ctx,
                    double ta, double tb, double tol_t);
 
 #endif /* DOP853_H */

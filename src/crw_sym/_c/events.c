@@ -46,7 +46,7 @@ static double theta1_dd(event_point_t *pt)
         crw_zero_dynamics(pt->x, v, pt->c->p, dx);
         return dx[0];
     }
-    flow4(pt->x, pt->Ld, pt->c, dx);
+    crw_flow4(pt->x, pt->Ld, pt->c, dx);
     return dx[2];
 }
 
@@ -57,7 +57,7 @@ static double L_c_dd(event_point_t *pt)
         crw_outer_loop(pt->x, pt->Ld, pt->c->p, &v);
         return v;
     }
-    flow4(pt->x, pt->Ld, pt->c, dx);
+    crw_flow4(pt->x, pt->Ld, pt->c, dx);
     return dx[3];
 }
 
@@ -78,7 +78,7 @@ static const double *compact_lambda2(event_point_t *pt)
 {
     if (!pt->have_lambda2) {
         crw_lambda2_zero_dynamics(pt->x, pt->Ld, pt->c->p, pt->lambda2);
-        pt->lambda2[1] = plant_jerk_corrected(pt->c, pt->x, pt->Ld, 1, pt->lambda2[1]);
+        pt->lambda2[1] = crw_plant_jerk_corrected(pt->c, pt->x, pt->Ld, 1, pt->lambda2[1]);
         pt->have_lambda2 = 1;
     }
     return pt->lambda2;
@@ -88,15 +88,15 @@ static double lambda2_value(event_point_t *pt)
 {
     double l2;
     if (exact(pt->c)) return compact_lambda2(pt)[0];
-    crw_lambda2(pt->x, actuator(pt->x, pt->Ld, pt->c), pt->c->p, &l2);
+    crw_lambda2(pt->x, crw_actuator(pt->x, pt->Ld, pt->c), pt->c->p, &l2);
     return l2;
 }
 
 static double lambda2_rate(event_point_t *pt)
 {
     double rate, du, u_d;
-    if (plant_forced(pt->c)) return compact_lambda2(pt)[1];
-    const double u = actuator_and_rate(pt->x, pt->Ld, pt->c, &u_d);
+    if (crw_plant_forced(pt->c)) return compact_lambda2(pt)[1];
+    const double u = crw_actuator_and_rate(pt->x, pt->Ld, pt->c, &u_d);
     crw_lambda2_rate(pt->x, u, pt->c->p, &rate);
     if (pt->c->mode == CRW_MODE_PASSIVE) return rate;
     crw_lambda2_du(pt->x, u, pt->c->p, &du);        /* u varies along the flow */
@@ -114,7 +114,7 @@ static double rail_margin(event_point_t *pt)
 static double force_margin(event_point_t *pt)
 {
     double m[2];
-    crw_limits(pt->x, actuator(pt->x, pt->Ld, pt->c), pt->c->p, m);
+    crw_limits(pt->x, crw_actuator(pt->x, pt->Ld, pt->c), pt->c->p, m);
     return m[1];
 }
 
@@ -200,7 +200,7 @@ static void values(const events_t *ev, const double *x, const double *Ld, const 
     for (int i = 0; i < ev->n_live; i++) g[ev->rows[i]] = crw_events[ev->rows[i]].value(&pt);
 }
 
-void events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c)
 {
     event_point_t pt = point(x, Ld, c);
     ev->live = 0;
@@ -217,7 +217,7 @@ void events_init(events_t *ev, const double *x, const double *Ld, const plant_t 
         if (is_live(ev, k)) ev->rows[ev->n_live++] = k;
 }
 
-double lambda2_at(const double *x, const double *Ld, const plant_t *c)
+double crw_lambda2_at(const double *x, const double *Ld, const plant_t *c)
 {
     event_point_t pt = point(x, Ld, c);
     return lambda2_value(&pt);
@@ -226,7 +226,7 @@ double lambda2_at(const double *x, const double *Ld, const plant_t *c)
 /* Past zero: on the side the event crosses to. */
 static int beyond(int k, double g) { return crw_events[k].direction > 0 ? g >= 0.0 : g < 0.0; }
 
-int events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c)
 {
     values(ev, x, Ld, c, ev->g);
     for (int i = 0; i < ev->n_live; i++)
@@ -242,8 +242,8 @@ static double value_along(double t, void *va)
 {
     const along_t *a = (const along_t *)va;
     double y[DOP853_NMAX], x[4], Ld[3];
-    st_dense(a->s, t, y);
-    expand(a->c, t, y, x, Ld);
+    crw_st_dense(a->s, t, y);
+    crw_expand(a->c, t, y, x, Ld);
     event_point_t pt = point(x, Ld, a->c);
     return a->e->value(&pt);
 }
@@ -256,9 +256,9 @@ static void value_rate_along(double t, void *va, double *g, double *dg)
     const along_t *a = (const along_t *)va;
     double y[DOP853_NMAX], x[4], Ld[3];
     if (a->e->reads == READS_L_C && a->s->taylor) y[0] = y[1] = 0.0;    /* theta1 unread */
-    else st_dense(a->s, t, y);
+    else crw_st_dense(a->s, t, y);
     if (a->e->reads != READS_THETA1) {
-        expand(a->c, t, y, x, Ld);
+        crw_expand(a->c, t, y, x, Ld);
     } else {
         x[0] = y[0];
         x[2] = a->s->taylor ? y[1] : y[2];
@@ -281,8 +281,8 @@ static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, doub
 {
     const event_t *e = &crw_events[k];
     along_t a = { e, c, s };
-    return e->rate[s->taylor] ? root_newton(value_rate_along, &a, ta, tb, ga, gb, e->tol)
-                              : root_brent(value_along, &a, ta, tb, ga, gb, e->tol);
+    return e->rate[s->taylor] ? crw_root_newton(value_rate_along, &a, ta, tb, ga, gb, e->tol)
+                              : crw_root_brent(value_along, &a, ta, tb, ga, gb, e->tol);
 }
 
 /* Event j again, once an extremum of its g at t_x inside [t_old, t] is known (g_x,
@@ -308,7 +308,7 @@ static int pair_possible(const events_t *ev, int k, const double *g_new)
     return 0;
 }
 
-int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld)
+int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld)
 {
     const double t_old = st_t_old(s), t = st_t(s);
     double g_new[N_EV];
@@ -327,7 +327,7 @@ int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const d
         const unsigned targets = crw_events[k].splits & ev->live;
         if (!targets) continue;
         double xe[4], Lde[3];
-        state_at(s, c, ev->t[k], xe, Lde);
+        crw_state_at(s, c, ev->t[k], xe, Lde);
         event_point_t pt = point(xe, Lde, c);
         for (int j = N_EV - 1; j >= 0; j--) {
             if (!(targets & BIT(j))) continue;
@@ -346,7 +346,7 @@ int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const d
     return first;
 }
 
-void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double *Ld,
+void crw_impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double *Ld,
                   double *jac, double *xp)
 {
     double theta1[2];
@@ -355,16 +355,16 @@ void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double 
     crw_impact(x, c->p, xp);
     if (!c->variational) return;
     double Phi[16], fm[4], D[16], J[16];
-    st_fundamental(s, c, t_i, Phi);
-    flow4(x, Ld, c, fm);
+    crw_st_fundamental(s, c, t_i, Phi);
+    crw_flow4(x, Ld, c, fm);
     crw_impact_jacobian(x, c->p, D);
-    saltation_step(Phi, c->f0, fm, D, J);
-    if (plant_resets(c)) {
+    crw_saltation_step(Phi, c->f0, fm, D, J);
+    if (crw_plant_resets(c)) {
         /* The flow depends on t only through t - t_r, and t_r is the step's start: a
          * later start shifts the whole step in time (dx+/dt0 = 0, dt_i/dt0 = 1), where
-         * saltation_step's -Phi f0 assumes a forcing fixed in absolute time. */
+         * crw_saltation_step's -Phi f0 assumes a forcing fixed in absolute time. */
         J[3] = J[7] = J[11] = 0.0;
         J[15] = 1.0;
     }
-    mat4_left_multiply(J, jac);
+    crw_mat4_left_multiply(J, jac);
 }

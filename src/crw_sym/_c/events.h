@@ -3,7 +3,7 @@
  * direction, whether and how it ends the flow, its tolerance, what it marks in the
  * step record and which events it splits. Located on the dense output of each
  * integrator step by one generic crossing / location / splitting; the impact's reset
- * is impact_reset. Adding an event is one row. */
+ * is crw_impact_reset. Adding an event is one row. */
 #ifndef EVENTS_H
 #define EVENTS_H
 
@@ -65,7 +65,7 @@ extern const event_t crw_events[N_EV];
 
 /* The events over one run. live: the events that can fire (a limit at infinity
  * cannot, nor an event that splits only such); g the values at the last step's
- * end; after events_scan, t[k] is event k's zero in the step or INFINITY, g_split[k]
+ * end; after crw_events_scan, t[k] is event k's zero in the step or INFINITY, g_split[k]
  * the value there of the event k splits. */
 typedef struct {
     unsigned live;
@@ -74,23 +74,23 @@ typedef struct {
 } events_t;
 
 /* At the start of a run, (x, L_d) at it: the live events and their values. */
-void events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c);
+void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c);
 
 /* At the start of a flow (the run's, or after an impact): the values at (x, L_d); the
  * first terminal event already past zero there (at_start), or -1. */
-int events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c);
+int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c);
 
 /* After an integrator step ending at (x, L_d): every event that crossed in it,
  * located (t[]); returns the first terminal one, or -1. ev->g holds the new values. */
-int events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld);
+int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld);
 
 /* lambda2 (Section 2.1) at (x, L_d). */
-double lambda2_at(const double *x, const double *Ld, const plant_t *c);
+double crw_lambda2_at(const double *x, const double *Ld, const plant_t *c);
 
 /* The impact at t_i (Section 2.2): x put on the guard exactly and reset by Eqs (16),
  * (20), (21) into xp; when the variations run, the step's Jacobian in z (saltation.h)
  * multiplied into jac. */
-void impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double *Ld,
+void crw_impact_reset(stepper_t *s, plant_t *c, double t_i, double *x, const double *Ld,
                   double *jac, double *xp);
 
 #endif /* EVENTS_H */

@@ -50,11 +50,11 @@ static int begin_step(crw_step_t *step, double t, const double *x, const double 
     memset(step, 0, sizeof *step);
     step->t_start = t;
     step->t_w = step->t_w_vertical = NAN;
-    const int first = events_restart(ev, x, Ld, c);
+    const int first = crw_events_restart(ev, x, Ld, c);
     step->lambda2_min = ev->g[EV_LIFT];
     step->t_lambda2_min = t;
     ty->on = o->tally && t >= o->t_record;      /* as end_step records it */
-    tally_begin(ty, step, t, x, Ld, c);
+    crw_tally_begin(ty, step, t, x, Ld, c);
     return first;
 }
 
@@ -73,10 +73,10 @@ static void sample(stepper_t *s, plant_t *c, double t, double *row)
         return;
     }
     row[0] = t;
-    state_at(s, c, t, row + 1, Ld);
-    row[5] = actuator(row + 1, Ld, c);
-    row[6] = lambda2_at(row + 1, Ld, c);
-    if (!plant_forced(c)) crw_desired(t, c->p, Ld);
+    crw_state_at(s, c, t, row + 1, Ld);
+    row[5] = crw_actuator(row + 1, Ld, c);
+    row[6] = crw_lambda2_at(row + 1, Ld, c);
+    if (!crw_plant_forced(c)) crw_desired(t, c->p, Ld);
     row[7] = Ld[0] - row[2];
 }
 
@@ -105,7 +105,7 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
 {
     long js = 0;
     plant_t ctx;
-    plant_init(&ctx, p, o->mode, o->t0, jac != NULL);
+    crw_plant_init(&ctx, p, o->mode, o->t0, jac != NULL);
     ctx.aug = aug;
     const long width = aug ? CRW_SENS_NSAMPLE : CRW_NSAMPLE;
     stepper_t s;
@@ -115,9 +115,9 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
     double x[4], Ld[3] = { 0.0, 0.0, 0.0 }, t_fail = NAN;
     memset(run, 0, sizeof *run);
     const double h_max = max_step(p);
-    st_init(&s, &ctx, o->t0, x0, o->rtol, o->atol);
-    expand(&ctx, o->t0, st_y(&s), x, Ld);
-    events_init(&ev, x, Ld, &ctx);
+    crw_st_init(&s, &ctx, o->t0, x0, o->rtol, o->atol);
+    crw_expand(&ctx, o->t0, st_y(&s), x, Ld);
+    crw_events_init(&ev, x, Ld, &ctx);
     int first = begin_step(&cur, o->t0, x, Ld, o, &ctx, &ev, &ty);
     run->status = CRW_T_END;
     if (first >= 0) {
@@ -125,12 +125,12 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
         t_fail = o->t0;
     }
     while (first < 0 && st_t(&s) < o->t_end) {
-        int rc = st_step(&s, &ctx, fmin(o->t_end, st_t(&s) + h_max));
+        int rc = crw_st_step(&s, &ctx, fmin(o->t_end, st_t(&s) + h_max));
         const double t = st_t(&s), t_old = st_t_old(&s);
-        if (rc == 0) expand(&ctx, t, st_y(&s), x, Ld);
+        if (rc == 0) crw_expand(&ctx, t, st_y(&s), x, Ld);
         if (rc == 2 || (rc == 0 && !finite4(x))) { run->status = CRW_NONFINITE; break; }
         if (rc == 1) { run->status = CRW_UNDERFLOW; break; }
-        first = events_scan(&ev, &ctx, &s, x, Ld);
+        first = crw_events_scan(&ev, &ctx, &s, x, Ld);
         const double t_cut = first >= 0 ? ev.t[first] : t;
         for (; js < o->n_samples && o->t_samples[js] <= t_cut; js++)
             if (o->t_samples[js] >= t_old)
@@ -144,12 +144,12 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
                 cur.lambda2_min = ev.g[EV_LIFT];
                 cur.t_lambda2_min = t;
             }
-            tally_span(&ty, &cur, &s, &ctx, t, x, Ld);
+            crw_tally_span(&ty, &cur, &s, &ctx, t, x, Ld);
             if (t - cur.t_start > o->t_max_step) { run->status = CRW_STEP_TIME; break; }
             continue;
         }
-        state_at(&s, &ctx, t_cut, x, Ld);
-        const double l2 = first == EV_LIFT ? 0.0 : lambda2_at(x, Ld, &ctx);
+        crw_state_at(&s, &ctx, t_cut, x, Ld);
+        const double l2 = first == EV_LIFT ? 0.0 : crw_lambda2_at(x, Ld, &ctx);
         if (l2 < cur.lambda2_min) {
             cur.lambda2_min = l2;
             cur.t_lambda2_min = t_cut;
@@ -160,14 +160,14 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
             break;
         }
         double xp[4];
-        impact_reset(&s, &ctx, t_cut, x, Ld, jac, xp);
+        crw_impact_reset(&s, &ctx, t_cut, x, Ld, jac, xp);
         if (aug) crw_aug_jump(aug, &s, &ctx, t_cut, x);
-        tally_span(&ty, &cur, &s, &ctx, t_cut, x, Ld);     /* x on the guard, just before */
-        tally_impact(&ty, &cur, x, xp, &ctx);
+        crw_tally_span(&ty, &cur, &s, &ctx, t_cut, x, Ld);     /* x on the guard, just before */
+        crw_tally_impact(&ty, &cur, x, xp, &ctx);
         end_step(&cur, t_cut, x, xp, o, steps, run);
         memcpy(x, xp, sizeof x);
-        st_reset(&s, &ctx, t_cut, xp);
-        plant_desired(&ctx, t_cut, Ld);     /* the phase reset's L_d restarted */
+        crw_st_reset(&s, &ctx, t_cut, xp);
+        crw_plant_desired(&ctx, t_cut, Ld);     /* the phase reset's L_d restarted */
         first = begin_step(&cur, t_cut, x, Ld, o, &ctx, &ev, &ty);
         if (first >= 0) {               /* a limit passed at the reset itself */
             run->status = crw_events[first].ends;

@@ -7,7 +7,7 @@
 #include "plant.h"
 #include "saltation.h"
 
-void plant_init(plant_t *c, const double *p, int mode, double t0, int variational)
+void crw_plant_init(plant_t *c, const double *p, int mode, double t0, int variational)
 {
     memset(c, 0, sizeof *c);
     c->p = p;
@@ -65,18 +65,18 @@ static void tracking_error_fundamental(const plant_t *c, double t, double *E)
     tracking_error_from(c->p, t - c->t_a, 0.0, 1.0, &E[1], &E[3]);
 }
 
-int plant_forced(const plant_t *c)
+int crw_plant_forced(const plant_t *c)
 {
     return c->mode == CRW_MODE_TRACKING || c->mode == CRW_MODE_TRACKING_EXACT
            || c->mode == CRW_MODE_PHASE_RESET || c->mode == CRW_MODE_FOURIER;
 }
 
-int plant_resets(const plant_t *c)
+int crw_plant_resets(const plant_t *c)
 {
     return c->mode == CRW_MODE_PHASE_RESET || c->mode == CRW_MODE_FOURIER;
 }
 
-double plant_jerk_corrected(const plant_t *c, const double *x, const double *Ld, int which,
+double crw_plant_jerk_corrected(const plant_t *c, const double *x, const double *Ld, int which,
                             double rate)
 {
     double gains[2];
@@ -113,16 +113,16 @@ static void forcing(plant_t *c, double t, double *Ld, double *e, double *e_d)
 /* The full state x = (theta1, L_c, theta1_d, L_c_d) at time t from the
  * integrator's own state y (4 numbers, or 2 on the exact-tracking path), and
  * L_d with its derivatives (Eq 26) when a controller runs. */
-void plant_desired(plant_t *c, double t, double *Ld)
+void crw_plant_desired(plant_t *c, double t, double *Ld)
 {
     double e, e_d;
-    if (plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
+    if (crw_plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
 }
 
-void expand(plant_t *c, double t, const double *y, double *x, double *Ld)
+void crw_expand(plant_t *c, double t, const double *y, double *x, double *Ld)
 {
     double e, e_d;
-    if (plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
+    if (crw_plant_forced(c)) forcing(c, t, Ld, &e, &e_d);
     if (c->mode != CRW_MODE_TRACKING_EXACT) {
         memcpy(x, y, 4 * sizeof *x);
         return;
@@ -142,10 +142,10 @@ static void unforced(const double *x, const plant_t *c, double *u)
 }
 
 /* u of Eqs (24)-(25) for the L_d being tracked; the spring-damper's; or none. */
-double actuator(const double *x, const double *Ld, const plant_t *c)
+double crw_actuator(const double *x, const double *Ld, const plant_t *c)
 {
     double u[3];
-    if (plant_forced(c)) {
+    if (crw_plant_forced(c)) {
         crw_control(x, Ld, c->p, u);
         return u[0];
     }
@@ -153,12 +153,12 @@ double actuator(const double *x, const double *Ld, const plant_t *c)
     return u[0];
 }
 
-double actuator_and_rate(const double *x, const double *Ld, const plant_t *c, double *rate)
+double crw_actuator_and_rate(const double *x, const double *Ld, const plant_t *c, double *rate)
 {
     double u[3], dx[4];
-    if (plant_forced(c)) {
+    if (crw_plant_forced(c)) {
         crw_control_rate(x, Ld, c->p, u);
-        *rate = plant_jerk_corrected(c, x, Ld, 0, u[1]);
+        *rate = crw_plant_jerk_corrected(c, x, Ld, 0, u[1]);
         return u[0];
     }
     unforced(x, c, u);
@@ -169,10 +169,10 @@ double actuator_and_rate(const double *x, const double *Ld, const plant_t *c, do
 
 /* d/dt of the full state: Eq (10), closed by the controller when one tracks L_d, or with
  * the spring-damper's u (0 for the passive walker). */
-void flow4(const double *x, const double *Ld, const plant_t *c, double *dx)
+void crw_flow4(const double *x, const double *Ld, const plant_t *c, double *dx)
 {
     double u[3];
-    if (plant_forced(c)) {
+    if (crw_plant_forced(c)) {
         crw_closed_loop(x, Ld, c->p, dx);
         return;
     }
@@ -186,7 +186,7 @@ static void variations(const double *x, const double *Ld, const plant_t *c, cons
                        double *dPhi)
 {
     double A[16], u[3], J[20];
-    if (plant_forced(c)) {
+    if (crw_plant_forced(c)) {
         crw_closed_loop_jacobian(x, Ld, c->p, A);
     } else {
         unforced(x, c, u);
@@ -196,12 +196,12 @@ static void variations(const double *x, const double *Ld, const plant_t *c, cons
                 A[4 * i + j] = J[4 * i + j] + J[16 + i] * (j == 1 ? u[1] : j == 3 ? u[2] : 0.0);
     }
     memcpy(dPhi, Phi, 16 * sizeof *dPhi);
-    mat4_left_multiply(A, dPhi);
+    crw_mat4_left_multiply(A, dPhi);
 }
 
-int plant_anchor(plant_t *c, double t, const double *x, double *y)
+int crw_plant_anchor(plant_t *c, double t, const double *x, double *y)
 {
-    if (plant_resets(c)) {                      /* L_d restarts here */
+    if (crw_plant_resets(c)) {                      /* L_d restarts here */
         c->t_r = t;
         c->t_m = NAN;
     }
@@ -214,8 +214,8 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
         memcpy(y, x, 4 * sizeof *y);
         if (!c->variational) return 4;
         double Ld[3] = { 0.0, 0.0, 0.0 };
-        plant_desired(c, t, Ld);
-        flow4(x, Ld, c, c->f0);
+        crw_plant_desired(c, t, Ld);
+        crw_flow4(x, Ld, c, c->f0);
         for (int i = 0; i < 16; i++) y[4 + i] = i % 5 == 0;     /* Phi = I */
         return 20;
     }
@@ -225,8 +225,8 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
     c->e_m = c->e_a = Ld[0] - x[1];     /* the memo at t follows the new anchor */
     c->e_d_m = c->e_d_a = Ld[1] - x[3];
     if (c->variational) {               /* Phi = I from here, and x-dot for the saltation */
-        flow4(x, Ld, c, c->f0);
-        taylor_var_reset(&c->tv);
+        crw_flow4(x, Ld, c, c->f0);
+        crw_taylor_var_reset(&c->tv);
     }
     y[0] = x[0];
     y[1] = x[2];
@@ -235,7 +235,7 @@ int plant_anchor(plant_t *c, double t, const double *x, double *y)
 
 /* DOP853's right-hand side, on the general path: Eq (10) whole, and the variations
  * when the return map asks for them; or the sensitivity run's augmented field. */
-void plant_flow(double t, const double *y, double *dy, void *vc)
+void crw_plant_flow(double t, const double *y, double *dy, void *vc)
 {
     plant_t *c = (plant_t *)vc;
     double x[4], Ld[3];
@@ -243,14 +243,14 @@ void plant_flow(double t, const double *y, double *dy, void *vc)
         crw_aug_flow(c->aug, c, t, y, dy);
         return;
     }
-    expand(c, t, y, x, Ld);
-    flow4(x, Ld, c, dy);
+    crw_expand(c, t, y, x, Ld);
+    crw_flow4(x, Ld, c, dy);
     if (c->variational) variations(x, Ld, c, y + 4, dy + 4);
 }
 
 /* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v from the
  * basis and (L_d, L_d', e, e') at t, then the generated recurrence. */
-double plant_series(double t, const double *y, int order, double *Y, void *vc)
+double crw_plant_series(double t, const double *y, int order, double *Y, void *vc)
 {
     plant_t *c = (plant_t *)vc;
     double Ld[3], e, e_d;
@@ -263,15 +263,15 @@ double plant_series(double t, const double *y, int order, double *Y, void *vc)
     if (c->variational) {               /* with the sensitivities, for the return map */
         double E[4];
         tracking_error_fundamental(c, t, E);
-        return taylor_var_series(&c->tv, t, c->V, c->VB[2], c->VB[3], E, order, c->p, Y);
+        return crw_taylor_var_series(&c->tv, t, c->V, c->VB[2], c->VB[3], E, order, c->p, Y);
     }
     crw_zero_dynamics_taylor(c->V, order, c->p, Y);
     return INFINITY;
 }
 
-void plant_fundamental(const plant_t *c, double t, double *Phi)
+void crw_plant_fundamental(const plant_t *c, double t, double *Phi)
 {
     double E[4];
     tracking_error_fundamental(c, t, E);
-    taylor_var_phi(&c->tv, t, E, Phi);
+    crw_taylor_var_phi(&c->tv, t, E, Phi);
 }

@@ -6,7 +6,7 @@
 
 /* Brent's method (zeroin): inverse quadratic / secant steps, falling back
  * to bisection whenever they do not shrink the bracket [b, c] fast enough. */
-double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double tb,
+double crw_root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double tb,
                   double fa, double fb, double tol_t)
 {
     double a = ta, b = tb;
@@ -63,13 +63,13 @@ double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double
  * leaves the bracket is replaced by bisection, and every evaluation narrows the
  * bracket, so it cannot diverge. Done when the Newton step falls below tol_t / 2
  * (or the bracket below tol_t). */
-double root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+double crw_root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
                    double ta, double tb, double fa, double fb, double tol_t)
 {
-    return root_newton_from(fdf, ctx, ta, tb, fa, fb, NAN, tol_t);
+    return crw_root_newton_from(fdf, ctx, ta, tb, fa, fb, NAN, tol_t);
 }
 
-double root_newton_from(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+double crw_root_newton_from(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
                         double ta, double tb, double fa, double fb, double t0, double tol_t)
 {
     double a = ta, b = tb;

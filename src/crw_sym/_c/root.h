@@ -6,14 +6,14 @@
 #ifndef ROOT_H
 #define ROOT_H
 
-double root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double tb,
+double crw_root_brent(double (*f)(double t, void *ctx), void *ctx, double ta, double tb,
                   double fa, double fb, double tol_t);
 
-double root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+double crw_root_newton(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
                    double ta, double tb, double fa, double fb, double tol_t);
 
 /* The same from t0 when it lies inside (ta, tb) (a guess: the secant point otherwise). */
-double root_newton_from(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
+double crw_root_newton_from(void (*fdf)(double t, void *ctx, double *f, double *df), void *ctx,
                         double ta, double tb, double fa, double fb, double t0, double tol_t);
 
 #endif /* ROOT_H */

@@ -3,7 +3,7 @@
 
 #include <string.h>
 
-void saltation_step(const double *Phi, const double *f0, const double *fm, const double *D,
+void crw_saltation_step(const double *Phi, const double *f0, const double *fm, const double *D,
                     double *J)
 {
     double S[16], M[16], c[4], G[4][4];
@@ -37,7 +37,7 @@ void saltation_step(const double *Phi, const double *f0, const double *fm, const
     memcpy(J, G, sizeof G);
 }
 
-void mat4_left_multiply(const double *A, double *B)
+void crw_mat4_left_multiply(const double *A, double *B)
 {
     double C[16];
     for (int i = 0; i < 4; i++)

@@ -12,10 +12,10 @@
 
 /* J (row-major 4x4) = dz(after the impact)/dz(step start), from Phi at t_i,
  * f0 = f(t0, x0), fm = f(t_i-, x-) and D = dx+/dx-. */
-void saltation_step(const double *Phi, const double *f0, const double *fm, const double *D,
+void crw_saltation_step(const double *Phi, const double *f0, const double *fm, const double *D,
                     double *J);
 
 /* B = A B for row-major 4x4 matrices (steps composed; also the variations, Phi' = A Phi). */
-void mat4_left_multiply(const double *A, double *B);
+void crw_mat4_left_multiply(const double *A, double *B);
 
 #endif /* SALTATION_H */

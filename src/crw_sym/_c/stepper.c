@@ -6,16 +6,16 @@
 #include "mode.h"
 #include "stepper.h"
 
-void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol)
+void crw_st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol)
 {
     double y[DOP853_NMAX];
-    const int n = plant_anchor(c, t0, x0, y);
+    const int n = crw_plant_anchor(c, t0, x0, y);
     s->taylor = c->mode == CRW_MODE_TRACKING_EXACT;
     if (s->taylor) {
-        taylor_init(&s->tl, t0, y, fmin(rtol, atol));
+        crw_taylor_init(&s->tl, t0, y, fmin(rtol, atol));
         c->tv.tol = s->tl.tol;
     }
-    else dop853_init(&s->d, n, plant_flow, c, t0, y, rtol, atol, 0.0);
+    else crw_dop853_init(&s->d, n, crw_plant_flow, c, t0, y, rtol, atol, 0.0);
 }
 
 /* The shortest step the cut below makes [s]. */
@@ -31,56 +31,56 @@ static void one_extremum_per_step(taylor_t *tl, plant_t *c)
     const int p = tl->order;
     double theta1_d[TAYLOR_NMAX], L_c_d[TAYLOR_NMAX], x[4], Ld[3];
     const double y_unread[2] = { 0.0, 0.0 };        /* L_c is in closed form */
-    expand(c, tl->t_old, y_unread, x, Ld);
+    crw_expand(c, tl->t_old, y_unread, x, Ld);
     L_c_d[0] = x[3];
     for (int k = 0; k < p; k++) L_c_d[k + 1] = c->V[k] * crw_taylor_recip[k + 1];
     for (int k = 0; k <= p; k++) theta1_d[k] = (k + 1) * tl->Y[k + 1];
     double h = tl->h_done;
-    while (h > H_MIN_CUT && !(poly_at_most_one_zero(theta1_d, p, h)
-                              && (poly_no_zero(L_c_d, p, h)
-                                  || poly_at_most_one_zero(c->V, p - 1, h))))
+    while (h > H_MIN_CUT && !(crw_poly_at_most_one_zero(theta1_d, p, h)
+                              && (crw_poly_no_zero(L_c_d, p, h)
+                                  || crw_poly_at_most_one_zero(c->V, p - 1, h))))
         h *= 0.5;
-    if (h < tl->h_done) taylor_truncate(tl, h);
+    if (h < tl->h_done) crw_taylor_truncate(tl, h);
 }
 
-int st_step(stepper_t *s, plant_t *c, double t_max)
+int crw_st_step(stepper_t *s, plant_t *c, double t_max)
 {
-    if (!s->taylor) return dop853_step(&s->d, plant_flow, c, t_max);
-    const int rc = taylor_step(&s->tl, plant_series, c, t_max);
+    if (!s->taylor) return crw_dop853_step(&s->d, crw_plant_flow, c, t_max);
+    const int rc = crw_taylor_step(&s->tl, crw_plant_series, c, t_max);
     if (rc == 0) one_extremum_per_step(&s->tl, c);
     return rc;
 }
 
-void st_dense(stepper_t *s, double tt, double *y)
+void crw_st_dense(stepper_t *s, double tt, double *y)
 {
-    if (s->taylor) taylor_dense(&s->tl, tt, y);
-    else dop853_dense_first(&s->d, tt, 4, y);
+    if (s->taylor) crw_taylor_dense(&s->tl, tt, y);
+    else crw_dop853_dense_first(&s->d, tt, 4, y);
 }
 
 /* Restart from (t, x) after an impact: the tracking error re-anchored there. */
-void st_reset(stepper_t *s, plant_t *c, double t, const double *x)
+void crw_st_reset(stepper_t *s, plant_t *c, double t, const double *x)
 {
     double y[DOP853_NMAX];
-    plant_anchor(c, t, x, y);
-    if (s->taylor) taylor_reset(&s->tl, t, y);
-    else dop853_reset(&s->d, plant_flow, c, t, y);
+    crw_plant_anchor(c, t, x, y);
+    if (s->taylor) crw_taylor_reset(&s->tl, t, y);
+    else crw_dop853_reset(&s->d, crw_plant_flow, c, t, y);
 }
 
 /* The state at tt within the last accepted step, by dense output, and L_d there. */
-void state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld)
+void crw_state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld)
 {
     double y[DOP853_NMAX];
-    st_dense(s, tt, y);
-    expand(c, tt, y, x, Ld);
+    crw_st_dense(s, tt, y);
+    crw_expand(c, tt, y, x, Ld);
 }
 
-void st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi)
+void crw_st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi)
 {
     if (s->taylor) {
-        plant_fundamental(c, tt, Phi);
+        crw_plant_fundamental(c, tt, Phi);
         return;
     }
     double y[DOP853_NMAX];
-    dop853_dense(&s->d, tt, y);
+    crw_dop853_dense(&s->d, tt, y);
     memcpy(Phi, y + 4, 16 * sizeof *Phi);
 }

@@ -19,15 +19,15 @@ typedef struct {
  * on the fast path, x on the general one, its variations left out); restart after an
  * impact at
  * (t, x); the full state and L_d at tt within the last step. */
-void st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol);
-int st_step(stepper_t *s, plant_t *c, double t_max);
-void st_dense(stepper_t *s, double tt, double *y);
-void st_reset(stepper_t *s, plant_t *c, double t, const double *x);
-void state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld);
+void crw_st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol);
+int crw_st_step(stepper_t *s, plant_t *c, double t_max);
+void crw_st_dense(stepper_t *s, double tt, double *y);
+void crw_st_reset(stepper_t *s, plant_t *c, double t, const double *x);
+void crw_state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld);
 
 /* Phi = dx(tt)/dx(t_a) at tt within the last step, from the last anchor t_a (the
  * start or the last impact), when the variational equations run. */
-void st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi);
+void crw_st_fundamental(stepper_t *s, const plant_t *c, double tt, double *Phi);
 
 static inline double st_t(const stepper_t *s) { return s->taylor ? s->tl.t : s->d.t; }
 static inline double st_t_old(const stepper_t *s)

@@ -40,21 +40,21 @@ static double L_c_dd(const double *x, const double *Ld, const plant_t *c)
         crw_outer_loop(x, Ld, c->p, &v);
         return v;
     }
-    flow4(x, Ld, c, dx);
+    crw_flow4(x, Ld, c, dx);
     return dx[3];
 }
 
 static void u_along(double t, void *va, double *f, double *df)
 {
     along_t *a = (along_t *)va;
-    state_at(a->s, a->c, t, a->x, a->Ld);
-    *f = actuator_and_rate(a->x, a->Ld, a->c, df);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
+    *f = crw_actuator_and_rate(a->x, a->Ld, a->c, df);
 }
 
 static void L_c_d_along(double t, void *va, double *f, double *df)
 {
     along_t *a = (along_t *)va;
-    state_at(a->s, a->c, t, a->x, a->Ld);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
     *f = a->x[3];
     *df = L_c_dd(a->x, a->Ld, a->c);
 }
@@ -63,8 +63,8 @@ static double u_d_along(double t, void *va)
 {
     along_t *a = (along_t *)va;
     double u_d;
-    state_at(a->s, a->c, t, a->x, a->Ld);
-    actuator_and_rate(a->x, a->Ld, a->c, &u_d);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
+    crw_actuator_and_rate(a->x, a->Ld, a->c, &u_d);
     return u_d;
 }
 
@@ -121,7 +121,7 @@ static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b
                          double *x)
 {
     if (!s->taylor) {
-        const double t = root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, tol_zero(a->c));
+        const double t = crw_root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, tol_zero(a->c));
         memcpy(x, a->x, 4 * sizeof *x);
         return t;
     }
@@ -129,9 +129,9 @@ static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b
     double y[2], v, L_c, L_c_d;
     L_c_series(&sr, t_b, &L_c, &L_c_d, &v);
     const double guess = hermite_zero(ty->t, t_b, ty->x[3], g_b, a->c->V[0], v);
-    const double t = root_newton_from(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b,
+    const double t = crw_root_newton_from(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b,
                                       guess, TOL_ZERO);
-    taylor_dense(&s->tl, t, y);
+    crw_taylor_dense(&s->tl, t, y);
     x[0] = y[0];
     x[2] = y[1];
     L_c_series(&sr, t, &x[1], &x[3], &v);
@@ -174,7 +174,7 @@ static void untallied(crw_step_t *step)
     step->L_c_min = step->t_L_c_min = step->L_c_max = step->t_L_c_max = NAN;
 }
 
-void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
+void crw_tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
                  const plant_t *c)
 {
     if (!ty->on) {
@@ -186,7 +186,7 @@ void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const
     ty->V0 = TV[1];
     ty->E_mark = TV[0] + TV[1];
     ty->t = t;
-    ty->u = actuator_and_rate(x, Ld, c, &ty->u_d);
+    ty->u = crw_actuator_and_rate(x, Ld, c, &ty->u_d);
     memcpy(ty->x, x, sizeof ty->x);
     step->u_peak = fabs(ty->u);
     step->t_u_peak = t;
@@ -210,8 +210,8 @@ static double piece(tally_t *ty, stepper_t *s, plant_t *c, double a, double b, c
     for (int i = 0; i < 8; i++) {
         const double t = mid + (i < 4 ? -half : half) * GL_X[i % 4];
         double xi[4], Ld[3] = { 0.0, 0.0, 0.0 }, P;
-        state_at(s, c, t, xi, Ld);
-        crw_power(xi, actuator(xi, Ld, c), c->p, &P);
+        crw_state_at(s, c, t, xi, Ld);
+        crw_power(xi, crw_actuator(xi, Ld, c), c->p, &P);
         sum += GL_W[i % 4] * P;
     }
     return half * sum;
@@ -224,12 +224,12 @@ static void add_work(crw_step_t *step, double W)
     if (W > 0.0) step->work_positive += W;
 }
 
-void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
+void crw_tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
                 const double *x, const double *Ld)
 {
     if (!ty->on) return;
     double u_d_b;
-    const double u_b = actuator_and_rate(x, Ld, c, &u_d_b);
+    const double u_b = crw_actuator_and_rate(x, Ld, c, &u_d_b);
     along_t a = { .s = s, .c = c, .Ld = { 0.0, 0.0, 0.0 } };
     memcpy(a.x, ty->x, sizeof a.x);         /* a root at the span's start is its state */
     double cut[2], x_cut[2][4];
@@ -238,7 +238,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
      * the two pieces it separates share it, so the work still adds up exactly. */
     if ((ty->u < 0.0) != (u_b < 0.0)) {
         const double guess = hermite_zero(ty->t, t_b, ty->u, u_b, ty->u_d, u_d_b);
-        cut[n] = root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, tol_zero(c));
+        cut[n] = crw_root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, tol_zero(c));
         memcpy(x_cut[n++], a.x, sizeof a.x);
     }
     if ((ty->x[3] < 0.0) != (x[3] < 0.0)) {
@@ -249,8 +249,8 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
     const double reach = fmax(fabs(ty->u), fabs(u_b))
                          + EXCURSION * (t_b - ty->t) * (fabs(ty->u_d) + fabs(u_d_b));
     if ((ty->u_d < 0.0) != (u_d_b < 0.0) && reach > step->u_peak) {
-        const double r = root_brent(u_d_along, &a, ty->t, t_b, ty->u_d, u_d_b, TOL_PEAK);
-        peak(step, r, actuator(a.x, a.Ld, c));
+        const double r = crw_root_brent(u_d_along, &a, ty->t, t_b, ty->u_d, u_d_b, TOL_PEAK);
+        peak(step, r, crw_actuator(a.x, a.Ld, c));
     }
     if (n == 2 && cut[1] < cut[0]) {
         const double t = cut[0];
@@ -276,7 +276,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
     memcpy(ty->x, x, sizeof ty->x);
 }
 
-void tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
+void crw_tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
                   const plant_t *c)
 {
     if (!ty->on) return;

@@ -22,18 +22,18 @@ typedef struct {
 } tally_t;
 
 /* A step starts at (t, x, L_d): its first instant counts for the peak and the extrema;
- * with ty->on zero, its efficiency is NaN, and tally_span and tally_impact leave it so. */
-void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
+ * with ty->on zero, its efficiency is NaN, and crw_tally_span and crw_tally_impact leave it so. */
+void crw_tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
                  const plant_t *c);
 
 /* The flow from the last span's end to t_b (x, Ld there), within the integrator's last
  * step: the zeros of P and the extrema of u and L_c located, the work integrated. */
-void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
+void crw_tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
                 const double *x, const double *Ld);
 
 /* The step's impact, x just before it (on the guard), xp just after: gravity's work over
  * the step and the impact loss. */
-void tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
+void crw_tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
                   const plant_t *c);
 
 #endif /* TALLY_H */

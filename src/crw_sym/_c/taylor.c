@@ -8,7 +8,7 @@
  * tolerance from 1e-8 to 1e-12, measured over orders 12 to 28 (benchmarks/). */
 #define ORDER_SLOPE 0.87
 
-void taylor_init(taylor_t *s, double t0, const double *y0, double tol)
+void crw_taylor_init(taylor_t *s, double t0, const double *y0, double tol)
 {
     int order = (int)lround(-ORDER_SLOPE * log(tol));
     s->order = order < 4 ? 4 : order > TAYLOR_NMAX - 2 ? TAYLOR_NMAX - 2 : order;
@@ -17,10 +17,10 @@ void taylor_init(taylor_t *s, double t0, const double *y0, double tol)
     s->t_old = t0;
     s->h_done = 0.0;
     for (int k = 0; k < TAYLOR_NMAX; k++) s->Y[k] = 0.0;
-    taylor_reset(s, t0, y0);
+    crw_taylor_reset(s, t0, y0);
 }
 
-void taylor_reset(taylor_t *s, double t, const double *y)
+void crw_taylor_reset(taylor_t *s, double t, const double *y)
 {
     s->t = t;
     s->y[0] = y[0];
@@ -33,7 +33,7 @@ static double coefficient(const double *Y, int k)
     return fmax(fabs(Y[k]), (k + 1) * fabs(Y[k + 1]));
 }
 
-double taylor_step_size(const double *Y, int p, double tol, const double *y)
+double crw_taylor_step_size(const double *Y, int p, double tol, const double *y)
 {
     /* The step that makes each of the last two terms tol times the state's size
      * (relative error above 1, absolute below): h = min_k (tol scale / |a_k|)^(1/k),
@@ -50,14 +50,14 @@ double taylor_step_size(const double *Y, int p, double tol, const double *y)
     return h;
 }
 
-int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
+int crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
 {
     const int p = s->order;
     const double min_step = 10.0 * (nextafter(s->t, INFINITY) - s->t);
     if (!(t_max > s->t)) return 1;
     const double bound = f(s->t, s->y, p + 1, s->Y, ctx);
     s->nseries++;
-    double h = taylor_step_size(s->Y, p, s->tol, s->y);
+    double h = crw_taylor_step_size(s->Y, p, s->tol, s->y);
     if (isnan(h) || isnan(bound)) return 2;
     h = fmin(h, bound);
     if (!(h >= min_step)) return 1;
@@ -65,25 +65,25 @@ int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
     s->t_old = s->t;
     s->h_done = h;
     s->t = s->t_old + h;
-    taylor_dense(s, s->t, s->y);
+    crw_taylor_dense(s, s->t, s->y);
     if (!(isfinite(s->y[0]) && isfinite(s->y[1]))) return 2;
     s->nsteps++;
     return 0;
 }
 
-void taylor_truncate(taylor_t *s, double h)
+void crw_taylor_truncate(taylor_t *s, double h)
 {
     s->h_done = h;
     s->t = s->t_old + h;
-    taylor_dense(s, s->t, s->y);
+    crw_taylor_dense(s, s->t, s->y);
 }
 
-void taylor_dense(const taylor_t *s, double tt, double *y)
+void crw_taylor_dense(const taylor_t *s, double tt, double *y)
 {
-    taylor_polynomial(s->Y, s->order + 1, tt - s->t_old, y);
+    crw_taylor_polynomial(s->Y, s->order + 1, tt - s->t_old, y);
 }
 
-void taylor_polynomial(const double *Y, int n, double tau, double *y)
+void crw_taylor_polynomial(const double *Y, int n, double tau, double *y)
 {
     /* theta = sum Y_k tau^k and theta-dot = sum k Y_k tau^(k-1), each split into its
      * even and odd powers: four short Horner chains in u = tau^2 instead of two long

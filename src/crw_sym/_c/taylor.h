@@ -22,26 +22,26 @@ typedef struct {
 } taylor_t;
 
 /* Order from the tolerance: round(0.87 (-ln tol)) within [4, 39]; see taylor.c. */
-void taylor_init(taylor_t *s, double t0, const double *y0, double tol);
+void crw_taylor_init(taylor_t *s, double t0, const double *y0, double tol);
 
 /* One step, never past t_max. Returns 0, 1 if the step underflowed (below 10 ulp
  * of t; also when t_max <= t), 2 if a coefficient is not finite. */
-int taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
+int crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
 
 /* (theta, theta-dot) at tt in the last step. */
-void taylor_dense(const taylor_t *s, double tt, double *y);
+void crw_taylor_dense(const taylor_t *s, double tt, double *y);
 
 /* The step that the coefficients Y[0..p+1] of theta about y = (theta, theta-dot) allow
  * at tolerance tol (see taylor.c); NAN if a coefficient is not finite. */
-double taylor_step_size(const double *Y, int p, double tol, const double *y);
+double crw_taylor_step_size(const double *Y, int p, double tol, const double *y);
 
 /* (theta, theta-dot) at tau from the expansion point of the coefficients Y[0..n]. */
-void taylor_polynomial(const double *Y, int n, double tau, double *y);
+void crw_taylor_polynomial(const double *Y, int n, double tau, double *y);
 
 /* Cut the last step to length h <= h_done: the same series, a shorter step. */
-void taylor_truncate(taylor_t *s, double h);
+void crw_taylor_truncate(taylor_t *s, double h);
 
 /* Continue from (t, y) after a reset of the state. */
-void taylor_reset(taylor_t *s, double t, const double *y);
+void crw_taylor_reset(taylor_t *s, double t, const double *y);
 
 #endif /* TAYLOR_H */

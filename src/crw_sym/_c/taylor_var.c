@@ -5,7 +5,7 @@
 #include <string.h>
 #include "taylor.h"
 
-void taylor_var_reset(taylor_var_t *tv)
+void crw_taylor_var_reset(taylor_var_t *tv)
 {
     memset(tv->w, 0, sizeof tv->w);
     tv->w[0][0] = 1.0;                  /* dtheta1/dtheta1(t_a) */
@@ -14,14 +14,14 @@ void taylor_var_reset(taylor_var_t *tv)
     tv->n = 0;
 }
 
-double taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
+double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
                        const double *VB_e_d, const double *E, int order, const double *p,
                        double *Y)
 {
     double DV[4 * TAYLOR_VAR_ROW];      /* rows theta1, theta1_d unread: v is free of them */
     double *DV_L_c = DV + TAYLOR_VAR_ROW, *DV_L_c_d = DV + 3 * TAYLOR_VAR_ROW;
     for (int j = 0; j < 4 && !isnan(tv->t0); j++)   /* the sensitivities where the last ends */
-        taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, tv->w[j]);
+        crw_taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, tv->w[j]);
     tv->t0 = t;
     tv->n = order;
     for (int j = 0; j < 4; j++) {
@@ -36,15 +36,15 @@ double taylor_var_series(taylor_var_t *tv, double t, const double *V, const doub
     crw_zero_dynamics_variational_taylor(V, DV, order, p, Y, tv->W);
     double h = INFINITY;
     for (int j = 0; j < 4; j++)
-        h = fmin(h, taylor_step_size(tv->W + j * TAYLOR_VAR_ROW, order - 1, tv->tol, tv->w[j]));
+        h = fmin(h, crw_taylor_step_size(tv->W + j * TAYLOR_VAR_ROW, order - 1, tv->tol, tv->w[j]));
     return h;
 }
 
-void taylor_var_phi(const taylor_var_t *tv, double t, const double *E, double *Phi)
+void crw_taylor_var_phi(const taylor_var_t *tv, double t, const double *E, double *Phi)
 {
     for (int j = 0; j < 4; j++) {
         double w[2];
-        taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, w);
+        crw_taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, w);
         Phi[j] = w[0];                  /* row theta1 */
         Phi[8 + j] = w[1];              /* row theta1_d */
         Phi[4 + j] = Phi[12 + j] = 0.0; /* L_c does not depend on theta1 */

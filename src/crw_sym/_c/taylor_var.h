@@ -21,20 +21,20 @@ typedef struct {
 } taylor_var_t;
 
 /* Phi = I at the anchor. */
-void taylor_var_reset(taylor_var_t *tv);
+void crw_taylor_var_reset(taylor_var_t *tv);
 
 /* At t, where the last series (if any) ends: theta1's coefficients Y[2..order] from
  * Y[0], Y[1] and v's coefficients V, as crw_zero_dynamics_taylor, and those of the
  * sensitivities. v's coefficients depend on the anchor through e, e_d at t only, as
  * e VB_e + e_d VB_e_d (the Taylor basis of v, paths.c); E (row-major 2x2) is the
  * tracking error's fundamental matrix at t. Returns the step the sensitivities' series
- * allow (taylor_step_size): through dv/dL_c(t_a) they carry the tracking error's fast
+ * allow (crw_taylor_step_size): through dv/dL_c(t_a) they carry the tracking error's fast
  * modes at full weight, where theta1 sees them scaled by the small e. */
-double taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
+double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
                        const double *VB_e_d, const double *E, int order, const double *p,
                        double *Y);
 
 /* Phi (row-major 4x4) at t within the last series; E the fundamental matrix at t. */
-void taylor_var_phi(const taylor_var_t *tv, double t, const double *E, double *Phi);
+void crw_taylor_var_phi(const taylor_var_t *tv, double t, const double *E, double *Phi);
 
 #endif /* TAYLOR_VAR_H */

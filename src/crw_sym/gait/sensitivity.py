@@ -3,9 +3,10 @@ constraint quantities.
 
 The kernel (crw_sensitivity, src/crw_sym/_c/sensitivity.h: crw_run's loop, its events and its
 tally, on an augmented plant) integrates n steps of the general path from the gait's z* with
-the forward variational equations in z0 and in every continuous kernel parameter, the saltation at every impact (the guard and the
-post-impact posture of Eq 21 depend on phi) and the works' quadratures; the derivatives
-of the flow, the impact and the actuator's power are derived in derive/sensitivity.py.
+the forward variational equations in z0 and in every continuous kernel parameter, the
+saltation at every impact (the guard and the post-impact posture of Eq 21 depend on phi)
+and the works' quadratures; the derivatives of the flow, the impact and the actuator's
+power are derived in derive/sensitivity.py.
 From there:
 
 - dz*/dp by the implicit function theorem on F(z, p) = P^n(z, p) - z - (0, 0, 0, T) = 0,
