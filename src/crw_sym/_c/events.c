@@ -200,14 +200,16 @@ static void values(const events_t *ev, const double *x, const double *Ld, const 
     for (int i = 0; i < ev->n_live; i++) g[ev->rows[i]] = crw_events[ev->rows[i]].value(&pt);
 }
 
-void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c,
+                     int marks)
 {
     event_point_t pt = point(x, Ld, c);
     ev->live = 0;
     for (int k = 0; k < N_EV; k++) {    /* an event of its own counts if it can fire */
         ev->g[k] = crw_events[k].value(&pt);
         ev->t[k] = ev->g_split[k] = INFINITY;
-        if ((crw_events[k].ends || crw_events[k].mark) && isfinite(ev->g[k])) ev->live |= BIT(k);
+        if ((crw_events[k].ends || (marks && crw_events[k].mark)) && isfinite(ev->g[k]))
+            ev->live |= BIT(k);
     }
     for (int pass = 0; pass < N_EV; pass++)     /* a splitter if it splits one that counts */
         for (int k = 0; k < N_EV; k++)

@@ -73,8 +73,10 @@ typedef struct {
     double g[N_EV], t[N_EV], g_split[N_EV];
 } events_t;
 
-/* At the start of a run, (x, L_d) at it: the live events and their values. */
-void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c);
+/* At the start of a run, (x, L_d) at it: the live events and their values; the markers
+ * only when marks is nonzero (the run keeps step records). */
+void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c,
+                     int marks);
 
 /* At the start of a flow (the run's, or after an impact): the values at (x, L_d); the
  * first terminal event already past zero there (at_start), or -1. */

@@ -117,7 +117,7 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
     const double h_max = max_step(p);
     crw_st_init(&s, &ctx, o->t0, x0, o->rtol, o->atol);
     crw_expand(&ctx, o->t0, st_y(&s), x, Ld);
-    crw_events_init(&ev, x, Ld, &ctx);
+    crw_events_init(&ev, x, Ld, &ctx, steps != NULL);   /* markers only for records */
     int first = begin_step(&cur, o->t0, x, Ld, o, &ctx, &ev, &ty);
     run->status = CRW_T_END;
     if (first >= 0) {

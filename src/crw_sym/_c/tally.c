@@ -248,7 +248,8 @@ void crw_tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, dou
     }
     const double reach = fmax(fabs(ty->u), fabs(u_b))
                          + EXCURSION * (t_b - ty->t) * (fabs(ty->u_d) + fabs(u_d_b));
-    if ((ty->u_d < 0.0) != (u_d_b < 0.0) && reach > step->u_peak) {
+    /* The peak of |u| is a record's; the sensitivity run keeps none. */
+    if (!c->aug && (ty->u_d < 0.0) != (u_d_b < 0.0) && reach > step->u_peak) {
         const double r = crw_root_brent(u_d_along, &a, ty->t, t_b, ty->u_d, u_d_b, TOL_PEAK);
         peak(step, r, crw_actuator(a.x, a.Ld, c));
     }
