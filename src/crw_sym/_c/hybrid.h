@@ -52,10 +52,10 @@ typedef struct {
 
 /* Integrate from (o->t0, x0) with parameters p (layout of crw_model.h). Records the
  * completed steps that start at or after o->t_record into steps[] (which may be NULL:
- * the steps are then counted, not stored), their efficiency tallied when o->tally is
- * nonzero (its root finding is a large share of a run's cost, which a step nobody reads,
- * a transient's, need not pay); writes the state at the times
- * o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
+ * the steps are then counted, not stored, and the markers t_w, t_c not located), their
+ * efficiency tallied when o->tally is nonzero (its root finding is a large share of a
+ * run's cost, which a step nobody reads, a transient's, need not pay); writes the state
+ * at the times o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
  * end of the run are left untouched; at an impact instant the pre-impact state is
  * given). When jac is not NULL (either path: Eq 10's on the general one, the zero
  * dynamics' on the fast one, taylor_var.h), the variational equations are
