@@ -160,6 +160,22 @@ def test_level_ground_energy_balance(gait):
     assert period["work"].sum() == pytest.approx(period["impact_loss"].sum(), rel=1e-8)
 
 
+def test_the_sensitivity_run_lifts_off_where_the_plain_run_does(gait):
+    """theta1_d 1e-3 below the level gait's: lambda2 is negative just after the first impact.
+    The sensitivity run, crw_run's loop with its event table, ends there with lift_off
+    after one impact, at the plain run's time."""
+    p = gait.params.kernel_array()
+    z = np.array(gait.z, dtype=float) * np.array([1.0, 1.0 - 1e-3, 1.0, 1.0])
+    x0, t0 = gait.params.state_after_impact(z)
+    plain = kernel.run(p, "fourier", x0, t0, np.inf, t0, 1e-13, 1e-13, 2, None)
+    s = kernel.sensitivity(p, "fourier", z, 2, 1e-13, 1e-13, LONGEST_STEP, np.zeros(0))
+    assert plain.status == s.status == "lift_off"
+    assert plain.n_steps == s.n_done == 1
+    assert s.t_final == pytest.approx(plain.t_final, abs=1e-12)
+    assert s.t_impact[0] == pytest.approx(plain.steps["t_impact"][0], abs=1e-12)
+    assert np.isnan(s.z).all()
+
+
 def test_the_sensitivities_over_two_steps_are_central_differences(gait):
     """dz_n/d(z0, p) of the Fourier drive from the gait's z, across an intermediate impact,
     against the same run at z0 +- h and p +- h (the coefficients and f_c among them)."""
