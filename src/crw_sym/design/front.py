@@ -17,15 +17,15 @@ from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .grid import axes_of, grid_search
 from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
-from .problem import Constraints, problem
+from .problem import Constraints, problem, unit
 
 #: Speeds of the front, cheapest to fastest included, by default.
 N_SPEEDS = 6
 
-#: The columns of Front.table() besides the varied parameters, and their units.
-COLUMNS = {"speed_min": "m/s", "speed": "m/s", "cost_of_transport": "",
-           "specific_resistance": "", "total_cost_of_transport": "", "mean_power": "W",
-           "u_peak": "N", "lambda2_min": "N"}
+#: The columns of Front.table() besides the varied parameters: the least speed asked,
+#: then the quantities of its optimum (units: problem.unit).
+COLUMNS = ("speed_min", "speed", "cost_of_transport", "specific_resistance",
+           "total_cost_of_transport", "mean_power", "u_peak", "lambda2_min")
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class Front:
         """One row per point of the front: COLUMNS and the varied parameters."""
         names = list(self.cheapest.x)
         dtype = [(c, float) for c in [*COLUMNS, *names]]
-        rows = [(v, *(getattr(o.efficiency, c) for c in list(COLUMNS)[1:]),
+        rows = [(v, *(getattr(o.efficiency, c) for c in COLUMNS[1:]),
                  *(o.x[n] for n in names)) for v, o in zip(self.speeds_min, self.optima)]
         return np.array(rows, dtype=dtype)
 
@@ -83,7 +83,7 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     if isinstance(speeds, Sequence) and not isinstance(speeds, str):
         n_speeds = len(speeds)
         for k, v in enumerate(speeds[:checks.limit("points")]):
-            checks.real(f"speeds[{k}]", v, 0.0, unit="m/s")
+            checks.real(f"speeds[{k}]", v, 0.0, unit=unit("speed"))
     else:
         n_speeds = checks.integer("speeds", speeds, 2)
     checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
