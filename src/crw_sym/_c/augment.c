@@ -45,6 +45,20 @@ static double along(const double *a, const double *b, const double *Y, int c)
     return s;
 }
 
+/* The rate of the variation of a quantity whose rate has the gradient a in x, b in p and
+ * the explicit time derivative rate_t: along(a, b, Y, k) - rate_t dt_r[k] for every column
+ * k, written out over the columns so that the compiler can vectorise it. */
+static void variation_rate(const double *a, const double *b, double rate_t, const double *Y,
+                           const double *dt_r, double *out)
+{
+    for (int k = 0; k < 4; k++)
+        out[k] = a[0] * Y[k] + a[1] * Y[NC + k] + a[2] * Y[2 * NC + k] + a[3] * Y[3 * NC + k]
+                 - rate_t * dt_r[k];
+    for (int k = 4; k < NC; k++)
+        out[k] = b[k - 4] + a[0] * Y[k] + a[1] * Y[NC + k] + a[2] * Y[2 * NC + k]
+                 + a[3] * Y[3 * NC + k] - rate_t * dt_r[k];
+}
+
 static double power_at(const crw_aug_t *a, const double *x, double tau, const double *p)
 {
     double Pw[NP];
@@ -90,12 +104,9 @@ void crw_aug_flow(const crw_aug_t *a, const plant_t *c, double t, const double *
     memcpy(dy, F, 4 * sizeof *dy);
     const double *Y = y + CRW_AUG_Y;
     for (int i = 0; i < 4; i++)             /* Y' = A Y - df/dt dt_r + [0 | df/dp] */
-        for (int k = 0; k < NC; k++)
-            dy[CRW_AUG_Y + NC * i + k] = along(F + F_X(i), F + F_P(i), Y, k)
-                                         - F[F_T(i)] * a->dt_r[k];
+        variation_rate(F + F_X(i), F + F_P(i), F[F_T(i)], Y, a->dt_r, dy + CRW_AUG_Y + NC * i);
     dy[CRW_AUG_W] = Pw[0];
-    for (int k = 0; k < NC; k++)
-        dy[CRW_AUG_Q + k] = along(Pw + P_X, Pw + P_P, Y, k) - Pw[P_T] * a->dt_r[k];
+    variation_rate(Pw + P_X, Pw + P_P, Pw[P_T], Y, a->dt_r, dy + CRW_AUG_Q);
 }
 
 void crw_aug_jump(crw_aug_t *a, stepper_t *s, const plant_t *c, double t_i, const double *x)
