@@ -380,7 +380,8 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
         moved = y_x @ dx + y_t * (dt - dt_r)
         values[name] = y
         grads[name] = moved @ total + y_p @ C
-    values, grads = quantities.formed(values, grads, periodic=True)
-    gradients = {q: np.asarray(grads[q], dtype=float) for q in QUANTITIES}
+    values, formed = quantities.formed(values, grads, periodic=True)
+    assert formed is not None           # given gradients, formed gives them back
+    gradients = {q: np.asarray(formed[q], dtype=float) for q in QUANTITIES}
     return Sensitivity(gait, names, dz_dp, {q: float(values[q]) for q in QUANTITIES},
                        gradients, extrema, exact_tracking)
