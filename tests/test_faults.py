@@ -427,3 +427,82 @@ def test_crw_questions_keeps_the_answers_it_is_not_asked_for(tmp_path, monkeypat
     answers.save_answers({"fingerprint": "stale", "tables": {1: [{"a": 1.0}]}}, path)
     assert main(["questions", "3", "--answers", str(path), "-q"]) == 0
     assert sorted(answers.load_answers(path)["tables"]) == [3]     # other code's: dropped
+
+
+#: The commands that save a result beside its figure: their fast settings and the
+#: figure's function in plot.paper.
+DATA_AND_FIGURE = [
+    (["continue", "--set", "f_c=3", "--stop", "3.05", "--max-points", "3"], "branch_figure"),
+    (["hysteresis", "--range", "2.9", "3.0", "--step", "0.1", "--transient", "2"],
+     "hysteresis_figure"),
+    (["basin", "--grid", "2", "1", "--transient", "2", "--steps", "1"], "basin_figure"),
+    (["tongue", "--set", "f_c=1.6", "--set", "m_c=0.1", "--range", "0.0695", "0.0705",
+      "--f-c-range", "1.4", "1.9", "--grid", "2", "2", "--max-points", "20"],
+     "tongue_figure"),
+]
+
+
+@pytest.mark.parametrize("command, figure", DATA_AND_FIGURE)
+def test_a_command_s_data_and_figure_are_published_as_one_unit(command, figure, tmp_path,
+                                                               monkeypatch, capsys):
+    """A figure that cannot be written (a full disk) leaves the earlier data and figure
+    as they were, never the new data beside the old figure, and no staging folder."""
+    import errno
+
+    from crw_sym.plot import paper
+    out = tmp_path / "out"
+    argv = [*command, "-q", "--out", str(out)]
+    assert main(argv) == 0
+    before = {p.name: p.stat().st_ino for p in out.iterdir()}
+    assert sorted(p.suffix for p in out.iterdir()) == [".png", ".sqlite"]
+
+    def full_disk(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    monkeypatch.setattr(paper, figure, full_disk)
+    status, line = status_and_error(argv, capsys)
+    assert status == 1
+    one_line(line, str(out), "No space left on device")
+    assert {p.name: p.stat().st_ino for p in out.iterdir()} == before
+
+
+@pytest.mark.parametrize("command, figure", DATA_AND_FIGURE[1:3])
+def test_a_store_where_a_command_saves_is_refused_before_any_work(command, figure, store,
+                                                                  tmp_path, monkeypatch,
+                                                                  capsys):
+    from crw_sym.gait import basins, hysteresis
+    out = tmp_path / "out"
+    assert main([*command, "-q", "--out", str(out)]) == 0
+    data = next(out.glob("*.sqlite"))
+    shutil.copy(store, data)
+    before = data.read_bytes()
+    for module, name in ((hysteresis, "hysteresis"), (basins, "basin_over")):
+        monkeypatch.setattr(module, name, lambda *a, **k: pytest.fail("work began"))
+    status, line = status_and_error([*command, "-q", "--out", str(out)], capsys)
+    assert status == 1
+    one_line(line, str(data), "holds an SQLite store")
+    assert data.read_bytes() == before
+
+
+def test_a_unit_with_a_store_at_one_of_its_names_is_refused_whole(store, tmp_path):
+    """The names found only at the end (a doubled branch's) are checked before the seal."""
+    from crw_sym import Params
+    shutil.copy(store, tmp_path / "b.sqlite")
+    (tmp_path / "a.png").write_text("old")
+    with pytest.raises(files.OutputError, match="b.sqlite' holds an SQLite store"), \
+            files.published_together(tmp_path, replaces_sqlite=results.is_result) as stage:
+        (stage / "a.png").write_text("new")
+        results.save(stage / "b.sqlite", "run", Params(), {"t": {"x": [1.0]}})
+    assert (tmp_path / "a.png").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.png", "b.sqlite"]
+
+
+def test_a_branch_figure_in_out_branches_draws_the_sweep_of_out(store, tmp_path, monkeypatch):
+    """`crw continue --out out/branches` draws procedure A's out/A.sqlite under the branch
+    (its figure is drawn in a staging folder one level further down)."""
+    from crw_sym.plot import gaits
+    shutil.copy(store, tmp_path / "A.sqlite")
+    drawn = []
+    monkeypatch.setattr(gaits, "bifurcation", lambda *a, sweep=None, **k: drawn.append(
+        sweep and sweep.path))
+    assert main([*DATA_AND_FIGURE[0][0], "-q", "--out", str(tmp_path / "branches")]) == 0
+    assert drawn == [tmp_path / "A.sqlite"]

@@ -143,31 +143,61 @@ def _saved(args, text, document, save):
     _result(args, f"{text}\nwritten to {data}", {**document, "file": str(data)})
 
 
+def _checked(args, paths):
+    """Refuse, before any work, each of ``paths`` in --out (and with --pdf the PDF beside
+    a PNG) that writing could destroy: a store or a folder of its name (an earlier saved
+    result is replaced; a folder yet to be made holds nothing to destroy)."""
+    paths = list(paths)
+    every = paths + [p.with_suffix(".pdf") for p in paths if p.suffix == ".png"] * args.pdf
+    for path in every if args.out.exists() else ():
+        check_output(path, name="--out", replaces_sqlite=results.is_result(path))
+    return paths
+
+
+def _published(args):
+    """The staging folder of a command's files in --out, moved in as one unit
+    (files.published_together): never the new data beside the old figure."""
+    return published_together(args.out, replaces_sqlite=results.is_result)
+
+
 def cmd_continue(args):
     from ..plot.paper import branch_figure, branch_stem
     g = _gait(args)
+    value = getattr(g.params, args.parameter)
+    _checked(args, [args.out / f"{branch_stem(args.parameter, g.params, g.n, g.m, value)}"
+                    ".sqlite", args.out / f"{branch_stem(args.parameter, g.params, g.n, g.m)}.png"])
     done = continuation.continue_with_doublings(g, args.parameter, stop=args.stop,
                                                 max_points=args.max_points, depth=args.switch,
                                                 progress=not args.quiet)
     text, branches = [], []
-    for item in done:
-        stem = branch_stem(args.parameter, g.params, item.start.n, item.start.m,
-                           getattr(item.start.params, args.parameter))
-        path = continuation.save_branch(item.branch, g.params, args.out / f"{stem}.sqlite")
-        text.append(reports.branch_report(item, path))
-        branches.append(jsonable.branch(item, path))
-    figure = branch_figure([item.branch for item in done], g, args.parameter, args.out, args.pdf)
+    with _published(args) as stage:
+        for item in done:
+            name = branch_stem(args.parameter, g.params, item.start.n, item.start.m,
+                               getattr(item.start.params, args.parameter)) + ".sqlite"
+            continuation.save_branch(item.branch, g.params, stage / name)
+            text.append(reports.branch_report(item, args.out / name))
+            branches.append(jsonable.branch(item, args.out / name))
+        figure = args.out / branch_figure([item.branch for item in done], g, args.parameter,
+                                          stage, args.pdf, sweep_folder=args.out).name
     _result(args, "\n".join([*text, f"figure: {figure}"]),
             {"branches": branches, "figure": str(figure)})
+
+
+def _data_and_figure(args, stem):
+    """A command's saved result and figure, OUT/STEM.sqlite and OUT/STEM.png, each refused
+    before any work if writing it could destroy data."""
+    return _checked(args, [args.out / f"{stem}.sqlite", args.out / f"{stem}.png"])
 
 
 def cmd_tongue(args):
     from ..plot.paper import tongue_figure, tongue_stem
     g = _gait(args)
+    data, figure = _data_and_figure(args, tongue_stem(g, args.second))
     t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
                        max_points=args.max_points, progress=not args.quiet)
-    data = tongues.save_tongue(t, args.out / f"{tongue_stem(g, args.second)}.sqlite")
-    figure = tongue_figure(t, args.out, args.pdf)
+    with _published(args) as stage:
+        tongues.save_tongue(t, stage / data.name)
+        tongue_figure(t, stage, args.pdf)
     _result(args, f"{reports.tongue_report(t)}\nwritten to {data} and {figure}",
             {**jsonable.tongue(t), "file": str(data), "figure": str(figure)})
 
@@ -175,11 +205,12 @@ def cmd_tongue(args):
 def cmd_hysteresis(args):
     from ..plot.paper import hysteresis_figure, hysteresis_stem
     p = _params(args)
+    data, figure = _data_and_figure(args, hysteresis_stem(p, args.parameter))
     up, down = hysteresis.hysteresis(p, args.parameter, *args.range, args.step,
                                      t_transient=args.transient)
-    data = hysteresis.save_hysteresis(up, down, p, args.parameter, args.out / (
-        hysteresis_stem(p, args.parameter) + ".sqlite"))
-    figure = hysteresis_figure(up, down, p, args.parameter, args.out, args.pdf)
+    with _published(args) as stage:
+        hysteresis.save_hysteresis(up, down, p, args.parameter, stage / data.name)
+        hysteresis_figure(up, down, p, args.parameter, stage, args.pdf)
     _result(args, f"{reports.hysteresis_report(up, down, args.parameter)}\nwritten to {data} "
             f"and {figure}", {**jsonable.hysteresis(up, down, args.parameter),
                               "file": str(data), "figure": str(figure)})
@@ -188,12 +219,14 @@ def cmd_hysteresis(args):
 def cmd_basin(args):
     from ..plot.paper import basin_figure, basin_stem
     p = _params(args)
+    data, figure = _data_and_figure(args, basin_stem(p))
     with scheduler(args.scheduler, args.connect_timeout) as executor:
         b = basins.basin_over(p, args.theta1_d, args.grid, t_transient=args.transient,
                               n_steps=args.steps, workers=args.workers, executor=executor,
                               progress=not args.quiet)
-    data = basins.save_basin(b, args.out / f"{basin_stem(p)}.sqlite")
-    figure = basin_figure(b, args.out, args.pdf)
+    with _published(args) as stage:
+        basins.save_basin(b, stage / data.name)
+        basin_figure(b, stage, args.pdf)
     _result(args, f"{reports.basin_report(b)}; written to {data} and {figure}",
             {**jsonable.basin(b), "file": str(data), "figure": str(figure)})
 
@@ -268,17 +301,14 @@ def _outputs(args, stem):
     if writing it (or the CSV's sidecar, or the figure's PDF) could destroy data (a folder
     yet to be made holds nothing to destroy)."""
     paths = {kind: args.out / f"{stem}.{kind}" for kind in ("json", "csv", "png")}
-    every = [*paths.values(), sidecar_path(paths["csv"])] + [paths["png"].with_suffix(".pdf")] \
-        * args.pdf
-    for path in every if args.out.exists() else ():
-        check_output(path, name="--out")
+    _checked(args, [*paths.values(), sidecar_path(paths["csv"])])
     return paths
 
 
 def _written(args, paths, document, write_csv, figure, text):
     """Write the design command's files (``_outputs``) as one unit (files.published_together:
     never the new JSON beside the old figure) and print the result."""
-    with published_together(args.out) as stage:
+    with _published(args) as stage:
         export.write_json(stage / paths["json"].name, document)
         write_csv(stage / paths["csv"].name)
         figure(stage / paths["png"].name, pdf=args.pdf)
@@ -290,6 +320,8 @@ def cmd_optimize(args):
     from ..plot.design import optimum_figure
     vary = _vary(args)
     paths = _outputs(args, export.stem("optimum", args.objective, vary))
+    start = export.stem("startup", args.objective, vary)
+    _checked(args, [args.out / f"{start}.json", args.out / f"{start}.png"] * args.startup)
     with scheduler(args.scheduler, args.connect_timeout) as executor:
         o = optimizer.optimize(args.objective, vary, executor=executor, **_design(args))
     _written(args, paths, export.optimum_document(o),
@@ -297,7 +329,7 @@ def cmd_optimize(args):
              lambda path, pdf: optimum_figure(o, path, pdf=pdf),
              export.optimum_report(o))
     if args.startup:
-        _startup(args, o, export.stem("startup", args.objective, vary))
+        _startup(args, o, start)
 
 
 def _startup(args, o, stem):
@@ -309,8 +341,9 @@ def _startup(args, o, stem):
     runs = schedule.simulate()
     settled = schedule.settled(runs) if runs[-1].status == "walking" else None
     path = args.out / f"{stem}.json"
-    export.write_json(path, {**schedule.record(), "settled_distance": settled})
-    startup_figure(schedule, runs, path.with_suffix(".png"), pdf=args.pdf)
+    with _published(args) as stage:
+        export.write_json(stage / path.name, {**schedule.record(), "settled_distance": settled})
+        startup_figure(schedule, runs, stage / f"{stem}.png", pdf=args.pdf)
     where = "not reached" if settled is None else f"ends {settled:.2g} from the gait"
     _message(args, f"start-up: {len(schedule.params)} stages, {sum(schedule.durations):.0f} "
              f"s, {where}; written to {path} and {path.with_suffix('.png')}")
@@ -350,7 +383,9 @@ def _line(command, error, verbose):
 
 def main(argv=None) -> int:
     """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
-    args = parser.parse(sys.argv[1:] if argv is None else list(argv))
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse(argv)
+    args.argv = argv            # the command line, for the provenance of what is written
     if args.command in DRAWING:
         import matplotlib
         matplotlib.use("Agg")

@@ -1,4 +1,5 @@
-"""The ranges of the command line's numeric options, checked before any work or output.
+"""The ranges of the command line's numeric options, checked before any work or output,
+and the options that do not go together.
 
 argparse reads each option as a number; ``check`` then holds every option a command has
 against its range here, naming the option as it is typed, its value and the range
@@ -9,6 +10,10 @@ of the grids the options ask for are held against checks.limit("points").
 import math
 
 from ..util import checks, files
+
+#: Seconds `crw simulate` runs by default: procedure A's transient and about 20 steps,
+#: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
+T_END = 120.0
 
 #: Real options (argparse dest): (low, high, unit, low end excluded). Any real option
 #: not named here must be finite.
@@ -92,3 +97,13 @@ def check(args) -> None:
                                 math.prod(sizes), "points", POINTS[dest])
         elif isinstance(value, float):
             _real(dest, value)
+
+
+def combination(args) -> str | None:
+    """The usage error of options that do not go together, or None: --start, --stop and
+    --step of `crw sweep` grid one procedure's varied parameter."""
+    if (args.command == "sweep" and len(args.procedures) != 1
+            and any(v is not None for v in (args.start, args.stop, args.step))):
+        return ("--start/--stop/--step need exactly one procedure "
+                f"(got --procedures {' '.join(args.procedures)})")
+    return None

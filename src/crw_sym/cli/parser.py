@@ -10,12 +10,9 @@ from ..gait import basins, continuation, hysteresis, tongues
 from ..sweep import engine, procedures
 from ..util.executors import CONNECT_TIMEOUT
 from ..util.version import VERSION as __version__
-from . import values
+from . import options, values
 from .values import PARAM_NAMES
 
-#: Seconds `crw simulate` runs by default: procedure A's transient and about 20 steps,
-#: enough for a gait to settle (at f_c = 3.5 Hz, m_c = 0.1 kg, 20 s are still unlocked).
-T_END = 120.0
 
 def _common():
     """The options every command has: -q, -v."""
@@ -279,7 +276,7 @@ def _parser():
     si = _command(sub, "simulate", "one run: status, steps and entrainment",
                   "One run from Eq (27); with --out, its steps saved as OUT/run_....sqlite.",
                   pdf=False, json=True)
-    si.add_argument("--t-end", type=float, default=T_END,
+    si.add_argument("--t-end", type=float, default=options.T_END,
                     help="seconds to simulate (%(default)g: procedure A's transient, then "
                     "about 20 steps)")
     si.add_argument("--last", type=values.positive_int, default=5,
@@ -292,12 +289,10 @@ def _parser():
 
 
 def parse(argv):
-    """The parsed arguments of the `crw` command line ``argv`` (a usage error exits 2)."""
+    """The parsed arguments of the `crw` command line ``argv``; a usage error, or options
+    that do not go together (options.combination), exits 2."""
     parser = _parser()
     args = parser.parse_args(argv)
-    args.argv = argv
-    if (args.command == "sweep" and len(args.procedures) != 1
-            and any(v is not None for v in (args.start, args.stop, args.step))):
-        parser.error("--start/--stop/--step need exactly one procedure "
-                     f"(got --procedures {' '.join(args.procedures)})")
+    if refusal := options.combination(args):
+        parser.error(refusal)
     return args

@@ -286,15 +286,17 @@ def basin_stem(params):
     return f"basin_fc{params.f_c:g}_mc{params.m_c:g}_phi{params.phi:g}"
 
 
-def branch_figure(branches, gait, parameter, out, pdf=False):
-    """The branches continued from ``gait`` over procedure A's f_w and psi (A.sqlite in
-    ``out`` or, for out/branches, its parent; where ``parameter`` is f_c and the store
-    exists); returns the file written."""
+def branch_figure(branches, gait, parameter, out, pdf=False, *, sweep_folder=None):
+    """The branches continued from ``gait``, drawn into the folder ``out``, over procedure
+    A's f_w and psi (A.sqlite in ``sweep_folder``, by default ``out``, or, for
+    out/branches, its parent; where ``parameter`` is f_c and the store exists); returns
+    the file written."""
     from ..io.store import Store
     from .gaits import bifurcation
     path = out / f"{branch_stem(parameter, gait.params, gait.n, gait.m)}.png"
-    sweep_path = next((f / "A.sqlite" for f in (out, out.parent) if (f / "A.sqlite").is_file()),
-                      out / "A.sqlite")
+    near = out if sweep_folder is None else sweep_folder
+    sweep_path = next((f / "A.sqlite" for f in (near, near.parent)
+                       if (f / "A.sqlite").is_file()), near / "A.sqlite")
     sweep = Store(sweep_path) if parameter == "f_c" and sweep_path.is_file() else None
     try:
         bifurcation(branches, gait.params, path, sweep=sweep, pdf=pdf,

@@ -150,14 +150,18 @@ def atomic_output(path, inputs=(), *, name="output", replaces_sqlite=False):
 
 
 @contextlib.contextmanager
-def published_together(folder):
+def published_together(folder, *, name="--out", replaces_sqlite=lambda path: False):
     """Yield a staging folder inside ``folder``: every file written into it is moved into
     ``folder`` under the same name, as one unit, when the block ends without error (and
     removed with the staging folder when it does not).
 
-    The staging folder is sealed before the first file moves; a run killed between the
-    moves leaves it sealed, and the next output into ``folder`` finishes them (``clean``),
-    so the files are never a mixture of two runs for longer than one run's gap.
+    Before the seal, each file's destination is held to ``check_output`` (``name`` the
+    option that gave ``folder``; ``replaces_sqlite(destination)`` true where the SQLite
+    file there is the writer's own earlier result): a store, or a folder, of the same name
+    refuses the whole unit. The staging folder is sealed before the first file moves; a
+    run killed between the moves leaves it sealed, and the next output into ``folder``
+    finishes them (``clean``), so the files are never a mixture of two runs for longer
+    than one run's gap.
     """
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -165,12 +169,16 @@ def published_together(folder):
     stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=folder))
     try:
         yield stage
+        for item in stage.iterdir():
+            destination = folder / item.name
+            check_output(destination, name=name,
+                         replaces_sqlite=replaces_sqlite(destination))
         (stage / SEAL).touch()
         _move_in(stage)
     except OutputError as e:          # name the file where it was going, not the stage
         raise OutputError(str(e).replace(str(stage), str(folder))) from None
     except OSError as e:
-        raise unwritable("--out", folder, e) from None
+        raise unwritable(name, folder, e) from None
     finally:
         if (stage / SEAL).exists():     # sealed: an interruption must not leave half moved
             _move_in(stage)
