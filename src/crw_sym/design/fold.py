@@ -190,7 +190,15 @@ def polish(prob: Problem, point: Point) -> Point:
     walker = _Walker(prob, point)
     here = vertex(prob, walker, project(walker, point))
     k = len(prob.names) - 1
-    for _ in range(ROUNDS if k else 0):
+    done = not k or stationary(prob, walker, here)
+    if not done:
+        # the vertex the linearised problem predicts, or as far towards it as the gait
+        # goes: SLSQP starts there, or not at all if it is a KKT point already
+        binds = predicted(prob, walker, here)
+        guess = here if binds is None else vertex(prob, walker, here, binds)
+        if _better(prob, guess, here):
+            here, done = guess, stationary(prob, walker, guess)
+    for _ in range(0 if done else ROUNDS):
         on = _OnFold(prob, walker, here)
         result = minimize(on.objective, np.zeros(k), jac=True, method="SLSQP",
                           bounds=[(-BOX, BOX)] * k,
@@ -207,18 +215,20 @@ def polish(prob: Problem, point: Point) -> Point:
     return here if _better(prob, here, point, or_equal=True) else point
 
 
-def vertex(prob: Problem, walker: _Walker, here: Point) -> Point:
+def vertex(prob: Problem, walker: _Walker, here: Point,
+           active: np.ndarray | None = None) -> Point:
     """``here`` moved onto its active constraints by Newton in the fold's tangent plane
     when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
-    constraints only to its tolerance."""
+    constraints only to its tolerance. ``active`` (a mask over _OnFold's constraints, as
+    ``predicted`` gives) fixes them; by default those within ACTIVE of binding."""
     for _ in range(VERTEX):
         on = _OnFold(prob, walker, here)
         values, rows = on._constraints(np.zeros(len(prob.names) - 1))
-        active = np.abs(values) <= ACTIVE
-        if active.sum() != len(prob.names) - 1 or np.all(np.abs(values[active]) <= TOL):
+        binds = np.abs(values) <= ACTIVE if active is None else active
+        if binds.sum() != len(prob.names) - 1 or np.all(np.abs(values[binds]) <= TOL):
             break
         try:
-            a = -np.linalg.solve(rows[active], values[active])
+            a = -np.linalg.solve(rows[binds], values[binds])
         except np.linalg.LinAlgError:
             break
         # a grazing (lambda2 reaching 0, the rail's end) ends the gait just beyond its
@@ -230,8 +240,53 @@ def vertex(prob: Problem, walker: _Walker, here: Point) -> Point:
     return here
 
 
+def predicted(prob: Problem, walker: _Walker, here: Point) -> np.ndarray | None:
+    """The constraints (a mask over _OnFold's) that bind at the best point of the
+    problem on the fold linearised at ``here`` (scipy.optimize.linprog over the box of
+    half-width BOX): k - 1 of them fix a vertex of the fold for ``vertex``; None when the
+    box, not the constraints, ends the linear model's improvement."""
+    from scipy.optimize import linprog  # type: ignore[import-untyped]
+
+    on = _OnFold(prob, walker, here)
+    a = np.zeros(len(prob.names) - 1)
+    grad = on.objective(a)[1]
+    values, rows = on._constraints(a)
+    found = linprog(grad, A_ub=-rows, b_ub=values, bounds=[(-BOX, BOX)] * len(a),
+                    method="highs")
+    if not found.success or np.any(np.abs(np.abs(found.x) - BOX) <= TOL):
+        return None
+    binds = found.slack <= TOL * (1.0 + np.abs(values))
+    return binds if binds.sum() == len(a) else None
+
+
 #: Newton steps onto a vertex of the fold at most.
 VERTEX = 5
+
+#: The share of the objective's tangential gradient that non-negative multipliers of the
+#: active constraints may leave unexplained at a point that is already a KKT point on the
+#: fold: the rounding of a projection to TOL.
+STATIONARY = 1e-9
+
+
+def stationary(prob: Problem, walker: _Walker, here: Point) -> bool:
+    """``here`` (on the fold) is a KKT point of the problem on the fold: the objective's
+    gradient along the fold is sum lambda_i grad g_i over the constraints within TOL of
+    binding, every lambda_i >= 0 (scipy.optimize.nnls), to STATIONARY; SLSQP from it
+    would not move (a vertex that ``vertex`` found, for instance)."""
+    from scipy.optimize import nnls  # type: ignore[import-untyped]
+
+    on = _OnFold(prob, walker, here)
+    a = np.zeros(len(prob.names) - 1)
+    grad = on.objective(a)[1]
+    size = float(np.linalg.norm(grad))
+    if size == 0.0:
+        return True
+    values, rows = on._constraints(a)
+    active = np.abs(values) <= TOL
+    if not active.any():
+        return False
+    lam, residual = nnls(rows[active].T, grad)
+    return bool(residual <= STATIONARY * size)
 
 
 def feasible(prob: Problem, point: Point) -> bool:
