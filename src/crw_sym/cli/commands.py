@@ -208,6 +208,7 @@ def cmd_report(args):
 
 def cmd_questions(args):
     from ..design import answers, questions
+    from ..plot.answers import draw
     check_output(args.answers, name="answers")
     files.check_writable(args.answers.parent, "answers")     # minutes of work come first
 
@@ -216,11 +217,13 @@ def cmd_questions(args):
             print(f"question {number}: {seconds:.1f} s", file=sys.stderr, flush=True)
     # The questions not asked keep their earlier answers where the same code computed them.
     earlier = answers.load_answers(args.answers) if args.answers.is_file() else None
-    keep = {} if earlier is None or answers.is_stale(earlier) else earlier["tables"]
+    keep = {} if earlier is None or answers.is_stale(earlier) else earlier
     found = answers.answers(args.questions or tuple(questions.QUESTIONS),
                             workers=args.workers, progress=told)
-    found["tables"] = {**keep, **found["tables"]}
+    found = {**keep, **found, "tables": {**keep.get("tables", {}), **found["tables"]}}
     print(f"written: {answers.save_answers(found, args.answers)}")
+    # the figures of the answers, beside them
+    print(f"drawn: {', '.join(map(str, draw(found, args.answers.parent)))}")
 
 
 def cmd_animate(args):

@@ -15,7 +15,8 @@ from ..util import checks
 from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
 from . import questions
-from .questions import QUESTIONS, level_ground
+from .boundaries import boundaries
+from .questions import Q1_VARY, QUESTIONS, level_ground
 
 
 def _escape(text: str) -> str:
@@ -74,7 +75,8 @@ SOURCES = ("crw_sym.design.questions", "crw_sym.design.optimizer", "crw_sym.desi
            "crw_sym.design.reach", "crw_sym.design.front", "crw_sym.core.efficiency",
            "crw_sym.gait.efficiency", "crw_sym.gait.sensitivity", "crw_sym.gait.orbits",
            "crw_sym.core.simulate", "crw_sym.core.params", "crw_sym.core.descriptors",
-           "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level")
+           "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level",
+           "crw_sym.design.boundaries", "crw_sym.gait.tongues")
 
 
 def answers_fingerprint() -> str:
@@ -85,19 +87,23 @@ def answers_fingerprint() -> str:
 
 def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     """The tables of ``questions`` (numbers of QUESTIONS), computed now:
-    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}, and with question 5
-    its level-ground answer under "level_ground" (questions.level_ground: the gait's
-    Params.record(), x0, t0, period, speed, multipliers, basin, the bound). ``progress(number,
-    seconds)`` is called after each question."""
-    tables = {}
+    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}, with question 1 the
+    boundaries of its plane under "boundaries" (design.boundaries: the fold curve, the
+    grid of peak |u| and lambda2_min), and with question 5 its level-ground answer under
+    "level_ground" (questions.level_ground: the gait's Params.record(), x0, t0, period,
+    speed, multipliers, basin, the bound). ``progress(number, seconds)`` is called after
+    each question."""
+    tables: dict = {}
+    found = {"fingerprint": answers_fingerprint(), "tables": tables}
     for number in questions:
         start = time.perf_counter()
         tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
+        if int(number) == 1:
+            found["boundaries"] = boundaries(Q1_VARY, workers=workers)
+        if int(number) == 5:
+            found["level_ground"] = level_ground(workers=workers)
         if progress is not None:
             progress(int(number), time.perf_counter() - start)
-    found = {"fingerprint": answers_fingerprint(), "tables": tables}
-    if 5 in {int(n) for n in questions}:
-        found["level_ground"] = level_ground(workers=workers)
     return found
 
 

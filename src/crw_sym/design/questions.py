@@ -28,6 +28,7 @@ Floquet multiplier at most 0.9 in modulus. Its basin share over reach's fixed sa
 perturbed starts is checked against ROBUST_BASIN; a share counts starts, so it has no
 gradient and is a check, not a constraint of the optimiser.
 """
+import functools
 import itertools
 import math
 from dataclasses import replace
@@ -256,7 +257,13 @@ def walks(level: Params) -> list[dict]:
 def level_ground(workers=None) -> dict:
     """Question 5's level-ground answer, as docs/questions.json keeps it under
     ``level_ground`` (design.level_gait.level_ground_answer: the gait's walker, x0, t0,
-    period, speed, multipliers, limits, basin, and the bound)."""
+    period, speed, multipliers, limits, basin, and the bound), computed once: question 5's
+    rows and the answers' record are the same answer (it takes no workers' choice)."""
+    return _level_ground_answer()
+
+
+@functools.cache
+def _level_ground_answer() -> dict:
     return level_ground_answer()
 
 
