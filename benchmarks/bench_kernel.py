@@ -14,7 +14,8 @@ mode (SIMD lanes) and as a threaded ensemble.
 Sweep: the `make sweep` workload of procedures A and B (four masses, 888 runs) on every
 core, and a slice of it through the scipy reference, in runs per second.
 Gaits: a Newton solve, a continuation, a basin and a gait's sensitivities. Design: one
-evaluation of what the optimiser asks at a gait, and a three-parameter optimisation. Profile: where
+evaluation of what the optimiser asks at a gait, and a three-parameter optimisation; the
+design commands against their time targets (benchmarks/bench_design.py). Profile: where
 W's time goes in the kernel (benchmarks/profile_w.py).
 """
 import argparse
@@ -29,6 +30,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "support"), str(ROOT / "benchmarks")]
+import bench_design  # noqa: E402
 import bench_report  # noqa: E402
 import profile_w  # noqa: E402
 from reference import TABLE1, simulate_reference  # noqa: E402
@@ -419,6 +421,7 @@ def main():
     section("Sweep", workload_sweep(args.slice))
     section("Gaits", workload_orbits())
     section("Design", workload_design())
+    section("Design commands", bench_design.workload())
     if not args.no_write:
         print(f"\nwritten: {bench_report.write(sections).relative_to(ROOT)}")
 

@@ -131,3 +131,27 @@ def test_a_bar_in_a_column_name_does_not_split_the_markdown_cell():
     table = markdown_table([{"peak |u| [N]": 45.0, "binds": "a | b"}])
     assert table.splitlines()[0] == "| peak \\|u\\| [N] | binds |"
     assert table.splitlines()[2] == "| 45 | a \\| b |"
+
+
+def test_question_1s_boundaries_are_drawn_only_beside_their_record(tmp_path):
+    """The boundaries figure (the fold curve, the force contours, the feasible region and
+    the optima) is among the answers' figures exactly when the answers hold question 1's
+    boundaries, and it is drawn from them alone."""
+    from crw_sym.plot.answers import draw, names
+    rows = [{"varied": "f_c, A_m", "design": design, "u_max [N]": u, "speed [m/s]": 0.4,
+             "f_c": 3.0 + u / 100, "A_m": 0.02, "binds": "the force limit: 0.02 m/s per N"}
+            for design in ("nominal", "robust") for u in (50.0, 58.0)]
+    found = {"fingerprint": "x", "tables": {1: rows}}
+    assert "design_boundaries.png" not in names(found)
+    f_c, A_m = [2.0, 3.0, 4.0, 5.0], [0.01, 0.02, 0.03]
+    found["boundaries"] = {
+        "fold": {"f_c": [2.5, 3.5, 4.5], "A_m": [0.012, 0.02, 0.025]},
+        "grid": {"f_c": f_c, "A_m": A_m,
+                 "u_peak": [[40.0 + 5 * i + 3 * j if i < 3 else None for j in range(3)]
+                            for i in range(4)],
+                 "lambda2_min": [[1.0] * 3 for _ in range(4)]},
+        "start": {"u_max [N]": 58.0, "f_c": 4.5, "A_m": 0.025}}
+    assert "design_boundaries.png" in names(found)
+    written = draw(found, tmp_path)
+    assert tmp_path / "design_boundaries.png" in written
+    assert (tmp_path / "design_boundaries.png").stat().st_size > 10_000

@@ -4,8 +4,11 @@ docs/results.md's design section. Only the questions' code decides the numbers
 (SOURCES); this module only carries and shows them.
 """
 import json
+import multiprocessing
+import os
 import re
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from ..core import kernel
@@ -92,19 +95,44 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     grid of peak |u| and lambda2_min), and with question 5 its level-ground answer under
     "level_ground" (questions.level_ground: the gait's Params.record(), x0, t0, period,
     speed, multipliers, basin, the bound). ``progress(number, seconds)`` is called after
-    each question."""
-    tables: dict = {}
-    found = {"fingerprint": answers_fingerprint(), "tables": tables}
-    for number in questions:
-        start = time.perf_counter()
-        tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
-        if int(number) == 1:
-            found["boundaries"] = boundaries(Q1_VARY, workers=workers)
-        if int(number) == 5:
-            found["level_ground"] = level_ground(workers=workers)
-        if progress is not None:
-            progress(int(number), time.perf_counter() - start)
+    each question. Several questions run side by side, each in a process of its own (as
+    many at once as ``workers``, default every core): each depends only on its own
+    settings, so the answers are the same however many run at once."""
+    numbers = [int(n) for n in questions]
+    found: dict = {"fingerprint": answers_fingerprint(), "tables": {}}
+    at_once = min(len(numbers), workers or os.cpu_count() or 1)
+    if at_once <= 1:
+        done = (answer(n, workers) for n in numbers)
+        for number, (rows, records, seconds) in zip(numbers, done):
+            _take(found, number, rows, records, seconds, progress)
+        return found
+    context = multiprocessing.get_context("spawn")      # no fork of a threaded process
+    with ProcessPoolExecutor(max_workers=at_once, mp_context=context) as pool:
+        futures = {pool.submit(answer, n, workers): n for n in numbers}
+        for future in as_completed(futures):
+            _take(found, futures[future], *future.result(), progress)
+    found["tables"] = {n: found["tables"][n] for n in numbers}
     return found
+
+
+def answer(number: int, workers=None) -> tuple[list[dict], dict, float]:
+    """Question ``number``'s rows, the records beside them (question 1's "boundaries",
+    question 5's "level_ground") and the seconds it took."""
+    start = time.perf_counter()
+    rows = QUESTIONS[number][1](workers=workers)
+    records = {}
+    if number == 1:
+        records["boundaries"] = boundaries(Q1_VARY, workers=workers)
+    if number == 5:
+        records["level_ground"] = level_ground(workers=workers)
+    return rows, records, time.perf_counter() - start
+
+
+def _take(found: dict, number: int, rows, records, seconds, progress) -> None:
+    found["tables"][number] = rows
+    found.update(records)
+    if progress is not None:
+        progress(number, seconds)
 
 
 def as_saved(found: dict) -> dict:
