@@ -74,7 +74,11 @@ def singular(prob: Problem, point: Point, name: str) -> bool:
 class _Walker:
     """Gaits at scaled points, each seeded by the last one found (its z moved along dz/dx),
     kept only on the stable side of the fold (D > 0: Newton can land on the unstable
-    branch of the same n:m gait across the fold)."""
+    branch of the same n:m gait across the fold). Near the fold dz/dx grows as 1 /
+    sqrt(d), so the moved seed can miss; the last z itself lies between the two gaits
+    there, and Newton from it can land on the unstable one, z_u: then 2 z_last - z_u, the
+    reflection through the last gait (the two branches lie either side of the fold point
+    by the same sqrt(d) to first order), seeds the stable one."""
 
     def __init__(self, prob: Problem, start: Point):
         self.prob, self.last = prob, start
@@ -83,10 +87,16 @@ class _Walker:
         prob, last = self.prob, self.last
         x = prob.unscaled(np.clip(s, 0.0, 1.0))
         assert last.gait is not None and last.dz_dx is not None
-        seed = last.gait.z + last.dz_dx @ (x - last.x)
-        q = evaluate(prob.base, prob.names, x, prob.gait, seed, sensitivity=True)
-        if q.gait is None or q.quantities["fold_test"] <= 0:
-            q = evaluate(prob.base, prob.names, x, prob.gait, last.gait.z, sensitivity=True)
+        q = None
+        for seed in (last.gait.z + last.dz_dx @ (x - last.x), last.gait.z):
+            q = evaluate(prob.base, prob.names, x, prob.gait, seed)
+            if q.gait is not None and q.quantities["fold_test"] <= 0:
+                q = evaluate(prob.base, prob.names, x, prob.gait, 2 * last.gait.z - q.gait.z)
+            if q.gait is not None and q.quantities["fold_test"] > 0:
+                break
+        if q is None or q.gait is None or q.quantities["fold_test"] <= 0:
+            return None
+        q = evaluate(prob.base, prob.names, x, prob.gait, q.gait.z, sensitivity=True)
         if q.gait is None or q.quantities["fold_test"] <= 0:
             return None
         self.last = q
@@ -188,14 +198,15 @@ def polish(prob: Problem, point: Point) -> Point:
     from scipy.optimize import minimize  # type: ignore[import-untyped]
 
     walker = _Walker(prob, point)
-    here = vertex(prob, walker, project(walker, point))
+    here, _ = vertex(prob, walker, project(walker, point))
     k = len(prob.names) - 1
     done = not k or stationary(prob, walker, here)
     if not done:
         # the vertex the linearised problem predicts, or as far towards it as the gait
-        # goes: SLSQP starts there, or not at all if it is a KKT point already
+        # goes: SLSQP starts there, or not at all if it is a KKT point already (the edge
+        # found by bisection is not final: a gait can be found again just beyond it)
         binds = predicted(prob, walker, here)
-        guess = here if binds is None else vertex(prob, walker, here, binds)
+        guess = here if binds is None else vertex(prob, walker, here, binds)[0]
         if _better(prob, guess, here):
             here, done = guess, stationary(prob, walker, guess)
     for _ in range(0 if done else ROUNDS):
@@ -211,16 +222,18 @@ def polish(prob: Problem, point: Point) -> Point:
         here = end
         if float(np.linalg.norm(result.x)) <= TOL:
             break
-    here = vertex(prob, walker, here)
+    here, _ = vertex(prob, walker, here)
     return here if _better(prob, here, point, or_equal=True) else point
 
 
 def vertex(prob: Problem, walker: _Walker, here: Point,
-           active: np.ndarray | None = None) -> Point:
+           active: np.ndarray | None = None) -> tuple[Point, bool]:
     """``here`` moved onto its active constraints by Newton in the fold's tangent plane
     when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
     constraints only to its tolerance. ``active`` (a mask over _OnFold's constraints, as
-    ``predicted`` gives) fixes them; by default those within ACTIVE of binding."""
+    ``predicted`` gives) fixes them; by default those within ACTIVE of binding. With
+    whether the gait's edge stopped it first (last_gait): a grazing that ends the gait
+    (lambda2 reaching 0 at the lift-off) before its constraint's linear model reaches 0."""
     for _ in range(VERTEX):
         on = _OnFold(prob, walker, here)
         values, rows = on._constraints(np.zeros(len(prob.names) - 1))
@@ -235,8 +248,23 @@ def vertex(prob: Problem, walker: _Walker, here: Point,
         # constraint too, so a full step may overshoot into no gait
         end = next((q for q in map(on.point, (share * a for share in SHARES)) if q), None)
         if end is None:
-            break
+            return last_gait(on, SHARES[-1] * a), True
         here = end
+    return here, False
+
+
+def last_gait(on: "_OnFold", a: np.ndarray) -> Point:
+    """The last gait along the fold from ``on.here`` towards ``on.here`` + ``a`` (where
+    there is none): the gait's edge there, by bisection to TOL (scaled)."""
+    low, high, here = 0.0, 1.0, on.here
+    size = float(np.linalg.norm(a))
+    while (high - low) * size > TOL:
+        mid = 0.5 * (low + high)
+        q = on.point(mid * a)
+        if q is None:
+            high = mid
+        else:
+            low, here = mid, q
     return here
 
 
