@@ -58,10 +58,23 @@ def edge_status(prob: Problem, point) -> str:
     return "walks on"
 
 
-def describe(edge: str) -> str:
+#: Why an edge is a condition the optimiser cannot model: the non-smooth end of the gait's
+#: existence each status names (the rows of crw questions give it beside a KKT residual
+#: above design.EDGE).
+WHY = {"lift_off": "lambda2 reaching 0 ends the gait (a grazing of the lift-off guard, "
+                   "Section 2.1), so a step across it finds no gait rather than a negative "
+                   "lambda2: no smooth constraint, and SLSQP stops short of it",
+       "fell_backward": "theta1 returning through phi - alpha ends the gait, so a step "
+                        "across finds no gait: no smooth constraint, and SLSQP stops short "
+                        "of it"}
+
+
+def describe(edge: str, why: bool = False) -> str:
     """An edge status as the text the reports show: "the gait's edge (lift_off)", or, for
     "walks on" (no edge found beyond: the local searches stopped short of an optimum),
-    "a stall (the walker walks on just beyond)"."""
+    "a stall (the walker walks on just beyond)"; with ``why`` the reason it is no smooth
+    constraint (WHY), where known."""
     if edge == "walks on":
         return "a stall (the walker walks on just beyond)"
-    return f"the gait's edge ({edge})"
+    reason = f": {WHY[edge]}" if why and edge in WHY else ""
+    return f"the gait's edge ({edge}{reason})"

@@ -100,7 +100,7 @@ def _row(o, **head) -> dict:
             "|multiplier|": max(abs(o.gait.multipliers)), "KKT residual": o.kkt_residual,
             "binds": "; ".join([kkt.binding(n, o.multipliers[n], o.multiplier_units[n])
                                 for n in o.active]
-                               + [edge.describe(o.edge)] * o.at_edge) or "none",
+                               + [edge.describe(o.edge, why=True)] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
             "basin": o.basin_fraction,
             "basin >= 0.5": "yes" if o.basin_fraction >= ROBUST_BASIN else "no"}
