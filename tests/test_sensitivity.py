@@ -301,7 +301,8 @@ def test_dz_dp_and_every_gradient_of_a_gait_are_central_differences(which, reque
     and the autonomous gaits of the spring-damper (k = 300 N/m, c = 3 N s/m) and of the
     phase reset (f_c = 2.5 Hz, phase_0 = -1): dz*/dp by the implicit function theorem
     (dy*/dp on the 3 x 3 block for an autonomous gait, its t held at 0), and speed, period
-    (dT/dp from the time row when it is free), the works, mean power, cost of transport,
+    (dT/dp from the time row when it is free), the distance, the works, gravity's work,
+    the impacts' loss, mean power, cost of transport,
     specific resistance, total cost of transport, u_peak, lambda2_min, L_c_min, L_c_max,
     for every parameter of the drive, to 1e-6. In the 1:2 gait the wobbling mass reaches
     L_c = A_m at both peaks of L_d within the step, equal to about 1e-12 m: L_c_max may
@@ -410,8 +411,8 @@ def test_the_structure_the_sensitivities_rely_on_is_proved_exactly():
 def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
     """The 1:1 gait is also the 2:2 gait through the same z*: over its two steps (an
     intermediate impact's saltation, extrema in the second step) dz*/dp, speed, cost of
-    transport, specific resistance, mean power and the extrema are the same, the period
-    and the works twice the 1:1 gait's, to 1e-7."""
+    transport, specific resistance, mean power and the extrema are the same, the period,
+    the distance and the works twice the 1:1 gait's, to 1e-7."""
     twice = find_gait(gait_1to1.params, n=2, m=2, seed=gait_1to1.z, tol=1e-13)
     one, two = gait_sensitivity(gait_1to1), gait_sensitivity(twice)
     assert any(e.step == 1 for e in two.extrema.values())
@@ -420,7 +421,8 @@ def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
     scale = np.abs(gait_1to1.z)[:, None] / values
     assert np.all(np.abs(two.dz_dp - one.dz_dp) <= 1e-7 * np.maximum(np.abs(one.dz_dp), scale))
     for q in QUANTITIES:
-        k = 2.0 if q in ("period", "work", "work_positive", "work_absolute") else 1.0
+        k = 2.0 if q in ("period", "distance", "work", "work_positive", "work_absolute",
+                         "gravity_work", "impact_loss") else 1.0
         assert two.values[q] == pytest.approx(k * one.values[q], rel=1e-9, abs=1e-12), q
         size = abs(two.values[q]) / values
         error = np.abs(two.gradients[q] - k * one.gradients[q])
