@@ -198,7 +198,7 @@ def polish(prob: Problem, point: Point) -> Point:
     from scipy.optimize import minimize  # type: ignore[import-untyped]
 
     walker = _Walker(prob, point)
-    here, _ = vertex(prob, walker, project(walker, point))
+    here = vertex(prob, walker, project(walker, point))
     k = len(prob.names) - 1
     done = not k or stationary(prob, walker, here)
     if not done:
@@ -206,7 +206,7 @@ def polish(prob: Problem, point: Point) -> Point:
         # goes: SLSQP starts there, or not at all if it is a KKT point already (the edge
         # found by bisection is not final: a gait can be found again just beyond it)
         binds = predicted(prob, walker, here)
-        guess = here if binds is None else vertex(prob, walker, here, binds)[0]
+        guess = here if binds is None else vertex(prob, walker, here, binds)
         if _better(prob, guess, here):
             here, done = guess, stationary(prob, walker, guess)
     for _ in range(0 if done else ROUNDS):
@@ -222,18 +222,19 @@ def polish(prob: Problem, point: Point) -> Point:
         here = end
         if float(np.linalg.norm(result.x)) <= TOL:
             break
-    here, _ = vertex(prob, walker, here)
+    here = vertex(prob, walker, here)
     return here if _better(prob, here, point, or_equal=True) else point
 
 
 def vertex(prob: Problem, walker: _Walker, here: Point,
-           active: np.ndarray | None = None) -> tuple[Point, bool]:
+           active: np.ndarray | None = None) -> Point:
     """``here`` moved onto its active constraints by Newton in the fold's tangent plane
     when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
     constraints only to its tolerance. ``active`` (a mask over _OnFold's constraints, as
-    ``predicted`` gives) fixes them; by default those within ACTIVE of binding. With
-    whether the gait's edge stopped it first (last_gait): a grazing that ends the gait
-    (lambda2 reaching 0 at the lift-off) before its constraint's linear model reaches 0."""
+    ``predicted`` gives) fixes them; by default those within ACTIVE of binding. A step
+    that loses the gait ends at the last gait on its way (last_gait): a grazing (lambda2
+    reaching 0 at the lift-off) can end the gait before the constraint's linear model
+    reaches 0."""
     for _ in range(VERTEX):
         on = _OnFold(prob, walker, here)
         values, rows = on._constraints(np.zeros(len(prob.names) - 1))
@@ -248,9 +249,9 @@ def vertex(prob: Problem, walker: _Walker, here: Point,
         # constraint too, so a full step may overshoot into no gait
         end = next((q for q in map(on.point, (share * a for share in SHARES)) if q), None)
         if end is None:
-            return last_gait(on, SHARES[-1] * a), True
+            return last_gait(on, SHARES[-1] * a)
         here = end
-    return here, False
+    return here
 
 
 def last_gait(on: "_OnFold", a: np.ndarray) -> Point:
@@ -273,7 +274,7 @@ def predicted(prob: Problem, walker: _Walker, here: Point) -> np.ndarray | None:
     problem on the fold linearised at ``here`` (scipy.optimize.linprog over the box of
     half-width BOX): k - 1 of them fix a vertex of the fold for ``vertex``; None when the
     box, not the constraints, ends the linear model's improvement."""
-    from scipy.optimize import linprog  # type: ignore[import-untyped]
+    from scipy.optimize import linprog
 
     on = _OnFold(prob, walker, here)
     a = np.zeros(len(prob.names) - 1)
@@ -301,7 +302,7 @@ def stationary(prob: Problem, walker: _Walker, here: Point) -> bool:
     gradient along the fold is sum lambda_i grad g_i over the constraints within TOL of
     binding, every lambda_i >= 0 (scipy.optimize.nnls), to STATIONARY; SLSQP from it
     would not move (a vertex that ``vertex`` found, for instance)."""
-    from scipy.optimize import nnls  # type: ignore[import-untyped]
+    from scipy.optimize import nnls
 
     on = _OnFold(prob, walker, here)
     a = np.zeros(len(prob.names) - 1)
