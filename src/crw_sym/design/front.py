@@ -16,7 +16,7 @@ from ..util import checks
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .grid import axes_of, grid_search
-from .optimizer import GRID, STARTS, NoFeasibleDesign, Optimum, optimize
+from .optimizer import FINISH, GRID, STARTS, NoFeasibleDesign, Optimum, optimize
 from .problem import Constraints, problem, unit
 
 #: Speeds of the front, cheapest to fastest included, by default.
@@ -89,9 +89,10 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
     bar: bool | Progress = progress
     if progress is True:            # one bar: the grid, both ends, each speed's two starts
-        levels_n = n_speeds
+        levels_n = n_speeds         # and its warm one, each optimum's finish
         points = int(np.prod([len(a) for a in axes_of(cost.bounds, grid)]))
-        bar = Progress(points + 2 * STARTS + 3 * levels_n, "pareto", unit="steps")
+        bar = Progress(points + 2 * (STARTS + FINISH) + (3 + FINISH) * levels_n, "pareto",
+                       unit="steps")
     found = grid_search(cost.base, cost.bounds, cost.gait, grid, workers=workers,
                         executor=executor, progress=bar)
     run = {"gait": gait, "base": cost.base, "grid": found, "workers": workers,

@@ -38,6 +38,10 @@ EDGE = 1e-3
 #: Feasible grid points that start a local optimisation.
 STARTS = 3
 
+#: Steps of a progress bar after the local searches: the fold's polish, and the KKT
+#: conditions with the reach.
+FINISH = 2
+
 #: A new gait off the prediction by more than BRANCH times the predicted step (plus
 #: BRANCH_FLOOR, in the units of z) is taken for another branch.
 BRANCH = 0.5
@@ -216,10 +220,11 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
     """
     prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
     bar: bool | Progress = progress
-    if progress is True:            # one bar over the grid's gaits and the local searches
+    if progress is True:            # one bar: the grid's gaits, the local searches, the end
         points = 0 if isinstance(grid, Grid) else int(np.prod([len(a) for a in axes_of(
             prob.bounds, GRID if grid is None else grid)]))
-        bar = Progress(points + int(starts) + (warm is not None), "optimize", unit="steps")
+        bar = Progress(points + int(starts) + (warm is not None) + FINISH, "optimize",
+                       unit="steps")
     found = grid if isinstance(grid, Grid) else grid_search(
         prob.base, prob.bounds, prob.gait, grid, workers=workers, executor=executor,
         progress=bar)
@@ -260,11 +265,13 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
     """SLSQP from each of ``starts`` (on the executor, one task each), the best feasible
     end (ties by the order of ``starts``) with its KKT multipliers and reach. Raises
     NoFeasibleDesign when no end is feasible."""
+    bar = progress if isinstance(progress, Progress) else \
+        Progress(len(starts) + FINISH, "local optima", unit="steps") if progress else None
     if not starts:
+        if bar is not None:
+            bar.update(FINISH)
         raise NoFeasibleDesign(f"no gait found at any of the {len(found.points)} grid points "
                                f"over {dict(prob.bounds)}", found, None)
-    bar = progress if isinstance(progress, Progress) else \
-        Progress(len(starts), "local optima", unit="starts") if progress else None
     ends: dict[int, tuple[Local, Point]] = {}
     for done in run_batches(_local_batch, list(enumerate(starts)), (prob,), workers=workers,
                             executor=executor, batch_size=1):
@@ -274,6 +281,8 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
     ordered = [ends[i] for i in range(len(starts))]
     good = [(local, point) for local, point in ordered if local.feasible]
     if not good:
+        if bar is not None:
+            bar.update(FINISH)
         closest = min(starts, key=lambda q: prob.violation(q))
         raise NoFeasibleDesign(
             f"no feasible gait: {len(starts)} local optimisations from the grid over "
@@ -282,7 +291,12 @@ def solve(prob: Problem, found: Grid, starts: Sequence[Point], *, workers=None,
             f"{prob.violation(closest):.3g} (scaled)", found, closest)
     local, best = min(good, key=lambda lp: prob.minimised(lp[1].quantities))
     best = fold.polish(prob, best)
-    return _optimum(prob, best, tuple(lo for lo, _ in ordered), found, workers)
+    if bar is not None:
+        bar.update(1)
+    found_optimum = _optimum(prob, best, tuple(lo for lo, _ in ordered), found, workers)
+    if bar is not None:
+        bar.update(1)
+    return found_optimum
 
 
 def _local_batch(batch, prob: Problem) -> dict[int, tuple[Local, Point]]:
