@@ -19,7 +19,7 @@ from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
 from . import questions
 from .boundaries import boundaries
-from .questions import Q1_VARY, QUESTIONS, level_ground
+from .questions import PARTS, Q1_VARY, QUESTIONS, level_ground
 
 
 def _escape(text: str) -> str:
@@ -95,44 +95,65 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     grid of peak |u| and lambda2_min), and with question 5 its level-ground answer under
     "level_ground" (questions.level_ground: the gait's Params.record(), x0, t0, period,
     speed, multipliers, basin, the bound). ``progress(number, seconds)`` is called after
-    each question. Several questions run side by side, each in a process of its own (as
-    many at once as ``workers``, default every core): each depends only on its own
-    settings, so the answers are the same however many run at once."""
+    each question (its seconds summed over its parts). The parts of the questions
+    (questions.PARTS) run side by side, each in a process of its own (as many at once as
+    ``workers``, default every core), the longest first (LONGEST_FIRST): each depends only
+    on its own settings, so the answers are the same however many run at once. The
+    processes are spawned: a script that asks for several questions must do so under
+    ``if __name__ == "__main__":`` (multiprocessing's rule)."""
     numbers = [int(n) for n in questions]
+    tasks = sorted(((n, k) for n in numbers for k in range(len(_parts(n)))),
+                   key=lambda task: LONGEST_FIRST.index(task) if task in LONGEST_FIRST
+                   else len(LONGEST_FIRST))
+    done: dict = {}
     found: dict = {"fingerprint": answers_fingerprint(), "tables": {}}
-    at_once = min(len(numbers), workers or os.cpu_count() or 1)
+
+    def take(task, result):
+        done[task] = result
+        number = task[0]
+        if all((number, k) in done for k in range(len(_parts(number)))):
+            parts = [done[(number, k)] for k in range(len(_parts(number)))]
+            found["tables"][number] = [row for rows, _, _ in parts for row in rows]
+            for _, records, _ in parts:
+                found.update(records)
+            if progress is not None:
+                progress(number, sum(seconds for _, _, seconds in parts))
+    at_once = min(len(tasks), workers or os.cpu_count() or 1)
     if at_once <= 1:
-        done = (answer(n, workers) for n in numbers)
-        for number, (rows, records, seconds) in zip(numbers, done):
-            _take(found, number, rows, records, seconds, progress)
-        return found
-    context = multiprocessing.get_context("spawn")      # no fork of a threaded process
-    with ProcessPoolExecutor(max_workers=at_once, mp_context=context) as pool:
-        futures = {pool.submit(answer, n, workers): n for n in numbers}
-        for future in as_completed(futures):
-            _take(found, futures[future], *future.result(), progress)
+        for task in tasks:
+            take(task, answer(*task, workers))
+    else:
+        context = multiprocessing.get_context("spawn")      # no fork of a threaded process
+        with ProcessPoolExecutor(max_workers=at_once, mp_context=context) as pool:
+            futures = {pool.submit(answer, *task, workers): task for task in tasks}
+            for future in as_completed(futures):
+                take(futures[future], future.result())
     found["tables"] = {n: found["tables"][n] for n in numbers}
     return found
 
 
-def answer(number: int, workers=None) -> tuple[list[dict], dict, float]:
-    """Question ``number``'s rows, the records beside them (question 1's "boundaries",
-    question 5's "level_ground") and the seconds it took."""
+#: The parts (question, part) in order of their time on 2 cores, longest first, so that
+#: the last to start are short: question 1's five-parameter search, its two-parameter one,
+#: questions 4, 3, 2 and 5 (about 200, 100, 90, 40, 20 and 4 s of CPU).
+LONGEST_FIRST = ((1, 1), (1, 0), (4, 0), (3, 0), (2, 0), (5, 0))
+
+
+def _parts(number: int) -> tuple:
+    return PARTS.get(number, (QUESTIONS[number][1],))
+
+
+def answer(number: int, part: int = 0, workers=None) -> tuple[list[dict], dict, float]:
+    """Part ``part`` of question ``number`` (questions.PARTS): its rows, the records beside
+    them (question 1's "boundaries" with its first part, question 5's "level_ground") and
+    the seconds it took."""
     start = time.perf_counter()
-    rows = QUESTIONS[number][1](workers=workers)
+    rows = _parts(number)[part](workers=workers)
     records = {}
-    if number == 1:
+    if (number, part) == (1, 0):
         records["boundaries"] = boundaries(Q1_VARY, workers=workers)
     if number == 5:
         records["level_ground"] = level_ground(workers=workers)
     return rows, records, time.perf_counter() - start
-
-
-def _take(found: dict, number: int, rows, records, seconds, progress) -> None:
-    found["tables"][number] = rows
-    found.update(records)
-    if progress is not None:
-        progress(number, seconds)
 
 
 def as_saved(found: dict) -> dict:

@@ -143,12 +143,20 @@ def _fastest_under(limits, vary, grid, base, workers=None) -> list[dict]:
 def question1(workers=None) -> list[dict]:
     """The fastest 1:1 gait of Table 1's walker (phi = 0.07) under each of Q1_LIMITS over
     Q1_VARY, then under Q1_LIMITS_ALL over Q1_VARY_ALL."""
-    rows = [{"varied": "f_c, A_m", **r}
+    return question1_pair(workers) + question1_all(workers)
+
+
+def question1_pair(workers=None) -> list[dict]:
+    """Question 1's rows over Q1_VARY (f_c, A_m)."""
+    return [{"varied": "f_c, A_m", **r}
             for r in _fastest_under(Q1_LIMITS, Q1_VARY, Q1_GRID, Params(), workers=workers)]
-    rows += [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
-             for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
-                                     workers=workers)]
-    return rows
+
+
+def question1_all(workers=None) -> list[dict]:
+    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D)."""
+    return [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
+            for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
+                                    workers=workers)]
 
 
 def natural_speed(params: Params) -> float:
@@ -339,3 +347,7 @@ QUESTIONS = {
     5: ("Level ground (phi = 0): the Fourier drive's gait, the bound, the phase reset",
         question5),
 }
+
+#: The parts of a question computed on their own (crw_sym.design.answers runs them side by
+#: side), whose rows joined in order are its table; a question not named is one part.
+PARTS = {1: (question1_pair, question1_all)}
