@@ -4,8 +4,11 @@ docs/results.md's design section. Only the questions' code decides the numbers
 (SOURCES); this module only carries and shows them.
 """
 import json
+import multiprocessing
+import os
 import re
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from ..core import kernel
@@ -15,7 +18,8 @@ from ..util import checks
 from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
 from . import questions
-from .questions import QUESTIONS, level_ground
+from .boundaries import boundaries
+from .questions import PARTS, Q1_VARY, QUESTIONS, level_ground
 
 
 def _escape(text: str) -> str:
@@ -74,7 +78,8 @@ SOURCES = ("crw_sym.design.questions", "crw_sym.design.optimizer", "crw_sym.desi
            "crw_sym.design.reach", "crw_sym.design.front", "crw_sym.core.efficiency",
            "crw_sym.gait.efficiency", "crw_sym.gait.sensitivity", "crw_sym.gait.orbits",
            "crw_sym.core.simulate", "crw_sym.core.params", "crw_sym.core.descriptors",
-           "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level")
+           "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level",
+           "crw_sym.design.boundaries", "crw_sym.gait.tongues")
 
 
 def answers_fingerprint() -> str:
@@ -85,20 +90,70 @@ def answers_fingerprint() -> str:
 
 def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     """The tables of ``questions`` (numbers of QUESTIONS), computed now:
-    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}, and with question 5
-    its level-ground answer under "level_ground" (questions.level_ground: the gait's
-    Params.record(), x0, t0, period, speed, multipliers, basin, the bound). ``progress(number,
-    seconds)`` is called after each question."""
-    tables = {}
-    for number in questions:
-        start = time.perf_counter()
-        tables[int(number)] = QUESTIONS[int(number)][1](workers=workers)
-        if progress is not None:
-            progress(int(number), time.perf_counter() - start)
-    found = {"fingerprint": answers_fingerprint(), "tables": tables}
-    if 5 in {int(n) for n in questions}:
-        found["level_ground"] = level_ground(workers=workers)
+    {"fingerprint": answers_fingerprint(), "tables": {number: rows}}, with question 1 the
+    boundaries of its plane under "boundaries" (design.boundaries: the fold curve, the
+    grid of peak |u| and lambda2_min), and with question 5 its level-ground answer under
+    "level_ground" (questions.level_ground: the gait's Params.record(), x0, t0, period,
+    speed, multipliers, basin, the bound). ``progress(number, seconds)`` is called after
+    each question (its seconds summed over its parts). The parts of the questions
+    (questions.PARTS) run side by side, each in a process of its own (as many at once as
+    ``workers``, default every core), the longest first (LONGEST_FIRST): each depends only
+    on its own settings, so the answers are the same however many run at once. The
+    processes are spawned: a script that asks for several questions must do so under
+    ``if __name__ == "__main__":`` (multiprocessing's rule)."""
+    numbers = [int(n) for n in questions]
+    tasks = sorted(((n, k) for n in numbers for k in range(len(_parts(n)))),
+                   key=lambda task: LONGEST_FIRST.index(task) if task in LONGEST_FIRST
+                   else len(LONGEST_FIRST))
+    done: dict = {}
+    found: dict = {"fingerprint": answers_fingerprint(), "tables": {}}
+
+    def take(task, result):
+        done[task] = result
+        number = task[0]
+        if all((number, k) in done for k in range(len(_parts(number)))):
+            parts = [done[(number, k)] for k in range(len(_parts(number)))]
+            found["tables"][number] = [row for rows, _, _ in parts for row in rows]
+            for _, records, _ in parts:
+                found.update(records)
+            if progress is not None:
+                progress(number, sum(seconds for _, _, seconds in parts))
+    at_once = min(len(tasks), workers or os.cpu_count() or 1)
+    if at_once <= 1:
+        for task in tasks:
+            take(task, answer(*task, workers))
+    else:
+        context = multiprocessing.get_context("spawn")      # no fork of a threaded process
+        with ProcessPoolExecutor(max_workers=at_once, mp_context=context) as pool:
+            futures = {pool.submit(answer, *task, workers): task for task in tasks}
+            for future in as_completed(futures):
+                take(futures[future], future.result())
+    found["tables"] = {n: found["tables"][n] for n in numbers}
     return found
+
+
+#: The parts (question, part) in order of their time on 2 cores, longest first, so that
+#: the last to start are short: question 1's five-parameter search, its two-parameter one,
+#: questions 4, 3, 2 and 5 (about 200, 100, 90, 40, 20 and 4 s of CPU).
+LONGEST_FIRST = ((1, 1), (1, 0), (4, 0), (3, 0), (2, 0), (5, 0))
+
+
+def _parts(number: int) -> tuple:
+    return PARTS.get(number, (QUESTIONS[number][1],))
+
+
+def answer(number: int, part: int = 0, workers=None) -> tuple[list[dict], dict, float]:
+    """Part ``part`` of question ``number`` (questions.PARTS): its rows, the records beside
+    them (question 1's "boundaries" with its first part, question 5's "level_ground") and
+    the seconds it took."""
+    start = time.perf_counter()
+    rows = _parts(number)[part](workers=workers)
+    records = {}
+    if (number, part) == (1, 0):
+        records["boundaries"] = boundaries(Q1_VARY, workers=workers)
+    if number == 5:
+        records["level_ground"] = level_ground(workers=workers)
+    return rows, records, time.perf_counter() - start
 
 
 def as_saved(found: dict) -> dict:

@@ -74,7 +74,11 @@ def singular(prob: Problem, point: Point, name: str) -> bool:
 class _Walker:
     """Gaits at scaled points, each seeded by the last one found (its z moved along dz/dx),
     kept only on the stable side of the fold (D > 0: Newton can land on the unstable
-    branch of the same n:m gait across the fold)."""
+    branch of the same n:m gait across the fold). Near the fold dz/dx grows as 1 /
+    sqrt(d), so the moved seed can miss; the last z itself lies between the two gaits
+    there, and Newton from it can land on the unstable one, z_u: then 2 z_last - z_u, the
+    reflection through the last gait (the two branches lie either side of the fold point
+    by the same sqrt(d) to first order), seeds the stable one."""
 
     def __init__(self, prob: Problem, start: Point):
         self.prob, self.last = prob, start
@@ -83,10 +87,16 @@ class _Walker:
         prob, last = self.prob, self.last
         x = prob.unscaled(np.clip(s, 0.0, 1.0))
         assert last.gait is not None and last.dz_dx is not None
-        seed = last.gait.z + last.dz_dx @ (x - last.x)
-        q = evaluate(prob.base, prob.names, x, prob.gait, seed, sensitivity=True)
-        if q.gait is None or q.quantities["fold_test"] <= 0:
-            q = evaluate(prob.base, prob.names, x, prob.gait, last.gait.z, sensitivity=True)
+        q = None
+        for seed in (last.gait.z + last.dz_dx @ (x - last.x), last.gait.z):
+            q = evaluate(prob.base, prob.names, x, prob.gait, seed)
+            if q.gait is not None and q.quantities["fold_test"] <= 0:
+                q = evaluate(prob.base, prob.names, x, prob.gait, 2 * last.gait.z - q.gait.z)
+            if q.gait is not None and q.quantities["fold_test"] > 0:
+                break
+        if q is None or q.gait is None or q.quantities["fold_test"] <= 0:
+            return None
+        q = evaluate(prob.base, prob.names, x, prob.gait, q.gait.z, sensitivity=True)
         if q.gait is None or q.quantities["fold_test"] <= 0:
             return None
         self.last = q
@@ -190,7 +200,16 @@ def polish(prob: Problem, point: Point) -> Point:
     walker = _Walker(prob, point)
     here = vertex(prob, walker, project(walker, point))
     k = len(prob.names) - 1
-    for _ in range(ROUNDS if k else 0):
+    done = not k or stationary(prob, walker, here)
+    if not done:
+        # the vertex the linearised problem predicts, or as far towards it as the gait
+        # goes: SLSQP starts there, or not at all if it is a KKT point already (the edge
+        # found by bisection is not final: a gait can be found again just beyond it)
+        binds = predicted(prob, walker, here)
+        guess = here if binds is None else vertex(prob, walker, here, binds)
+        if _better(prob, guess, here):
+            here, done = guess, stationary(prob, walker, guess)
+    for _ in range(0 if done else ROUNDS):
         on = _OnFold(prob, walker, here)
         result = minimize(on.objective, np.zeros(k), jac=True, method="SLSQP",
                           bounds=[(-BOX, BOX)] * k,
@@ -207,31 +226,96 @@ def polish(prob: Problem, point: Point) -> Point:
     return here if _better(prob, here, point, or_equal=True) else point
 
 
-def vertex(prob: Problem, walker: _Walker, here: Point) -> Point:
+def vertex(prob: Problem, walker: _Walker, here: Point,
+           active: np.ndarray | None = None) -> Point:
     """``here`` moved onto its active constraints by Newton in the fold's tangent plane
     when they fix a point of the fold (k - 1 of them, independent): SLSQP meets its
-    constraints only to its tolerance."""
+    constraints only to its tolerance. ``active`` (a mask over _OnFold's constraints, as
+    ``predicted`` gives) fixes them; by default those within ACTIVE of binding. A step
+    that loses the gait ends at the last gait on its way (last_gait): a grazing (lambda2
+    reaching 0 at the lift-off) can end the gait before the constraint's linear model
+    reaches 0."""
     for _ in range(VERTEX):
         on = _OnFold(prob, walker, here)
         values, rows = on._constraints(np.zeros(len(prob.names) - 1))
-        active = np.abs(values) <= ACTIVE
-        if active.sum() != len(prob.names) - 1 or np.all(np.abs(values[active]) <= TOL):
+        binds = np.abs(values) <= ACTIVE if active is None else active
+        if binds.sum() != len(prob.names) - 1 or np.all(np.abs(values[binds]) <= TOL):
             break
         try:
-            a = -np.linalg.solve(rows[active], values[active])
+            a = -np.linalg.solve(rows[binds], values[binds])
         except np.linalg.LinAlgError:
             break
         # a grazing (lambda2 reaching 0, the rail's end) ends the gait just beyond its
         # constraint too, so a full step may overshoot into no gait
         end = next((q for q in map(on.point, (share * a for share in SHARES)) if q), None)
         if end is None:
-            break
+            return last_gait(on, SHARES[-1] * a)
         here = end
     return here
 
 
+def last_gait(on: "_OnFold", a: np.ndarray) -> Point:
+    """The last gait along the fold from ``on.here`` towards ``on.here`` + ``a`` (where
+    there is none): the gait's edge there, by bisection to TOL (scaled)."""
+    low, high, here = 0.0, 1.0, on.here
+    size = float(np.linalg.norm(a))
+    while (high - low) * size > TOL:
+        mid = 0.5 * (low + high)
+        q = on.point(mid * a)
+        if q is None:
+            high = mid
+        else:
+            low, here = mid, q
+    return here
+
+
+def predicted(prob: Problem, walker: _Walker, here: Point) -> np.ndarray | None:
+    """The constraints (a mask over _OnFold's) that bind at the best point of the
+    problem on the fold linearised at ``here`` (scipy.optimize.linprog over the box of
+    half-width BOX): k - 1 of them fix a vertex of the fold for ``vertex``; None when the
+    box, not the constraints, ends the linear model's improvement."""
+    from scipy.optimize import linprog
+
+    on = _OnFold(prob, walker, here)
+    a = np.zeros(len(prob.names) - 1)
+    grad = on.objective(a)[1]
+    values, rows = on._constraints(a)
+    found = linprog(grad, A_ub=-rows, b_ub=values, bounds=[(-BOX, BOX)] * len(a),
+                    method="highs")
+    if not found.success or np.any(np.abs(np.abs(found.x) - BOX) <= TOL):
+        return None
+    binds = found.slack <= TOL * (1.0 + np.abs(values))
+    return binds if binds.sum() == len(a) else None
+
+
 #: Newton steps onto a vertex of the fold at most.
 VERTEX = 5
+
+#: The share of the objective's tangential gradient that non-negative multipliers of the
+#: active constraints may leave unexplained at a point that is already a KKT point on the
+#: fold: the rounding of a projection to TOL.
+STATIONARY = 1e-9
+
+
+def stationary(prob: Problem, walker: _Walker, here: Point) -> bool:
+    """``here`` (on the fold) is a KKT point of the problem on the fold: the objective's
+    gradient along the fold is sum lambda_i grad g_i over the constraints within TOL of
+    binding, every lambda_i >= 0 (scipy.optimize.nnls), to STATIONARY; SLSQP from it
+    would not move (a vertex that ``vertex`` found, for instance)."""
+    from scipy.optimize import nnls
+
+    on = _OnFold(prob, walker, here)
+    a = np.zeros(len(prob.names) - 1)
+    grad = on.objective(a)[1]
+    size = float(np.linalg.norm(grad))
+    if size == 0.0:
+        return True
+    values, rows = on._constraints(a)
+    active = np.abs(values) <= TOL
+    if not active.any():
+        return False
+    lam, residual = nnls(rows[active].T, grad)
+    return bool(residual <= STATIONARY * size)
 
 
 def feasible(prob: Problem, point: Point) -> bool:

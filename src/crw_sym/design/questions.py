@@ -28,6 +28,7 @@ Floquet multiplier at most 0.9 in modulus. Its basin share over reach's fixed sa
 perturbed starts is checked against ROBUST_BASIN; a share counts starts, so it has no
 gradient and is a check, not a constraint of the optimiser.
 """
+import functools
 import itertools
 import math
 from dataclasses import replace
@@ -99,7 +100,7 @@ def _row(o, **head) -> dict:
             "|multiplier|": max(abs(o.gait.multipliers)), "KKT residual": o.kkt_residual,
             "binds": "; ".join([kkt.binding(n, o.multipliers[n], o.multiplier_units[n])
                                 for n in o.active]
-                               + [edge.describe(o.edge)] * o.at_edge) or "none",
+                               + [edge.describe(o.edge, why=True)] * o.at_edge) or "none",
             "from Eq (27)": "yes" if o.reached_from_eq27 else "no",
             "basin": o.basin_fraction,
             "basin >= 0.5": "yes" if o.basin_fraction >= ROBUST_BASIN else "no"}
@@ -142,12 +143,20 @@ def _fastest_under(limits, vary, grid, base, workers=None) -> list[dict]:
 def question1(workers=None) -> list[dict]:
     """The fastest 1:1 gait of Table 1's walker (phi = 0.07) under each of Q1_LIMITS over
     Q1_VARY, then under Q1_LIMITS_ALL over Q1_VARY_ALL."""
-    rows = [{"varied": "f_c, A_m", **r}
+    return question1_pair(workers) + question1_all(workers)
+
+
+def question1_pair(workers=None) -> list[dict]:
+    """Question 1's rows over Q1_VARY (f_c, A_m)."""
+    return [{"varied": "f_c, A_m", **r}
             for r in _fastest_under(Q1_LIMITS, Q1_VARY, Q1_GRID, Params(), workers=workers)]
-    rows += [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
-             for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
-                                     workers=workers)]
-    return rows
+
+
+def question1_all(workers=None) -> list[dict]:
+    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D)."""
+    return [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
+            for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
+                                    workers=workers)]
 
 
 def natural_speed(params: Params) -> float:
@@ -256,7 +265,13 @@ def walks(level: Params) -> list[dict]:
 def level_ground(workers=None) -> dict:
     """Question 5's level-ground answer, as docs/questions.json keeps it under
     ``level_ground`` (design.level_gait.level_ground_answer: the gait's walker, x0, t0,
-    period, speed, multipliers, limits, basin, and the bound)."""
+    period, speed, multipliers, limits, basin, and the bound), computed once: question 5's
+    rows and the answers' record are the same answer (it takes no workers' choice)."""
+    return _level_ground_answer()
+
+
+@functools.cache
+def _level_ground_answer() -> dict:
     return level_ground_answer()
 
 
@@ -332,3 +347,7 @@ QUESTIONS = {
     5: ("Level ground (phi = 0): the Fourier drive's gait, the bound, the phase reset",
         question5),
 }
+
+#: The parts of a question computed on their own (crw_sym.design.answers runs them side by
+#: side), whose rows joined in order are its table; a question not named is one part.
+PARTS = {1: (question1_pair, question1_all)}
