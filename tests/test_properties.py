@@ -4,7 +4,8 @@ give finite results; random invalid inputs give the documented error, naming the
 argument, and never a crash, a hang or a traceback."""
 import json
 import math
-from dataclasses import fields
+import re
+from dataclasses import fields, replace
 
 import numpy as np
 import pytest
@@ -13,7 +14,7 @@ from hypothesis import strategies as st
 
 from crw_sym import Params, simulate
 from crw_sym.cli import main
-from crw_sym.core.params import LEGS, LIMITS, RANGES
+from crw_sym.core.params import FIELD_NAMES, LEGS, LIMITS, RANGES
 from crw_sym.io.store import Store
 from crw_sym.sweep.engine import confirm
 
@@ -62,6 +63,21 @@ def test_any_value_outside_its_range_is_refused_by_name(case):
     with pytest.raises((ValueError, TypeError)) as e:
         Params(**{name: value})
     assert str(e.value).startswith(f"{name} = ")
+    with pytest.raises(type(e.value), match=re.escape(str(e.value))):
+        Params().with_value(name, value)
+
+
+@SETTINGS
+@given(valid_params(), valid_params(), st.sampled_from(FIELD_NAMES))
+def test_one_value_replaced_is_checked_as_the_constructor_checks_it(p, q, name):
+    value = getattr(q, name)
+    try:
+        expected = replace(p, **{name: value})
+    except ValueError as e:         # phi beyond the other walker's alpha, or the reverse
+        with pytest.raises(ValueError, match=re.escape(str(e))):
+            p.with_value(name, value)
+        return
+    assert p.with_value(name, value) == expected
 
 
 @st.composite

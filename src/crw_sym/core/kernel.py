@@ -22,6 +22,8 @@ CODE_VERSION: str = ffi.string(lib.crw_code_version()).decode()
 #: c, L_0, phase_0, a1, a2, a3, b1, b2, b3).
 PARAMETER_INDEX: dict[str, int] = {ffi.string(lib.crw_param_names[i]).decode(): i
                                    for i in range(lib.CRW_NP)}
+#: The same names in the order of p[].
+_PARAMETER_NAMES = tuple(sorted(PARAMETER_INDEX, key=PARAMETER_INDEX.__getitem__))
 
 #: The run statuses by code, with the kernel's names for them (status.h).
 STATUS: dict[int, str] = {code: ffi.string(lib.crw_status_name(code)).decode()
@@ -64,10 +66,12 @@ def parameter_array(value: Callable[[str], float]) -> Any:
     cffi ``double[]``
         p[], each parameter at its index.
     """
-    p = ffi.new("double[]", lib.CRW_NP)
-    for name, index in PARAMETER_INDEX.items():
-        p[index] = value(name)
-    return p
+    return ffi.new("double[]", [value(name) for name in _PARAMETER_NAMES])
+
+
+def _array(doubles: Any) -> np.ndarray:
+    """A cffi ``double[n]`` copied into a new numpy array."""
+    return np.frombuffer(ffi.buffer(doubles), dtype=np.float64).copy()
 
 
 def _doubles(values: Any) -> Any:
@@ -163,8 +167,7 @@ def return_map(p: Any, mode: str, z: np.ndarray, n: int, rtol: float, atol: floa
     out = ffi.new("crw_map_t *")
     lib.crw_return_map(p, MODE[mode], _doubles(z), n, rtol, atol, t_max_step, int(jacobian),
                        out)
-    return KernelMap(STATUS[out.status], out.n_done, np.array(list(out.z)),
-                     np.array(list(out.jac)).reshape(4, 4))
+    return KernelMap(STATUS[out.status], out.n_done, _array(out.z), _array(out.jac).reshape(4, 4))
 
 
 def _pointwise(function: Any, p: Any, x: np.ndarray, size: int) -> np.ndarray:

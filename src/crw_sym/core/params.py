@@ -109,27 +109,31 @@ class Params:
 
     def __post_init__(self) -> None:
         for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name == "drive":
-                if not isinstance(value, str):
-                    raise TypeError(f"drive must be a str, got {type(value).__name__}")
-                if value not in DRIVES:
-                    raise ValueError(f"drive = {value!r}: must be one of {DRIVES}")
-                continue
-            if f.name == "legs":
-                object.__setattr__(self, "legs", checks.integer("legs", value, *LEGS))
-                continue
-            if f.name in LIMITS:
-                object.__setattr__(self, f.name, checks.real(
-                    f.name, value, 0.0, math.inf, unit=LIMITS[f.name], low_open=True,
-                    finite=False))
-                continue
-            low, high, unit, low_open = RANGES[f.name]
-            object.__setattr__(self, f.name, checks.real(f.name, value, low, high, unit=unit,
-                                                         low_open=low_open))
+            object.__setattr__(self, f.name, _checked(f.name, getattr(self, f.name)))
+        self._check_slope()
+
+    def _check_slope(self) -> None:
         if not abs(self.phi) < self.alpha:
             raise ValueError(f"phi = {self.phi!r}: must satisfy |phi| < alpha = {self.alpha!r} "
                              "(otherwise the landing leg cannot reach the slope first)")
+
+    def with_value(self, name: str, value: Any) -> "Params":
+        """These parameters with the one named ``name`` set to ``value``, checked as the
+        constructor checks it (``dataclasses.replace`` with one field, without checking
+        again the fields already checked: what a continuation asks at every point).
+
+        Raises
+        ------
+        TypeError, ValueError
+            As the constructor, for ``value``; ValueError also for a ``name`` that is no
+            field."""
+        if name not in FIELD_NAMES:
+            raise ValueError(f"name = {name!r}: must be one of {FIELD_NAMES}")
+        new = object.__new__(Params)
+        new.__dict__.update(self.__dict__)
+        object.__setattr__(new, name, _checked(name, value))
+        new._check_slope()
+        return new
 
     def record(self) -> dict[str, Any]:
         """The parameters as a JSON-safe dict for stores and files: every field, except
@@ -222,6 +226,27 @@ LIMITS = {"L_rail": "m", "u_max": "N"}
 
 #: The number of legs of each wheel: 2 alpha = 2 pi / legs in [1 deg, 120 deg].
 LEGS = (3, 360)
+
+#: The names of Params' fields, in their order.
+FIELD_NAMES = tuple(f.name for f in fields(Params))
+
+
+def _checked(name: str, value: Any) -> Any:
+    """``value`` of the field ``name`` as Params holds it (a float, the number of legs an
+    int, the drive a str), or the error naming it, its value and its range."""
+    if name == "drive":
+        if not isinstance(value, str):
+            raise TypeError(f"drive must be a str, got {type(value).__name__}")
+        if value not in DRIVES:
+            raise ValueError(f"drive = {value!r}: must be one of {DRIVES}")
+        return value
+    if name == "legs":
+        return checks.integer("legs", value, *LEGS)
+    if name in LIMITS:
+        return checks.real(name, value, 0.0, math.inf, unit=LIMITS[name], low_open=True,
+                           finite=False)
+    low, high, unit, low_open = RANGES[name]
+    return checks.real(name, value, low, high, unit=unit, low_open=low_open)
 
 
 #: The experimental machine of Section 5 (Table 2), mapped onto the model: each

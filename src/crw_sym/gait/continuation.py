@@ -104,7 +104,7 @@ class _System:
         self.params, self.parameter, self.n, self.m, self.rtol = params, parameter, n, m, rtol
 
     def at(self, lam):
-        return replace(self.params, **{self.parameter: float(lam)})
+        return self.params.with_value(self.parameter, float(lam))
 
     @property
     def autonomous(self):
@@ -128,16 +128,20 @@ class _System:
         """F and, with ``jacobian``, [dF/dz | dF/dlam] (4 x 5) and the multipliers' matrix
         (dP^n/dz, or dQ^n/dy for an autonomous gait) at u = (z, lam)."""
         z, lam = u[:4], u[4]
-        if not jacobian and not self.autonomous:
-            return gait_residual(self.at(lam), z, self.n, self.m, jacobian=False, rtol=self.rtol)
-        r, J = self._residual(z, lam)
         if not jacobian:
-            return r
+            return self._value(z, lam)
+        r, J = self._residual(z, lam)
         DFz = J - np.eye(4) if not self.autonomous else np.block(
             [[J - np.eye(3), np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
         h = 1e-6 * max(1.0, abs(lam))
-        col = (self.F(np.r_[z, lam + h], False) - self.F(np.r_[z, lam - h], False)) / (2 * h)
-        return r, np.c_[DFz, col], J
+        col = (self._value(z, lam + h) - self._value(z, lam - h)) / (2 * h)
+        return r, np.column_stack((DFz, col)), J
+
+    def _value(self, z, lam):
+        """F alone at (z, lam)."""
+        if self.autonomous:
+            return self._residual(z, lam)[0]
+        return gait_residual(self.at(lam), z, self.n, self.m, jacobian=False, rtol=self.rtol)
 
 
 def tangent(DF, previous=None):
@@ -184,7 +188,7 @@ def correct(residual, u_pred, v, tol, max_iter=8):
         if v is None:
             du = np.linalg.lstsq(Dg, -g, rcond=None)[0]
         else:
-            du = np.linalg.solve(np.r_[Dg, v[None, :]], -np.r_[g, np.dot(v, u - u_pred)])
+            du = np.linalg.solve(np.vstack((Dg, v)), -np.append(g, np.dot(v, u - u_pred)))
         u = u + du
         at = residual(u)
         if np.linalg.norm(du) < tol and np.linalg.norm(at[0]) < 100 * tol:
