@@ -107,6 +107,24 @@ def test_beside_every_csv_a_sidecar_gives_units_parameters_version_and_command(s
     assert side["command"] == "crw export A.sqlite -o A.csv" and side["csv"] == "A.csv"
 
 
+def test_a_csv_is_current_only_while_its_store_and_its_bytes_are_unchanged(tmp_path):
+    path = tmp_path / "A.sqlite"
+    run_sweep(SMALL, path, masses=(0.5,), progress=False)
+    out = tmp_path / "A.csv"
+    with Store(path) as store:
+        assert export.current_rows(store, out) is None              # not written yet
+        rows = write_csv(store, out)
+        assert export.current_rows(store, out) == rows
+    out.write_text(out.read_text().replace("2.9", "2.8", 1))        # the CSV edited
+    with Store(path) as store:
+        assert export.current_rows(store, out) is None
+        write_csv(store, out)
+    run_sweep(procedure("A", start=2.9, stop=3.1, step=0.1, t_transient=5.0, n_steps=3), path,
+              masses=(0.5,), progress=False)                        # the store grew
+    with Store(path) as store:
+        assert export.current_rows(store, out) is None
+
+
 def test_every_column_a_csv_can_have_has_a_unit():
     names = [f.name for f in fields(Params)] + list(export.RUN_COLUMNS) + ["k", *STEP_FIELDS]
     assert set(names) <= set(UNITS)

@@ -352,8 +352,10 @@ def main(argv=None) -> int:
     """Run the `crw` command ``argv`` (default sys.argv[1:]); returns the exit status."""
     args = parser.parse(sys.argv[1:] if argv is None else list(argv))
     if args.command in DRAWING:
-        import matplotlib
-        matplotlib.use("Agg")
+        # Agg, read when matplotlib is first imported: when a figure is drawn, not before.
+        os.environ["MPLBACKEND"] = "Agg"
+        if "matplotlib" in sys.modules:
+            sys.modules["matplotlib"].use("Agg")
     try:
         options.check(args)
         COMMANDS[args.command](args)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from ..core.descriptors import PSI_READING
 from ..core.params import Params
-from ..io.export import write_csv
+from ..io.export import current_rows, write_csv
 from ..io.store import Store, set_aside_if_stale
 from ..plot.paper import draw_everything
 from ..sweep import engine
@@ -20,8 +20,9 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
                      progress: bool = True, set_aside_stale: bool = False,
                      figures: bool = True, pdf: bool = False,
                      psi: str = PSI_READING) -> Iterator[str]:
-    """`crw sweep`: each job run into ``out/NAME.sqlite`` and exported to ``out/NAME.csv``,
-    its summary per m_c, then every figure; yields the report, line by line.
+    """`crw sweep`: each job run into ``out/NAME.sqlite`` and exported to ``out/NAME.csv``
+    (unless that CSV holds the store as it is: export.current_rows), its summary per m_c,
+    then every figure; yields the report, line by line.
 
     Parameters
     ----------
@@ -55,7 +56,10 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
         computed = engine.run_sweep(proc, path, masses=masses, base=base, rtol=rtol,
                                     workers=workers, executor=executor, progress=progress)
         with Store(path) as store:
-            rows = write_csv(store, out / f"{proc.name}.csv")
+            csv = out / f"{proc.name}.csv"
+            rows = current_rows(store, csv)
+            if rows is None:
+                rows = write_csv(store, csv)
             runs, steps = store.runs(), store.steps()
         yield (f"procedure {proc.name}: {computed} runs computed, {len(runs)} in {path}, "
                f"{rows} rows in {out / f'{proc.name}.csv'}")

@@ -17,9 +17,14 @@ with a quote; numbers are never altered. The CSV and its sidecar are published t
 The sidecar holds the unit and type of every column (``columns``), what every run
 of the store shares (``fixed``: Procedure.identity, the procedure, its transient,
 recorded steps and fixed parameters), the ``code_version`` that made the store, whether
-that is another code version than this (``stale``) and the ``command`` that wrote the CSV.
+that is another code version than this (``stale``), the ``command`` that wrote the CSV,
+what it was made from (``source``: the store's content, its staleness and this module's
+code), its ``rows`` and its ``csv_sha256``: a CSV whose store is unchanged is not written
+again (current_rows).
 """
 import csv
+import hashlib
+import io
 import json
 import shlex
 import sys
@@ -29,6 +34,7 @@ from ..core.descriptors import MID_STANCE, N_PSI, STEP_FIELDS, psi_field
 from ..core.params import LIMITS, RANGES
 from ..util import files
 from ..util.files import atomic_output, check_output
+from ..util.fingerprint import code_digest
 
 RUN_COLUMNS = ("status", "t_final", "entrainment", "n", "m", "rotation", "walking_speed",
                "lyapunov", "lyapunov_error", "gait", "sensitive", "confirmed_outcome",
@@ -118,7 +124,7 @@ def write_csv(store, path, command: str | None = None) -> int:
     for target, name in ((path, "csv"), (sidecar_path(path), "csv sidecar")):
         check_output(target, [store.path], name=name)
     header, rows = table(store)
-    sidecar = {"csv": Path(path).name,
+    sidecar = {"csv": Path(path).name, "source": _source(store), "rows": len(rows),
                "columns": [{"name": name, "unit": UNITS[name][0], "type": UNITS[name][1]}
                            for name in header],
                "fixed": store.identity, "code_version": store.code_version,
@@ -128,15 +134,43 @@ def write_csv(store, path, command: str | None = None) -> int:
     return len(rows)
 
 
-def write_pair(path, header, rows, sidecar) -> None:
-    """The CSV at ``path`` and its ``sidecar`` (JSON at sidecar_path), published together
-    (files.published_together): never a CSV beside another CSV's sidecar."""
+def _source(store) -> str:
+    """What the CSV of ``store`` is made from: the store's content (Store.content_digest),
+    whether it is stale, and the code of this module."""
+    return hashlib.sha256(f"{store.content_digest()} {store.stale} ".encode()
+                          + code_digest([__name__]).encode()).hexdigest()
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def current_rows(store, path) -> int | None:
+    """The number of rows of the CSV at ``path`` when write_csv wrote it, and its
+    sidecar, from what ``store`` holds now and the file is as written (its sidecar's
+    ``source`` and ``csv_sha256``); else None: it must be written again."""
     path = Path(path)
+    try:
+        sidecar = json.loads(sidecar_path(path).read_text())
+        unchanged = sidecar["csv_sha256"] == _sha256(path.read_bytes())
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return sidecar["rows"] if unchanged and sidecar.get("source") == _source(store) else None
+
+
+def write_pair(path, header, rows, sidecar) -> None:
+    """The CSV at ``path`` and its ``sidecar`` (JSON at sidecar_path) with the CSV's sha256
+    (``csv_sha256``), published together (files.published_together): never a CSV beside
+    another CSV's sidecar."""
+    path = Path(path)
+    text = io.StringIO(newline="")
+    out = csv.writer(text, lineterminator="\n")
+    out.writerow(header)
+    out.writerows([_cell(v) for v in row] for row in rows)
+    data = text.getvalue().encode()
     with files.published_together(path.parent) as stage:
-        with atomic_output(stage / path.name, name="csv") as tmp, \
-                open(tmp, "w", newline="") as f:
-            out = csv.writer(f, lineterminator="\n")
-            out.writerow(header)
-            out.writerows([_cell(v) for v in row] for row in rows)
+        with atomic_output(stage / path.name, name="csv") as tmp:
+            tmp.write_bytes(data)
         with atomic_output(sidecar_path(stage / path.name), name="csv sidecar") as tmp:
-            tmp.write_text(json.dumps(sidecar, indent=1, sort_keys=True) + "\n")
+            tmp.write_text(json.dumps({**sidecar, "csv_sha256": _sha256(data)}, indent=1,
+                                      sort_keys=True) + "\n")

@@ -323,6 +323,21 @@ class Store:
         # A full disk rolls the run back: the store keeps every run before it.
         self._guard(commit, "cannot be written")
 
+    def content_digest(self) -> str:
+        """A hash of what the store holds, its identity, code version and every run with its
+        steps, from the digest written with each run (checked against the run whenever a
+        writer opens the store), computed where a run of an older store has none: what a
+        figure or a CSV drawn from the store is made of, without reading every step."""
+        def digest():
+            point = ", ".join(_column(f, self._varied) for f in POINT_FIELDS)
+            written = dict(((a, b), d) for a, b, d in self._db.execute(
+                f"SELECT {point}, digest FROM digests")) if "digests" in self._tables() else {}
+            h = hashlib.sha256(f"{self._meta('identity')} {self.code_version}".encode())
+            for key in self._db.execute(f"SELECT {point} FROM runs ORDER BY {point}"):
+                h.update(f"{key} {written.get(key) or self._digest(key)}".encode())
+            return h.hexdigest()
+        return self._guard(digest, "cannot be read")
+
     def runs(self) -> list[dict]:
         """Every finished run as a dict (RUN_FIELDS), ordered by m_c, then value."""
         return self._guard(lambda: [dict(zip(RUN_FIELDS, row)) for row in self._db.execute(

@@ -1,9 +1,8 @@
 """The house format of every figure: a matplotlib Figure made without pyplot (no global
 state, no backend chosen here), 300 dpi PNG and vector PDF, legends outside the data,
-each file written atomically (files.atomic_output)."""
+each file written atomically (files.atomic_output). matplotlib is imported when the first
+figure is made: a sweep with every figure up to date never loads it."""
 from pathlib import Path
-
-from matplotlib.figure import Figure
 
 from ..util.files import atomic_output
 
@@ -13,6 +12,7 @@ DPI = 300
 def new_figure(width, height):
     """A Figure of ``width`` x ``height`` inches, laid out by matplotlib's constrained
     layout (titles and outside legends are never clipped)."""
+    from matplotlib.figure import Figure
     return Figure(figsize=(width, height), layout="constrained")
 
 

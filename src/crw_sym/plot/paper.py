@@ -227,8 +227,7 @@ def draw_store_figures(out, pdf=False, procedures=None, psi=PSI_READING):
             continue
         with Store(path) as store:
             options = {"psi": psi} if kind == "phase" else {}
-            key = redraw.digest(file, kind, title, pdf, store.identity, store.runs(),
-                                store.steps(), options)
+            key = redraw.digest(file, kind, title, pdf, store.content_digest(), options)
             target = out / f"{file}.png"
             if not redraw.fresh(target, key, pdf):
                 getattr(gaits, kind)(store, target, title=title, pdf=pdf, **options)

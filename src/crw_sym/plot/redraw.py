@@ -2,7 +2,9 @@
 formats, the drawing code and the code version) hashed into a small sidecar
 ``.STEM.drawn`` beside it; a figure whose files exist and whose hash is unchanged is
 not drawn again."""
+import functools
 import hashlib
+from importlib.metadata import version
 from pathlib import Path
 
 from ..util.files import atomic_output
@@ -13,11 +15,11 @@ DRAWING_MODULES = ("crw_sym.plot.paper", "crw_sym.plot.gaits", "crw_sym.plot.dra
                    "crw_sym.plot.schematic")
 
 
+@functools.cache
 def _code():
-    import matplotlib
-
+    """The drawing code's digest: once a process, its source does not change under it."""
     from ..io.store import STORE_VERSION
-    return code_digest(DRAWING_MODULES, STORE_VERSION, "matplotlib", matplotlib.__version__)
+    return code_digest(DRAWING_MODULES, STORE_VERSION, "matplotlib", version("matplotlib"))
 
 
 def digest(*inputs):
