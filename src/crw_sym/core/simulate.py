@@ -320,5 +320,7 @@ def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int |
     n_workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if n_workers < 1:
         raise ValueError(f"workers = {workers!r}: must be >= 1")
+    if n_workers == 1:      # in this thread: a pool's hand-offs cost short runs a tenth more
+        return [simulate(p, t_end, **options) for p in points]
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
         return list(pool.map(lambda p: simulate(p, t_end, **options), points))
