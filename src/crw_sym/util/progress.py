@@ -7,8 +7,6 @@ done (at most every ``every_log`` seconds) and one at the end.
 import sys
 import time
 
-from tqdm import tqdm
-
 
 class Progress:
     """``update(n)`` after each n finished items; ``close()`` (or the end) finishes it.
@@ -35,6 +33,7 @@ class Progress:
         self._closed = False
         isatty = getattr(self.stream, "isatty", None)
         if isatty is not None and isatty():
+            from tqdm import tqdm       # only for a terminal: a log needs none of it
             self._bar = tqdm(total=self.total, desc=label, unit=unit, file=self.stream,
                              dynamic_ncols=True, leave=True)
         else:
