@@ -87,18 +87,33 @@ void taylor_polynomial(const double *Y, int n, double tau, double *y)
 {
     /* theta = sum Y_k tau^k and theta-dot = sum k Y_k tau^(k-1), each split into its
      * even and odd powers: four short Horner chains in u = tau^2 instead of two long
-     * ones, so that they overlap. */
+     * ones, so that they overlap. The chains' first and last links are taken out of the
+     * loop, whose links then all have the four terms (kf: k as a double, exactly). */
     const double u = tau * tau;
     double ev = 0.0, od = 0.0, dev = 0.0, dod = 0.0;
-    for (int i = n / 2; i >= 0; i--) {
-        const int k = 2 * i;
-        if (k + 1 <= n) {
-            od = od * u + Y[k + 1];
-            dev = dev * u + (k + 1) * Y[k + 1];
-        }
-        if (k >= 2) dod = dod * u + k * Y[k];
+    const int top = n / 2;
+    const int k_top = 2 * top;
+    if (k_top + 1 <= n) {
+        od = od * u + Y[k_top + 1];
+        dev = dev * u + (k_top + 1) * Y[k_top + 1];
+    }
+    if (k_top >= 2) dod = dod * u + k_top * Y[k_top];
+    ev = ev * u + Y[k_top];
+    if (top == 0) {
+        y[0] = ev + tau * od;
+        y[1] = dev + tau * dod;
+        return;
+    }
+    double kf = k_top - 2;
+    for (int k = k_top - 2; k >= 2; k -= 2, kf -= 2.0) {
+        od = od * u + Y[k + 1];
+        dev = dev * u + (kf + 1.0) * Y[k + 1];
+        dod = dod * u + kf * Y[k];
         ev = ev * u + Y[k];
     }
+    od = od * u + Y[1];
+    dev = dev * u + 1.0 * Y[1];
+    ev = ev * u + Y[0];
     y[0] = ev + tau * od;
     y[1] = dev + tau * dod;
 }
