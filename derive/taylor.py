@@ -9,7 +9,8 @@ k s_k = sum_j j a_j c_(k-j), k c_k = -sum_j j a_j s_(k-j). Subexpressions free o
 and v are computed once, before the recurrence. Nothing here knows the model.
 
 Speed: every convolution is ``crw_cauchy`` (four partial sums, so the additions do not
-wait on one another), and every division by k a product with the table
+wait on one another), the pair of sin and cos ``crw_sincos_next`` (both sums in one pass,
+two lanes wide, bit for bit crw_cauchy's), and every division by k a product with the table
 ``crw_taylor_recip`` of 1/k (correctly rounded; at most one ulp from the quotient).
 """
 import re
@@ -24,6 +25,7 @@ class _Emitter:
     def __init__(self, printer, series):
         self.printer, self.series = printer, series          # series: {symbol: C array}
         self.pre, self.body, self.memo, self.names = [], [], {}, []
+        self.pairs = set()                  # arrays of (cos, sin) pairs, twice as long
 
     def _new(self):
         self.names.append(f"n{len(self.names) + 1}")
@@ -100,14 +102,15 @@ class _Emitter:
         else:
             _, a = self.node(arg)
             d, s, c = self._new(), self._new(), self._new()     # d: j a_j, then sin, cos
+            cs = self._new()                                    # (cos, sin) side by side
+            self.pairs.add(cs)
             self.body += [
                 f"        {d}[k] = k * {a}[k];",
                 "        if (k == 0) {",
-                f"            {s}[0] = sin({a}[0]);",
-                f"            {c}[0] = cos({a}[0]);",
+                f"            {s}[0] = {cs}[1] = sin({a}[0]);",
+                f"            {c}[0] = {cs}[0] = cos({a}[0]);",
                 "        } else {",
-                f"            {s}[k] = crw_cauchy({d}, {c}, 1, k) * crw_taylor_recip[k];",
-                f"            {c}[k] = -crw_cauchy({d}, {s}, 1, k) * crw_taylor_recip[k];",
+                f"            crw_sincos_next({d}, {cs}, {s}, {c}, k);",
                 "        }"]
         self.memo[key] = (s, c)
         return s, c
@@ -137,6 +140,67 @@ static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
     }}
     for (; j < k; j++) s0 += a[j] * b[k - j];
     return ((s0 + s1) + (s2 + s3) + a[k] * b[0]) + a[lo] * b[k - lo];
+}}
+
+/* Two doubles side by side, each lane r + a q[i] rounded as the scalar expression is: GCC's
+ * and Clang's vector extension (two lanes of SSE2 or NEON), else a struct of two. */
+#if defined(__GNUC__)
+typedef double crw_pair __attribute__((vector_size(16)));
+#define CRW_LANE(v, i) ((v)[i])
+static inline crw_pair crw_pair_axpy(crw_pair r, double a, const double *q)
+{{
+    crw_pair v;
+    memcpy(&v, q, sizeof v);
+    return r + a * v;
+}}
+static inline crw_pair crw_pair_add(crw_pair x, crw_pair y) {{ return x + y; }}
+#else
+typedef struct {{ double lane[2]; }} crw_pair;
+#define CRW_LANE(v, i) ((v).lane[i])
+static inline crw_pair crw_pair_axpy(crw_pair r, double a, const double *q)
+{{
+    r.lane[0] = r.lane[0] + a * q[0];
+    r.lane[1] = r.lane[1] + a * q[1];
+    return r;
+}}
+static inline crw_pair crw_pair_add(crw_pair x, crw_pair y)
+{{
+    x.lane[0] = x.lane[0] + y.lane[0];
+    x.lane[1] = x.lane[1] + y.lane[1];
+    return x;
+}}
+#endif
+
+/* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
+ * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j), each sum grouped
+ * as crw_cauchy(d, ., 1, k) groups it, so bit for bit its value. cs holds the pairs
+ * (c_i, s_i) side by side: both sums run as one, two lanes wide, each d_j loaded once. */
+static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c, int k)
+{{
+    crw_pair r0;
+    memset(&r0, 0, sizeof r0);
+    if (k == 1) {{
+        /* d_1 (c_0, s_0) alone: 0 + x is x but for the sign of a zero, which this keeps */
+        CRW_LANE(r0, 0) = d[1] * cs[0];
+        CRW_LANE(r0, 1) = d[1] * cs[1];
+    }} else {{
+        crw_pair r1 = r0, r2 = r0, r3 = r0;
+        int j = 2;
+        for (; j + 3 < k; j += 4) {{
+            const double *q = cs + 2 * (k - j);
+            r0 = crw_pair_axpy(r0, d[j], q);
+            r1 = crw_pair_axpy(r1, d[j + 1], q - 2);
+            r2 = crw_pair_axpy(r2, d[j + 2], q - 4);
+            r3 = crw_pair_axpy(r3, d[j + 3], q - 6);
+        }}
+        for (; j < k; j++) r0 = crw_pair_axpy(r0, d[j], cs + 2 * (k - j));
+        r0 = crw_pair_axpy(crw_pair_axpy(crw_pair_add(crw_pair_add(r0, r1), crw_pair_add(r2, r3)),
+                                         d[k], cs), d[1], cs + 2 * (k - 1));
+    }}
+    s[k] = CRW_LANE(r0, 0) * crw_taylor_recip[k];
+    c[k] = -CRW_LANE(r0, 1) * crw_taylor_recip[k];
+    cs[2 * k] = c[k];
+    cs[2 * k + 1] = s[k];
 }}"""
     return decl, definition
 
@@ -161,6 +225,12 @@ def _without_dead(body, root):
         body = [line for line in body if line not in dead]
 
 
+def declared(em, arrays):
+    """The C declarations of the arrays ``arrays`` of the emitter ``em``: MAX_ORDER + 1
+    coefficients each, twice as many for the (cos, sin) pairs."""
+    return ", ".join(f"{a}[{(2 if a in em.pairs else 1) * (MAX_ORDER + 1)}]" for a in arrays)
+
+
 def second_order_function(name, doc, F, theta, v, printer, unpack_params):
     """(prototype with its comment, definition) of
     ``void name(const double *V, int order, const double *p, double *Y)``."""
@@ -176,7 +246,7 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
     comment = (f"/* {doc}\n * Y[0], Y[1]: theta and theta-dot at the expansion point (in);"
                f" V[0..order-2]: the\n * Taylor coefficients of v there; Y[2..order] (out):"
                f" those of theta. order <= {MAX_ORDER}.\n */")
-    body = unpack + em.pre + [f"    double {', '.join(f'{a}[{MAX_ORDER + 1}]' for a in arrays)};",
+    body = unpack + em.pre + [f"    double {declared(em, arrays)};",
                               "    for (int k = 0; k + 2 <= order; k++) {", *body,
                               f"        Y[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
                               " * crw_taylor_recip[k + 2];",

@@ -99,6 +99,6 @@ def taylor_function(F, W_dd, printer, unpack_params):
         " of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend\n * on them).\n"
         f" * order <= {taylor.MAX_ORDER}.\n */")
     body = unpack + em.pre + aliases + [
-        f"    double {', '.join(f'{a}[{n}]' for a in arrays)};",
+        f"    double {taylor.declared(em, arrays)};",
         "    for (int k = 0; k + 2 <= order; k++) {", *body, "    }"]
     return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"
