@@ -33,7 +33,8 @@ class Progress:
         self._closed = False
         isatty = getattr(self.stream, "isatty", None)
         if isatty is not None and isatty():
-            from tqdm import tqdm       # only for a terminal: a log needs none of it
+            # tqdm only for a terminal: a log needs none of it
+            from tqdm import tqdm
             self._bar = tqdm(total=self.total, desc=label, unit=unit, file=self.stream,
                              dynamic_ncols=True, leave=True)
         else:
