@@ -1,6 +1,8 @@
 """The model figures show what the paper says, are drawn once from what model_series
 computed once, are redrawn only when their inputs change, and keep their legends off
 the data."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -131,6 +133,15 @@ def test_the_model_series_are_computed_once_per_code_version_and_module(tmp_path
     assert not computed and list(tables["x"]["y"]) == [1.0] and len(calls) == 1
     monkeypatch.setattr(model_series, "_source", lambda: "another module")
     assert model_series.load_or_compute(tmp_path)[1] is True and len(calls) == 2
+
+
+def test_fresh_model_figures_are_known_by_their_digest_without_reading_the_tables(drawn,
+                                                                                  monkeypatch):
+    base = paper.model_base(drawn)
+    monkeypatch.setattr(model_series, "load_or_compute", lambda *a: pytest.fail("read"))
+    assert paper.draw_model_figures(drawn, pdf=True, base=base) == []
+    assert model_series.saved_digest(drawn, base) is not None
+    assert model_series.saved_digest(drawn, dataclasses.replace(base, A_m=0.01)) is None
 
 
 def _empty_panels(fig):

@@ -141,6 +141,22 @@ def is_result(path) -> bool:
     return {"kind", "code_version"} <= names and not {"identity"} & names
 
 
+def meta(path) -> dict | None:
+    """The meta table of a file written by ``save`` (kind, code_version, params, settings
+    and the digest of the rest), as written, its tables neither read nor checked; None
+    where there is no such file or table (``load`` then says what is wrong)."""
+    try:
+        db = connect_read_only(Path(path))
+    except sqlite3.Error:
+        return None
+    try:
+        return dict(db.execute("SELECT name, value FROM meta"))
+    except sqlite3.Error:
+        return None
+    finally:
+        db.close()
+
+
 def load(path, verify: str = "quick") -> Saved:
     """Read a file written by ``save``.
 

@@ -3,7 +3,6 @@ Fig 2 (R of Eq 22) and the time series of Section 3, Figs 3, 4, 5 and 8, drawn f
 what model_series computed once. Every figure is drawn only when its inputs changed
 (redraw.py)."""
 import dataclasses
-import hashlib
 
 import numpy as np
 
@@ -152,29 +151,35 @@ def note_figure(text, path=None, *, pdf=False):
 
 def draw_model_figures(out, pdf=False, base=model_series.TABLE_1):
     """Figs 1, 2, 3, 4, 5 and 8 into the folder ``out`` at the parameters ``base`` (but
-    for each figure's f_c and m_c), each only if its inputs changed (the tables from
-    model_series.load_or_compute); returns the file names drawn now."""
+    for each figure's f_c and m_c), each only if its inputs changed (the tables of
+    model_series.load_or_compute, known by the digest saved with them: they are read only
+    when a figure is drawn); returns the file names drawn now."""
     from . import schematic
-    tables, _ = model_series.load_or_compute(out, base)
+    loaded = {}
+    digest = model_series.saved_digest(out, base)
+    if digest is None:                  # computed now (or read and checked), then known
+        loaded.update(model_series.load_or_compute(out, base)[0])
+        digest = model_series.saved_digest(out, base)
+
+    def tables():
+        if not loaded:
+            loaded.update(model_series.load_or_compute(out, base)[0])
+        return loaded
     fig8_params = dataclasses.replace(base, m_c=model_series.FIG8["m_c"],
                                       f_c=model_series.FIG8["f_c"])
-    jobs = {
-        "fig1_model.png": (lambda p: schematic.fig1(p, pdf=pdf), ()),
-        "fig2_R.png": (lambda p: fig2(tables["fig2"], p, pdf=pdf), ("fig2",)),
+    jobs = {                            # file: (drawing, whether it reads the tables)
+        "fig1_model.png": (lambda p: schematic.fig1(p, pdf=pdf), False),
+        "fig2_R.png": (lambda p: fig2(tables()["fig2"], p, pdf=pdf), True),
         **{f"{name}.png": (lambda p, name=name, f_c=f_c: time_series(
-            tables[name], dataclasses.replace(base, f_c=f_c), p, number=int(name[-1]),
-            pdf=pdf), (name,)) for name, f_c in model_series.F_C_SERIES.items()},
-        "fig5.png": (lambda p: fig5(tables["fig5"], tables["fig5_runs"], base, p, pdf=pdf),
-                     ("fig5", "fig5_runs")),
-        "fig8.png": (lambda p: fig8(tables["fig8"], tables["fig8_marks"], fig8_params, p,
-                                    pdf=pdf), ("fig8", "fig8_marks")) if "fig8" in tables
-        else (lambda p: note_figure(str(tables["fig8_failed"]["message"][0]), p, pdf=pdf),
-              ("fig8_failed",)),
+            tables()[name], dataclasses.replace(base, f_c=f_c), p, number=int(name[-1]),
+            pdf=pdf), True) for name, f_c in model_series.F_C_SERIES.items()},
+        "fig5.png": (lambda p: fig5(tables()["fig5"], tables()["fig5_runs"], base, p, pdf=pdf),
+                     True),
+        "fig8.png": (lambda p: _fig8_or_note(tables(), fig8_params, p, pdf), True),
     }
     drawn = []
-    for file, (draw, inputs) in jobs.items():
-        key = redraw.digest(file, pdf, base.record(),
-                            [_table_digest(tables[n]) for n in inputs])
+    for file, (draw, reads) in jobs.items():
+        key = redraw.digest(file, pdf, base.record(), digest if reads else [])
         if not redraw.fresh(out / file, key, pdf):
             draw(out / file)
             redraw.mark(out / file, key)
@@ -182,13 +187,11 @@ def draw_model_figures(out, pdf=False, base=model_series.TABLE_1):
     return drawn
 
 
-def _table_digest(table):
-    return {name: hash_array(column) for name, column in table.items()}
-
-
-def hash_array(column):
-    """A short sha256 of an array's bytes."""
-    return hashlib.sha256(np.ascontiguousarray(column).tobytes()).hexdigest()[:16]
+def _fig8_or_note(tables, params, path, pdf):
+    """Fig 8, or where its run does not walk at these parameters the note saying why."""
+    if "fig8" in tables:
+        return fig8(tables["fig8"], tables["fig8_marks"], params, path, pdf=pdf)
+    return note_figure(str(tables["fig8_failed"]["message"][0]), path, pdf=pdf)
 
 
 #: Every figure drawn from the stores: (procedure, drawing function of gait_figures,

@@ -4,6 +4,7 @@ runs of Section 3 sampled densely, saved in one results file (crw_sym.io.results
 1 at phi = 0.07 rad, with the sweep's --set: ``base``) at the paper's f_c and m_c. The
 figures only read it; it is computed again only when the code version, this module or
 ``base`` changes."""
+import json
 from dataclasses import replace
 from pathlib import Path
 
@@ -115,6 +116,27 @@ def _source():
     return code_digest((__name__,))[:16]
 
 
+def _current(code_version, kind, settings, params, base):
+    """True when a saved result of these is what load_or_compute would compute at ``base``
+    (this code version and this module's)."""
+    return (code_version, kind, settings.get("source"), params) == (
+        STORE_VERSION, "model_series", _source(), base)
+
+
+def saved_digest(out, base=TABLE_1):
+    """The digest written with ``out``/FILE (results.meta) when load_or_compute would give
+    its tables back, else None: what the model figures are drawn from, read without
+    reading the tables. None also for a file too damaged to say."""
+    m = results.meta(Path(out) / FILE)
+    try:
+        current = m is not None and _current(m["code_version"], m["kind"],
+                                             json.loads(m["settings"]),
+                                             Params(**json.loads(m["params"])), base)
+    except (KeyError, TypeError, ValueError):
+        return None
+    return m["digest"] if current and "digest" in m else None
+
+
 def load_or_compute(out, base=TABLE_1):
     """The saved tables of ``out``/FILE when this code version and this module made them
     at ``base``, else computed and saved there; returns (tables, whether they were
@@ -122,8 +144,7 @@ def load_or_compute(out, base=TABLE_1):
     path = Path(out) / FILE
     try:
         saved = results.load(path)
-        if (saved.code_version, saved.kind, saved.settings.get("source"), saved.params) == (
-                STORE_VERSION, "model_series", _source(), base):
+        if _current(saved.code_version, saved.kind, saved.settings, saved.params, base):
             return saved.tables, False
     except StoreError:
         pass
