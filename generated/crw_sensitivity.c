@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "crw_sensitivity.h"
+#include "mode.h"
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -4138,5 +4139,4 @@ void crw_sens_guard(const double *p, double *out)
 
 const int crw_sens_param_index[20] = {0, 1, 2, 3, 4, 5, 7, 8, 9, 10, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22};
 
-const crw_sens_drive_t crw_sens_drives[4] = {{crw_sens_tracking_flow, crw_sens_tracking_power, crw_sens_tracking_force, crw_sens_tracking_lambda2, 0, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}, {crw_sens_spring_flow, crw_sens_spring_power, crw_sens_spring_force, crw_sens_spring_lambda2, 0, {1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0}}, {crw_sens_phase_reset_flow, crw_sens_phase_reset_power, crw_sens_phase_reset_force, crw_sens_phase_reset_lambda2, 1, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0}}, {crw_sens_fourier_flow, crw_sens_fourier_power, crw_sens_fourier_force, crw_sens_fourier_lambda2, 1, {1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 1}}};
-const char *const crw_sens_drive_names[4] = {"tracking", "spring", "phase_reset", "fourier"};
+const crw_sens_drive_t crw_sens_drives[CRW_N_MODES] = {[CRW_MODE_TRACKING] = {crw_sens_tracking_flow, crw_sens_tracking_power, crw_sens_tracking_force, crw_sens_tracking_lambda2, 0, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}}, [CRW_MODE_SPRING] = {crw_sens_spring_flow, crw_sens_spring_power, crw_sens_spring_force, crw_sens_spring_lambda2, 0, {1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0}}, [CRW_MODE_PHASE_RESET] = {crw_sens_phase_reset_flow, crw_sens_phase_reset_power, crw_sens_phase_reset_force, crw_sens_phase_reset_lambda2, 1, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0}}, [CRW_MODE_FOURIER] = {crw_sens_fourier_flow, crw_sens_fourier_power, crw_sens_fourier_force, crw_sens_fourier_lambda2, 1, {1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 1}}};

@@ -1,6 +1,7 @@
 /* The efficiency of each step; see tally.h. */
 #include <math.h>
 #include <string.h>
+#include "augment.h"
 #include "crw_model.h"
 #include "mode.h"
 #include "root.h"
@@ -19,6 +20,10 @@ static const double GL_W[4] = { 0.3626837833783620, 0.3137066458778873, 0.222381
  * to about 1e-12 J and 1e-7 N. */
 #define TOL_ZERO 1e-7
 #define TOL_PEAK 1e-6
+/* On the sensitivity run the derivative of a piece of |P| is D_b - D_a (augment.h), which an
+ * error dt in a zero's time moves by dP/d(z0, p) dt, to first order: the zeros are located
+ * to within Newton's last step there. */
+#define TOL_ZERO_AUGMENTED 1e-13
 /* Beyond its ends' values, the cubic of u's values and rates at the ends of a span h
  * reaches at most 4/27 h times the sum of the rates' sizes; the extremum of u is located
  * only where twice that much could pass the peak so far. */
@@ -35,21 +40,21 @@ static double L_c_dd(const double *x, const double *Ld, const plant_t *c)
         crw_outer_loop(x, Ld, c->p, &v);
         return v;
     }
-    flow4(x, Ld, c, dx);
+    crw_flow4(x, Ld, c, dx);
     return dx[3];
 }
 
 static void u_along(double t, void *va, double *f, double *df)
 {
     along_t *a = (along_t *)va;
-    state_at(a->s, a->c, t, a->x, a->Ld);
-    *f = actuator_and_rate(a->x, a->Ld, a->c, df);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
+    *f = crw_actuator_and_rate(a->x, a->Ld, a->c, df);
 }
 
 static void L_c_d_along(double t, void *va, double *f, double *df)
 {
     along_t *a = (along_t *)va;
-    state_at(a->s, a->c, t, a->x, a->Ld);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
     *f = a->x[3];
     *df = L_c_dd(a->x, a->Ld, a->c);
 }
@@ -58,8 +63,8 @@ static double u_d_along(double t, void *va)
 {
     along_t *a = (along_t *)va;
     double u_d;
-    state_at(a->s, a->c, t, a->x, a->Ld);
-    actuator_and_rate(a->x, a->Ld, a->c, &u_d);
+    crw_state_at(a->s, a->c, t, a->x, a->Ld);
+    crw_actuator_and_rate(a->x, a->Ld, a->c, &u_d);
     return u_d;
 }
 
@@ -109,12 +114,14 @@ static double hermite_zero(double t_a, double t_b, double f_a, double f_b, doubl
     return t_a + s * h;
 }
 
+static double tol_zero(const plant_t *c) { return c->aug ? TOL_ZERO_AUGMENTED : TOL_ZERO; }
+
 /* The zero of L_c-dot in [t_a, t_b] (values g_a, g_b there) and the state x there. */
 static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b, double g_b,
                          double *x)
 {
     if (!s->taylor) {
-        const double t = root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, TOL_ZERO);
+        const double t = crw_root_newton(L_c_d_along, a, ty->t, t_b, ty->x[3], g_b, tol_zero(a->c));
         memcpy(x, a->x, 4 * sizeof *x);
         return t;
     }
@@ -122,9 +129,9 @@ static double L_c_d_zero(const tally_t *ty, stepper_t *s, along_t *a, double t_b
     double y[2], v, L_c, L_c_d;
     L_c_series(&sr, t_b, &L_c, &L_c_d, &v);
     const double guess = hermite_zero(ty->t, t_b, ty->x[3], g_b, a->c->V[0], v);
-    const double t = root_newton_from(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b,
+    const double t = crw_root_newton_from(L_c_d_series, (void *)&sr, ty->t, t_b, ty->x[3], g_b,
                                       guess, TOL_ZERO);
-    taylor_dense(&s->tl, t, y);
+    crw_taylor_dense(&s->tl, t, y);
     x[0] = y[0];
     x[2] = y[1];
     L_c_series(&sr, t, &x[1], &x[3], &v);
@@ -167,7 +174,7 @@ static void untallied(crw_step_t *step)
     step->L_c_min = step->t_L_c_min = step->L_c_max = step->t_L_c_max = NAN;
 }
 
-void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
+void crw_tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const double *Ld,
                  const plant_t *c)
 {
     if (!ty->on) {
@@ -179,7 +186,7 @@ void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const
     ty->V0 = TV[1];
     ty->E_mark = TV[0] + TV[1];
     ty->t = t;
-    ty->u = actuator_and_rate(x, Ld, c, &ty->u_d);
+    ty->u = crw_actuator_and_rate(x, Ld, c, &ty->u_d);
     memcpy(ty->x, x, sizeof ty->x);
     step->u_peak = fabs(ty->u);
     step->t_u_peak = t;
@@ -188,9 +195,11 @@ void tally_begin(tally_t *ty, crw_step_t *step, double t, const double *x, const
 }
 
 /* The integral of P over [a, b], a piece where P keeps its sign (x at b): Gauss-Legendre
- * on the dense output, or on the fast path E(b) - E(a). */
+ * on the dense output, on the fast path E(b) - E(a), or on the sensitivity run the
+ * integrated W's increase, with its derivatives (augment.h). */
 static double piece(tally_t *ty, stepper_t *s, plant_t *c, double a, double b, const double *x)
 {
+    if (c->aug) return crw_aug_piece(c->aug, s, b);
     if (s->taylor) {
         const double E = energy(x, c), W = E - ty->E_mark;
         ty->E_mark = E;
@@ -201,8 +210,8 @@ static double piece(tally_t *ty, stepper_t *s, plant_t *c, double a, double b, c
     for (int i = 0; i < 8; i++) {
         const double t = mid + (i < 4 ? -half : half) * GL_X[i % 4];
         double xi[4], Ld[3] = { 0.0, 0.0, 0.0 }, P;
-        state_at(s, c, t, xi, Ld);
-        crw_power(xi, actuator(xi, Ld, c), c->p, &P);
+        crw_state_at(s, c, t, xi, Ld);
+        crw_power(xi, crw_actuator(xi, Ld, c), c->p, &P);
         sum += GL_W[i % 4] * P;
     }
     return half * sum;
@@ -215,12 +224,12 @@ static void add_work(crw_step_t *step, double W)
     if (W > 0.0) step->work_positive += W;
 }
 
-void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
+void crw_tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double t_b,
                 const double *x, const double *Ld)
 {
     if (!ty->on) return;
     double u_d_b;
-    const double u_b = actuator_and_rate(x, Ld, c, &u_d_b);
+    const double u_b = crw_actuator_and_rate(x, Ld, c, &u_d_b);
     along_t a = { .s = s, .c = c, .Ld = { 0.0, 0.0, 0.0 } };
     memcpy(a.x, ty->x, sizeof a.x);         /* a root at the span's start is its state */
     double cut[2], x_cut[2][4];
@@ -229,7 +238,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
      * the two pieces it separates share it, so the work still adds up exactly. */
     if ((ty->u < 0.0) != (u_b < 0.0)) {
         const double guess = hermite_zero(ty->t, t_b, ty->u, u_b, ty->u_d, u_d_b);
-        cut[n] = root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, TOL_ZERO);
+        cut[n] = crw_root_newton_from(u_along, &a, ty->t, t_b, ty->u, u_b, guess, tol_zero(c));
         memcpy(x_cut[n++], a.x, sizeof a.x);
     }
     if ((ty->x[3] < 0.0) != (x[3] < 0.0)) {
@@ -239,9 +248,10 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
     }
     const double reach = fmax(fabs(ty->u), fabs(u_b))
                          + EXCURSION * (t_b - ty->t) * (fabs(ty->u_d) + fabs(u_d_b));
-    if ((ty->u_d < 0.0) != (u_d_b < 0.0) && reach > step->u_peak) {
-        const double r = root_brent(u_d_along, &a, ty->t, t_b, ty->u_d, u_d_b, TOL_PEAK);
-        peak(step, r, actuator(a.x, a.Ld, c));
+    /* The peak of |u| is a record's; the sensitivity run keeps none. */
+    if (!c->aug && (ty->u_d < 0.0) != (u_d_b < 0.0) && reach > step->u_peak) {
+        const double r = crw_root_brent(u_d_along, &a, ty->t, t_b, ty->u_d, u_d_b, TOL_PEAK);
+        peak(step, r, crw_actuator(a.x, a.Ld, c));
     }
     if (n == 2 && cut[1] < cut[0]) {
         const double t = cut[0];
@@ -267,7 +277,7 @@ void tally_span(tally_t *ty, crw_step_t *step, stepper_t *s, plant_t *c, double 
     memcpy(ty->x, x, sizeof ty->x);
 }
 
-void tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
+void crw_tally_impact(const tally_t *ty, crw_step_t *step, const double *x, const double *xp,
                   const plant_t *c)
 {
     if (!ty->on) return;
