@@ -390,8 +390,10 @@ def main(argv=None) -> int:
     args = parser.parse(argv)
     args.argv = argv            # the command line, for the provenance of what is written
     if args.command in DRAWING:
-        import matplotlib
-        matplotlib.use("Agg")
+        # Agg, read when matplotlib is first imported: when a figure is drawn, not before.
+        os.environ["MPLBACKEND"] = "Agg"
+        if "matplotlib" in sys.modules:
+            sys.modules["matplotlib"].use("Agg")
     try:
         options.check(args)
         COMMANDS[args.command](args)
