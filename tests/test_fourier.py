@@ -233,3 +233,22 @@ def test_question_5_s_level_ground_answer_is_saved_with_its_walker_and_start(tmp
         run = simulate(Params(**answer["params"]), answer["t0"] + 30.0, x0=answer["x0"],
                        t0=answer["t0"])
         assert run.status == "walking" and len(run.steps) > 80
+
+
+def test_a_gait_the_sensitivity_run_cannot_follow_is_no_gait_to_the_design_method(
+        gait, monkeypatch):
+    """Where the general path lifts off and the fast path does not (a gait at its edge,
+    lambda2 grazing 0), gait_sensitivity raises GaitError, and the design method's
+    evaluation keeps that as the point's reason: no gait, not a crash of the search."""
+    from dataclasses import replace
+
+    from crw_sym import gait_sensitivity
+    from crw_sym.design import grid
+    from crw_sym.gait.orbits import GaitError
+    z = np.array(gait.z, dtype=float) * np.array([1.0, 1.0 - 1e-3, 1.0, 1.0])
+    lifted = replace(gait, z=z)
+    with pytest.raises(GaitError, match=r"sensitivity run from z = \(.*\): lift_off after"):
+        gait_sensitivity(lifted, ["a1"])
+    monkeypatch.setattr(grid, "find_gait", lambda *args, **kwargs: lifted)
+    point = grid.evaluate(gait.params, ("a1",), [gait.params.a1], (1,), sensitivity=True)
+    assert point.gait is None and "lift_off" in point.error

@@ -39,7 +39,7 @@ from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
 from ..util.reprs import brief_repr
-from .orbits import LONGEST_STEP, Gait, autonomous_residual, gait_residual
+from .orbits import LONGEST_STEP, Gait, GaitError, autonomous_residual, gait_residual
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
 #: each (m_w = 2 m1 + m3, Section 2.1).
@@ -313,8 +313,10 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     ------
     ValueError
         If a name of ``parameters`` is not one of PARAMETERS.
-    RuntimeError
-        If the sensitivity run does not complete the gait's n steps.
+    GaitError
+        If the sensitivity run (on the general path) does not complete the gait's n steps:
+        a gait at its edge, where lambda2 grazes 0 or theta1 grazes phi - alpha, can end
+        there on one path and not on the other.
     """
     params, n = gait.params, gait.n
     drive = params.drive
@@ -330,8 +332,8 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
     s = kernel.sensitivity(p, drive, gait.z, n, TOL, TOL, LONGEST_STEP,
                            np.array(interior, dtype=float))
     if s.status != "walking":
-        raise RuntimeError(f"sensitivity run from z = {list(gait.z)}: {s.status} after "
-                           f"{s.n_done} of {n} impacts")
+        raise GaitError(f"sensitivity run from z = ({', '.join(f'{v:.6g}' for v in gait.z)}): "
+                        f"{s.status} after {s.n_done} of {n} impacts")
     dz_dp, dT = _fixed_point(s, gait, names, C)
     total = np.vstack([dz_dp, C])           # d(z0, kernel p)/d(fields), (NC x k)
 
