@@ -168,7 +168,7 @@ def test_simulate_reports_the_entrainment(capsys):
 ])
 def test_every_expected_failure_is_one_line_and_a_status(argv, status, message, capsys,
                                                          tmp_path):
-    """Issue 10's rule: 1 for bad values and failed runs, 2 for usage; no traceback."""
+    """The exit statuses: 1 for bad values and failed runs, 2 for usage; no traceback."""
     got, _, err = status_and_output(argv + ["--out", str(tmp_path / "none")]
                                       if argv[0] in ("sweep", "plot", "basin", "hysteresis")
                                       else argv, capsys)
@@ -266,7 +266,7 @@ def test_a_stale_store_is_set_aside_on_request_and_refused_otherwise(tmp_path, c
     (["animate"], "out/films"), (["sweep"], "out"), (["orbit"], None), (["simulate"], None),
 ])
 def test_each_command_beside_the_sweep_writes_under_its_own_folder(argv, folder):
-    """Issue 19: not among the sweep's stores in out/ (orbit and simulate: only with --out)."""
+    """Not among the sweep's stores in out/ (orbit and simulate: only with --out)."""
     from pathlib import Path
     out = _parser().parse_args(argv).out
     assert out == (None if folder is None else Path(folder))

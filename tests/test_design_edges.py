@@ -1,4 +1,4 @@
-"""The gait's existence as a constraint of the design method (issue 21): the fastest 1:1
+"""The gait's existence as a constraint of the design method: the fastest 1:1
 gait of Table 1's walker over (f_c, A_m) ends on the gait's fold, where a Floquet
 multiplier reaches +1; the optimum found there is a KKT point with the fold active, it
 lies on the fold that tongues.follow_fold's extended system locates, and its multipliers

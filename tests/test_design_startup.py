@@ -1,4 +1,4 @@
-"""Reaching a robust optimum from rest (issue 21, item 4): the fastest 1:1 gait under
+"""Reaching a robust optimum from rest: the fastest 1:1 gait under
 58 N kept 5% of each range from the gait's fold is not reached from Eq (27) itself, but
 the start-up schedule (Eq 27 at a grid point of the search, then the parameters ramped
 along the branch) brings the walker onto it."""

@@ -108,7 +108,7 @@ def test_the_command_line_settings_split_into_a_procedure_and_its_base():
 
 
 def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
-    """The API behind the commands checks its ranges and sizes itself (issue 10)."""
+    """The API behind the commands checks its ranges and sizes itself."""
     from crw_sym.gait.basins import basin_over
     from crw_sym.sweep.procedures import procedure
     g = find_gait(Params(f_c=3.0))
