@@ -287,11 +287,31 @@ def summary(found: dict) -> str:
             f"The fastest spring-damper walks at {spring['speed [m/s]']:.3f} m/s for "
             f"gravity's cost alone; the tracking drive reaches {tracking['speed [m/s]']:.3f} "
             "m/s with the same mass.")
-    level = tables.get(5, [])
-    if level:
-        lines.append("Level ground (question 5): " + str(level[0].get("binds") or
-                     f"{level[0].get('speed [m/s]')} m/s") + ".")
+    lines.extend(_level_ground(tables.get(5, [])))
     return " ".join(lines)
+
+
+def _level_ground(rows) -> list[str]:
+    """Question 5's finding in prose: the fastest level-ground gait found, if any, and the
+    energy bound of derive/level_ground.py that admits it or rules it out."""
+    lines = []
+    walking = _fastest(rows)
+    if walking is not None:
+        lines.append(
+            f"On level ground the Fourier drive walks at {walking['speed [m/s]']:.3f} m/s "
+            f"(period {_period(walking.get('period [s]', '-'))}, basin share "
+            f"{walking.get('basin share', 0):.2f}).")
+    bound = next((r for r in rows if str(r.get("searched", "")).startswith("bound")), None)
+    if bound is not None:
+        lines.append(f"The energy bound for level walking: {bound['binds']}.")
+    if walking is None and bound is None and rows:
+        lines.append(f"Level ground: {rows[0].get('binds', 'no gait found')}.")
+    return lines
+
+
+def _period(cell: str) -> str:
+    """A period cell of question 5 ("0.5851 (2 steps)") as prose: "0.5851 s, 2 steps"."""
+    return str(cell).replace(" (", " s, ").rstrip(")")
 
 
 def design_report(found: dict) -> str:

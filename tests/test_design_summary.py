@@ -1,0 +1,31 @@
+"""The design section's prose summary (design.answers.summary): every number rounded as a
+reader reads it, and level ground said whichever way its answer went."""
+import re
+from pathlib import Path
+
+from crw_sym.design import answers
+
+GAIT = {"searched": "fastest under ...: Fourier drive", "speed [m/s]": 0.39244237375711627,
+        "period [s]": "0.5851 (2 steps)", "basin share": 0.08333333333333333}
+BOUND = {"searched": "bound of derive/level_ground.py for this walker",
+         "binds": "not ruled out: returned 0.608 J against the least loss 0.0845 J"}
+
+
+def test_a_level_ground_gait_is_said_with_its_speed_period_and_the_bound_admitting_it():
+    text = answers.summary({"tables": {5: [GAIT, BOUND]}})
+    assert "On level ground the Fourier drive walks at 0.392 m/s (period 0.5851 s, 2 steps, " \
+           "basin share 0.08)." in text
+    assert "The energy bound for level walking: not ruled out: returned 0.608 J" in text
+    assert not re.search(r"\d\.\d{6,}", text), text
+
+
+def test_a_bound_that_rules_level_walking_out_is_the_finding():
+    ruled_out = dict(BOUND, binds="ruled out: returned 0.01 J against the least loss 0.08 J")
+    text = answers.summary({"tables": {5: [ruled_out]}})
+    assert "walks at" not in text
+    assert "The energy bound for level walking: ruled out: returned 0.01 J" in text
+
+
+def test_the_saved_answers_summary_rounds_every_number():
+    found = answers.load_answers(Path(__file__).parents[1] / "docs" / "questions.json")
+    assert not re.search(r"\d\.\d{6,}", answers.summary(found))
