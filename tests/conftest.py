@@ -67,7 +67,6 @@ WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_
 SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model"}
 SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order",
               "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes",
-              "test_the_generated_sensitivities_are_what_derive_emits_from_the_record",
               "test_the_structure_the_sensitivities_rely_on_is_proved_exactly",
               "test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit"}
 

@@ -13,7 +13,8 @@ from derive.record import load
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
-FILES = ["expressions.json", "crw_model.h", "crw_model.c", "level_ground.json", "DERIVATION.md"]
+FILES = ["expressions.json", "crw_model.h", "crw_model.c", "crw_sensitivity.h",
+         "crw_sensitivity.c", "level_ground.json", "DERIVATION.md"]
 
 
 @pytest.mark.slow

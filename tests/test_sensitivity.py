@@ -3,7 +3,6 @@ crw_sym.gait.sensitivity) against central differences: the emitted partial deriv
 the already-generated model functions, the kernel's dz_n/dp against the return map at
 p +- h, and every gradient of a gait against the gait re-solved by Newton at p +- h."""
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,7 +18,6 @@ from crw_sym.gait.sensitivity import (
     locate_extrema,
 )
 
-ROOT = Path(__file__).resolve().parent.parent
 lib, ffi = kernel.lib, kernel.ffi
 NS = lib.CRW_NS
 #: The kernel's index in p[] of each sensitivity column.
@@ -159,13 +157,6 @@ def test_every_emitted_derivative_is_the_central_difference_of_the_generated_mod
         scale = np.max(np.abs(np.array(want[1:])), axis=0)
         for k, (a, b) in enumerate(zip(got[1:], want[1:])):
             assert np.all(np.abs(a - b) <= 1e-7 * np.maximum(scale, 1e-300)), (name, k, a, b)
-
-
-def test_the_generated_sensitivities_are_what_derive_emits_from_the_record():
-    from derive import record, sensitivity
-    header, source = sensitivity.emit(record.load())
-    assert (ROOT / "generated" / "crw_sensitivity.h").read_text() == header
-    assert (ROOT / "generated" / "crw_sensitivity.c").read_text() == source
 
 
 @pytest.fixture(scope="module")
