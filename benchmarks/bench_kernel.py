@@ -1,7 +1,7 @@
 """Benchmarks (`make bench`): printed and written to docs/performance.md.
 
 Workload W: one 120-s run (Table 1, f_c = 3.0 Hz, 360 impacts). The kernel's fast path
-at the loosest tolerance whose impact times after 100 s are within the issue's 1e-10 s,
+at the loosest tolerance whose impact times after 100 s are within 1e-10 s,
 against heyoka at the loosest tolerance that is as accurate (benchmarks/heyoka_lean.py,
 the strongest formulation: the ratios are taken against it); heyoka fed the record's
 Eq (10) whole (heyoka_record.py), the kernel's general path and scipy on the printed
@@ -47,7 +47,7 @@ except ImportError as exc:      # W is a comparison: without its peer rows, no b
     raise SystemExit(f"bench: {exc}; make bench installs the pinned wheel") from exc
 
 T_W = 120.0                                   # W's length [s]
-TARGET = 1e-10                                # the issue's impact-time error after 100 s [s]
+TARGET = 1e-10                                # matched accuracy: impact-time error, 100 s on [s]
 TOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
 BATCH_FC = np.linspace(0.05, 5.0, 100)
 
@@ -332,7 +332,7 @@ def workload_orbits():
 
 def _sensitivity_rows():
     """One evaluation of gait_sensitivity (every parameter, every gradient) at the 1:1 gait
-    at f_c = 2.5 Hz, found on either path (the issue's targets: 10 ms on the fast path,
+    at f_c = 2.5 Hz, found on either path (the targets: 10 ms on the fast path,
     50 ms on the general one), and the multiplier's gradient by central differences."""
     from crw_sym.gait.orbits import find_gait
     from crw_sym.gait.sensitivity import gait_sensitivity
@@ -376,7 +376,7 @@ def _design_evaluation(exact):
 
 
 def workload_design():
-    """The issue's design targets: one evaluation of objective, constraints and gradients
+    """The design layer's targets: one evaluation of objective, constraints and gradients
     at a gait under 10 ms on the fast path and 50 ms on the general path; a
     three-parameter optimisation, multi-start included, under 30 s on 2 cores."""
     from crw_sym import design

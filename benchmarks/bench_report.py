@@ -56,6 +56,10 @@ GUIDE = {
              "`make sweep` runs none of them.",
     "Design": "one evaluation of what the optimiser asks at a gait, and one optimisation; "
               "`make design` runs many such optimisations, `make sweep` none.",
+    "Design commands": "`crw optimize`, the README's `crw pareto` and `make design` (`crw "
+                       "questions`, all five) as a user runs them, each in a process of its "
+                       "own, on the wall clock, against its time target, with the progress "
+                       "bars it showed.",
 }
 
 

@@ -16,7 +16,7 @@ VARY = {"f_c": (1.5, 6.0), "A_m": (0.005, 0.05)}
 
 @pytest.fixture(scope="module")
 def at_58():
-    """The fastest gait under peak |u| <= 58 N (the issue's example)."""
+    """The fastest gait under peak |u| <= 58 N."""
     return design.optimize("speed", VARY, constraints={"u_max": 58.0}, workers=2)
 
 
