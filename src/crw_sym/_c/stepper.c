@@ -29,14 +29,13 @@ void crw_st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double r
 static void one_extremum_per_step(taylor_t *tl, plant_t *c)
 {
     const int p = tl->order;
-    double theta1_d[TAYLOR_NMAX], L_c_d[TAYLOR_NMAX], x[4], Ld[3];
+    double L_c_d[TAYLOR_NMAX], x[4], Ld[3];
     const double y_unread[2] = { 0.0, 0.0 };        /* L_c is in closed form */
     crw_expand(c, tl->t_old, y_unread, x, Ld);
     L_c_d[0] = x[3];
     for (int k = 0; k < p; k++) L_c_d[k + 1] = c->V[k] * crw_taylor_recip[k + 1];
-    for (int k = 0; k <= p; k++) theta1_d[k] = (k + 1) * tl->Y[k + 1];
     double h = tl->h_done;
-    while (h > H_MIN_CUT && !(crw_poly_at_most_one_zero(theta1_d, p, h)
+    while (h > H_MIN_CUT && !(crw_poly_at_most_one_zero(tl->D, p, h)
                               && (crw_poly_no_zero(L_c_d, p, h)
                                   || crw_poly_at_most_one_zero(c->V, p - 1, h))))
         h *= 0.5;

@@ -18,6 +18,7 @@ typedef struct {
     double t, y[2];                 /* current point */
     double t_old, h_done;           /* the last step spans [t_old, t_old + h_done] */
     double Y[TAYLOR_NMAX];          /* its coefficients, about t_old */
+    double D[TAYLOR_NMAX];          /* theta-dot's, D[k] = (k + 1) Y[k + 1] */
     long nseries, nsteps;
 } taylor_t;
 
@@ -35,8 +36,12 @@ void crw_taylor_dense(const taylor_t *s, double tt, double *y);
  * at tolerance tol (see taylor.c); NAN if a coefficient is not finite. */
 double crw_taylor_step_size(const double *Y, int p, double tol, const double *y);
 
-/* (theta, theta-dot) at tau from the expansion point of the coefficients Y[0..n]. */
-void crw_taylor_polynomial(const double *Y, int n, double tau, double *y);
+/* theta-dot's coefficients D[0..n-1] from theta's Y[0..n]: D[k] = (k + 1) Y[k + 1]. */
+void crw_taylor_derivative(const double *Y, int n, double *D);
+
+/* (theta, theta-dot) at tau from the expansion point of the coefficients Y[0..n] and
+ * D[0..n-1] (crw_taylor_derivative). */
+void crw_taylor_polynomial(const double *Y, const double *D, int n, double tau, double *y);
 
 /* Cut the last step to length h <= h_done: the same series, a shorter step. */
 void crw_taylor_truncate(taylor_t *s, double h);

@@ -14,6 +14,14 @@ void crw_taylor_var_reset(taylor_var_t *tv)
     tv->n = 0;
 }
 
+/* Row j of the sensitivities, (w_j, w_j') at t in the last series. */
+static void row_at(const taylor_var_t *tv, int j, double t, double *w)
+{
+    double D[TAYLOR_NMAX];
+    crw_taylor_derivative(tv->W + j * TAYLOR_VAR_ROW, tv->n, D);
+    crw_taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, D, tv->n, t - tv->t0, w);
+}
+
 double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
                        const double *VB_e_d, const double *E, int order, const double *p,
                        double *Y)
@@ -21,7 +29,7 @@ double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const 
     double DV[4 * TAYLOR_VAR_ROW];      /* rows theta1, theta1_d unread: v is free of them */
     double *DV_L_c = DV + TAYLOR_VAR_ROW, *DV_L_c_d = DV + 3 * TAYLOR_VAR_ROW;
     for (int j = 0; j < 4 && !isnan(tv->t0); j++)   /* the sensitivities where the last ends */
-        crw_taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, tv->w[j]);
+        row_at(tv, j, t, tv->w[j]);
     tv->t0 = t;
     tv->n = order;
     for (int j = 0; j < 4; j++) {
@@ -44,7 +52,7 @@ void crw_taylor_var_phi(const taylor_var_t *tv, double t, const double *E, doubl
 {
     for (int j = 0; j < 4; j++) {
         double w[2];
-        crw_taylor_polynomial(tv->W + j * TAYLOR_VAR_ROW, tv->n, t - tv->t0, w);
+        row_at(tv, j, t, w);
         Phi[j] = w[0];                  /* row theta1 */
         Phi[8 + j] = w[1];              /* row theta1_d */
         Phi[4 + j] = Phi[12 + j] = 0.0; /* L_c does not depend on theta1 */
