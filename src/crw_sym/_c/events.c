@@ -237,17 +237,30 @@ int crw_events_restart(events_t *ev, const double *x, const double *Ld, const pl
     return -1;
 }
 
-typedef struct { const event_t *e; plant_t *c; stepper_t *s; } along_t;
+/* A point where an event was evaluated: t, the state and L_d there, and what the event
+ * computed of them (lambda2, for a minimum of it). */
+typedef struct { double t, x[4], Ld[3]; event_point_t at; } kept_t;
+
+/* An event along the dense output. Brent's evaluations keep their last two points, one of
+ * which is the zero it returns (the last one, or the one before it when the last was the
+ * step of tol across): a split at that zero reads them again. */
+typedef struct {
+    const event_t *e; plant_t *c; stepper_t *s;
+    kept_t kept[2];             /* t NAN: no point kept */
+    int newest;
+} along_t;
 
 /* The event along the dense output (Brent's method). */
 static double value_along(double t, void *va)
 {
-    const along_t *a = (const along_t *)va;
-    double y[DOP853_NMAX], x[4], Ld[3];
+    along_t *a = (along_t *)va;
+    double y[DOP853_NMAX];
+    kept_t *k = &a->kept[a->newest ^= 1];
     crw_st_dense(a->s, t, y);
-    crw_expand(a->c, t, y, x, Ld);
-    event_point_t pt = point(x, Ld, a->c);
-    return a->e->value(&pt);
+    crw_expand(a->c, t, y, k->x, k->Ld);
+    k->t = t;
+    k->at = point(k->x, k->Ld, a->c);
+    return a->e->value(&k->at);
 }
 
 /* The event and its rate along the dense output (Newton's method), reading only what
@@ -278,24 +291,29 @@ static int crossed(int k, double g0, double g1)
 }
 
 /* The zero of event k in [ta, tb] (ga, gb its values there, of opposite signs):
- * Newton where its rate is known, Brent otherwise. */
-static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga, double gb)
+ * Newton where its rate is known, Brent otherwise; a the evaluations' context. */
+static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga, double gb,
+                     along_t *a)
 {
     const event_t *e = &crw_events[k];
-    along_t a = { e, c, s };
-    return e->rate[s->taylor] ? crw_root_newton(value_rate_along, &a, ta, tb, ga, gb, e->tol)
-                              : crw_root_brent(value_along, &a, ta, tb, ga, gb, e->tol);
+    a->e = e;
+    a->c = c;
+    a->s = s;
+    a->kept[0].t = a->kept[1].t = NAN;
+    a->newest = 0;
+    return e->rate[s->taylor] ? crw_root_newton(value_rate_along, a, ta, tb, ga, gb, e->tol)
+                              : crw_root_brent(value_along, a, ta, tb, ga, gb, e->tol);
 }
 
 /* Event j again, once an extremum of its g at t_x inside [t_old, t] is known (g_x,
  * its value there): the first zero is in [t_old, t_x] if it crosses there (through
  * and back, unseen at the ends), else in [t_x, t] if not found already. */
 static double split(int j, plant_t *c, stepper_t *s, double t_x, double g_x, double g_old,
-                    double g_new, double t_found)
+                    double g_new, double t_found, along_t *a)
 {
-    if (crossed(j, g_old, g_x)) return locate(j, c, s, st_t_old(s), t_x, g_old, g_x);
+    if (crossed(j, g_old, g_x)) return locate(j, c, s, st_t_old(s), t_x, g_old, g_x, a);
     if (t_found == INFINITY && crossed(j, g_x, g_new)) return locate(j, c, s, t_x, st_t(s), g_x,
-                                                                     g_new);
+                                                                     g_new, a);
     return t_found;
 }
 
@@ -314,6 +332,7 @@ int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, con
 {
     const double t_old = st_t_old(s), t = st_t(s);
     double g_new[N_EV];
+    along_t along[N_EV];        /* each location's last point */
     memcpy(g_new, ev->g, sizeof g_new);
     values(ev, x, Ld, c, g_new);
     for (int i = 0; i < ev->n_live; i++) {
@@ -321,7 +340,7 @@ int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, con
         ev->t[k] = ev->g_split[k] = INFINITY;
         if (!crossed(k, ev->g[k], g_new[k])) continue;
         if (crw_events[k].pairs_only && !pair_possible(ev, k, g_new)) continue;
-        ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k]);
+        ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k], &along[k]);
     }
     for (int i = 0; i < ev->n_live; i++) {  /* in row order: a split event may split in turn */
         const int k = ev->rows[i];
@@ -329,13 +348,18 @@ int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, con
         const unsigned targets = crw_events[k].splits & ev->live;
         if (!targets) continue;
         double xe[4], Lde[3];
-        crw_state_at(s, c, ev->t[k], xe, Lde);
-        event_point_t pt = point(xe, Lde, c);
+        event_point_t pt;
+        if (along[k].kept[0].t == ev->t[k]) pt = along[k].kept[0].at;
+        else if (along[k].kept[1].t == ev->t[k]) pt = along[k].kept[1].at;
+        else {
+            crw_state_at(s, c, ev->t[k], xe, Lde);
+            pt = point(xe, Lde, c);
+        }
         for (int j = N_EV - 1; j >= 0; j--) {
             if (!(targets & BIT(j))) continue;
             const double g_x = crw_events[j].value(&pt);
             ev->g_split[k] = g_x;
-            ev->t[j] = split(j, c, s, ev->t[k], g_x, ev->g[j], g_new[j], ev->t[j]);
+            ev->t[j] = split(j, c, s, ev->t[k], g_x, ev->g[j], g_new[j], ev->t[j], &along[j]);
         }
     }
     memcpy(ev->g, g_new, sizeof g_new);
