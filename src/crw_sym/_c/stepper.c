@@ -21,12 +21,9 @@ void crw_st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double r
 /* The shortest step the cut below makes [s]. */
 #define H_MIN_CUT 1e-6
 
-/* On the fast path the step is halved (the same series, a shorter step) until theta1-dot
- * has at most one zero in it, and v = L_c-ddot too unless L_c-dot has none
- * (bernstein.h): then theta1 has at most one extremum per step, and L_c-dot too where
- * it can vanish, which the events locate and split at; so no zero of L_c-dot and no
- * touch of a guard on theta1 is passed over. */
-static void one_extremum_per_step(taylor_t *tl, plant_t *c)
+/* Whether L_c-dot surely keeps its sign over [t_old, t_old + h]: its series from its
+ * value at t_old (closed form) and v's coefficients, L_c-ddot = v. */
+static int L_c_d_no_zero(const taylor_t *tl, plant_t *c, double h)
 {
     const int p = tl->order;
     double L_c_d[TAYLOR_NMAX], x[4], Ld[3];
@@ -34,10 +31,22 @@ static void one_extremum_per_step(taylor_t *tl, plant_t *c)
     crw_expand(c, tl->t_old, y_unread, x, Ld);
     L_c_d[0] = x[3];
     for (int k = 0; k < p; k++) L_c_d[k + 1] = c->V[k] * crw_taylor_recip[k + 1];
+    return crw_poly_no_zero(L_c_d, p, h);
+}
+
+/* On the fast path the step is halved (the same series, a shorter step) until theta1-dot
+ * has at most one zero in it, and v = L_c-ddot too unless L_c-dot has none
+ * (bernstein.h): then theta1 has at most one extremum per step, and L_c-dot too where
+ * it can vanish, which the events locate and split at; so no zero of L_c-dot and no
+ * touch of a guard on theta1 is passed over. v is tested first: it nearly always passes,
+ * and then L_c-dot is not formed. */
+static void one_extremum_per_step(taylor_t *tl, plant_t *c)
+{
+    const int p = tl->order;
     double h = tl->h_done;
     while (h > H_MIN_CUT && !(crw_poly_at_most_one_zero(tl->D, p, h)
-                              && (crw_poly_no_zero(L_c_d, p, h)
-                                  || crw_poly_at_most_one_zero(c->V, p - 1, h))))
+                              && (crw_poly_at_most_one_zero(c->V, p - 1, h)
+                                  || L_c_d_no_zero(tl, c, h))))
         h *= 0.5;
     if (h < tl->h_done) crw_taylor_truncate(tl, h);
 }
