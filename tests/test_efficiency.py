@@ -117,3 +117,33 @@ def test_a_store_made_before_the_efficiency_reads_it_as_missing(tmp_path):
     (run,) = Store(path).runs()
     assert run["status"] == "walking" and all(run[n] is None for n in EFFICIENCY_FIELDS)
     assert np.isfinite(run["walking_speed"])
+
+
+def test_the_runs_that_read_only_their_outcome_do_not_tally(monkeypatch):
+    """The tally is paid where its numbers are read (the sweep's record), not by the runs
+    that read only their outcome or impacts: basins, tongues, hysteresis and the sweep's
+    confirmation at a tighter tolerance. Such a record differs only in its efficiency."""
+    from dataclasses import asdict
+
+    from crw_sym.gait import basins, hysteresis, recorded, tongues
+    from crw_sym.sweep import engine
+    asked = []
+
+    def spy(*args, **kwargs):
+        asked.append(kwargs["efficiency"])
+        return simulate(*args, **kwargs)
+
+    monkeypatch.setattr(recorded, "simulate", spy)
+    params = Params(f_c=2.5)
+    basins.run_starts([(0, 1.0, 0.2)], asdict(params), 5.0, 3, 1e-8)
+    tongues._grid_task([(0, 0, 2.5, 0.03)], asdict(params), "A_m", 5.0, 3, 1e-8)
+    hysteresis.quasistatic(params, "f_c", [2.5], t_transient=5.0, n_steps=3, rtol=1e-8)
+    assert asked == [False, False, False]
+    engine.confirm(params, 5.0, 3, 1e-8)
+    assert asked[3] is True and asked[4:] and not any(asked[4:])
+    plain, tallied = (run_point(params, 5.0, 3, 1e-8, efficiency=e) for e in (False, True))
+    for name, value in tallied.items():
+        if name in EFFICIENCY_FIELDS:
+            assert plain[name] is None or np.isnan(plain[name]), name
+        else:
+            np.testing.assert_equal(plain[name], value, err_msg=name)

@@ -65,7 +65,7 @@ def run_starts(starts, params_dict, t_transient, n_steps, rtol):
     for index, theta1_d, phase in starts:
         x0, t0 = start(params, theta1_d, phase)
         try:
-            r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0)
+            r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0, efficiency=False)
         except ValueError:                  # lambda2 < 0 at this start
             out.append((index, "no start", math.nan))
             continue

@@ -81,7 +81,7 @@ def quasistatic(params: Params, parameter: str, values, *, t_transient: float = 
         value: dict[str, Any] = {parameter: float(v)}
         p = replace(params, **value)
         start = (None, 0.0) if run is None else _carry(prev, p, run)
-        r = recorded_run(p, t_transient, n_steps, rtol, *start)
+        r = recorded_run(p, t_transient, n_steps, rtol, *start, efficiency=False)
         if r.status == "step_limit":
             d = describe(r)
             labels.append(classify(d["t_impact"], p.f_c).kind)

@@ -30,7 +30,7 @@ MAX_STEP_TIME = 10.0
 
 
 def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
-                 x0=None, t0: float = 0.0) -> Run:
+                 x0=None, t0: float = 0.0, *, efficiency: bool = True) -> Run:
     """The simulation of procedure A2-A3 / B2-B3.
 
     Parameters
@@ -47,20 +47,26 @@ def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
         Start (theta1, L_c, theta1_d, L_c_d) [rad, m, rad/s, m/s]; default Eq (27).
     t0 : float
         Time of the start [s] (the forcing phase is 2 pi f_c t0).
+    efficiency : bool, optional
+        Whether the recorded steps' efficiency is tallied (simulate's ``efficiency``);
+        default True. False where only the run's outcome or its impacts are read (basins,
+        tongues, hysteresis, the sweep's confirmation at a tighter tolerance): the
+        efficiency fields are NaN, and the run does not pay for them.
 
     Returns
     -------
     Run
         Status "step_limit" when all ``n_steps`` were recorded; their efficiency tallied
-        (the transient's steps are not).
+        if asked for (the transient's steps never are).
     """
     return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
                     t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol,
-                    efficiency=True)
+                    efficiency=efficiency)
 
 
 def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
-              x0=None, t0: float = 0.0, *, lyapunov_steps: int = 0) -> dict:
+              x0=None, t0: float = 0.0, *, lyapunov_steps: int = 0,
+              efficiency: bool = True) -> dict:
     """recorded_run as plain data.
 
     Parameters are those of ``recorded_run``, and
@@ -77,7 +83,7 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
         (None for a missing one of OPTIONAL_FIELDS), and ``steps``: one tuple of
         STEP_FIELDS per recorded step.
     """
-    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0)
+    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0, efficiency=efficiency)
     d = describe(run)
     ent = classify(d["t_impact"], params.f_c)
     status = STATUS.get(run.status, run.status)
@@ -92,8 +98,8 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
            "rotation": ent.n / ent.m if ent.m else rotation_number(d["t_impact"], params.f_c),
            "walking_speed": walking_speed(d, params), "lyapunov": exponent[0],
            "lyapunov_error": exponent[1], "gait": exponent[2]}
-    efficiency = steps_efficiency(run) if len(run.steps) else None
-    raw.update({f: getattr(efficiency, f) if efficiency else math.nan for f in EFFICIENCY_FIELDS})
+    tally = steps_efficiency(run) if efficiency and len(run.steps) else None
+    raw.update({f: getattr(tally, f) if tally else math.nan for f in EFFICIENCY_FIELDS})
     record = {f: None if f in OPTIONAL_FIELDS and math.isnan(raw[f]) else kind(raw[f])
               for f, kind in RUN_FIELDS.items()
               if f not in POINT_FIELDS and f not in CONFIRMATION_FIELDS}

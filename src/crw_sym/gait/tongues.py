@@ -156,7 +156,7 @@ def follow_fold(fold_point, params: Params, second: str, bounds, *, n: int = 1, 
 def _grid_task(points, params_dict, second, t_transient, n_steps, rtol):
     base = Params(**params_dict)
     return [(i, j, outcome(run_point(replace(base, f_c=f, **{second: q}), t_transient,
-                                     n_steps, rtol))) for i, j, f, q in points]
+                                     n_steps, rtol, efficiency=False))) for i, j, f, q in points]
 
 
 def brute_force(params: Params, second: str, f_c, q, *, t_transient: float = 100.0,

@@ -58,7 +58,7 @@ def confirm(params: Params, t_transient: float, n_steps: int, rtol: float) -> di
     previous, tol = outcome(record), rtol
     while tol > MIN_TOL:
         tighter = max(tol / TIGHTER, MIN_TOL)
-        now = outcome(run_point(params, t_transient, n_steps, tighter))
+        now = outcome(run_point(params, t_transient, n_steps, tighter, efficiency=False))
         if now == previous:
             record.update(sensitive=int(tol != rtol), confirmed_outcome=now,
                           confirmed_rtol=tol)
