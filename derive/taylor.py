@@ -174,7 +174,9 @@ static inline crw_pair crw_pair_add(crw_pair x, crw_pair y)
 /* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
  * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j), each sum grouped
  * as crw_cauchy(d, ., 1, k) groups it, so bit for bit its value. cs holds the pairs
- * (c_i, s_i) side by side: both sums run as one, two lanes wide, each d_j loaded once. */
+ * (c_i, s_i) side by side: both sums run as one, two lanes wide, each d_j loaded once. The
+ * new pair is stored as one, so that the next order's load of it (two lanes at once) is
+ * forwarded from that store instead of waiting for two halves to reach the cache. */
 static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c, int k)
 {{
     crw_pair r0;
@@ -199,8 +201,10 @@ static inline void crw_sincos_next(const double *d, double *cs, double *s, doubl
     }}
     s[k] = CRW_LANE(r0, 0) * crw_taylor_recip[k];
     c[k] = -CRW_LANE(r0, 1) * crw_taylor_recip[k];
-    cs[2 * k] = c[k];
-    cs[2 * k + 1] = s[k];
+    crw_pair pair;
+    CRW_LANE(pair, 0) = c[k];
+    CRW_LANE(pair, 1) = s[k];
+    memcpy(cs + 2 * k, &pair, sizeof pair);
 }}"""
     return decl, definition
 
