@@ -443,27 +443,35 @@ DATA_AND_FIGURE = [
 ]
 
 
+def kept_whole(argv, out, module, name, monkeypatch, capsys):
+    """`crw argv` once; then again with ``module.name`` failing on a full disk, after
+    the unit's first files are written: one line naming ``out``, and every file in it
+    the one of the first run (no new file beside an old one, no staging folder).
+    Returns the names of the files."""
+    import errno
+    assert main(argv) == 0
+    before = {p.name: p.stat().st_ino for p in out.iterdir()}
+
+    def full_disk(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    monkeypatch.setattr(module, name, full_disk)
+    status, line = status_and_error(argv, capsys)
+    assert status == 1
+    one_line(line, str(out), "No space left on device")
+    assert {p.name: p.stat().st_ino for p in out.iterdir()} == before
+    return sorted(before)
+
+
 @pytest.mark.parametrize("command, figure", DATA_AND_FIGURE)
 def test_a_command_s_data_and_figure_are_published_as_one_unit(command, figure, tmp_path,
                                                                monkeypatch, capsys):
     """A figure that cannot be written (a full disk) leaves the earlier data and figure
     as they were, never the new data beside the old figure, and no staging folder."""
-    import errno
-
     from crw_sym.plot import paper
     out = tmp_path / "out"
-    argv = [*command, "-q", "--out", str(out)]
-    assert main(argv) == 0
-    before = {p.name: p.stat().st_ino for p in out.iterdir()}
-    assert sorted(p.suffix for p in out.iterdir()) == [".png", ".sqlite"]
-
-    def full_disk(*args, **kwargs):
-        raise OSError(errno.ENOSPC, "No space left on device")
-    monkeypatch.setattr(paper, figure, full_disk)
-    status, line = status_and_error(argv, capsys)
-    assert status == 1
-    one_line(line, str(out), "No space left on device")
-    assert {p.name: p.stat().st_ino for p in out.iterdir()} == before
+    names = kept_whole([*command, "-q", "--out", str(out)], out, paper, figure, monkeypatch,
+                       capsys)
+    assert sorted(Path(name).suffix for name in names) == [".png", ".sqlite"]
 
 
 @pytest.mark.parametrize("command, figure", DATA_AND_FIGURE[1:3])
@@ -507,3 +515,61 @@ def test_a_branch_figure_in_out_branches_draws_the_sweep_of_out(store, tmp_path,
         sweep and sweep.path))
     assert main([*DATA_AND_FIGURE[0][0], "-q", "--out", str(tmp_path / "branches")]) == 0
     assert drawn == [tmp_path / "A.sqlite"]
+
+
+@pytest.fixture
+def read_only(tmp_path, store):
+    """A read-only tmpfs holding procedure A's store as A, B and P (root only)."""
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs",
+                                            str(folder)], capture_output=True).returncode:
+        pytest.skip("no tmpfs can be mounted here (needs root)")
+    for name in ("A", "B", "P"):
+        shutil.copy(store, folder / f"{name}.sqlite")
+    subprocess.run(["mount", "-o", "remount,ro", str(folder)], check=True)
+    yield folder
+    subprocess.run(["umount", "-l", str(folder)], check=False)
+
+
+def test_the_report_reads_stores_from_a_folder_it_cannot_write(read_only, tmp_path, capsys):
+    """The report's --out is its input: it was refused as an output folder."""
+    doc = tmp_path / "r.md"
+    assert main(["report", "--out", str(read_only), "--doc", str(doc)]) == 0
+    assert "no run at f_c = 0" in doc.read_text()          # the small store has none
+    capsys.readouterr()
+
+
+def test_an_out_to_be_made_in_a_read_only_folder_is_refused_before_any_work(read_only,
+                                                                           capsys):
+    """It was refused by mkdir after the work, with the OSError's own words."""
+    out = read_only / "new" / "deeper"
+    status, line = status_and_error(["optimize", "--vary", "f_c=2:3", "--grid", "3", "-q",
+                                     "--out", str(out)], capsys)
+    assert status == 1
+    one_line(line, f"--out = {str(out)!r}: cannot be made (Read-only file system)")
+
+
+def test_the_report_from_a_sweep_without_an_unforced_run_says_so(store, tmp_path):
+    """A grid without f_c = 0 has no natural f_w: the report once ended in a TypeError."""
+    for name in ("A", "B", "P"):
+        shutil.copy(store, tmp_path / f"{name}.sqlite")
+    assert main(["report", "-q", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md")]) == 0
+    assert "no run at f_c = 0 at m_c = 1 kg" in (tmp_path / "r.md").read_text()
+
+
+def test_the_report_and_its_tables_are_published_as_one_unit(store, tmp_path, monkeypatch,
+                                                             capsys):
+    from crw_sym.report import findings
+    for name in ("A", "B", "P"):
+        shutil.copy(store, tmp_path / f"{name}.sqlite")
+    argv = ["report", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md")]
+    assert "r.md" in kept_whole(argv, tmp_path, findings, "tables", monkeypatch, capsys)
+
+
+def test_a_film_and_its_strip_are_published_as_one_unit(tmp_path, monkeypatch, capsys):
+    from crw_sym.plot import animate
+    argv = ["animate", "-q", "--t-end", "1", "--fps", "2", "--dpi", "20", "--snapshots", "2",
+            "--out", str(tmp_path)]
+    assert kept_whole(argv, tmp_path, animate, "strip", monkeypatch, capsys) == [
+        "walker.gif", "walker.mp4", "walker_strip.png"]

@@ -2,11 +2,14 @@
 parameter, its value and the allowed range, or runs correctly; none hangs, exhausts
 memory, destroys a file or ends in a traceback."""
 
+import itertools
+
 import numpy as np
 import pytest
 
-from crw_sym import Params, simulate
+from crw_sym import Params, find_gait, optimize, simulate, simulate_many
 from crw_sym.cli import main
+from crw_sym.gait import basins, hysteresis, tongues
 
 
 def cli(argv, capsys):
@@ -43,6 +46,68 @@ def refused(argv, capsys, *words, status=1):
 def test_simulate_refuses_what_cannot_be_honoured(kwargs, name):
     with pytest.raises((ValueError, TypeError), match=name):
         simulate(Params(f_c=3.0), 1.0, **kwargs)
+
+
+def test_a_run_to_the_largest_double_ends_by_its_steps():
+    """t_end = 1e308 once overflowed the room made for its steps."""
+    run = simulate(Params(f_c=3.0), 1e308, max_steps=3)
+    assert run.status == "step_limit" and len(run.steps) == 3
+
+
+def test_a_walk_without_recording_is_held_to_the_limit_of_seconds(monkeypatch):
+    """Nothing but the limit ends a walking gait that records nothing: 1e307 s hung."""
+    with pytest.raises(ValueError, match=r"t_record = 1e\+307: .*CRW_MAX_SECONDS"):
+        simulate(Params(f_c=3.0), 1e308, t_record=1e307)
+    monkeypatch.setenv("CRW_MAX_SECONDS", "10")
+    with pytest.raises(ValueError, match="limit of 10 seconds"):
+        simulate(Params(f_c=3.0), 30.0, t_record=20.0)
+    assert simulate(Params(f_c=3.0), 30.0, t_record=10.0).success
+
+
+def generator(n):
+    return (0.5 + 1e-9 * k for k in range(n))
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: simulate_many(itertools.repeat(Params(f_c=3.0), 10**9), 1.0),
+     "params_list: more than"),
+    (lambda: simulate_many([Params(f_c=3.0)], 1.0, workers="2"),
+     "workers = .2.: must be an integer"),
+    (lambda: find_gait(Params(f_c=3.0), 10**10), "n = 10000000000: impacts"),
+    (lambda: find_gait(Params(f_c=3.0), 2.5), "n = 2.5: must be an integer"),
+    (lambda: basins.basin_over(Params(f_c=3.0), grid=(-1, -1)), r"grid\[0\] = -1"),
+    (lambda: basins.basin_over(Params(f_c=3.0), grid=(2.5, 2)), r"grid\[0\] = 2.5"),
+    (lambda: basins.basin_over(Params(f_c=3.0), grid=(2, 2, 2)), "must be 2 sizes"),
+    (lambda: basins.basin(Params(f_c=3.0), [1.0], [0.0], n_steps=0), "n_steps = 0"),
+    (lambda: basins.basin(Params(f_c=3.0), [1.0], [0.0], rtol=0.0), "rtol = 0.0"),
+    (lambda: basins.basin(Params(f_c=3.0), [1.0], [0.0], batch_size=0), "batch_size = 0"),
+    (lambda: basins.basin(Params(f_c=3.0), generator(10**9), [0.0]), "theta1_d: more than"),
+    (lambda: hysteresis.hysteresis(Params(), "f_c", -1e308, 1e308, 1.0), "inf points"),
+    (lambda: hysteresis.hysteresis(Params(), "f_c", 2.0, 3.0, "0.1"), "step = '0.1'"),
+    (lambda: hysteresis.quasistatic(Params(), "f_c", generator(10**9)), "values: more than"),
+    (lambda: hysteresis.quasistatic(Params(), "f_c", [3.0, 3.1, -1.0]), "f_c = -1.0"),
+    (lambda: hysteresis.quasistatic(Params(), "f_c", [3.0], n_steps=10**12), "n_steps"),
+    (lambda: tongues.tongue(gait_3hz(), "zz", (0.06, 0.08)), "second = 'zz'"),
+    (lambda: tongues.tongue(gait_3hz(), "phi", (0.06, 0.08), grid=(0, 5)), r"grid\[0\] = 0"),
+    (lambda: tongues.tongue(gait_3hz(), "phi", (0.06, 0.08), f_c_range=(-5, 3.5)), "f_c = -5"),
+    (lambda: optimize("speed", {"f_c": (2, 3), "A_m": (0.01, 0.05), "m_c": (0.5, 1.0),
+                                "phi": (0.05, 0.08)}, grid=[2**16] * 4), r"1.845e\+19 points"),
+    (lambda: optimize("speed", {"f_c": (2, 3)}, grid=2.5), "grid = 2.5: must be an integer"),
+    (lambda: optimize("speed", iter([("f_c", (2, 3))])), "vary = .*: must be a mapping"),
+])
+def test_the_api_refuses_every_size_and_setting_before_the_first_run(call, words):
+    """Third round of probes: each was a hang, an exhausted memory (a grid's size that
+    numpy's product wrapped to 0), a traceback, a refusal after the work, or a grid of
+    runs that each failed on the setting and were labelled as outcomes."""
+    import time
+    start = time.perf_counter()
+    with pytest.raises((ValueError, TypeError), match=words):
+        call()
+    assert time.perf_counter() - start < 2.0
+
+
+def gait_3hz():
+    return find_gait(Params(f_c=3.0))
 
 
 @pytest.mark.parametrize("t_end", [float("inf"), float("nan"), True, "1"])
@@ -96,6 +161,24 @@ def test_numpy_scalars_are_numbers():
     (["simulate", "--rtol", "0"], ["--rtol = 0.0", "[1e-14, 1)"]),
     (["sweep", "--rtol", "1e-300"], ["--rtol = 1e-300", "[1e-14, 1)"]),
     (["basin", "--connect-timeout", "0"], ["--connect-timeout = 0.0", "(0, inf) s"]),
+    # the third round of probes: each was a traceback, a hang, or a refusal after work
+    (["sweep", "--procedures", "A", "--start", "2.9", "--stop", "1e308"],
+     ["procedure A's grid", "inf points", "CRW_MAX_POINTS"]),
+    (["sweep", "--procedures", "A", "--transient", "1e308"],
+     ["--transient = 1e+308", "CRW_MAX_SECONDS"]),
+    (["basin", "--transient", "1e308"], ["--transient = 1e+308", "CRW_MAX_SECONDS"]),
+    (["hysteresis", "--range", "3", "4", "--transient", "1e6"],
+     ["--transient = 1000000.0", "limit of 1e+05 seconds"]),
+    (["hysteresis", "--range", "99", "101", "--step", "0.5"], ["f_c = 100.5", "[0, 100] Hz"]),
+    (["orbit", "--set", "f_c=3", "--n", "10000000000"], ["n = 10000000000", "CRW_MAX_POINTS"]),
+    (["continue", "--set", "f_c=3", "--stop", "4", "--m", "10000000000"],
+     ["m = 10000000000", "CRW_MAX_POINTS"]),
+    (["optimize", "--vary", "f_c=2:3", "--gait", "10000000000:1"],
+     ["gait n = 10000000000", "CRW_MAX_POINTS"]),
+    (["tongue", "--set", "f_c=3", "--range", "0.2", "0.3"],
+     ["bounds = (0.2, 0.3): must contain phi = 0.07"]),
+    (["animate", "--speed", "1e-9"], ["speed = 1e-09", "RGB frames", "CRW_MAX_BYTES"]),
+    (["animate", "--t-end", "100", "--dpi", "1200"], ["dpi = 1200", "CRW_MAX_BYTES"]),
 ])
 def test_a_bad_option_is_refused_by_name_before_any_work(argv, words, capsys, tmp_path):
     out = tmp_path / "out"

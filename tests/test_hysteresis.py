@@ -21,7 +21,7 @@ def test_the_up_pass_keeps_1_to_2_to_its_fold_and_the_down_pass_does_not():
 
 def test_a_bad_range_is_refused_with_its_values():
     import pytest
-    with pytest.raises(ValueError, match=r"step = 0.0: must be > 0"):
+    with pytest.raises(ValueError, match=r"step = 0.0: must lie in \(0, inf\)"):
         hysteresis(Params(m_c=0.1), "f_c", 3.0, 4.0, 0.0)
     with pytest.raises(ValueError, match=r"hi = 3.0: must be > lo = 4.0"):
         hysteresis(Params(m_c=0.1), "f_c", 4.0, 3.0, 0.1)

@@ -146,7 +146,7 @@ def test_bad_continuation_settings_are_refused(gait_3hz):
         continue_gait(gait_3hz, "f_c", stop=4.0, h=0.0)
     with pytest.raises(ValueError, match=r"parameter = 'L': must be one of"):
         continue_gait(gait_3hz, "L", stop=0.2)
-    with pytest.raises(ValueError, match=r"n = 0: must be >= 1"):
+    with pytest.raises(ValueError, match=r"n = 0: must be an integer in \[1, inf\)"):
         find_gait(Params(f_c=3.0), n=0)
 
 

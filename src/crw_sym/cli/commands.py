@@ -191,6 +191,7 @@ def _data_and_figure(args, stem):
 
 def cmd_tongue(args):
     from ..plot.paper import tongue_figure, tongue_stem
+    tongues.checked(_params(args), args.second, args.range, args.f_c_range, args.grid)
     g = _gait(args)
     data, figure = _data_and_figure(args, tongue_stem(g, args.second))
     t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
@@ -262,6 +263,9 @@ def cmd_questions(args):
 def cmd_animate(args):
     from ..plot import animate
     params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
+    animate.checked(t_end, shown, args.fps, args.speed, args.dpi, args.snapshots)
+    _checked(args, [args.out / name for name in (f"{stem}.gif", f"{stem}.mp4",
+                                                 f"{stem}_strip.png")])
     files = animate.animate(params, t_end, args.out, stem=stem, shown=shown, fps=args.fps,
                             speed=args.speed, dpi=args.dpi, snapshots=args.snapshots,
                             pdf=args.pdf)

@@ -5,10 +5,12 @@ argparse reads each option as a number; ``check`` then holds every option a comm
 against its range here, naming the option as it is typed, its value and the range
 (``--transient = -1.0: must lie in [0, inf) s``), so that a refusal comes before a
 progress bar, a thread or a file. A refusal is a ValueError (exit status 1). The sizes
-of the grids the options ask for are held against checks.limit("points").
+of the grids the options ask for are held against checks.limit("points"), a transient
+against checks.limit("seconds").
 """
 import math
 
+from ..core.simulate import unrecorded_walk
 from ..design.problem import unit
 from ..util import checks, files
 
@@ -47,8 +49,13 @@ INTEGERS = {"switch": (0, math.inf), "dpi": (10, 1200), "snapshots": (1, 60),
 #: Real options read as tolerances (checks.tolerance).
 TOLERANCES = ("rtol",)
 
-#: Options whose value is a count of points (or the sizes of a grid, multiplied).
-POINTS = {"grid": "the grid", "max_points": "the branch"}
+#: Options whose value is a count of points (or the sizes of a grid, multiplied), of
+#: impacts or of forcing periods (a gait's).
+POINTS = {"grid": "the grid", "max_points": "the branch", "n": "impacts",
+          "m": "forcing periods"}
+
+#: Real options that are seconds walked before the first record (simulate.unrecorded_walk).
+SECONDS = ("transient",)
 
 
 def option(dest: str) -> str:
@@ -81,10 +88,8 @@ def check(args) -> None:
     for dest, value in vars(args).items():
         if value is None or isinstance(value, bool):
             continue
-        if dest == "out" and value.exists():
-            if not value.is_dir():
-                raise ValueError(f"--out = {str(value)!r}: is a file, not a folder")
-            files.check_writable(value, "--out")
+        if dest == "out":
+            _out(args.command, value)
         elif dest in RANGES:
             _pair(dest, value)
         elif dest in TOLERANCES:
@@ -97,6 +102,21 @@ def check(args) -> None:
                                 math.prod(sizes), "points", POINTS[dest])
         elif isinstance(value, float):
             _real(dest, value)
+            if dest in SECONDS:
+                unrecorded_walk(f"{option(dest)} = {value!r}", value)
+
+
+def _out(command, folder) -> None:
+    """--out: a folder, not a file; one the command can write into, or make (`crw
+    report` only reads it: its stores are its input)."""
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"--out = {str(folder)!r}: is a file, not a folder")
+    if command == "report":
+        return
+    if folder.exists():
+        files.check_writable(folder, "--out")
+    else:
+        files.check_makeable(folder, "--out")
 
 
 def combination(args) -> str | None:

@@ -171,6 +171,21 @@ def _samples(t_samples: ArrayLike, t0: float, t_end: float) -> np.ndarray:
     return ts
 
 
+def step_records(name: str, count: int) -> int:
+    """``count`` step records to make room for: an integer >= 1, its room held to
+    checks.limit("bytes")."""
+    count = checks.integer(name, count, 1)
+    checks.within_limit(name, count * kernel.STEP_DTYPE.itemsize, "bytes",
+                        f"room for {count} step records")
+    return count
+
+
+def unrecorded_walk(name: str, seconds: float) -> None:
+    """Refuse a walk of ``seconds`` before the first record above checks.limit("seconds"):
+    only a failure ends it early, so a walking gait would walk it all (1e307 s, a hang)."""
+    checks.within_limit(name, seconds, "seconds", "the walk before the first record")
+
+
 def drive_mode(params: Params, control: bool = True, exact_tracking: bool = True) -> str:
     """The kernel's mode (kernel.MODE) for ``params.drive``: "passive" without control;
     for "tracking", "tracking_exact" (the fast path) or "tracking" (the general path) as
@@ -246,7 +261,8 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     ValueError
         Naming the argument, its value and its range: t_end not finite or <= t0, a
         tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
-        limit (checks.LIMITS) allows, t_record outside [t0, t_end], x0 not 4 finite
+        limit (checks.LIMITS) allows, t_record outside [t0, t_end] or more than the limit
+        of seconds (checks.LIMITS, CRW_MAX_SECONDS) after t0, x0 not 4 finite
         numbers, with theta1 outside [phi - alpha, phi + alpha), |L_c| >= L_rail / 2
         or lambda2 < 0, or
         t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
@@ -259,17 +275,16 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     control = checks.flag("control", control)
     exact_tracking = checks.flag("exact_tracking", exact_tracking)
     efficiency = checks.flag("efficiency", efficiency)
-    max_steps = checks.integer("max_steps", max_steps, 1)
-    checks.within_limit("max_steps", max_steps * kernel.STEP_DTYPE.itemsize, "bytes",
-                        f"room for {max_steps} step records")
+    max_steps = step_records("max_steps", max_steps)
     t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
                                                        unit="s")
+    unrecorded_walk(f"t_record = {t_record!r}", t_record - t0)
     mode = drive_mode(params, control, exact_tracking)
     start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
     ts = None if t_samples is None else _samples(t_samples, t0, t_end)
     # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
     # with room for all max_steps (the kernel is deterministic: same result).
-    room = min(int(max_steps), int(STEPS_PER_SECOND * (t_end - t_record)) + 16)
+    room = int(min(max_steps, STEPS_PER_SECOND * (t_end - t_record) + 16))   # t_end may be 1e308
     while True:
         run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
                          room, ts, tally=efficiency)
@@ -304,13 +319,15 @@ def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int |
 
     Raises
     ------
+    TypeError
+        If ``workers`` is not an integer, or as simulate() does.
     ValueError
-        If ``workers`` < 1, or as simulate() does.
+        If ``workers`` < 1, ``params_list`` holds more than checks.limit("points") points,
+        or as simulate() does.
     """
-    points = list(params_list)
-    n_workers = (os.cpu_count() or 1) if workers is None else int(workers)
-    if n_workers < 1:
-        raise ValueError(f"workers = {workers!r}: must be >= 1")
+    points = checks.collected("params_list", params_list, "parameter points")
+    n_workers = (os.cpu_count() or 1) if workers is None else checks.integer("workers",
+                                                                             workers, 1)
     if n_workers == 1:      # in this thread: a pool's hand-offs cost short runs a tenth more
         return [simulate(p, t_end, **options) for p in points]
     with ThreadPoolExecutor(max_workers=n_workers) as pool:

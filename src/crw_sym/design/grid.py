@@ -11,7 +11,8 @@ changes. Both passes depend only on the grid, so the search is the same for any 
 of workers.
 """
 import itertools
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -139,12 +140,14 @@ def axes_of(bounds: Sequence[tuple[str, tuple[float, float]]],
             grid: int | Sequence[int]) -> tuple[np.ndarray, ...]:
     """Evenly spaced axes over the bounds, ``grid`` points each (>= 2; one size for all,
     or one per parameter)."""
-    sizes = [grid] * len(bounds) if isinstance(grid, (int, np.integer)) else list(grid)
+    if isinstance(grid, (str, bytes)) or not isinstance(grid, Iterable):
+        grid = [checks.integer("grid", grid, 2)] * len(bounds)
+    sizes = checks.collected("grid", grid, "sizes")
     if len(sizes) != len(bounds):
         raise ValueError(f"grid = {grid!r}: must be one size or {len(bounds)} sizes, one per "
                          "varied parameter")
     sizes = [checks.integer("grid", k, 2) for k in sizes]
-    checks.within_limit(f"grid = {grid!r}", int(np.prod(sizes)), "points", "the grid")
+    checks.within_limit(f"grid = {grid!r}", math.prod(sizes), "points", "the grid")
     return tuple(np.linspace(lo, hi, k) for (_, (lo, hi)), k in zip(bounds, sizes))
 
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..core import quantities as table
 from ..core.params import RANGES, Params
+from ..gait.orbits import impacts
 from ..util import checks
 
 #: The objectives: the quantities with a sense (core.quantities: their senses and units).
@@ -272,6 +273,9 @@ def problem(objective: str, vary: Mapping[str, tuple[float, float]],
                          f"{', '.join(OBJECTIVES)}")
     if not isinstance(base, Params):
         raise TypeError(f"base must be a crw_sym.Params, got {type(base).__name__}")
+    if not isinstance(vary, Mapping):
+        raise TypeError(f"vary = {vary!r}: must be a mapping of parameter names to "
+                        "(low, high)")
     if not vary:
         raise ValueError("vary = {}: name at least one parameter to vary")
     bounds = []
@@ -279,9 +283,12 @@ def problem(objective: str, vary: Mapping[str, tuple[float, float]],
         if name not in RANGES:
             raise ValueError(f"vary: {name!r}: unknown parameter; must be one of "
                              f"{', '.join(RANGES)}")
+        ends = checks.collected(f"vary[{name!r}]", pair, "ends")
+        if len(ends) != 2:
+            raise ValueError(f"vary[{name!r}] = {pair!r}: must be 2 ends, (low, high)")
         low, high, unit, low_open = RANGES[name]
         lo, hi = (checks.real(f"vary[{name!r}]", v, low, high, unit=unit, low_open=low_open)
-                  for v in pair)
+                  for v in ends)
         if not hi > lo:
             raise ValueError(f"vary[{name!r}] = ({lo!r}, {hi!r}): low must be < high")
         bounds.append((name, (lo, hi)))
@@ -291,8 +298,9 @@ def problem(objective: str, vary: Mapping[str, tuple[float, float]],
 
 def gait_spec(gait: "int | tuple[int, int]") -> tuple[int, ...]:
     """(n, m) of a forced gait or (n,) of an autonomous one, checked."""
-    spec = (gait,) if isinstance(gait, (int, np.integer)) else tuple(gait)
+    spec = (gait,) if not isinstance(gait, (tuple, list)) else tuple(gait)
     if len(spec) not in (1, 2):
         raise ValueError(f"gait = {gait!r}: must be (n, m) (tracking drive) or n "
                          "(autonomous drives)")
-    return tuple(checks.integer(name, v, 1) for name, v in zip(("n", "m"), spec))
+    return tuple(impacts(f"gait {name}", v, what) for name, v, what in
+                 zip(("n", "m"), spec, ("impacts", "forcing periods")))

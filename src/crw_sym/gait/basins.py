@@ -30,7 +30,7 @@ from ..util.executors import run_batches
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .orbits import AUTONOMOUS
-from .recorded import outcome, run_point
+from .recorded import checked, outcome, run_point
 
 #: The default grid of starts: theta1_d(0) [rad/s] and the number of points per axis.
 THETA1_D_RANGE = (2.0, 6.0)
@@ -117,11 +117,15 @@ def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_step
 
     Raises
     ------
+    TypeError
+        A value or setting of the wrong kind.
     ValueError
-        An empty or not 1-d grid, theta1_d <= 0, a value that is not finite, a grid above
-        checks.limit("points"), or t_transient < 0.
+        An empty or not 1-d grid, theta1_d <= 0, a value that is not finite, an axis or
+        the grid above checks.limit("points"), or a setting recorded.checked or
+        executors.run_batches refuses: all before the first run.
     """
-    theta1_d, phase = np.asarray(theta1_d, float), np.asarray(phase, float)
+    theta1_d, phase = (np.asarray(checks.collected(name, axis, "values"), float)
+                       for name, axis in (("theta1_d", theta1_d), ("phase", phase)))
     if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
         raise ValueError("theta1_d and phase must be non-empty 1-d grids")
     if np.any(theta1_d <= 0):
@@ -131,15 +135,16 @@ def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_step
             raise ValueError(f"{name} = {float(grid[~np.isfinite(grid)][0])!r}: must be finite")
     checks.within_limit("theta1_d x phase", theta1_d.size * phase.size, "points",
                         "the grid of starts")
-    checks.real("t_transient", t_transient, 0.0, unit="s")
+    t_transient, n_steps, rtol = checked(t_transient, n_steps, rtol)
     starts = [(i * phase.size + j, float(a), float(b))
               for i, a in enumerate(theta1_d) for j, b in enumerate(phase)]
     labels = np.empty(len(starts), dtype=object)
     impact = np.full(len(starts), np.nan)
+    batches = run_batches(run_starts, starts, (asdict(params), t_transient, n_steps, rtol),
+                          workers=workers, executor=executor, batch_size=batch_size,
+                          max_batch=256)
     bar = Progress(len(starts), "basin") if progress else None
-    with closing(run_batches(run_starts, starts, (asdict(params), t_transient, n_steps, rtol),
-                             workers=workers, executor=executor, batch_size=batch_size,
-                             max_batch=256)) as finished:
+    with closing(batches) as finished:
         for results in finished:
             for index, label, ph in results:
                 labels[index], impact[index] = label, ph
@@ -171,8 +176,11 @@ def basin_over(params: Params, theta1_d=THETA1_D_RANGE, grid=GRID, **options) ->
     ``theta1_d[0]`` to ``theta1_d[1]`` [rad/s] and ``grid[1]`` forcing phases over
     [0, 2 pi); ``options`` go to ``basin``. The grid's size is checked (checks.limit)
     before it is allocated."""
-    for value in theta1_d:
-        checks.real("theta1_d", value, 0.0, unit="rad/s", low_open=True)
-    checks.within_limit("grid", grid[0] * grid[1], "points", "the grid of starts")
+    ends = checks.collected("theta1_d", theta1_d, "ends")
+    if len(ends) != 2:
+        raise ValueError(f"theta1_d = {theta1_d!r}: must be 2 ends, LO and HI [rad/s]")
+    theta1_d = [checks.real("theta1_d", value, 0.0, unit="rad/s", low_open=True)
+                for value in ends]
+    grid = checks.sizes("grid", grid, 2, what="the grid of starts")
     return basin(params, np.linspace(theta1_d[0], theta1_d[1], grid[0]),
                  np.linspace(0, 2 * np.pi, grid[1], endpoint=False), **options)

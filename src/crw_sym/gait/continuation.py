@@ -196,6 +196,13 @@ def correct(residual, u_pred, v, tol, max_iter=8):
     raise GaitError(f"corrector did not converge in {max_iter} iterations")
 
 
+def branch_size(max_points: int) -> int:
+    """``max_points`` of a branch: an integer >= 2 within checks.limit("points")."""
+    max_points = checks.integer("max_points", max_points, 2)
+    checks.within_limit(f"max_points = {max_points}", max_points, "points", "the branch")
+    return max_points
+
+
 def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
                   h_min: float = 1e-6, h_max: float = 0.05, max_points: int = MAX_POINTS,
                   tol: float = 1e-10, rtol: float = 1e-12, progress=None) -> Branch:
@@ -241,8 +248,7 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
     if not 0 < h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
-    checks.integer("max_points", max_points, 2)
-    checks.within_limit(f"max_points = {max_points}", max_points, "points", "the branch")
+    max_points = branch_size(max_points)
     checks.real("stop", stop)
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
@@ -425,6 +431,7 @@ def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
     """
     checks.integer("depth", depth, 0)
     checks.real("stop", stop)
+    max_points = branch_size(max_points)
     todo, done, switched = [(gait, 0)], [], set()
     while todo:
         start, level = todo.pop(0)

@@ -9,7 +9,6 @@ loses it, up to its fold. A run that fails restarts the next value from Eq (27).
 """
 import math
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 
@@ -18,7 +17,7 @@ from ..core.params import Params
 from ..io.results import save
 from ..util import checks
 from ..util.reprs import brief_repr
-from .recorded import recorded_run
+from .recorded import checked, recorded_run
 
 #: Parameters a quasi-static sweep may vary.
 SWEPT = ("f_c", "phi", "A_m", "m_c")
@@ -71,15 +70,20 @@ def quasistatic(params: Params, parameter: str, values, *, t_transient: float = 
 
     Raises
     ------
+    TypeError
+        A value that is not a real number, or a setting of the wrong kind.
     ValueError
-        A parameter not in SWEPT, or a value the parameters refuse.
+        A parameter not in SWEPT, more values than checks.limit("points"), a value the
+        parameters refuse, or a setting recorded.checked refuses: all before the first run.
     """
     if parameter not in SWEPT:
         raise ValueError(f"parameter = {parameter!r}: must be one of {SWEPT}")
-    labels, f_w, run, prev = [], [], None, None
-    for v in values:
-        value: dict[str, Any] = {parameter: float(v)}
-        p = replace(params, **value)
+    t_transient, n_steps, rtol = checked(t_transient, n_steps, rtol)
+    values = [checks.real(parameter, v) for v in checks.collected("values", values, "values")]
+    points = [replace(params, **{parameter: v}) for v in values]    # each refused by Params
+    labels: list[str] = []
+    f_w, run, prev = [], None, None
+    for p in points:
         start = (None, 0.0) if run is None else _carry(prev, p, run)
         r = recorded_run(p, t_transient, n_steps, rtol, *start)
         if r.status == "step_limit":
@@ -116,18 +120,21 @@ def hysteresis(params: Params, parameter: str, lo: float, hi: float, step: float
 
     Raises
     ------
+    TypeError
+        An end or the step that is not a real number.
     ValueError
-        A step that is not positive, hi <= lo, an end that is not finite, a grid above
-        checks.limit("points"), or as ``quasistatic``.
+        A step that is not finite and positive, hi <= lo, an end that is not finite, a
+        grid above checks.limit("points") (one of the whole range of doubles too), or as
+        ``quasistatic``.
     """
     lo, hi = checks.real("lo", lo), checks.real("hi", hi)
-    if not step > 0:
-        raise ValueError(f"step = {step!r}: must be > 0")
+    step = checks.real("step", step, 0.0, low_open=True)
     if not hi > lo:
         raise ValueError(f"hi = {hi!r}: must be > lo = {lo!r}")
-    n = math.floor((hi - lo) / step + 1e-9)
-    checks.within_limit(f"step = {step!r}", 2 * (n + 1), "points",
+    span = (hi - lo) / step                 # inf for -1e308 to 1e308
+    checks.within_limit(f"step = {step!r}", 2 * (span + 1), "points",
                         f"both passes of {parameter} from {lo:g} to {hi:g}")
+    n = math.floor(span + 1e-9)
     values = [round(lo + k * step, 12) for k in range(n + 1)]
     return quasistatic(params, parameter, values, **options), \
         quasistatic(params, parameter, values[::-1], **options)

@@ -74,9 +74,10 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     Raises
     ------
     TypeError
-        If ``params`` is not a Params, or exact_tracking is not a bool.
+        If ``params`` is not a Params, n is not an integer, or exact_tracking is not a
+        bool.
     ValueError
-        If z is not 4 finite numbers or n < 1.
+        If z is not 4 finite numbers, n < 1 or n above checks.limit("points").
     GaitError
         If the walker falls backward, lifts off or fails before the n-th impact, or a
         step lasts longer than LONGEST_STEP.
@@ -86,8 +87,7 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
     z = np.asarray(z, dtype=float)
     if z.shape != (4,) or not np.all(np.isfinite(z)):
         raise ValueError(f"z = {z!r}: must be 4 finite numbers (L_c, theta1_d, L_c_d, t)")
-    if int(n) < 1:
-        raise ValueError(f"n = {n!r}: must be >= 1")
+    n = impacts("n", n)
     mode = drive_mode(params, True, checks.flag("exact_tracking", exact_tracking))
     out = kernel.return_map(params.kernel_array(), mode, z, int(n), rtol, atol, LONGEST_STEP,
                             bool(jacobian))
@@ -97,6 +97,14 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in z)}): {reason} "
                         f"after {out.n_done} of {n} impacts")
     return (out.z, out.jacobian) if jacobian else out.z
+
+
+def impacts(name: str, value: int, what: str = "impacts") -> int:
+    """A count of a gait's impacts (or forcing periods): an integer >= 1, held to
+    checks.limit("points") before the return map integrates them."""
+    count = checks.integer(name, value, 1)
+    checks.within_limit(f"{name} = {count}", count, "points", what)
+    return count
 
 
 def volume_contraction(params: Params, n: int, m: int) -> float:
@@ -306,17 +314,17 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
 
     Raises
     ------
+    TypeError
+        If n or m is not an integer.
     ValueError
-        If f_c <= 0 for the tracking drive, or n or m < 1.
+        If f_c <= 0 for the tracking drive, or n or m < 1 or above checks.limit("points").
     GaitError
         If the return map fails or Newton does not converge, with the |F| history.
     """
     autonomous = params.drive in AUTONOMOUS
     if not autonomous and not params.f_c > 0:
         raise ValueError(f"f_c = {params.f_c!r}: must be > 0 for an entrained gait")
-    for name, v in (("n", n), ("m", m)):
-        if int(v) < 1:
-            raise ValueError(f"{name} = {v!r}: must be >= 1")
+    n, m = impacts("n", n), impacts("m", m, "forcing periods")
     z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
 
     def F(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -19,7 +19,8 @@ from ..core.schema import (
     POINT_FIELDS,
     RUN_FIELDS,
 )
-from ..core.simulate import Run, simulate
+from ..core.simulate import Run, simulate, step_records, unrecorded_walk
+from ..util import checks
 from .lyapunov import largest_exponent
 
 #: Kernel status of a run that recorded all its steps, as the store names it.
@@ -57,6 +58,15 @@ def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
     return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
                     t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol,
                     efficiency=True)
+
+
+def checked(t_transient: float, n_steps: int, rtol: float) -> tuple[float, int, float]:
+    """The settings of recorded_run as simulate() will hold them, checked before the first
+    run of a workflow: t_transient [s] finite, >= 0 and within checks.limit("seconds"),
+    n_steps an integer >= 1 with room within checks.limit("bytes"), rtol a tolerance."""
+    t_transient = checks.real("t_transient", t_transient, 0.0, unit="s")
+    unrecorded_walk(f"t_transient = {t_transient!r}", t_transient)
+    return t_transient, step_records("n_steps", n_steps), checks.tolerance("rtol", rtol)
 
 
 def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,

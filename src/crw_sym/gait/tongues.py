@@ -21,7 +21,14 @@ from ..util import checks
 from ..util.executors import run_batches
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
-from .continuation import MAX_POINTS, continue_gait, correct, progress_bar, tangent
+from .continuation import (
+    MAX_POINTS,
+    branch_size,
+    continue_gait,
+    correct,
+    progress_bar,
+    tangent,
+)
 from .orbits import Gait, GaitError, gait_residual, reduce_time
 from .recorded import outcome, run_point
 
@@ -212,6 +219,36 @@ class Tongue:
     labels: np.ndarray
 
 
+def checked(params: Params, second: str, bounds, f_c_range, grid):
+    """(f_c_range, bounds, grid) of ``tongue`` for a gait at ``params``, checked before any
+    work: ``second`` one of SECOND, each range two finite increasing ends that Params
+    accepts (f_c [Hz] and ``second``), ``bounds`` containing the value of ``second``, and
+    ``grid`` two sizes >= 1 whose product is within checks.limit("points").
+
+    Raises
+    ------
+    TypeError, ValueError
+        Naming the setting, its value and what is allowed.
+    """
+    if second not in SECOND:
+        raise ValueError(f"second = {second!r}: must be one of {SECOND}")
+    spans = []
+    for name, span, parameter in (("f_c_range", f_c_range, "f_c"), ("bounds", bounds, second)):
+        ends = checks.collected(name, span, "ends")
+        if len(ends) != 2:
+            raise ValueError(f"{name} = {span!r}: must be 2 ends, LO and HI")
+        lo, hi = (checks.real(name, v) for v in ends)
+        if not hi > lo:
+            raise ValueError(f"{name} = ({lo!r}, {hi!r}): must be increasing")
+        for value in (lo, hi):
+            params.with_value(parameter, value)             # refused out of its range
+        spans.append((lo, hi))
+    value = getattr(params, second)
+    if not spans[1][0] < value < spans[1][1]:
+        raise ValueError(f"bounds = {spans[1]!r}: must contain {second} = {value!r}")
+    return spans[0], spans[1], checks.sizes("grid", grid, 2, what="the brute-force grid")
+
+
 def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
            max_points: int = MAX_POINTS, progress: bool = True) -> Tongue:
     """`crw tongue`: continue ``gait`` in f_c to ``f_c_range[1]``, follow each of its folds
@@ -243,13 +280,10 @@ def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
     GaitError
         The branch has no fold.
     ValueError
-        ``bounds`` do not contain the gait's ``second``, a range that is not finite and
-        increasing, a grid above checks.limit("points"), or a bad setting.
+        As ``checked``, before any work.
     """
-    for name, (lo, hi) in (("f_c_range", f_c_range), ("bounds", bounds)):
-        if not checks.real(name, hi) > checks.real(name, lo):
-            raise ValueError(f"{name} = ({lo!r}, {hi!r}): must be increasing")
-    checks.within_limit("grid", grid[0] * grid[1], "points", "the brute-force grid")
+    f_c_range, bounds, grid = checked(gait.params, second, bounds, f_c_range, grid)
+    max_points = branch_size(max_points)
     with progress_bar(max_points, f"{gait.n}:{gait.m} gait in f_c", progress) as bar:
         branch = continue_gait(gait, "f_c", stop=f_c_range[1], max_points=max_points,
                                progress=bar)

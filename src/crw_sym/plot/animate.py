@@ -11,14 +11,19 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from PIL import Image
 
 from ..core.descriptors import step_length
+from ..core.kernel import SAMPLE_COLUMNS
 from ..core.params import Params
 from ..core.simulate import simulate
-from ..util.files import atomic_output
+from ..util import checks
+from ..util.files import atomic_output, published_together
 from .drawing import new_figure, save
 from .schematic import Walker, draw_slope, slope_direction
 
 #: The time step of the lambda2 trace [s].
 TRACE_DT = 2e-3
+
+#: The film's frame, width and height [in] (its pixels: these times the dpi).
+FILM_INCHES = (7, 5.6)
 
 
 @dataclass(frozen=True)
@@ -71,7 +76,7 @@ def frames(params, t_end, shown, *, fps=25, speed=1.0):
 
 def _figure(params, f, dpi):
     """The film's figure: the walker over the slope, and lambda2 against t below."""
-    fig = new_figure(7, 5.6)
+    fig = new_figure(*FILM_INCHES)
     fig.set_dpi(dpi)
     FigureCanvasAgg(fig)
     top, bottom = fig.subplots(2, 1, height_ratios=(3, 1))
@@ -185,10 +190,6 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     shown : float, optional
         Seconds of run shown, up to its end.
 
-    Raises
-    ------
-    ValueError
-        fps < 1, speed <= 0 or snapshots < 1.
     fps : int
         Frames per second of film.
     speed : float
@@ -205,22 +206,54 @@ def animate(params, t_end, out, *, stem="walker", shown=None, fps=25, speed=1.0,
     Returns
     -------
     list of Path
-        The files written.
+        The files written, moved into ``out`` as one unit (files.published_together:
+        never a new film beside an old strip).
+
+    Raises
+    ------
+    TypeError, ValueError
+        As ``checked``, before the run.
     """
-    if fps < 1 or speed <= 0 or snapshots < 1:
-        raise ValueError(f"fps = {fps!r}, speed = {speed!r}, snapshots = {snapshots!r}: "
-                         "need fps >= 1, speed > 0 and snapshots >= 1")
+    shown = checked(t_end, shown, fps, speed, dpi, snapshots)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    f = frames(params, t_end, t_end if shown is None else shown, fps=fps, speed=speed)
+    f = frames(params, t_end, shown, fps=fps, speed=speed)
     title = f"{stem}: $f_c$ = {params.f_c:g} Hz, $m_c$ = {params.m_c:g} kg: "
     drawn = render(params, f, dpi=dpi, title=title)
-    written = [film(drawn, out / f"{stem}.gif", fps=fps)]
-    if mp4:
-        written.append(film(drawn, out / f"{stem}.mp4", fps=fps))
-    strip(params, f, out / f"{stem}_strip.png", snapshots=snapshots, pdf=pdf, title=title)
-    written.append(out / f"{stem}_strip.png")
-    return written
+    names = [f"{stem}.gif", *[f"{stem}.mp4"] * mp4, f"{stem}_strip.png"]
+    with published_together(out) as stage:
+        for name in names[:-1]:
+            film(drawn, stage / name, fps=fps)
+        strip(params, f, stage / names[-1], snapshots=snapshots, pdf=pdf, title=title)
+    return [out / name for name in names]
+
+
+def checked(t_end, shown, fps, speed, dpi, snapshots):
+    """The seconds shown (default all of ``t_end``), the settings of ``animate`` checked
+    before the run: t_end [s] and shown finite and > 0, fps, dpi and snapshots integers
+    >= 1 (dpi >= 10), speed > 0, and the frames rendered (held in memory for every film
+    format) and the trace of lambda2 within checks.limit("bytes").
+
+    Raises
+    ------
+    TypeError, ValueError
+        Naming the setting, its value and what is allowed.
+    """
+    t_end = checks.real("t_end", t_end, 0.0, unit="s", low_open=True)
+    shown = t_end if shown is None else checks.real("shown", shown, 0.0, unit="s",
+                                                     low_open=True)
+    fps, dpi = checks.integer("fps", fps, 1), checks.integer("dpi", dpi, 10)
+    checks.integer("snapshots", snapshots, 1)
+    speed = checks.real("speed", speed, 0.0, low_open=True)
+    seconds = min(shown, t_end)
+    count = seconds * fps / speed + 1
+    width, height = (round(inches * dpi) for inches in FILM_INCHES)
+    checks.within_limit(f"speed = {speed!r}, fps = {fps}, dpi = {dpi}",
+                        count * width * height * 3, "bytes",
+                        f"{count:.4g} RGB frames of {width} x {height} pixels over "
+                        f"{seconds:g} s")
+    checks.within_limit(f"shown = {seconds:g} s", (seconds / TRACE_DT + 1) * 8 *
+                        len(SAMPLE_COLUMNS), "bytes", f"the trace of lambda2 every {TRACE_DT} s")
+    return shown
 
 
 def request(case=None, overrides=(), t_end=None, shown=None):

@@ -17,7 +17,7 @@ from ..core.descriptors import MID_STANCE, psi_field
 from ..core.params import PROTOTYPE
 from ..io.store import STORE_VERSION, Store
 from ..sweep.summary import mass_summary
-from ..util.files import atomic_output, check_output
+from ..util.files import check_output, published_together
 
 #: The procedures the document reads, with their varied parameter and its unit.
 PROCEDURES = {"A": ("f_c", "Hz"), "B": ("phi", "rad"), "P": ("f_c", "Hz")}
@@ -109,7 +109,8 @@ def _table(name, by_mass):
         others = "; ".join(f"{ratio(k)} at {_spans(v, unit)}"
                            for k, v in s["entrainment"].items() if k not in MAIN_LOCKS)
         cells = [f"{m_c:g}", str(s["n_runs"]),
-                 *([f"{s['natural_f_w']:.3f}"] if natural else []),
+                 *(["-" if s["natural_f_w"] is None else f"{s['natural_f_w']:.3f}"]
+                   if natural else []),
                  *(_spans(s["entrainment"].get(k, []), unit) for k in MAIN_LOCKS),
                  others or "none", _failures(s["failures"])]
         rows.append("| " + " | ".join(cells) + " |")
@@ -138,6 +139,13 @@ def _first(spans):
     return spans[0] if spans else None
 
 
+def _natural_text(natural, m_c):
+    """The natural f_w at ``m_c`` as a claim's model column: the unforced run's (f_c = 0),
+    or that the sweep has none (a grid that does not start at f_c = 0)."""
+    return (f"no run at f_c = 0 at m_c = {m_c:g} kg" if natural is None
+            else f"{natural:.3f} Hz at m_c = {m_c:g} kg")
+
+
 def claims(s):
     """The paper's checkable claims of Section 4 against the summaries ``s``."""
     A, B = s["A"], s["B"]
@@ -145,19 +153,19 @@ def claims(s):
     light, panel_c = min(A), 1.0 if 1.0 in A else sorted(A)[len(A) // 2]
     natural_c = A[panel_c]["natural_f_w"]
     out.append(Claim("4.2, Fig. 6 (c)", "it oscillates with its own natural frequency of "
-                     "around 1.87 [Hz]", f"{natural_c:.3f} Hz at m_c = {panel_c:g} kg",
-                     _verdict(round(natural_c, 2), 1.87, 0.01)))
+                     "around 1.87 [Hz]", _natural_text(natural_c, panel_c),
+                     _verdict(None if natural_c is None else round(natural_c, 2), 1.87,
+                              0.01)))
     onset = _first(A[panel_c]["entrainment"].get("1:1", []))
     out.append(Claim("4.2, Fig. 6 (c)", "As f_c becomes close to 1.75 [Hz], f_w shows a "
                      "periodic motion, whose value coincides with f_c",
                      f"1:1 first at f_c = {onset[0]:g} Hz" if onset else "no 1:1",
                      _verdict(onset[0] if onset else None, 1.75, 0.05)))
     naturals = [A[m]["natural_f_w"] for m in sorted(A)]
-    rising = all(b > a for a, b in zip(naturals, naturals[1:]))
+    rising = None not in naturals and all(b > a for a, b in zip(naturals, naturals[1:]))
     out.append(Claim("4.2, Fig. 6 (a)-(d)", "the natural frequency of the CRW is slightly "
                      "increased as the wobbling mass is increased",
-                     ", ".join(f"{f:.3f}" for f in naturals) + " Hz for m_c = "
-                     + ", ".join(f"{m:g}" for m in sorted(A)) + " kg",
+                     "; ".join(_natural_text(f, m) for f, m in zip(naturals, sorted(A))),
                      "reproduced" if rising else "differs"))
     broken = _first(A[light]["entrainment"].get("1:1", []))
     out.append(Claim("4.2, Fig. 7 (a)", f"for a small wobbling mass (m_c = {light:g} [kg]), "
@@ -441,13 +449,15 @@ def write_report(out, path, answers=None):
         check_output(target, inputs, name="report")
     stale = stale_stores(out)
     s = summaries(out)
-    if found is not None:
-        draw(found, Path(path).parent)
     text = marked_stale(document(s, found, figures), stale)
-    with atomic_output(path, name="report") as tmp:
-        Path(tmp).write_text(text)
-    with atomic_output(Path(path).with_suffix(".json"), name="report") as tmp:
-        Path(tmp).write_text(json.dumps(tables(s), indent=1) + "\n")
+    # The document, its tables and its figures as one unit: never a new document beside
+    # the old tables.
+    with published_together(Path(path).parent, name="--doc") as stage:
+        (stage / Path(path).name).write_text(text)
+        (stage / Path(path).with_suffix(".json").name).write_text(
+            json.dumps(tables(s), indent=1) + "\n")
+        if found is not None:
+            draw(found, stage)
     return Path(path)
 
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..core.params import PROTOTYPE, Params
+from ..core.simulate import step_records, unrecorded_walk
 from ..util import checks
 
 #: The four wobbling masses of Figs 6, 7, 9-11, panels (a)-(d) [kg]; see README.
@@ -54,13 +55,19 @@ class Procedure:
                                  f"values are rounded to {DECIMALS} decimals)")
         if not self.stop >= self.start:
             raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
-        checks.within_limit(f"step = {self.step!r}", self.size(), "points",
+        checks.within_limit(f"step = {self.step!r}",       # inf from -1e308 to 1e308
+                            (self.stop - self.start) / self.step + 1, "points",
                             f"procedure {self.name}'s grid of {self.varied} from "
                             f"{self.start:g} to {self.stop:g}")
         if not self.t_transient >= 0:
             raise ProcedureError(f"t_transient = {self.t_transient!r}: must be >= 0")
         if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
             raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
+        try:                                  # each run would refuse them: before the first
+            unrecorded_walk(f"t_transient = {self.t_transient!r}", self.t_transient)
+            step_records("n_steps", self.n_steps)
+        except ValueError as e:
+            raise ProcedureError(str(e)) from None
 
     def size(self) -> int:
         """The number of values of the grid of the varied parameter (checked against

@@ -3,12 +3,14 @@
 Each check raises ValueError (TypeError for a value of the wrong kind) naming the
 argument, its value and what is allowed, e.g. ``A_m = 1000000.0: must lie in
 [0, 1] m``. Requests whose size is known before anything is allocated (grids,
-records, dense output) are refused above a limit that the message states with
-the way to lift it.
+records, dense output, the seconds walked before anything is recorded) are refused
+above a limit that the message states with the way to lift it.
 """
+import itertools
 import math
 import numbers
 import os
+from collections.abc import Iterable, Sized
 
 import numpy as np
 
@@ -16,14 +18,28 @@ import numpy as np
 #: error estimate is rounding noise, and an adaptive step shrinks without end.
 MIN_TOL = 1e-14
 
-#: Limits on what one request may allocate, and the environment variables that lift them.
-LIMITS = {"bytes": ("CRW_MAX_BYTES", 2**31), "points": ("CRW_MAX_POINTS", 10**6)}
+#: Limits on what one request may allocate or walk, and the environment variables that
+#: lift them: the bytes of one allocation, the points of one grid (or impacts of one
+#: gait, items of one list), the seconds a run walks with nothing to show for them (a
+#: transient before the first record, which only a limit of time can end).
+LIMITS = {"bytes": ("CRW_MAX_BYTES", 2**31), "points": ("CRW_MAX_POINTS", 10**6),
+          "seconds": ("CRW_MAX_SECONDS", 10**5)}
 
 
 def limit(kind):
-    """The limit on ``kind`` ("bytes" of one allocation, "points" of one grid)."""
+    """The limit on ``kind`` ("bytes", "points" or "seconds": LIMITS), from its
+    environment variable where that is set to a whole number >= 1."""
     variable, default = LIMITS[kind]
-    return int(os.environ.get(variable, default))
+    text = os.environ.get(variable)
+    if text is None:
+        return default
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise ValueError(f"{variable} = {text!r}: must be an integer in [1, inf)")
+    return value
 
 
 def within_limit(name, size, kind, what):
@@ -32,6 +48,37 @@ def within_limit(name, size, kind, what):
     if size > limit(kind):
         raise ValueError(f"{name}: {what} would need {size:.4g} {kind}, above the limit of "
                          f"{limit(kind):.4g} {kind} (set {variable} to lift it)")
+
+
+def collected(name, values, what="items"):
+    """``values`` (any iterable) as a list, its size held to limit("points") before it is
+    read: a sized one by its length, one without (a generator) by reading no further
+    than one item past the limit."""
+    if (isinstance(values, (str, bytes)) or not isinstance(values, Iterable)
+            or np.ndim(values) == 0 and isinstance(values, np.ndarray)):
+        raise TypeError(f"{name} = {values!r}: must be an iterable of {what}")
+    if isinstance(values, Sized):
+        within_limit(name, len(values), "points", f"{len(values)} {what}")
+        return list(values)
+    most = limit("points")
+    taken = list(itertools.islice(values, most + 1))
+    if len(taken) > most:
+        raise ValueError(f"{name}: more than {most:.4g} {what}, above the limit of "
+                         f"{most:.4g} points (set {LIMITS['points'][0]} to lift it)")
+    return taken
+
+
+def sizes(name, value, count, low=1, what="the grid"):
+    """``value`` as ``count`` integer sizes >= ``low`` (``name[k]`` naming each), their
+    product held to limit("points")."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise TypeError(f"{name} = {value!r}: must be {count} sizes")
+    taken = list(itertools.islice(value, count + 1))
+    if len(taken) != count:
+        raise ValueError(f"{name} = {value!r}: must be {count} sizes")
+    checked = [integer(f"{name}[{k}]", v, low) for k, v in enumerate(taken)]
+    within_limit(f"{name} = {tuple(checked)!r}", math.prod(checked), "points", what)
+    return checked
 
 
 def _range_text(low, high, low_open=False, high_open=False, unit=""):

@@ -11,6 +11,8 @@ import os
 from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
 
+from . import checks
+
 
 def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size=None,
                 max_batch=16):
@@ -18,12 +20,21 @@ def run_batches(task, items, args=(), *, workers=None, executor=None, batch_size
 
     Batches hold ``batch_size`` items (default: enough for about eight batches per
     worker, at most ``max_batch``), so that scheduling costs little. Closing the
-    generator (an interruption) cancels what has not started.
+    generator (an interruption) cancels what has not started. ``workers`` and
+    ``batch_size`` (integers >= 1, or None) are checked at the call, before any batch.
+
+    Raises
+    ------
+    TypeError, ValueError
+        A ``workers`` or ``batch_size`` that is not an integer >= 1 (checks.integer).
     """
-    workers = os.cpu_count() if workers is None else int(workers)
-    if workers < 1:
-        raise ValueError(f"workers = {workers!r}: must be >= 1")
-    size = batch_size or max(1, min(max_batch, len(items) // (8 * workers)))
+    workers = (os.cpu_count() or 1) if workers is None else checks.integer("workers", workers, 1)
+    size = (max(1, min(max_batch, len(items) // (8 * workers))) if batch_size is None
+            else checks.integer("batch_size", batch_size, 1))
+    return _batches(task, items, args, executor, size, workers)
+
+
+def _batches(task, items, args, executor, size, workers):
     own = executor is None
     pool = ThreadPoolExecutor(max_workers=workers) if own else executor
     futures = [pool.submit(task, items[i:i + size], *args) for i in range(0, len(items), size)]

@@ -112,6 +112,26 @@ def check_writable(folder, name="output") -> None:
     os.unlink(probe)
 
 
+def check_makeable(folder, name="output") -> None:
+    """Refuse, before any work, a folder yet to be made that cannot be: its nearest
+    existing ancestor is a file, or a folder in which no folder can be made (a read-only
+    mount). A folder is made there and removed; ``folder`` itself is not made.
+
+    Raises
+    ------
+    OutputError
+        Naming ``folder`` and why.
+    """
+    ancestor = Path(folder).absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=f".probe.{os.getpid()}.", dir=ancestor))
+    except OSError as e:
+        raise OutputError(f"{name} = {str(folder)!r}: cannot be made "
+                          f"({e.strerror or e})") from None
+
+
 def unwritable(name, path, error):
     """The OutputError of a write to ``path`` that failed with the OSError ``error`` (a
     full disk's ENOSPC names no file: this names it)."""
