@@ -132,7 +132,8 @@ def test_a_damaged_store_is_refused_by_export_and_a_resumed_sweep(store, tmp_pat
     assert copy.read_bytes() == before
 
 
-@pytest.mark.parametrize("offset", [1024, 2048 + 100, 4096 + 8])
+@pytest.mark.parametrize("offset", [1024, 2048 + 100, 4096 + 8,
+                                    0, 16, 28, 96, 100, 8192 + 4, 3 * 4096 + 40, 10**9])
 def test_a_damaged_page_anywhere_is_one_line_in_every_reader(store, tmp_path, offset, capsys):
     """Export and report check in full, plot (which opens the stores often) quickly."""
     copy = tmp_path / "A.sqlite"
@@ -164,6 +165,8 @@ def altered(store, tmp_path, statement):
     ("ALTER TABLE steps RENAME COLUMN psi_vertical_1 TO psi_one", "psi_vertical_1"),
     ("UPDATE meta SET value = '[1, 2]' WHERE name = 'identity'", "varied"),
     ("UPDATE meta SET value = 'not json' WHERE name = 'identity'", "varied"),
+    # fourth round: JSON nested past Python's stack was a RecursionError, a traceback
+    (f"UPDATE meta SET value = '{'[' * 100000}' WHERE name = 'identity'", "varied"),
     ("DROP TABLE steps", "not a crw store"),
 ])
 def test_an_altered_store_is_not_a_crw_store(store, tmp_path, statement, words, capsys):
@@ -181,6 +184,7 @@ def test_an_altered_store_is_not_a_crw_store(store, tmp_path, statement, words, 
     ('{"fingerprint": "x", "tables": {"3": ["a"]}}', "not the answers"),
     ('{"fingerprint": ', "is not JSON"),
     ("\udcff", "is not JSON"),
+    ("[" * 100000, "is not JSON (maximum recursion depth"),       # fourth round: a traceback
 ])
 def test_foreign_answers_are_one_line_naming_the_file(store, tmp_path, text, words, capsys):
     answers = tmp_path / "q.json"
@@ -302,6 +306,17 @@ def test_a_value_altered_inside_a_store_is_refused_by_its_digest(store, tmp_path
     one_line(line, str(copy), "is altered: the run at m_c, f_c = (", "does not match")
 
 
+def test_a_saved_result_with_parameters_nested_past_the_stack_is_not_a_result(tmp_path):
+    """Fourth round of probes: a RecursionError from json, a traceback."""
+    from crw_sym import Params
+    path = results.save(tmp_path / "r.sqlite", "run", Params(), {"t": {"x": [1.0]}})
+    with sqlite3.connect(path) as db:
+        db.execute(f"UPDATE meta SET value = '{'[' * 100000}' WHERE name = 'params'")
+    db.close()
+    with pytest.raises(StoreError, match="is not a saved result|is altered"):
+        results.load(path)
+
+
 def test_a_value_altered_inside_a_saved_result_is_refused_by_its_digest(tmp_path):
     from crw_sym import Params
     path = results.save(tmp_path / "r.sqlite", "run", Params(), {"t": {"x": [1.0, 2.0]}})
@@ -359,6 +374,9 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
     (["animate", "--shown", "-1"], "--shown = -1.0: must lie in (0, inf) s"),
     (["animate", "--dpi", "100000"], "--dpi = 100000: must be an integer in [10, 1200]"),
     (["animate", "--snapshots", "100000000"], "--snapshots = 100000000: must be an integer"),
+    # the fourth round: an --out that cannot be made was refused by mkdir after the work
+    (["simulate", "--t-end", "1", "--out", "{file}/sub"], "cannot be made (Not a directory)"),
+    (["orbit", "--set", "f_c=3", "--out", "/proc/x"], "--out = '/proc/x': cannot be made"),
 ])
 def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tmp_path,
                                                                  capsys):

@@ -7,8 +7,21 @@ import itertools
 import numpy as np
 import pytest
 
-from crw_sym import Params, find_gait, optimize, simulate, simulate_many
+from crw_sym import (
+    Params,
+    continue_gait,
+    find_gait,
+    gait_efficiency,
+    gait_sensitivity,
+    optimize,
+    pareto,
+    read_sweep,
+    return_map,
+    simulate,
+    simulate_many,
+)
 from crw_sym.cli import main
+from crw_sym.design import startup
 from crw_sym.gait import basins, hysteresis, tongues
 
 
@@ -110,6 +123,63 @@ def gait_3hz():
     return find_gait(Params(f_c=3.0))
 
 
+V = {"f_c": (2.8, 3.2)}
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: find_gait(Params(f_c=3.0), tol=float("nan")), "tol = nan: must be finite"),
+    (lambda: find_gait(Params(f_c=3.0), tol=-1.0), r"tol = -1.0: must lie in \(0, inf\)"),
+    (lambda: find_gait(Params(f_c=3.0), tol="1"), "tol = '1': must be a real number"),
+    (lambda: find_gait(Params(f_c=3.0), max_iter=2.5), "max_iter = 2.5: must be an integer"),
+    (lambda: find_gait(Params(f_c=3.0), max_iter=-1), r"max_iter = -1: .*\[0, inf\)"),
+    (lambda: find_gait(Params(f_c=3.0), seed=[1.0, 2.0]), r"seed = \[1.0, 2.0\]: must be 4"),
+    (lambda: find_gait(Params(f_c=3.0), seed=np.zeros((2, 2))), r"seed = array\(\[\[0., 0.\], "),
+    (lambda: find_gait(Params(f_c=3.0), seed="abcd"), "seed = 'abcd': must be 4 finite"),
+    (lambda: find_gait({"f_c": 3.0}), "params must be a crw_sym.Params, got dict"),
+    (lambda: find_gait(Params(f_c=3.0), m=np.bool_(True)), "m = np.True_: must be an integer"),
+    (lambda: return_map(Params(f_c=3.0), gait_3hz().z, atol=float("nan")), "atol = nan"),
+    (lambda: return_map(Params(f_c=3.0), gait_3hz().z, rtol=0.0), r"rtol = 0.0: .*\[1e-14, 1\)"),
+    (lambda: return_map(Params(f_c=3.0), gait_3hz().z, jacobian="x"), "jacobian = 'x'"),
+    (lambda: continue_gait(Params(f_c=3.0), "f_c", stop=3.1), "gait must be a crw_sym.Gait"),
+    (lambda: continue_gait(gait_3hz(), "f_c", stop=3.1, h="0.01"), "h = '0.01': must be a real"),
+    (lambda: continue_gait(gait_3hz(), "f_c", stop=3.1, h_max=float("inf")), "h_max = inf"),
+    (lambda: continue_gait(gait_3hz(), "f_c", stop=3.1, tol=0.0), r"tol = 0.0: .*\(0, inf\)"),
+    (lambda: continue_gait(gait_3hz(), "f_c", stop=3.1, rtol=1e-300), "rtol = 1e-300"),
+    (lambda: continue_gait(gait_3hz(), "f_c", stop=3.1, progress=5), "progress must be a"),
+    (lambda: gait_efficiency(Params(f_c=3.0)), r"gait must be a crw_sym.Gait .*, got Params"),
+    (lambda: gait_sensitivity(None), r"gait must be a crw_sym.Gait .*, got NoneType"),
+    (lambda: gait_sensitivity(gait_3hz(), "f_c"), r"parameters = 'f_c': must be a sequence"),
+    (lambda: optimize("speed", V, starts=2.5), "starts = 2.5: must be an integer"),
+    (lambda: optimize("speed", V, constraints=[1]), "constraints must be a Constraints or"),
+    (lambda: optimize("speed", V, warm=5), "warm must be an Optimum or None, got int"),
+    (lambda: optimize("speed", V, progress="x"), "progress must be True, False or a"),
+    (lambda: optimize("speed", {"f_c": (2.0,)}), r"vary\['f_c'\] = \(2.0,\): must be 2 ends"),
+    (lambda: optimize("speed", {"f_c": 3.0}), r"vary\['f_c'\] = 3.0: must be an iterable"),
+    (lambda: pareto(V, speeds=(0.1 * k for k in range(10**9))), "speeds: more than"),
+    (lambda: pareto(V, speeds=np.broadcast_to(0.3, (10**9,))),
+     "speeds: 1000000000 speeds would need"),
+    (lambda: pareto(V, speeds=[]), r"speeds = \[\]: must name at least one speed"),
+    (lambda: pareto(V, constraints={"speed_min": 0.1}), "speed_min = 0.1: the front bounds"),
+    (lambda: startup(gait_3hz()), "optimum must be an Optimum .*, got Gait"),
+    (lambda: simulate(Params(f_c=3.0), 1.0, x0=(v for v in [0.0] * 4)), "x0 = <generator"),
+    (lambda: simulate(Params(f_c=3.0), 1.0, x0=[1j, 0, 0, 0]), r"x0 = \[1j, 0, 0, 0\]: must"),
+    (lambda: simulate_many(5, 1.0), "params_list = 5: must be an iterable"),
+    (lambda: hysteresis.quasistatic(None, "f_c", [3.0]), "params must be a crw_sym.Params"),
+    (lambda: tongues.tongue(Params(f_c=3.0), "phi", (0.06, 0.08)), "gait must be a crw_sym"),
+    (lambda: read_sweep("/nonexistent.sqlite", as_frame="x"), "as_frame = 'x'"),
+])
+def test_every_top_level_function_refuses_odd_values_by_name(call, words):
+    """Fourth round of probes: each was an AttributeError or IndexError from inside, a
+    message that did not name the argument (``'<' not supported``), a NaN tolerance
+    taken, a multi-line message, or (pareto with a speed limit) minutes of work."""
+    import time
+    start = time.perf_counter()
+    with pytest.raises((ValueError, TypeError), match=words) as e:
+        call()
+    assert "\n" not in str(e.value)
+    assert time.perf_counter() - start < 2.0
+
+
 @pytest.mark.parametrize("t_end", [float("inf"), float("nan"), True, "1"])
 def test_t_end_must_be_a_finite_number(t_end):
     with pytest.raises((ValueError, TypeError), match="t_end"):
@@ -179,6 +249,14 @@ def test_numpy_scalars_are_numbers():
      ["bounds = (0.2, 0.3): must contain phi = 0.07"]),
     (["animate", "--speed", "1e-9"], ["speed = 1e-09", "RGB frames", "CRW_MAX_BYTES"]),
     (["animate", "--t-end", "100", "--dpi", "1200"], ["dpi = 1200", "CRW_MAX_BYTES"]),
+    # the fourth round: minutes of work, or a refusal that named the API's argument
+    (["pareto", "--vary", "f_c=2:3", "--speed-min", "0.1"],
+     ["speed_min = 0.1: the front bounds the speed itself"]),
+    (["optimize", "--vary", "f_c=2:3", "--gait", "1:1000000000"],
+     ["gait m = 1000000000: forcing periods", "CRW_MAX_POINTS"]),
+    (["orbit", "--set", "f_c=3", "--m", "1000001"], ["--m = 1000001", "CRW_MAX_POINTS"]),
+    (["plot"], ["--out = ", "no such folder"]),
+    (["animate", "--t-end", "1e308", "--speed", "1e308"], ["inf RGB frames", "CRW_MAX_BYTES"]),
 ])
 def test_a_bad_option_is_refused_by_name_before_any_work(argv, words, capsys, tmp_path):
     out = tmp_path / "out"
@@ -186,6 +264,35 @@ def test_a_bad_option_is_refused_by_name_before_any_work(argv, words, capsys, tm
     refused(argv, capsys, f"crw {argv[0]}: ", *words)
     assert len(cli(argv, capsys)[1]) == 1                 # no progress line before it
     assert not out.exists()                               # nor any file
+
+
+@pytest.mark.parametrize("variable, value, argv, words", [
+    ("CRW_MAX_POINTS", "abc", ["basin", "--grid", "2", "2"],
+     ["CRW_MAX_POINTS = 'abc': must be an integer in [1, inf)"]),
+    ("CRW_MAX_BYTES", "-5", ["simulate", "--t-end", "1"], ["CRW_MAX_BYTES = '-5'"]),
+    ("CRW_MAX_SECONDS", "inf", ["simulate", "--t-end", "1"], ["CRW_MAX_SECONDS = 'inf'"]),
+    ("CRW_MAX_SECONDS", "10", ["basin", "--grid", "1", "1", "--transient", "20"],
+     ["--transient = 20.0", "limit of 10 seconds"]),
+    ("CRW_MAX_POINTS", "100", ["sweep", "--procedures", "A"],
+     ["procedure A's grid", "101 points", "limit of 100 points"]),
+])
+def test_a_limit_s_variable_is_refused_by_name_and_read_when_it_is_used(variable, value, argv,
+                                                                       words, capsys,
+                                                                       monkeypatch, tmp_path):
+    """Fourth round of probes: a value int() could not read was a traceback, and the
+    procedures, made at import, were held to the limits then (a CRW_MAX_SECONDS below
+    procedure A's 100 s, or a CRW_MAX_POINTS below its 101 points, broke `import`)."""
+    monkeypatch.setenv(variable, value)
+    refused([*argv, "--out", str(tmp_path / "out")], capsys, f"crw {argv[0]}: ", *words)
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_package_imports_under_any_limit():
+    import os
+    import subprocess
+    import sys
+    env = dict(os.environ, CRW_MAX_SECONDS="10", CRW_MAX_POINTS="50")
+    subprocess.run([sys.executable, "-c", "import crw_sym.cli"], env=env, check=True)
 
 
 def test_a_bad_value_in_a_usage_error_is_status_2(capsys):

@@ -142,8 +142,10 @@ def test_the_1_to_2_gait_period_doubles_near_3_Hz_and_the_branch_switches():
 
 
 def test_bad_continuation_settings_are_refused(gait_3hz):
-    with pytest.raises(ValueError, match=r"h = 0.0: must satisfy 0 < h_min"):
+    with pytest.raises(ValueError, match=r"h = 0.0: must lie in \(0, inf\)"):
         continue_gait(gait_3hz, "f_c", stop=4.0, h=0.0)
+    with pytest.raises(ValueError, match=r"h = 0.1: must satisfy 0 < h_min = 1e-06 <= h <="):
+        continue_gait(gait_3hz, "f_c", stop=4.0, h=0.1)
     with pytest.raises(ValueError, match=r"parameter = 'L': must be one of"):
         continue_gait(gait_3hz, "L", stop=0.2)
     with pytest.raises(ValueError, match=r"n = 0: must be an integer in \[1, inf\)"):

@@ -121,9 +121,9 @@ def test_the_workflows_refuse_what_would_hang_before_any_work(monkeypatch):
     with pytest.raises(ValueError, match="theta1_d = inf: must be finite"):
         basin_over(Params(f_c=1.9), (3.0, float("inf")), (2, 2), progress=False)
     monkeypatch.setenv("CRW_MAX_POINTS", "100")
-    with pytest.raises(ValueError, match="grid: the grid of starts would need 110 points"):
+    with pytest.raises(ValueError, match=r"grid = \(10, 11\): the grid of starts would need 110 "):
         basin_over(Params(f_c=1.9), grid=(10, 11), progress=False)
-    with pytest.raises(ValueError, match="grid: the brute-force grid would need 400 points"):
+    with pytest.raises(ValueError, match=r"grid = \(20, 20\): the brute-force grid would need 400"):
         tongue(g, "phi", (0.06, 0.08), grid=(20, 20), progress=False)
     with pytest.raises(ValueError, match="step = 0.01: both passes of f_c from 3 to 4 would "
                                          "need 202 points"):

@@ -111,7 +111,10 @@ def cmd_export(args):
 def cmd_plot(args):
     from ..plot.paper import draw_everything
     stores = [f"{name}.sqlite" for name in procedures.PROCEDURES]
-    if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
+    if not args.out.is_dir():
+        raise FileNotFoundError(f"--out = {str(args.out)!r}: no such folder; run `crw sweep "
+                                "--out` first")
+    if not any((args.out / name).is_file() for name in stores):
         raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
                                 f"({', '.join(stores)}); run `crw sweep --out` first")
     drawn = draw_everything(args.out, args.pdf, psi=args.psi)

@@ -119,7 +119,7 @@ def _parser():
         "(procedures A, B and the prototype P), their stores, CSV and figures."))
     ap.add_argument("--version", action="version", version=f"crw {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
-    a = procedures.procedure("A")
+    a = procedures.PROCEDURES["A"]
     masses = "; ".join(f"{', '.join(map(str, m))} for {n}"
                        for n, m in procedures.DEFAULT_MASSES.items())
 

@@ -117,10 +117,7 @@ def _start(params: Params, x0: ArrayLike, t0: float, mode: str) -> np.ndarray:
     range [phi - alpha, phi + alpha) (the stance leg between two impacts, Eq 21), the
     wobbling mass inside its rail (|L_c| < L_rail / 2), and the rear tip on the ground,
     lambda2 >= 0 (Section 2.1)."""
-    start = np.asarray(x0, dtype=float)
-    if start.shape != (4,) or not np.all(np.isfinite(start)):
-        raise ValueError(f"x0 = {x0!r}: must be 4 finite numbers "
-                         "(theta1, L_c, theta1_d, L_c_d)")
+    start = checks.state("x0", x0, "theta1, L_c, theta1_d, L_c_d")
     checks.real("x0[0] (theta1)", start[0], params.phi - params.alpha,
                 params.phi + params.alpha, unit="rad", high_open=True)
     if params.L_rail < np.inf:
@@ -267,8 +264,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
         or lambda2 < 0, or
         t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
     """
-    if not isinstance(params, Params):
-        raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
+    checks.instance("params", params, Params, "a crw_sym.Params")
     t0 = checks.real("t0", t0, unit="s")
     t_end = checks.real("t_end", t_end, t0, unit="s", low_open=True)
     rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)

@@ -189,7 +189,7 @@ def load_answers(path) -> dict:
         found = json.loads(Path(path).read_text())
     except OSError as e:
         raise ValueError(f"{name}: cannot be read ({e.strerror})") from None
-    except ValueError as e:     # bad JSON, or bytes that are not text
+    except (ValueError, RecursionError) as e:   # bad JSON, bytes not text, nested too deep
         raise ValueError(f"{name}: is not JSON ({str(e)[:60]})") from None
     tables = found.get("tables") if isinstance(found, dict) else None
     try:

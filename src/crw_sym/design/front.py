@@ -6,6 +6,7 @@ each speed v_i of an increasing grid, the least cost subject to speed >= v_i, st
 from the optimum of v_(i-1) (warm start along the front) and from the best feasible grid
 point. A speed no gait reaches under the constraints is left out of the front.
 """
+import numbers
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -72,21 +73,26 @@ def pareto(vary: Mapping[str, tuple[float, float]], *, speeds: int | Sequence[fl
     Raises
     ------
     ValueError
-        As design.optimize, or ``speeds`` < 2, or more speeds than
-        checks.limit("points").
+        As design.optimize, or ``speeds`` < 2, no speed, more speeds than
+        checks.limit("points"), or a limit on the speed in ``constraints``.
     NoFeasibleDesign
         No gait meets the constraints anywhere.
     """
     cost = problem("cost_of_transport", vary, constraints, gait,
                    Params() if base is None else base)
+    if cost.constraints.speed_min:
+        raise ValueError(f"constraints: speed_min = {cost.constraints.speed_min!r}: the "
+                         "front bounds the speed itself; leave it out")
     # Sized and checked before the first grid point, as every argument.
-    if isinstance(speeds, Sequence) and not isinstance(speeds, str):
-        n_speeds = len(speeds)
-        for k, v in enumerate(speeds[:checks.limit("points")]):
-            checks.real(f"speeds[{k}]", v, 0.0, unit=unit("speed"))
-    else:
+    if isinstance(speeds, numbers.Number) or isinstance(speeds, str):
         n_speeds = checks.integer("speeds", speeds, 2)
-    checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
+        checks.within_limit(f"speeds = {n_speeds}", n_speeds, "points", "the front")
+    else:
+        speeds = [checks.real(f"speeds[{k}]", v, 0.0, unit=unit("speed")) for k, v in
+                  enumerate(checks.collected("speeds", speeds, "speeds"))]
+        if not speeds:
+            raise ValueError("speeds = []: must name at least one speed [m/s]")
+        n_speeds = len(speeds)
     bar: bool | Progress = progress
     if progress is True:            # one bar: the grid, both ends, each speed's two starts
         levels_n = n_speeds         # and its warm one, each optimum's finish

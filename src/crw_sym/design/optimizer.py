@@ -21,6 +21,7 @@ import numpy as np
 from ..core.efficiency import Efficiency
 from ..core.params import Params
 from ..gait.orbits import Gait, GaitError
+from ..util import checks
 from ..util.executors import run_batches
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
@@ -219,6 +220,9 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
         No point of the search meets the constraints (with the closest one).
     """
     prob = problem(objective, vary, constraints, gait, Params() if base is None else base)
+    starts = checks.integer("starts", starts, 1)
+    checks.instance("warm", warm, (Optimum, type(None)), "an Optimum or None")
+    checks.instance("progress", progress, (bool, np.bool_, Progress), "True, False or a Progress")
     bar: bool | Progress = progress
     if progress is True:            # one bar: the grid's gaits, the local searches, the end
         points = 0 if isinstance(grid, Grid) else int(np.prod([len(a) for a in axes_of(
@@ -251,8 +255,7 @@ def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:
 def starting_points(prob: Problem, found: Grid, starts: int = STARTS) -> list[Point]:
     """The best ``starts`` feasible points by objective (ties by grid order), or, when
     none is feasible, the ``starts`` closest to feasibility."""
-    if int(starts) < 1:
-        raise ValueError(f"starts = {starts!r}: must be >= 1")
+    starts = checks.integer("starts", starts, 1)
     points = [q for q in found.points if q.gait is not None]
     feasible = [q for q in points if prob.feasible(q)]
     if feasible:

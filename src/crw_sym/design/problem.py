@@ -122,6 +122,7 @@ def constraints_from(value: "Constraints | Mapping[str, float] | None") -> Const
     """``value`` as Constraints: a Constraints, a dict of its fields, or None."""
     if value is None or isinstance(value, Constraints):
         return value or Constraints()
+    checks.instance("constraints", value, Mapping, "a Constraints or a mapping of limits")
     allowed = [f.name for f in fields(Constraints)]
     for name in value:
         if name not in allowed:
@@ -271,8 +272,7 @@ def problem(objective: str, vary: Mapping[str, tuple[float, float]],
     if objective not in OBJECTIVES:
         raise ValueError(f"objective = {objective!r}: unknown; must be one of "
                          f"{', '.join(OBJECTIVES)}")
-    if not isinstance(base, Params):
-        raise TypeError(f"base must be a crw_sym.Params, got {type(base).__name__}")
+    checks.instance("base", base, Params, "a crw_sym.Params")
     if not isinstance(vary, Mapping):
         raise TypeError(f"vary = {vary!r}: must be a mapping of parameter names to "
                         "(low, high)")

@@ -18,6 +18,7 @@ import numpy as np
 from ..core.params import Params
 from ..core.simulate import Run, simulate
 from ..gait.orbits import GaitError, find_gait
+from ..util import checks
 from ..util.reprs import brief_repr
 from . import reach
 
@@ -99,9 +100,13 @@ def startup(optimum) -> Startup:
     NoStartup
         If no grid point of its search with a gait settles from Eq (27) and ramps to the
         optimum on one branch.
+    TypeError
+        If ``optimum`` is not an Optimum.
     ValueError
         If the optimum is of an autonomous gait (no forcing to ramp).
     """
+    from .optimizer import Optimum
+    checks.instance("optimum", optimum, Optimum, "an Optimum (design.optimize's)")
     prob = optimum.problem
     if prob.autonomous:
         raise ValueError("startup: an autonomous gait has no forcing to ramp; start it "

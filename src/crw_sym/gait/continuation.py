@@ -242,14 +242,22 @@ def continue_gait(gait: Gait, parameter: str, *, stop: float, h: float = 0.01,
 
     Raises
     ------
+    TypeError
+        A gait that is not a Gait, a setting of the wrong kind.
     ValueError
-        A parameter not in CONTINUABLE, bad step settings, or a stop that is not finite.
+        A parameter not in CONTINUABLE, bad step settings (each finite and > 0, h_min <= h
+        <= h_max), a tolerance out of range, or a stop that is not finite.
     """
-    if not 0 < h_min <= h <= h_max:
+    checks.instance("gait", gait, Gait, "a crw_sym.Gait (find_gait's)")
+    h, h_min, h_max = (checks.real(name, v, 0.0, low_open=True)
+                       for name, v in (("h", h), ("h_min", h_min), ("h_max", h_max)))
+    if not h_min <= h <= h_max:
         raise ValueError(f"h = {h!r}: must satisfy 0 < h_min = {h_min!r} <= h <= "
                          f"h_max = {h_max!r}")
     max_points = branch_size(max_points)
     checks.real("stop", stop)
+    tol, rtol = checks.real("tol", tol, 0.0, low_open=True), checks.tolerance("rtol", rtol)
+    checks.instance("progress", progress, (Progress, type(None)), "a Progress or None")
     system = _System(gait.params, parameter, gait.n, gait.m, rtol)
     lam0 = getattr(gait.params, parameter)
     direction = np.sign(stop - lam0) or 1.0
@@ -429,6 +437,7 @@ def continue_with_doublings(gait: Gait, parameter: str, *, stop: float,
         A parameter not in CONTINUABLE, bad continuation settings, a stop that is not
         finite or a depth < 0.
     """
+    checks.instance("gait", gait, Gait, "a crw_sym.Gait (find_gait's)")
     checks.integer("depth", depth, 0)
     checks.real("stop", stop)
     max_points = branch_size(max_points)

@@ -2,6 +2,7 @@
 run from its z on the path it was found on."""
 from ..core.efficiency import Efficiency, steps_efficiency
 from ..core.simulate import simulate
+from ..util import checks
 from .orbits import Gait
 
 
@@ -24,6 +25,7 @@ def gait_efficiency(gait: Gait) -> Efficiency:
     ValueError
         If the gait's n steps are not all made within 1.5 periods.
     """
+    checks.instance("gait", gait, Gait, "a crw_sym.Gait (find_gait's)")
     x0, t0 = gait.params.state_after_impact(gait.z)
     run = simulate(gait.params, t0 + 1.5 * gait.period, x0=x0, t0=t0, rtol=1e-12, atol=1e-12,
                    max_steps=gait.n, exact_tracking=gait.exact_tracking, efficiency=True)

@@ -8,7 +8,7 @@ two attractors coexist: the gait is kept past the point where a start from Eq (2
 loses it, up to its fold. A run that fails restarts the next value from Eq (27).
 """
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -79,8 +79,10 @@ def quasistatic(params: Params, parameter: str, values, *, t_transient: float = 
     if parameter not in SWEPT:
         raise ValueError(f"parameter = {parameter!r}: must be one of {SWEPT}")
     t_transient, n_steps, rtol = checked(t_transient, n_steps, rtol)
-    values = [checks.real(parameter, v) for v in checks.collected("values", values, "values")]
-    points = [replace(params, **{parameter: v}) for v in values]    # each refused by Params
+    checks.instance("params", params, Params, "a crw_sym.Params")
+    points = [params.with_value(parameter, v)                      # each refused by Params
+              for v in checks.collected("values", values, "values")]
+    values = [getattr(p, parameter) for p in points]
     labels: list[str] = []
     f_w, run, prev = [], None, None
     for p in points:

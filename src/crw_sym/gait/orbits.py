@@ -30,6 +30,10 @@ from ..util.reprs import brief_repr
 LONGEST_STEP = 10.0
 
 
+#: The return map's coordinates, for messages.
+Z = "L_c, theta1_d, L_c_d, t"
+
+
 class GaitError(RuntimeError):
     """The return map could not be evaluated, or Newton's method did not converge."""
 
@@ -82,19 +86,17 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         If the walker falls backward, lifts off or fails before the n-th impact, or a
         step lasts longer than LONGEST_STEP.
     """
-    if not isinstance(params, Params):
-        raise TypeError(f"params must be a crw_sym.Params, got {type(params).__name__}")
-    z = np.asarray(z, dtype=float)
-    if z.shape != (4,) or not np.all(np.isfinite(z)):
-        raise ValueError(f"z = {z!r}: must be 4 finite numbers (L_c, theta1_d, L_c_d, t)")
+    checks.instance("params", params, Params, "a crw_sym.Params")
+    start = checks.state("z", z, Z)
     n = impacts("n", n)
+    rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
     mode = drive_mode(params, True, checks.flag("exact_tracking", exact_tracking))
-    out = kernel.return_map(params.kernel_array(), mode, z, int(n), rtol, atol, LONGEST_STEP,
-                            bool(jacobian))
+    out = kernel.return_map(params.kernel_array(), mode, start, n, rtol, atol, LONGEST_STEP,
+                            checks.flag("jacobian", jacobian))
     if out.status != "walking":
         reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
                   else out.status)
-        raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in z)}): {reason} "
+        raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in start)}): {reason} "
                         f"after {out.n_done} of {n} impacts")
     return (out.z, out.jacobian) if jacobian else out.z
 
@@ -315,17 +317,25 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
     Raises
     ------
     TypeError
-        If n or m is not an integer.
+        If params is not a Params, n, m or max_iter is not an integer, tol not a real
+        number or exact_tracking not a bool.
     ValueError
-        If f_c <= 0 for the tracking drive, or n or m < 1 or above checks.limit("points").
+        If f_c <= 0 for the tracking drive, n, m or max_iter < 1 (max_iter < 0) or above
+        checks.limit("points"), tol not finite and > 0, or seed not 4 finite numbers.
     GaitError
         If the return map fails or Newton does not converge, with the |F| history.
     """
+    checks.instance("params", params, Params, "a crw_sym.Params")
     autonomous = params.drive in AUTONOMOUS
     if not autonomous and not params.f_c > 0:
         raise ValueError(f"f_c = {params.f_c!r}: must be > 0 for an entrained gait")
     n, m = impacts("n", n), impacts("m", m, "forcing periods")
-    z = reduce_time(params, seed_from_simulation(params) if seed is None else seed)
+    tol = checks.real("tol", tol, 0.0, low_open=True)
+    max_iter = checks.integer("max_iter", max_iter, 0)
+    checks.within_limit(f"max_iter = {max_iter}", max_iter, "points", "Newton's iterations")
+    exact_tracking = checks.flag("exact_tracking", exact_tracking)
+    z = reduce_time(params, seed_from_simulation(params) if seed is None
+                    else checks.state("seed", seed, Z))
 
     def F(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if autonomous:

@@ -38,6 +38,7 @@ from ..core import kernel, quantities
 from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
+from ..util import checks
 from ..util.reprs import brief_repr
 from .orbits import LONGEST_STEP, Gait, autonomous_residual, gait_residual
 
@@ -311,14 +312,21 @@ def gait_sensitivity(gait: Gait, parameters: tuple[str, ...] | list[str] | None 
 
     Raises
     ------
+    TypeError
+        If ``gait`` is not a Gait or ``parameters`` is one str.
     ValueError
         If a name of ``parameters`` is not one of PARAMETERS.
     RuntimeError
         If the sensitivity run does not complete the gait's n steps.
     """
+    checks.instance("gait", gait, Gait, "a crw_sym.Gait (find_gait's)")
+    if isinstance(parameters, str):
+        raise TypeError(f"parameters = {parameters!r}: must be a sequence of names, "
+                        f"e.g. ({parameters!r},)")
     params, n = gait.params, gait.n
     drive = params.drive
-    names = DRIVE_PARAMETERS[drive] if parameters is None else tuple(parameters)
+    names = (DRIVE_PARAMETERS[drive] if parameters is None else
+             tuple(checks.collected("parameters", parameters, "names")))
     unknown = [name for name in names if name not in PARAMETERS]
     if unknown:
         raise ValueError(f"parameters {unknown}: not continuous parameters of the dynamics; "

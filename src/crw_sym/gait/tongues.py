@@ -282,6 +282,7 @@ def tongue(gait: Gait, second: str, bounds, *, f_c_range=F_C_RANGE, grid=GRID,
     ValueError
         As ``checked``, before any work.
     """
+    checks.instance("gait", gait, Gait, "a crw_sym.Gait (find_gait's)")
     f_c_range, bounds, grid = checked(gait.params, second, bounds, f_c_range, grid)
     max_points = branch_size(max_points)
     with progress_bar(max_points, f"{gait.n}:{gait.m} gait in f_c", progress) as bar:

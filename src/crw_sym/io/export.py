@@ -132,7 +132,7 @@ def current_rows(store, path) -> int | None:
     try:
         sidecar = json.loads(sidecar_path(path).read_text())
         unchanged = sidecar["csv_sha256"] == _sha256(path.read_bytes())
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError, RecursionError):   # a sidecar not ours
         return None
     return sidecar["rows"] if unchanged and sidecar.get("source") == _source(store) else None
 

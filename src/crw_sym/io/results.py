@@ -204,7 +204,7 @@ def load(path, verify: str = "quick") -> Saved:
                              for k, (name, kind) in enumerate(types)}
         return Saved(meta["kind"], meta["code_version"], Params(**json.loads(meta["params"])),
                      json.loads(meta["settings"]), tables)
-    except (sqlite3.Error, KeyError, TypeError, ValueError) as e:
+    except (sqlite3.Error, KeyError, TypeError, ValueError, RecursionError) as e:
         raise StoreError(f"result = {str(path)!r}: is not a saved result "
                          f"({str(e)[:80]})") from None
     finally:

@@ -255,7 +255,7 @@ class Store:
                              f"{sorted(tables)[:6]}){advice}")
         try:
             identity = json.loads(meta["identity"])
-        except ValueError:
+        except (ValueError, RecursionError):        # not JSON, or nested past the stack
             identity = None
         varied = identity.get("varied") if isinstance(identity, dict) else None
         columns = {r[1] for r in self._db.execute("PRAGMA table_info(runs)")} | {

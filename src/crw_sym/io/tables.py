@@ -8,6 +8,7 @@ missing: float64 with NaN in the array, pandas' nullable Int64 in the DataFrame.
 import numpy as np
 
 from ..core import quantities
+from ..util import checks
 from .export import table
 
 #: Integer columns that a run failed during the transient leaves empty.
@@ -45,7 +46,7 @@ def read_sweep(path, as_frame: bool = True):
     ImportError
         ``as_frame`` without pandas installed.
     """
-    if as_frame:
+    if checks.flag("as_frame", as_frame):
         try:
             import pandas
         except ImportError:

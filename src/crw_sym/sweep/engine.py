@@ -125,11 +125,11 @@ def run_sweep(procedure: Procedure, path, *, masses: Sequence[float],
     Raises
     ------
     ProcedureError
-        A grid that cannot be run.
+        A grid that cannot be run, or above a limit (Procedure.within_limits).
     StoreError
         The store belongs to another sweep or code version, or cannot be written.
     """
-    points = procedure.points(masses, base)
+    points = procedure.within_limits().points(masses, base)
     with open_store(path, procedure, base, on_wait=lambda: _waiting(path)) as store:
         done = store.done()
         todo = [(p.m_c, getattr(p, procedure.varied), asdict(p)) for p in points

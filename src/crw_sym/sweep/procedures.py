@@ -55,19 +55,32 @@ class Procedure:
                                  f"values are rounded to {DECIMALS} decimals)")
         if not self.stop >= self.start:
             raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
-        checks.within_limit(f"step = {self.step!r}",       # inf from -1e308 to 1e308
-                            (self.stop - self.start) / self.step + 1, "points",
-                            f"procedure {self.name}'s grid of {self.varied} from "
-                            f"{self.start:g} to {self.stop:g}")
         if not self.t_transient >= 0:
             raise ProcedureError(f"t_transient = {self.t_transient!r}: must be >= 0")
         if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
             raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
-        try:                                  # each run would refuse them: before the first
+
+    def within_limits(self) -> "Procedure":
+        """This procedure, its grid held to checks.limit("points"), its transient to
+        checks.limit("seconds") and its records to checks.limit("bytes") (the limits of
+        the environment now, not at import: PROCEDURES are made then); each run would
+        refuse them, so this comes before the first.
+
+        Raises
+        ------
+        ProcedureError
+            Naming the field, its value and the limit.
+        """
+        try:
+            checks.within_limit(f"step = {self.step!r}",       # inf from -1e308 to 1e308
+                                (self.stop - self.start) / self.step + 1, "points",
+                                f"procedure {self.name}'s grid of {self.varied} from "
+                                f"{self.start:g} to {self.stop:g}")
             unrecorded_walk(f"t_transient = {self.t_transient!r}", self.t_transient)
             step_records("n_steps", self.n_steps)
         except ValueError as e:
             raise ProcedureError(str(e)) from None
+        return self
 
     def size(self) -> int:
         """The number of values of the grid of the varied parameter (checked against
@@ -132,11 +145,12 @@ def procedure(name: str, **overrides) -> Procedure:
     Raises
     ------
     ProcedureError
-        An unknown name or a field that cannot be run.
+        An unknown name, a field that cannot be run, or a grid, transient or record above
+        its limit (Procedure.within_limits).
     """
     if name not in PROCEDURES:
         raise ProcedureError(f"procedure = {name!r}: must be one of {sorted(PROCEDURES)}")
-    return replace(PROCEDURES[name], **overrides)
+    return replace(PROCEDURES[name], **overrides).within_limits()
 
 
 def configure(name: str, settings=(), masses=None, **grid) -> tuple[Procedure, Params, tuple]:

@@ -34,12 +34,12 @@ def limit(kind):
     if text is None:
         return default
     try:
-        value = int(text)
+        value = float(text)                    # "1e6" too
     except ValueError:
-        value = 0
-    if value < 1:
+        value = math.nan
+    if not (value >= 1 and value.is_integer()):
         raise ValueError(f"{variable} = {text!r}: must be an integer in [1, inf)")
-    return value
+    return int(value)
 
 
 def within_limit(name, size, kind, what):
@@ -116,6 +116,29 @@ def integer(name, value, low, high=math.inf):
         raise ValueError(f"{name} = {value!r}: must be an integer in "
                          f"{_range_text(low, high, high_open=high == math.inf)}")
     return v
+
+
+def state(name, value, names):
+    """``value`` as a state of 4 finite numbers (their ``names``, for the message), a
+    float array; anything else (a generator, text, complex numbers, another shape)
+    refused naming it."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        array = None
+    if array is None or array.shape != (4,) or not np.all(np.isfinite(array)):
+        text = " ".join(repr(value).split())            # a numpy array's repr on one line
+        text = text if len(text) <= 80 else text[:76] + " ..."
+        raise ValueError(f"{name} = {text}: must be 4 finite numbers ({names})")
+    return array
+
+
+def instance(name, value, kind, what):
+    """``value`` where it is a ``kind`` (a class or a tuple of them), else a TypeError
+    saying ``what`` it must be: ``params must be a crw_sym.Params, got dict``."""
+    if not isinstance(value, kind):
+        raise TypeError(f"{name} must be {what}, got {type(value).__name__}")
+    return value
 
 
 def flag(name, value):
