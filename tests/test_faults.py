@@ -391,6 +391,19 @@ def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tm
     one_line(line, words)
 
 
+@pytest.mark.parametrize("what", ["store", "result"])
+def test_an_export_where_no_file_can_be_made_is_refused_before_the_rows(what, store, tmp_path,
+                                                                        capsys):
+    """Fourth round of probes: `-o /proc/x.csv` read every row, then ended in the staging
+    folder's raw OSError (`[Errno 2] ... '/proc/.crw-stage-...'`)."""
+    from crw_sym import Params
+    source = store if what == "store" else results.save(tmp_path / "r.sqlite", "run",
+                                                        Params(), {"t": {"x": [1.0]}})
+    status, line = status_and_error(["export", str(source), "-o", "/proc/x.csv"], capsys)
+    assert status == 1
+    one_line(line, "csv = '/proc': cannot be written")
+
+
 def test_a_store_of_another_code_version_is_exported_marked_stale(store, tmp_path, capsys):
     copy = altered(store, tmp_path, "UPDATE meta SET value = 'old+0.0' WHERE name = "
                    "'code_version'")

@@ -123,6 +123,13 @@ def gait_3hz():
     return find_gait(Params(f_c=3.0))
 
 
+def test_a_newton_that_cannot_start_says_so():
+    """Fourth round of probes: a return map failing at the seed printed "(|F| )"."""
+    from crw_sym import GaitError
+    with pytest.raises(GaitError, match=r"after 0 evaluations \(\|F\| none\): return map"):
+        find_gait(Params(f_c=3.0, phi=0.3))
+
+
 V = {"f_c": (2.8, 3.2)}
 
 

@@ -377,5 +377,5 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
 
 
 def _norms(history: list) -> str:
-    """The last residual norms of a Newton history, briefly."""
-    return ", ".join(f"{float(r):.1e}" for r in history[-3:])
+    """The last residual norms of a Newton history, briefly ("none" before the first)."""
+    return ", ".join(f"{float(r):.1e}" for r in history[-3:]) or "none"

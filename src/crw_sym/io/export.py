@@ -102,6 +102,7 @@ def write_csv(store, path, command: str | None = None) -> int:
     path = Path(path)
     for target, name in ((path, "csv"), (sidecar_path(path), "csv sidecar")):
         check_output(target, [store.path], name=name)
+    files.check_writable(path.parent, "csv")          # /proc: before the rows are read
     header, rows = table(store)
     sidecar = {"csv": Path(path).name, "source": _source(store), "rows": len(rows),
                "columns": [{"name": name, "unit": quantities.unit(name),
@@ -147,7 +148,7 @@ def write_pair(path, header, rows, sidecar) -> None:
     out.writerow(header)
     out.writerows([_cell(v) for v in row] for row in rows)
     data = text.getvalue().encode()
-    with files.published_together(path.parent) as stage:
+    with files.published_together(path.parent, name="csv") as stage:
         with atomic_output(stage / path.name, name="csv") as tmp:
             tmp.write_bytes(data)
         with atomic_output(sidecar_path(stage / path.name), name="csv sidecar") as tmp:

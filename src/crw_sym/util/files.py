@@ -184,9 +184,12 @@ def published_together(folder, *, name="--out", replaces_sqlite=lambda path: Fal
     than one run's gap.
     """
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    clean(folder)
-    stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=folder))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        clean(folder)
+        stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=folder))
+    except OSError as e:
+        raise unwritable(name, folder, e) from None
     try:
         yield stage
         for item in stage.iterdir():
