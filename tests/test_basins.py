@@ -30,7 +30,7 @@ def test_at_1_9_Hz_walking_and_falling_starts_interleave():
 
 
 def test_a_backward_start_is_refused():
-    with pytest.raises(ValueError, match=r"theta1_d = -1.0: must be > 0"):
+    with pytest.raises(ValueError, match=r"theta1_d = -1.0: must lie in \(0, inf\) rad/s"):
         basin(Params(f_c=1.9), [-1.0, 2.0], [0.0], progress=False)
 
 

@@ -78,10 +78,14 @@ def test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once(tmp_path):
 
 
 def test_bad_grids_and_procedures_are_refused_with_their_values():
-    with pytest.raises(ProcedureError, match=r"step = 0.0: must be > 0"):
+    with pytest.raises(ProcedureError, match=r"step = 0.0: must lie in \(0, inf\)"):
         procedure("A", step=0.0)
-    with pytest.raises(ProcedureError, match=r"step = -0.05: must be > 0"):
+    with pytest.raises(ProcedureError, match=r"step = -0.05: must lie in \(0, inf\)"):
         procedure("A", step=-0.05)
+    with pytest.raises(ProcedureError, match=r"start = '1': must be a real number"):
+        procedure("A", start="1")                   # once math.isfinite's own TypeError
+    with pytest.raises(ProcedureError, match=r"n_steps = 2.0: must be an integer"):
+        procedure("A", n_steps=2.0)
     with pytest.raises(ProcedureError, match=r"stop = 1.0: must be >= start = 2.0"):
         procedure("A", start=2.0, stop=1.0)
     with pytest.raises(ProcedureError, match=r"procedure = 'C': must be one of"):

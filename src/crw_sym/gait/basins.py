@@ -128,11 +128,10 @@ def basin(params: Params, theta1_d, phase, *, t_transient: float = 100.0, n_step
                        for name, axis in (("theta1_d", theta1_d), ("phase", phase)))
     if not (theta1_d.ndim == phase.ndim == 1 and theta1_d.size and phase.size):
         raise ValueError("theta1_d and phase must be non-empty 1-d grids")
-    if np.any(theta1_d <= 0):
-        raise ValueError(f"theta1_d = {float(theta1_d.min())!r}: must be > 0 (walking forward)")
     for name, grid in (("theta1_d", theta1_d), ("phase", phase)):
         if not np.all(np.isfinite(grid)):
             raise ValueError(f"{name} = {float(grid[~np.isfinite(grid)][0])!r}: must be finite")
+    checks.real("theta1_d", float(theta1_d.min()), 0.0, unit="rad/s", low_open=True)  # forward
     checks.within_limit("theta1_d x phase", theta1_d.size * phase.size, "points",
                         "the grid of starts")
     t_transient, n_steps, rtol = checked(t_transient, n_steps, rtol)

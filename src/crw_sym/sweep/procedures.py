@@ -45,20 +45,18 @@ class Procedure:
     def __post_init__(self):
         if self.varied not in SWEEPABLE:
             raise ProcedureError(f"varied = {self.varied!r}: must be one of {SWEEPABLE}")
-        for name in ("start", "stop", "step", "t_transient"):
-            if not math.isfinite(getattr(self, name)):
-                raise ProcedureError(f"{name} = {getattr(self, name)!r}: must be finite")
-        if not self.step > 0:
-            raise ProcedureError(f"step = {self.step!r}: must be > 0")
+        try:
+            for name, low, low_open in (("start", -math.inf, False), ("stop", -math.inf, False),
+                                        ("step", 0.0, True), ("t_transient", 0.0, False)):
+                checks.real(name, getattr(self, name), low, low_open=low_open)
+            checks.integer("n_steps", self.n_steps, 1)
+        except (TypeError, ValueError) as e:
+            raise ProcedureError(str(e)) from None
         if self.step < 10.0 ** -DECIMALS:
             raise ProcedureError(f"step = {self.step!r}: must be >= 1e-{DECIMALS} (grid "
                                  f"values are rounded to {DECIMALS} decimals)")
         if not self.stop >= self.start:
             raise ProcedureError(f"stop = {self.stop!r}: must be >= start = {self.start!r}")
-        if not self.t_transient >= 0:
-            raise ProcedureError(f"t_transient = {self.t_transient!r}: must be >= 0")
-        if not (isinstance(self.n_steps, int) and self.n_steps >= 1):
-            raise ProcedureError(f"n_steps = {self.n_steps!r}: must be an integer >= 1")
 
     def within_limits(self) -> "Procedure":
         """This procedure, its grid held to checks.limit("points"), its transient to
