@@ -162,10 +162,13 @@ def claims(s):
                      f"1:1 first at f_c = {onset[0]:g} Hz" if onset else "no 1:1",
                      _verdict(onset[0] if onset else None, 1.75, 0.05)))
     naturals = [A[m]["natural_f_w"] for m in sorted(A)]
-    rising = None not in naturals and all(b > a for a, b in zip(naturals, naturals[1:]))
+    missing = [f"{m:g}" for f, m in zip(naturals, sorted(A)) if f is None]
+    rising = not missing and all(b > a for a, b in zip(naturals, naturals[1:]))
     out.append(Claim("4.2, Fig. 6 (a)-(d)", "the natural frequency of the CRW is slightly "
                      "increased as the wobbling mass is increased",
-                     "; ".join(_natural_text(f, m) for f, m in zip(naturals, sorted(A))),
+                     f"no run at f_c = 0 at m_c = {', '.join(missing)} kg" if missing else
+                     ", ".join(f"{f:.3f}" for f in naturals) + " Hz for m_c = "
+                     + ", ".join(f"{m:g}" for m in sorted(A)) + " kg",
                      "reproduced" if rising else "differs"))
     broken = _first(A[light]["entrainment"].get("1:1", []))
     out.append(Claim("4.2, Fig. 7 (a)", f"for a small wobbling mass (m_c = {light:g} [kg]), "
