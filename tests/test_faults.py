@@ -523,6 +523,23 @@ def test_a_store_where_a_command_saves_is_refused_before_any_work(command, figur
     assert data.read_bytes() == before
 
 
+@pytest.mark.parametrize("name, words", [("A.csv", "csv = "), ("A.csv.json", "csv sidecar = "),
+                                         ("fig6_fw_vs_fc.png", "figure = ")])
+def test_a_sweep_whose_outputs_cannot_be_written_is_refused_before_its_first_run(name, words,
+                                                                                 tmp_path,
+                                                                                 capsys):
+    """Fourth round of probes: a folder at the CSV's or a figure's name was refused after
+    every run was computed."""
+    (tmp_path / name).mkdir()
+    status, line = status_and_error(["sweep", "-q", "--procedures", "A", "--start", "2.9",
+                                     "--stop", "3.0", "--step", "0.1", "--transient", "1",
+                                     "--steps", "1", "--masses", "1", "--out", str(tmp_path)],
+                                    capsys)
+    assert status == 1
+    one_line(line, words, str(tmp_path / name), "is a folder")
+    assert not (tmp_path / "A.sqlite").exists()
+
+
 def test_a_unit_with_a_store_at_one_of_its_names_is_refused_whole(store, tmp_path):
     """The names found only at the end (a doubled branch's) are checked before the seal."""
     from crw_sym import Params

@@ -7,12 +7,28 @@ from pathlib import Path
 
 from ..core.descriptors import PSI_READING
 from ..core.params import Params
-from ..io.export import current_rows, write_csv
+from ..io.export import current_rows, sidecar_path, write_csv
 from ..io.store import Store, set_aside_if_stale
-from ..plot.paper import draw_everything
+from ..plot.paper import STORE_FIGURES, draw_everything
 from ..sweep import engine
 from ..sweep.procedures import Procedure
 from ..sweep.summary import format_summary, mass_summary
+from ..util.files import check_output
+
+
+def _check_outputs(jobs, out: Path, figures: bool, pdf: bool) -> None:
+    """Refuse, before the first run, a CSV, sidecar or store figure of ``jobs`` in ``out``
+    that writing would destroy (files.check_output: a folder or a store of its name)."""
+    if not out.is_dir():
+        return                  # a folder yet to be made holds nothing to destroy
+    for proc, _, _ in jobs:
+        store, csv = out / f"{proc.name}.sqlite", out / f"{proc.name}.csv"
+        for path, name in ((csv, "csv"), (sidecar_path(csv), "csv sidecar")):
+            check_output(path, [store], name=name)
+        for name, _, stem, _ in STORE_FIGURES if figures else ():
+            for suffix in (".png", ".pdf") if pdf else (".png",):
+                if name == proc.name:
+                    check_output(out / f"{stem}{suffix}", name="figure")
 
 
 def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], out: Path, *,
@@ -46,7 +62,10 @@ def sweep_and_report(jobs: Sequence[tuple[Procedure, Params, Sequence[float]]], 
     ------
     ProcedureError, StoreError
         As sweep.engine.run_sweep.
+    OutputError
+        Before the first run: a CSV, sidecar or figure that writing would destroy.
     """
+    _check_outputs(jobs, out, figures, pdf)
     t0 = time.perf_counter()
     for proc, base, masses in jobs:
         path = out / f"{proc.name}.sqlite"
