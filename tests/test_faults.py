@@ -422,6 +422,13 @@ def test_an_autonomous_drive_s_design_has_no_division_by_f_c(command, tmp_path, 
     status, line = status_and_error([*command, *spring, "--gait", "1:2"], capsys)
     assert status == 1
     one_line(line, "--gait = 1:2: the spring drive is autonomous")
+    if command == ["optimize"]:     # fourth round of probes: refused after the optimum
+        for name in ("optimum", "startup"):
+            for p in tmp_path.glob(f"{name}_*"):
+                p.unlink()
+        status, line = status_and_error([*command, *spring, "--startup"], capsys)
+        assert status == 1 and not list(tmp_path.glob("optimum_*"))
+        one_line(line, "--startup: the spring drive is autonomous")
 
 
 def test_samples_of_any_iterable_are_sized_before_they_are_made():

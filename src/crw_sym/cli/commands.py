@@ -328,6 +328,10 @@ def _written(args, paths, document, write_csv, figure, text):
 
 def cmd_optimize(args):
     from ..plot.design import optimum_figure
+    drive = _params(args).drive
+    if args.startup and drive in AUTONOMOUS:         # startup() would refuse it after the work
+        raise ValueError(f"--startup: the {drive} drive is autonomous: it has no forcing to "
+                         "ramp; start it from Eq (27) at its own parameters")
     vary = _vary(args)
     paths = _outputs(args, export.stem("optimum", args.objective, vary))
     start = export.stem("startup", args.objective, vary)
