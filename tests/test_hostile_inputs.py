@@ -170,6 +170,8 @@ V = {"f_c": (2.8, 3.2)}
     (lambda: startup(gait_3hz()), "optimum must be an Optimum .*, got Gait"),
     (lambda: simulate(Params(f_c=3.0), 1.0, x0=(v for v in [0.0] * 4)), "x0 = <generator"),
     (lambda: simulate(Params(f_c=3.0), 1.0, x0=[1j, 0, 0, 0]), r"x0 = \[1j, 0, 0, 0\]: must"),
+    (lambda: simulate(Params(f_c=3.0), 1.0, x0=np.broadcast_to(1, (10**9,))),
+     r"x0 = array\(\[1, 1, 1, ..., 1, 1, 1\]"),          # not 8 GB of floats first
     (lambda: simulate_many(5, 1.0), "params_list = 5: must be an iterable"),
     (lambda: hysteresis.quasistatic(None, "f_c", [3.0]), "params must be a crw_sym.Params"),
     (lambda: tongues.tongue(Params(f_c=3.0), "phi", (0.06, 0.08)), "gait must be a crw_sym"),

@@ -122,10 +122,12 @@ def state(name, value, names):
     """``value`` as a state of 4 finite numbers (their ``names``, for the message), a
     float array; anything else (a generator, text, complex numbers, another shape)
     refused naming it."""
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        array = None
+    array = None
+    if not (isinstance(value, np.ndarray) and value.shape != (4,)):   # 1e9 ints: no copy
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            pass
     if array is None or array.shape != (4,) or not np.all(np.isfinite(array)):
         text = " ".join(repr(value).split())            # a numpy array's repr on one line
         text = text if len(text) <= 80 else text[:76] + " ..."
