@@ -100,8 +100,9 @@ def store(tmp_path_factory):
 
 
 def damaged(store, tmp_path):
-    """A copy of ``store`` with 8 bytes flipped, from 300 B before its end (issue 20's
-    case) back to the first offset where the flip changes what the store holds."""
+    """A copy of ``store`` with 8 bytes flipped, from 300 B before its end (the first
+    damage reported) back to the first offset where the flip changes what the store
+    holds."""
     size = store.stat().st_size
     for back in range(300, size, 97):
         copy = tmp_path / "A.sqlite"

@@ -1,4 +1,4 @@
-"""A hostile user's inputs (issue 10): each is refused with one line that names the
+"""A hostile user's inputs: each is refused with one line that names the
 parameter, its value and the allowed range, or runs correctly; none hangs, exhausts
 memory, destroys a file or ends in a traceback."""
 
