@@ -100,8 +100,9 @@ def store(tmp_path_factory):
 
 
 def damaged(store, tmp_path):
-    """A copy of ``store`` with 8 bytes flipped, from 300 B before its end (issue 20's
-    case) back to the first offset where the flip changes what the store holds."""
+    """A copy of ``store`` with 8 bytes flipped, from 300 B before its end (the first
+    damage reported) back to the first offset where the flip changes what the store
+    holds."""
     size = store.stat().st_size
     for back in range(300, size, 97):
         copy = tmp_path / "A.sqlite"
@@ -132,7 +133,8 @@ def test_a_damaged_store_is_refused_by_export_and_a_resumed_sweep(store, tmp_pat
     assert copy.read_bytes() == before
 
 
-@pytest.mark.parametrize("offset", [1024, 2048 + 100, 4096 + 8])
+@pytest.mark.parametrize("offset", [1024, 2048 + 100, 4096 + 8,
+                                    0, 16, 28, 96, 100, 8192 + 4, 3 * 4096 + 40, 10**9])
 def test_a_damaged_page_anywhere_is_one_line_in_every_reader(store, tmp_path, offset, capsys):
     """Export and report check in full, plot (which opens the stores often) quickly."""
     copy = tmp_path / "A.sqlite"
@@ -164,6 +166,8 @@ def altered(store, tmp_path, statement):
     ("ALTER TABLE steps RENAME COLUMN psi_vertical_1 TO psi_one", "psi_vertical_1"),
     ("UPDATE meta SET value = '[1, 2]' WHERE name = 'identity'", "varied"),
     ("UPDATE meta SET value = 'not json' WHERE name = 'identity'", "varied"),
+    # fourth round: JSON nested past Python's stack was a RecursionError, a traceback
+    (f"UPDATE meta SET value = '{'[' * 100000}' WHERE name = 'identity'", "varied"),
     ("DROP TABLE steps", "not a crw store"),
 ])
 def test_an_altered_store_is_not_a_crw_store(store, tmp_path, statement, words, capsys):
@@ -181,6 +185,7 @@ def test_an_altered_store_is_not_a_crw_store(store, tmp_path, statement, words, 
     ('{"fingerprint": "x", "tables": {"3": ["a"]}}', "not the answers"),
     ('{"fingerprint": ', "is not JSON"),
     ("\udcff", "is not JSON"),
+    ("[" * 100000, "is not JSON (maximum recursion depth"),       # fourth round: a traceback
 ])
 def test_foreign_answers_are_one_line_naming_the_file(store, tmp_path, text, words, capsys):
     answers = tmp_path / "q.json"
@@ -302,6 +307,17 @@ def test_a_value_altered_inside_a_store_is_refused_by_its_digest(store, tmp_path
     one_line(line, str(copy), "is altered: the run at m_c, f_c = (", "does not match")
 
 
+def test_a_saved_result_with_parameters_nested_past_the_stack_is_not_a_result(tmp_path):
+    """Fourth round of probes: a RecursionError from json, a traceback."""
+    from crw_sym import Params
+    path = results.save(tmp_path / "r.sqlite", "run", Params(), {"t": {"x": [1.0]}})
+    with sqlite3.connect(path) as db:
+        db.execute(f"UPDATE meta SET value = '{'[' * 100000}' WHERE name = 'params'")
+    db.close()
+    with pytest.raises(StoreError, match="is not a saved result|is altered"):
+        results.load(path)
+
+
 def test_a_value_altered_inside_a_saved_result_is_refused_by_its_digest(tmp_path):
     from crw_sym import Params
     path = results.save(tmp_path / "r.sqlite", "run", Params(), {"t": {"x": [1.0, 2.0]}})
@@ -359,6 +375,9 @@ def test_no_flipped_byte_anywhere_is_read_as_good_data(store, tmp_path, kind):
     (["animate", "--shown", "-1"], "--shown = -1.0: must lie in (0, inf) s"),
     (["animate", "--dpi", "100000"], "--dpi = 100000: must be an integer in [10, 1200]"),
     (["animate", "--snapshots", "100000000"], "--snapshots = 100000000: must be an integer"),
+    # the fourth round: an --out that cannot be made was refused by mkdir after the work
+    (["simulate", "--t-end", "1", "--out", "{file}/sub"], "cannot be made (Not a directory)"),
+    (["orbit", "--set", "f_c=3", "--out", "/proc/x"], "--out = '/proc/x': cannot be made"),
 ])
 def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tmp_path,
                                                                  capsys):
@@ -371,6 +390,19 @@ def test_refusals_found_by_the_second_round_of_probes_come_first(argv, words, tm
     status, line = status_and_error([*argv, "-q"], capsys)
     assert status == 1
     one_line(line, words)
+
+
+@pytest.mark.parametrize("what", ["store", "result"])
+def test_an_export_where_no_file_can_be_made_is_refused_before_the_rows(what, store, tmp_path,
+                                                                        capsys):
+    """Fourth round of probes: `-o /proc/x.csv` read every row, then ended in the staging
+    folder's raw OSError (`[Errno 2] ... '/proc/.crw-stage-...'`)."""
+    from crw_sym import Params
+    source = store if what == "store" else results.save(tmp_path / "r.sqlite", "run",
+                                                        Params(), {"t": {"x": [1.0]}})
+    status, line = status_and_error(["export", str(source), "-o", "/proc/x.csv"], capsys)
+    assert status == 1
+    one_line(line, "csv = '/proc': cannot be written")
 
 
 def test_a_store_of_another_code_version_is_exported_marked_stale(store, tmp_path, capsys):
@@ -391,6 +423,13 @@ def test_an_autonomous_drive_s_design_has_no_division_by_f_c(command, tmp_path, 
     status, line = status_and_error([*command, *spring, "--gait", "1:2"], capsys)
     assert status == 1
     one_line(line, "--gait = 1:2: the spring drive is autonomous")
+    if command == ["optimize"]:     # fourth round of probes: refused after the optimum
+        for name in ("optimum", "startup"):
+            for p in tmp_path.glob(f"{name}_*"):
+                p.unlink()
+        status, line = status_and_error([*command, *spring, "--startup"], capsys)
+        assert status == 1 and not list(tmp_path.glob("optimum_*"))
+        one_line(line, "--startup: the spring drive is autonomous")
 
 
 def test_samples_of_any_iterable_are_sized_before_they_are_made():
@@ -443,27 +482,35 @@ DATA_AND_FIGURE = [
 ]
 
 
+def kept_whole(argv, out, module, name, monkeypatch, capsys):
+    """`crw argv` once; then again with ``module.name`` failing on a full disk, after
+    the unit's first files are written: one line naming ``out``, and every file in it
+    the one of the first run (no new file beside an old one, no staging folder).
+    Returns the names of the files."""
+    import errno
+    assert main(argv) == 0
+    before = {p.name: p.stat().st_ino for p in out.iterdir()}
+
+    def full_disk(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    monkeypatch.setattr(module, name, full_disk)
+    status, line = status_and_error(argv, capsys)
+    assert status == 1
+    one_line(line, str(out), "No space left on device")
+    assert {p.name: p.stat().st_ino for p in out.iterdir()} == before
+    return sorted(before)
+
+
 @pytest.mark.parametrize("command, figure", DATA_AND_FIGURE)
 def test_a_command_s_data_and_figure_are_published_as_one_unit(command, figure, tmp_path,
                                                                monkeypatch, capsys):
     """A figure that cannot be written (a full disk) leaves the earlier data and figure
     as they were, never the new data beside the old figure, and no staging folder."""
-    import errno
-
     from crw_sym.plot import paper
     out = tmp_path / "out"
-    argv = [*command, "-q", "--out", str(out)]
-    assert main(argv) == 0
-    before = {p.name: p.stat().st_ino for p in out.iterdir()}
-    assert sorted(p.suffix for p in out.iterdir()) == [".png", ".sqlite"]
-
-    def full_disk(*args, **kwargs):
-        raise OSError(errno.ENOSPC, "No space left on device")
-    monkeypatch.setattr(paper, figure, full_disk)
-    status, line = status_and_error(argv, capsys)
-    assert status == 1
-    one_line(line, str(out), "No space left on device")
-    assert {p.name: p.stat().st_ino for p in out.iterdir()} == before
+    names = kept_whole([*command, "-q", "--out", str(out)], out, paper, figure, monkeypatch,
+                       capsys)
+    assert sorted(Path(name).suffix for name in names) == [".png", ".sqlite"]
 
 
 @pytest.mark.parametrize("command, figure", DATA_AND_FIGURE[1:3])
@@ -482,6 +529,23 @@ def test_a_store_where_a_command_saves_is_refused_before_any_work(command, figur
     assert status == 1
     one_line(line, str(data), "holds an SQLite store")
     assert data.read_bytes() == before
+
+
+@pytest.mark.parametrize("name, words", [("A.csv", "csv = "), ("A.csv.json", "csv sidecar = "),
+                                         ("fig6_fw_vs_fc.png", "figure = ")])
+def test_a_sweep_whose_outputs_cannot_be_written_is_refused_before_its_first_run(name, words,
+                                                                                 tmp_path,
+                                                                                 capsys):
+    """Fourth round of probes: a folder at the CSV's or a figure's name was refused after
+    every run was computed."""
+    (tmp_path / name).mkdir()
+    status, line = status_and_error(["sweep", "-q", "--procedures", "A", "--start", "2.9",
+                                     "--stop", "3.0", "--step", "0.1", "--transient", "1",
+                                     "--steps", "1", "--masses", "1", "--out", str(tmp_path)],
+                                    capsys)
+    assert status == 1
+    one_line(line, words, str(tmp_path / name), "is a folder")
+    assert not (tmp_path / "A.sqlite").exists()
 
 
 def test_a_unit_with_a_store_at_one_of_its_names_is_refused_whole(store, tmp_path):
@@ -507,3 +571,61 @@ def test_a_branch_figure_in_out_branches_draws_the_sweep_of_out(store, tmp_path,
         sweep and sweep.path))
     assert main([*DATA_AND_FIGURE[0][0], "-q", "--out", str(tmp_path / "branches")]) == 0
     assert drawn == [tmp_path / "A.sqlite"]
+
+
+@pytest.fixture
+def read_only(tmp_path, store):
+    """A read-only tmpfs holding procedure A's store as A, B and P (root only)."""
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs",
+                                            str(folder)], capture_output=True).returncode:
+        pytest.skip("no tmpfs can be mounted here (needs root)")
+    for name in ("A", "B", "P"):
+        shutil.copy(store, folder / f"{name}.sqlite")
+    subprocess.run(["mount", "-o", "remount,ro", str(folder)], check=True)
+    yield folder
+    subprocess.run(["umount", "-l", str(folder)], check=False)
+
+
+def test_the_report_reads_stores_from_a_folder_it_cannot_write(read_only, tmp_path, capsys):
+    """The report's --out is its input: it was refused as an output folder."""
+    doc = tmp_path / "r.md"
+    assert main(["report", "--out", str(read_only), "--doc", str(doc)]) == 0
+    assert "no run at f_c = 0" in doc.read_text()          # the small store has none
+    capsys.readouterr()
+
+
+def test_an_out_to_be_made_in_a_read_only_folder_is_refused_before_any_work(read_only,
+                                                                           capsys):
+    """It was refused by mkdir after the work, with the OSError's own words."""
+    out = read_only / "new" / "deeper"
+    status, line = status_and_error(["optimize", "--vary", "f_c=2:3", "--grid", "3", "-q",
+                                     "--out", str(out)], capsys)
+    assert status == 1
+    one_line(line, f"--out = {str(out)!r}: cannot be made (Read-only file system)")
+
+
+def test_the_report_from_a_sweep_without_an_unforced_run_says_so(store, tmp_path):
+    """A grid without f_c = 0 has no natural f_w: the report once ended in a TypeError."""
+    for name in ("A", "B", "P"):
+        shutil.copy(store, tmp_path / f"{name}.sqlite")
+    assert main(["report", "-q", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md")]) == 0
+    assert "no run at f_c = 0 at m_c = 1 kg" in (tmp_path / "r.md").read_text()
+
+
+def test_the_report_and_its_tables_are_published_as_one_unit(store, tmp_path, monkeypatch,
+                                                             capsys):
+    from crw_sym.report import findings
+    for name in ("A", "B", "P"):
+        shutil.copy(store, tmp_path / f"{name}.sqlite")
+    argv = ["report", "--out", str(tmp_path), "--doc", str(tmp_path / "r.md")]
+    assert "r.md" in kept_whole(argv, tmp_path, findings, "tables", monkeypatch, capsys)
+
+
+def test_a_film_and_its_strip_are_published_as_one_unit(tmp_path, monkeypatch, capsys):
+    from crw_sym.plot import animate
+    argv = ["animate", "-q", "--t-end", "1", "--fps", "2", "--dpi", "20", "--snapshots", "2",
+            "--out", str(tmp_path)]
+    assert kept_whole(argv, tmp_path, animate, "strip", monkeypatch, capsys) == [
+        "walker.gif", "walker.mp4", "walker_strip.png"]

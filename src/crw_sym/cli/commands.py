@@ -111,7 +111,10 @@ def cmd_export(args):
 def cmd_plot(args):
     from ..plot.paper import draw_everything
     stores = [f"{name}.sqlite" for name in procedures.PROCEDURES]
-    if args.out.is_dir() and not any((args.out / name).is_file() for name in stores):
+    if not args.out.is_dir():
+        raise FileNotFoundError(f"--out = {str(args.out)!r}: no such folder; run `crw sweep "
+                                "--out` first")
+    if not any((args.out / name).is_file() for name in stores):
         raise FileNotFoundError(f"--out = {str(args.out)!r}: holds no store "
                                 f"({', '.join(stores)}); run `crw sweep --out` first")
     drawn = draw_everything(args.out, args.pdf, psi=args.psi)
@@ -191,6 +194,7 @@ def _data_and_figure(args, stem):
 
 def cmd_tongue(args):
     from ..plot.paper import tongue_figure, tongue_stem
+    tongues.checked(_params(args), args.second, args.range, args.f_c_range, args.grid)
     g = _gait(args)
     data, figure = _data_and_figure(args, tongue_stem(g, args.second))
     t = tongues.tongue(g, args.second, args.range, f_c_range=args.f_c_range, grid=args.grid,
@@ -262,6 +266,9 @@ def cmd_questions(args):
 def cmd_animate(args):
     from ..plot import animate
     params, t_end, shown, stem = animate.request(args.case, args.set, args.t_end, args.shown)
+    animate.checked(t_end, shown, args.fps, args.speed, args.dpi, args.snapshots)
+    _checked(args, [args.out / name for name in (f"{stem}.gif", f"{stem}.mp4",
+                                                 f"{stem}_strip.png")])
     files = animate.animate(params, t_end, args.out, stem=stem, shown=shown, fps=args.fps,
                             speed=args.speed, dpi=args.dpi, snapshots=args.snapshots,
                             pdf=args.pdf)
@@ -321,6 +328,10 @@ def _written(args, paths, document, write_csv, figure, text):
 
 def cmd_optimize(args):
     from ..plot.design import optimum_figure
+    drive = _params(args).drive
+    if args.startup and drive in AUTONOMOUS:         # startup() would refuse it after the work
+        raise ValueError(f"--startup: the {drive} drive is autonomous: it has no forcing to "
+                         "ramp; start it from Eq (27) at its own parameters")
     vary = _vary(args)
     paths = _outputs(args, export.stem("optimum", args.objective, vary))
     start = export.stem("startup", args.objective, vary)

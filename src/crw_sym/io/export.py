@@ -102,6 +102,7 @@ def write_csv(store, path, command: str | None = None) -> int:
     path = Path(path)
     for target, name in ((path, "csv"), (sidecar_path(path), "csv sidecar")):
         check_output(target, [store.path], name=name)
+    files.check_writable(path.parent, "csv")          # /proc: before the rows are read
     header, rows = table(store)
     sidecar = {"csv": Path(path).name, "source": _source(store), "rows": len(rows),
                "columns": [{"name": name, "unit": quantities.unit(name),
@@ -132,7 +133,7 @@ def current_rows(store, path) -> int | None:
     try:
         sidecar = json.loads(sidecar_path(path).read_text())
         unchanged = sidecar["csv_sha256"] == _sha256(path.read_bytes())
-    except (OSError, ValueError, KeyError, TypeError):
+    except (OSError, ValueError, KeyError, TypeError, RecursionError):   # a sidecar not ours
         return None
     return sidecar["rows"] if unchanged and sidecar.get("source") == _source(store) else None
 
@@ -147,7 +148,7 @@ def write_pair(path, header, rows, sidecar) -> None:
     out.writerow(header)
     out.writerows([_cell(v) for v in row] for row in rows)
     data = text.getvalue().encode()
-    with files.published_together(path.parent) as stage:
+    with files.published_together(path.parent, name="csv") as stage:
         with atomic_output(stage / path.name, name="csv") as tmp:
             tmp.write_bytes(data)
         with atomic_output(sidecar_path(stage / path.name), name="csv sidecar") as tmp:

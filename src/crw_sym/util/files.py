@@ -112,6 +112,26 @@ def check_writable(folder, name="output") -> None:
     os.unlink(probe)
 
 
+def check_makeable(folder, name="output") -> None:
+    """Refuse, before any work, a folder yet to be made that cannot be: its nearest
+    existing ancestor is a file, or a folder in which no folder can be made (a read-only
+    mount). A folder is made there and removed; ``folder`` itself is not made.
+
+    Raises
+    ------
+    OutputError
+        Naming ``folder`` and why.
+    """
+    ancestor = Path(folder).absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=f".probe.{os.getpid()}.", dir=ancestor))
+    except OSError as e:
+        raise OutputError(f"{name} = {str(folder)!r}: cannot be made "
+                          f"({e.strerror or e})") from None
+
+
 def unwritable(name, path, error):
     """The OutputError of a write to ``path`` that failed with the OSError ``error`` (a
     full disk's ENOSPC names no file: this names it)."""
@@ -164,9 +184,12 @@ def published_together(folder, *, name="--out", replaces_sqlite=lambda path: Fal
     than one run's gap.
     """
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    clean(folder)
-    stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=folder))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        clean(folder)
+        stage = Path(tempfile.mkdtemp(prefix=f"{STAGE_PREFIX}{os.getpid()}-", dir=folder))
+    except OSError as e:
+        raise unwritable(name, folder, e) from None
     try:
         yield stage
         for item in stage.iterdir():
