@@ -181,3 +181,12 @@ def test_det_dP_is_R_squared_per_step_times_the_tracking_errors_contraction(f_c,
     assert mu[0] * mu[1] == pytest.approx(math.cos(2 * gait.params.alpha) ** 2, rel=0.02)
     R2 = volume_contraction(gait.params, 1, 0)             # no forcing period: R^2 alone
     assert abs(mu[0] * mu[1] - R2) > 5 * abs(mu[0] * mu[1] - 0.5)
+
+
+def test_a_branch_started_at_its_parameter_s_range_end_differences_inside_the_range(gait_3hz):
+    """k = 0, the tracking drive's default, is the low end of k's range: dF/dk is taken
+    one-sided there (the central difference stepped to k = -1e-6 and the continuation
+    ended on that internal step's refusal), and the branch goes on into k > 0."""
+    branch = continue_gait(gait_3hz, "k", stop=5.0, max_points=6)
+    values = [p.value for p in branch.points]
+    assert len(values) == 6 and values[0] == 0.0 and all(v > 0 for v in values[1:])

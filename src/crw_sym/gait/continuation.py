@@ -133,9 +133,28 @@ class _System:
         r, J = self._residual(z, lam)
         DFz = J - np.eye(4) if not self.autonomous else np.block(
             [[J - np.eye(3), np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
+        return r, np.column_stack((DFz, self._dF_dlam(z, lam, r))), J
+
+    def _dF_dlam(self, z, lam, r):
+        """dF/dlam: the central difference over lam +- h, or the one-sided one from
+        ``r`` = F(z, lam) on the side Params admits where the other leaves its RANGES (a
+        branch started at a range's end: k = 0 of the tracking drive, say)."""
         h = 1e-6 * max(1.0, abs(lam))
-        col = (self._value(z, lam + h) - self._value(z, lam - h)) / (2 * h)
-        return r, np.column_stack((DFz, col)), J
+        inside = [sign for sign in (1.0, -1.0) if self._admits(lam + sign * h)]
+        if len(inside) == 2:
+            return (self._value(z, lam + h) - self._value(z, lam - h)) / (2 * h)
+        if not inside:
+            self.at(lam + h)                # the parameter's own refusal, by name
+        sign = inside[0]
+        return sign * (self._value(z, lam + sign * h) - r) / h
+
+    def _admits(self, lam):
+        """Whether Params admits the parameter at ``lam`` (its RANGES, the slope)."""
+        try:
+            self.at(lam)
+        except ValueError:
+            return False
+        return True
 
     def _value(self, z, lam):
         """F alone at (z, lam)."""
