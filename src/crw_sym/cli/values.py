@@ -35,20 +35,26 @@ def assignment(text):
             from None
 
 
+def _integer(text, low, high, what):
+    """``text`` as an integer in [low, high], or the refusal saying ``what`` it must be
+    (a word such as 'nan' or '2.5' too, which argparse would name by the converter)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or not low <= value <= high:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be {what}")
+    return value
+
+
 def positive_int(text):
     """A count, an integer >= 1."""
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be an integer >= 1")
-    return value
+    return _integer(text, 1, float("inf"), "an integer >= 1")
 
 
 def question(text):
     """The number of a design question, 1 to 5."""
-    value = int(text)
-    if not 1 <= value <= 5:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a design question, 1 to 5")
-    return value
+    return _integer(text, 1, 5, "a design question, 1 to 5")
 
 
 def interval(text):
