@@ -1,4 +1,5 @@
 """The walker's parameters: one immutable, validated object, Table 1 as defaults."""
+import functools
 import math
 from dataclasses import dataclass, fields
 from typing import Any
@@ -169,7 +170,12 @@ class Params:
     def kernel_array(self, **override: float) -> Any:
         """The kernel's parameter array p[] (kernel.parameter_array): each of its
         parameters is the attribute of that name (kernel.PARAMETER_INDEX), or
-        ``override[name]`` (e.g. ``alpha=0.3``, a value no number of legs gives)."""
+        ``override[name]`` (e.g. ``alpha=0.3``, a value no number of legs gives). Without
+        ``override`` the array is built once per set of values (_kernel_array) and shared:
+        the kernel only reads it (const double *p), and a Newton solve asks for it at every
+        return map."""
+        if not override:
+            return _kernel_array(self)
         return kernel.parameter_array(lambda name: override.get(name, getattr(self, name)))
 
     def desired(self, t: float) -> np.ndarray:
@@ -258,3 +264,10 @@ def _checked(name: str, value: Any) -> Any:
 #: gains stay at Table 1's values; eight legs as in the model.
 PROTOTYPE = Params(m1=0.8, m3=1.3 + (3.070 - 1.508), m_c=1.508, L=0.15, A_m=0.035,
                    phi=math.radians(3.9))
+
+
+@functools.lru_cache(maxsize=256)
+def _kernel_array(params: Params) -> Any:
+    """The kernel's parameter array of ``params`` (Params.kernel_array), one per set of
+    values (a frozen Params hashes and compares by its fields)."""
+    return kernel.parameter_array(lambda name: getattr(params, name))
