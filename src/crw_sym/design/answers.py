@@ -19,6 +19,7 @@ from ..util.files import atomic_output
 from ..util.fingerprint import code_digest
 from . import questions
 from .boundaries import boundaries
+from .optimizer import EDGE
 from .questions import PARTS, Q1_VARY, QUESTIONS, level_ground
 
 
@@ -310,9 +311,11 @@ def design_report(found: dict) -> str:
              "the distance to the fold, so the optimal value falls as the square root of "
              "a margin to it; the other limit's multiplier is then what it buys along the "
              "fold). \"the gait's edge\" "
-             "marks an optimum whose KKT residual the active constraints leave above 1e-3, "
-             "with the status that ends a walker started just beyond it (lift_off: lambda2 "
-             "reaches zero; fell_backward: theta1 returns through phi - alpha). `at` gives "
+             "marks an optimum whose KKT residual the active constraints leave above "
+             f"{EDGE:g}, with the status that ends a walker started just beyond it "
+             "(lift_off: lambda2 reaches zero; lift_off on the fold: it does so where the "
+             "gait ends in a cusp between the fold and lambda2 = 0; fell_backward: theta1 "
+             "returns through phi - alpha) and why it is no smooth constraint. `at` gives "
              "the varied parameters, `basin` the share of a fixed sample of perturbed "
              "starts that settles on the gait; whether the run from Eq (27) does, the "
              "multipliers' moduli and the other columns are in docs/questions.json."]

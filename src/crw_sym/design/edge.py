@@ -57,12 +57,23 @@ def edge_status(prob: Problem, point) -> str:
     return "walks on"
 
 
+#: The edge where lambda2 reaches 0 on the gait's fold (optimizer._optimum: a "lift_off"
+#: edge at an optimum on the fold, lambda2 among the fold's singular constraints).
+CUSP = "lift_off on the fold"
+
 #: Why an edge is a condition the optimiser cannot model: the non-smooth end of the gait's
 #: existence each status names (the rows of crw questions give it beside a KKT residual
 #: above design.EDGE).
 WHY = {"lift_off": "lambda2 reaching 0 ends the gait (a grazing of the lift-off guard, "
                    "Section 2.1), so a step across it finds no gait rather than a negative "
                    "lambda2: no smooth constraint, and SLSQP stops short of it",
+       CUSP: "the stable gait's lambda2 falls as the square root of the distance from the "
+             "fold (its contour touches the fold, design.fold), so the gaits with lambda2 "
+             ">= 0 fill a cusp between the fold and lambda2 = 0 that closes where lambda2 "
+             "reaches 0 on the fold; along that meeting the cusp is narrower than a gait "
+             "solve a hair inside the fold can find, so the direction left free by the "
+             "active constraints runs where no gait is found: no smooth constraint, and "
+             "the polish on the fold stops short of it",
        "fell_backward": "theta1 returning through phi - alpha ends the gait, so a step "
                         "across finds no gait: no smooth constraint, and SLSQP stops short "
                         "of it"}

@@ -32,8 +32,10 @@ from .problem import Constraints, Problem, problem
 GRID = 7
 
 #: The share of the objective's gradient (Optimum.kkt_residual) above which the active
-#: constraints do not explain an optimum: it lies on the edge of the gait's existence.
-EDGE = 1e-3
+#: constraints do not explain an optimum: it lies on the edge of the gait's existence,
+#: which its report names (edge). The reports hold every optimum to it: a KKT point to
+#: 1e-6, or the edge named.
+EDGE = 1e-6
 
 #: Feasible grid points that start a local optimisation.
 STARTS = 3
@@ -436,6 +438,9 @@ def _optimum(prob: Problem, best: Point, locals_: tuple[Local, ...], found: Grid
     status = edge.edge_status(prob, best) if conditions.residual > EDGE else ""
     if status == "lift_off":      # lambda2 reaches zero just beyond: its margin binds
         conditions = kkt.multipliers(prob, best, binding=("lambda2",))
+        if conditions.residual > EDGE and fold.on_fold(prob, best) \
+                and fold.singular(prob, best, "lambda2"):
+            status = edge.CUSP    # and on the fold, where lambda2's contour touches it
     reached = reach.reach(best.gait, best.efficiency.period, prob.autonomous, workers)
     return Optimum(prob.objective, prob.value(best.quantities), prob.x_dict(best.x),
                    best.params, best.gait, best.efficiency, prob.all_constraints(best),
