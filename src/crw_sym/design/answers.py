@@ -103,7 +103,7 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     processes are spawned: a script that asks for several questions must do so under
     ``if __name__ == "__main__":`` (multiprocessing's rule)."""
     numbers = [int(n) for n in questions]
-    tasks = sorted(((n, k) for n in numbers for k in range(len(_parts(n)))),
+    tasks = sorted(((n, k) for n in numbers for k in range(_tasks(n))),
                    key=lambda task: LONGEST_FIRST.index(task) if task in LONGEST_FIRST
                    else len(LONGEST_FIRST))
     done: dict = {}
@@ -112,8 +112,8 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     def take(task, result):
         done[task] = result
         number = task[0]
-        if all((number, k) in done for k in range(len(_parts(number)))):
-            parts = [done[(number, k)] for k in range(len(_parts(number)))]
+        if all((number, k) in done for k in range(_tasks(number))):
+            parts = [done[(number, k)] for k in range(_tasks(number))]
             found["tables"][number] = [row for rows, _, _ in parts for row in rows]
             for _, records, _ in parts:
                 found.update(records)
@@ -133,25 +133,34 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     return found
 
 
-#: The parts (question, part) in order of their time on 2 cores, longest first, so that
-#: the last to start are short: question 1's five-parameter search, its two-parameter one,
-#: questions 4, 3, 2 and 5 (about 200, 100, 90, 40, 20 and 4 s of CPU).
-LONGEST_FIRST = ((1, 1), (1, 0), (4, 0), (3, 0), (2, 0), (5, 0))
+#: The tasks (question, part) in order of their time on 2 cores, longest first, so that
+#: the last to start are short: question 1's five-parameter search, its two-parameter
+#: nominal and robust rows, question 4's nominal and robust rows, question 1's
+#: boundaries, questions 3, 2 and 5.
+LONGEST_FIRST = ((1, 2), (1, 0), (1, 1), (4, 0), (4, 1), (1, 3), (3, 0), (2, 0), (5, 0))
 
 
 def _parts(number: int) -> tuple:
     return PARTS.get(number, (QUESTIONS[number][1],))
 
 
+def _tasks(number: int) -> int:
+    """The tasks of question ``number``: its parts, and question 1's boundaries (a record
+    of its own, as long as a part)."""
+    return len(_parts(number)) + (number == 1)
+
+
 def answer(number: int, part: int = 0, workers=None) -> tuple[list[dict], dict, float]:
-    """Part ``part`` of question ``number`` (questions.PARTS): its rows, the records beside
-    them (question 1's "boundaries" with its first part, question 5's "level_ground") and
-    the seconds it took."""
+    """Task ``part`` of question ``number``: a part of it (questions.PARTS), its rows and
+    the records beside them (question 5's "level_ground"), or question 1's last task, its
+    "boundaries" alone; and the seconds it took."""
     start = time.perf_counter()
-    rows = _parts(number)[part](workers=workers)
     records = {}
-    if (number, part) == (1, 0):
+    if part == len(_parts(number)):         # question 1's boundaries (_tasks)
+        rows = []
         records["boundaries"] = boundaries(Q1_VARY, workers=workers)
+    else:
+        rows = _parts(number)[part](workers=workers)
     if number == 5:
         records["level_ground"] = level_ground(workers=workers)
     return rows, records, time.perf_counter() - start

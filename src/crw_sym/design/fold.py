@@ -75,10 +75,7 @@ class _Walker:
     """Gaits at scaled points, each seeded by the last one found (its z moved along dz/dx),
     kept only on the stable side of the fold (D > 0: Newton can land on the unstable
     branch of the same n:m gait across the fold). Near the fold dz/dx grows as 1 /
-    sqrt(d) along the fold's normal, so the first seed moves z by the move's part in the
-    fold's tangent plane only (along the fold z varies smoothly: a move of 1e-4 of the
-    ranges by the whole dz/dx, 1e6 and more at 1e-12 from the fold, misses the gait),
-    then by the whole move; either can miss; the last z itself lies between the two gaits
+    sqrt(d), so the moved seed can miss; the last z itself lies between the two gaits
     there, and Newton from it can land on the unstable one, z_u: then 2 z_last - z_u, the
     reflection through the last gait (the two branches lie either side of the fold point
     by the same sqrt(d) to first order), seeds the stable one."""
@@ -91,11 +88,7 @@ class _Walker:
         x = prob.unscaled(np.clip(s, 0.0, 1.0))
         assert last.gait is not None and last.dz_dx is not None
         q = None
-        _, span = prob._low_span()
-        move = x - last.x
-        along = tangential(move / span, normal(prob, last)) * span
-        for seed in (last.gait.z + last.dz_dx @ along, last.gait.z + last.dz_dx @ move,
-                     last.gait.z):
+        for seed in (last.gait.z + last.dz_dx @ (x - last.x), last.gait.z):
             q = evaluate(prob.base, prob.names, x, prob.gait, seed)
             if q.gait is not None and q.quantities["fold_test"] <= 0:
                 q = evaluate(prob.base, prob.names, x, prob.gait, 2 * last.gait.z - q.gait.z)
@@ -227,25 +220,10 @@ def polish(prob: Problem, point: Point) -> Point:
         if end is None or not _better(prob, end, here):
             break
         here = end
-        if float(np.linalg.norm(result.x)) <= TOL or cusp(prob, walker, here):
+        if float(np.linalg.norm(result.x)) <= TOL:
             break
     here = vertex(prob, walker, here)
     return here if _better(prob, here, point, or_equal=True) else point
-
-
-def cusp(prob: Problem, walker: _Walker, here: Point) -> bool:
-    """lambda2 binds at ``here`` on the fold (its value on the fold within ACTIVE of its
-    margin, its gradient singular there) with fewer than k - 1 constraints binding: where
-    lambda2 reaches its margin on the fold, the gaits with lambda2 >= 0 fill a cusp between
-    the two (lambda2 falls as the square root of the distance from the fold), narrower
-    than the walker's least step inside the fold (INSIDE) as it closes, so SLSQP along the
-    direction left free only crawls (edge.CUSP: the reports name it)."""
-    if "lambda2" not in prob.constraints.on() or not singular(prob, here, "lambda2"):
-        return False
-    on = _OnFold(prob, walker, here)
-    values = on.constraints(np.zeros(len(prob.names) - 1))
-    binds = np.abs(values) <= ACTIVE
-    return bool(binds[on.names.index("lambda2")] and binds.sum() < len(prob.names) - 1)
 
 
 def vertex(prob: Problem, walker: _Walker, here: Point,

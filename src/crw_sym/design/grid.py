@@ -12,7 +12,7 @@ of workers.
 """
 import itertools
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -117,7 +117,9 @@ def evaluate(base: Params, names: tuple[str, ...], x, gait: tuple[int, ...],
     is found (or the parameters are impossible) keeps the reason in ``error``."""
     x = np.asarray(x, dtype=float)
     try:
-        params = replace(base, **{name: float(v) for name, v in zip(names, x)})
+        params = base
+        for name, v in zip(names, x):     # each value checked as the constructor would
+            params = params.with_value(name, float(v))
     except ValueError as e:
         return Point(x, base, None, None, {}, None, None, str(e))
     try:

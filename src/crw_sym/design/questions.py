@@ -118,14 +118,22 @@ def _none(err: optimizer.NoFeasibleDesign, **head) -> dict:
             f"{len(points)} grid points have a gait; closest: {where})"}
 
 
-def _fastest_under(limits, vary, grid, base, workers=None) -> list[dict]:
+#: The two designs of questions 1, 3 and 4: their names and margins.
+DESIGNS = {"nominal": {}, "robust": ROBUST}
+
+
+def _fastest_under(limits, vary, grid, base, workers=None,
+                   designs=tuple(DESIGNS)) -> list[dict]:
     """The fastest gait under each force limit, over one coarse search, each limit started
-    also from the optimum of the one below (so that a looser limit is never slower):
-    nominal, then robust (ROBUST)."""
+    also from the optimum of the one below (so that a looser limit is never slower), for
+    each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST). A design's rows
+    depend only on the search and its own limits, so each can be computed apart (the
+    search is the same every time)."""
     prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
     rows = []
-    for design, margins in (("nominal", {}), ("robust", ROBUST)):
+    for design in designs:
+        margins = DESIGNS[design]
         previous = None
         for u in sorted(limits):
             head = {"design": design, "u_max [N]": u}
@@ -146,10 +154,21 @@ def question1(workers=None) -> list[dict]:
     return question1_pair(workers) + question1_all(workers)
 
 
-def question1_pair(workers=None) -> list[dict]:
-    """Question 1's rows over Q1_VARY (f_c, A_m)."""
+def question1_pair(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
+    """Question 1's rows over Q1_VARY (f_c, A_m), of ``designs`` (DESIGNS)."""
     return [{"varied": "f_c, A_m", **r}
-            for r in _fastest_under(Q1_LIMITS, Q1_VARY, Q1_GRID, Params(), workers=workers)]
+            for r in _fastest_under(Q1_LIMITS, Q1_VARY, Q1_GRID, Params(), workers=workers,
+                                    designs=designs)]
+
+
+def question1_pair_nominal(workers=None) -> list[dict]:
+    """Question 1's nominal rows over Q1_VARY."""
+    return question1_pair(workers, designs=("nominal",))
+
+
+def question1_pair_robust(workers=None) -> list[dict]:
+    """Question 1's robust rows over Q1_VARY."""
+    return question1_pair(workers, designs=("robust",))
 
 
 def question1_all(workers=None) -> list[dict]:
@@ -208,7 +227,7 @@ def question3(workers=None) -> list[dict]:
     except optimizer.NoFeasibleDesign as err:
         passive = None
         rows.append(_none(err, drive="spring-damper", best="fastest"))
-    for design, margins in (("nominal", {}), ("robust", ROBUST)):
+    for design, margins in DESIGNS.items():
         o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=Q1_GRID,
                                workers=workers)
         rows.append(_row(o, drive="tracking", best=f"fastest ({design})"))
@@ -234,9 +253,20 @@ def question3(workers=None) -> list[dict]:
     return rows
 
 
-def question4(workers=None) -> list[dict]:
+def question4(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
     """The prototype's fastest gait under each force limit of Q4_LIMITS over Q4_VARY."""
-    return _fastest_under(Q4_LIMITS, Q4_VARY, Q4_GRID, PROTOTYPE, workers=workers)
+    return _fastest_under(Q4_LIMITS, Q4_VARY, Q4_GRID, PROTOTYPE, workers=workers,
+                          designs=designs)
+
+
+def question4_nominal(workers=None) -> list[dict]:
+    """Question 4's nominal rows."""
+    return question4(workers, designs=("nominal",))
+
+
+def question4_robust(workers=None) -> list[dict]:
+    """Question 4's robust rows."""
+    return question4(workers, designs=("robust",))
 
 
 def walks(level: Params) -> list[dict]:
@@ -350,4 +380,7 @@ QUESTIONS = {
 
 #: The parts of a question computed on their own (crw_sym.design.answers runs them side by
 #: side), whose rows joined in order are its table; a question not named is one part.
-PARTS = {1: (question1_pair, question1_all)}
+#: Question 1's two-parameter rows and question 4's split by design (DESIGNS), each part
+#: making the same coarse search again (about 1 s), so that the parts share 2 cores evenly.
+PARTS = {1: (question1_pair_nominal, question1_pair_robust, question1_all),
+         4: (question4_nominal, question4_robust)}

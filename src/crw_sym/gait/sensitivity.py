@@ -28,7 +28,7 @@ From there:
 Parameters are Params fields; a kernel parameter derived from several fields (m_w =
 2 m1 + m3, Section 2.1) is differentiated through its fields (DERIVED).
 """
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import Any
 
@@ -225,7 +225,7 @@ class Sensitivity:
             sides = []
             for sign in (1.0, -1.0):
                 try:
-                    params = replace(gait.params, **{name: value + sign * h * size})
+                    params = gait.params.with_value(name, value + sign * h * size)
                 except ValueError:          # outside Params.RANGES: one-sided
                     continue
                 sides.append((sign, A(gait.z + sign * h * dz, params)))
