@@ -18,11 +18,15 @@ from matplotlib.patches import Patch
 
 from .drawing import legend_below, new_figure, save
 
-#: What binds at an optimum (the table's "binds" cell), as a marker and a colour.
-BINDS = (("lift_off", "lift-off just beyond", "v", "tab:red"),
-         ("fell_backward", "falls backward just beyond", "s", "tab:purple"),
-         ("force", "the force limit", "o", "tab:blue"),
+#: What binds at an optimum (the table's "binds" cell, its first match), as a marker and a
+#: colour: the force limit, lambda2 >= 0 (where the fold meets lift-off), the gait's fold
+#: alone, anything else.
+BINDS = (("the force limit", "the force limit binds", "o", "tab:blue"),
+         ("lambda2", "lambda2 >= 0 binds (lift-off)", "v", "tab:red"),
+         ("the gait's fold", "the gait's fold alone", "s", "tab:purple"),
          ("", "other", "D", "0.4"))
+#: The line of each design of questions 1 and 4: nominal, and kept from the boundaries.
+DESIGNS = (("nominal", "-", "nominal optimum"), ("robust", "--", "robust optimum"))
 
 
 def _kind(binds: str) -> tuple[str, str, str]:
@@ -50,11 +54,14 @@ def force_limits(found: dict, path, pdf=False):
             axes[1, col].plot(r["u_max [N]"], r["f_c"], marker, color=colour)
             axes[1, col].plot(r["u_max [N]"], 100 * r["A_m"], marker, mfc="none",
                               color=colour)
-        axes[0, col].plot([r["u_max [N]"] for r in rows], [r["speed [m/s]"] for r in rows],
-                          "-", color="0.7", zorder=0)
+        for design, style, label in DESIGNS:
+            these = [r for r in rows if r.get("design", "nominal") == design]
+            axes[0, col].plot([r["u_max [N]"] for r in these],
+                              [r["speed [m/s]"] for r in these], style, color="0.6",
+                              zorder=0, label=label)
         axes[1, col].set_xlabel("peak force limit u_max [N]")
         axes[0, col].set_ylabel("fastest speed [m/s]")
-        axes[1, col].set_ylabel("f_c [Hz] (filled), 100 A_m [m] (open)")
+        axes[1, col].set_ylabel("f_c [Hz] (filled), A_m [cm] (open)")
         for ax in axes[:, col]:
             ax.grid(alpha=0.3)
     legend_below(fig, axes.ravel(), ncol=3)
