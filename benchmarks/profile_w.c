@@ -83,11 +83,11 @@ static int event_index(const void *ctx)
     return e >= crw_events && e < crw_events + N_EV ? (int)(e - crw_events) : N_EV;
 }
 
-int __real_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
-int __wrap_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
+int __real_crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
+int __wrap_crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
 {
     const double t0 = tick();
-    const int rc = __real_taylor_step(s, f, ctx, t_max);
+    const int rc = __real_crw_taylor_step(s, f, ctx, t_max);
     t_series += tick() - t0;
     n_series++;
     if (rc == 0 && t_max - s->t <= 1e-12 * fabs(t_max)) n_capped++;   /* cut at the cap */
@@ -136,24 +136,24 @@ static double locate_end(int k, double t0, double r)
     return r;
 }
 
-double __real_root_newton(void (*fdf)(double, void *, double *, double *), void *ctx,
+double __real_crw_root_newton(void (*fdf)(double, void *, double *, double *), void *ctx,
                           double ta, double tb, double fa, double fb, double tol_t);
-double __wrap_root_newton(void (*fdf)(double, void *, double *, double *), void *ctx,
+double __wrap_crw_root_newton(void (*fdf)(double, void *, double *, double *), void *ctx,
                           double ta, double tb, double fa, double fb, double tol_t)
 {
     counted_t c = { ctx, event_index(ctx), fdf, NULL };
     const double t0 = locate_start();
-    return locate_end(c.k, t0, __real_root_newton(counted_fdf, &c, ta, tb, fa, fb, tol_t));
+    return locate_end(c.k, t0, __real_crw_root_newton(counted_fdf, &c, ta, tb, fa, fb, tol_t));
 }
 
-double __real_root_brent(double (*f)(double, void *), void *ctx, double ta, double tb,
+double __real_crw_root_brent(double (*f)(double, void *), void *ctx, double ta, double tb,
                          double fa, double fb, double tol_t);
-double __wrap_root_brent(double (*f)(double, void *), void *ctx, double ta, double tb,
+double __wrap_crw_root_brent(double (*f)(double, void *), void *ctx, double ta, double tb,
                          double fa, double fb, double tol_t)
 {
     counted_t c = { ctx, event_index(ctx), NULL, f };
     const double t0 = locate_start();
-    return locate_end(c.k, t0, __real_root_brent(counted_f, &c, ta, tb, fa, fb, tol_t));
+    return locate_end(c.k, t0, __real_crw_root_brent(counted_f, &c, ta, tb, fa, fb, tol_t));
 }
 
 static void clear_counts(void)
