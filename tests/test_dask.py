@@ -7,6 +7,7 @@ from crw_sym.gait.basins import basin
 from crw_sym.io.store import Store
 from crw_sym.sweep.engine import run_sweep
 from crw_sym.sweep.procedures import procedure
+from crw_sym.util.executors import SchedulerError
 
 distributed = pytest.importorskip("dask.distributed")
 
@@ -109,3 +110,26 @@ def test_a_scheduler_lost_mid_sweep_ends_in_one_line_and_the_sweep_resumes(tmp_p
     main([*LONG_SWEEP, "--out", str(tmp_path / "local")])
     with Store(store, verify="full") as a, Store(tmp_path / "local" / "A.sqlite") as b:
         assert a.runs() == b.runs()
+
+
+@pytest.mark.parametrize("status, raised", [("running", ValueError),
+                                            ("connecting", SchedulerError),
+                                            ("closed", SchedulerError)])
+def test_a_batch_failing_once_its_client_lost_the_scheduler_is_the_scheduler_lost(status,
+                                                                                   raised):
+    """As the client loses the scheduler it cancels its futures; one finished just then can
+    come back as any error (distributed's executor unpacks the batch's result as an
+    exception triple: "too many values to unpack (expected 3)", seen once under load).
+    Such an error while the client no longer runs is the scheduler lost; with the client
+    running, the batch's own error stands."""
+    from concurrent.futures import Future
+    from types import SimpleNamespace
+
+    from crw_sym.util import executors
+    future = Future()
+    future.set_exception(ValueError("too many values to unpack (expected 3)"))
+    executor = SimpleNamespace(_client=SimpleNamespace(status=status))
+    with pytest.raises(raised):
+        executors._result(future, executor)
+    with pytest.raises(ValueError):
+        executors._result(future, None)

@@ -172,7 +172,7 @@ class Params:
         parameters is the attribute of that name (kernel.PARAMETER_INDEX), or
         ``override[name]`` (e.g. ``alpha=0.3``, a value no number of legs gives). Without
         ``override`` the array is built once per set of values (_kernel_array) and shared:
-        the kernel only reads it (const double *p), and a Newton solve asks for it at every
+        the kernel only reads it (``const double *p``), and a Newton solve asks for it at every
         return map."""
         if not override:
             return _kernel_array(self)

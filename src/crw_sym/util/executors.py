@@ -40,7 +40,7 @@ def _batches(task, items, args, executor, size, workers):
     futures = [pool.submit(task, items[i:i + size], *args) for i in range(0, len(items), size)]
     try:
         for future in as_completed(futures):
-            yield _result(future, own)
+            yield _result(future, executor)
     finally:
         for future in futures:
             future.cancel()
@@ -48,17 +48,35 @@ def _batches(task, items, args, executor, size, workers):
             pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _result(future, local):
-    """A batch's result; a batch cancelled under it by a remote executor is its
-    scheduler lost (a local pool cancels only when the generator is closed)."""
+def _result(future, executor):
+    """A batch's result. Under a remote ``executor`` (None: the local pool), a batch
+    cancelled under it, or failing while the executor's dask client no longer runs, is
+    its scheduler lost: as the client loses the scheduler it cancels its futures, and a
+    future finished just then can come back as any error (distributed's executor then
+    unpacks the batch's result as an exception triple: "too many values to unpack").
+    A local pool cancels only when the generator is closed."""
     try:
         return future.result()
     except CancelledError:
-        if local:
+        if executor is None:
             raise
-        raise SchedulerError("the dask scheduler was lost mid-run (its tasks were "
-                             "cancelled); a sweep keeps what finished: run it again to "
-                             "resume") from None
+        raise _lost() from None
+    except Exception:
+        if executor is None or _running(executor):
+            raise
+        raise _lost() from None
+
+
+def _running(executor) -> bool:
+    """Whether a remote executor still reaches its scheduler: a dask ClientExecutor's
+    client in the status "running" (any other executor is taken to)."""
+    client = getattr(executor, "_client", None)
+    return client is None or getattr(client, "status", "running") == "running"
+
+
+def _lost() -> "SchedulerError":
+    return SchedulerError("the dask scheduler was lost mid-run (its tasks were cancelled); "
+                          "a sweep keeps what finished: run it again to resume")
 
 
 #: Seconds to wait for a dask.distributed scheduler to answer, by default.
