@@ -5,6 +5,7 @@ distributions those reach (nothing declared goes unused), and the kernel is the 
 tree's generated/ and C describe (argv[1], build_ext.code_version())."""
 import importlib
 import importlib.metadata as metadata
+import io
 import pkgutil
 import re
 import sys
@@ -17,6 +18,7 @@ from crw_sym.core.kernel import CODE_VERSION
 from crw_sym.plot.animate import ffmpeg
 from crw_sym.sweep.engine import run_sweep
 from crw_sym.sweep.procedures import procedure
+from crw_sym.util.progress import Progress
 
 # Every module of every subpackage; a __main__ runs the command, so it is not imported.
 modules = [m.name for m in pkgutil.walk_packages(crw_sym.__path__, "crw_sym.")
@@ -30,7 +32,8 @@ if "force" not in best.active:
     sys.exit(f"package check: the small optimisation ended with {best.active}, not the force")
 
 # The lazily imported dependencies, each on the path that needs it: a small sweep read back
-# as a DataFrame (pandas), and the ffmpeg that imageio-ffmpeg ships for the MP4 films.
+# as a DataFrame (pandas), the ffmpeg that imageio-ffmpeg ships for the MP4 films, and a
+# progress bar on a terminal (tqdm).
 with tempfile.TemporaryDirectory() as folder:
     store = Path(folder) / "A.sqlite"
     run_sweep(procedure("A", start=2.9, stop=3.0, step=0.1, t_transient=10.0, n_steps=3), store,
@@ -39,6 +42,22 @@ with tempfile.TemporaryDirectory() as folder:
         sys.exit("package check: read_sweep of a 2-run, 3-step sweep is not 6 rows")
 if not Path(ffmpeg()).is_file():
     sys.exit("package check: imageio-ffmpeg's ffmpeg is missing")
+
+
+class Terminal(io.StringIO):
+    """A stream that says it is a terminal: the progress bar is tqdm's there."""
+
+    def isatty(self):
+        return True
+
+
+# tqdm, imported only where a bar is drawn on a terminal
+screen = Terminal()
+bar = Progress(3, "package check", stream=screen)
+bar.update(3)
+bar.close()
+if "3/3" not in screen.getvalue():
+    sys.exit(f"package check: the terminal's progress bar drew {screen.getvalue()!r}")
 
 declared = {re.match(r"[A-Za-z0-9_.-]+", r)[0].lower()
             for r in metadata.requires("crw-sym") if "extra ==" not in r}
