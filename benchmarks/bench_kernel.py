@@ -49,6 +49,7 @@ except ImportError as exc:      # W is a comparison: without its peer rows, no b
 T_W = 120.0                                   # W's length [s]
 TARGET = 1e-10                                # matched accuracy: impact-time error, 100 s on [s]
 TOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
+CONTINUATION_TARGET = 0.5                     # 200 continuation points [s of CPU]
 BATCH_FC = np.linspace(0.05, 5.0, 100)
 
 HEYOKA_SETUP = (
@@ -302,9 +303,9 @@ def workload_orbits():
                f"iterations, residual {res[path][2].residual:.1e}"), _ms(res[path][0]), ""]
              for path in ("fast path", "general path, the oracle")]
     gait = find_gait(Params(f_c=3.5, m_c=0.1), 1, 2)
-    t0 = time.perf_counter()
-    branch = continue_gait(gait, "f_c", stop=2.0, max_points=200)
-    t_c = time.perf_counter() - t0
+    # One thread: the CPU time, median of three, which other load does not inflate.
+    _, t_c, branch = race({"continuation": partial(continue_gait, gait, "f_c", stop=2.0,
+                                                   max_points=200)}, 3)["continuation"]
     values = [q.value for q in branch.points]
     t0 = time.perf_counter()
     simulate_many([Params(m_c=0.1, f_c=float(f)) for f in np.linspace(min(values), max(values),
@@ -322,9 +323,9 @@ def workload_orbits():
          "1/f_c, no multipliers")],
         *alone,
         [(f"continuation of the 1:2 gait, m_c = 0.1 kg: {len(branch.points)} points, "
-         f"{len(branch.bifurcations())} bifurcations or ends"), f"{t_c:.1f} s",
-         (f"200 runs of 107 s over the same f_c, every core: {t_b:.1f} s (only the gaits "
-         "reached from Eq 27)")],
+         f"{len(branch.bifurcations())} bifurcations or ends, CPU time"), f"{t_c:.2f} s",
+         (f"target {CONTINUATION_TARGET:g} s; 200 runs of 107 s over the same f_c, every "
+          f"core: {t_b:.1f} s (only the gaits reached from Eq 27)")],
         [f"100 x 100 basin at f_c = 1.9 Hz, every core: {b.fractions()}", f"{t_bs:.1f} s",
          f"{1e4 / t_bs:.0f} runs/s"],
         *_sensitivity_rows()])

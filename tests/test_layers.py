@@ -73,3 +73,46 @@ def test_every_module_is_on_the_map_in_docs_architecture():
                if p.name not in ("__init__.py", "__main__.py")}
     assert present - mapped == set(), "modules missing from docs/architecture.md"
     assert mapped - present == set(), "docs/architecture.md names modules that do not exist"
+
+
+def module_path(name):
+    """The file of the crw_sym module ``name``, or None for a name that is no module."""
+    path = PACKAGE.joinpath(*name.split(".")[1:])
+    for candidate in (path.with_suffix(".py"), path / "__init__.py"):
+        if candidate.exists():
+            return candidate
+    return None
+
+
+def imported_modules(name):
+    """The crw_sym modules the module ``name`` imports, at module level or inside a
+    function."""
+    path = module_path(name)
+    package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            base = package[:len(package) - node.level + 1] if node.level else []
+            target = ".".join([*base, *(node.module.split(".") if node.module else [])])
+            if target.split(".")[0] == "crw_sym":
+                for alias in node.names:
+                    sub = f"{target}.{alias.name}"
+                    yield sub if module_path(sub) else target
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names if a.name.startswith("crw_sym."))
+
+
+def test_the_answers_fingerprint_covers_every_module_that_computes_them():
+    """design.answers.SOURCES holds each module of core, gait and design that the answers
+    reach by imports, and util.differences: a change to any makes stored answers stale.
+    The rest of util (checks, progress, executors, reprs) carries no numbers."""
+    from crw_sym.design.answers import SOURCES
+    reached, todo = set(), ["crw_sym.design.answers"]
+    while todo:
+        name = todo.pop()
+        if name not in reached and module_path(name) is not None:
+            reached.add(name)
+            todo.extend(imported_modules(name))
+    computing = {name for name in reached
+                 if name.split(".")[1] in ("core", "gait", "design") and name.count(".") == 2}
+    assert computing - {"crw_sym.design.answers"} - set(SOURCES) == set()
+    assert "crw_sym.util.differences" in reached and "crw_sym.util.differences" in SOURCES

@@ -17,6 +17,7 @@ from crw_sym.cli import main
 from crw_sym.core.params import FIELD_NAMES, LEGS, LIMITS, RANGES
 from crw_sym.io.store import Store
 from crw_sym.sweep.engine import confirm
+from crw_sym.util.differences import derivative
 
 REAL_FIELDS = [f.name for f in fields(Params) if f.name in RANGES]
 SETTINGS = settings(max_examples=60, deadline=None,
@@ -234,3 +235,27 @@ def test_the_marker_is_reached_by_valid_design_arguments(no_grid):
         design.optimize("speed", {"f_c": (1.0, 3.0)}, grid=3)
     with pytest.raises(_Reached):
         design.pareto({"f_c": (1.0, 3.0)}, speeds=4, grid=3)
+
+
+@SETTINGS
+@given(st.sampled_from([n for n in REAL_FIELDS if n != "phi"]).flatmap(
+    lambda name: st.tuples(st.just(name), st.one_of(outside(name), st.floats()))))
+def test_params_admits_a_value_exactly_where_with_value_accepts_it(case):
+    name, value = case
+    try:
+        Params().with_value(name, value)
+    except (TypeError, ValueError):
+        assert not Params().admits(name, value)
+    else:
+        assert Params().admits(name, value)
+
+
+def test_a_derivative_is_central_inside_one_sided_at_a_range_end_and_refused_outside():
+    def f(t):
+        return t * t + t
+
+    with pytest.raises(ValueError, match=r"^k = 0.0: no step of 1e-06 either side"):
+        derivative(lambda t: t, 1e-6, lambda t: False, 0.0, "k", 0.0)
+    assert derivative(f, 1e-3, lambda t: True, 0.0, "k", 0.0) == pytest.approx(1.0, rel=1e-12)
+    assert derivative(f, 1e-3, lambda t: t > 0, 0.0, "k", 0.0) == pytest.approx(1.001)
+    assert derivative(f, 1e-3, lambda t: t < 0, 0.0, "k", 0.0) == pytest.approx(0.999)

@@ -448,3 +448,16 @@ def test_the_1to1_gait_seen_as_a_2to2_gait_has_the_same_gradients(gait_1to1):
         size = abs(two.values[q]) / values
         error = np.abs(two.gradients[q] - k * one.gradients[q])
         assert np.all(error <= 1e-7 * np.maximum(np.abs(two.gradients[q]), size)), q
+
+
+def test_a_gait_at_its_parameter_s_range_end_differentiates_one_sided_inside_the_range():
+    """phase_0 = -2 pi, the low end of its range, is the phase reset of phase_0 = 0 (L_d
+    is 2 pi periodic in it): the multipliers' gradient there, taken one-sided into the
+    range, is the central one at phase_0 = 0 to the one-sided difference's accuracy."""
+    names = ["phase_0", "f_c"]
+    end, inside = (find_gait(Params(drive="phase_reset", f_c=1.5, phase_0=phase_0), tol=1e-13)
+                   for phase_0 in (-2 * np.pi, 0.0))
+    (mu_end, d_end), (mu_in, d_in) = (gait_sensitivity(g, names).multiplier_gradients()
+                                      for g in (end, inside))
+    assert mu_end == pytest.approx(mu_in, abs=1e-9)
+    assert np.max(np.abs(d_end - d_in)) <= 1e-4 * np.max(np.abs(d_in))

@@ -136,6 +136,16 @@ class Params:
         new._check_slope()
         return new
 
+    def admits(self, name: str, value: Any) -> bool:
+        """Whether ``with_value(name, value)`` would succeed: ``value`` in the field's
+        range (RANGES, LEGS, the limits) and, for the slope, |phi| < alpha. What a
+        difference quotient asks before it steps past a range's end."""
+        try:
+            self.with_value(name, value)
+        except (TypeError, ValueError):
+            return False
+        return True
+
     def record(self) -> dict[str, Any]:
         """The parameters as a JSON-safe dict for stores and files: every field, except
         a machine limit while it is off (inf), so that no non-standard JSON 'Infinity' is

@@ -80,7 +80,9 @@ SOURCES = ("crw_sym.design.questions", "crw_sym.design.optimizer", "crw_sym.desi
            "crw_sym.gait.efficiency", "crw_sym.gait.sensitivity", "crw_sym.gait.orbits",
            "crw_sym.core.simulate", "crw_sym.core.params", "crw_sym.core.descriptors",
            "crw_sym.gait.continuation", "crw_sym.design.level_gait", "crw_sym.design.level",
-           "crw_sym.design.boundaries", "crw_sym.gait.tongues")
+           "crw_sym.design.boundaries", "crw_sym.gait.tongues", "crw_sym.core.kernel",
+           "crw_sym.core.quantities", "crw_sym.core.schema", "crw_sym.gait.recorded",
+           "crw_sym.gait.lyapunov", "crw_sym.util.differences")
 
 
 def answers_fingerprint() -> str:

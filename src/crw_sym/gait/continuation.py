@@ -27,6 +27,7 @@ from ..core.params import Params
 from ..core.schema import Z_NAMES
 from ..io.results import save
 from ..util import checks
+from ..util.differences import derivative
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .orbits import (
@@ -140,21 +141,9 @@ class _System:
         ``r`` = F(z, lam) on the side Params admits where the other leaves its RANGES (a
         branch started at a range's end: k = 0 of the tracking drive, say)."""
         h = 1e-6 * max(1.0, abs(lam))
-        inside = [sign for sign in (1.0, -1.0) if self._admits(lam + sign * h)]
-        if len(inside) == 2:
-            return (self._value(z, lam + h) - self._value(z, lam - h)) / (2 * h)
-        if not inside:
-            self.at(lam + h)                # the parameter's own refusal, by name
-        sign = inside[0]
-        return sign * (self._value(z, lam + sign * h) - r) / h
-
-    def _admits(self, lam):
-        """Whether Params admits the parameter at ``lam`` (its RANGES, the slope)."""
-        try:
-            self.at(lam)
-        except ValueError:
-            return False
-        return True
+        return derivative(lambda t: self._value(z, lam + t), h,
+                          lambda t: self.params.admits(self.parameter, lam + t), r,
+                          self.parameter, lam)
 
     def _value(self, z, lam):
         """F alone at (z, lam)."""

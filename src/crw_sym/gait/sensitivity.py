@@ -39,6 +39,7 @@ from ..core.descriptors import step_length
 from ..core.params import Params
 from ..core.simulate import simulate
 from ..util import checks
+from ..util.differences import derivative
 from ..util.reprs import brief_repr
 from .orbits import LONGEST_STEP, Gait, GaitError, autonomous_residual, gait_residual
 
@@ -216,25 +217,21 @@ class Sensitivity:
             return gait_residual(params, z, gait.n, gait.m,
                                  exact_tracking=self.exact_tracking)[1]
 
-        A0 = A(gait.z, gait.params)
-        out = np.zeros((len(self.parameters), d, d))
-        for j, name in enumerate(self.parameters):
+        def dA(j, name):
+            """dA/dp_j along the branch direction (dz*/dp_j, e_j), scaled by size."""
             value = getattr(gait.params, name)
             size = max(abs(value), 1e-2)
             dz = self.dz_dp[:, j] * size
             h = relative_step / max(1.0, float(np.linalg.norm(dz[:d])))
-            sides = []
-            for sign in (1.0, -1.0):
-                try:
-                    params = gait.params.with_value(name, value + sign * h * size)
-                except ValueError:          # outside Params.RANGES: one-sided
-                    continue
-                sides.append((sign, A(gait.z + sign * h * dz, params)))
-            if len(sides) == 2:
-                out[j] = (sides[0][1] - sides[1][1]) / (2 * h * size)
-            else:
-                sign, Ah = sides[0]
-                out[j] = sign * (Ah - A0) / (h * size)
+            return derivative(
+                lambda t: A(gait.z + t * dz, gait.params.with_value(name, value + t * size)),
+                h, lambda t: gait.params.admits(name, value + t * size), A0, name,
+                value) / size
+
+        A0 = A(gait.z, gait.params)
+        out = np.zeros((len(self.parameters), d, d))
+        for j, name in enumerate(self.parameters):
+            out[j] = dA(j, name)
         return A0, out
 
     def multiplier_gradients(self) -> tuple[np.ndarray, np.ndarray]:
