@@ -225,8 +225,8 @@ class Sensitivity:
             h = relative_step / max(1.0, float(np.linalg.norm(dz[:d])))
             return derivative(
                 lambda t: A(gait.z + t * dz, gait.params.with_value(name, value + t * size)),
-                h, lambda t: gait.params.admits(name, value + t * size), A0, name,
-                value) / size
+                h, lambda t: gait.params.admits(name, value + t * size), A0, name, value,
+                scale=size)
 
         A0 = A(gait.z, gait.params)
         out = np.zeros((len(self.parameters), d, d))
