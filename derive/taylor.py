@@ -10,8 +10,12 @@ and v are computed once, before the recurrence. Nothing here knows the model.
 
 Speed: every convolution is ``crw_cauchy`` (four partial sums, so the additions do not
 wait on one another), the pair of sin and cos ``crw_sincos_next`` (both sums in one pass,
-two lanes wide, bit for bit crw_cauchy's), and every division by k a product with the table
-``crw_taylor_recip`` of 1/k (correctly rounded; at most one ulp from the quotient).
+two lanes wide), and every division by k a product with the table ``crw_taylor_recip`` of
+1/k (correctly rounded; at most one ulp from the quotient). The product of an input series
+b with a sum A cos(u) + B sin(u) (A and B constants, as the addition formula makes
+sin(phi - theta1)) is A (b (x) cos u) + B (b (x) sin u), whose two convolutions
+``crw_sincos_next`` makes in the pass of the pair's own recurrence: each pair of u's it
+loads serves both.
 """
 import re
 
@@ -26,6 +30,11 @@ class _Emitter:
         self.printer, self.series = printer, series          # series: {symbol: C array}
         self.pre, self.body, self.memo, self.names = [], [], {}, []
         self.pairs = set()                  # arrays of (cos, sin) pairs, twice as long
+        # A series a cos u + b sin u of constants a, b: name -> ((cos, sin) pairs of u, a, b)
+        self.linear = {}
+        self.recurrence = {}                # pairs of u -> (body index, d, s, c) of its pass
+        self.product = {}                   # pairs of u -> (input series b, pairs of b (x) u)
+        self._argument = {}                 # pairs of u -> the series u
 
     def _new(self):
         self.names.append(f"n{len(self.names) + 1}")
@@ -63,6 +72,9 @@ class _Emitter:
     def _mul(self, parts):
         const = [a for kind, a in parts if kind == "scalar"]
         series = [a for kind, a in parts if kind == "series"]
+        fused = self._fused(series)
+        if fused:
+            series = [fused]
         acc = series[0]
         for b in series[1:]:
             name = self._new()
@@ -73,6 +85,55 @@ class _Emitter:
         name = self._new()
         self.body.append(f"        {name}[k] = {' * '.join(const)} * {acc}[k];")
         return ("series", name)
+
+    def _fused(self, series):
+        """The product of an input series with a series linear in a pair (self.linear), from
+        the pair's pass with that input (the first such input of each pair only); None if
+        ``series`` is not two such factors."""
+        if len(series) != 2:
+            return None
+        inputs = set(self.series.values())
+        for b, u in (series, series[::-1]):
+            if b not in inputs or u not in self.linear:
+                continue
+            cs, a_cos, a_sin = self.linear[u]
+            if cs not in self.product:
+                at, d, s, c = self.recurrence[cs]
+                prod = self._new()
+                self.pairs.add(prod)
+                self.body[at:at + 6] = [
+                    "        if (k == 0) {",
+                    f"            {s}[0] = {cs}[1] = sin({self._argument[cs]}[0]);",
+                    f"            {c}[0] = {cs}[0] = cos({self._argument[cs]}[0]);",
+                    f"            {prod}[0] = {b}[0] * {cs}[0];",
+                    f"            {prod}[1] = {b}[0] * {cs}[1];",
+                    "        } else {",
+                    f"            crw_sincos_next({d}, {cs}, {s}, {c}, {b}, {prod}, k);",
+                    "        }"]
+                self.product[cs] = (b, prod)
+                # the lines after the pass moved by two
+                self.recurrence = {key: (i + 2 if i > at else i, *rest)
+                                   for key, (i, *rest) in self.recurrence.items()}
+            b_in, prod = self.product[cs]
+            if b_in != b:
+                continue
+            name = self._new()
+            terms = [f"{self.printer.doprint(a)} * {prod}[2 * k{lane}]"
+                     for a, lane in ((a_cos, ""), (a_sin, " + 1")) if a != 0]
+            rhs = terms[0]
+            for t in terms[1:]:
+                rhs += f" - {t[1:]}" if t.startswith("-") else f" + {t}"
+            self.body.append(f"        {name}[k] = {rhs};")
+            return name
+        return None
+
+    def _linear(self, out, cs, terms):
+        """Record ``out`` = sum of coef * series over ``terms`` as linear in the pair ``cs``
+        if every series is."""
+        reps = [self.linear.get(x) for _, x in terms]
+        if all(r is not None and r[0] == cs for r in reps):
+            self.linear[out] = (cs, sp.expand(sum(k * r[1] for (k, _), r in zip(terms, reps))),
+                                sp.expand(sum(k * r[2] for (k, _), r in zip(terms, reps))))
 
     def _trig(self, e):
         """sin or cos of a series. Of a constant plus a series, by the addition formula;
@@ -94,23 +155,31 @@ class _Emitter:
             s, c = self._new(), self._new()
             self.body += [f"        {s}[k] = {sc} * {c_in}[k] + {cc} * {s_in}[k];",
                           f"        {c}[k] = {cc} * {c_in}[k] - {sc} * {s_in}[k];"]
+            base = self.linear.get(c_in, (None,))[0]
+            S_c, C_c = sp.Symbol(sc), sp.Symbol(cc)
+            self._linear(s, base, [(S_c, c_in), (C_c, s_in)])
+            self._linear(c, base, [(C_c, c_in), (-S_c, s_in)])
         elif isinstance(arg, sp.Mul) and arg.args[0] == -1:
             s_in, c_in = self._pair(-arg)
             s = self._new()
             self.body.append(f"        {s}[k] = -{s_in}[k];")
+            self._linear(s, self.linear.get(s_in, (None,))[0], [(-1, s_in)])
             c = c_in
         else:
             _, a = self.node(arg)
             d, s, c = self._new(), self._new(), self._new()     # d: j a_j, then sin, cos
             cs = self._new()                                    # (cos, sin) side by side
             self.pairs.add(cs)
+            self.recurrence[cs] = (len(self.body) + 1, d, s, c)
+            self._argument[cs] = a
+            self.linear[s], self.linear[c] = (cs, 0, 1), (cs, 1, 0)
             self.body += [
                 f"        {d}[k] = k * {a}[k];",
                 "        if (k == 0) {",
                 f"            {s}[0] = {cs}[1] = sin({a}[0]);",
                 f"            {c}[0] = {cs}[0] = cos({a}[0]);",
                 "        } else {",
-                f"            crw_sincos_next({d}, {cs}, {s}, {c}, k);",
+                f"            crw_sincos_next({d}, {cs}, {s}, {c}, NULL, NULL, k);",
                 "        }"]
         self.memo[key] = (s, c)
         return s, c
@@ -171,40 +240,51 @@ static inline crw_pair crw_pair_add(crw_pair x, crw_pair y)
 }}
 #endif
 
-/* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
- * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j), each sum grouped
- * as crw_cauchy(d, ., 1, k) groups it, so bit for bit its value. cs holds the pairs
- * (c_i, s_i) side by side: both sums run as one, two lanes wide, each d_j loaded once. The
- * new pair is stored as one, so that the next order's load of it (two lanes at once) is
- * forwarded from that store instead of waiting for two halves to reach the cache. */
-static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c, int k)
+/* The k-th pair from its two sums r = (sum d_j c_(k-j), sum d_j s_(k-j)): s_k = r_0 / k,
+ * c_k = -r_1 / k, into s, c and, side by side, cs. The pair is stored as one, so that the
+ * next order's load of it (two lanes at once) is forwarded from that store instead of
+ * waiting for two halves to reach the cache. */
+static inline void crw_sincos_store(crw_pair r, double *cs, double *s, double *c, int k)
 {{
-    crw_pair r0;
-    memset(&r0, 0, sizeof r0);
-    if (k == 1) {{
-        /* d_1 (c_0, s_0) alone: 0 + x is x but for the sign of a zero, which this keeps */
-        CRW_LANE(r0, 0) = d[1] * cs[0];
-        CRW_LANE(r0, 1) = d[1] * cs[1];
-    }} else {{
-        crw_pair r1 = r0, r2 = r0, r3 = r0;
-        int j = 2;
-        for (; j + 3 < k; j += 4) {{
-            const double *q = cs + 2 * (k - j);
-            r0 = crw_pair_axpy(r0, d[j], q);
-            r1 = crw_pair_axpy(r1, d[j + 1], q - 2);
-            r2 = crw_pair_axpy(r2, d[j + 2], q - 4);
-            r3 = crw_pair_axpy(r3, d[j + 3], q - 6);
-        }}
-        for (; j < k; j++) r0 = crw_pair_axpy(r0, d[j], cs + 2 * (k - j));
-        r0 = crw_pair_axpy(crw_pair_axpy(crw_pair_add(crw_pair_add(r0, r1), crw_pair_add(r2, r3)),
-                                         d[k], cs), d[1], cs + 2 * (k - 1));
-    }}
-    s[k] = CRW_LANE(r0, 0) * crw_taylor_recip[k];
-    c[k] = -CRW_LANE(r0, 1) * crw_taylor_recip[k];
+    s[k] = CRW_LANE(r, 0) * crw_taylor_recip[k];
+    c[k] = -CRW_LANE(r, 1) * crw_taylor_recip[k];
     crw_pair pair;
     CRW_LANE(pair, 0) = c[k];
     CRW_LANE(pair, 1) = s[k];
     memcpy(cs + 2 * k, &pair, sizeof pair);
+}}
+
+/* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
+ * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j). cs holds the pairs
+ * (c_i, s_i) side by side: both sums run as one, two lanes wide, in two partial sums, each
+ * d_j loaded once. Where b is not NULL, the same pass makes the k-th pair of the products of
+ * the series b with cos and sin, P_k = sum over j = 0..k of b_j (c_(k-j), s_(k-j)), laid
+ * out as cs: each pair loaded serves both. */
+static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c,
+                                   const double *b, double *P, int k)
+{{
+    crw_pair r0, r1, w0, w1;
+    memset(&r0, 0, sizeof r0);
+    r1 = w0 = w1 = r0;
+    int j = 1;
+    for (; j < k; j += 2) {{
+        const double *q = cs + 2 * (k - j);
+        r0 = crw_pair_axpy(r0, d[j], q);
+        r1 = crw_pair_axpy(r1, d[j + 1], q - 2);
+        if (b) {{
+            w0 = crw_pair_axpy(w0, b[j], q);
+            w1 = crw_pair_axpy(w1, b[j + 1], q - 2);
+        }}
+    }}
+    if (j == k) {{
+        r0 = crw_pair_axpy(r0, d[k], cs);
+        if (b) w0 = crw_pair_axpy(w0, b[k], cs);
+    }}
+    crw_sincos_store(crw_pair_add(r0, r1), cs, s, c, k);
+    if (b) {{
+        w0 = crw_pair_axpy(crw_pair_add(w0, w1), b[0], cs + 2 * k);
+        memcpy(P + 2 * k, &w0, sizeof w0);
+    }}
 }}"""
     return decl, definition
 

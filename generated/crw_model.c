@@ -55,40 +55,51 @@ static inline crw_pair crw_pair_add(crw_pair x, crw_pair y)
 }
 #endif
 
-/* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
- * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j), each sum grouped
- * as crw_cauchy(d, ., 1, k) groups it, so bit for bit its value. cs holds the pairs
- * (c_i, s_i) side by side: both sums run as one, two lanes wide, each d_j loaded once. The
- * new pair is stored as one, so that the next order's load of it (two lanes at once) is
- * forwarded from that store instead of waiting for two halves to reach the cache. */
-static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c, int k)
+/* The k-th pair from its two sums r = (sum d_j c_(k-j), sum d_j s_(k-j)): s_k = r_0 / k,
+ * c_k = -r_1 / k, into s, c and, side by side, cs. The pair is stored as one, so that the
+ * next order's load of it (two lanes at once) is forwarded from that store instead of
+ * waiting for two halves to reach the cache. */
+static inline void crw_sincos_store(crw_pair r, double *cs, double *s, double *c, int k)
 {
-    crw_pair r0;
-    memset(&r0, 0, sizeof r0);
-    if (k == 1) {
-        /* d_1 (c_0, s_0) alone: 0 + x is x but for the sign of a zero, which this keeps */
-        CRW_LANE(r0, 0) = d[1] * cs[0];
-        CRW_LANE(r0, 1) = d[1] * cs[1];
-    } else {
-        crw_pair r1 = r0, r2 = r0, r3 = r0;
-        int j = 2;
-        for (; j + 3 < k; j += 4) {
-            const double *q = cs + 2 * (k - j);
-            r0 = crw_pair_axpy(r0, d[j], q);
-            r1 = crw_pair_axpy(r1, d[j + 1], q - 2);
-            r2 = crw_pair_axpy(r2, d[j + 2], q - 4);
-            r3 = crw_pair_axpy(r3, d[j + 3], q - 6);
-        }
-        for (; j < k; j++) r0 = crw_pair_axpy(r0, d[j], cs + 2 * (k - j));
-        r0 = crw_pair_axpy(crw_pair_axpy(crw_pair_add(crw_pair_add(r0, r1), crw_pair_add(r2, r3)),
-                                         d[k], cs), d[1], cs + 2 * (k - 1));
-    }
-    s[k] = CRW_LANE(r0, 0) * crw_taylor_recip[k];
-    c[k] = -CRW_LANE(r0, 1) * crw_taylor_recip[k];
+    s[k] = CRW_LANE(r, 0) * crw_taylor_recip[k];
+    c[k] = -CRW_LANE(r, 1) * crw_taylor_recip[k];
     crw_pair pair;
     CRW_LANE(pair, 0) = c[k];
     CRW_LANE(pair, 1) = s[k];
     memcpy(cs + 2 * k, &pair, sizeof pair);
+}
+
+/* sin and cos of a series together, by their coupled recurrences: s_k = (1/k) sum_j d_j
+ * c_(k-j) and c_k = -(1/k) sum_j d_j s_(k-j) over j = 1..k (d_j = j a_j). cs holds the pairs
+ * (c_i, s_i) side by side: both sums run as one, two lanes wide, in two partial sums, each
+ * d_j loaded once. Where b is not NULL, the same pass makes the k-th pair of the products of
+ * the series b with cos and sin, P_k = sum over j = 0..k of b_j (c_(k-j), s_(k-j)), laid
+ * out as cs: each pair loaded serves both. */
+static inline void crw_sincos_next(const double *d, double *cs, double *s, double *c,
+                                   const double *b, double *P, int k)
+{
+    crw_pair r0, r1, w0, w1;
+    memset(&r0, 0, sizeof r0);
+    r1 = w0 = w1 = r0;
+    int j = 1;
+    for (; j < k; j += 2) {
+        const double *q = cs + 2 * (k - j);
+        r0 = crw_pair_axpy(r0, d[j], q);
+        r1 = crw_pair_axpy(r1, d[j + 1], q - 2);
+        if (b) {
+            w0 = crw_pair_axpy(w0, b[j], q);
+            w1 = crw_pair_axpy(w1, b[j + 1], q - 2);
+        }
+    }
+    if (j == k) {
+        r0 = crw_pair_axpy(r0, d[k], cs);
+        if (b) w0 = crw_pair_axpy(w0, b[k], cs);
+    }
+    crw_sincos_store(crw_pair_add(r0, r1), cs, s, c, k);
+    if (b) {
+        w0 = crw_pair_axpy(crw_pair_add(w0, w1), b[0], cs + 2 * k);
+        memcpy(P + 2 * k, &w0, sizeof w0);
+    }
 }
 
 void crw_flow(const double *x, double u, const double *p, double *out)
@@ -1080,23 +1091,23 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
     const double c3 = 1.0/(m_c + m_w);
     const double c4 = sin(phi);
     const double c5 = cos(phi);
-    double n1[41], n2[41], n3[41], n4[82], n5[41], n6[41], n7[41], n9[41], n10[41], n11[41], n12[41];
+    double n1[41], n2[41], n3[41], n4[82], n5[41], n9[82], n10[41], n11[41], n12[41], n13[41];
     for (int k = 0; k + 2 <= order; k++) {
         n1[k] = k * Y[k];
         if (k == 0) {
             n2[0] = n4[1] = sin(Y[0]);
             n3[0] = n4[0] = cos(Y[0]);
+            n9[0] = V[0] * n4[0];
+            n9[1] = V[0] * n4[1];
         } else {
-            crw_sincos_next(n1, n4, n2, n3, k);
+            crw_sincos_next(n1, n4, n2, n3, V, n9, k);
         }
         n5[k] = c1 * n2[k];
-        n6[k] = -n2[k];
-        n7[k] = c4 * n3[k] + c5 * n6[k];
-        n9[k] = crw_cauchy(V, n7, 0, k);
-        n10[k] = c2 * c3 * n9[k];
-        n11[k] = n5[k] + n10[k];
-        n12[k] = c0 * n11[k];
-        Y[k + 2] = n12[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        n10[k] = c4 * n9[2 * k] - c5 * n9[2 * k + 1];
+        n11[k] = c2 * c3 * n10[k];
+        n12[k] = n5[k] + n11[k];
+        n13[k] = c0 * n12[k];
+        Y[k + 2] = n13[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
     }
 }
 
@@ -1120,46 +1131,47 @@ void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int
     double *W_L_c_d = W + 123;
     const double *DV_L_c = DV + 41;
     const double *DV_L_c_d = DV + 123;
-    double n1[41], n2[41], n3[41], n4[82], n5[41], n6[41], n7[41], n8[41], n9[41], n10[41], n11[41], n12[41], n13[41], n14[41], n15[41], n16[41], n17[41], n18[41], n19[41], n20[41], n21[41], n22[41], n23[41], n24[41], n25[41], n26[41], n27[41], n28[41], n29[41], n30[41];
+    double n1[41], n2[41], n3[41], n4[82], n5[41], n6[41], n7[41], n9[82], n10[41], n11[41], n12[41], n13[41], n14[41], n15[41], n16[41], n17[41], n18[41], n19[41], n20[41], n21[41], n22[41], n23[41], n24[41], n25[41], n26[41], n27[41], n28[41], n29[41], n30[41], n31[41];
     for (int k = 0; k + 2 <= order; k++) {
         n1[k] = k * Y[k];
         if (k == 0) {
             n2[0] = n4[1] = sin(Y[0]);
             n3[0] = n4[0] = cos(Y[0]);
+            n9[0] = V[0] * n4[0];
+            n9[1] = V[0] * n4[1];
         } else {
-            crw_sincos_next(n1, n4, n2, n3, k);
+            crw_sincos_next(n1, n4, n2, n3, V, n9, k);
         }
         n5[k] = c1 * n2[k];
         n6[k] = -n2[k];
         n7[k] = c4 * n3[k] + c5 * n6[k];
-        n8[k] = c5 * n3[k] - c4 * n6[k];
-        n9[k] = crw_cauchy(V, n7, 0, k);
-        n10[k] = c2 * c3 * n9[k];
-        n11[k] = n5[k] + n10[k];
-        n12[k] = c0 * n11[k];
-        n13[k] = c1 * n3[k];
-        n14[k] = crw_cauchy(V, n8, 0, k);
-        n15[k] = c6 * c2 * c3 * n14[k];
-        n16[k] = n13[k] + n15[k];
-        n17[k] = crw_cauchy(W_theta1, n16, 0, k);
-        n18[k] = c0 * n17[k];
-        n19[k] = crw_cauchy(W_L_c, n16, 0, k);
-        n20[k] = c0 * n19[k];
-        n21[k] = crw_cauchy(DV_L_c, n7, 0, k);
-        n22[k] = c2 * c0 * c3 * n21[k];
-        n23[k] = n20[k] + n22[k];
-        n24[k] = crw_cauchy(W_theta1_d, n16, 0, k);
-        n25[k] = c0 * n24[k];
-        n26[k] = crw_cauchy(W_L_c_d, n16, 0, k);
-        n27[k] = c0 * n26[k];
-        n28[k] = crw_cauchy(DV_L_c_d, n7, 0, k);
-        n29[k] = c2 * c0 * c3 * n28[k];
-        n30[k] = n27[k] + n29[k];
-        Y[k + 2] = n12[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
-        W_theta1[k + 2] = n18[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
-        W_L_c[k + 2] = n23[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
-        W_theta1_d[k + 2] = n25[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
-        W_L_c_d[k + 2] = n30[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        n10[k] = c4 * n9[2 * k] - c5 * n9[2 * k + 1];
+        n11[k] = c2 * c3 * n10[k];
+        n12[k] = n5[k] + n11[k];
+        n13[k] = c0 * n12[k];
+        n14[k] = c1 * n3[k];
+        n15[k] = c5 * n9[2 * k] + c4 * n9[2 * k + 1];
+        n16[k] = c6 * c2 * c3 * n15[k];
+        n17[k] = n14[k] + n16[k];
+        n18[k] = crw_cauchy(W_theta1, n17, 0, k);
+        n19[k] = c0 * n18[k];
+        n20[k] = crw_cauchy(W_L_c, n17, 0, k);
+        n21[k] = c0 * n20[k];
+        n22[k] = crw_cauchy(DV_L_c, n7, 0, k);
+        n23[k] = c2 * c0 * c3 * n22[k];
+        n24[k] = n21[k] + n23[k];
+        n25[k] = crw_cauchy(W_theta1_d, n17, 0, k);
+        n26[k] = c0 * n25[k];
+        n27[k] = crw_cauchy(W_L_c_d, n17, 0, k);
+        n28[k] = c0 * n27[k];
+        n29[k] = crw_cauchy(DV_L_c_d, n7, 0, k);
+        n30[k] = c2 * c0 * c3 * n29[k];
+        n31[k] = n28[k] + n30[k];
+        Y[k + 2] = n13[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_theta1[k + 2] = n19[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_L_c[k + 2] = n24[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_theta1_d[k + 2] = n26[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+        W_L_c_d[k + 2] = n31[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
     }
 }
 

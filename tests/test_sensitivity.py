@@ -378,8 +378,8 @@ def test_the_multipliers_and_the_fold_test_s_gradients_are_those_of_re_solved_ga
 @pytest.mark.parametrize("which", list(GAITS))
 def test_the_gait_s_quantities_are_the_kernel_s_and_gravity_s_share_is_sin_phi(which, request):
     """Every value of the sensitivities is crw_sym.core.efficiency's of the same gait (its
-    extrema at the kernel's located times of the step records), to 1e-9; the total cost
-    of transport, (gravity_work + work_positive) / (M g d) with gravity's work integrated
+    extrema at the kernel's located times of the step records, to 1e-12 s), to 1e-9; the
+    total cost of transport, (gravity_work + work_positive) / (M g d) with gravity's work integrated
     along the flow, is sin(phi) + cost_of_transport: over a period the walker comes back to
     its posture d further down the slope, so gravity does M g d sin(phi)."""
     gait = request.getfixturevalue(which)
@@ -394,7 +394,8 @@ def test_the_gait_s_quantities_are_the_kernel_s_and_gravity_s_share_is_sin_phi(w
     for name, e in locate_extrema(gait).items():
         field = {"u_peak": "t_u_peak", "lambda2_min": "t_lambda2_min", "L_c_min": "t_L_c_min",
                  "L_c_max": "t_L_c_max"}[name]
-        assert e.t == steps[e.step][field], name
+        # to rounding: the two runs end at different times, so their last steps do too
+        assert e.t == pytest.approx(steps[e.step][field], rel=0, abs=1e-12), name
 
 
 def test_each_drive_differentiates_by_the_parameters_it_reads(gait_spring, gait_phase_reset):

@@ -1,4 +1,10 @@
 /* At most one zero of a polynomial on [0, h]; see bernstein.h. */
+/* GCC's vectoriser turns these short loops of dependent sums into shuffles and spills through
+ * the stack, whose loads wait on the stores before them: W ran 5% slower with it here
+ * (benchmarks/profile_w.c). The rest of the kernel keeps it. */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-tree-vectorize")
+#endif
 #include <math.h>
 #include "bernstein.h"
 #include "crw_model.h"
@@ -6,15 +12,14 @@
 /* The degree the first, cheap test truncates to. */
 #define LOW_DEGREE 8
 
-/* The Bernstein coefficients b[0..m] on [0, h] of the first m + 1 terms: with
- * c_k = a_k h^k / C(m, k), b_i = sum_{k<=i} C(i, k) c_k, the binomial transform of c
- * (m (m + 1) / 2 additions in Pascal's triangle). */
-static inline void bernstein(const double *a, int m, double h, double *b)
+/* The Bernstein coefficients b[0..m] on [0, h] of the first m + 1 terms, from those terms
+ * at tau = h, t_k = a_k h^k: with c_k = t_k / C(m, k), b_i = sum_{k<=i} C(i, k) c_k, the
+ * binomial transform of c (m (m + 1) / 2 additions in Pascal's triangle). */
+static inline void bernstein(const double *t, int m, double *b)
 {
-    double hk = 1.0, inverse = 1.0;              /* h^k, 1 / C(m, k) */
+    double inverse = 1.0;                        /* 1 / C(m, k) */
     for (int k = 0; k <= m; k++) {
-        b[k] = a[k] * hk * inverse;
-        hk *= h;
+        b[k] = t[k] * inverse;
         if (k < m) inverse *= (k + 1) * crw_taylor_recip[m - k];
     }
     /* Each row from the last, left to right, the left neighbour's old value carried along:
@@ -30,26 +35,71 @@ static inline void bernstein(const double *a, int m, double h, double *b)
     }
 }
 
-/* p keeps its sign on [0, h] if the Bernstein coefficients of its first m + 1 terms
- * (their range's hull) all lie beyond the bound sum_{k>m} |a_k| h^k of the rest (a
- * sufficient condition only). */
+/* h^k for k = 0..n: the even and the odd powers in two chains (by h^2), so that neither
+ * is longer than n / 2. */
+static inline void powers(double h, int n, double *hk)
+{
+    const double h2 = h * h;
+    double even = 1.0, odd = h;
+    hk[0] = 1.0;
+    hk[1] = h;
+    int k = 2;
+    for (; k + 1 <= n; k += 2) {
+        even *= h2;
+        odd *= h2;
+        hk[k] = even;
+        hk[k + 1] = odd;
+    }
+    if (k == n) hk[k] = even * h2;
+}
+
+/* The terms t_k = a_k h^k, k <= m, into t, and the bounds on the others, low = sum over
+ * k = 1..m of |t_k| and high = sum over k > m, each sum in two chains. */
+static inline void terms(const double *a, int n, double h, int m, double *t, double *low,
+                         double *high)
+{
+    double hk[41], lo0 = 0.0, lo1 = 0.0, hi0 = 0.0, hi1 = 0.0;
+    powers(h, n, hk);
+    t[0] = a[0];
+    int k = 1;
+    for (; k + 1 <= m; k += 2) {
+        t[k] = a[k] * hk[k];
+        t[k + 1] = a[k + 1] * hk[k + 1];
+        lo0 += fabs(t[k]);
+        lo1 += fabs(t[k + 1]);
+    }
+    for (; k <= m; k++) {
+        t[k] = a[k] * hk[k];
+        lo0 += fabs(t[k]);
+    }
+    for (; k + 1 <= n; k += 2) {
+        hi0 += fabs(a[k]) * hk[k];
+        hi1 += fabs(a[k + 1]) * hk[k + 1];
+    }
+    for (; k <= n; k++) hi0 += fabs(a[k]) * hk[k];
+    *low = lo0 + lo1;
+    *high = hi0 + hi1;
+}
+
+/* p keeps its sign on [0, h] if its constant term clears the bound on all the others, or if
+ * the Bernstein coefficients of its first m + 1 terms (their range's hull) all lie beyond
+ * the bound on the rest (a sufficient condition only). */
 static inline int sign_kept(const double *a, int n, double h, int m)
 {
-    double b[41], rest = 0.0, hk = h;
-    for (int k = 1; k <= m; k++) hk *= h;
-    for (int k = m + 1; k <= n; k++, hk *= h) rest += fabs(a[k]) * hk;
-    bernstein(a, m, h, b);
+    double t[41], b[41], low, high;
+    terms(a, n, h, m, t, &low, &high);
+    if (fabs(t[0]) > low + high) return 1;
+    bernstein(t, m, b);
     int above = 1, below = 1;
     for (int i = 0; i <= m; i++) {
-        above = above && b[i] > rest;
-        below = below && b[i] < -rest;
+        above = above && b[i] > high;
+        below = below && b[i] < -high;
     }
     return above || below;
 }
 
 int crw_poly_no_zero(const double *a, int n, double h)
 {
-    if (sign_kept(a, n, h, 0)) return 1;
     /* LOW_DEGREE written as the constant it is, so that the common test's loops unroll */
     return n < LOW_DEGREE ? sign_kept(a, n, h, n) : sign_kept(a, n, h, LOW_DEGREE);
 }
@@ -57,8 +107,10 @@ int crw_poly_no_zero(const double *a, int n, double h)
 /* Sign variations of the Bernstein coefficients on [0, h]. */
 static int variations(const double *a, int n, double h)
 {
-    double b[41];
-    bernstein(a, n, h, b);
+    double hk[41], t[41], b[41];
+    powers(h, n, hk);
+    for (int k = 0; k <= n; k++) t[k] = a[k] * hk[k];
+    bernstein(t, n, b);
     int count = 0, sign = 0;
     for (int i = 0; i <= n; i++) {
         const int s = (b[i] > 0.0) - (b[i] < 0.0);
