@@ -40,10 +40,14 @@ def code_version():
 
 #: Flags for each of setuptools' compiler types; setup.py's build_ext applies the one in use.
 #: gcc and clang: errno is never read; nothing relies on signed overflow wrapping, and Python's
-#: own -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W); libm is a
-#: library of its own. MSVC: its C runtime holds the maths, and /O2 is its full optimisation.
+#: own -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W); the kernel's
+#: functions are hidden (the module exports PyInit__kernel only), so that in the -fPIC build a
+#: call from one to another is direct and may be inlined, not bound through the PLT for a
+#: symbol another library could interpose (W 8% faster); libm is a library of its own. MSVC:
+#: its C runtime holds the maths, and /O2 is its full optimisation.
 COMPILER_OPTIONS = {
-    "unix": {"extra_compile_args": ["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv"],
+    "unix": {"extra_compile_args": ["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv",
+                                    "-fvisibility=hidden"],
              "libraries": ["m"]},
     "msvc": {"extra_compile_args": ["/O2"], "libraries": []},
 }
