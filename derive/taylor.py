@@ -315,27 +315,49 @@ def declared(em, arrays):
     return ", ".join(f"{a}[{(2 if a in em.pairs else 1) * (MAX_ORDER + 1)}]" for a in arrays)
 
 
+def constants_function(name, em, unpack):
+    """(prototype with its comment and count, definition, read-back lines) of
+    ``void name_constants(const double *p, double *C)``: the emitted recurrence's
+    subexpressions free of the series (``em.pre``), which a run computes once and every
+    series reads back from C; and those read-back lines, for the recurrence's body."""
+    count = f"{name.upper()}_NC"
+    pairs = [line.strip().removeprefix("const double ").rstrip(";").split(" = ", 1)
+             for line in em.pre]
+    used = {s for _, e in pairs for s in re.findall(r"\b\w+\b", e)}
+    unpack = [line for line in unpack if line.split()[2] in used]
+    proto = (f"/* The constants of {name}, C[0..{count} - 1], from p: a run computes them "
+             "once,\n * every series reads them. */\n"
+             f"#define {count} {len(pairs)}\n"
+             f"void {name}_constants(const double *p, double *C);")
+    body = unpack + [f"    C[{i}] = {e};" for i, (_, e) in enumerate(pairs)]
+    definition = (f"void {name}_constants(const double *p, double *C)\n{{\n"
+                  + "\n".join(body) + "\n}")
+    reads = [f"    const double {c} = C[{i}];" for i, (c, _) in enumerate(pairs)]
+    return proto, definition, reads
+
+
 def second_order_function(name, doc, F, theta, v, printer, unpack_params):
-    """(prototype with its comment, definition) of
-    ``void name(const double *V, int order, const double *p, double *Y)``."""
+    """(prototypes with their comments, definitions) of
+    ``void name(const double *V, int order, const double *C, double *Y)`` and of its
+    constants' function (constants_function)."""
     em = _Emitter(printer, {theta: "Y", v: "V"})
     kind, root = em.node(sp.sympify(F))
     if kind != "series":
         raise ValueError("F does not depend on theta or v")
     body = _without_dead(em.body, root)
     arrays = [a for a in em.names if any(_mentions(line, a) for line in body)]
-    used = {s.name for s in F.free_symbols}
-    unpack = [line for line in unpack_params if line.split()[2] in used]
-    proto = f"void {name}(const double *V, int order, const double *p, double *Y)"
+    c_proto, c_def, reads = constants_function(name, em, unpack_params)
+    proto = f"void {name}(const double *V, int order, const double *C, double *Y)"
     comment = (f"/* {doc}\n * Y[0], Y[1]: theta and theta-dot at the expansion point (in);"
-               f" V[0..order-2]: the\n * Taylor coefficients of v there; Y[2..order] (out):"
-               f" those of theta. order <= {MAX_ORDER}.\n */")
-    body = unpack + em.pre + [f"    double {declared(em, arrays)};",
-                              "    for (int k = 0; k + 2 <= order; k++) {", *body,
-                              f"        Y[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
-                              " * crw_taylor_recip[k + 2];",
-                              "    }"]
-    return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"
+               f" V[0..order-2]: the\n * Taylor coefficients of v there; C: {name}_constants;"
+               f" Y[2..order] (out): those\n * of theta. order <= {MAX_ORDER}.\n */")
+    body = reads + [f"    double {declared(em, arrays)};",
+                    "    for (int k = 0; k + 2 <= order; k++) {", *body,
+                    f"        Y[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
+                    " * crw_taylor_recip[k + 2];",
+                    "    }"]
+    return (f"{c_proto}\n\n{comment}\n{proto};",
+            f"{c_def}\n\n{proto}\n{{\n" + "\n".join(body) + "\n}")
 
 
 class _SquarePrinter:

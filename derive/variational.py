@@ -62,11 +62,11 @@ def derive(F):
 
 
 def taylor_function(F, W_dd, printer, unpack_params):
-    """(prototype with its comment, definition) of
+    """(prototypes with their comments, definitions) of
     ``void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order,
-    const double *p, double *Y, double *W)``: the coefficients of theta1 (as
+    const double *C, double *Y, double *W)``: the coefficients of theta1 (as
     crw_zero_dynamics_taylor) and of its sensitivities to x0, from W_dd (the
-    sensitivity_equations of F)."""
+    sensitivity_equations of F); and of its constants' function (taylor.constants_function)."""
     n = taylor.MAX_ORDER + 1
     rows = {w: f"W_{c}" for w, c in zip(W, COLUMNS)}
     inputs = {d: f"DV_{c}" for d, c in zip(DV, COLUMNS)}
@@ -79,26 +79,25 @@ def taylor_function(F, W_dd, printer, unpack_params):
               " * crw_taylor_recip[k + 2];" for a, (_, root) in outputs]
     body = taylor._without_dead(em.body + stores, "Y")
     arrays = [a for a in em.names if any(taylor._mentions(line, a) for line in body)]
-    symbols = set(sp.sympify(F).free_symbols).union(*(e.free_symbols for e in W_dd))
-    used = {s.name for s in symbols}
-    unpack = [line for line in unpack_params if line.split()[2] in used]
+    name = "crw_zero_dynamics_variational_taylor"
+    c_proto, c_def, reads = taylor.constants_function(name, em, unpack_params)
     aliases = [f"    double *{rows[w]} = W + {i * n};" for i, w in enumerate(W)]
     aliases += [f"    const double *{inputs[d]} = DV + {i * n};" for i, d in enumerate(DV)
                 if any(taylor._mentions(line, inputs[d]) for line in body)]
-    name = "crw_zero_dynamics_variational_taylor"
-    proto = (f"void {name}(const double *V, const double *DV, int order, const double *p,"
+    proto = (f"void {name}(const double *V, const double *DV, int order, const double *C,"
              " double *Y, double *W)")
     rows_doc = ", ".join(COLUMNS)
     comment = (
         "/* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics\n"
         " * (as crw_zero_dynamics_taylor) and of its sensitivities w_j = dtheta1/dx0[j] to the\n"
         f" * start x0 = ({rows_doc}), from w_j'' = F_theta1 w_j + F_v dv/dx0[j].\n"
-        " * Y[0], Y[1], V as crw_zero_dynamics_taylor; W: 4 rows of"
+        f" * Y[0], Y[1], V as crw_zero_dynamics_taylor; C: {name}_constants; W: 4 rows of"
         f" {n}, row j holding w_j and w_j' in\n * W[{n} j], W[{n} j + 1] (in) and"
         " its coefficients (out); DV: 4 rows of the same length, the\n * Taylor coefficients"
         " of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend\n * on them).\n"
         f" * order <= {taylor.MAX_ORDER}.\n */")
-    body = unpack + em.pre + aliases + [
+    body = reads + aliases + [
         f"    double {taylor.declared(em, arrays)};",
         "    for (int k = 0; k + 2 <= order; k++) {", *body, "    }"]
-    return f"{comment}\n{proto};", f"{proto}\n{{\n" + "\n".join(body) + "\n}"
+    return (f"{c_proto}\n\n{comment}\n{proto};",
+            f"{c_def}\n\n{proto}\n{{\n" + "\n".join(body) + "\n}")

@@ -1078,19 +1078,29 @@ void crw_limits(const double *x, double u, const double *p, double *out)
     out[1] = u_max - fabs(u);  /* force */
 }
 
-void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y)
+void crw_zero_dynamics_taylor_constants(const double *p, double *C)
 {
     const double m_w = p[0];
     const double m_c = p[1];
     const double L = p[2];
     const double g = p[4];
     const double phi = p[5];
-    const double c0 = 1.0/L;
-    const double c1 = g;
-    const double c2 = m_c;
-    const double c3 = 1.0/(m_c + m_w);
-    const double c4 = sin(phi);
-    const double c5 = cos(phi);
+    C[0] = 1.0/L;
+    C[1] = g;
+    C[2] = m_c;
+    C[3] = 1.0/(m_c + m_w);
+    C[4] = sin(phi);
+    C[5] = cos(phi);
+}
+
+void crw_zero_dynamics_taylor(const double *V, int order, const double *C, double *Y)
+{
+    const double c0 = C[0];
+    const double c1 = C[1];
+    const double c2 = C[2];
+    const double c3 = C[3];
+    const double c4 = C[4];
+    const double c5 = C[5];
     double n1[41], n2[41], n3[41], n4[82], n5[41], n9[82], n10[41], n11[41], n12[41], n13[41];
     for (int k = 0; k + 2 <= order; k++) {
         n1[k] = k * Y[k];
@@ -1111,20 +1121,31 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *p, doubl
     }
 }
 
-void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *p, double *Y, double *W)
+void crw_zero_dynamics_variational_taylor_constants(const double *p, double *C)
 {
     const double m_w = p[0];
     const double m_c = p[1];
     const double L = p[2];
     const double g = p[4];
     const double phi = p[5];
-    const double c0 = 1.0/L;
-    const double c1 = g;
-    const double c2 = m_c;
-    const double c3 = 1.0/(m_c + m_w);
-    const double c4 = sin(phi);
-    const double c5 = cos(phi);
-    const double c6 = -1;
+    C[0] = 1.0/L;
+    C[1] = g;
+    C[2] = m_c;
+    C[3] = 1.0/(m_c + m_w);
+    C[4] = sin(phi);
+    C[5] = cos(phi);
+    C[6] = -1;
+}
+
+void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *C, double *Y, double *W)
+{
+    const double c0 = C[0];
+    const double c1 = C[1];
+    const double c2 = C[2];
+    const double c3 = C[3];
+    const double c4 = C[4];
+    const double c5 = C[5];
+    const double c6 = C[6];
     double *W_theta1 = W + 0;
     double *W_L_c = W + 41;
     double *W_theta1_d = W + 82;

@@ -301,22 +301,33 @@ void crw_positions(const double *x, const double *p, double *out);
  */
 void crw_limits(const double *x, double u, const double *p, double *out);
 
+/* The constants of crw_zero_dynamics_taylor, C[0..CRW_ZERO_DYNAMICS_TAYLOR_NC - 1], from p: a run computes them once,
+ * every series reads them. */
+#define CRW_ZERO_DYNAMICS_TAYLOR_NC 6
+void crw_zero_dynamics_taylor_constants(const double *p, double *C);
+
 /* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics (crw_zero_dynamics), for the Taylor integrator.
  * Y[0], Y[1]: theta and theta-dot at the expansion point (in); V[0..order-2]: the
- * Taylor coefficients of v there; Y[2..order] (out): those of theta. order <= 40.
+ * Taylor coefficients of v there; C: crw_zero_dynamics_taylor_constants; Y[2..order] (out): those
+ * of theta. order <= 40.
  */
-void crw_zero_dynamics_taylor(const double *V, int order, const double *p, double *Y);
+void crw_zero_dynamics_taylor(const double *V, int order, const double *C, double *Y);
+
+/* The constants of crw_zero_dynamics_variational_taylor, C[0..CRW_ZERO_DYNAMICS_VARIATIONAL_TAYLOR_NC - 1], from p: a run computes them once,
+ * every series reads them. */
+#define CRW_ZERO_DYNAMICS_VARIATIONAL_TAYLOR_NC 7
+void crw_zero_dynamics_variational_taylor_constants(const double *p, double *C);
 
 /* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics
  * (as crw_zero_dynamics_taylor) and of its sensitivities w_j = dtheta1/dx0[j] to the
  * start x0 = (theta1, L_c, theta1_d, L_c_d), from w_j'' = F_theta1 w_j + F_v dv/dx0[j].
- * Y[0], Y[1], V as crw_zero_dynamics_taylor; W: 4 rows of 41, row j holding w_j and w_j' in
+ * Y[0], Y[1], V as crw_zero_dynamics_taylor; C: crw_zero_dynamics_variational_taylor_constants; W: 4 rows of 41, row j holding w_j and w_j' in
  * W[41 j], W[41 j + 1] (in) and its coefficients (out); DV: 4 rows of the same length, the
  * Taylor coefficients of dv/dx0[j] (rows theta1 and theta1_d are not read: v does not depend
  * on them).
  * order <= 40.
  */
-void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *p, double *Y, double *W);
+void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *C, double *Y, double *W);
 
 /* Eqs (24)-(26): v of Eq (25) is linear in (L_d, L_d_d, e, e_d) at any instant, e = L_d - L_c (L_d'' = -omega^2 L_d, e'' = -K_D e' - K_P e): its Taylor basis.
  * VB[i * 41 + k], k = 0..38: the k-th Taylor coefficient for the i-th

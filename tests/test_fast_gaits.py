@@ -50,8 +50,12 @@ def series(V, DV, y0, yd0, p, order):
     Y[0], Y[1], Y_plain[0], Y_plain[1] = y0, yd0, y0, yd0
     W[0], W[2 * ROW + 1] = 1.0, 1.0            # Phi = I: dtheta1/dtheta1, dtheta1_d/dtheta1_d
     dv = ffi.new("double[]", [x for row in DV for x in row])
-    lib.crw_zero_dynamics_variational_taylor(ffi.new("double[]", V), dv, order, p, Y, W)
-    lib.crw_zero_dynamics_taylor(ffi.new("double[]", V), order, p, Y_plain)
+    C = ffi.new("double[]", lib.CRW_ZERO_DYNAMICS_VARIATIONAL_TAYLOR_NC)
+    C_plain = ffi.new("double[]", lib.CRW_ZERO_DYNAMICS_TAYLOR_NC)
+    lib.crw_zero_dynamics_variational_taylor_constants(p, C)
+    lib.crw_zero_dynamics_taylor_constants(p, C_plain)
+    lib.crw_zero_dynamics_variational_taylor(ffi.new("double[]", V), dv, order, C, Y, W)
+    lib.crw_zero_dynamics_taylor(ffi.new("double[]", V), order, C_plain, Y_plain)
     return list(Y)[:order + 1], np.array(list(W)).reshape(4, ROW)[:, :order + 1], \
         list(Y_plain)[:order + 1]
 

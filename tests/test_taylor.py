@@ -19,7 +19,9 @@ def test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order():
     V = [rng.uniform(-20, 20) for _ in range(order)]
     out = ffi.new("double[]", order + 1)
     out[0], out[1] = y0, yd0
-    lib.crw_zero_dynamics_taylor(ffi.new("double[]", V), order, p.kernel_array(), out)
+    C = ffi.new("double[]", lib.CRW_ZERO_DYNAMICS_TAYLOR_NC)
+    lib.crw_zero_dynamics_taylor_constants(p.kernel_array(), C)
+    lib.crw_zero_dynamics_taylor(ffi.new("double[]", V), order, C, out)
     t = sp.Symbol("t")
     F = load()["theta1_dd_zero_dynamics"][1].subs(
         {S.m_w: p.m_w, S.m_c: p.m_c, S.L: p.L, S.g: p.g, S.phi: p.phi})

@@ -15,7 +15,10 @@ void crw_plant_init(plant_t *c, const double *p, int mode, double t0, int variat
     c->t_a = c->t_r = t0;
     c->t_m = NAN;                       /* nothing remembered yet */
     c->variational = variational;
-    if (mode == CRW_MODE_TRACKING_EXACT) crw_outer_loop_basis(p, &c->VB[0][0]);
+    if (mode != CRW_MODE_TRACKING_EXACT) return;
+    crw_outer_loop_basis(p, &c->VB[0][0]);
+    crw_zero_dynamics_taylor_constants(p, c->C);
+    if (variational) crw_zero_dynamics_variational_taylor_constants(p, c->tv.C);
 }
 
 /* e and e_d at time t from the anchor: e = exp(-zeta s) [e_a C + (e_d_a + zeta e_a) S],
@@ -263,9 +266,9 @@ double crw_plant_series(double t, const double *y, int order, double *Y, void *v
     if (c->variational) {               /* with the sensitivities, for the return map */
         double E[4];
         tracking_error_fundamental(c, t, E);
-        return crw_taylor_var_series(&c->tv, t, c->V, c->VB[2], c->VB[3], E, order, c->p, Y);
+        return crw_taylor_var_series(&c->tv, t, c->V, c->VB[2], c->VB[3], E, order, Y);
     }
-    crw_zero_dynamics_taylor(c->V, order, c->p, Y);
+    crw_zero_dynamics_taylor(c->V, order, c->C, Y);
     return INFINITY;
 }
 

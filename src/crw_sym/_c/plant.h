@@ -23,6 +23,8 @@ typedef struct {
     double jerk_m;                      /* memo: L_d's jerk beyond Eq (26)'s, L_d_ddd + (2 pi
                                            f_c)^2 L_d_d at t_m (CRW_MODE_FOURIER; else 0) */
     double VB[4][TAYLOR_NMAX];          /* v's Taylor basis (crw_outer_loop_basis) */
+    double C[CRW_ZERO_DYNAMICS_TAYLOR_NC];  /* the series' constants
+                                               (crw_zero_dynamics_taylor_constants) */
     double V[TAYLOR_NMAX];              /* v's Taylor coefficients at the last series' start */
     int variational;                    /* Phi = dx/dx0 too: in y (general path), or tv */
     double f0[4];                       /* x-dot at the step's start, for the saltation */

@@ -23,8 +23,7 @@ static void row_at(const taylor_var_t *tv, int j, double t, double *w)
 }
 
 double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
-                       const double *VB_e_d, const double *E, int order, const double *p,
-                       double *Y)
+                       const double *VB_e_d, const double *E, int order, double *Y)
 {
     double DV[4 * TAYLOR_VAR_ROW];      /* rows theta1, theta1_d unread: v is free of them */
     double *DV_L_c = DV + TAYLOR_VAR_ROW, *DV_L_c_d = DV + 3 * TAYLOR_VAR_ROW;
@@ -41,7 +40,7 @@ double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const 
         DV_L_c[k] = -(E[0] * VB_e[k] + E[2] * VB_e_d[k]);
         DV_L_c_d[k] = -(E[1] * VB_e[k] + E[3] * VB_e_d[k]);
     }
-    crw_zero_dynamics_variational_taylor(V, DV, order, p, Y, tv->W);
+    crw_zero_dynamics_variational_taylor(V, DV, order, tv->C, Y, tv->W);
     double h = INFINITY;
     for (int j = 0; j < 4; j++)
         h = fmin(h, crw_taylor_step_size(tv->W + j * TAYLOR_VAR_ROW, order - 1, tv->tol, tv->w[j]));

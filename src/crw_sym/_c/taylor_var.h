@@ -18,6 +18,8 @@ typedef struct {
     int n;                      /* their highest coefficient */
     double w[4][2];             /* (dtheta1, dtheta1_d)/dx0[j] at t0 */
     double W[4 * TAYLOR_VAR_ROW];   /* row j: the Taylor coefficients of dtheta1/dx0[j] */
+    double C[CRW_ZERO_DYNAMICS_VARIATIONAL_TAYLOR_NC];  /* the run's constants of the series
+                                               (crw_zero_dynamics_variational_taylor_constants) */
 } taylor_var_t;
 
 /* Phi = I at the anchor. */
@@ -31,8 +33,7 @@ void crw_taylor_var_reset(taylor_var_t *tv);
  * allow (crw_taylor_step_size): through dv/dL_c(t_a) they carry the tracking error's fast
  * modes at full weight, where theta1 sees them scaled by the small e. */
 double crw_taylor_var_series(taylor_var_t *tv, double t, const double *V, const double *VB_e,
-                       const double *VB_e_d, const double *E, int order, const double *p,
-                       double *Y);
+                       const double *VB_e_d, const double *E, int order, double *Y);
 
 /* Phi (row-major 4x4) at t within the last series; E the fundamental matrix at t. */
 void crw_taylor_var_phi(const taylor_var_t *tv, double t, const double *E, double *Phi);
