@@ -90,3 +90,27 @@ def test_each_multiplier_is_the_envelope_theorem_s(objective, vary, name, limit,
     assert constraint in at.active
     assert at.kkt_residual < 1e-6
     assert at.multipliers[constraint] == pytest.approx(difference, rel=0.05)
+
+
+def test_a_looser_limit_that_does_not_bind_keeps_the_optimum_it_loosens():
+    """Under 70 N the fastest gait over VARY's upper corner is bound by the fold and
+    lambda2 alone; under 80 N, started from it, optimize keeps it (optimizer.kept: the
+    search of 70 N not made again, its force 10 N further from its limit), and the
+    whole search made again under 80 N finds no faster gait (to 1e-8) at the same point."""
+    vary = {"f_c": (3.0, 6.0), "A_m": (0.015, 0.035)}
+    at = design.optimize("speed", vary, constraints={"u_max": 70.0}, grid=4, workers=2)
+    assert set(at.active) == {"fold", "lambda2"} and not at.at_edge
+    kept = design.optimize("speed", vary, constraints={"u_max": 80.0}, grid=at.grid,
+                           warm=at, workers=2)
+    assert kept.locals is at.locals and kept.problem.constraints.u_max == 80.0
+    assert kept.constraints["force"] == pytest.approx(at.constraints["force"] + 10.0)
+    searched = design.optimize("speed", vary, constraints={"u_max": 80.0}, grid=at.grid,
+                               workers=2)
+    assert kept.value >= searched.value * (1 - 1e-8)
+    assert [kept.x[n] for n in vary] == pytest.approx([searched.x[n] for n in vary], rel=1e-6)
+
+
+def test_a_limit_that_binds_is_searched_again_when_loosened(at_58):
+    """The force binds at 58 N: under 60 N the search is made again, and goes faster."""
+    looser = again(at_58, u_max=60.0)
+    assert looser.locals is not at_58.locals and looser.value > at_58.value + 1e-3

@@ -190,6 +190,13 @@ def unit(name: str, missing: str | None = None) -> str:
     return missing
 
 
+def column(name: str) -> str:
+    """The heading of a table's column of the quantity or parameter ``name``: the name,
+    with its unit (``unit``) in brackets where it has one ("period [s]", "n_steps")."""
+    u = unit(name)
+    return f"{name} [{u}]" if u else name
+
+
 def kind(name: str) -> str:
     """"real", "integer" or "text": a quantity's kind; a parameter of RANGES or LIMITS is
     real (a quantity's name first, as in ``unit``: ``k`` is the step's index)."""

@@ -12,6 +12,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from ..core import kernel
+from ..core import quantities as table
 from ..core.params import RANGES
 from ..io.jsonable import plain
 from ..util import checks
@@ -309,7 +310,7 @@ def _level_ground(rows) -> list[str]:
     if walking is not None:
         lines.append(
             f"On level ground the Fourier drive walks at {walking['speed [m/s]']:.3f} m/s "
-            f"(period {_period(walking.get('period [s]', '-'))}, basin share "
+            f"({_period(walking)}basin share "
             f"{walking.get('basin share', 0):.2f}).")
     bound = next((r for r in rows if str(r.get("searched", "")).startswith("bound")), None)
     if bound is not None:
@@ -319,9 +320,14 @@ def _level_ground(rows) -> list[str]:
     return lines
 
 
-def _period(cell: str) -> str:
-    """A period cell of question 5 ("0.5851 (2 steps)") as prose: "0.5851 s, 2 steps"."""
-    return str(cell).replace(" (", " s, ").rstrip(")")
+def _period(row: dict) -> str:
+    """A question-5 gait row's period T [s] and its steps (core.quantities' ``period``,
+    ``n_steps``) as prose: "period 0.5851 s, 2 steps, "; "" for a row without them as
+    numbers (answers of older code kept them as one text cell)."""
+    period, steps = row.get(table.column("period")), row.get(table.column("n_steps"))
+    if not isinstance(period, float) or not isinstance(steps, int):
+        return ""
+    return f"period {period:.4g} s, {steps} steps, "
 
 
 def design_report(found: dict) -> str:

@@ -27,7 +27,7 @@ from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from . import edge, fold, kkt, reach
 from .grid import Grid, Point, axes_of, evaluate, grid_search
-from .problem import Constraints, Problem, problem
+from .problem import CONSTRAINTS, Constraints, Problem, problem
 
 #: Grid points of the coarse search per varied parameter, by default.
 GRID = 7
@@ -200,7 +200,9 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
     warm : Optimum, optional
         The optimum of a neighbouring problem (another limit, over the same ``vary``),
         started from first: the answer is then at least as good as it wherever it is
-        feasible.
+        feasible. Where this problem only loosens limits that do not bind at ``warm``, a
+        KKT point of its own (relaxes), ``warm`` is the answer (kept), the search not
+        made again.
     workers : int, optional
         Threads; default every core. The answer does not depend on it.
     executor : concurrent.futures.Executor, optional
@@ -238,11 +240,52 @@ def optimize(objective: str, vary: Mapping[str, tuple[float, float]], *,
     if found.names != prob.names or spans != tuple(b for _, b in prob.bounds):
         raise ValueError(f"grid: searched over {dict(zip(found.names, spans))}, not vary = "
                          f"{dict(prob.bounds)}")
+    held = kept(prob, warm, found) if warm is not None and relaxes(prob, warm) else None
+    if held is not None:
+        if isinstance(bar, Progress):
+            bar.update(int(starts) + 1 + FINISH)
+        return held
     first = [] if warm is None else warm_start(prob, warm)
     chosen = first + starting_points(prob, found, starts)
     if isinstance(bar, Progress):
         bar.update(int(starts) + len(first) - len(chosen))     # starts the grid lacks
     return solve(prob, found, chosen, workers=workers, executor=executor, progress=bar)
+
+
+def relaxes(prob: Problem, optimum: Optimum) -> bool:
+    """``prob`` is ``optimum``'s problem with limits that do not bind at it loosened (or
+    kept), and ``optimum`` a KKT point of it (no edge): every point feasible there is
+    feasible here, and near ``optimum`` the two have the same constraints in force."""
+    old = optimum.problem
+    if optimum.at_edge or optimum.edge or replace(prob, constraints=old.constraints) != old:
+        return False
+    for name, (_, sign, limit) in CONSTRAINTS.items():
+        was, now = getattr(old.constraints, limit), getattr(prob.constraints, limit)
+        if now != was and (sign * (now - was) > 0 or name in optimum.active):
+            return False
+    return True
+
+
+def kept(prob: Problem, optimum: Optimum, found: Grid) -> "Optimum | None":
+    """``optimum`` as the optimum of ``prob``, which relaxes its problem (relaxes): its
+    gait found again from its z with its gradients, still a KKT point to EDGE with the
+    same active set (the loosened limits inactive, the multipliers unchanged: grad f =
+    sum lambda_i grad g_i over the same g_i); its reach, the gait's, kept. The search of
+    its problem started every point that is feasible here too and none led further; what
+    only the loosened limits admit lies beyond limits that did not bind, so the search is
+    not made again. None when the gait is lost or the conditions no longer hold."""
+    q = evaluate(prob.base, prob.names, list(optimum.x.values()), prob.gait, optimum.gait.z,
+                 sensitivity=True)
+    if q.gait is None or q.efficiency is None or not prob.feasible(q):
+        return None
+    conditions = kkt.multipliers(prob, q)
+    if conditions.residual > EDGE or set(conditions.active) != set(optimum.active):
+        return None
+    return Optimum(prob.objective, prob.value(q.quantities), prob.x_dict(q.x), q.params,
+                   q.gait, q.efficiency, prob.all_constraints(q), conditions.active,
+                   conditions.multipliers, conditions.units, conditions.residual, "",
+                   optimum.reached_from_eq27, optimum.basin_fraction, optimum.locals, found,
+                   prob)
 
 
 def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:

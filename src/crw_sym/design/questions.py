@@ -35,6 +35,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..core import quantities as table
 from ..core.descriptors import describe, walking_speed
 from ..core.params import PROTOTYPE, Params
 from ..core.simulate import simulate
@@ -161,21 +162,12 @@ def question1_pair(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
                                     designs=designs)]
 
 
-def question1_pair_nominal(workers=None) -> list[dict]:
-    """Question 1's nominal rows over Q1_VARY."""
-    return question1_pair(workers, designs=("nominal",))
-
-
-def question1_pair_robust(workers=None) -> list[dict]:
-    """Question 1's robust rows over Q1_VARY."""
-    return question1_pair(workers, designs=("robust",))
-
-
-def question1_all(workers=None) -> list[dict]:
-    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D)."""
+def question1_all(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
+    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D), of ``designs``
+    (DESIGNS)."""
     return [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
             for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
-                                    workers=workers)]
+                                    workers=workers, designs=designs)]
 
 
 def natural_speed(params: Params) -> float:
@@ -259,16 +251,6 @@ def question4(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
                           designs=designs)
 
 
-def question4_nominal(workers=None) -> list[dict]:
-    """Question 4's nominal rows."""
-    return question4(workers, designs=("nominal",))
-
-
-def question4_robust(workers=None) -> list[dict]:
-    """Question 4's robust rows."""
-    return question4(workers, designs=("robust",))
-
-
 def walks(level: Params) -> list[dict]:
     """Question 5's walk search over Q5_VARY: every start of Q5_WALK_GRID x Q5_STARTS,
     the steps it walks and how it ends, longest first (ties in grid order)."""
@@ -315,7 +297,7 @@ def _level_rows(answer: dict) -> list[dict]:
         return {"searched": f"{what}: Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} "
                             f"[m]; L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
                 "speed [m/s]": a["speed"],
-                "period [s]": f"{a['period']:.4g} ({a['steps']} steps)",
+                table.column("period"): a["period"], table.column("n_steps"): a["steps"],
                 "|multipliers|": ", ".join(f"{m:.3g}" for m in a["multiplier_moduli"]),
                 "lambda2_min [N]": a["lambda2_min"], "u_peak [N]": a["u_peak"],
                 "basin share": a.get("basin_fraction"),
@@ -378,9 +360,15 @@ QUESTIONS = {
         question5),
 }
 
+def by_design(question) -> tuple:
+    """``question`` (a function of ``workers`` and ``designs``) as one part per design of
+    DESIGNS, in order: each part's rows are those of its design alone, and it makes the
+    same coarse search again (about 1 s)."""
+    return tuple(functools.partial(question, designs=(design,)) for design in DESIGNS)
+
+
 #: The parts of a question computed on their own (crw_sym.design.answers runs them side by
 #: side), whose rows joined in order are its table; a question not named is one part.
-#: Question 1's two-parameter rows and question 4's split by design (DESIGNS), each part
-#: making the same coarse search again (about 1 s), so that the parts share 2 cores evenly.
-PARTS = {1: (question1_pair_nominal, question1_pair_robust, question1_all),
-         4: (question4_nominal, question4_robust)}
+#: Question 1's two searches (over Q1_VARY, then Q1_VARY_ALL) and question 4 split by
+#: design (by_design), so that the parts share 2 cores evenly.
+PARTS = {1: (*by_design(question1_pair), *by_design(question1_all)), 4: by_design(question4)}

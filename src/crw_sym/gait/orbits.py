@@ -12,6 +12,7 @@ Floquet multipliers are the eigenvalues of dP^n/dz, and their product, det dP^n,
 R^(2n) exp(-K_D m / f_c) in closed form (volume_contraction, derive/volume.py).
 """
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal, overload
 
@@ -87,18 +88,31 @@ def return_map(params: Params, z: ArrayLike, n: int = 1, *, jacobian: bool = Tru
         step lasts longer than LONGEST_STEP.
     """
     checks.instance("params", params, Params, "a crw_sym.Params")
-    start = checks.state("z", z, Z)
     n = impacts("n", n)
     rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
-    mode = drive_mode(params, True, checks.flag("exact_tracking", exact_tracking))
-    out = kernel.return_map(params.kernel_array(), mode, start, n, rtol, atol, LONGEST_STEP,
-                            checks.flag("jacobian", jacobian))
-    if out.status != "walking":
-        reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
-                  else out.status)
-        raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in start)}): {reason} "
-                        f"after {out.n_done} of {n} impacts")
-    return (out.z, out.jacobian) if jacobian else out.z
+    mapped = return_map_of(params, checks.flag("exact_tracking", exact_tracking), rtol, atol)
+    zn, J = mapped(z, n, checks.flag("jacobian", jacobian))
+    return (zn, J) if jacobian else zn
+
+
+def return_map_of(params: Params, exact_tracking: bool = True, rtol: float = 1e-12,
+                  atol: float = 1e-12) -> Callable[..., tuple[np.ndarray, np.ndarray]]:
+    """P^n as return_map computes it, its other arguments already checked: a function of
+    z (checked), n and ``jacobian`` giving P^n(z) and dP^n/dz (the identity without
+    ``jacobian``), the kernel's parameter array and path fixed once (Newton maps at every
+    iterate). Raises ValueError and GaitError as return_map()."""
+    p, mode = params.kernel_array(), drive_mode(params, True, exact_tracking)
+
+    def mapped(z: ArrayLike, n: int, jacobian: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        start = checks.state("z", z, Z)
+        out = kernel.return_map(p, mode, start, n, rtol, atol, LONGEST_STEP, jacobian)
+        if out.status != "walking":
+            reason = (f"a step longer than {LONGEST_STEP} s" if out.status == "step_too_long"
+                      else out.status)
+            raise GaitError(f"return map from z = ({', '.join(f'{v:.6g}' for v in start)}): "
+                            f"{reason} after {out.n_done} of {n} impacts")
+        return out.z, out.jacobian
+    return mapped
 
 
 def impacts(name: str, value: int, what: str = "impacts") -> int:
@@ -337,21 +351,28 @@ def find_gait(params: Params, n: int = 1, m: int = 1, seed: ArrayLike | None = N
     z = reduce_time(params, seed_from_simulation(params) if seed is None
                     else checks.state("seed", seed, Z))
 
+    mapped = return_map_of(params, exact_tracking)      # at gait_residual's tolerance
+
     def F(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """F of gait_residual, or G of autonomous_residual, at the iterate u."""
+        zn, J = mapped(np.append(u, 0.0) if autonomous else u, n)
         if autonomous:
-            return autonomous_residual(params, u, n, exact_tracking=exact_tracking)[:2]
-        return gait_residual(params, u, n, m, exact_tracking=exact_tracking)
+            durations[0] = float(zn[3])
+            return zn[:3] - u, J[:3, :3]
+        r = zn - u
+        r[3] -= m / params.f_c
+        return r, J
 
     u = z[:3] if autonomous else z
     history: list[float] = []
+    durations = [0.0]           # an autonomous gait's period at the last F evaluated
     try:
         r, J = F(u)
         for it in range(max_iter + 1):
             history.append(float(np.linalg.norm(r)))
             if history[-1] < tol:
                 multipliers = np.linalg.eigvals(J)
-                duration = (autonomous_residual(params, u, n, exact_tracking=exact_tracking)[2]
-                            if autonomous else None)
+                duration = durations[0] if autonomous else None
                 return Gait(params, n, m, np.append(u, 0.0) if autonomous else u,
                             multipliers[np.argsort(-np.abs(multipliers))], history[-1], it,
                             tuple(history), exact_tracking, duration)

@@ -40,7 +40,7 @@ from ..core.params import Params
 from ..core.simulate import simulate
 from ..util import checks
 from ..util.reprs import brief_repr
-from .orbits import LONGEST_STEP, Gait, GaitError, autonomous_residual, gait_residual
+from .orbits import LONGEST_STEP, Gait, GaitError, return_map_of
 
 #: Kernel parameters that are functions of several Params fields: their derivative in
 #: each (m_w = 2 m1 + m3, Section 2.1).
@@ -210,11 +210,10 @@ class Sensitivity:
         d = 3 if autonomous else 4
 
         def A(z, params):
-            if autonomous:
-                return autonomous_residual(params, z[:3], gait.n,
-                                           exact_tracking=self.exact_tracking)[1]
-            return gait_residual(params, z, gait.n, gait.m,
-                                 exact_tracking=self.exact_tracking)[1]
+            """dP^n/dz at (z, params), of gait_residual; dQ^n/dy of autonomous_residual."""
+            J = return_map_of(params, self.exact_tracking)(
+                np.append(z[:3], 0.0) if autonomous else z, gait.n)[1]
+            return J[:3, :3] if autonomous else J
 
         A0 = A(gait.z, gait.params)
         out = np.zeros((len(self.parameters), d, d))
