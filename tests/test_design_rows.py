@@ -7,8 +7,11 @@ from dataclasses import replace
 
 import pytest
 
+from crw_sym.core.params import Params
 from crw_sym.design import edge, questions
-from crw_sym.design.optimizer import EDGE, optimize
+from crw_sym.design.grid import grid_search
+from crw_sym.design.optimizer import EDGE, NoFeasibleDesign, optimize
+from crw_sym.design.problem import problem
 
 
 def explained(row: dict) -> bool:
@@ -58,3 +61,47 @@ def test_every_row_of_the_questions_is_a_kkt_point_or_names_its_edge(part):
     rows = part(workers=2)
     assert rows and all(explained(r) for r in rows), \
         [(r.get("KKT residual"), r.get("binds")) for r in rows if not explained(r)]
+
+
+
+def _limits_searched(feasible_from, implied, limits=(40.0, 45.0, 50.0)):
+    """questions._ascending over ``limits`` with a search feasible from ``feasible_from``
+    [N] on (an optimum named by its limit and start), ``implied`` the tightest's verdict
+    from a looser problem (or None): what it gives and the searches it makes."""
+    calls = []
+
+    def search(u, warm):
+        calls.append(u)
+        return f"optimum at {u} from {warm}" if u >= feasible_from else \
+            NoFeasibleDesign(f"none at {u}", None, None)
+    out = questions._ascending(list(limits), search, lambda u: implied)
+    return [o if isinstance(o, str) else str(o) for o in out], calls
+
+
+def test_the_limits_are_searched_in_ascending_order_each_from_the_optimum_below():
+    out, calls = _limits_searched(45.0, None)
+    assert out == ["none at 40.0", "optimum at 45.0 from None",
+                   "optimum at 50.0 from optimum at 45.0 from None"]
+    assert calls == [40.0, 45.0, 50.0]
+
+
+def test_a_tightest_limit_that_a_looser_problem_rules_out_is_not_searched():
+    out, calls = _limits_searched(45.0, NoFeasibleDesign("none, as nominal", None, None))
+    assert out[0] == "none, as nominal" and calls == [45.0, 50.0]
+
+
+def test_the_robust_tightest_limit_is_ruled_out_by_the_nominal_search_only():
+    """_implied: no verdict for the nominal design, nor where a grid point is feasible;
+    under 40 N (no grid point feasible) the nominal search has no feasible design, so the
+    robust one has none, its closest grid point that of its own constraints."""
+    prob = problem("speed", questions.Q1_VARY, None, (1, 1), Params())
+    found = grid_search(Params(), prob.bounds, prob.gait, questions.Q1_GRID, workers=2)
+    run = {"vary": questions.Q1_VARY, "base": Params(), "found": found, "workers": 2}
+    assert questions._implied(40.0, margins={}, **run) is None
+    assert questions._implied(80.0, margins=questions.ROBUST, **run) is None
+    err = questions._implied(40.0, margins=questions.ROBUST, **run)
+    robust = problem("speed", questions.Q1_VARY, {"u_max": 40.0, **questions.ROBUST}, (1, 1),
+                     Params())
+    points = [q for q in found.points if q.gait is not None]
+    assert err.closest is min(points, key=robust.violation)
+    assert "no feasible gait" in questions._none(err)["binds"]

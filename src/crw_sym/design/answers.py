@@ -135,10 +135,12 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
 
 
 #: The tasks (question, part) in order of their time on 2 cores, longest first, so that
-#: the last to start are short: question 1's five-parameter search, its two-parameter
-#: nominal and robust rows, question 4's nominal and robust rows, question 1's
-#: boundaries, questions 3, 2 and 5.
-LONGEST_FIRST = ((1, 2), (1, 0), (1, 1), (4, 0), (4, 1), (1, 3), (3, 0), (2, 0), (5, 0))
+#: the last to start are short: question 1's two-parameter robust rows (about 110 s of
+#: CPU), its five-parameter nominal rows, question 4's robust rows, question 3, question
+#: 1's five-parameter robust rows and two-parameter nominal ones, question 2, question 4's
+#: nominal rows, question 1's boundaries, question 5.
+LONGEST_FIRST = ((1, 1), (1, 2), (4, 1), (3, 0), (1, 3), (1, 0), (2, 0), (4, 0), (1, 4),
+                 (5, 0))
 
 
 def _parts(number: int) -> tuple:

@@ -127,26 +127,64 @@ def _fastest_under(limits, vary, grid, base, workers=None,
                    designs=tuple(DESIGNS)) -> list[dict]:
     """The fastest gait under each force limit, over one coarse search, each limit started
     also from the optimum of the one below (so that a looser limit is never slower), for
-    each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST). A design's rows
-    depend only on the search and its own limits, so each can be computed apart (the
-    search is the same every time)."""
+    each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST); the robust
+    design's tightest limit not searched where the nominal one has no feasible design
+    (_implied). A design's rows depend only on the
+    search and its own limits, so each can be computed apart (the search is the same every
+    time)."""
     prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
     rows = []
     for design in designs:
+        run = {"vary": vary, "base": base, "found": found, "workers": workers}
         margins = DESIGNS[design]
-        previous = None
-        for u in sorted(limits):
+        optima = _ascending(sorted(limits), functools.partial(_search, margins=margins, **run),
+                            functools.partial(_implied, margins=margins, **run))
+        for u, o in zip(sorted(limits), optima):
             head = {"design": design, "u_max [N]": u}
-            try:
-                previous = optimizer.optimize("speed", vary,
-                                              constraints={"u_max": u, **margins},
-                                              base=base, grid=found, warm=previous,
-                                              workers=workers)
-                rows.append(_row(previous, **head))
-            except optimizer.NoFeasibleDesign as err:
-                rows.append(_none(err, **head))
+            rows.append(_none(o, **head) if isinstance(o, optimizer.NoFeasibleDesign)
+                        else _row(o, **head))
     return rows
+
+
+def _search(u, warm, *, vary, base, found, margins, workers):
+    """The fastest gait over ``vary`` under u [N] and ``margins``, over the search
+    ``found``, started also from ``warm``; or the NoFeasibleDesign saying why there is
+    none."""
+    try:
+        return optimizer.optimize("speed", vary, constraints={"u_max": u, **margins},
+                                  base=base, grid=found, warm=warm, workers=workers)
+    except optimizer.NoFeasibleDesign as err:
+        return err
+
+
+def _implied(u, *, vary, base, found, margins, workers):
+    """_search's NoFeasibleDesign under u [N] and ``margins`` where the search without the
+    margins (the nominal design's, whose feasible set contains this one's) has no feasible
+    design either (optimizer.infeasible): tried only where no grid point of ``found`` is
+    feasible, as a failing search is long (its local searches run to the trust region's
+    least size) and the nominal one's short; else None."""
+    prob = problem("speed", vary, {"u_max": u, **margins}, (1, 1), base)
+    if not margins or any(q.gait is not None and prob.feasible(q) for q in found.points):
+        return None
+    nominal = _search(u, None, vary=vary, base=base, found=found, margins={}, workers=workers)
+    if not isinstance(nominal, optimizer.NoFeasibleDesign):
+        return None
+    return optimizer.infeasible(prob, found, nominal)
+
+
+def _ascending(limits, search, implied) -> list:
+    """The optimum (or NoFeasibleDesign) under each of ``limits`` (ascending), each
+    searched (``search(u, warm)``) from the optimum below it too, if any; the tightest
+    not searched where a looser problem's having none implies it has none
+    (``implied(u)``, or None)."""
+    first = implied(limits[0])
+    out = [search(limits[0], None) if first is None else first]
+    for u in limits[1:]:
+        below = next((o for o in reversed(out)
+                      if not isinstance(o, optimizer.NoFeasibleDesign)), None)
+        out.append(search(u, below))
+    return out
 
 
 def question1(workers=None) -> list[dict]:
