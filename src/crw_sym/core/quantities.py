@@ -152,6 +152,12 @@ PERIODIC: dict[str, Formula] = {
     "impact_loss": Formula(("gravity_work", "work")),
 }
 
+#: The formulas ``formed`` applies, without and with ``periodic``, each by the quantity it
+#: forms with the quantities it reads (Formula.reads), read once.
+_FORMULAS = {periodic: {name: (formula, formula.reads()) for name, formula in {
+    **{name: q.formula for name, q in QUANTITIES.items() if q.formula},
+    **(PERIODIC if periodic else {})}.items()} for periodic in (False, True)}
+
 #: The quantities of a gait with gradients: gait.sensitivity's, Efficiency's (with n_steps).
 GAIT = tuple(name for name, q in QUANTITIES.items() if q.of == "gait" and q.kind == "real")
 
@@ -253,14 +259,13 @@ def formed(values: dict[str, float], gradients: dict[str, np.ndarray] | None = N
     """
     values = dict(values)
     gradients = None if gradients is None else dict(gradients)
-    formulas = {**{name: q.formula for name, q in QUANTITIES.items() if q.formula},
-                **(PERIODIC if periodic else {})}
+    formulas = _FORMULAS[periodic]
     while True:         # until no formula finds all it reads (a pass per level)
-        ready = [name for name, formula in formulas.items() if name not in values
-                 and all(f in values for f in formula.reads())]
+        ready = [name for name, (_, reads) in formulas.items() if name not in values
+                 and all(f in values for f in reads)]
         if not ready:
             return values, gradients
         for name in ready:
-            values[name], grad = evaluate(formulas[name], values, gradients)
+            values[name], grad = evaluate(formulas[name][0], values, gradients)
             if gradients is not None:
                 gradients[name] = grad

@@ -246,7 +246,8 @@ def question3(workers=None) -> list[dict]:
     tracking drive costs to walk as fast as the best spring-damper (least cost of
     transport at its speed); and the fastest tracking gait at nearly the passive's cost
     (cost of transport at most each of Q3_EQUAL_COST). A passive mass is paid for by
-    gravity alone, sin(phi); the active one adds its cost of transport."""
+    gravity alone, sin(phi); the active one adds its cost of transport. The tracking
+    drive's searches share one coarse search (Q1_GRID)."""
     spring = Params(drive="spring")
     rows = []
     try:
@@ -257,22 +258,24 @@ def question3(workers=None) -> list[dict]:
     except optimizer.NoFeasibleDesign as err:
         passive = None
         rows.append(_none(err, drive="spring-damper", best="fastest"))
+    tracking = problem("speed", Q1_VARY, None, (1, 1), Params())
+    found = grid_search(tracking.base, tracking.bounds, tracking.gait, Q1_GRID, workers=workers)
     for design, margins in DESIGNS.items():
-        o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=Q1_GRID,
+        o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=found,
                                workers=workers)
         rows.append(_row(o, drive="tracking", best=f"fastest ({design})"))
     if passive is not None:
         v = passive.efficiency.speed
         try:
             o = optimizer.optimize("cost_of_transport", Q1_VARY, constraints={"speed_min": v},
-                                grid=Q1_GRID, workers=workers)
+                                   grid=found, workers=workers)
             rows.append(_row(o, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
         except optimizer.NoFeasibleDesign as err:
             rows.append(_none(err, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
     for cost in Q3_EQUAL_COST:
         try:
             o = optimizer.optimize("speed", Q1_VARY, constraints={"cost_max": cost},
-                                grid=Q1_GRID, workers=workers)
+                                   grid=found, workers=workers)
             rows.append(_row(o, drive="tracking", best=f"fastest at cost <= {cost:g}"))
         except optimizer.NoFeasibleDesign as err:
             rows.append(_none(err, drive="tracking", best=f"fastest at cost <= {cost:g}"))
