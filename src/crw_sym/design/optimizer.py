@@ -290,13 +290,13 @@ def kept(prob: Problem, optimum: Optimum, found: Grid) -> "Optimum | None":
 
 def infeasible(prob: Problem, found: Grid, looser: NoFeasibleDesign) -> NoFeasibleDesign:
     """``prob``'s NoFeasibleDesign over the search ``found``, implied by ``looser``'s, of a
-    problem whose feasible set contains ``prob``'s (a looser limit): what ``solve`` would
-    raise, the closest grid point to feasibility under ``prob``'s constraints (the first
-    in grid order of the least violation, or None with no gait)."""
+    problem whose feasible set contains ``prob``'s (looser limits, fewer margins): what
+    ``solve`` would raise, the closest grid point to feasibility under ``prob``'s
+    constraints (the first in grid order of the least violation, or None with no gait)."""
     points = [q for q in found.points if q.gait is not None]
     closest = min(points, key=prob.violation) if points else None
-    return NoFeasibleDesign(f"no feasible gait under {prob.constraints.record()}, as under a "
-                            f"looser limit: {looser}", found, closest)
+    return NoFeasibleDesign(f"no feasible gait under {prob.constraints.record()}, as under "
+                            f"looser constraints: {looser}", found, closest)
 
 
 def warm_start(prob: Problem, optimum: Optimum) -> list[Point]:
