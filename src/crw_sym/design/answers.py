@@ -12,6 +12,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from ..core import kernel
+from ..core import quantities as table
 from ..core.params import RANGES
 from ..io.jsonable import plain
 from ..util import checks
@@ -136,10 +137,12 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
 
 
 #: The tasks (question, part) in order of their time on 2 cores, longest first, so that
-#: the last to start are short: question 1's five-parameter search, its two-parameter
-#: nominal and robust rows, question 4's nominal and robust rows, question 1's
-#: boundaries, questions 3, 2 and 5.
-LONGEST_FIRST = ((1, 2), (1, 0), (1, 1), (4, 0), (4, 1), (1, 3), (3, 0), (2, 0), (5, 0))
+#: the last to start are short: question 1's two-parameter robust rows (about 110 s of
+#: CPU), its five-parameter nominal rows, question 4's robust rows, question 3, question
+#: 1's five-parameter robust rows and two-parameter nominal ones, question 2, question 4's
+#: nominal rows, question 1's boundaries, question 5.
+LONGEST_FIRST = ((1, 1), (1, 2), (4, 1), (3, 0), (1, 3), (1, 0), (2, 0), (4, 0), (1, 4),
+                 (5, 0))
 
 
 def _parts(number: int) -> tuple:
@@ -311,7 +314,7 @@ def _level_ground(rows) -> list[str]:
     if walking is not None:
         lines.append(
             f"On level ground the Fourier drive walks at {walking['speed [m/s]']:.3f} m/s "
-            f"(period {_period(walking.get('period [s]', '-'))}, basin share "
+            f"({_period(walking)}basin share "
             f"{walking.get('basin share', 0):.2f}).")
     bound = next((r for r in rows if str(r.get("searched", "")).startswith("bound")), None)
     if bound is not None:
@@ -321,9 +324,14 @@ def _level_ground(rows) -> list[str]:
     return lines
 
 
-def _period(cell: str) -> str:
-    """A period cell of question 5 ("0.5851 (2 steps)") as prose: "0.5851 s, 2 steps"."""
-    return str(cell).replace(" (", " s, ").rstrip(")")
+def _period(row: dict) -> str:
+    """A question-5 gait row's period T [s] and its steps (core.quantities' ``period``,
+    ``n_steps``) as prose: "period 0.5851 s, 2 steps, "; "" for a row without them as
+    numbers (answers of older code kept them as one text cell)."""
+    period, steps = row.get(table.column("period")), row.get(table.column("n_steps"))
+    if not isinstance(period, float) or not isinstance(steps, int):
+        return ""
+    return f"period {period:.4g} s, {steps} steps, "
 
 
 def design_report(found: dict) -> str:

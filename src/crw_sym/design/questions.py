@@ -35,6 +35,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..core import quantities as table
 from ..core.descriptors import describe, walking_speed
 from ..core.params import PROTOTYPE, Params
 from ..core.simulate import simulate
@@ -126,26 +127,64 @@ def _fastest_under(limits, vary, grid, base, workers=None,
                    designs=tuple(DESIGNS)) -> list[dict]:
     """The fastest gait under each force limit, over one coarse search, each limit started
     also from the optimum of the one below (so that a looser limit is never slower), for
-    each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST). A design's rows
-    depend only on the search and its own limits, so each can be computed apart (the
-    search is the same every time)."""
+    each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST); the robust
+    design's tightest limit not searched where the nominal one has no feasible design
+    (_implied). A design's rows depend only on the
+    search and its own limits, so each can be computed apart (the search is the same every
+    time)."""
     prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
     rows = []
     for design in designs:
+        run = {"vary": vary, "base": base, "found": found, "workers": workers}
         margins = DESIGNS[design]
-        previous = None
-        for u in sorted(limits):
+        optima = _ascending(sorted(limits), functools.partial(_search, margins=margins, **run),
+                            functools.partial(_implied, margins=margins, **run))
+        for u, o in zip(sorted(limits), optima):
             head = {"design": design, "u_max [N]": u}
-            try:
-                previous = optimizer.optimize("speed", vary,
-                                              constraints={"u_max": u, **margins},
-                                              base=base, grid=found, warm=previous,
-                                              workers=workers)
-                rows.append(_row(previous, **head))
-            except optimizer.NoFeasibleDesign as err:
-                rows.append(_none(err, **head))
+            rows.append(_none(o, **head) if isinstance(o, optimizer.NoFeasibleDesign)
+                        else _row(o, **head))
     return rows
+
+
+def _search(u, warm, *, vary, base, found, margins, workers):
+    """The fastest gait over ``vary`` under u [N] and ``margins``, over the search
+    ``found``, started also from ``warm``; or the NoFeasibleDesign saying why there is
+    none."""
+    try:
+        return optimizer.optimize("speed", vary, constraints={"u_max": u, **margins},
+                                  base=base, grid=found, warm=warm, workers=workers)
+    except optimizer.NoFeasibleDesign as err:
+        return err
+
+
+def _implied(u, *, vary, base, found, margins, workers):
+    """_search's NoFeasibleDesign under u [N] and ``margins`` where the search without the
+    margins (the nominal design's, whose feasible set contains this one's) has no feasible
+    design either (optimizer.infeasible): tried only where no grid point of ``found`` is
+    feasible, as a failing search is long (its local searches run to the trust region's
+    least size) and the nominal one's short; else None."""
+    prob = problem("speed", vary, {"u_max": u, **margins}, (1, 1), base)
+    if not margins or any(q.gait is not None and prob.feasible(q) for q in found.points):
+        return None
+    nominal = _search(u, None, vary=vary, base=base, found=found, margins={}, workers=workers)
+    if not isinstance(nominal, optimizer.NoFeasibleDesign):
+        return None
+    return optimizer.infeasible(prob, found, nominal)
+
+
+def _ascending(limits, search, implied) -> list:
+    """The optimum (or NoFeasibleDesign) under each of ``limits`` (ascending), each
+    searched (``search(u, warm)``) from the optimum below it too, if any; the tightest
+    not searched where a looser problem's having none implies it has none
+    (``implied(u)``, or None)."""
+    first = implied(limits[0])
+    out = [search(limits[0], None) if first is None else first]
+    for u in limits[1:]:
+        below = next((o for o in reversed(out)
+                      if not isinstance(o, optimizer.NoFeasibleDesign)), None)
+        out.append(search(u, below))
+    return out
 
 
 def question1(workers=None) -> list[dict]:
@@ -161,21 +200,12 @@ def question1_pair(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
                                     designs=designs)]
 
 
-def question1_pair_nominal(workers=None) -> list[dict]:
-    """Question 1's nominal rows over Q1_VARY."""
-    return question1_pair(workers, designs=("nominal",))
-
-
-def question1_pair_robust(workers=None) -> list[dict]:
-    """Question 1's robust rows over Q1_VARY."""
-    return question1_pair(workers, designs=("robust",))
-
-
-def question1_all(workers=None) -> list[dict]:
-    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D)."""
+def question1_all(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
+    """Question 1's rows over Q1_VARY_ALL (f_c, A_m, m_c, K_P, K_D), of ``designs``
+    (DESIGNS)."""
     return [{"varied": "f_c, A_m, m_c, K_P, K_D", **r}
             for r in _fastest_under(Q1_LIMITS_ALL, Q1_VARY_ALL, Q1_GRID_ALL, Params(),
-                                    workers=workers)]
+                                    workers=workers, designs=designs)]
 
 
 def natural_speed(params: Params) -> float:
@@ -216,7 +246,8 @@ def question3(workers=None) -> list[dict]:
     tracking drive costs to walk as fast as the best spring-damper (least cost of
     transport at its speed); and the fastest tracking gait at nearly the passive's cost
     (cost of transport at most each of Q3_EQUAL_COST). A passive mass is paid for by
-    gravity alone, sin(phi); the active one adds its cost of transport."""
+    gravity alone, sin(phi); the active one adds its cost of transport. The tracking
+    drive's searches share one coarse search (Q1_GRID)."""
     spring = Params(drive="spring")
     rows = []
     try:
@@ -227,22 +258,24 @@ def question3(workers=None) -> list[dict]:
     except optimizer.NoFeasibleDesign as err:
         passive = None
         rows.append(_none(err, drive="spring-damper", best="fastest"))
+    tracking = problem("speed", Q1_VARY, None, (1, 1), Params())
+    found = grid_search(tracking.base, tracking.bounds, tracking.gait, Q1_GRID, workers=workers)
     for design, margins in DESIGNS.items():
-        o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=Q1_GRID,
+        o = optimizer.optimize("speed", Q1_VARY, constraints=margins, grid=found,
                                workers=workers)
         rows.append(_row(o, drive="tracking", best=f"fastest ({design})"))
     if passive is not None:
         v = passive.efficiency.speed
         try:
             o = optimizer.optimize("cost_of_transport", Q1_VARY, constraints={"speed_min": v},
-                                grid=Q1_GRID, workers=workers)
+                                   grid=found, workers=workers)
             rows.append(_row(o, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
         except optimizer.NoFeasibleDesign as err:
             rows.append(_none(err, drive="tracking", best=f"least cost at >= {v:.4g} m/s"))
     for cost in Q3_EQUAL_COST:
         try:
             o = optimizer.optimize("speed", Q1_VARY, constraints={"cost_max": cost},
-                                grid=Q1_GRID, workers=workers)
+                                   grid=found, workers=workers)
             rows.append(_row(o, drive="tracking", best=f"fastest at cost <= {cost:g}"))
         except optimizer.NoFeasibleDesign as err:
             rows.append(_none(err, drive="tracking", best=f"fastest at cost <= {cost:g}"))
@@ -257,16 +290,6 @@ def question4(workers=None, designs=tuple(DESIGNS)) -> list[dict]:
     """The prototype's fastest gait under each force limit of Q4_LIMITS over Q4_VARY."""
     return _fastest_under(Q4_LIMITS, Q4_VARY, Q4_GRID, PROTOTYPE, workers=workers,
                           designs=designs)
-
-
-def question4_nominal(workers=None) -> list[dict]:
-    """Question 4's nominal rows."""
-    return question4(workers, designs=("nominal",))
-
-
-def question4_robust(workers=None) -> list[dict]:
-    """Question 4's robust rows."""
-    return question4(workers, designs=("robust",))
 
 
 def walks(level: Params) -> list[dict]:
@@ -315,7 +338,7 @@ def _level_rows(answer: dict) -> list[dict]:
         return {"searched": f"{what}: Fourier drive, f_c {p['f_c']:.4g} Hz, {coefficients} "
                             f"[m]; L_rail {p['L_rail']:g} m, u_max {p['u_max']:g} N",
                 "speed [m/s]": a["speed"],
-                "period [s]": f"{a['period']:.4g} ({a['steps']} steps)",
+                table.column("period"): a["period"], table.column("n_steps"): a["steps"],
                 "|multipliers|": ", ".join(f"{m:.3g}" for m in a["multiplier_moduli"]),
                 "lambda2_min [N]": a["lambda2_min"], "u_peak [N]": a["u_peak"],
                 "basin share": a.get("basin_fraction"),
@@ -378,9 +401,15 @@ QUESTIONS = {
         question5),
 }
 
+def by_design(question) -> tuple:
+    """``question`` (a function of ``workers`` and ``designs``) as one part per design of
+    DESIGNS, in order: each part's rows are those of its design alone, and it makes the
+    same coarse search again (about 1 s)."""
+    return tuple(functools.partial(question, designs=(design,)) for design in DESIGNS)
+
+
 #: The parts of a question computed on their own (crw_sym.design.answers runs them side by
 #: side), whose rows joined in order are its table; a question not named is one part.
-#: Question 1's two-parameter rows and question 4's split by design (DESIGNS), each part
-#: making the same coarse search again (about 1 s), so that the parts share 2 cores evenly.
-PARTS = {1: (question1_pair_nominal, question1_pair_robust, question1_all),
-         4: (question4_nominal, question4_robust)}
+#: Question 1's two searches (over Q1_VARY, then Q1_VARY_ALL) and question 4 split by
+#: design (by_design), so that the parts share 2 cores evenly.
+PARTS = {1: (*by_design(question1_pair), *by_design(question1_all)), 4: by_design(question4)}
