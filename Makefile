@@ -68,6 +68,8 @@ lint: $(TESTING)
 			|| exit 1; \
 	done
 
+# generated/ from derive/, provenance.json last: the hashes of derive/'s sources and of
+# what it wrote, which the fast tier holds generated/ to (tests/test_provenance.py).
 derive: $(TESTING)
 	$(BIN)/python -m derive
 

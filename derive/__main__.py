@@ -8,7 +8,8 @@ from . import codegen, level_ground, pipeline, record, report, sensitivity
 
 def write(outdir):
     """Derive, then write expressions.json, crw_model.[ch], crw_sensitivity.[ch],
-    level_ground.json and DERIVATION.md into outdir."""
+    level_ground.json and DERIVATION.md into outdir, and last provenance.json, what they
+    were derived from (record.provenance)."""
     start = time.perf_counter()
     entries, verdicts = pipeline.build()
     header, source = codegen.emit(entries)
@@ -27,6 +28,7 @@ def write(outdir):
     (outdir / "level_ground.json").write_text(record.dumps(level_record))
     (outdir / "DERIVATION.md").write_text(report.render(
         verdicts, [sensitivity.report_section(entries), level_section]))
+    (outdir / record.PROVENANCE_PATH.name).write_text(record.provenance(outdir))
     return seconds
 
 

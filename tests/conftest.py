@@ -6,7 +6,8 @@
   level ground run on them). Importable here as ``paper_printed``, ``reference`` and
   ``push_off``.
 - test_paper_equations, test_derivation, test_generated, test_full_model: derive/ and
-  generated/ against the print, a second derivation route and sympy.
+  generated/ against the print, a second derivation route and sympy; test_provenance:
+  generated/ against the hashes `make derive` recorded of it and of derive/ (fast tier).
 - test_dop853, test_taylor, test_kernel, test_reference, test_exact_tracking,
   test_limits, test_simulate, test_fast_gaits: the kernel against the oracles, by
   convergence, on both integration paths; test_sensitivity: the parameter sensitivities

@@ -9,19 +9,19 @@ import pytest
 import sympy as sp
 
 from derive import codegen
-from derive.record import load
+from derive.record import EMITTED, PROVENANCE_PATH, load
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
-FILES = ["expressions.json", "crw_model.h", "crw_model.c", "crw_sensitivity.h",
-         "crw_sensitivity.c", "level_ground.json", "DERIVATION.md"]
 
 
 @pytest.mark.slow
 def test_make_derive_regenerates_generated_byte_for_byte(tmp_path):
+    """And provenance.json with them: the hashes the fast tier holds generated/ and derive/
+    to (tests/test_provenance.py) are those of this regeneration."""
     subprocess.run([sys.executable, "-m", "derive", str(tmp_path)], cwd=ROOT, check=True,
                    capture_output=True)
-    for name in FILES:
+    for name in [*EMITTED, PROVENANCE_PATH.name]:
         assert (tmp_path / name).read_bytes() == (GENERATED / name).read_bytes(), name
 
 
