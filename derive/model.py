@@ -13,6 +13,8 @@ From these alone come M(q) and h(q, qdot) by Euler-Lagrange (the second,
 independent route to Appendix A), the stance constraint Jacobian J(q) and the
 impact Jacobian J_I(q) (gradients of the constraint positions), and S (Eq 1).
 """
+import functools
+
 import sympy as sp
 
 from .algebra import DerivationError
@@ -104,8 +106,15 @@ def lagrange_M_h():
     """M(q) and h(q, qdot) of Eq (1) by Euler-Lagrange.
 
     d/dt dT/dqdot - dT/dq + dV/dq = M qddot + h: M is the Hessian of T in qdot,
-    h holds the Coriolis, centrifugal and gravity terms (Eqs 28-35).
+    h holds the Coriolis, centrifugal and gravity terms (Eqs 28-35). Derived once a
+    process (a dozen callers, seconds each); each caller gets matrices of its own.
     """
+    M, h = _lagrange_M_h()
+    return M.copy(), h.copy()
+
+
+@functools.cache
+def _lagrange_M_h():
     T, V = kinetic_energy(), potential_energy()
     p = sp.Matrix([sp.diff(T, a) for a in q_d])
     M = p.jacobian(q_d)
