@@ -72,10 +72,27 @@ SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_ord
               "test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit"}
 
 
+#: The modules that take longest (seconds of a whole run), longest first: the workers
+#: (pytest-xdist, a module to a worker, in the order of the collection: pyproject's
+#: --no-loadscope-reorder) start them first, so that the run does not end on one worker
+#: busy with a long module while the other has nothing left.
+LONGEST_FIRST = ("test_generated", "test_readme", "test_no_missed_event", "test_figures",
+                 "test_design_edges", "test_taylor", "test_derivation", "test_site",
+                 "test_properties", "test_cli", "test_dask", "test_docs", "test_workflows",
+                 "test_sweep")
+
+
+def _module(item):
+    return item.module.__name__.rsplit(".", 1)[-1]
+
+
 def pytest_collection_modifyitems(config, items):
     for item in items:
-        module = item.module.__name__.rsplit(".", 1)[-1]
+        module = _module(item)
         if module in WORKFLOW_MODULES or item.originalname in WORKFLOW_TESTS:
             item.add_marker(pytest.mark.workflow)
         if module in SLOW_MODULES or item.originalname in SLOW_TESTS:
             item.add_marker(pytest.mark.slow)
+    # A stable sort: the tests of a module stay together and in their order.
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(_module(item), len(rank)))
