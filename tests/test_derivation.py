@@ -150,8 +150,8 @@ def test_the_zero_dynamics_are_a_driven_inverted_pendulum():
     rng = random.Random(7)
     for _ in range(5):
         point = {s: sp.Rational(rng.randint(1, 999), 1000) for s in closed.free_symbols}
-        lhs = closed.subs(point)
-        rhs = zd.subs(v, outer_loop()).subs(point)
+        lhs = closed.xreplace(point)
+        rhs = zd.subs(v, outer_loop()).xreplace(point)
         assert abs(sp.N(lhs - rhs, 30)) < 1e-25
 
 
@@ -166,7 +166,7 @@ def test_lambda2_under_tracking_is_the_hubs_radial_balance_times_a_moment_arm():
     rng = random.Random(11)
     for _ in range(5):
         point = {s: sp.Rational(rng.randint(1, 999), 1000) for s in general.free_symbols}
-        assert abs(sp.N(general.subs(point) - compact.subs(point), 30)) < 1e-25
+        assert abs(sp.N(general.xreplace(point) - compact.xreplace(point), 30)) < 1e-25
 
 
 def test_the_rate_of_lambda2_under_tracking_is_its_derivative_along_the_closed_loop():
@@ -187,7 +187,7 @@ def test_the_rate_of_lambda2_under_tracking_is_its_derivative_along_the_closed_l
     for _ in range(3):
         point = {s: sp.Rational(rng.randint(1, 999), 1000)
                  for s in rate.free_symbols | derived.free_symbols}
-        assert abs(sp.N(rate.subs(point) - derived.subs(point), 30)) < 1e-20
+        assert abs(sp.N(rate.xreplace(point) - derived.xreplace(point), 30)) < 1e-20
 
 
 def test_the_rate_of_v_is_its_derivative_along_the_closed_loop():
@@ -203,7 +203,7 @@ def test_the_rate_of_v_is_its_derivative_along_the_closed_loop():
     for _ in range(3):
         point = {s: sp.Rational(rng.randint(1, 999), 1000)
                  for s in rate.free_symbols | REC["v_d"].free_symbols}
-        assert abs(sp.N(rate.subs(point) - REC["v_d"].subs(point), 30)) < 1e-20
+        assert abs(sp.N(rate.xreplace(point) - REC["v_d"].xreplace(point), 30)) < 1e-20
 
 
 def test_the_landing_leg_touches_the_slope_at_theta1_equal_phi_plus_alpha():
