@@ -70,8 +70,11 @@ lint: $(TESTING)
 
 # generated/ from derive/, provenance.json last: the hashes of derive/'s sources and of
 # what it wrote, which the fast tier holds generated/ to (tests/test_provenance.py).
+# sympy's cache unbounded (DERIVE_ENV): the derivation asks for the same results again
+# (a tenth less time, the same bytes; tests/test_generated.py derives likewise).
+DERIVE_ENV := SYMPY_CACHE_SIZE=none
 derive: $(TESTING)
-	$(BIN)/python -m derive
+	$(DERIVE_ENV) $(BIN)/python -m derive
 
 # The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure
 # (PNG at 300 dpi and PDF).

@@ -1,4 +1,5 @@
 """generated/ is what derive/ produces, and its C computes what sympy computes."""
+import os
 import random
 import subprocess
 import sys
@@ -18,9 +19,10 @@ GENERATED = ROOT / "generated"
 @pytest.mark.slow
 def test_make_derive_regenerates_generated_byte_for_byte(tmp_path):
     """And provenance.json with them: the hashes the fast tier holds generated/ and derive/
-    to (tests/test_provenance.py) are those of this regeneration."""
+    to (tests/test_provenance.py) are those of this regeneration. sympy's cache unbounded,
+    as `make derive` runs it (Makefile, DERIVE_ENV)."""
     subprocess.run([sys.executable, "-m", "derive", str(tmp_path)], cwd=ROOT, check=True,
-                   capture_output=True)
+                   capture_output=True, env={**os.environ, "SYMPY_CACHE_SIZE": "none"})
     for name in [*EMITTED, PROVENANCE_PATH.name]:
         assert (tmp_path / name).read_bytes() == (GENERATED / name).read_bytes(), name
 
