@@ -37,6 +37,8 @@
 Tiers: ``make check`` leaves out the markers ``slow`` (regenerating generated/, the
 long derivation checks) and ``workflow``; ``make test`` runs everything.
 """
+import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -48,14 +50,26 @@ sys.path.insert(0, str(Path(__file__).with_name("support")))
 @pytest.fixture(scope="session")
 def sweep_stores(tmp_path_factory):
     """The stores of `make sweep` (procedures A, B and P on their defaults), computed once
-    for the tests of the documents and of the README."""
+    a run for the tests of the documents and of the README, which only read them: the
+    workers of pytest-xdist share them (in the run's own temporary folder, the first to
+    ask computes them under a lock while the others wait)."""
     from crw_sym.report.findings import PROCEDURES
     from crw_sym.sweep.engine import run_sweep
     from crw_sym.sweep.procedures import DEFAULT_BASE, DEFAULT_MASSES, procedure
-    out = tmp_path_factory.mktemp("sweep")
-    for name in PROCEDURES:
-        run_sweep(procedure(name), out / f"{name}.sqlite", masses=DEFAULT_MASSES[name],
-                  base=DEFAULT_BASE[name], progress=False)
+    from crw_sym.util.locks import lock
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent                      # the run's folder, beside each worker's
+    out, done = root / "sweep", root / "sweep.done"
+    with open(root / "sweep.lock", "ab") as held:
+        lock(held)
+        if not done.exists():
+            shutil.rmtree(out, ignore_errors=True)      # of a worker that died half way
+            out.mkdir()
+            for name in PROCEDURES:
+                run_sweep(procedure(name), out / f"{name}.sqlite", masses=DEFAULT_MASSES[name],
+                          base=DEFAULT_BASE[name], progress=False)
+            done.touch()
     return out
 
 #: Modules whose every test is a command-line workflow end to end, and single tests that
