@@ -90,10 +90,10 @@ SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_ord
 #: (pytest-xdist, a module to a worker, in the order of the collection: pyproject's
 #: --no-loadscope-reorder) start them first, so that the run does not end on one worker
 #: busy with a long module while the other has nothing left.
-LONGEST_FIRST = ("test_generated", "test_readme", "test_no_missed_event", "test_figures",
-                 "test_design_edges", "test_taylor", "test_derivation", "test_site",
-                 "test_properties", "test_cli", "test_dask", "test_docs", "test_workflows",
-                 "test_sweep")
+LONGEST_FIRST = ("test_generated", "test_no_missed_event", "test_readme", "test_figures",
+                 "test_design_edges", "test_derivation", "test_cli", "test_taylor",
+                 "test_sweep", "test_properties", "test_site", "test_design_cli", "test_dask",
+                 "test_docs", "test_faults")
 
 
 def _module(item):
