@@ -53,7 +53,7 @@ PARALLEL ?= -n auto --dist loadfile
 test: $(DOCUMENTING) $(CHROMIUM)
 	$(BIN)/python -m pytest -q $(PARALLEL)
 
-# The fast tier: everything but the regeneration of generated/, the long derivation
+# The fast tier: everything but the regeneration of generated/, the long derivation and design
 # checks and the command-line workflows (under a minute).
 check: $(TESTING)
 	$(BIN)/python -m pytest -q $(PARALLEL) -m "not slow and not workflow"

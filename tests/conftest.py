@@ -35,7 +35,7 @@
   (a full tmpfs, byte flips, altered stores and answers, kills) and the store's lock.
 
 Tiers: ``make check`` leaves out the markers ``slow`` (regenerating generated/, the
-long derivation checks) and ``workflow``; ``make test`` runs everything.
+long derivation and design checks) and ``workflow``; ``make test`` runs everything.
 """
 import os
 import shutil
@@ -78,8 +78,9 @@ WORKFLOW_MODULES = {"test_cli", "test_workflows", "test_dask", "test_tongues", "
                     "test_readme"}
 WORKFLOW_TESTS = {"test_a_sweep_killed_mid_way_resumes_with_every_point_exactly_once",
                   "test_two_sweeps_on_one_store_compute_every_point_once_and_end_cleanly"}
-#: Modules of symbolic checks (sympy over the whole model), and single symbolic tests.
-SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model"}
+#: Modules of symbolic checks (sympy over the whole model) and of the design method's
+#: envelope theorems (a dozen optimisations), and single long tests.
+SLOW_MODULES = {"test_derivation", "test_generated", "test_full_model", "test_design_edges"}
 SLOW_TESTS = {"test_the_taylor_coefficients_solve_the_zero_dynamics_order_by_order",
               "test_the_taylor_basis_of_v_is_the_series_of_eq_25_along_its_two_odes",
               "test_the_structure_the_sensitivities_rely_on_is_proved_exactly",

@@ -46,12 +46,14 @@ def test_R_of_the_rimless_wheel_is_cos_2_alpha_for_a_vanishing_wobbling_mass():
 
 @pytest.fixture(scope="module")
 def drawn(tmp_path_factory):
-    """A small sweep with its figures, drawn once."""
+    """A small sweep with its figures, drawn once: `crw sweep` end to end, so the tests on
+    it are workflows (left out of `make check`)."""
     out = tmp_path_factory.mktemp("drawn")
     assert main(["sweep", *A_SMALL, "--out", str(out), "--pdf"]) == 0
     return out
 
 
+@pytest.mark.workflow
 def test_every_figure_is_png_at_300_dpi_and_pdf(drawn):
     from PIL import Image
     names = [f for _, _, f, _ in paper.STORE_FIGURES if f.endswith("fc")]
@@ -62,6 +64,7 @@ def test_every_figure_is_png_at_300_dpi_and_pdf(drawn):
         assert (drawn / f"{name}.pdf").read_bytes()[:5] == b"%PDF-", name
 
 
+@pytest.mark.workflow
 def test_nothing_unchanged_is_redrawn_and_a_changed_store_is(drawn):
     assert paper.draw_everything(drawn, pdf=True) == []
     (drawn / "fig3.pdf").unlink()
@@ -72,6 +75,7 @@ def test_nothing_unchanged_is_redrawn_and_a_changed_store_is(drawn):
         f"{f}.png" for name, _, f, _ in paper.STORE_FIGURES if name == "A"}
 
 
+@pytest.mark.workflow
 def test_crw_plot_says_when_no_figure_needed_drawing(drawn, capsys):
     paper.draw_everything(drawn, pdf=True)
     assert main(["plot", "--out", str(drawn), "--pdf"]) == 0
@@ -88,6 +92,7 @@ def _overlaps(fig):
     return [(i, j) for i, a in enumerate(boxes) for j, b in enumerate(legends) if a.overlaps(b)]
 
 
+@pytest.mark.workflow
 @pytest.mark.parametrize("kind", ["frequency", "phase", "failures", "speed"])
 def test_legends_lie_outside_every_panel_and_the_x_axis_spans_the_grid(drawn, kind):
     from crw_sym.io.store import Store
@@ -115,6 +120,7 @@ def test_the_prototype_figure_keeps_its_whole_title(tmp_path):
     assert box.x0 >= 0 and box.x1 <= fig.bbox.width
 
 
+@pytest.mark.workflow
 def test_fig8_draws_t_c1_and_t_c2_with_different_markers(drawn):
     from crw_sym.io import results
     tables = results.load(drawn / model_series.FILE).tables
@@ -135,6 +141,7 @@ def test_the_model_series_are_computed_once_per_code_version_and_module(tmp_path
     assert model_series.load_or_compute(tmp_path)[1] is True and len(calls) == 2
 
 
+@pytest.mark.workflow
 def test_fresh_model_figures_are_known_by_their_digest_without_reading_the_tables(drawn,
                                                                                   monkeypatch):
     base = paper.model_base(drawn)
@@ -155,6 +162,7 @@ def _empty_panels(fig):
             if ax.get_visible() and not data(ax)]
 
 
+@pytest.mark.workflow
 def test_no_panel_of_any_figure_is_empty(drawn):
     """Every panel of every figure shows data or says why it has none (a Lyapunov panel
     of a mass without unlocked runs, a failure panel without failures)."""
@@ -176,6 +184,7 @@ def test_no_panel_of_any_figure_is_empty(drawn):
     assert not any(empty.values()), empty
 
 
+@pytest.mark.workflow
 def test_a_subset_sweep_draws_its_procedures_figures_only_and_the_model_honours_set(
         tmp_path):
     """`crw sweep --procedures B --set A_m=...` draws B's figures and no model figure;
