@@ -53,7 +53,7 @@ PARALLEL ?= -n auto --dist loadfile
 test: $(DOCUMENTING) $(CHROMIUM)
 	$(BIN)/python -m pytest -q $(PARALLEL)
 
-# The fast tier: everything but the regeneration of generated/, the long derivation
+# The fast tier: everything but the regeneration of generated/, the long derivation and design
 # checks and the command-line workflows (under a minute).
 check: $(TESTING)
 	$(BIN)/python -m pytest -q $(PARALLEL) -m "not slow and not workflow"
@@ -68,8 +68,13 @@ lint: $(TESTING)
 			|| exit 1; \
 	done
 
+# generated/ from derive/, provenance.json last: the hashes of derive/'s sources and of
+# what it wrote, which the fast tier holds generated/ to (tests/test_provenance.py).
+# sympy's cache unbounded (DERIVE_ENV): the derivation asks for the same results again
+# (a tenth less time, the same bytes; tests/test_generated.py derives likewise).
+DERIVE_ENV := SYMPY_CACHE_SIZE=none
 derive: $(TESTING)
-	$(BIN)/python -m derive
+	$(DERIVE_ENV) $(BIN)/python -m derive
 
 # The main job: procedures A, B (four masses) and P into out/: stores, CSV, every figure
 # (PNG at 300 dpi and PDF).
