@@ -109,3 +109,20 @@ def test_the_prototypes_fastest_gait_is_no_slower_under_a_looser_force_limit():
         speeds = [r["speed [m/s]"] or 0.0 for r in these]
         assert [r["u_max [N]"] for r in these] == list(questions.Q4_LIMITS)
         assert all(b >= a - 1e-9 for a, b in zip(speeds, speeds[1:])), (design, speeds)
+
+
+def test_the_saved_answers_are_the_same_bytes_whichever_task_ends_first(monkeypatch, tmp_path):
+    """The records beside the tables (question 1's boundaries, question 5's level ground)
+    are saved in the order of their names, not in the order the tasks end."""
+    def answer(number, part=0, workers=None):
+        record = {1: "boundaries", 5: "level_ground"}[number]
+        return [{"question": number, "part": part}], {record: part}, 0.0
+    monkeypatch.setattr(answers, "answer", answer)
+    saved = []
+    for order in (answers.LONGEST_FIRST, answers.LONGEST_FIRST[::-1]):
+        monkeypatch.setattr(answers, "LONGEST_FIRST", order)
+        path = answers.save_answers(answers.answers((5, 1), workers=1), tmp_path / "a.json")
+        saved.append(path.read_bytes())
+    assert saved[0] == saved[1]
+    assert list(answers.load_answers(tmp_path / "a.json")) == ["fingerprint", "tables",
+                                                                "boundaries", "level_ground"]

@@ -133,7 +133,10 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
             for future in as_completed(futures):
                 take(futures[future], future.result())
     found["tables"] = {n: found["tables"][n] for n in numbers}
-    return found
+    # The records in the order of their names, not of the tasks' ends: the same bytes
+    # saved however many run at once.
+    return {**{k: found[k] for k in ("fingerprint", "tables")},
+            **{k: found[k] for k in sorted(set(found) - {"fingerprint", "tables"})}}
 
 
 #: The tasks (question, part) in order of their time on 2 cores, longest first, so that
