@@ -315,10 +315,13 @@ def test_an_outcome_decided_by_the_integration_error_is_marked_sensitive():
 
 
 def test_a_chaotic_point_that_no_two_tolerances_agree_on_is_undecided():
-    """Procedure A, m_c = 0.1 kg, f_c = 2.6 Hz (chaotic next door, at 2.55 Hz): unlocked at
-    1e-9, 6:10 at 1e-11, falling backward at 1e-13, unlocked at 1e-14."""
-    record = confirm(Params(m_c=0.1, f_c=2.6, phi=0.07), 100.0, 20, 1e-9)
-    assert record["entrainment"] == "unlocked" and record["sensitive"] == 1
+    """Procedure A, m_c = 0.1 kg, f_c = 2.6 Hz (chaotic next door, at 2.55 Hz), confirmed
+    from rtol 1e-10: falling backward at 1e-10, unlocked at 1e-12, falling backward at
+    1e-14. Which outcome each tolerance gives there is the integration error's, so a
+    change of the kernel's rounding moves it (from 1e-9 the point now settles on falling
+    backward at 1e-13)."""
+    record = confirm(Params(m_c=0.1, f_c=2.6, phi=0.07), 100.0, 20, 1e-10)
+    assert record["status"] == "fell_backward" and record["sensitive"] == 1
     assert (record["confirmed_outcome"], record["confirmed_rtol"]) == ("undecided", 1e-14)
 
 
