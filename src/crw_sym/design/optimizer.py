@@ -281,11 +281,11 @@ def kept(prob: Problem, optimum: Optimum, found: Grid) -> "Optimum | None":
     conditions = kkt.multipliers(prob, q)
     if conditions.residual > EDGE or set(conditions.active) != set(optimum.active):
         return None
-    return Optimum(prob.objective, prob.value(q.quantities), prob.x_dict(q.x), q.params,
-                   q.gait, q.efficiency, prob.all_constraints(q), conditions.active,
-                   conditions.multipliers, conditions.units, conditions.residual, "",
-                   optimum.reached_from_eq27, optimum.basin_fraction, optimum.locals, found,
-                   prob)
+    return replace(optimum, value=prob.value(q.quantities), x=prob.x_dict(q.x),
+                   params=q.params, gait=q.gait, efficiency=q.efficiency,
+                   constraints=prob.all_constraints(q), active=conditions.active,
+                   multipliers=conditions.multipliers, multiplier_units=conditions.units,
+                   kkt_residual=conditions.residual, grid=found, problem=prob)
 
 
 def infeasible(prob: Problem, found: Grid, looser: NoFeasibleDesign) -> NoFeasibleDesign:

@@ -129,9 +129,8 @@ def _fastest_under(limits, vary, grid, base, workers=None,
     also from the optimum of the one below (so that a looser limit is never slower), for
     each of ``designs`` in turn (DESIGNS: nominal, then robust, ROBUST); the robust
     design's tightest limit not searched where the nominal one has no feasible design
-    (_implied). A design's rows depend only on the
-    search and its own limits, so each can be computed apart (the search is the same every
-    time)."""
+    (_implied). A design's rows depend only on the search and its own limits, so each can
+    be computed apart (the search is the same every time)."""
     prob = problem("speed", vary, None, (1, 1), base)
     found = grid_search(base, prob.bounds, prob.gait, grid, workers=workers)
     rows = []
@@ -400,6 +399,7 @@ QUESTIONS = {
     5: ("Level ground (phi = 0): the Fourier drive's gait, the bound, the phase reset",
         question5),
 }
+
 
 def by_design(question) -> tuple:
     """``question`` (a function of ``workers`` and ``designs``) as one part per design of
