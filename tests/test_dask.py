@@ -133,3 +133,30 @@ def test_a_batch_failing_once_its_client_lost_the_scheduler_is_the_scheduler_los
         executors._result(future, executor)
     with pytest.raises(ValueError):
         executors._result(future, None)
+
+
+def test_a_batch_failing_in_distributed_s_own_code_is_the_scheduler_lost_while_running():
+    """The future of a lost scheduler ends neither finished nor cancelled; distributed's
+    executor (cfexecutor._cascade_future) then unpacks its result as an exception triple
+    and raises there, at times while the client's status still says "running" (seen once
+    in a fresh-clone CI run). An error whose innermost frame is distributed's is the
+    scheduler lost; the batch's own error, raised in its code, stands."""
+    from concurrent.futures import Future
+    from types import SimpleNamespace
+
+    import distributed.cfexecutor
+
+    from crw_sym.util import executors
+    executor = SimpleNamespace(_client=SimpleNamespace(status="running"))
+    unpack = {}
+    exec(compile("def cascade(result):\n    typ, exc, tb = result\n",  # noqa: S102
+                 distributed.cfexecutor.__file__, "exec"), unpack)
+    for raise_it, raised in ((lambda: unpack["cascade"]((1, 2, 3, 4)), SchedulerError),
+                             (lambda: int("x"), ValueError)):
+        future = Future()
+        try:
+            raise_it()
+        except ValueError as error:
+            future.set_exception(error)
+        with pytest.raises(raised):
+            executors._result(future, executor)

@@ -10,6 +10,7 @@ import logging
 import os
 from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
 from contextlib import contextmanager
+from pathlib import Path
 
 from . import checks
 
@@ -50,21 +51,31 @@ def _batches(task, items, args, executor, size, workers):
 
 def _result(future, executor):
     """A batch's result. Under a remote ``executor`` (None: the local pool), a batch
-    cancelled under it, or failing while the executor's dask client no longer runs, is
-    its scheduler lost: as the client loses the scheduler it cancels its futures, and a
-    future finished just then can come back as any error (distributed's executor then
-    unpacks the batch's result as an exception triple: "too many values to unpack").
-    A local pool cancels only when the generator is closed."""
+    cancelled under it, failing while the executor's dask client no longer runs, or
+    failing in distributed's own code rather than in the batch's, is its scheduler lost.
+    As the client loses the scheduler its futures end neither finished nor cancelled;
+    distributed's executor then unpacks such a future's result as an exception triple
+    and raises "too many values to unpack", at times before the client's status says
+    the scheduler is gone. A local pool cancels only when the generator is closed."""
     try:
         return future.result()
     except CancelledError:
         if executor is None:
             raise
         raise _lost() from None
-    except Exception:
-        if executor is None or _running(executor):
+    except Exception as error:
+        if executor is None or (_running(executor) and not _raised_by_dask(error)):
             raise
         raise _lost() from None
+
+
+def _raised_by_dask(error: BaseException) -> bool:
+    """Whether ``error`` arose in dask.distributed's own code (its innermost frame), not
+    in the batch's: a batch's error comes back with the batch's frames innermost."""
+    tb = error.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    return tb is not None and "distributed" in Path(tb.tb_frame.f_code.co_filename).parts
 
 
 def _running(executor) -> bool:
