@@ -36,7 +36,7 @@ def constructed_run(t_impact, t_w, t_c, params=TABLE_1, t_w_vertical=math.nan):
         steps["n_tc"][k] = len(tcs)
         steps["t_c"][k, :len(tcs)] = tcs
     steps["lambda2_min"] = 5.0
-    return Run("step_limit", t_impact[-1], np.zeros(4), steps, len(steps), 0, None, params)
+    return Run("step_limit", t_impact[-1], np.zeros(4), steps, len(steps), 0, None, (), params)
 
 
 def test_one_to_one_steps_give_T_f_w_psi_and_speed():

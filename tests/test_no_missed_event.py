@@ -32,7 +32,8 @@ def random_points(n, seed):
 @pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
 def test_no_minimum_of_L_c_is_missed_at_2000_random_points(exact):
     missed = [(p, t) for p in random_points(2000, 1)
-              for t in missed_minima(simulate(p, T_END, t_samples=GRID, exact_tracking=exact))]
+              for t in missed_minima(simulate(p, T_END, t_samples=GRID, state_samples=True,
+                                              exact_tracking=exact))]
     assert missed == []
 
 

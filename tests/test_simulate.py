@@ -269,6 +269,27 @@ def test_the_samples_have_one_column_per_name():
         simulate(p, 1.0).sample("t")
 
 
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_state_samples_are_the_whole_samples_state_columns_bit_for_bit(exact):
+    """A run that samples the state only gives the same state, and the same run: its
+    other columns are NaN and refused by name, and the steps are those of the whole."""
+    p = Params(f_c=2.5, m_c=0.7)
+    t = np.linspace(0.0, 3.0, 3001)
+    whole = simulate(p, 3.0, t_samples=t, exact_tracking=exact)
+    state = simulate(p, 3.0, t_samples=t, exact_tracking=exact, state_samples=True)
+    n = len(kernel.STATE_COLUMNS)
+    assert state.sampled == kernel.STATE_COLUMNS and whole.sampled == kernel.SAMPLE_COLUMNS
+    assert state.samples[:, :n].tobytes() == whole.samples[:, :n].tobytes()
+    assert np.isnan(state.samples[:, n:]).all() and not np.isnan(whole.samples[:, n:]).any()
+    assert state.steps.tobytes() == whole.steps.tobytes() and state.nfev == whole.nfev
+    np.testing.assert_array_equal(state.sample("L_c_d"), whole.sample("L_c_d"))
+    for name in ("u", "lambda2", "e"):
+        with pytest.raises(ValueError, match=f"name = '{name}'.*state_samples=True"):
+            state.sample(name)
+    with pytest.raises(TypeError, match="state_samples"):
+        simulate(p, 1.0, t_samples=t[:10], state_samples="yes")
+
+
 def test_help_documents_every_argument_of_simulate_with_its_unit():
     import inspect
     doc = inspect.getdoc(simulate)

@@ -200,23 +200,31 @@ static void values(const events_t *ev, const double *x, const double *Ld, const 
     for (int i = 0; i < ev->n_live; i++) g[ev->rows[i]] = crw_events[ev->rows[i]].value(&pt);
 }
 
+/* The events that count (`counts`), with every event that splits one of them, in turn. */
+static unsigned with_splitters(unsigned counts)
+{
+    for (int pass = 0; pass < N_EV; pass++)
+        for (int k = 0; k < N_EV; k++)
+            if (crw_events[k].splits & counts) counts |= BIT(k);
+    return counts;
+}
+
 void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c,
                      int marks)
 {
     event_point_t pt = point(x, Ld, c);
-    ev->live = 0;
+    unsigned ends = 0, marks_too = 0;
     for (int k = 0; k < N_EV; k++) {    /* an event of its own counts if it can fire */
         ev->g[k] = crw_events[k].value(&pt);
         ev->t[k] = ev->g_split[k] = INFINITY;
-        if ((crw_events[k].ends || (marks && crw_events[k].mark)) && isfinite(ev->g[k]))
-            ev->live |= BIT(k);
+        if (!isfinite(ev->g[k])) continue;
+        if (crw_events[k].ends) ends |= BIT(k);
+        if (marks && crw_events[k].mark) marks_too |= BIT(k);
     }
-    for (int pass = 0; pass < N_EV; pass++)     /* a splitter if it splits one that counts */
-        for (int k = 0; k < N_EV; k++)
-            if (crw_events[k].splits & ev->live) ev->live |= BIT(k);
+    ev->bare = with_splitters(ends);
+    ev->marked = with_splitters(ends | marks_too);
+    ev->live = ev->marked;
     ev->n_live = 0;
-    for (int k = 0; k < N_EV; k++)
-        if (is_live(ev, k)) ev->rows[ev->n_live++] = k;
 }
 
 double crw_lambda2_at(const double *x, const double *Ld, const plant_t *c)
@@ -228,8 +236,15 @@ double crw_lambda2_at(const double *x, const double *Ld, const plant_t *c)
 /* Past zero: on the side the event crosses to. */
 static int beyond(int k, double g) { return crw_events[k].direction > 0 ? g >= 0.0 : g < 0.0; }
 
-int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c)
+int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c,
+                       int marks)
 {
+    ev->live = marks ? ev->marked : ev->bare;
+    ev->n_live = 0;
+    for (int k = 0; k < N_EV; k++) {
+        ev->t[k] = ev->g_split[k] = INFINITY;
+        if (is_live(ev, k)) ev->rows[ev->n_live++] = k;
+    }
     values(ev, x, Ld, c, ev->g);
     for (int i = 0; i < ev->n_live; i++)
         if (crw_events[ev->rows[i]].at_start && beyond(ev->rows[i], ev->g[ev->rows[i]]))

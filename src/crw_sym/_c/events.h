@@ -63,24 +63,28 @@ typedef struct {
 
 extern const event_t crw_events[N_EV];
 
-/* The events over one run. live: the events that can fire (a limit at infinity
- * cannot, nor an event that splits only such); g the values at the last step's
- * end; after crw_events_scan, t[k] is event k's zero in the step or INFINITY, g_split[k]
- * the value there of the event k splits. */
+/* The events over one run. live: the events of the current flow, those that can fire (a
+ * limit at infinity cannot, nor an event that splits only such), the markers among them
+ * only on a flow whose step is recorded; bare and marked: that set without and with the
+ * markers; g the values at the last step's end; after crw_events_scan, t[k] is event k's
+ * zero in the step or INFINITY, g_split[k] the value there of the event k splits. */
 typedef struct {
-    unsigned live;
+    unsigned live, bare, marked;
     int n_live, rows[N_EV];     /* the live events, in row order */
     double g[N_EV], t[N_EV], g_split[N_EV];
 } events_t;
 
-/* At the start of a run, (x, L_d) at it: the live events and their values; the markers
- * only when marks is nonzero (the run keeps step records). */
+/* At the start of a run, (x, L_d) at it: the events that can fire, with the markers
+ * when marks is nonzero (the run keeps step records) and without. */
 void crw_events_init(events_t *ev, const double *x, const double *Ld, const plant_t *c,
                      int marks);
 
-/* At the start of a flow (the run's, or after an impact): the values at (x, L_d); the
- * first terminal event already past zero there (at_start), or -1. */
-int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c);
+/* At the start of a flow (the run's, or after an impact): its live events, the markers
+ * among them when marks is nonzero (its step is recorded: a step nobody keeps locates
+ * none), and their values at (x, L_d); the first terminal event already past zero there
+ * (at_start), or -1. */
+int crw_events_restart(events_t *ev, const double *x, const double *Ld, const plant_t *c,
+                       int marks);
 
 /* After an integrator step ending at (x, L_d): every event that crossed in it,
  * located (t[]); returns the first terminal one, or -1. ev->g holds the new values. */

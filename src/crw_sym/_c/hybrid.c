@@ -41,19 +41,20 @@ static double max_step(const double *p)
     return p[CRW_P_F_C] > 0.0 ? 0.25 / p[CRW_P_F_C] : INFINITY;
 }
 
-/* A new step from t, with the events' values there and its tally begun if it will be
- * recorded and the tally is asked for; the first terminal event already past zero, or
- * -1. */
+/* A new step from t, with the events' values there, its markers located and its tally
+ * begun if it will be recorded (the tally if asked for); the first terminal event already
+ * past zero, or -1. */
 static int begin_step(crw_step_t *step, double t, const double *x, const double *Ld,
                       const crw_options_t *o, plant_t *c, events_t *ev, tally_t *ty)
 {
     memset(step, 0, sizeof *step);
     step->t_start = t;
     step->t_w = step->t_w_vertical = NAN;
-    const int first = crw_events_restart(ev, x, Ld, c);
+    const int recorded = t >= o->t_record;      /* as end_step records it */
+    const int first = crw_events_restart(ev, x, Ld, c, recorded);
     step->lambda2_min = ev->g[EV_LIFT];
     step->t_lambda2_min = t;
-    ty->on = o->tally && t >= o->t_record;      /* as end_step records it */
+    ty->on = o->tally && recorded;
     crw_tally_begin(ty, step, t, x, Ld, c);
     return first;
 }
@@ -63,9 +64,10 @@ static int finite4(const double *x)
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]) && isfinite(x[3]);
 }
 
-/* One row of samples[]: the state by dense output, and what the figures show; on the
- * sensitivity run the state and its sensitivities. */
-static void sample(stepper_t *s, plant_t *c, double t, double *row)
+/* One row of samples[]: the state by dense output, and what the figures show unless
+ * only the state is asked for (the rest of the row then left untouched: u and lambda2
+ * are most of a row's cost); on the sensitivity run the state and its sensitivities. */
+static void sample(stepper_t *s, plant_t *c, double t, int state_only, double *row)
 {
     double Ld[3] = { 0.0, 0.0, 0.0 };
     if (c->aug) {
@@ -74,6 +76,7 @@ static void sample(stepper_t *s, plant_t *c, double t, double *row)
     }
     row[0] = t;
     crw_state_at(s, c, t, row + 1, Ld);
+    if (state_only) return;
     row[5] = crw_actuator(row + 1, Ld, c);
     row[6] = crw_lambda2_at(row + 1, Ld, c);
     if (!crw_plant_forced(c)) crw_desired(t, c->p, Ld);
@@ -134,7 +137,8 @@ static void run_hybrid(const double *p, const double *x0, const crw_options_t *o
         const double t_cut = first >= 0 ? ev.t[first] : t;
         for (; js < o->n_samples && o->t_samples[js] <= t_cut; js++)
             if (o->t_samples[js] >= t_old)
-                sample(&s, &ctx, o->t_samples[js], samples + width * js);
+                sample(&s, &ctx, o->t_samples[js], o->samples_of_state,
+                       samples + width * js);
         /* Markers up to the first terminal event (each kind once per step). */
         for (int k = 0; k < N_EV; k++)
             if (crw_events[k].mark && ev.t[k] <= t_cut)

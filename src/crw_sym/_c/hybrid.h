@@ -48,6 +48,7 @@ typedef struct {
     double t_max_step;          /* [s] CRW_STEP_TIME for a step longer; INFINITY: none */
     const double *t_samples;    /* n_samples increasing times for samples[] */
     long n_samples;
+    int samples_of_state;       /* nonzero: a row of samples[] holds t and the state only */
 } crw_options_t;
 
 /* Integrate from (o->t0, x0) with parameters p (layout of crw_model.h). Records the
@@ -55,8 +56,9 @@ typedef struct {
  * the steps are then counted, not stored, and the markers t_w, t_c not located), their
  * efficiency tallied when o->tally is nonzero (its root finding is a large share of a
  * run's cost, which a step nobody reads, a transient's, need not pay); writes the state
- * at the times o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major; rows past the
- * end of the run are left untouched; at an impact instant the pre-impact state is
+ * at the times o->t_samples[] into samples[] (CRW_NSAMPLE columns a row, row-major, the
+ * first five only when o->samples_of_state is nonzero; rows past the end of the run, and
+ * columns not asked for, are left untouched; at an impact instant the pre-impact state is
  * given). When jac is not NULL (either path: Eq 10's on the general one, the zero
  * dynamics' on the fast one, taylor_var.h), the variational equations are
  * integrated alongside and, at every impact, the step's Jacobian in z = (L_c,

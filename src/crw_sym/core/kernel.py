@@ -43,6 +43,8 @@ MODE: dict[str, int] = {name.removeprefix("CRW_MODE_").lower(): code
 
 #: Columns of the dense samples (hybrid.h, CRW_NSAMPLE).
 SAMPLE_COLUMNS = ("t", "theta1", "L_c", "theta1_d", "L_c_d", "u", "lambda2", "e")
+#: The columns of a run that samples the state only (crw_options_t.samples_of_state).
+STATE_COLUMNS = SAMPLE_COLUMNS[:5]
 
 
 def _numpy_type(ctype: Any) -> Any:
@@ -94,8 +96,10 @@ _uncleared = ffi.new_allocator(should_clear_after_alloc=False)
 class KernelRun:
     """What crw_run returns: the status name (STATUS), the time and state where the run
     ended, the recorded steps (STEP_DTYPE), the steps completed, recorded or not, the
-    count of right-hand side evaluations (series expansions on the fast path), and the
-    dense samples (None if none were asked for). simulate.Run adds the parameters."""
+    count of right-hand side evaluations (series expansions on the fast path), the
+    dense samples (None if none were asked for) and the names of their columns that hold
+    values (SAMPLE_COLUMNS, or STATE_COLUMNS; the others NaN). simulate.Run adds the
+    parameters."""
 
     status: str
     t_final: float
@@ -104,11 +108,12 @@ class KernelRun:
     n_steps: int
     nfev: int
     samples: np.ndarray | None
+    sampled: tuple[str, ...]
 
 
 def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: float,
         rtol: float, atol: float, max_steps: int, t_samples: np.ndarray | None, *,
-        tally: bool = False) -> KernelRun:
+        tally: bool = False, state_samples: bool = False) -> KernelRun:
     """crw_run (hybrid.h): one run from (t0, x0) to t_end or a failure.
 
     Parameters
@@ -129,6 +134,9 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
         Increasing times of dense output [s].
     tally : bool, optional
         Whether the recorded steps' efficiency is tallied (tally.h); default False: NaN.
+    state_samples : bool, optional
+        Whether the samples hold the state only (STATE_COLUMNS; u, lambda2 and e NaN),
+        which costs a sample about a third of a whole row; default False.
 
     Returns
     -------
@@ -143,14 +151,16 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
     options = ffi.new("crw_options_t *", {
         "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record, "tally": tally,
         "rtol": rtol, "atol": atol, "max_steps": max_steps, "t_max_step": np.inf,
-        "t_samples": ffi.from_buffer("double[]", ts), "n_samples": ts.size})
+        "t_samples": ffi.from_buffer("double[]", ts), "n_samples": ts.size,
+        "samples_of_state": state_samples})
     lib.crw_run(p, _doubles(x0), options, steps, ffi.from_buffer("double[]", samples), ffi.NULL,
                 out)
     # Copied as bytes: numpy copies a record type with padding field by field.
     records = np.frombuffer(ffi.buffer(steps, out.n_recorded * STEP_DTYPE.itemsize),
                             dtype=np.uint8).copy().view(STEP_DTYPE)
     return KernelRun(STATUS[out.status], out.t_final, np.array(list(out.x_final)), records,
-                     out.n_steps, out.nfev, None if t_samples is None else samples)
+                     out.n_steps, out.nfev, None if t_samples is None else samples,
+                     STATE_COLUMNS if state_samples else SAMPLE_COLUMNS)
 
 
 @dataclass(frozen=True)

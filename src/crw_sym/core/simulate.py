@@ -54,6 +54,9 @@ class Run(kernel.KernelRun):
         Right-hand side evaluations (series expansions on the fast path).
     samples : ndarray (len(t_samples), len(kernel.SAMPLE_COLUMNS)) or None
         The dense output at ``t_samples``, NaN past the end of the run; see sample().
+    sampled : tuple of str
+        The columns of ``samples`` that hold values: kernel.SAMPLE_COLUMNS, or
+        kernel.STATE_COLUMNS for a run asked for ``state_samples``.
     params : Params
         The parameters of the run.
     """
@@ -97,12 +100,15 @@ class Run(kernel.KernelRun):
         Raises
         ------
         ValueError
-            If the run was made without ``t_samples``, or ``name`` is not a column.
+            If the run was made without ``t_samples``, ``name`` is not a column, or the
+            run sampled the state only (``state_samples``) and ``name`` is not of it.
         """
         if self.samples is None:
             raise ValueError("the run has no samples: pass t_samples to simulate()")
-        if name not in kernel.SAMPLE_COLUMNS:
-            raise ValueError(f"name = {name!r}: must be one of {kernel.SAMPLE_COLUMNS}")
+        if name not in self.sampled:
+            raise ValueError(f"name = {name!r}: must be one of {self.sampled}"
+                             + ("" if name not in kernel.SAMPLE_COLUMNS else
+                                " (the run sampled the state only: state_samples=True)"))
         return self.samples[:, kernel.SAMPLE_COLUMNS.index(name)]
 
     def z_after_impact(self, k: int = -1) -> np.ndarray:
@@ -198,7 +204,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
              rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
              t_record: float | None = None, control: bool = True,
              exact_tracking: bool = True, t_samples: ArrayLike | None = None,
-             efficiency: bool = False) -> Run:
+             state_samples: bool = False, efficiency: bool = False) -> Run:
     """Integrate the hybrid walker from Eq (27) (or ``x0``) at ``t0`` until ``t_end`` or
     a failure.
 
@@ -236,6 +242,10 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     t_samples : array_like of float, optional
         Increasing times within [t0, t_end] [s] at which to sample the state densely
         (Run.samples, Run.sample()).
+    state_samples : bool, optional
+        True samples t and the state only (kernel.STATE_COLUMNS; u, lambda2 and e are
+        NaN, and Run.sample() refuses them), at about half the cost of a whole sample;
+        default False.
     efficiency : bool, optional
         True tallies each recorded step's efficiency in the kernel (Run.steps' ``work``
         to ``t_L_c_max``, crw_sym.core.efficiency): the works split at the located zeros of
@@ -254,7 +264,8 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     ------
     TypeError
         If ``params`` is not a Params, a number is not a real number, max_steps is not
-        an integer, or control, exact_tracking or efficiency is not a bool.
+        an integer, or control, exact_tracking, state_samples or efficiency is not a
+        bool.
     ValueError
         Naming the argument, its value and its range: t_end not finite or <= t0, a
         tolerance outside [1e-14, 1), max_steps < 1 or more records than the memory
@@ -271,6 +282,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     control = checks.flag("control", control)
     exact_tracking = checks.flag("exact_tracking", exact_tracking)
     efficiency = checks.flag("efficiency", efficiency)
+    state_samples = checks.flag("state_samples", state_samples)
     max_steps = step_records("max_steps", max_steps)
     t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
                                                        unit="s")
@@ -283,7 +295,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     room = int(min(max_steps, STEPS_PER_SECOND * (t_end - t_record) + 16))   # t_end may be 1e308
     while True:
         run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
-                         room, ts, tally=efficiency)
+                         room, ts, tally=efficiency, state_samples=state_samples)
         if run.status != "step_limit" or room == int(max_steps):
             break
         room = int(max_steps)
