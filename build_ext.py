@@ -43,13 +43,16 @@ def code_version():
 #: own -fwrapv costs the Taylor recurrences 10% (benchmarks/bench_kernel.py, W); the kernel's
 #: functions are hidden (the module exports PyInit__kernel only), so that in the -fPIC build a
 #: call from one to another is direct and may be inlined, not bound through the PLT for a
-#: symbol another library could interpose (W 8% faster); libm is a library of its own. MSVC:
-#: its C runtime holds the maths, and /O2 is its full optimisation.
+#: symbol another library could interpose (W 8% faster); the link-time optimisation inlines
+#: across the files too, the generated model's functions into the events' and the stepper's
+#: (W 3% faster, the same bits: no fast-math, and -std=c99 contracts no a*b+c); libm is a
+#: library of its own. MSVC: its C runtime holds the maths, and /O2 is its full optimisation.
 COMPILER_OPTIONS = {
     "unix": {"extra_compile_args": ["-O3", "-std=c99", "-fno-math-errno", "-fno-wrapv",
-                                    "-fvisibility=hidden"],
+                                    "-fvisibility=hidden", "-flto"],
+             "extra_link_args": ["-O3", "-flto"],
              "libraries": ["m"]},
-    "msvc": {"extra_compile_args": ["/O2"], "libraries": []},
+    "msvc": {"extra_compile_args": ["/O2"], "extra_link_args": [], "libraries": []},
 }
 COMPILER_OPTIONS["mingw32"] = COMPILER_OPTIONS["cygwin"] = COMPILER_OPTIONS["unix"]  # gcc
 

@@ -17,6 +17,7 @@ class BuildKernel(build_ext):
         for ext in self.extensions:
             ext.extra_compile_args = options["extra_compile_args"]
             ext.libraries = options["libraries"]
+            ext.extra_link_args = options["extra_link_args"]
         super().build_extensions()
 
 
