@@ -1,7 +1,8 @@
 """Benchmarks (`make bench`): printed and written to docs/performance.md.
 
-Workload W: one 120-s run (Table 1, f_c = 3.0 Hz, 360 impacts). The kernel's fast path
-at the loosest tolerance whose impact times after 100 s are within 1e-10 s,
+Workload W: one 120-s run (Table 1, f_c = 3.0 Hz, 360 impacts), its steps recorded from
+100 s on, as a sweep run records them (and, in a row of its own, every step). The kernel's
+fast path at the loosest tolerance whose impact times after 100 s are within 1e-10 s,
 against heyoka at the loosest tolerance that is as accurate (benchmarks/heyoka_lean.py,
 the strongest formulation: the ratios are taken against it); heyoka fed the record's
 Eq (10) whole (heyoka_record.py), the kernel's general path and scipy on the printed
@@ -47,6 +48,7 @@ except ImportError as exc:      # W is a comparison: without its peer rows, no b
     raise SystemExit(f"bench: {exc}; make bench installs the pinned wheel") from exc
 
 T_W = 120.0                                   # W's length [s]
+T_RECORD = 100.0                              # steps recorded from here, as a sweep run's [s]
 TARGET = 1e-10                                # matched accuracy: impact-time error, 100 s on [s]
 TOLS = (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
 CONTINUATION_TARGET = 0.5                     # 200 continuation points [s of CPU]
@@ -64,8 +66,9 @@ HEYOKA_SETUP = (
     "(`taylor_adaptive_batch`, SIMD lanes refilled as runs end) and `ensemble_propagate_until` "
     "for the batch. (†) Compile time, outside the timing (heyoka's disk cache makes a later "
     "compile a load). heyoka's event detection isolates every root of each event's Taylor "
-    "polynomial in a step; the kernel also locates the markers t_w, t_c and the minima of "
-    "lambda2, which only the row with markers does too.")
+    "polynomial in a step; the kernel also locates the minima of lambda2 in every step, and "
+    "the markers t_w and t_c in the steps it records, which only the row with markers does "
+    "too (in every step).")
 
 
 def race(fns, rounds):
@@ -142,9 +145,11 @@ def _heyoka_w(fns, ref, err_k):
     return tol_h, labels, discrepancy
 
 
-def _w_rows(cpu, refs, kernel, labels, scipy_run):
-    """The rows of W's table, and the strongest peer's time."""
-    t_k, run_k = cpu[kernel]
+def _w_rows(cpu, refs, kernel, labels, scipy_run, kern):
+    """The rows of W's table, and the strongest peer's time; kern: tol -> the kernel's run
+    with every step recorded (the same steps as the timed run's: its errors)."""
+    t_k, run_k = cpu[kernel][0], kern[kernel[1]]
+    t_all = cpu[("kernel, every step", kernel[1])][0]
     peers = {label: cpu[key] for label, key in labels.items()}
     best = min(peers, key=lambda n: peers[n][0])
     t_best = peers[best][0]
@@ -152,8 +157,12 @@ def _w_rows(cpu, refs, kernel, labels, scipy_run):
     def ratio(seconds):
         return f"{seconds / t_best:.2f}"
 
-    rows = [[f"kernel, fast path (Taylor), tol {kernel[1]:g}", f"{run_k.nfev} Taylor steps",
-             _ms(t_k), errors(run_k.steps["t_impact"], refs), ratio(t_k)]]
+    rows = [[f"kernel, fast path (Taylor), tol {kernel[1]:g}, steps recorded from "
+             f"{T_RECORD:g} s", f"{run_k.nfev} Taylor steps", _ms(t_k),
+             errors(run_k.steps["t_impact"], refs), ratio(t_k)],
+            [f"kernel, fast path (Taylor), tol {kernel[1]:g}, every step recorded",
+             f"{run_k.nfev} Taylor steps", _ms(t_all), errors(run_k.steps["t_impact"], refs),
+             ratio(t_all)]]
     for name, (t, out) in sorted(peers.items(), key=lambda kv: kv[1][0]):
         label = f"**{name}** (strongest peer)" if name == best else name
         rows.append([label, f"{out['n_steps']} Taylor steps", _ms(t),
@@ -169,13 +178,13 @@ def _w_rows(cpu, refs, kernel, labels, scipy_run):
     return rows, t_best
 
 
-def _w_scan(cpu, refs):
+def _w_scan(cpu, refs, kern):
     """Accuracy against time at every tolerance, kernel and heyoka lean."""
     name, ref = list(refs.items())[-1]
     head = ["tol", "kernel fast path", "error", "heyoka lean", "error", "heyoka order"]
     scan = []
     for tol in TOLS:
-        t, r = cpu[("kernel", tol)]
+        t, r = cpu[("kernel", tol)][0], kern[tol]
         cells = [f"{tol:g}", _ms(t), f"{after_100(r.steps['t_impact'], ref):.1e} s"]
         t, r = cpu[("heyoka", tol)]
         cells += [_ms(t), f"{after_100(r['impact_times'], ref):.1e} s", str(r["order"])]
@@ -191,7 +200,9 @@ def workload_w(rounds):
     kern = {tol: simulate(p, T_W, rtol=tol, atol=tol) for tol in TOLS}
     tol_k = next((t for t in TOLS if after_100(kern[t].steps["t_impact"], ref) <= TARGET),
                  TOLS[-1])
-    fns = {("kernel", tol): partial(simulate, p, T_W, rtol=tol, atol=tol) for tol in TOLS}
+    fns = {("kernel", tol): partial(simulate, p, T_W, rtol=tol, atol=tol, t_record=T_RECORD)
+           for tol in TOLS}
+    fns[("kernel, every step", tol_k)] = partial(simulate, p, T_W, rtol=tol_k, atol=tol_k)
     fns[("general", TARGET)] = partial(simulate, p, T_W, rtol=TARGET, atol=TARGET,
                                        exact_tracking=False)
     tol_h, labels, discrepancy = _heyoka_w(fns, ref, after_100(kern[tol_k].steps["t_impact"],
@@ -202,11 +213,14 @@ def workload_w(rounds):
     scipy_run = (time.process_time() - t0, sci)
     # One thread each: CPU time, which the other load on the machine does not inflate.
     cpu = {key: (c, out) for key, (_, c, out) in res.items()}
-    rows, t_best = _w_rows(cpu, refs, ("kernel", tol_k), labels, scipy_run)
+    rows, t_best = _w_rows(cpu, refs, ("kernel", tol_k), labels, scipy_run, kern)
     t_k = cpu[("kernel", tol_k)][0]
     ref_names = " / ".join(refs)
     text = [(f"One run of 120 s, Table 1, f_c = 3.0 Hz ({kern[tol_k].n_steps} impacts), from "
-             f"Python. The kernel at the loosest tolerance of {', '.join(f'{t:g}' for t in TOLS)} "
+             f"Python, its steps recorded from {T_RECORD:g} s on as a sweep run records them "
+             "(the markers t_w and t_c are located in those steps only; a row of its own "
+             "records every step). The kernel at the loosest tolerance of "
+             f"{', '.join(f'{t:g}' for t in TOLS)} "
              f"whose impact times after 100 s are within {TARGET:g} s; heyoka at the loosest "
              "tolerance that is at least as accurate (same error measure), each heyoka "
              "integrator compiled once, outside the timing. Times: the CPU time of one run "
@@ -221,7 +235,7 @@ def workload_w(rounds):
                   + (f" The two references agree to {after_100(*refs.values()):.1e} s."
                      if len(refs) == 2 else "")),
              "", HEYOKA_SETUP]
-    return "\n".join([*text, "", _w_scan(cpu, refs)]), tol_k, tol_h
+    return "\n".join([*text, "", _w_scan(cpu, refs, kern)]), tol_k, tol_h
 
 
 def _agree(kernel_runs, heyoka_runs):
@@ -235,7 +249,7 @@ def workload_batch(tol_k, tol_h, rounds):
     batch = [Params(f_c=float(f)) for f in BATCH_FC]
     fns = {f"kernel, fast path, tol {tol_k:g}, {w} thread(s)":
            (lambda w=w: simulate_many(batch, T_W, workers=w, rtol=tol_k, atol=tol_k,
-                                      max_steps=2000)) for w in (1, 2)}
+                                      t_record=T_RECORD, max_steps=2000)) for w in (1, 2)}
     lean = heyoka_lean.formulation()
     H.compile_w(lean, tol_h, batch=True)
     fns.update({
@@ -254,7 +268,8 @@ def workload_batch(tol_k, tol_h, rounds):
         agree = "" if name.startswith("kernel") else f"{_agree(kernel_runs, out)} / 100"
         rows.append([label, _ms(t), _ms(c), f"{1e3 * c / len(BATCH_FC):.2f} ms", agree,
                      f"{c / res[best][1]:.2f}"])
-    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall): "
+    return "\n".join([("100 runs of W's 120 s over f_c in [0.05, 5] Hz (some walk, some fall), "
+                       f"the kernel's recording their steps from {T_RECORD:g} s: "
                        "wall time, and the CPU time of all threads, which other load on the "
                        "machine does not inflate; the strongest peer is the heyoka row of least "
                        "CPU time, the ratios are of CPU times. 'agree': runs with the kernel's "

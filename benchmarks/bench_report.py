@@ -39,12 +39,14 @@ def _version(package):
 #: What each section of benchmarks/bench_kernel.py measures, and how it relates to the
 #: times `make sweep` prints ("sweep X s, with figures Y s").
 GUIDE = {
-    "Workload W": "one 120 s run from Python, the CPU time of the call alone. Every run of "
-                  "`make sweep` is of this kind (100 s of transient, then 20 recorded steps), "
-                  "so W is the unit its times are made of.",
+    "Workload W": "one 120 s run from Python, the CPU time of the call alone, its steps "
+                  "recorded from 100 s on. Every run of `make sweep` is of this kind (100 s "
+                  "of transient, then 20 recorded steps), so W is the unit its times are "
+                  "made of.",
     "A batch of W": "simulate_many over 100 such runs, in one process, with no store: what "
                     "the sweep's workers do between two commits.",
-    "Where W's time goes": "W in a C driver with no Python, split into the kernel's parts.",
+    "Where W's time goes": "W in a C driver with no Python, every step recorded, split into "
+                           "the kernel's parts.",
     "Sweep": "procedures A and B (888 runs), each integrated once at rtol 1e-9 on every "
              "core in one process, and nothing else. `make sweep`'s X is more: the process "
              "starting and importing, procedure P, every run confirmed at a 100x tighter "
