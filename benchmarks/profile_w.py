@@ -1,5 +1,6 @@
 """Where W's time goes in the kernel: benchmarks/profile_w.c, built from the kernel's own
-C sources with the package's compiler flags (build_ext.py), run plain and instrumented,
+C sources with the package's compiler flags (build_ext.py), run plain and instrumented
+(without the link-time optimisation, which would inline the calls the instrument wraps),
 and, where they work, perf's flat profile and callgrind's instruction counts of the plain
 driver.
 
@@ -48,7 +49,8 @@ def build(out_dir, instrumented):
     cmd = [sysconfig.get_config_var("CC") or "gcc", *sysconfig.get_config_var("CFLAGS").split(),
            *kw["extra_compile_args"], *(f"-I{ROOT / d}" for d in kw["include_dirs"]),
            str(DRIVER), *(str(ROOT / s) for s in kw["sources"]), "-o", str(exe), "-lm"]
-    if instrumented:
+    if instrumented:       # the wraps need the cross-file calls that -flto would inline
+        cmd = [c for c in cmd if c != "-flto"]
         cmd[1:1] = ["-DPROFILE_EVENTS"]
         cmd.append("-Wl," + ",".join(f"--wrap={f}" for f in WRAPPED))
     subprocess.run(cmd, check=True, cwd=ROOT)
@@ -190,9 +192,10 @@ def markdown(prof, tol):
     splits = sum(by_name[k]["seconds"] for k in ("LCD_EXT", "TH_EXT") if k in by_name)
     minima = by_name["L2MIN"]["seconds"] if "L2MIN" in by_name else 0.0
     lines = [(f"W on the fast path at tol {tol:g}, in the C driver `benchmarks/profile_w.c` "
-              f"(no Python; the kernel's sources and flags): {ms(prof['wall'])} of CPU a run "
-              f"({prof['impacts']} impacts, {prof['taylor_steps']} Taylor steps), "
-              f"{ms(wall)} instrumented, whose parts follow; through crw_sym.core.simulate, "
+              "(no Python; the kernel's sources and flags; every step recorded): "
+              f"{ms(prof['wall'])} of CPU a run ({prof['impacts']} impacts, "
+              f"{prof['taylor_steps']} Taylor steps), {ms(wall)} instrumented (built without "
+              "link-time optimisation), whose parts follow; through crw_sym.core.simulate, "
               f"{ms(prof['wall_python'])} (each the least disturbed of rounds run in turns, a "
               "round the median of its runs)."), "",
              (f"In short: series {share(prof['series'])}, event location {share(located)}, "

@@ -27,7 +27,7 @@ static int L_c_d_no_zero(const taylor_t *tl, plant_t *c, double h)
 {
     const int p = tl->order;
     double L_c_d[TAYLOR_NMAX], x[4], Ld[3];
-    const double y_unread[2] = { 0.0, 0.0 };        /* L_c is in closed form */
+    const double y_unread[4] = { 0.0, 0.0, 0.0, 0.0 };  /* L_c is in closed form */
     crw_expand(c, tl->t_old, y_unread, x, Ld);
     L_c_d[0] = x[3];
     for (int k = 0; k < p; k++) L_c_d[k + 1] = c->V[k] * crw_taylor_recip[k + 1];
