@@ -39,18 +39,24 @@ def event_names():
     return [*names, "other"]
 
 
-def build(out_dir, instrumented):
-    """Compile the driver (instrumented: with the wraps) into out_dir; its path."""
+def build(out_dir, instrumented, lto=True):
+    """Compile the driver (instrumented: with the wraps) into out_dir; its path. Without
+    ``lto`` (and always when instrumented) the link-time optimisation is left out, so that
+    the kernel's cross-file calls stay calls: the wraps need them, and perf and callgrind
+    then see each function under its own name."""
     import sys
     sys.path.insert(0, str(ROOT))
     from build_ext import ffibuilder
     kw = ffibuilder._assigned_source[3]       # sources, include dirs, flags of the package
-    exe = Path(out_dir) / ("profile_w_events" if instrumented else "profile_w")
+    lto = lto and not instrumented
+    exe = Path(out_dir) / ("profile_w_events" if instrumented else
+                           "profile_w" if lto else "profile_w_parts")
     cmd = [sysconfig.get_config_var("CC") or "gcc", *sysconfig.get_config_var("CFLAGS").split(),
            *kw["extra_compile_args"], *(f"-I{ROOT / d}" for d in kw["include_dirs"]),
            str(DRIVER), *(str(ROOT / s) for s in kw["sources"]), "-o", str(exe), "-lm"]
-    if instrumented:       # the wraps need the cross-file calls that -flto would inline
+    if not lto:
         cmd = [c for c in cmd if c != "-flto"]
+    if instrumented:
         cmd[1:1] = ["-DPROFILE_EVENTS"]
         cmd.append("-Wl," + ",".join(f"--wrap={f}" for f in WRAPPED))
     subprocess.run(cmd, check=True, cwd=ROOT)
@@ -146,11 +152,11 @@ def profile(tol, t_end=120.0, repeats=50, rounds=5, f_c=3.0):
     (of least wall time), the breakdown included."""
     params = Params(f_c=f_c)
     with tempfile.TemporaryDirectory() as tmp:
-        plain, inst = build(tmp, False), build(tmp, True)
+        plain, inst, parts = build(tmp, False), build(tmp, True), build(tmp, False, lto=False)
         pairs = [(run(plain, params, t_end, tol, repeats), run(inst, params, t_end, tol, repeats),
                   _from_python(params, t_end, tol, repeats)) for _ in range(rounds)]
-        flat = perf_flat(plain, params, t_end, tol, repeats * rounds)
-        grind = callgrind_inclusive(plain, params, t_end, tol)
+        flat = perf_flat(parts, params, t_end, tol, repeats * rounds)
+        grind = callgrind_inclusive(parts, params, t_end, tol)
     a = min((x for x, _, _ in pairs), key=lambda x: x["wall"][0][0])
     b = min((y for _, y, _ in pairs), key=lambda y: y["wall"][0][0])
     names = event_names()
@@ -226,14 +232,16 @@ def markdown(prof, tol):
                f"instrument's own {1e9 * prof['tick_overhead']:.0f} ns (two reads of the "
                "time-stamp counter) is taken off each timed call.")]
     if prof["perf"]:
-        lines += ["", ("perf's flat profile of the plain driver (self time, symbols above 1%; "
-                       "the kernel's static functions are inlined into their callers):"), "",
+        lines += ["", ("perf's flat profile of the plain driver built without link-time "
+                       "optimisation, so that each of the kernel's functions keeps its name "
+                       "(self time, symbols above 1%; the static functions are inlined into "
+                       "their callers):"), "",
                   _row("share", "symbol"), _row("---", "---")]
         lines += [_row(f"{s:.1f}%", f"`{symbol}`") for s, symbol in prof["perf"]]
     else:
         lines += ["", "(perf is not available here: no flat profile.)"]
     if prof["callgrind"]:
-        lines += ["", ("callgrind's inclusive instruction counts in the plain driver, as shares "
+        lines += ["", ("callgrind's inclusive instruction counts in that driver, as shares "
                        "of W's (crw_run): a count, unmoved by other load; nested "
                        "functions overlap (the series is inside the Taylor steps, lambda2 and "
                        "the dense output also inside the root finders):"), "",
