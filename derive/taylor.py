@@ -211,6 +211,16 @@ static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
     return ((s0 + s1) + (s2 + s3) + a[k] * b[0]) + a[lo] * b[k - lo];
 }}
 
+/* The series' recurrences in two versions where GCC dispatches at load time (glibc's ifunc,
+ * on x86-64): one for AVX2 and the baseline one, chosen by the processor. AVX2 brings no
+ * fused multiply-add (that is FMA's flag), so both round every sum and product alike: the
+ * same coefficients to the bit, W about 5% faster (benchmarks/bench_kernel.py). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define CRW_SERIES_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CRW_SERIES_CLONES
+#endif
+
 /* Two doubles side by side, each lane r + a q[i] rounded as the scalar expression is: GCC's
  * and Clang's vector extension (two lanes of SSE2 or NEON), else a struct of two. */
 #if defined(__GNUC__)
@@ -357,7 +367,7 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
                     " * crw_taylor_recip[k + 2];",
                     "    }"]
     return (f"{c_proto}\n\n{comment}\n{proto};",
-            f"{c_def}\n\n{proto}\n{{\n" + "\n".join(body) + "\n}")
+            f"{c_def}\n\nCRW_SERIES_CLONES\n{proto}\n{{\n" + "\n".join(body) + "\n}")
 
 
 class _SquarePrinter:

@@ -100,4 +100,4 @@ def taylor_function(F, W_dd, printer, unpack_params):
         f"    double {taylor.declared(em, arrays)};",
         "    for (int k = 0; k + 2 <= order; k++) {", *body, "    }"]
     return (f"{c_proto}\n\n{comment}\n{proto};",
-            f"{c_def}\n\n{proto}\n{{\n" + "\n".join(body) + "\n}")
+            f"{c_def}\n\nCRW_SERIES_CLONES\n{proto}\n{{\n" + "\n".join(body) + "\n}")

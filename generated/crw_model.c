@@ -26,6 +26,16 @@ static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
     return ((s0 + s1) + (s2 + s3) + a[k] * b[0]) + a[lo] * b[k - lo];
 }
 
+/* The series' recurrences in two versions where GCC dispatches at load time (glibc's ifunc,
+ * on x86-64): one for AVX2 and the baseline one, chosen by the processor. AVX2 brings no
+ * fused multiply-add (that is FMA's flag), so both round every sum and product alike: the
+ * same coefficients to the bit, W about 5% faster (benchmarks/bench_kernel.py). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define CRW_SERIES_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CRW_SERIES_CLONES
+#endif
+
 /* Two doubles side by side, each lane r + a q[i] rounded as the scalar expression is: GCC's
  * and Clang's vector extension (two lanes of SSE2 or NEON), else a struct of two. */
 #if defined(__GNUC__)
@@ -1093,6 +1103,7 @@ void crw_zero_dynamics_taylor_constants(const double *p, double *C)
     C[5] = cos(phi);
 }
 
+CRW_SERIES_CLONES
 void crw_zero_dynamics_taylor(const double *V, int order, const double *C, double *Y)
 {
     const double c0 = C[0];
@@ -1137,6 +1148,7 @@ void crw_zero_dynamics_variational_taylor_constants(const double *p, double *C)
     C[6] = -1;
 }
 
+CRW_SERIES_CLONES
 void crw_zero_dynamics_variational_taylor(const double *V, const double *DV, int order, const double *C, double *Y, double *W)
 {
     const double c0 = C[0];
