@@ -100,8 +100,10 @@ def perf_flat(exe, params, t_end, tol, repeats, top=12):
 
 
 #: The kernel's functions whose inclusive instruction counts callgrind gives (each call
-#: included wherever it is made; nested ones overlap).
-GRIND = (("crw_taylor_step", "Taylor steps"), ("crw_zero_dynamics_taylor", "the series itself"),
+#: included wherever it is made; nested ones overlap); the series by its versions' names
+#: (crw_zero_dynamics_taylor.avx2 and .default where GCC clones it, CRW_SERIES_CLONES).
+GRIND = (("crw_taylor_step", "Taylor steps"),
+         ("crw_zero_dynamics_taylor.*", "the series itself"),
          ("crw_taylor_polynomial", "the Taylor polynomial's value (dense output, step ends)"),
          ("crw_root_newton", "Newton locations"), ("crw_root_brent", "Brent locations"),
          ("crw_lambda2_zero_dynamics", "lambda2, everywhere"),
