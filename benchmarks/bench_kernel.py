@@ -421,7 +421,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slice", type=int, default=5,
                     help="runs of the sweep slice through the scipy reference (5)")
-    ap.add_argument("--rounds", type=int, default=21, help="rounds of the W race (21)")
+    ap.add_argument("--rounds", type=int, default=21,
+                    help="rounds of the W race and of the batch race (21)")
     ap.add_argument("--no-write", action="store_true", help="print only, leave docs/ alone")
     args = ap.parse_args()
     sections = []
@@ -432,7 +433,7 @@ def main():
 
     text, tol_k, tol_h = workload_w(args.rounds)
     section("Workload W", text)
-    section("A batch of W", workload_batch(tol_k, tol_h, max(3, args.rounds // 4)))
+    section("A batch of W", workload_batch(tol_k, tol_h, args.rounds))
     section("Where W's time goes", workload_profile(tol_k))
     section("Sweep", workload_sweep(args.slice))
     section("Gaits", workload_orbits())
