@@ -270,6 +270,27 @@ def test_the_samples_have_one_column_per_name():
 
 
 @pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+@pytest.mark.parametrize("f_c, m_c", [(3.0, 1.0), (1.06, 2.87), (2.6, 0.1)])
+def test_a_run_recorded_from_t_record_has_the_every_step_run_s_records_bit_for_bit(
+        exact, f_c, m_c):
+    """The markers (t_w both readings, the minima t_c) and the tally are located in the
+    recorded steps only: a run that records from t_record gives, field by field to the bit,
+    the records of the run that records every step from its first step at or after
+    t_record, the same steps made. On the fast path the series are the same too; on the
+    general path DOP853 prepares its dense output (three more field evaluations) in fewer
+    steps, the transient's."""
+    p = Params(f_c=f_c, m_c=m_c)
+    every = simulate(p, 25.0, exact_tracking=exact, efficiency=True)
+    late = simulate(p, 25.0, t_record=15.0, exact_tracking=exact, efficiency=True)
+    kept = every.steps[every.steps["t_start"] >= 15.0]
+    assert len(late.steps) == len(kept) > 0 and late.n_steps == every.n_steps
+    for name in kept.dtype.names:       # by field: a copy of records leaves their padding
+        assert late.steps[name].tobytes() == kept[name].tobytes(), name
+    assert (late.status, late.t_final) == (every.status, every.t_final)
+    assert late.nfev == every.nfev if exact else late.nfev < every.nfev
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
 def test_state_samples_are_the_whole_samples_state_columns_bit_for_bit(exact):
     """A run that samples the state only gives the same state, and the same run: its
     other columns are NaN and refused by name, and the steps are those of the whole."""
