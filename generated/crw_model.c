@@ -27,10 +27,11 @@ static inline double crw_cauchy(const double *a, const double *b, int lo, int k)
 }
 
 /* The series' recurrences in two versions where GCC dispatches at load time (glibc's ifunc,
- * on x86-64): one for AVX2 and the baseline one, chosen by the processor. AVX2 brings no
- * fused multiply-add (that is FMA's flag), so both round every sum and product alike: the
- * same coefficients to the bit, W about 5% faster (benchmarks/bench_kernel.py). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+ * on x86-64; __GLIBC__ is defined by <math.h> above, and a C library without ifunc, musl's,
+ * gets the one version): one for AVX2 and the baseline one, chosen by the processor. AVX2
+ * brings no fused multiply-add (that is FMA's flag), so both round every sum and product
+ * alike: the same coefficients to the bit, W about 5% faster (benchmarks/bench_kernel.py). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__)
 #define CRW_SERIES_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define CRW_SERIES_CLONES
