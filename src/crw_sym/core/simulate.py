@@ -244,7 +244,7 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
         (Run.samples, Run.sample()).
     state_samples : bool, optional
         True samples t and the state only (kernel.STATE_COLUMNS; u, lambda2 and e are
-        NaN, and Run.sample() refuses them), at about half the cost of a whole sample;
+        NaN, and Run.sample() refuses them), at about a third of the cost of a whole sample;
         default False.
     efficiency : bool, optional
         True tallies each recorded step's efficiency in the kernel (Run.steps' ``work``
