@@ -256,6 +256,7 @@ def emit(entries):
     return c_files("crw_model", header_preamble(),
                    [f"#define CRW_NX {len(STATE)}", f"#define CRW_NP {len(PARAMS)}",
                     f"#define CRW_TAYLOR_MAX {taylor.MAX_ORDER}",
+                    f"#define CRW_LANES {taylor.LANES}",
                     *[f"#define CRW_P_{s.name.upper()} {i}" for i, s in enumerate(PARAMS)]],
                    protos, defs)
 

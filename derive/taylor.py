@@ -8,6 +8,11 @@ products by Cauchy convolution, sin and cos of a series by their coupled recurre
 k s_k = sum_j j a_j c_(k-j), k c_k = -sum_j j a_j s_(k-j). Subexpressions free of theta
 and v are computed once, before the recurrence. Nothing here knows the model.
 
+A second order's series also comes in a lanes version (``name_lanes``), which computes
+CRW_LANES runs' coefficients at once, one run per lane of a vector, each lane the scalar
+version's sums and products in its order: the same coefficients to the bit, for a batch of
+runs advanced together.
+
 Speed: every convolution is ``crw_cauchy`` (four partial sums, so the additions do not
 wait on one another), the pair of sin and cos ``crw_sincos_next`` (both sums in one pass,
 two lanes wide), and every division by k a product with the table ``crw_taylor_recip`` of
@@ -23,6 +28,10 @@ import sympy as sp
 
 #: Largest order the emitted functions accept (the local arrays' length).
 MAX_ORDER = 40
+
+#: Runs whose series a lanes function (second_order_function) computes together: the
+#: doubles of one AVX2 register.
+LANES = 4
 
 
 class _Emitter:
@@ -296,7 +305,59 @@ static inline void crw_sincos_next(const double *d, double *cs, double *s, doubl
         w0 = crw_pair_axpy(crw_pair_add(w0, w1), b[0], cs + 2 * k);
         memcpy(P + 2 * k, &w0, sizeof w0);
     }}
-}}"""
+}}
+
+/* CRW_LANES doubles side by side, one per run, for the lanes functions: GCC's and Clang's
+ * vector extension (one AVX2 register; two SSE2 ones in the baseline version), whose every
+ * lane rounds each sum and product as the scalar expression does. Passed by pointer only:
+ * by value it would change the calling convention between the two versions. Other
+ * compilers, or CRW_LANES_SCALAR defined (a test builds it so), make each lanes function a
+ * loop of its scalar one over the runs. */
+#if defined(__GNUC__) && !defined(CRW_LANES_SCALAR)
+#define CRW_LANES_VECTOR
+typedef double crw_lanes __attribute__((vector_size(8 * CRW_LANES)));
+
+/* crw_sincos_next in every lane: the same sums in the same order, lane by lane, the pair's
+ * two halves (cos, sin) each a vector of the lanes. */
+static inline void crw_lanes_sincos_next(const crw_lanes *d, crw_lanes *cs, crw_lanes *s,
+                                         crw_lanes *c, const crw_lanes *b, crw_lanes *P,
+                                         int k)
+{{
+    crw_lanes r0c, r0s, r1c, r1s, w0c, w0s, w1c, w1s;
+    memset(&r0c, 0, sizeof r0c);
+    r0s = r1c = r1s = w0c = w0s = w1c = w1s = r0c;
+    int j = 1;
+    for (; j < k; j += 2) {{
+        const crw_lanes *q = cs + 2 * (k - j);
+        r0c = r0c + d[j] * q[0];
+        r0s = r0s + d[j] * q[1];
+        r1c = r1c + d[j + 1] * q[-2];
+        r1s = r1s + d[j + 1] * q[-1];
+        if (b) {{
+            w0c = w0c + b[j] * q[0];
+            w0s = w0s + b[j] * q[1];
+            w1c = w1c + b[j + 1] * q[-2];
+            w1s = w1s + b[j + 1] * q[-1];
+        }}
+    }}
+    if (j == k) {{
+        r0c = r0c + d[k] * cs[0];
+        r0s = r0s + d[k] * cs[1];
+        if (b) {{
+            w0c = w0c + b[k] * cs[0];
+            w0s = w0s + b[k] * cs[1];
+        }}
+    }}
+    s[k] = (r0c + r1c) * crw_taylor_recip[k];
+    c[k] = -(r0s + r1s) * crw_taylor_recip[k];
+    cs[2 * k] = c[k];
+    cs[2 * k + 1] = s[k];
+    if (b) {{
+        P[2 * k] = (w0c + w1c) + b[0] * cs[2 * k];
+        P[2 * k + 1] = (w0s + w1s) + b[0] * cs[2 * k + 1];
+    }}
+}}
+#endif"""
     return decl, definition
 
 
@@ -349,8 +410,8 @@ def constants_function(name, em, unpack):
 
 def second_order_function(name, doc, F, theta, v, printer, unpack_params):
     """(prototypes with their comments, definitions) of
-    ``void name(const double *V, int order, const double *C, double *Y)`` and of its
-    constants' function (constants_function)."""
+    ``void name(const double *V, int order, const double *C, double *Y)``, of its
+    constants' function (constants_function) and of its lanes version (_lanes_function)."""
     em = _Emitter(printer, {theta: "Y", v: "V"})
     kind, root = em.node(sp.sympify(F))
     if kind != "series":
@@ -362,13 +423,91 @@ def second_order_function(name, doc, F, theta, v, printer, unpack_params):
     comment = (f"/* {doc}\n * Y[0], Y[1]: theta and theta-dot at the expansion point (in);"
                f" V[0..order-2]: the\n * Taylor coefficients of v there; C: {name}_constants;"
                f" Y[2..order] (out): those\n * of theta. order <= {MAX_ORDER}.\n */")
+    l_proto, l_def = _lanes_function(name, em, arrays, body, root, reads, doc)
     body = reads + [f"    double {declared(em, arrays)};",
                     "    for (int k = 0; k + 2 <= order; k++) {", *body,
                     f"        Y[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
                     " * crw_taylor_recip[k + 2];",
                     "    }"]
-    return (f"{c_proto}\n\n{comment}\n{proto};",
-            f"{c_def}\n\nCRW_SERIES_CLONES\n{proto}\n{{\n" + "\n".join(body) + "\n}")
+    return (f"{c_proto}\n\n{comment}\n{proto};\n\n{l_proto}",
+            f"{c_def}\n\nCRW_SERIES_CLONES\n{proto}\n{{\n" + "\n".join(body) + "\n}\n\n"
+            + l_def)
+
+
+_SIN = re.compile(r"^(\s*)(\w+)\[0\] = (\w+)\[1\] = sin\((\w+)\[0\]\);$")
+_COS = re.compile(r"^\s*(\w+)\[0\] = (\w+)\[0\] = cos\((\w+)\[0\]\);$")
+
+
+def _in_lanes(body):
+    """The recurrence's lines (_Emitter.body) over crw_lanes arrays: sums and products as
+    written (the vector extension's operators), each pass of a (sin, cos) pair by
+    crw_lanes_sincos_next, and its first term lane by lane, sin and cos of one argument
+    in one loop (one sincos call, as the scalar version's). Any other call has no lanes
+    version here: NotImplementedError."""
+    out, i = [], 0
+    while i < len(body):
+        line = body[i]
+        first = _SIN.match(line)
+        if first:
+            pad, s, cs, a = first.groups()
+            second = _COS.match(body[i + 1]) if i + 1 < len(body) else None
+            if not second or second.group(2) != cs or second.group(3) != a:
+                raise NotImplementedError(f"no lanes version of: {line.strip()}")
+            c = second.group(1)
+            out += [f"{pad}for (int l = 0; l < CRW_LANES; l++) {{",
+                    f"{pad}    const double a = {a}[0][l];",
+                    f"{pad}    {s}[0][l] = sin(a);", f"{pad}    {c}[0][l] = cos(a);",
+                    f"{pad}}}", f"{pad}{cs}[1] = {s}[0];", f"{pad}{cs}[0] = {c}[0];"]
+            i += 2
+            continue
+        line = line.replace("crw_sincos_next(", "crw_lanes_sincos_next(")
+        if re.search(r"\b(?!crw_lanes_sincos_next\()\w+\(", line) or "?" in line:
+            raise NotImplementedError(f"no lanes version of: {line.strip()}")
+        out.append(line)
+        i += 1
+    return out
+
+
+def _lanes_function(name, em, arrays, body, root, reads, doc):
+    """(prototype with its comment, definition) of ``void name_lanes(const double *V, int
+    order, const double *C, double *Y)``: ``name`` for CRW_LANES runs at once, each array
+    lane-major (V[CRW_LANES * k + l], C and Y alike, l the run), every run's coefficients
+    those of ``name`` to the bit. The vector extension's version (CRW_LANES_VECTOR); else
+    a loop of ``name`` over the runs."""
+    n_c = f"{name.upper()}_NC"
+    size = MAX_ORDER + 1
+    proto = f"void {name}_lanes(const double *V, int order, const double *C, double *Y)"
+    comment = (f"/* {doc}\n * CRW_LANES runs at once: {name} for each, its arrays lane-major "
+               "(V[CRW_LANES * k + l] for\n * run l, C and Y alike); the same coefficients "
+               "to the bit. */")
+    lanes_reads = [line.replace("const double", "const crw_lanes") for line in reads]
+    vector = ["    crw_lanes Vl[MAX], Yl[MAX], Cl[NC];".replace("MAX", str(size)).replace(
+                  "NC", n_c),
+              "    memcpy(Vl, V, (order - 1) * sizeof *Vl);",
+              "    memcpy(Yl, Y, 2 * sizeof *Yl);",
+              "    memcpy(Cl, C, sizeof Cl);",
+              *(line.replace("= C[", "= Cl[") for line in lanes_reads),
+              f"    crw_lanes {declared(em, arrays)};",
+              "    for (int k = 0; k + 2 <= order; k++) {",
+              *(re.sub(r"\bV\b", "Vl", re.sub(r"\bY\b", "Yl", line))
+                for line in _in_lanes(body)),
+              f"        Yl[k + 2] = {root}[k] * crw_taylor_recip[k + 1]"
+              " * crw_taylor_recip[k + 2];",
+              "    }",
+              "    memcpy(Y + 2 * CRW_LANES, Yl + 2, (order - 1) * sizeof *Yl);"]
+    scalar = [f"    double Vs[{size}], Ys[{size}], Cs[{n_c}];",
+              "    for (int l = 0; l < CRW_LANES; l++) {",
+              "        for (int k = 0; k + 2 <= order; k++) Vs[k] = V[CRW_LANES * k + l];",
+              f"        for (int i = 0; i < {n_c}; i++) Cs[i] = C[CRW_LANES * i + l];",
+              "        Ys[0] = Y[l];",
+              "        Ys[1] = Y[CRW_LANES + l];",
+              f"        {name}(Vs, order, Cs, Ys);",
+              "        for (int k = 2; k <= order; k++) Y[CRW_LANES * k + l] = Ys[k];",
+              "    }"]
+    definition = (f"CRW_SERIES_CLONES\n{proto}\n{{\n#ifdef CRW_LANES_VECTOR\n"
+                  + "\n".join(vector) + "\n#else\n" + "\n".join(scalar)
+                  + "\n#endif\n}")
+    return f"{comment}\n{proto};", definition
 
 
 class _SquarePrinter:

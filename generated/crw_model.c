@@ -113,6 +113,58 @@ static inline void crw_sincos_next(const double *d, double *cs, double *s, doubl
     }
 }
 
+/* CRW_LANES doubles side by side, one per run, for the lanes functions: GCC's and Clang's
+ * vector extension (one AVX2 register; two SSE2 ones in the baseline version), whose every
+ * lane rounds each sum and product as the scalar expression does. Passed by pointer only:
+ * by value it would change the calling convention between the two versions. Other
+ * compilers, or CRW_LANES_SCALAR defined (a test builds it so), make each lanes function a
+ * loop of its scalar one over the runs. */
+#if defined(__GNUC__) && !defined(CRW_LANES_SCALAR)
+#define CRW_LANES_VECTOR
+typedef double crw_lanes __attribute__((vector_size(8 * CRW_LANES)));
+
+/* crw_sincos_next in every lane: the same sums in the same order, lane by lane, the pair's
+ * two halves (cos, sin) each a vector of the lanes. */
+static inline void crw_lanes_sincos_next(const crw_lanes *d, crw_lanes *cs, crw_lanes *s,
+                                         crw_lanes *c, const crw_lanes *b, crw_lanes *P,
+                                         int k)
+{
+    crw_lanes r0c, r0s, r1c, r1s, w0c, w0s, w1c, w1s;
+    memset(&r0c, 0, sizeof r0c);
+    r0s = r1c = r1s = w0c = w0s = w1c = w1s = r0c;
+    int j = 1;
+    for (; j < k; j += 2) {
+        const crw_lanes *q = cs + 2 * (k - j);
+        r0c = r0c + d[j] * q[0];
+        r0s = r0s + d[j] * q[1];
+        r1c = r1c + d[j + 1] * q[-2];
+        r1s = r1s + d[j + 1] * q[-1];
+        if (b) {
+            w0c = w0c + b[j] * q[0];
+            w0s = w0s + b[j] * q[1];
+            w1c = w1c + b[j + 1] * q[-2];
+            w1s = w1s + b[j + 1] * q[-1];
+        }
+    }
+    if (j == k) {
+        r0c = r0c + d[k] * cs[0];
+        r0s = r0s + d[k] * cs[1];
+        if (b) {
+            w0c = w0c + b[k] * cs[0];
+            w0s = w0s + b[k] * cs[1];
+        }
+    }
+    s[k] = (r0c + r1c) * crw_taylor_recip[k];
+    c[k] = -(r0s + r1s) * crw_taylor_recip[k];
+    cs[2 * k] = c[k];
+    cs[2 * k + 1] = s[k];
+    if (b) {
+        P[2 * k] = (w0c + w1c) + b[0] * cs[2 * k];
+        P[2 * k + 1] = (w0s + w1s) + b[0] * cs[2 * k + 1];
+    }
+}
+#endif
+
 void crw_flow(const double *x, double u, const double *p, double *out)
 {
     const double theta1 = x[0];
@@ -1131,6 +1183,57 @@ void crw_zero_dynamics_taylor(const double *V, int order, const double *C, doubl
         n13[k] = c0 * n12[k];
         Y[k + 2] = n13[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
     }
+}
+
+CRW_SERIES_CLONES
+void crw_zero_dynamics_taylor_lanes(const double *V, int order, const double *C, double *Y)
+{
+#ifdef CRW_LANES_VECTOR
+    crw_lanes Vl[41], Yl[41], Cl[CRW_ZERO_DYNAMICS_TAYLOR_NC];
+    memcpy(Vl, V, (order - 1) * sizeof *Vl);
+    memcpy(Yl, Y, 2 * sizeof *Yl);
+    memcpy(Cl, C, sizeof Cl);
+    const crw_lanes c0 = Cl[0];
+    const crw_lanes c1 = Cl[1];
+    const crw_lanes c2 = Cl[2];
+    const crw_lanes c3 = Cl[3];
+    const crw_lanes c4 = Cl[4];
+    const crw_lanes c5 = Cl[5];
+    crw_lanes n1[41], n2[41], n3[41], n4[82], n5[41], n9[82], n10[41], n11[41], n12[41], n13[41];
+    for (int k = 0; k + 2 <= order; k++) {
+        n1[k] = k * Yl[k];
+        if (k == 0) {
+            for (int l = 0; l < CRW_LANES; l++) {
+                const double a = Yl[0][l];
+                n2[0][l] = sin(a);
+                n3[0][l] = cos(a);
+            }
+            n4[1] = n2[0];
+            n4[0] = n3[0];
+            n9[0] = Vl[0] * n4[0];
+            n9[1] = Vl[0] * n4[1];
+        } else {
+            crw_lanes_sincos_next(n1, n4, n2, n3, Vl, n9, k);
+        }
+        n5[k] = c1 * n2[k];
+        n10[k] = c4 * n9[2 * k] - c5 * n9[2 * k + 1];
+        n11[k] = c2 * c3 * n10[k];
+        n12[k] = n5[k] + n11[k];
+        n13[k] = c0 * n12[k];
+        Yl[k + 2] = n13[k] * crw_taylor_recip[k + 1] * crw_taylor_recip[k + 2];
+    }
+    memcpy(Y + 2 * CRW_LANES, Yl + 2, (order - 1) * sizeof *Yl);
+#else
+    double Vs[41], Ys[41], Cs[CRW_ZERO_DYNAMICS_TAYLOR_NC];
+    for (int l = 0; l < CRW_LANES; l++) {
+        for (int k = 0; k + 2 <= order; k++) Vs[k] = V[CRW_LANES * k + l];
+        for (int i = 0; i < CRW_ZERO_DYNAMICS_TAYLOR_NC; i++) Cs[i] = C[CRW_LANES * i + l];
+        Ys[0] = Y[l];
+        Ys[1] = Y[CRW_LANES + l];
+        crw_zero_dynamics_taylor(Vs, order, Cs, Ys);
+        for (int k = 2; k <= order; k++) Y[CRW_LANES * k + l] = Ys[k];
+    }
+#endif
 }
 
 void crw_zero_dynamics_variational_taylor_constants(const double *p, double *C)

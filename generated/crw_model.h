@@ -41,6 +41,7 @@
 #define CRW_NX 4
 #define CRW_NP 23
 #define CRW_TAYLOR_MAX 40
+#define CRW_LANES 4
 #define CRW_P_M_W 0
 #define CRW_P_M_C 1
 #define CRW_P_L 2
@@ -312,6 +313,11 @@ void crw_zero_dynamics_taylor_constants(const double *p, double *C);
  * of theta. order <= 40.
  */
 void crw_zero_dynamics_taylor(const double *V, int order, const double *C, double *Y);
+
+/* Eqs (10), (24)-(25): the Taylor coefficients of theta1 under the zero dynamics (crw_zero_dynamics), for the Taylor integrator.
+ * CRW_LANES runs at once: crw_zero_dynamics_taylor for each, its arrays lane-major (V[CRW_LANES * k + l] for
+ * run l, C and Y alike); the same coefficients to the bit. */
+void crw_zero_dynamics_taylor_lanes(const double *V, int order, const double *C, double *Y);
 
 /* The constants of crw_zero_dynamics_variational_taylor, C[0..CRW_ZERO_DYNAMICS_VARIATIONAL_TAYLOR_NC - 1], from p: a run computes them once,
  * every series reads them. */

@@ -67,6 +67,16 @@ typedef struct {
 void crw_run(const double *p, const double *x0, const crw_options_t *o, crw_step_t *steps,
              double *samples, double *jac, crw_run_t *run);
 
+/* crw_run for each of n runs, i = 0..n-1: parameters p[i], start x0[i], options o[i],
+ * records into steps[i] and samples into samples[i] (steps or samples NULL: none for any
+ * run; an entry NULL: none for that run), its end into runs[i]; no variations. The runs on
+ * the fast path advance CRW_LANES at a time, a step of each in turn, their series
+ * computed together (crw_zero_dynamics_taylor_lanes): each run's records, samples and
+ * end are those of crw_run to the bit, whatever the batch. */
+void crw_run_batch(int n, const double *const *p, const double *const *x0,
+                   const crw_options_t *o, crw_step_t *const *steps, double *const *samples,
+                   crw_run_t *runs);
+
 /* The return map of the gait: from just after one impact to just after the n-th next, in
  * the coordinates z = (L_c, theta1_d, L_c_d, t) of the state just after an impact
  * (theta1+ = phi - alpha always, Eq 21) and its time; with its Jacobian from the

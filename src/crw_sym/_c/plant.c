@@ -253,9 +253,8 @@ void crw_plant_flow(double t, const double *y, double *dy, void *vc)
 
 /* The Taylor coefficients of theta1 at (t, y) on the fast path: those of v from the
  * basis and (L_d, L_d', e, e') at t, then the generated recurrence. */
-double crw_plant_series(double t, const double *y, int order, double *Y, void *vc)
+void crw_plant_series_input(plant_t *c, double t, const double *y, int order, double *Y)
 {
-    plant_t *c = (plant_t *)vc;
     double Ld[3], e, e_d;
     forcing(c, t, Ld, &e, &e_d);
     for (int k = 0; k + 2 <= order; k++)
@@ -263,6 +262,12 @@ double crw_plant_series(double t, const double *y, int order, double *Y, void *v
                   + e_d * c->VB[3][k];
     Y[0] = y[0];
     Y[1] = y[1];
+}
+
+double crw_plant_series(double t, const double *y, int order, double *Y, void *vc)
+{
+    plant_t *c = (plant_t *)vc;
+    crw_plant_series_input(c, t, y, order, Y);
     if (c->variational) {               /* with the sensitivities, for the return map */
         double E[4];
         tracking_error_fundamental(c, t, E);

@@ -82,6 +82,11 @@ void crw_plant_flow(double t, const double *y, double *dy, void *c);
  * its sensitivities when the variations run (their bound on the step returned). */
 double crw_plant_series(double t, const double *y, int order, double *Y, void *c);
 
+/* What the plain series starts from at (t, y): v's coefficients V[0..order - 2] into c->V,
+ * and Y[0], Y[1] = y; the rest is the generated recurrence's (crw_plant_series runs it for
+ * one run, hybrid.c's lanes for several at once). */
+void crw_plant_series_input(plant_t *c, double t, const double *y, int order, double *Y);
+
 /* The fast path's Phi = dx(t)/dx(t_a) within the last series, from the last anchor
  * t_a (variational runs only). */
 void crw_plant_fundamental(const plant_t *c, double t, double *Phi);

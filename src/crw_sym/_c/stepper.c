@@ -59,6 +59,13 @@ int crw_st_step(stepper_t *s, plant_t *c, double t_max)
     return rc;
 }
 
+int crw_st_step_from_series(stepper_t *s, plant_t *c, double t_max)
+{
+    const int rc = crw_taylor_step_from(&s->tl, INFINITY, t_max);
+    if (rc == 0) one_extremum_per_step(&s->tl, c);
+    return rc;
+}
+
 void crw_st_dense(stepper_t *s, double tt, double *y)
 {
     if (s->taylor) crw_taylor_dense(&s->tl, tt, y);

@@ -21,6 +21,9 @@ typedef struct {
  * (t, x); the full state and L_d at tt within the last step. */
 void crw_st_init(stepper_t *s, plant_t *c, double t0, const double *x0, double rtol, double atol);
 int crw_st_step(stepper_t *s, plant_t *c, double t_max);
+/* crw_st_step on the fast path of a plain run, once s->tl.Y holds the series at the
+ * current point (crw_plant_series_input and the lanes' recurrence) and t_max > t. */
+int crw_st_step_from_series(stepper_t *s, plant_t *c, double t_max);
 void crw_st_dense(stepper_t *s, double tt, double *y);
 void crw_st_reset(stepper_t *s, plant_t *c, double t, const double *x);
 void crw_state_at(stepper_t *s, plant_t *c, double tt, double *x, double *Ld);

@@ -82,10 +82,14 @@ static double next_up(double t)
 
 int crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max)
 {
+    if (!(t_max > s->t)) return 1;
+    return crw_taylor_step_from(s, f(s->t, s->y, s->order + 1, s->Y, ctx), t_max);
+}
+
+int crw_taylor_step_from(taylor_t *s, double bound, double t_max)
+{
     const int p = s->order;
     const double min_step = 10.0 * (next_up(s->t) - s->t);
-    if (!(t_max > s->t)) return 1;
-    const double bound = f(s->t, s->y, p + 1, s->Y, ctx);
     s->nseries++;
     double h = crw_taylor_step_size(s->Y, p, s->tol, s->y);
     if (isnan(h) || isnan(bound)) return 2;

@@ -29,6 +29,11 @@ void crw_taylor_init(taylor_t *s, double t0, const double *y0, double tol);
  * of t; also when t_max <= t), 2 if a coefficient is not finite. */
 int crw_taylor_step(taylor_t *s, taylor_series f, void *ctx, double t_max);
 
+/* crw_taylor_step once s->Y[0..order + 1] holds the series at the current point (the
+ * callback's work done elsewhere, for several runs at once; bound its return), and
+ * t_max > t. */
+int crw_taylor_step_from(taylor_t *s, double bound, double t_max);
+
 /* (theta, theta-dot) at tt in the last step. */
 void crw_taylor_dense(const taylor_t *s, double tt, double *y);
 

@@ -111,6 +111,37 @@ class KernelRun:
     sampled: tuple[str, ...]
 
 
+class _Call:
+    """One run's arguments in cffi (kept alive while the kernel reads them) and, once the
+    kernel has filled ``out``, its KernelRun."""
+
+    def __init__(self, p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float,
+                 t_record: float, rtol: float, atol: float, max_steps: int,
+                 t_samples: np.ndarray | None, tally: bool, state_samples: bool) -> None:
+        self.asked = t_samples is not None
+        self.ts = np.zeros(0) if t_samples is None else t_samples
+        self.samples = np.full((self.ts.size, lib.CRW_NSAMPLE), np.nan)
+        self.state_samples = state_samples
+        self.p, self.x0 = p, _doubles(x0)
+        self.steps = _uncleared("crw_step_t[]", max_steps)
+        self.out = ffi.new("crw_run_t *")
+        self.sample_rows = ffi.from_buffer("double[]", self.samples)
+        self.options = ffi.new("crw_options_t *", {
+            "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record,
+            "tally": tally, "rtol": rtol, "atol": atol, "max_steps": max_steps,
+            "t_max_step": np.inf, "t_samples": ffi.from_buffer("double[]", self.ts),
+            "n_samples": self.ts.size, "samples_of_state": state_samples})
+
+    def result(self) -> "KernelRun":
+        out = self.out
+        # Copied as bytes: numpy copies a record type with padding field by field.
+        records = np.frombuffer(ffi.buffer(self.steps, out.n_recorded * STEP_DTYPE.itemsize),
+                                dtype=np.uint8).copy().view(STEP_DTYPE)
+        return KernelRun(STATUS[out.status], out.t_final, np.array(list(out.x_final)),
+                         records, out.n_steps, out.nfev, self.samples if self.asked else None,
+                         STATE_COLUMNS if self.state_samples else SAMPLE_COLUMNS)
+
+
 def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: float,
         rtol: float, atol: float, max_steps: int, t_samples: np.ndarray | None, *,
         tally: bool = False, state_samples: bool = False) -> KernelRun:
@@ -144,23 +175,41 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
         With ``samples`` (len(t_samples), len(SAMPLE_COLUMNS)): the state at ``t_samples``,
         NaN past the end of the run.
     """
-    ts = np.zeros(0) if t_samples is None else t_samples
-    samples = np.full((ts.size, lib.CRW_NSAMPLE), np.nan)
-    steps = _uncleared("crw_step_t[]", max_steps)
-    out = ffi.new("crw_run_t *")
-    options = ffi.new("crw_options_t *", {
-        "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record, "tally": tally,
-        "rtol": rtol, "atol": atol, "max_steps": max_steps, "t_max_step": np.inf,
-        "t_samples": ffi.from_buffer("double[]", ts), "n_samples": ts.size,
-        "samples_of_state": state_samples})
-    lib.crw_run(p, _doubles(x0), options, steps, ffi.from_buffer("double[]", samples), ffi.NULL,
-                out)
-    # Copied as bytes: numpy copies a record type with padding field by field.
-    records = np.frombuffer(ffi.buffer(steps, out.n_recorded * STEP_DTYPE.itemsize),
-                            dtype=np.uint8).copy().view(STEP_DTYPE)
-    return KernelRun(STATUS[out.status], out.t_final, np.array(list(out.x_final)), records,
-                     out.n_steps, out.nfev, None if t_samples is None else samples,
-                     STATE_COLUMNS if state_samples else SAMPLE_COLUMNS)
+    call = _Call(p, mode, x0, t0, t_end, t_record, rtol, atol, max_steps, t_samples, tally,
+                 state_samples)
+    lib.crw_run(call.p, call.x0, call.options, call.steps, call.sample_rows, ffi.NULL,
+                call.out)
+    return call.result()
+
+
+def run_batch(runs: list[dict[str, Any]]) -> list[KernelRun]:
+    """crw_run_batch (hybrid.h): the runs ``runs`` (each the keyword arguments of run()),
+    those on the fast path CRW_LANES at a time with their series computed together; each
+    result is run()'s to the bit, whatever the batch.
+
+    Parameters
+    ----------
+    runs : list of dict
+        run()'s arguments for each run, by name.
+
+    Returns
+    -------
+    list of KernelRun
+        In the order of ``runs``.
+    """
+    calls = [_Call(**{"tally": False, "state_samples": False, **r}) for r in runs]
+    n = len(calls)
+    options = ffi.new("crw_options_t[]", n)
+    for i, call in enumerate(calls):
+        options[i] = call.options[0]
+    outs = ffi.new("crw_run_t[]", n)
+    lib.crw_run_batch(n, ffi.new("double *[]", [c.p for c in calls]),
+                      ffi.new("double *[]", [c.x0 for c in calls]), options,
+                      ffi.new("crw_step_t *[]", [c.steps for c in calls]),
+                      ffi.new("double *[]", [c.sample_rows for c in calls]), outs)
+    for i, call in enumerate(calls):
+        call.out[0] = outs[i]
+    return [call.result() for call in calls]
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,11 @@ from .params import Params
 #: Steps per second of simulated time that simulate() makes room for at first.
 STEPS_PER_SECOND = 20
 
+#: Runs that simulate_many hands a thread at a time, which the kernel advances
+#: kernel.lib.CRW_LANES at a time (kernel.run_batch): enough that a lane emptied by a
+#: short run (a fall) is refilled, few enough that every thread gets work.
+BATCH = 16
+
 #: What each status of kernel.STATUS means, as Run.message says it (the kernel's
 #: crw_status_texts, status.h).
 MESSAGES = kernel.STATUS_MESSAGE
@@ -275,6 +280,36 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
         or lambda2 < 0, or
         t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
     """
+    return _runs([_request(params, t_end, x0=x0, t0=t0, rtol=rtol, atol=atol,
+                           max_steps=max_steps, t_record=t_record, control=control,
+                           exact_tracking=exact_tracking, t_samples=t_samples,
+                           state_samples=state_samples, efficiency=efficiency)])[0]
+
+
+@dataclass(frozen=True)
+class _Request:
+    """One simulate() call, its arguments checked: the parameters, kernel.run()'s
+    arguments but the room for records, and the most records asked for (max_steps)."""
+
+    params: Params
+    arguments: dict[str, Any]
+    max_steps: int
+
+    def room(self) -> int:
+        """The records made room for at first: a generous STEPS_PER_SECOND, at most
+        max_steps; a run that needs more is run again with room for all max_steps (the
+        kernel is deterministic: the same result)."""
+        a = self.arguments
+        span = a["t_end"] - a["t_record"]           # t_end may be 1e308
+        return int(min(self.max_steps, STEPS_PER_SECOND * span + 16))
+
+
+def _request(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
+             rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+             t_record: float | None = None, control: bool = True,
+             exact_tracking: bool = True, t_samples: ArrayLike | None = None,
+             state_samples: bool = False, efficiency: bool = False) -> _Request:
+    """simulate()'s arguments checked (as its docstring says) into a _Request."""
     checks.instance("params", params, Params, "a crw_sym.Params")
     t0 = checks.real("t0", t0, unit="s")
     t_end = checks.real("t_end", t_end, t0, unit="s", low_open=True)
@@ -290,24 +325,33 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     mode = drive_mode(params, control, exact_tracking)
     start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
     ts = None if t_samples is None else _samples(t_samples, t0, t_end)
-    # Room for a generous STEPS_PER_SECOND; a run that needs more is run again
-    # with room for all max_steps (the kernel is deterministic: same result).
-    room = int(min(max_steps, STEPS_PER_SECOND * (t_end - t_record) + 16))   # t_end may be 1e308
-    while True:
-        run = kernel.run(params.kernel_array(), mode, start, t0, t_end, t_record, rtol, atol,
-                         room, ts, tally=efficiency, state_samples=state_samples)
-        if run.status != "step_limit" or room == int(max_steps):
-            break
-        room = int(max_steps)
-    return Run(params=params, **{f.name: getattr(run, f.name) for f in fields(run)})
+    return _Request(params, {"p": params.kernel_array(), "mode": mode, "x0": start, "t0": t0,
+                             "t_end": t_end, "t_record": t_record, "rtol": rtol,
+                             "atol": atol, "t_samples": ts, "tally": efficiency,
+                             "state_samples": state_samples}, int(max_steps))
+
+
+def _runs(requests: list[_Request]) -> list[Run]:
+    """The runs of ``requests``: one alone by kernel.run, several together by
+    kernel.run_batch (the same results to the bit); those that filled their first room
+    run again with room for all their max_steps."""
+    first = [{**r.arguments, "max_steps": r.room()} for r in requests]
+    done = ([kernel.run(**first[0])] if len(requests) == 1 else kernel.run_batch(first))
+    for i, (r, run) in enumerate(zip(requests, done)):
+        if run.status == "step_limit" and r.room() < r.max_steps:
+            done[i] = kernel.run(**{**r.arguments, "max_steps": r.max_steps})
+    return [Run(params=r.params, **{f.name: getattr(run, f.name) for f in fields(run)})
+            for r, run in zip(requests, done)]
 
 
 def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int | None = None,
                   **options: Any) -> list[Run]:
-    """simulate() for each parameter point, on threads.
+    """simulate() for each parameter point, on threads, in batches of BATCH runs.
 
-    The kernel releases the GIL, so the threads run in parallel; each run is
-    independent, so the results are identical whatever the number of workers.
+    The kernel releases the GIL, so the threads run in parallel, and advances the fast
+    path's runs of a batch kernel.lib.CRW_LANES at a time, their series computed together
+    (kernel.run_batch); each run is independent, so the results are simulate()'s to the
+    bit whatever the number of workers.
 
     Parameters
     ----------
@@ -336,7 +380,9 @@ def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int |
     points = checks.collected("params_list", params_list, "parameter points")
     n_workers = (os.cpu_count() or 1) if workers is None else checks.integer("workers",
                                                                              workers, 1)
-    if n_workers == 1:      # in this thread: a pool's hand-offs cost short runs a tenth more
-        return [simulate(p, t_end, **options) for p in points]
+    requests = [_request(p, t_end, **options) for p in points]
+    if n_workers == 1 or len(requests) <= BATCH:   # in this thread: no pool's hand-offs
+        return _runs(requests)
+    batches = [requests[i:i + BATCH] for i in range(0, len(requests), BATCH)]
     with ThreadPoolExecutor(max_workers=n_workers) as pool:
-        return list(pool.map(lambda p: simulate(p, t_end, **options), points))
+        return list(itertools.chain.from_iterable(pool.map(_runs, batches)))

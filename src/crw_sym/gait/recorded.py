@@ -19,7 +19,7 @@ from ..core.schema import (
     POINT_FIELDS,
     RUN_FIELDS,
 )
-from ..core.simulate import Run, simulate, step_records, unrecorded_walk
+from ..core.simulate import Run, simulate, simulate_many, step_records, unrecorded_walk
 from ..util import checks
 from .lyapunov import largest_exponent
 
@@ -60,9 +60,15 @@ def recorded_run(params: Params, t_transient: float, n_steps: int, rtol: float,
         Status "step_limit" when all ``n_steps`` were recorded; their efficiency tallied
         if asked for (the transient's steps never are).
     """
-    return simulate(params, t0 + t_transient + MAX_STEP_TIME * n_steps, x0=x0, t0=t0,
-                    t_record=t0 + t_transient, max_steps=n_steps, rtol=rtol, atol=rtol,
-                    efficiency=efficiency)
+    t_end, window = _window(t_transient, n_steps, t0)
+    return simulate(params, t_end, x0=x0, t0=t0, rtol=rtol, atol=rtol, efficiency=efficiency,
+                    **window)
+
+
+def _window(t_transient: float, n_steps: int, t0: float = 0.0) -> tuple[float, dict]:
+    """simulate()'s t_end and the recording of recorded_run: t_record and max_steps."""
+    return (t0 + t_transient + MAX_STEP_TIME * n_steps,
+            {"t_record": t0 + t_transient, "max_steps": n_steps})
 
 
 def checked(t_transient: float, n_steps: int, rtol: float) -> tuple[float, int, float]:
@@ -93,7 +99,26 @@ def run_point(params: Params, t_transient: float, n_steps: int, rtol: float,
         (None for a missing one of OPTIONAL_FIELDS), and ``steps``: one tuple of
         STEP_FIELDS per recorded step.
     """
-    run = recorded_run(params, t_transient, n_steps, rtol, x0, t0, efficiency=efficiency)
+    return _record(params, recorded_run(params, t_transient, n_steps, rtol, x0, t0,
+                                        efficiency=efficiency), rtol, lyapunov_steps,
+                   efficiency)
+
+
+def run_points(params_list: list[Params], t_transient: float, n_steps: int, rtol: float, *,
+               lyapunov_steps: int = 0, efficiency: bool = True) -> list[dict]:
+    """run_point for each of ``params_list`` from Eq (27) at t = 0, the runs advanced
+    together on this thread (simulate_many, kernel.run_batch): each record run_point's to
+    the bit, in the order of ``params_list``."""
+    t_end, window = _window(t_transient, n_steps)
+    runs = simulate_many(params_list, t_end, workers=1, rtol=rtol, atol=rtol,
+                         efficiency=efficiency, **window)
+    return [_record(params, run, rtol, lyapunov_steps, efficiency)
+            for params, run in zip(params_list, runs)]
+
+
+def _record(params: Params, run: Run, rtol: float, lyapunov_steps: int,
+            efficiency: bool) -> dict:
+    """run_point's record of ``run``, recorded_run's at ``params``."""
     d = describe(run)
     ent = classify(d["t_impact"], params.f_c)
     status = STATUS.get(run.status, run.status)

@@ -14,7 +14,7 @@ from dataclasses import asdict
 
 from ..core.params import Params
 from ..gait.lyapunov import N_STEPS
-from ..gait.recorded import outcome, run_point
+from ..gait.recorded import outcome, run_points
 from ..io.store import STORE_VERSION, Store
 from ..util.checks import MIN_TOL
 from ..util.executors import run_batches
@@ -54,25 +54,42 @@ def confirm(params: Params, t_transient: float, n_steps: int, rtol: float) -> di
         (the looser of those two tolerances; the tightest tried if undecided, and
         undecided at once when ``rtol`` is already MIN_TOL).
     """
-    record = run_point(params, t_transient, n_steps, rtol, lyapunov_steps=N_STEPS)
-    previous, tol = outcome(record), rtol
-    while tol > MIN_TOL:
+    return confirm_all([params], t_transient, n_steps, rtol)[0]
+
+
+def confirm_all(params_list: list[Params], t_transient: float, n_steps: int,
+                rtol: float) -> list[dict]:
+    """confirm for each of ``params_list``, the points' runs at each tolerance advanced
+    together (recorded.run_points): each record confirm's to the bit. Every point climbs
+    the same ladder of tolerances, rtol, rtol / TIGHTER, ..., the points still undecided
+    together."""
+    records = run_points(params_list, t_transient, n_steps, rtol, lyapunov_steps=N_STEPS)
+    previous = [outcome(r) for r in records]
+    pending, tol = list(range(len(records))), rtol
+    while pending and tol > MIN_TOL:
         tighter = max(tol / TIGHTER, MIN_TOL)
-        now = outcome(run_point(params, t_transient, n_steps, tighter, efficiency=False))
-        if now == previous:
-            record.update(sensitive=int(tol != rtol), confirmed_outcome=now,
-                          confirmed_rtol=tol)
-            return record
-        previous, tol = now, tighter
-    record.update(sensitive=1, confirmed_outcome="undecided", confirmed_rtol=tol)
-    return record
+        now = [outcome(r) for r in run_points([params_list[i] for i in pending], t_transient,
+                                              n_steps, tighter, efficiency=False)]
+        undecided = []
+        for i, label in zip(pending, now):
+            if label == previous[i]:
+                records[i].update(sensitive=int(tol != rtol), confirmed_outcome=label,
+                                  confirmed_rtol=tol)
+            else:
+                previous[i] = label
+                undecided.append(i)
+        pending, tol = undecided, tighter
+    for i in pending:
+        records[i].update(sensitive=1, confirmed_outcome="undecided", confirmed_rtol=tol)
+    return records
 
 
 def run_batch(points, t_transient, n_steps, rtol):
-    """confirm over a batch of (m_c, value, params dict): the unit of work sent
-    to an executor, sized so that scheduling costs little."""
-    return [(m_c, value, confirm(Params(**p), t_transient, n_steps, rtol))
-            for m_c, value, p in points]
+    """confirm over a batch of (m_c, value, params dict), its runs advanced together
+    (confirm_all): the unit of work sent to an executor, sized so that scheduling costs
+    little."""
+    records = confirm_all([Params(**p) for _, _, p in points], t_transient, n_steps, rtol)
+    return [(m_c, value, record) for (m_c, value, _), record in zip(points, records)]
 
 
 def open_store(path, procedure: Procedure, base: Params | None = None, **options) -> Store:
