@@ -280,10 +280,11 @@ def simulate(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
         or lambda2 < 0, or
         t_samples not finite and non-decreasing within [t0, t_end] or above the limit.
     """
-    return _runs([_request(params, t_end, x0=x0, t0=t0, rtol=rtol, atol=atol,
-                           max_steps=max_steps, t_record=t_record, control=control,
-                           exact_tracking=exact_tracking, t_samples=t_samples,
-                           state_samples=state_samples, efficiency=efficiency)])[0]
+    settings = _settings(t_end, x0=x0, t0=t0, rtol=rtol, atol=atol, max_steps=max_steps,
+                         t_record=t_record, control=control, exact_tracking=exact_tracking,
+                         t_samples=t_samples, state_samples=state_samples,
+                         efficiency=efficiency)
+    return _runs([_request(params, settings)])[0]
 
 
 @dataclass(frozen=True)
@@ -304,13 +305,14 @@ class _Request:
         return int(min(self.max_steps, STEPS_PER_SECOND * span + 16))
 
 
-def _request(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
-             rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
-             t_record: float | None = None, control: bool = True,
-             exact_tracking: bool = True, t_samples: ArrayLike | None = None,
-             state_samples: bool = False, efficiency: bool = False) -> _Request:
-    """simulate()'s arguments checked (as its docstring says) into a _Request."""
-    checks.instance("params", params, Params, "a crw_sym.Params")
+def _settings(t_end: float, *, x0: ArrayLike | None = None, t0: float = 0.0,
+              rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+              t_record: float | None = None, control: bool = True,
+              exact_tracking: bool = True, t_samples: ArrayLike | None = None,
+              state_samples: bool = False, efficiency: bool = False) -> dict[str, Any]:
+    """simulate()'s arguments but ``params`` checked (as its docstring says), once for
+    any number of runs: kernel.run()'s arguments that they fix, with ``x0``,
+    ``control``, ``exact_tracking`` and max_steps (_request reads them)."""
     t0 = checks.real("t0", t0, unit="s")
     t_end = checks.real("t_end", t_end, t0, unit="s", low_open=True)
     rtol, atol = checks.tolerance("rtol", rtol), checks.tolerance("atol", atol)
@@ -322,13 +324,22 @@ def _request(params: Params, t_end: float, *, x0: ArrayLike | None = None, t0: f
     t_record = t0 if t_record is None else checks.real("t_record", t_record, t0, t_end,
                                                        unit="s")
     unrecorded_walk(f"t_record = {t_record!r}", t_record - t0)
-    mode = drive_mode(params, control, exact_tracking)
-    start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
     ts = None if t_samples is None else _samples(t_samples, t0, t_end)
-    return _Request(params, {"p": params.kernel_array(), "mode": mode, "x0": start, "t0": t0,
-                             "t_end": t_end, "t_record": t_record, "rtol": rtol,
-                             "atol": atol, "t_samples": ts, "tally": efficiency,
-                             "state_samples": state_samples}, int(max_steps))
+    return {"x0": x0, "control": control, "exact_tracking": exact_tracking,
+            "max_steps": int(max_steps),
+            "run": {"t0": t0, "t_end": t_end, "t_record": t_record, "rtol": rtol,
+                    "atol": atol, "t_samples": ts, "tally": efficiency,
+                    "state_samples": state_samples}}
+
+
+def _request(params: Params, settings: dict[str, Any]) -> _Request:
+    """One run of ``params`` under _settings()'s ``settings``, ``params`` checked."""
+    checks.instance("params", params, Params, "a crw_sym.Params")
+    mode = drive_mode(params, settings["control"], settings["exact_tracking"])
+    x0, t0 = settings["x0"], settings["run"]["t0"]
+    start = params.initial_state() if x0 is None else _start(params, x0, t0, mode)
+    return _Request(params, {"p": params.kernel_array(), "mode": mode, "x0": start,
+                             **settings["run"]}, settings["max_steps"])
 
 
 def _runs(requests: list[_Request]) -> list[Run]:
@@ -380,7 +391,8 @@ def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int |
     points = checks.collected("params_list", params_list, "parameter points")
     n_workers = (os.cpu_count() or 1) if workers is None else checks.integer("workers",
                                                                              workers, 1)
-    requests = [_request(p, t_end, **options) for p in points]
+    settings = _settings(t_end, **options)
+    requests = [_request(p, settings) for p in points]
     if n_workers == 1 or len(requests) <= BATCH:   # in this thread: no pool's hand-offs
         return _runs(requests)
     batches = [requests[i:i + BATCH] for i in range(0, len(requests), BATCH)]
