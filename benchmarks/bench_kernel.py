@@ -23,7 +23,6 @@ import argparse
 import statistics
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from functools import partial
 from pathlib import Path
 
@@ -37,7 +36,7 @@ import profile_w  # noqa: E402
 from reference import TABLE1, simulate_reference  # noqa: E402
 
 from crw_sym import Params, simulate, simulate_many  # noqa: E402
-from crw_sym.gait.recorded import recorded_run  # noqa: E402
+from crw_sym.gait.recorded import MAX_STEP_TIME  # noqa: E402
 from crw_sym.sweep.procedures import M_C, procedure  # noqa: E402
 
 try:
@@ -282,9 +281,9 @@ def workload_sweep(n_slice):
     """The `make sweep` workload of A and B, kernel on every core vs a scipy slice."""
     points = [p for name in "AB" for p in procedure(name).points(M_C)]
 
-    def whole():
-        with ThreadPoolExecutor() as pool:
-            return list(pool.map(lambda p: recorded_run(p, 100.0, 20, 1e-9), points))
+    def whole():        # recorded_run's runs, in batches on every core (run_points' way)
+        return simulate_many(points, 100.0 + MAX_STEP_TIME * 20, t_record=100.0, max_steps=20,
+                             rtol=1e-9, atol=1e-9)
     t_w, _, runs = race({"sweep": whole}, 3)["sweep"]
     pick = np.linspace(0, len(points) - 1, n_slice).round().astype(int)
     t0 = time.perf_counter()

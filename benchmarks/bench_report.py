@@ -44,7 +44,10 @@ GUIDE = {
                   "of transient, then 20 recorded steps), so W is the unit its times are "
                   "made of.",
     "A batch of W": "simulate_many over 100 such runs, in one process, with no store: what "
-                    "the sweep's workers do between two commits.",
+                    "the sweep's workers do between two commits. Each thread takes batches "
+                    "of 16 runs and advances them four at a time, their series computed "
+                    "together in the lanes of one vector (kernel.run_batch), as heyoka's "
+                    "batch mode advances its SIMD lanes.",
     "Where W's time goes": "W in a C driver with no Python, every step recorded, split into "
                            "the kernel's parts.",
     "Sweep": "procedures A and B (888 runs), each integrated once at rtol 1e-9 on every "

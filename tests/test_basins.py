@@ -4,7 +4,7 @@ import pytest
 
 from crw_sym import Params
 from crw_sym.gait.basins import basin, start
-from crw_sym.sweep.engine import run_point
+from crw_sym.gait.recorded import run_point
 
 
 def test_the_start_at_phase_zero_with_theta1_d_4_is_eq_27():

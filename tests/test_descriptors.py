@@ -22,7 +22,7 @@ from crw_sym.core.descriptors import (
 )
 from crw_sym.core.kernel import STEP_DTYPE
 from crw_sym.core.simulate import Run
-from crw_sym.sweep.engine import run_point
+from crw_sym.gait.recorded import run_point
 
 TABLE_1 = Params()
 

@@ -8,7 +8,7 @@ import pytest
 from crw_sym import Params, simulate
 from crw_sym.gait.continuation import continue_gait
 from crw_sym.gait.orbits import GaitError, find_gait, return_map, volume_contraction
-from crw_sym.sweep.engine import run_point
+from crw_sym.gait.recorded import run_point
 
 
 @pytest.fixture(scope="module")
