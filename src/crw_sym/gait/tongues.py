@@ -30,7 +30,7 @@ from .continuation import (
     tangent,
 )
 from .orbits import Gait, GaitError, gait_residual, reduce_time
-from .recorded import outcome, run_point
+from .recorded import outcome, run_points
 
 #: Second parameters a tongue may be drawn against (the first is f_c).
 SECOND = ("phi", "A_m")
@@ -161,9 +161,12 @@ def follow_fold(fold_point, params: Params, second: str, bounds, *, n: int = 1, 
 
 
 def _grid_task(points, params_dict, second, t_transient, n_steps, rtol):
+    """The executor's task: the outcomes of a batch of grid points (i, j, f_c, q), their
+    runs advanced together (recorded.run_points)."""
     base = Params(**params_dict)
-    return [(i, j, outcome(run_point(replace(base, f_c=f, **{second: q}), t_transient,
-                                     n_steps, rtol, efficiency=False))) for i, j, f, q in points]
+    records = run_points([replace(base, f_c=f, **{second: q}) for _, _, f, q in points],
+                         t_transient, n_steps, rtol, efficiency=False)
+    return [(i, j, outcome(r)) for (i, j, _, _), r in zip(points, records)]
 
 
 def brute_force(params: Params, second: str, f_c, q, *, t_transient: float = 100.0,
