@@ -366,3 +366,26 @@ def test_events_are_located_to_the_event_tolerance_of_1e_12_s(exact):
     l2_before, l2_just_before, l2_at = at.sample("lambda2")
     rate = (l2_at - l2_before) / dt
     assert l2_just_before > 0 and abs(l2_at) <= abs(rate) * 1e-12 + 1e-9
+
+
+@pytest.mark.parametrize("exact", [True, False], ids=["fast path", "general path"])
+def test_a_step_nobody_records_ends_its_run_where_a_recorded_one_does(exact):
+    """In a step nobody records, the minimum of lambda2 is located coarsely, for the sign of
+    lambda2 there, and again to its tolerance where that sign is in doubt or a lift-off must
+    be located beside it: runs that lift off, fall or walk before t_record end as the runs
+    recording every step do, to the bit, and make the same steps (on the general path with
+    fewer field evaluations: DOP853 prepares its dense output for no marker)."""
+    rng = np.random.default_rng(5)
+    n = 120
+    ends = set()
+    for f_c, m_c, A_m in zip(rng.uniform(2.0, 6.0, n), rng.uniform(0.1, 3.0, n),
+                             rng.uniform(0.02, 0.06, n)):
+        p = Params(f_c=f_c, m_c=m_c, A_m=A_m)
+        every = simulate(p, 12.0, exact_tracking=exact)
+        late = simulate(p, 12.0, t_record=12.0, exact_tracking=exact)
+        assert (late.status, late.t_final, late.n_steps) == \
+            (every.status, every.t_final, every.n_steps)
+        assert late.nfev == every.nfev if exact else late.nfev <= every.nfev
+        assert late.x_final.tobytes() == every.x_final.tobytes()
+        ends.add(every.status)
+    assert {"lift_off", "fell_backward", "walking"} <= ends

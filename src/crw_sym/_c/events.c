@@ -13,6 +13,15 @@
  * by lambda2'' dt^2 / 2 only: 1e-9 s leaves it exact to about 1e-14 N. An extremum of
  * L_c-dot only splits a step, at a point where L_c-dot has the extremum's sign. */
 #define TOL_T_MIN 1e-9
+/* In a step nobody records, a minimum of lambda2 only splits lift-off: what counts is the
+ * sign of lambda2 there, which a location to 3e-3 s gives where it is far enough from zero
+ * (crw_events_scan; else the minimum is located to TOL_T_MIN again), in fewer evaluations:
+ * W recorded from 100 s makes 4.7% fewer instructions. */
+#define TOL_T_SIGN 3e-3
+/* How far from zero a value at a coarse extremum must lie to keep the sign of the value at
+ * the extremum itself: within dt of it, the two differ by about |rate| dt / 2 (the rate
+ * vanishes at the extremum), here taken twenty times over. */
+#define SIGN_MARGIN 10.0
 
 #define BIT(k) (1u << (k))
 
@@ -169,7 +178,7 @@ const event_t crw_events[N_EV] = {
     [EV_TC] = { .value = L_c_d, .rate = { L_c_dd, L_c_dd }, .reads = READS_L_C, .direction = +1,
                 .tol = TOL_T, .mark = mark_t_c },
     [EV_L2MIN] = { .value = lambda2_rate, .reads = READS_ALL, .direction = +1, .tol = TOL_T_MIN,
-                   .mark = mark_lambda2_min, .splits = BIT(EV_LIFT) },
+                   .tol_bare = TOL_T_SIGN, .mark = mark_lambda2_min, .splits = BIT(EV_LIFT) },
     [EV_LCD_EXT] = { .value = L_c_dd, .rate = { NULL, L_c_ddd }, .reads = READS_L_C,
                      .direction = 0, .tol = TOL_T_MIN, .splits = BIT(EV_TC) | BIT(EV_LC_EXT),
                      .pairs_only = 1 },
@@ -240,6 +249,7 @@ int crw_events_restart(events_t *ev, const double *x, const double *Ld, const pl
                        int marks)
 {
     ev->live = marks ? ev->marked : ev->bare;
+    ev->marks = marks;
     ev->n_live = 0;
     for (int k = 0; k < N_EV; k++) {
         ev->t[k] = ev->g_split[k] = INFINITY;
@@ -305,10 +315,10 @@ static int crossed(int k, double g0, double g1)
     return direction > 0 ? (g0 < 0.0 && g1 >= 0.0) : (g0 >= 0.0 && g1 < 0.0);
 }
 
-/* The zero of event k in [ta, tb] (ga, gb its values there, of opposite signs):
+/* The zero of event k in [ta, tb] (ga, gb its values there, of opposite signs) to tol:
  * Newton where its rate is known, Brent otherwise; a the evaluations' context. */
-static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga, double gb,
-                     along_t *a)
+static double locate_to(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga,
+                        double gb, along_t *a, double tol)
 {
     const event_t *e = &crw_events[k];
     a->e = e;
@@ -316,8 +326,15 @@ static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, doub
     a->s = s;
     a->kept[0].t = a->kept[1].t = NAN;
     a->newest = 0;
-    return e->rate[s->taylor] ? crw_root_newton(value_rate_along, a, ta, tb, ga, gb, e->tol)
-                              : crw_root_brent(value_along, a, ta, tb, ga, gb, e->tol);
+    return e->rate[s->taylor] ? crw_root_newton(value_rate_along, a, ta, tb, ga, gb, tol)
+                              : crw_root_brent(value_along, a, ta, tb, ga, gb, tol);
+}
+
+/* locate_to at the event's own tolerance. */
+static double locate(int k, plant_t *c, stepper_t *s, double ta, double tb, double ga, double gb,
+                     along_t *a)
+{
+    return locate_to(k, c, s, ta, tb, ga, gb, a, crw_events[k].tol);
 }
 
 /* Event j again, once an extremum of its g at t_x inside [t_old, t] is known (g_x,
@@ -343,19 +360,51 @@ static int pair_possible(const events_t *ev, int k, const double *g_new)
     return 0;
 }
 
+/* The point where event k's zero t[k] was located: one of its location's last two, or the
+ * state there anew (into xe, Lde). */
+static event_point_t point_at(const events_t *ev, int k, const along_t *a, plant_t *c,
+                              stepper_t *s, double *xe, double *Lde)
+{
+    if (a->kept[0].t == ev->t[k]) return a->kept[0].at;
+    if (a->kept[1].t == ev->t[k]) return a->kept[1].at;
+    crw_state_at(s, c, ev->t[k], xe, Lde);
+    return point(xe, Lde, c);
+}
+
+/* Whether event k's zero, located to tol_bare only, leaves in doubt what a location to tol
+ * would give its split: a split event's value at it (pt) too close to zero to keep the sign
+ * it has at k's exact zero, or a zero of that event to locate on either side of it (whose
+ * bracket, and so its bits, would move with it). */
+static int split_in_doubt(const events_t *ev, int k, event_point_t *pt, const double *g_new)
+{
+    const double margin = SIGN_MARGIN * fabs(crw_events[k].value(pt)) * crw_events[k].tol_bare;
+    for (int j = 0; j < N_EV; j++) {
+        if (!(crw_events[k].splits & ev->live & BIT(j))) continue;
+        const double g_x = crw_events[j].value(pt);
+        if (!(fabs(g_x) > margin) || crossed(j, ev->g[j], g_x)
+            || (ev->t[j] == INFINITY && crossed(j, g_x, g_new[j])))
+            return 1;
+    }
+    return 0;
+}
+
 int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, const double *Ld)
 {
     const double t_old = st_t_old(s), t = st_t(s);
     double g_new[N_EV];
     along_t along[N_EV];        /* each location's last point */
+    int coarse[N_EV];           /* located to tol_bare */
     memcpy(g_new, ev->g, sizeof g_new);
     values(ev, x, Ld, c, g_new);
     for (int i = 0; i < ev->n_live; i++) {
         const int k = ev->rows[i];
         ev->t[k] = ev->g_split[k] = INFINITY;
+        coarse[k] = 0;
         if (!crossed(k, ev->g[k], g_new[k])) continue;
         if (crw_events[k].pairs_only && !pair_possible(ev, k, g_new)) continue;
-        ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k], &along[k]);
+        coarse[k] = !ev->marks && crw_events[k].tol_bare > 0.0;
+        ev->t[k] = locate_to(k, c, s, t_old, t, ev->g[k], g_new[k], &along[k],
+                             coarse[k] ? crw_events[k].tol_bare : crw_events[k].tol);
     }
     for (int i = 0; i < ev->n_live; i++) {  /* in row order: a split event may split in turn */
         const int k = ev->rows[i];
@@ -363,12 +412,10 @@ int crw_events_scan(events_t *ev, plant_t *c, stepper_t *s, const double *x, con
         const unsigned targets = crw_events[k].splits & ev->live;
         if (!targets) continue;
         double xe[4], Lde[3];
-        event_point_t pt;
-        if (along[k].kept[0].t == ev->t[k]) pt = along[k].kept[0].at;
-        else if (along[k].kept[1].t == ev->t[k]) pt = along[k].kept[1].at;
-        else {
-            crw_state_at(s, c, ev->t[k], xe, Lde);
-            pt = point(xe, Lde, c);
+        event_point_t pt = point_at(ev, k, &along[k], c, s, xe, Lde);
+        if (coarse[k] && split_in_doubt(ev, k, &pt, g_new)) {   /* as if never coarse */
+            ev->t[k] = locate(k, c, s, t_old, t, ev->g[k], g_new[k], &along[k]);
+            pt = point_at(ev, k, &along[k], c, s, xe, Lde);
         }
         for (int j = N_EV - 1; j >= 0; j--) {
             if (!(targets & BIT(j))) continue;

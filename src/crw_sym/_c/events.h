@@ -54,6 +54,9 @@ typedef struct {
     int ends;               /* 0: the flow goes on; EV_RESETS; or the crw_status it ends with */
     int at_start;           /* terminal also when g is already past zero as a flow starts */
     double tol;             /* [s], the location's tolerance */
+    double tol_bare;        /* [s], or 0: tol; the tolerance in a flow whose step nobody
+                               records, where an extremum is wanted only for the sign that
+                               the events it splits have there (see crw_events_scan) */
     void (*mark)(crw_step_t *step, double t, double g_split);   /* the step record at t;
                                g_split: the value there of the event this one splits */
     unsigned splits;        /* the events (bits) whose pair of zeros inside one integrator
@@ -70,6 +73,7 @@ extern const event_t crw_events[N_EV];
  * zero in the step or INFINITY, g_split[k] the value there of the event k splits. */
 typedef struct {
     unsigned live, bare, marked;
+    int marks;                  /* nonzero: live holds the markers (the step is recorded) */
     int n_live, rows[N_EV];     /* the live events, in row order */
     double g[N_EV], t[N_EV], g_split[N_EV];
 } events_t;
