@@ -629,3 +629,43 @@ def test_a_film_and_its_strip_are_published_as_one_unit(tmp_path, monkeypatch, c
             "--out", str(tmp_path)]
     assert kept_whole(argv, tmp_path, animate, "strip", monkeypatch, capsys) == [
         "walker.gif", "walker.mp4", "walker_strip.png"]
+
+
+def _spawned(pid):
+    """The processes multiprocessing spawned whose parent is ``pid`` (Linux: /proc)."""
+    kids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            parent = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+            spawned = b"spawn_main" in (stat.parent / "cmdline").read_bytes()
+        except OSError:                 # ended while read
+            continue
+        if parent == pid and spawned:
+            kids.append(int(stat.parent.name))
+    return kids
+
+
+@pytest.mark.workflow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_a_killed_crw_questions_leaves_no_worker_computing(tmp_path):
+    """Its parts run in spawned processes; SIGTERM to `crw questions` ends them too, within
+    seconds, where they would otherwise compute their parts on for nobody; and no answers
+    are half-written."""
+    import signal
+    import time
+    answers = tmp_path / "answers.json"
+    proc = subprocess.Popen([sys.executable, "-m", "crw_sym.cli", "questions", "3", "4",
+                             "--answers", str(answers), "--quiet"], stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    workers = []
+    while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.2)
+        workers = _spawned(proc.pid)
+    assert len(workers) == 2 and proc.poll() is None
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=30)
+    deadline = time.monotonic() + 15
+    while any(Path(f"/proc/{k}").exists() for k in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(Path(f"/proc/{k}").exists() for k in workers)
+    assert not answers.exists() and not list(tmp_path.iterdir())

@@ -5,8 +5,10 @@ docs/results.md's design section. Only the questions' code decides the numbers
 """
 import json
 import multiprocessing
+import multiprocessing.connection
 import os
 import re
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -128,7 +130,8 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
             take(task, answer(*task, workers))
     else:
         context = multiprocessing.get_context("spawn")      # no fork of a threaded process
-        with ProcessPoolExecutor(max_workers=at_once, mp_context=context) as pool:
+        with ProcessPoolExecutor(max_workers=at_once, mp_context=context,
+                                 initializer=_exit_with_parent) as pool:
             futures = {pool.submit(answer, *task, workers): task for task in tasks}
             for future in as_completed(futures):
                 take(futures[future], future.result())
@@ -137,6 +140,20 @@ def answers(questions=tuple(QUESTIONS), workers=None, progress=None) -> dict:
     # saved however many run at once.
     return {**{k: found[k] for k in ("fingerprint", "tables")},
             **{k: found[k] for k in sorted(set(found) - {"fingerprint", "tables"})}}
+
+
+def _exit_with_parent() -> None:
+    """A worker's initializer (answers' pool): the worker ends the moment the process that
+    spawned it does. A pool cannot tell its workers when that process is killed (SIGTERM, a
+    scheduler's time limit): they would compute their part, minutes of it, for nobody. A
+    thread waits on the parent's sentinel (multiprocessing.parent_process), which any end of
+    the parent makes ready, on POSIX and Windows alike."""
+    sentinel = multiprocessing.parent_process().sentinel
+
+    def wait() -> None:
+        multiprocessing.connection.wait([sentinel])
+        os._exit(1)
+    threading.Thread(target=wait, daemon=True, name="exit-with-parent").start()
 
 
 #: The tasks (question, part) in order of their time on 2 cores, longest first, so that
