@@ -70,6 +70,34 @@ def test_simulate_many_gives_simulate_s_runs_to_the_bit(monkeypatch):
         same_run(a, b)
 
 
+def test_simulate_each_gives_each_call_simulate_s_run_or_its_refusal():
+    """Other starts and times per call, as a basin's: each Run simulate()'s to the bit, and
+    in place of a start simulate() refuses (lambda2 < 0 there), the ValueError it raises,
+    with its message; a malformed call is a TypeError naming it."""
+    from crw_sym.core.simulate import simulate_each
+    p = Params(f_c=2.2)
+    calls = []
+    for theta1_d, t0 in [(4.0, 0.0), (2.5, 0.13), (60.0, 0.2), (5.5, 0.31), (3.0, 0.05)]:
+        x0, t0 = p.state_after_impact(p.on_desired(theta1_d, t0))
+        calls.append((p, t0 + 9.0, {"x0": x0, "t0": t0, "t_record": t0 + 4.0,
+                                    "rtol": 1e-9, "atol": 1e-9}))
+    results = simulate_each(calls)
+    refused = 0
+    for (params, t_end, options), result in zip(calls, results):
+        try:
+            alone = simulate(params, t_end, **options)
+        except ValueError as refusal:
+            assert isinstance(result, ValueError) and str(result) == str(refusal)
+            refused += 1
+            continue
+        same_run(result, alone)
+    assert refused == 1
+    with pytest.raises(TypeError, match=r"calls\[1\] must be a tuple"):
+        simulate_each([calls[0], [p, 1.0, {}]])
+    with pytest.raises(TypeError, match=r"calls\[0\]\[2\] must be an options dict"):
+        simulate_each([(p, 1.0, None)])
+
+
 def test_the_lanes_series_is_each_run_s_series_to_the_bit():
     """crw_zero_dynamics_taylor_lanes against crw_zero_dynamics_taylor lane by lane, at
     random points, constants and orders."""

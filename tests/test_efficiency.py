@@ -10,6 +10,7 @@ import pytest
 from crw_sym import Params, find_gait, simulate, simulate_many
 from crw_sym.core.efficiency import Efficiency, steps_efficiency
 from crw_sym.core.schema import EFFICIENCY_FIELDS
+from crw_sym.core.simulate import simulate_each
 from crw_sym.gait.efficiency import gait_efficiency
 from crw_sym.gait.recorded import recorded_run, run_point
 from crw_sym.io.store import Store
@@ -133,12 +134,17 @@ def test_the_runs_that_read_only_their_outcome_do_not_tally(monkeypatch):
         asked.append(kwargs["efficiency"])
         return simulate(*args, **kwargs)
 
-    def spy_many(points, *args, **kwargs):      # the sweep's: one entry per run
+    def spy_many(points, *args, **kwargs):      # the sweep's and tongues': one entry a run
         asked.extend([kwargs["efficiency"]] * len(points))
         return simulate_many(points, *args, **kwargs)
 
+    def spy_each(calls):                        # the basins': one entry a run
+        asked.extend(options["efficiency"] for _, _, options in calls)
+        return simulate_each(calls)
+
     monkeypatch.setattr(recorded, "simulate", spy)
     monkeypatch.setattr(recorded, "simulate_many", spy_many)
+    monkeypatch.setattr(recorded, "simulate_each", spy_each)
     params = Params(f_c=2.5)
     basins.run_starts([(0, 1.0, 0.2)], asdict(params), 5.0, 3, 1e-8)
     tongues._grid_task([(0, 0, 2.5, 0.03)], asdict(params), "A_m", 5.0, 3, 1e-8)

@@ -355,6 +355,47 @@ def _runs(requests: list[_Request]) -> list[Run]:
             for r, run in zip(requests, done)]
 
 
+def simulate_each(calls: Iterable[tuple[Params, float, dict[str, Any]]]) -> list[Any]:
+    """simulate(params, t_end, **options) for each (params, t_end, options) of ``calls``, on
+    this thread, the fast path's runs advanced together (kernel.run_batch), as
+    simulate_many does with one set of options for all.
+
+    Parameters
+    ----------
+    calls : iterable of (Params, float, dict)
+        Each run's simulate() arguments: its parameters, t_end and keyword arguments
+        (other starts ``x0`` and times ``t0``, say).
+
+    Returns
+    -------
+    list
+        In the order of ``calls``: each call's Run, simulate()'s to the bit; or, for a
+        call whose arguments simulate() refuses with a ValueError (a start where lambda2
+        < 0, say), that ValueError, its message simulate()'s.
+
+    Raises
+    ------
+    TypeError
+        As simulate() does; or if ``calls`` is not an iterable of such triples.
+    ValueError
+        If ``calls`` holds more than checks.limit("points") calls.
+    """
+    listed = checks.collected("calls", calls, "calls")
+    requests, refused = [], {}
+    for i, call in enumerate(listed):
+        what = "a tuple (params, t_end, options dict)"
+        if not (isinstance(call, tuple) and len(call) == 3):
+            raise TypeError(f"calls[{i}] must be {what}, got {type(call).__name__}")
+        params, t_end, options = call
+        checks.instance(f"calls[{i}][2]", options, dict, "an options dict")
+        try:
+            requests.append(_request(params, _settings(t_end, **options)))
+        except ValueError as refusal:
+            refused[i] = refusal
+    runs = iter(_runs(requests) if requests else [])
+    return [refused[i] if i in refused else next(runs) for i in range(len(listed))]
+
+
 def simulate_many(params_list: Iterable[Params], t_end: float, *, workers: int | None = None,
                   **options: Any) -> list[Run]:
     """simulate() for each parameter point, on threads, in batches of BATCH runs.

@@ -30,7 +30,7 @@ from ..util.executors import run_batches
 from ..util.progress import Progress
 from ..util.reprs import brief_repr
 from .orbits import AUTONOMOUS
-from .recorded import checked, outcome, run_point
+from .recorded import checked, outcome, run_points_from
 
 #: The default grid of starts: theta1_d(0) [rad/s] and the number of points per axis.
 THETA1_D_RANGE = (2.0, 6.0)
@@ -59,14 +59,14 @@ def label(params, record) -> str:
 
 def run_starts(starts, params_dict, t_transient, n_steps, rtol):
     """The executor's task: the labels and the last impact phase of a batch of starts
-    (index, theta1_d, phase)."""
+    (index, theta1_d, phase), their runs advanced together (recorded.run_points_from)."""
     params = Params(**params_dict)
+    records = run_points_from(params, [start(params, theta1_d, phase)
+                                       for _, theta1_d, phase in starts],
+                              t_transient, n_steps, rtol, efficiency=False)
     out = []
-    for index, theta1_d, phase in starts:
-        x0, t0 = start(params, theta1_d, phase)
-        try:
-            r = run_point(params, t_transient, n_steps, rtol, x0=x0, t0=t0, efficiency=False)
-        except ValueError:                  # lambda2 < 0 at this start
+    for (index, _, _), r in zip(starts, records):
+        if isinstance(r, ValueError):       # lambda2 < 0 at this start
             out.append((index, "no start", math.nan))
             continue
         last = r["steps"][-1][1] if r["steps"] else math.nan        # t_impact

@@ -19,7 +19,14 @@ from ..core.schema import (
     POINT_FIELDS,
     RUN_FIELDS,
 )
-from ..core.simulate import Run, simulate, simulate_many, step_records, unrecorded_walk
+from ..core.simulate import (
+    Run,
+    simulate,
+    simulate_each,
+    simulate_many,
+    step_records,
+    unrecorded_walk,
+)
 from ..util import checks
 from .lyapunov import largest_exponent
 
@@ -114,6 +121,21 @@ def run_points(params_list: list[Params], t_transient: float, n_steps: int, rtol
                          efficiency=efficiency, **window)
     return [_record(params, run, rtol, lyapunov_steps, efficiency)
             for params, run in zip(params_list, runs)]
+
+
+def run_points_from(params: Params, starts: list[tuple[Any, float]], t_transient: float,
+                    n_steps: int, rtol: float, *, efficiency: bool = True) -> list[Any]:
+    """run_point(params, t_transient, n_steps, rtol, x0, t0) for each (x0, t0) of
+    ``starts``, the runs advanced together on this thread (simulate_each): each record
+    run_point's to the bit, in the order of ``starts``; in place of a start that simulate()
+    refuses (lambda2 < 0 there, say), its ValueError."""
+    calls = []
+    for x0, t0 in starts:
+        t_end, window = _window(t_transient, n_steps, t0)
+        calls.append((params, t_end, {"x0": x0, "t0": t0, "rtol": rtol, "atol": rtol,
+                                      "efficiency": efficiency, **window}))
+    return [run if isinstance(run, ValueError) else _record(params, run, rtol, 0, efficiency)
+            for run in simulate_each(calls)]
 
 
 def _record(params: Params, run: Run, rtol: float, lyapunov_steps: int,
