@@ -112,8 +112,8 @@ class KernelRun:
 
 
 class _Call:
-    """One run's arguments in cffi (kept alive while the kernel reads them) and, once the
-    kernel has filled ``out``, its KernelRun."""
+    """One run's arguments in cffi (kept alive while the kernel reads them) and, from the
+    crw_run_t the kernel filled, its KernelRun."""
 
     def __init__(self, p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float,
                  t_record: float, rtol: float, atol: float, max_steps: int,
@@ -124,7 +124,6 @@ class _Call:
         self.state_samples = state_samples
         self.p, self.x0 = p, _doubles(x0)
         self.steps = _uncleared("crw_step_t[]", max_steps)
-        self.out = ffi.new("crw_run_t *")
         self.sample_rows = ffi.from_buffer("double[]", self.samples)
         self.options = ffi.new("crw_options_t *", {
             "mode": MODE[mode], "t0": t0, "t_end": t_end, "t_record": t_record,
@@ -132,8 +131,7 @@ class _Call:
             "t_max_step": np.inf, "t_samples": ffi.from_buffer("double[]", self.ts),
             "n_samples": self.ts.size, "samples_of_state": state_samples})
 
-    def result(self) -> "KernelRun":
-        out = self.out
+    def result(self, out: Any) -> "KernelRun":
         # Copied as bytes: numpy copies a record type with padding field by field.
         records = np.frombuffer(ffi.buffer(self.steps, out.n_recorded * STEP_DTYPE.itemsize),
                                 dtype=np.uint8).copy().view(STEP_DTYPE)
@@ -177,9 +175,9 @@ def run(p: Any, mode: str, x0: np.ndarray, t0: float, t_end: float, t_record: fl
     """
     call = _Call(p, mode, x0, t0, t_end, t_record, rtol, atol, max_steps, t_samples, tally,
                  state_samples)
-    lib.crw_run(call.p, call.x0, call.options, call.steps, call.sample_rows, ffi.NULL,
-                call.out)
-    return call.result()
+    out = ffi.new("crw_run_t *")
+    lib.crw_run(call.p, call.x0, call.options, call.steps, call.sample_rows, ffi.NULL, out)
+    return call.result(out)
 
 
 def run_batch(runs: list[dict[str, Any]]) -> list[KernelRun]:
@@ -207,9 +205,7 @@ def run_batch(runs: list[dict[str, Any]]) -> list[KernelRun]:
                       ffi.new("double *[]", [c.x0 for c in calls]), options,
                       ffi.new("crw_step_t *[]", [c.steps for c in calls]),
                       ffi.new("double *[]", [c.sample_rows for c in calls]), outs)
-    for i, call in enumerate(calls):
-        call.out[0] = outs[i]
-    return [call.result() for call in calls]
+    return [call.result(outs[i]) for i, call in enumerate(calls)]
 
 
 @dataclass(frozen=True)

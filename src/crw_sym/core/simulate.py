@@ -355,7 +355,8 @@ def _runs(requests: list[_Request]) -> list[Run]:
             for r, run in zip(requests, done)]
 
 
-def simulate_each(calls: Iterable[tuple[Params, float, dict[str, Any]]]) -> list[Any]:
+def simulate_each(calls: Iterable[tuple[Params, float, dict[str, Any]]]
+                  ) -> list[Run | ValueError]:
     """simulate(params, t_end, **options) for each (params, t_end, options) of ``calls``, on
     this thread, the fast path's runs advanced together (kernel.run_batch), as
     simulate_many does with one set of options for all.
@@ -381,7 +382,8 @@ def simulate_each(calls: Iterable[tuple[Params, float, dict[str, Any]]]) -> list
         If ``calls`` holds more than checks.limit("points") calls.
     """
     listed = checks.collected("calls", calls, "calls")
-    requests, refused = [], {}
+    requests: list[_Request] = []
+    refused: dict[int, ValueError] = {}
     for i, call in enumerate(listed):
         what = "a tuple (params, t_end, options dict)"
         if not (isinstance(call, tuple) and len(call) == 3):

@@ -124,7 +124,8 @@ def run_points(params_list: list[Params], t_transient: float, n_steps: int, rtol
 
 
 def run_points_from(params: Params, starts: list[tuple[Any, float]], t_transient: float,
-                    n_steps: int, rtol: float, *, efficiency: bool = True) -> list[Any]:
+                    n_steps: int, rtol: float, *, efficiency: bool = True
+                    ) -> list[dict | ValueError]:
     """run_point(params, t_transient, n_steps, rtol, x0, t0) for each (x0, t0) of
     ``starts``, the runs advanced together on this thread (simulate_each): each record
     run_point's to the bit, in the order of ``starts``; in place of a start that simulate()
